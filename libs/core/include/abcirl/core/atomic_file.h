@@ -1,0 +1,43 @@
+#pragma once
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+namespace abcirl {
+
+/// An output file that appears under its final name only when complete: text goes to a
+/// temporary sibling ("<name>.partial-<pid>") and commit() renames it into place, which POSIX
+/// makes atomic. If the object is destroyed without commit() (an exception, an interrupt) the
+/// temporary is removed, so a reader never sees a half-written result (issue 7).
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path path);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+
+  std::ostream& stream() { return buffer_; }
+  /// Writes the buffered text to the temporary, flushes it, and renames it to the final path.
+  /// Creates missing parent folders. Throws std::runtime_error on any I/O failure.
+  void commit();
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  std::ostringstream buffer_;
+  bool committed_ = false;
+};
+
+/// Writes `content` to `path` through an AtomicFile.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+/// Reads a whole file; throws InputError naming it when it cannot be read.
+std::string read_file(const std::filesystem::path& path);
+
+/// True for the temporaries AtomicFile leaves only when a process is killed outright.
+bool is_partial_file(const std::filesystem::path& path);
+
+}  // namespace abcirl

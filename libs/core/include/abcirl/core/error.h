@@ -1,0 +1,41 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace abcirl {
+
+/// Process exit codes of every abcirl command (README, "Exit codes").
+enum class ExitCode : int {
+  kSuccess = 0,
+  kInternalError = 1,   ///< a bug or an unexpected system failure
+  kUsageError = 2,      ///< a bad command-line flag or value
+  kInputError = 3,      ///< a config or data file is malformed or out of range
+  kNumericalError = 4,  ///< an optimiser or numerical method failed
+  kInterrupted = 130,   ///< SIGINT or SIGTERM; finished results are kept
+};
+
+/// Bad input found at a boundary (config, flag, imported file). The message names the place
+/// (file:line:column or the parameter), the bad value and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// A numerical method failed (for example an optimiser returned an error status).
+class NumericalError : public std::runtime_error {
+ public:
+  explicit NumericalError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// Thrown when a run is interrupted by SIGINT or SIGTERM (see interrupt.h).
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+/// Builds "where: parameter 'name' = value: expected what".
+std::string describe_bad_value(const std::string& where, const std::string& name,
+                               const std::string& value, const std::string& expected);
+
+}  // namespace abcirl

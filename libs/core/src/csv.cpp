@@ -1,0 +1,152 @@
+#include <abcirl/core/csv.h>
+
+#include <abcirl/core/error.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace abcirl {
+namespace {
+
+std::vector<std::string> split_fields(std::string_view line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      fields.emplace_back(line.substr(start));
+      return fields;
+    }
+    fields.emplace_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+}
+
+std::string shown_text(std::string_view text) {
+  constexpr std::size_t kShown = 40;
+  std::string shown(text.substr(0, kShown));
+  if (text.size() > kShown) shown += "...";
+  return "'" + shown + "'";
+}
+
+}  // namespace
+
+CsvRow::CsvRow(const std::string* source, const std::vector<std::string>* header,
+               std::size_t line, std::vector<std::string> fields)
+    : source_(source), header_(header), line_(line), fields_(std::move(fields)) {}
+
+std::string CsvRow::where(std::size_t column) const {
+  return *source_ + ":" + std::to_string(line_) + ":" + std::to_string(column + 1);
+}
+
+void CsvRow::fail(std::size_t column, const std::string& expected) const {
+  const std::string name = column < header_->size() ? (*header_)[column] : "?";
+  throw InputError(describe_bad_value(where(column), name, shown_text(fields_.at(column)), expected));
+}
+
+double CsvRow::number(std::size_t column) const {
+  const std::string& text = fields_.at(column);
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (!text.empty() && *first == '+') ++first;
+  const auto [end, error] = std::from_chars(first, last, value);
+  if (text.empty() || error != std::errc() || end != last || !std::isfinite(value)) {
+    fail(column, "a finite number");
+  }
+  return value;
+}
+
+long long CsvRow::integer(std::size_t column) const {
+  const std::string& text = fields_.at(column);
+  long long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+    fail(column, "an integer");
+  }
+  return value;
+}
+
+CsvTable CsvTable::read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open file for reading");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) throw InputError(path.string() + ": read error");
+  return parse(content.str(), path.string());
+}
+
+CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
+  CsvTable table;
+  table.source_ = std::make_shared<const std::string>(std::move(source_name));
+  const std::string& source = *table.source_;
+  std::vector<std::string> header;
+  bool have_header = false;
+  std::size_t line_number = 0;
+  std::size_t position = 0;
+  while (position < text.size()) {
+    std::size_t end = text.find('\n', position);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(position, end - position);
+    position = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find('\0') != std::string_view::npos) {
+      throw InputError(source + ":" + std::to_string(line_number) +
+                       ": binary data (a NUL byte): expected CSV text");
+    }
+    if (!have_header) {
+      if (!line.empty() && line.front() == '#') {
+        table.comments_.emplace_back(line.substr(1));
+        continue;
+      }
+      if (line.empty()) {
+        throw InputError(source + ":" + std::to_string(line_number) +
+                         ": blank line: expected the CSV header");
+      }
+      header = split_fields(line);
+      table.header_ = std::make_shared<const std::vector<std::string>>(header);
+      have_header = true;
+      continue;
+    }
+    if (line.empty()) {
+      if (position >= text.size()) break;  // a final newline
+      throw InputError(source + ":" + std::to_string(line_number) +
+                       ": blank line: expected a row of " + std::to_string(header.size()) +
+                       " fields");
+    }
+    std::vector<std::string> fields = split_fields(line);
+    if (fields.size() != header.size()) {
+      throw InputError(source + ":" + std::to_string(line_number) + ": " +
+                       std::to_string(fields.size()) + " fields: expected " +
+                       std::to_string(header.size()) + " (the header's count)" +
+                       (position >= text.size() ? "; the file may be truncated" : ""));
+    }
+    table.rows_.emplace_back(table.source_.get(), table.header_.get(), line_number,
+                             std::move(fields));
+  }
+  if (!have_header) throw InputError(source + ": empty file: expected a CSV header");
+  return table;
+}
+
+std::size_t CsvTable::column(std::string_view name) const {
+  for (std::size_t i = 0; i < header_->size(); ++i) {
+    if ((*header_)[i] == name) return i;
+  }
+  throw InputError(*source_ + ": missing column '" + std::string(name) + "'");
+}
+
+void CsvTable::require_header(const std::vector<std::string>& expected) const {
+  if (*header_ == expected) return;
+  std::string want;
+  for (const std::string& name : expected) want += (want.empty() ? "" : ",") + name;
+  std::string got;
+  for (const std::string& name : *header_) got += (got.empty() ? "" : ",") + name;
+  const std::size_t header_line = comments_.size() + 1;
+  throw InputError(*source_ + ":" + std::to_string(header_line) + ": header '" + got +
+                   "': expected '" + want + "'");
+}
+
+}  // namespace abcirl

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <abcirl/world/trajectory.h>
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+
+namespace abcirl {
+
+/// The two files of a trajectory (docs/formats.md): the transitions table, and the obstacles
+/// either as an initial state ("index,x,y,heading", positions before step 0, which SPEC.md 1
+/// motion turns into every later position) or per step ("t,index,x,y", positions at each
+/// decision, for recorded data where the motion is unknown).
+struct TrajectoryFiles {
+  std::filesystem::path transitions;
+  std::filesystem::path obstacles;
+};
+
+/// Tolerances of the reader's checks.
+struct TrajectoryChecks {
+  double step_length_tolerance = 1e-6;  ///< | |x' - x| - 0.13 | must not exceed this
+  double position_tolerance = 1e-6;     ///< x_{t+1} = x'_t and x' = x + 0.13 u(h), within this
+};
+
+/// Header of the transitions table.
+inline const std::vector<std::string> kTransitionColumns = {
+    "t", "x", "y", "heading", "next_x", "next_y", "goal_x", "goal_y", "controller"};
+
+void write_transitions(std::ostream& out, const Trajectory& trajectory);
+void write_initial_obstacles(std::ostream& out, const ObstacleSet& obstacles);
+void write_obstacles_per_step(std::ostream& out, const Trajectory& trajectory);
+
+/// Writes both files atomically; obstacles as the initial state when the trajectory has one.
+/// `comment` (may be empty) goes, line by line behind '#', at the top of both files.
+void write_trajectory(const Trajectory& trajectory, const TrajectoryFiles& files,
+                      const std::string& comment);
+
+/// Reads and validates a trajectory. Throws InputError naming file:line:column and the bad
+/// value for: a missing or empty file, a wrong header or field count (a truncated file), a
+/// non-number, t not 0, 1, 2, ... in order, a heading outside 1..360, a step whose length is
+/// not 0.13, x' inconsistent with the heading, x_{t+1} != x'_t, a controller other than
+/// primary/secondary, and obstacles missing for a step or listed out of order.
+Trajectory read_trajectory(const TrajectoryFiles& files, const ObstacleOptions& motion = {},
+                           const TrajectoryChecks& checks = {});
+
+/// The part of read_trajectory() that reads the transitions table.
+std::vector<Transition> read_transitions(const std::filesystem::path& path,
+                                         const TrajectoryChecks& checks = {});
+
+/// Reads an initial-state obstacles table ("index,x,y,heading").
+ObstacleSet read_initial_obstacles(const std::filesystem::path& path);
+
+}  // namespace abcirl
