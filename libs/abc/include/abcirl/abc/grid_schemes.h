@@ -1,0 +1,44 @@
+#pragma once
+
+#include <abcirl/abc/kernel.h>
+#include <abcirl/abc/scheme.h>
+
+#include <deque>
+#include <memory>
+
+namespace abcirl {
+
+/// The study's method (report section 2.3; SPEC.md 4): at each step, the kernel weight of every
+/// support cell's distance, normalised. Uses no information from other steps.
+class GridAbcScheme : public Scheme {
+ public:
+  explicit GridAbcScheme(std::unique_ptr<Kernel> kernel);
+  std::string spec() const override { return "grid/" + kernel_->spec(); }
+  void begin_run(const RunContext& context) override;
+  void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+
+ private:
+  std::unique_ptr<Kernel> kernel_;
+  const std::vector<FieldParameters>* support_ = nullptr;
+};
+
+/// Windowed grid ABC: the posterior at step t combines the kernel log weights of steps
+/// t - W + 1 .. t (fewer at the start), treating them as independent evidence about one fixed
+/// theta. W = 1 is GridAbcScheme exactly. A remedy the report's conclusion asks for ("no
+/// information between time steps is used") that still follows a controller switch within W.
+class WindowedAbcScheme : public Scheme {
+ public:
+  WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window);
+  std::string spec() const override;
+  void begin_run(const RunContext& context) override;
+  void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+
+ private:
+  std::unique_ptr<Kernel> kernel_;
+  int window_;
+  const std::vector<FieldParameters>* support_ = nullptr;
+  std::deque<Eigen::VectorXd> recent_;  ///< normalised per-step log weights, newest last
+  Eigen::VectorXd sum_;                 ///< sum of recent_
+};
+
+}  // namespace abcirl

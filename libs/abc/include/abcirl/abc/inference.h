@@ -1,0 +1,38 @@
+#pragma once
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
+
+#include <memory>
+#include <vector>
+
+namespace abcirl {
+
+/// Receives every method's posterior at every step, in step order.
+class PosteriorSink {
+ public:
+  virtual ~PosteriorSink() = default;
+  /// `one_step_ahead_heading` is the heading that step index - 1's MAP particle predicts for
+  /// this step (SPEC.md 5, one-step-ahead), or 0 at the first step.
+  virtual void consume(std::size_t method, const StepEvidence& evidence,
+                       const StepPosterior& posterior, int one_step_ahead_heading) = 0;
+};
+
+/// Cost of one run of inference.
+struct InferenceCost {
+  long long field_terms = 0;  ///< Gaussian terms evaluated for the shared evidence
+  double evidence_seconds = 0.0;
+  std::vector<double> scheme_seconds;  ///< per method: begin_run plus every step
+};
+
+/// Runs every scheme over `trajectory` in one pass: each step's evidence (the fields and the RL
+/// choice of every support cell) is computed once and shared by all schemes. Polls for an
+/// interrupt between steps (core/interrupt.h).
+InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
+                            std::vector<std::unique_ptr<Scheme>>& schemes,
+                            FieldEvaluation evaluation, PosteriorSink& sink);
+
+/// Index of the largest entry (ties: the lowest index).
+int argmax(const Eigen::VectorXd& values);
+
+}  // namespace abcirl

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <abcirl/abc/kernel.h>
+
+namespace abcirl {
+
+/// log w = -gamma d (report eq. 6; SPEC.md 4). gamma > 0, default 10.
+class ExponentialKernel : public Kernel {
+ public:
+  explicit ExponentialKernel(double gamma = 10.0) : gamma_(gamma) {}
+  std::string spec() const override;
+  void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+
+ private:
+  double gamma_;
+};
+
+/// The study's Gaussian kernel read literally (report eq. 5; SPEC.md 4): log w = -d^2 / s with
+/// s the population standard deviation of the step's distances (the report calls sigma^2 "the
+/// standard deviation"). s = 0 gives a uniform posterior.
+class GaussianKernel : public Kernel {
+ public:
+  std::string spec() const override { return "gaussian"; }
+  void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+};
+
+/// The textbook reading, log w = -d^2 / (2 s^2), as an extra kernel (SPEC.md 4).
+class GaussianVarianceKernel : public Kernel {
+ public:
+  std::string spec() const override { return "gaussian-variance"; }
+  void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+};
+
+/// Population standard deviation of `values` (divides by n).
+double population_standard_deviation(const Eigen::VectorXd& values);
+
+}  // namespace abcirl

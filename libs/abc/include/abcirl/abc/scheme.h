@@ -1,0 +1,84 @@
+#pragma once
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/simulator.h>
+#include <abcirl/abc/spec.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace abcirl {
+
+/// A posterior over parameters after one step: weighted particles, each with the RL heading it
+/// predicts for that step. Grid schemes use the prior's support as particles (on_support), so
+/// particle i is cell i; a sampler may carry particles of its own.
+struct StepPosterior {
+  const std::vector<FieldParameters>* particles = nullptr;
+  bool on_support = true;
+  Eigen::VectorXd log_probability;  ///< normalised: exp() sums to one
+  std::vector<int> headings;        ///< RL heading h*_i of each particle at this step
+};
+
+/// What a scheme sees of the run as a whole before its first step.
+struct RunContext {
+  const Trajectory& trajectory;
+  const Prior& prior;
+  const StepSimulator& simulator;
+};
+
+/// How simulated outcomes become posteriors. Steps arrive in order, so a scheme may keep state
+/// across them (a window, a particle population); begin_run may look at the whole trajectory
+/// (a pooled fit). The interface assumes neither a grid prior nor a single step.
+class Scheme {
+ public:
+  virtual ~Scheme() = default;
+  /// Canonical label, for example "grid/exponential:gamma=10"; names result rows.
+  virtual std::string spec() const = 0;
+  virtual void begin_run(const RunContext& context) { (void)context; }
+  virtual void step(const StepEvidence& evidence, StepPosterior& posterior) = 0;
+  /// Per-run facts worth recording (key, value), written beside the results; empty by default.
+  virtual std::vector<std::pair<std::string, std::string>> run_facts() const { return {}; }
+};
+
+/// Builds a scheme from its spec and, for schemes that use one, a kernel spec.
+using SchemeFactory =
+    std::function<std::unique_ptr<Scheme>(const Spec& scheme, const std::string& kernel)>;
+
+/// Schemes by name. A method is "scheme[:k=v...][/kernel[:k=v...]]", for example
+/// "grid/exponential:gamma=10", "windowed:w=5/gaussian" or "likelihood".
+class SchemeRegistry {
+ public:
+  /// The process-wide registry. Built-in schemes register through register_builtin_methods()
+  /// (libs/abc) and register_likelihood_methods() (libs/likelihood).
+  static SchemeRegistry& instance();
+
+  /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5").
+  void add(const std::string& name, const std::string& summary, const std::string& default_spec,
+           bool uses_kernel, SchemeFactory factory);
+  /// InputError for an unknown scheme or kernel, a missing or unexpected kernel, a bad value.
+  std::unique_ptr<Scheme> create(const std::string& method, const std::string& what) const;
+  /// Every registered scheme with its default spec, each kernel-using one once per registered
+  /// kernel: the methods an experiment runs when its config names none.
+  std::vector<std::string> default_methods() const;
+  std::vector<std::string> names() const;
+  const std::string& summary(const std::string& name) const;
+  bool contains(const std::string& name) const;
+
+ private:
+  struct Entry {
+    std::string summary;
+    std::string default_spec;
+    bool uses_kernel;
+    SchemeFactory factory;
+  };
+  std::vector<std::pair<std::string, Entry>> entries_;  // registration order
+};
+
+/// Registers the kernels and schemes of libs/abc (src/builtin_methods.cpp). Idempotent.
+void register_builtin_methods();
+
+}  // namespace abcirl

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/world/trajectory.h>
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+namespace abcirl {
+
+class StepSimulator;
+
+/// What every scheme of a run learns from one observed step (SPEC.md 4, "Per step"): the
+/// transition and obstacles, the fields at the 360 boundary states for the support's sigmas,
+/// and for every support cell i the RL heading h*_i and distance d_i = |xhat'_i - x'_t|.
+/// Computed once per step and shared by all methods, so adding a kernel costs no field work.
+struct StepEvidence {
+  int index = 0;  ///< position of the step in the trajectory
+  const Transition* transition = nullptr;
+  const Points* obstacles = nullptr;
+  BoundaryFields fields;            ///< repulsive column per distinct support sigma
+  std::vector<int> sigma_column;    ///< support cell -> column of fields.repulsive
+  std::vector<int> headings;        ///< support cell -> RL heading h*_i
+  Eigen::VectorXd distances;        ///< support cell -> d_i
+  long long field_terms = 0;        ///< Gaussian terms evaluated (cost accounting)
+  const StepSimulator* simulator = nullptr;
+
+  /// RL headings of arbitrary parameters at this step (for schemes whose particles leave the
+  /// support, such as sequential samplers). Evaluates their fields afresh.
+  std::vector<int> simulate(std::span<const FieldParameters> particles) const;
+};
+
+/// The one-step RL simulator of ABC over a prior's support (SPEC.md 3 and 4). The field of each
+/// distinct sigma is evaluated once and shared by every alpha of that sigma.
+class StepSimulator {
+ public:
+  StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode);
+
+  /// Fills `evidence` for step `index` of `trajectory`.
+  void evaluate(const Trajectory& trajectory, int index, StepEvidence& evidence) const;
+  /// RL headings of `particles` for one decision.
+  std::vector<int> simulate(const Transition& step, const Points& obstacles,
+                            std::span<const FieldParameters> particles) const;
+
+  FieldEvaluation mode() const { return evaluator_.mode(); }
+  const std::vector<FieldParameters>& support() const { return support_; }
+
+ private:
+  std::vector<FieldParameters> support_;
+  std::vector<int> sigma_column_;
+  BoundaryFieldEvaluator evaluator_;
+};
+
+/// Distance between the RL prediction for `heading` and the observed next position.
+double predicted_distance(const Transition& step, int heading);
+
+}  // namespace abcirl

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <string_view>
+
+namespace abcirl {
+
+/// A parsed method specification "name:key=value:key=value" (for example
+/// "exponential:gamma=10" or "windowed:w=5"). Factories read their parameters through it, and
+/// finish() rejects any key nobody read, so a typo is an error, not a silent default.
+class Spec {
+ public:
+  /// Parses `text`; `what` names the flag or config key it came from, for messages. Throws
+  /// InputError for an empty name or a parameter without '='.
+  static Spec parse(std::string_view text, std::string what);
+
+  const std::string& name() const { return name_; }
+  const std::string& text() const { return text_; }
+
+  /// Parameter `key` as a finite number (default when absent); InputError unless
+  /// `low <= value <= high` (strictly above `low` when `open_low`).
+  double number(const std::string& key, double fallback, double low, double high,
+                bool open_low = false) const;
+  /// Parameter `key` as an integer in [low, high] (default when absent).
+  int integer(const std::string& key, int fallback, int low, int high) const;
+  /// Throws InputError naming any parameter that no accessor asked for.
+  void finish() const;
+
+  /// The canonical text: name then every parameter as read, in key order, so that
+  /// "exponential" and "exponential:gamma=10" label the same method identically.
+  std::string canonical() const;
+
+ private:
+  std::string what_;
+  std::string text_;
+  std::string name_;
+  std::map<std::string, std::string> parameters_;
+  mutable std::map<std::string, std::string> used_;
+};
+
+}  // namespace abcirl

@@ -1,0 +1,41 @@
+#include <abcirl/abc/grid_schemes.h>
+#include <abcirl/abc/kernels.h>
+#include <abcirl/abc/scheme.h>
+
+#include <limits>
+#include <mutex>
+
+namespace abcirl {
+
+// One line a kernel or scheme (docs/extending.md). The order here is the order of methods in
+// the default method list and therefore in every table of the report.
+void register_builtin_methods() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    KernelRegistry& kernels = KernelRegistry::instance();
+    kernels.add("exponential", "log w = -gamma d (report eq. 6); gamma > 0, default 10",
+                [](const Spec& spec) {
+                  return std::make_unique<ExponentialKernel>(spec.number(
+                      "gamma", 10.0, 0.0, std::numeric_limits<double>::max(), true));
+                });
+    kernels.add("gaussian", "log w = -d^2 / s, s = sd of the step's distances (report eq. 5)",
+                [](const Spec&) { return std::make_unique<GaussianKernel>(); });
+    kernels.add("gaussian-variance", "log w = -d^2 / (2 s^2), the textbook Gaussian",
+                [](const Spec&) { return std::make_unique<GaussianVarianceKernel>(); });
+
+    SchemeRegistry& schemes = SchemeRegistry::instance();
+    schemes.add("grid", "the study's per-step grid ABC (SPEC.md 4)", "grid", true,
+                [](const Spec& spec, const std::string& kernel) {
+                  return std::make_unique<GridAbcScheme>(
+                      KernelRegistry::instance().create(kernel, spec.text()));
+                });
+    schemes.add("windowed", "grid ABC over the last w steps; w = 1 is 'grid'", "windowed:w=5",
+                true, [](const Spec& spec, const std::string& kernel) {
+                  const int window = spec.integer("w", 5, 1, 100000);
+                  return std::make_unique<WindowedAbcScheme>(
+                      KernelRegistry::instance().create(kernel, spec.text()), window);
+                });
+  });
+}
+
+}  // namespace abcirl

@@ -1,0 +1,32 @@
+#include <abcirl/abc/kernels.h>
+
+#include <cmath>
+
+namespace abcirl {
+
+double population_standard_deviation(const Eigen::VectorXd& values) {
+  if (values.size() == 0) return 0.0;
+  const double mean = values.mean();
+  return std::sqrt((values.array() - mean).square().mean());
+}
+
+void GaussianKernel::log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const {
+  const double s = population_standard_deviation(distances);
+  if (s == 0.0) {  // every cell predicts the same: no information, uniform posterior
+    out = Eigen::VectorXd::Zero(distances.size());
+    return;
+  }
+  out = -distances.array().square() / s;
+}
+
+void GaussianVarianceKernel::log_weights(const Eigen::VectorXd& distances,
+                                         Eigen::VectorXd& out) const {
+  const double s = population_standard_deviation(distances);
+  if (s == 0.0) {
+    out = Eigen::VectorXd::Zero(distances.size());
+    return;
+  }
+  out = -distances.array().square() / (2.0 * s * s);
+}
+
+}  // namespace abcirl

@@ -1,0 +1,46 @@
+#include <abcirl/abc/grid_schemes.h>
+
+#include <stdexcept>
+
+namespace abcirl {
+
+WindowedAbcScheme::WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window)
+    : kernel_(std::move(kernel)), window_(window) {
+  if (window_ < 1) throw std::invalid_argument("windowed ABC: window must be >= 1");
+}
+
+std::string WindowedAbcScheme::spec() const {
+  return "windowed:w=" + std::to_string(window_) + "/" + kernel_->spec();
+}
+
+void WindowedAbcScheme::begin_run(const RunContext& context) {
+  support_ = &context.simulator.support();
+  if (support_->empty()) throw std::invalid_argument("windowed ABC needs a discrete prior");
+  recent_.clear();
+  sum_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(support_->size()));
+}
+
+void WindowedAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
+  Eigen::VectorXd log_weights;
+  kernel_->log_weights(evidence.distances, log_weights);
+  // Each step's weights are normalised before they are combined, so the Gaussian kernels'
+  // per-step scale s does not let one step dominate the window by its units.
+  normalise_log_weights(log_weights);
+  sum_ += log_weights;
+  recent_.push_back(std::move(log_weights));
+  if (static_cast<int>(recent_.size()) > window_) {
+    sum_ -= recent_.front();
+    recent_.pop_front();
+  }
+  if (window_ == 1) {
+    posterior.log_probability = recent_.back();  // exactly the per-step scheme
+  } else {
+    posterior.log_probability = sum_;
+    normalise_log_weights(posterior.log_probability);
+  }
+  posterior.particles = support_;
+  posterior.on_support = true;
+  posterior.headings = evidence.headings;
+}
+
+}  // namespace abcirl

@@ -1,0 +1,103 @@
+#include <abcirl/abc/spec.h>
+
+#include <abcirl/core/error.h>
+#include <abcirl/core/format.h>
+
+#include <charconv>
+#include <cmath>
+
+namespace abcirl {
+
+Spec Spec::parse(std::string_view text, std::string what) {
+  Spec spec;
+  spec.what_ = std::move(what);
+  spec.text_ = std::string(text);
+  std::size_t start = 0;
+  bool first = true;
+  while (start <= text.size()) {
+    std::size_t end = text.find(':', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string part(text.substr(start, end - start));
+    if (first) {
+      if (part.empty()) {
+        throw InputError(describe_bad_value(spec.what_, "method", "'" + spec.text_ + "'",
+                                            "name[:key=value]..."));
+      }
+      spec.name_ = part;
+      first = false;
+    } else {
+      const std::size_t equals = part.find('=');
+      if (equals == std::string::npos || equals == 0) {
+        throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter",
+                                            "'" + part + "'", "key=value"));
+      }
+      spec.parameters_[part.substr(0, equals)] = part.substr(equals + 1);
+    }
+    start = end + 1;
+  }
+  return spec;
+}
+
+double Spec::number(const std::string& key, double fallback, double low, double high,
+                    bool open_low) const {
+  const auto found = parameters_.find(key);
+  double value = fallback;
+  if (found != parameters_.end()) {
+    const std::string& text = found->second;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
+        !std::isfinite(value)) {
+      throw InputError(describe_bad_value(what_, name_ + ":" + key, "'" + text + "'",
+                                          "a finite number"));
+    }
+  }
+  const bool below = open_low ? !(value > low) : !(value >= low);
+  if (below || !(value <= high)) {
+    throw InputError(describe_bad_value(
+        what_, name_ + ":" + key, format_double(value),
+        std::string(open_low ? "> " : ">= ") + format_double(low) + " and <= " +
+            format_double(high)));
+  }
+  used_[key] = format_double(value);
+  return value;
+}
+
+int Spec::integer(const std::string& key, int fallback, int low, int high) const {
+  const auto found = parameters_.find(key);
+  int value = fallback;
+  if (found != parameters_.end()) {
+    const std::string& text = found->second;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+      throw InputError(describe_bad_value(what_, name_ + ":" + key, "'" + text + "'",
+                                          "an integer"));
+    }
+  }
+  if (value < low || value > high) {
+    throw InputError(describe_bad_value(what_, name_ + ":" + key, std::to_string(value),
+                                        "an integer in " + std::to_string(low) + ".." +
+                                            std::to_string(high)));
+  }
+  used_[key] = std::to_string(value);
+  return value;
+}
+
+void Spec::finish() const {
+  for (const auto& [key, value] : parameters_) {
+    if (!used_.count(key)) {
+      std::string known;
+      for (const auto& [used_key, unused] : used_) known += (known.empty() ? "" : ", ") + used_key;
+      throw InputError(describe_bad_value(what_, name_ + ":" + key, "'" + value + "'",
+                                          known.empty() ? "no parameters for '" + name_ + "'"
+                                                        : "one of: " + known));
+    }
+  }
+}
+
+std::string Spec::canonical() const {
+  std::string text = name_;
+  for (const auto& [key, value] : used_) text += ":" + key + "=" + value;
+  return text;
+}
+
+}  // namespace abcirl
