@@ -1,1 +1,1 @@
-# placeholder
+# reports: none yet

@@ -16,11 +16,7 @@ function(abcirl_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-abcirl_add_test(world_tests
-  SOURCES world/geometry_test.cpp world/obstacles_test.cpp world/simulation_test.cpp
-          world/trajectory_io_test.cpp
-  LIBS abcirl::world abcirl::controllers)
-abcirl_add_test(controllers_tests
-  SOURCES controllers/fields_test.cpp controllers/controllers_test.cpp
-          controllers/boundary_fields_test.cpp
-  LIBS abcirl::controllers)
+# One folder per library, mirroring libs/ (STYLE.md 7).
+foreach(folder world controllers abc likelihood analysis experiments reports)
+  add_subdirectory(${folder})
+endforeach()

@@ -1,0 +1,1 @@
+# tests for abc: none yet
