@@ -26,7 +26,7 @@ double predicted_distance(const Transition& step, int heading) {
 }
 
 StepSimulator::StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode)
-    : support_(support), evaluator_(distinct_sigmas(support, sigma_column_), mode) {}
+    : support_(&support), evaluator_(distinct_sigmas(support, sigma_column_), mode) {}
 
 void StepSimulator::evaluate(const Trajectory& trajectory, int index,
                              StepEvidence& evidence) const {
@@ -38,12 +38,13 @@ void StepSimulator::evaluate(const Trajectory& trajectory, int index,
   evidence.simulator = this;
   evidence.sigma_column = sigma_column_;
   evidence.field_terms = evaluator_.evaluate(step.position, obstacles, step.goal, evidence.fields);
-  const std::size_t cells = support_.size();
+  const std::vector<FieldParameters>& support = *support_;
+  const std::size_t cells = support.size();
   evidence.headings.resize(cells);
   evidence.distances.resize(static_cast<Eigen::Index>(cells));
   for (std::size_t i = 0; i < cells; ++i) {
     const int heading = rl_heading(evidence.fields.repulsive.col(sigma_column_[i]),
-                                   evidence.fields.attractive, support_[i].alpha);
+                                   evidence.fields.attractive, support[i].alpha);
     evidence.headings[i] = heading;
     evidence.distances(static_cast<Eigen::Index>(i)) = predicted_distance(step, heading);
   }

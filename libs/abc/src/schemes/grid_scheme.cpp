@@ -7,7 +7,7 @@ namespace abcirl {
 GridAbcScheme::GridAbcScheme(std::unique_ptr<Kernel> kernel) : kernel_(std::move(kernel)) {}
 
 void GridAbcScheme::begin_run(const RunContext& context) {
-  support_ = &context.simulator.support();
+  support_ = &context.prior.support();
   if (support_->empty()) throw std::invalid_argument("grid ABC needs a discrete prior");
 }
 

@@ -14,7 +14,7 @@ std::string WindowedAbcScheme::spec() const {
 }
 
 void WindowedAbcScheme::begin_run(const RunContext& context) {
-  support_ = &context.simulator.support();
+  support_ = &context.prior.support();
   if (support_->empty()) throw std::invalid_argument("windowed ABC needs a discrete prior");
   recent_.clear();
   sum_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(support_->size()));

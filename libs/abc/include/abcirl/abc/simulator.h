@@ -36,6 +36,7 @@ struct StepEvidence {
 /// distinct sigma is evaluated once and shared by every alpha of that sigma.
 class StepSimulator {
  public:
+  /// `support` must outlive the simulator (it is the prior's, which posteriors point into).
   StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode);
 
   /// Fills `evidence` for step `index` of `trajectory`.
@@ -45,10 +46,10 @@ class StepSimulator {
                             std::span<const FieldParameters> particles) const;
 
   FieldEvaluation mode() const { return evaluator_.mode(); }
-  const std::vector<FieldParameters>& support() const { return support_; }
+  const std::vector<FieldParameters>& support() const { return *support_; }
 
  private:
-  std::vector<FieldParameters> support_;
+  const std::vector<FieldParameters>* support_;
   std::vector<int> sigma_column_;
   BoundaryFieldEvaluator evaluator_;
 };

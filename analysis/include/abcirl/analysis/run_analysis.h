@@ -1,0 +1,112 @@
+#pragma once
+
+#include <abcirl/abc/inference.h>
+#include <abcirl/analysis/metrics.h>
+#include <abcirl/world/trajectory.h>
+
+#include <array>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace abcirl {
+
+/// Which steps a metric covers (SPEC.md 5): all, or those of one controller.
+enum class Subset : int { kAll = 0, kPrimary = 1, kSecondary = 2 };
+inline constexpr std::array<Subset, 3> kSubsets = {Subset::kAll, Subset::kPrimary,
+                                                   Subset::kSecondary};
+std::string_view to_string(Subset subset);
+bool contains(Subset subset, ControllerRole role);
+
+/// The three predictors of SPEC.md 5.
+enum class Predictor : int { kMap = 0, kPredictiveMode = 1, kOneStepAhead = 2 };
+inline constexpr std::array<Predictor, 3> kPredictors = {
+    Predictor::kMap, Predictor::kPredictiveMode, Predictor::kOneStepAhead};
+std::string_view to_string(Predictor predictor);
+
+/// Number of 0.1-bit entropy histogram bins (0 .. 7.2 bits).
+inline constexpr int kEntropyBins = 72;
+
+/// One method's results at one step (docs/formats.md, steps/<method>.csv).
+struct StepRecord {
+  int t = 0;
+  ControllerRole controller = ControllerRole::kPrimary;
+  int observed_heading = 0;
+  int map_particle = 0;
+  FieldParameters map{};
+  int map_heading = 0;
+  int predictive_mode_heading = 0;
+  int one_step_ahead_heading = 0;  ///< 0 at the first step
+  double entropy = 0.0;
+  double p_eps0 = 0.0;
+  double p_eps_le2 = 0.0;
+  double mean_eps = 0.0;
+  double p_eps_gt90 = 0.0;
+};
+
+/// A pooled point estimate from per-step posteriors: the support cell maximising the sum of
+/// per-step log posteriors over a subset (issue 3).
+struct PooledCell {
+  int cell = 0;
+  FieldParameters theta{};
+};
+
+/// One method's per-run metrics over one subset of steps.
+struct SubsetMetrics {
+  int n_steps = 0;
+  std::array<Measured, 3> r2;            ///< by Predictor, on step vectors
+  std::array<Measured, 3> r2_positions;  ///< by Predictor, on absolute positions
+  std::array<int, 3> predictor_steps{};  ///< steps each predictor covers
+  EpsilonDistribution epsilon{};         ///< mean of P_t over the subset's steps
+  double entropy_mean = 0.0;
+  double entropy_median = 0.0;
+  double near_max_share = 0.0;  ///< share within 0.01 bit of log2(support size)
+  std::array<int, kEntropyBins> entropy_histogram{};
+  std::optional<PooledCell> pooled;
+};
+
+/// A method's complete results for one run.
+struct MethodResults {
+  std::string method;
+  std::vector<StepRecord> steps;
+  std::array<SubsetMetrics, 3> subsets;  ///< by Subset
+  /// Full posteriors (probabilities) at the snapshot steps, keyed by t.
+  std::vector<std::pair<int, Eigen::VectorXd>> snapshots;
+  /// Every step's full posterior, only when requested (they are large).
+  std::vector<Eigen::VectorXd> posteriors;
+  const std::vector<FieldParameters>* particles = nullptr;  ///< of the last step
+};
+
+/// Options of RunAnalysis.
+struct AnalysisOptions {
+  std::set<int> snapshot_steps;   ///< t of the steps whose full posterior is kept
+  bool keep_posteriors = false;   ///< keep every step's full posterior
+};
+
+/// A PosteriorSink that computes the study's metrics (SPEC.md 5) for every method of a run.
+class RunAnalysis : public PosteriorSink {
+ public:
+  RunAnalysis(const Trajectory& trajectory, std::vector<std::string> methods,
+              AnalysisOptions options = {});
+
+  void consume(std::size_t method, const StepEvidence& evidence, const StepPosterior& posterior,
+               int one_step_ahead_heading) override;
+
+  /// Computes the per-subset metrics once every step has been consumed.
+  std::vector<MethodResults> finish();
+
+ private:
+  struct Accumulator {
+    MethodResults results;
+    std::array<EpsilonDistribution, 3> epsilon_sum{};
+    std::array<Eigen::VectorXd, 3> log_posterior_sum;
+    bool all_on_support = true;
+  };
+
+  const Trajectory& trajectory_;
+  AnalysisOptions options_;
+  std::vector<Accumulator> accumulators_;
+};
+
+}  // namespace abcirl

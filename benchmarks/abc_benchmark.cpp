@@ -1,0 +1,106 @@
+// One ABC step and one whole ABC run (SPEC.md 4) with the three default grid schemes, on the
+// simulated run of benchmark_support.h.
+
+#include <abcirl/abc/inference.h>
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/abc/simulator.h>
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "benchmark_support.h"
+
+namespace abcirl {
+namespace {
+
+/// The three grid schemes of the default method list, one per built-in kernel.
+std::vector<std::unique_ptr<Scheme>> grid_schemes() {
+  register_builtin_methods();
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  for (const char* method : {"grid/exponential", "grid/gaussian", "grid/gaussian-variance"}) {
+    schemes.push_back(SchemeRegistry::instance().create(method, "bench"));
+  }
+  return schemes;
+}
+
+/// Keeps the posteriors observable without doing any work of its own, so the benchmark
+/// measures inference alone (a real sink writes tables; that cost belongs to the experiment).
+class DiscardingSink : public PosteriorSink {
+ public:
+  void consume(std::size_t method, const StepEvidence& evidence, const StepPosterior& posterior,
+               int one_step_ahead_heading) override {
+    (void)method;
+    (void)evidence;
+    checksum_ += posterior.log_probability(0) + one_step_ahead_heading;
+    benchmark::DoNotOptimize(checksum_);
+  }
+
+ private:
+  double checksum_ = 0.0;
+};
+
+/// Stride through the run when picking states: coprime with its length, so the few
+/// iterations of a short benchmark still sample the whole run evenly.
+constexpr int kStateStride = 97;
+
+/// One ABC step: the shared evidence (fields of the 14 sigmas, RL heading and distance of
+/// the 140 cells; StepSimulator::evaluate) plus the three kernels' posteriors.
+void abc_step(benchmark::State& state, FieldEvaluation mode) {
+  const Trajectory& run = benchmarks::simulated_run();
+  const GridPrior prior = GridPrior::study_grid();
+  const StepSimulator simulator(prior.support(), mode);
+  std::vector<std::unique_ptr<Scheme>> schemes = grid_schemes();
+  const RunContext context{run, prior, simulator};
+  for (auto& scheme : schemes) scheme->begin_run(context);
+  StepEvidence evidence;
+  StepPosterior posterior;
+  long long terms = 0;
+  int index = 0;
+  for (auto _ : state) {
+    simulator.evaluate(run, index, evidence);
+    terms += evidence.field_terms;
+    for (auto& scheme : schemes) {
+      scheme->step(evidence, posterior);
+      benchmark::DoNotOptimize(posterior.log_probability.data());
+    }
+    index = (index + kStateStride) % run.size();
+  }
+  state.counters["terms"] =
+      benchmark::Counter(static_cast<double>(terms), benchmark::Counter::kAvgIterations);
+}
+
+BENCHMARK_CAPTURE(abc_step, fast, FieldEvaluation::kFast)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(abc_step, reference, FieldEvaluation::kReference)
+    ->Unit(benchmark::kMicrosecond);
+
+/// One whole run of ABC: run_inference over the 2000-step trajectory with the three grid
+/// schemes. Counters split the time into shared evidence and the schemes (InferenceCost).
+void abc_run(benchmark::State& state) {
+  const Trajectory& run = benchmarks::simulated_run();
+  const GridPrior prior = GridPrior::study_grid();
+  double evidence_seconds = 0.0;
+  double scheme_seconds = 0.0;
+  long long terms = 0;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<Scheme>> schemes = grid_schemes();
+    DiscardingSink sink;
+    const InferenceCost cost = run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
+    evidence_seconds += cost.evidence_seconds;
+    for (const double seconds : cost.scheme_seconds) scheme_seconds += seconds;
+    terms += cost.field_terms;
+  }
+  using benchmark::Counter;
+  state.counters["steps"] = static_cast<double>(run.size());
+  state.counters["evidence_s"] = Counter(evidence_seconds, Counter::kAvgIterations);
+  state.counters["schemes_s"] = Counter(scheme_seconds, Counter::kAvgIterations);
+  state.counters["terms_per_step"] =
+      Counter(static_cast<double>(terms) / run.size(), Counter::kAvgIterations);
+}
+
+BENCHMARK(abc_run)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace abcirl

@@ -1,0 +1,187 @@
+// abcirl: the command-line entry point (README, "Commands"; exit codes in core/error.h).
+#include <abcirl/abc/kernel.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/core/error.h>
+#include <abcirl/core/interrupt.h>
+#include <abcirl/core/version.h>
+#include <abcirl/experiments/commands.h>
+#include <abcirl/experiments/methods.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+namespace abcirl {
+namespace {
+
+struct CommonFlags {
+  int threads = 1;
+  std::string shard = "1/1";
+  std::string per_step;
+  bool posteriors = false;
+  bool quiet = false;
+};
+
+void add_common_flags(CLI::App& command, CommonFlags& flags, const std::string& per_step_default) {
+  flags.per_step = per_step_default;
+  command.add_option("--threads,-j", flags.threads, "Runs computed in parallel")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  command.add_option("--shard", flags.shard, "Compute only slice K of N of the runs (K/N)")
+      ->capture_default_str();
+  command.add_option("--per-step", flags.per_step,
+                     "Per-step tables for: none, first (set 1 of each AI), all")
+      ->capture_default_str();
+  command.add_flag("--posteriors", flags.posteriors,
+                   "Also write every step's full posterior (large; docs/formats.md)");
+  command.add_flag("--quiet,-q", flags.quiet, "No progress display");
+}
+
+ExecutionOptions execution_of(const CommonFlags& flags) {
+  ExecutionOptions options;
+  options.threads = flags.threads;
+  options.shard = parse_shard(flags.shard);
+  options.progress = !flags.quiet && ::isatty(STDERR_FILENO) != 0;
+  return options;
+}
+
+OutputRequest output_of(const CommonFlags& flags) {
+  return {parse_per_step(flags.per_step), flags.posteriors};
+}
+
+void print_report(const std::string& what, const BatchReport& report,
+                  const std::filesystem::path& out) {
+  std::cerr << what << ": " << report.computed << " runs computed, " << report.reused
+            << " reused";
+  if (report.other_shards > 0) std::cerr << ", " << report.other_shards << " left to other shards";
+  std::cerr << (report.assembled ? "; tables in " : "; run folders in ") << out.string() << '\n';
+}
+
+int run_main(int argc, char** argv) {
+  CLI::App app{"abcirl: ABC and likelihood inverse reinforcement learning of collision avoidance"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(version()));
+
+  CommonFlags run_flags;
+  std::vector<std::string> configs;
+  std::string run_out = "results";
+  CLI::App* run = app.add_subcommand("run", "Simulate an experiment and run every method on it");
+  run->add_option("configs", configs, "Experiment config files (experiments/configs/*.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--out,-o", run_out, "Results root; each experiment goes to <out>/<name>/")
+      ->capture_default_str();
+  add_common_flags(*run, run_flags, "first");
+
+  CommonFlags infer_flags;
+  std::vector<std::string> transitions;
+  std::string obstacles;
+  std::string infer_out;
+  InferRequest request;
+  bool no_mle = false;
+  std::string evaluation = "fast";
+  CLI::App* infer = app.add_subcommand(
+      "infer", "Run methods on recorded trajectories (docs/formats.md, Trajectories)");
+  infer->add_option("transitions", transitions, "<name>.transitions.csv files")
+      ->required()
+      ->check(CLI::ExistingFile);
+  infer->add_option("--obstacles", obstacles,
+                    "Obstacles file (default: <name>.obstacles.csv beside each input)");
+  infer->add_option("--out,-o", infer_out, "Results folder")->required();
+  infer->add_option("--method,-m", request.methods,
+                    "Method, e.g. grid/exponential:gamma=10 (repeatable; default: all)");
+  infer->add_option("--name", request.name, "Value of the experiment column")->capture_default_str();
+  infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
+  infer->add_option("--field-evaluation", evaluation, "fast or reference")->capture_default_str();
+  add_common_flags(*infer, infer_flags, "all");
+
+  std::vector<std::string> sources;
+  std::string merge_out;
+  CLI::App* merge = app.add_subcommand("merge", "Combine shard results into one results folder");
+  merge->add_option("sources", sources, "Results folders of the shards")->required();
+  merge->add_option("--out,-o", merge_out, "Merged results folder")->required();
+
+  CLI::App* methods = app.add_subcommand("methods", "List the registered schemes and kernels");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return static_cast<int>(ExitCode::kUsageError);
+  }
+
+  install_interrupt_handlers();
+  register_all_methods();
+  if (*run) {
+    const ExecutionOptions execution = execution_of(run_flags);
+    const OutputRequest output = output_of(run_flags);
+    // Every config is validated before anything runs, so a bad one writes nothing.
+    std::vector<ExperimentConfig> parsed;
+    for (const std::string& path : configs) parsed.push_back(read_experiment_config(path));
+    for (const ExperimentConfig& config : parsed) {
+      const BatchReport report = run_experiment(config, run_out, output, execution);
+      print_report(config.name, report, std::filesystem::path(run_out) / config.name);
+    }
+  } else if (*infer) {
+    if (!obstacles.empty() && transitions.size() != 1) {
+      throw InputError("--obstacles = '" + obstacles + "': only with a single transitions file");
+    }
+    std::vector<TrajectoryFiles> inputs;
+    for (const std::string& path : transitions) {
+      inputs.push_back(
+          {path, obstacles.empty() ? obstacles_beside(path) : std::filesystem::path(obstacles)});
+    }
+    request.pooled_mle = !no_mle;
+    request.evaluation = parse_field_evaluation(evaluation);
+    const BatchReport report = infer_trajectories(inputs, request, infer_out,
+                                                  output_of(infer_flags), execution_of(infer_flags));
+    print_report("infer", report, infer_out);
+  } else if (*merge) {
+    std::vector<std::filesystem::path> paths(sources.begin(), sources.end());
+    merge_results(paths, merge_out);
+    std::cerr << "merged " << sources.size() << " folders into " << merge_out << '\n';
+  } else if (*methods) {
+    std::cout << "schemes:\n";
+    for (const std::string& name : SchemeRegistry::instance().names()) {
+      std::cout << "  " << name << "  " << SchemeRegistry::instance().summary(name) << '\n';
+    }
+    std::cout << "kernels:\n";
+    for (const std::string& name : KernelRegistry::instance().names()) {
+      std::cout << "  " << name << "  " << KernelRegistry::instance().summary(name) << '\n';
+    }
+    std::cout << "default methods:\n";
+    for (const std::string& method : SchemeRegistry::instance().default_methods()) {
+      std::cout << "  " << method << '\n';
+    }
+  }
+  return static_cast<int>(ExitCode::kSuccess);
+}
+
+}  // namespace
+}  // namespace abcirl
+
+int main(int argc, char** argv) {
+  using abcirl::ExitCode;
+  try {
+    return abcirl::run_main(argc, argv);
+  } catch (const abcirl::InputError& error) {
+    std::cerr << "abcirl: error: " << error.what() << '\n';
+    return static_cast<int>(ExitCode::kInputError);
+  } catch (const abcirl::NumericalError& error) {
+    std::cerr << "abcirl: numerical failure: " << error.what() << '\n';
+    return static_cast<int>(ExitCode::kNumericalError);
+  } catch (const abcirl::Interrupted&) {
+    std::cerr << "\nabcirl: interrupted; finished runs are kept, rerun to complete the rest\n";
+    return static_cast<int>(ExitCode::kInterrupted);
+  } catch (const std::exception& error) {
+    std::cerr << "abcirl: internal error: " << error.what() << '\n';
+    return static_cast<int>(ExitCode::kInternalError);
+  }
+}

@@ -1,0 +1,141 @@
+#pragma once
+
+#include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/world/trajectory.h>
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+namespace abcirl {
+
+/// The LMDP weights (w_r, w_g) = beta (alpha, 1 - alpha) of SPEC.md 6: the value of boundary
+/// state b is v_w(b) = w_r r_sigma(b) + w_g g(b).
+using LmdpWeights = Eigen::Vector2d;
+
+/// (w_r, w_g) for `alpha` and inverse temperature `beta` (SPEC.md 6).
+inline LmdpWeights lmdp_weights(double alpha, double beta) {
+  return LmdpWeights(beta * alpha, beta * (1.0 - alpha));
+}
+
+/// log pi(b_h | x) = -v_w(b_h) - logsumexp_b(-v_w(b)) for the 360 boundary states of one decision
+/// (SPEC.md 6; row h - 1 is heading h), computed with log-sum-exp so nothing underflows.
+/// `repulsive` is one column of BoundaryFields::repulsive, `attractive` its attractive field.
+void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                     const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                     const LmdpWeights& weights, Eigen::VectorXd& log_policy);
+
+/// log pi(b_h | x) of the single heading `heading` (1..360); cheaper than lmdp_log_policy.
+double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                            const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                            const LmdpWeights& weights, int heading);
+
+/// The NLL of a set of steps at one sigma, with its derivatives in (w_r, w_g).
+struct NllEvaluation {
+  double nll = 0.0;
+  Eigen::Vector2d gradient = Eigen::Vector2d::Zero();  ///< d NLL / d (w_r, w_g)
+  Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();   ///< d^2 NLL / d (w_r, w_g)^2
+};
+
+/// The observed steps of one likelihood fit and their fields at the current sigma (SPEC.md 6).
+///
+/// For every step t of the set and every boundary state b_h = x_t + 0.13 u(h), it keeps
+/// r_sigma(b_h) - r_sigma(b_t) and g(b_h) - g(b_t), b_t being the observed heading's boundary
+/// state (transition.heading; exact for integer headings). Stored as 360 x steps matrices (one
+/// contiguous column per step, row h - 1 = heading h). With these offsets
+///
+///   NLL_t = v_w(b_t) + log sum_b exp(-v_w(b)) = log sum_b exp(-(v_w(b) - v_w(b_t))),
+///
+/// which is algebraically the NLL of SPEC.md 6 and numerically better: the observed state's
+/// offset is exactly 0, and the covariances of the Hessian are formed from centred values.
+/// The fields come from BoundaryFieldEvaluator (one pass per set_sigma), so every weight
+/// evaluation at a sigma reuses them. Not thread-safe for concurrent set_sigma; the const
+/// evaluations are.
+class LikelihoodData {
+ public:
+  /// Steps `steps` (indices into trajectory.transitions; any order, repeats allowed) of
+  /// `trajectory`, which must outlive this object. Throws InputError for an index outside the
+  /// trajectory, a heading outside 1..360, or a trajectory without per-step obstacles. The
+  /// attractive offsets are computed here; call set_sigma() before evaluating.
+  LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
+                 FieldEvaluation mode = FieldEvaluation::kFast,
+                 double cutoff_exponent = kDefaultCutoffExponent);
+
+  /// Evaluates r_sigma at every boundary state of every step (sigma > 0 and finite, else
+  /// std::invalid_argument). Returns the Gaussian terms evaluated.
+  long long set_sigma(double sigma);
+
+  /// Sigma of the current repulsive offsets (NaN before the first set_sigma).
+  double sigma() const { return sigma_; }
+  /// Number of steps in the set.
+  int size() const { return static_cast<int>(steps_.size()); }
+  const std::vector<int>& steps() const { return steps_; }
+  /// Observed heading (1..360) of each step of the set.
+  const std::vector<int>& headings() const { return headings_; }
+
+  /// 360 x steps: r_sigma(b_h) - r_sigma(b_t).
+  const Eigen::MatrixXd& repulsive_offsets() const { return repulsive_; }
+  /// 360 x steps: g(b_h) - g(b_t).
+  const Eigen::MatrixXd& attractive_offsets() const { return attractive_; }
+
+  /// NLL(sigma, w) = sum_t NLL_t at the current sigma (SPEC.md 6), with log-sum-exp. 0 for an
+  /// empty set; n ln 360 at w = 0 (the uniform policy).
+  double nll(const LmdpWeights& weights) const;
+  /// NLL with its analytic gradient sum_t -E_pi[c_t] and Hessian sum_t Cov_pi[c_t] in
+  /// (w_r, w_g), where c_t(b) = (r(b) - r(b_t), g(b) - g(b_t)); the Hessian is positive
+  /// semi-definite (a multinomial-logit log-likelihood), so the NLL is convex in w.
+  NllEvaluation evaluate(const LmdpWeights& weights) const;
+
+ private:
+  const Trajectory* trajectory_;
+  std::vector<int> steps_;
+  std::vector<int> headings_;
+  FieldEvaluation mode_;
+  double cutoff_exponent_;
+  double sigma_;
+  Eigen::MatrixXd repulsive_;
+  Eigen::MatrixXd attractive_;
+};
+
+/// The feasible weights of SPEC.md 6: alpha in [alpha_min, alpha_max], beta in
+/// [beta_min, beta_max], i.e. the quadrilateral {beta (alpha, 1 - alpha)} in (w_r, w_g), which
+/// for the defaults is w_r, w_g >= 0 with w_r + w_g in [1e-2, 1e6].
+struct WeightBounds {
+  double alpha_min = 0.0;
+  double alpha_max = 1.0;
+  double beta_min = 1e-2;
+  double beta_max = 1e6;
+};
+
+/// Stopping rules of fit_weights().
+struct WeightSolverOptions {
+  /// Converged when the Newton decrement (the decrease the quadratic model predicts over the
+  /// feasible set) is at most this, in NLL units.
+  double tolerance = 1e-9;
+  int max_iterations = 200;
+};
+
+/// The weights that minimise the NLL at one sigma.
+struct WeightFit {
+  LmdpWeights weights = LmdpWeights::Zero();
+  double alpha = 0.0;
+  double beta = 0.0;
+  double nll = 0.0;
+  int iterations = 0;        ///< Newton iterations
+  long long evaluations = 0; ///< NLL evaluations (with or without derivatives)
+};
+
+/// Minimises the NLL at the data's current sigma over `bounds` (SPEC.md 6: convex for fixed
+/// sigma). Projected Newton: each iteration minimises the quadratic model exactly over the
+/// feasible quadrilateral (interior Newton point, else the best point of its edges), then
+/// backtracks along that direction (Armijo); quadratic convergence near the optimum, also when
+/// it lies on a bound. `start` is projected onto the bounds. Throws NumericalError when the NLL
+/// is not finite, the line search fails, or the tolerance is not met in max_iterations, and
+/// std::invalid_argument for inconsistent bounds.
+WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
+                      const LmdpWeights& start, const WeightSolverOptions& options = {});
+
+/// `weights` moved into `bounds` (alpha and beta clamped); alpha = 1/2 when w = 0.
+LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& bounds);
+
+}  // namespace abcirl

@@ -1,0 +1,301 @@
+#include <abcirl/core/error.h>
+#include <abcirl/likelihood/lmdp_likelihood.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace abcirl {
+namespace {
+
+using HeadingArray = Eigen::Array<double, kHeadingCount, 1>;
+
+// -v_w(b) for every boundary state, and its log-sum-exp.
+double log_sum_exp_of(const HeadingArray& exponent) {
+  const double top = exponent.maxCoeff();
+  return top + std::log((exponent - top).exp().sum());
+}
+
+Eigen::VectorXd negative_value(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                               const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                               const LmdpWeights& weights) {
+  if (repulsive.size() != kHeadingCount || attractive.size() != kHeadingCount) {
+    throw std::invalid_argument("LMDP policy: fields must have 360 boundary states");
+  }
+  return -(weights(0) * repulsive + weights(1) * attractive);
+}
+
+void check_bounds(const WeightBounds& bounds) {
+  if (!(0.0 <= bounds.alpha_min && bounds.alpha_min <= bounds.alpha_max &&
+        bounds.alpha_max <= 1.0)) {
+    throw std::invalid_argument("weight bounds: need 0 <= alpha_min <= alpha_max <= 1");
+  }
+  if (!(0.0 < bounds.beta_min && bounds.beta_min <= bounds.beta_max &&
+        std::isfinite(bounds.beta_max))) {
+    throw std::invalid_argument("weight bounds: need 0 < beta_min <= beta_max < infinity");
+  }
+}
+
+// The quadratic model q(d) = g.d + d'Hd / 2 of the NLL around the current weights.
+struct QuadraticModel {
+  Eigen::Vector2d gradient;
+  Eigen::Matrix2d hessian;
+  double operator()(const Eigen::Vector2d& step) const {
+    return gradient.dot(step) + 0.5 * step.dot(hessian * step);
+  }
+};
+
+bool feasible(const LmdpWeights& weights, const WeightBounds& bounds) {
+  const double beta = weights.sum();
+  if (!(beta >= bounds.beta_min && beta <= bounds.beta_max)) return false;
+  const double alpha = weights(0) / beta;
+  return alpha >= bounds.alpha_min && alpha <= bounds.alpha_max;
+}
+
+// Minimises the model exactly over the feasible quadrilateral shifted to `weights` (a convex
+// QP in two variables): the unconstrained Newton point when it is feasible and the model is
+// strictly convex, otherwise the best point on the four edges (the minimum of a convex
+// quadratic over a polygon lies on its boundary unless it is the interior Newton point).
+Eigen::Vector2d minimise_model(const QuadraticModel& model, const LmdpWeights& weights,
+                               const std::array<LmdpWeights, 4>& vertices,
+                               const WeightBounds& bounds) {
+  const Eigen::Matrix2d& h = model.hessian;
+  const double determinant = h(0, 0) * h(1, 1) - h(0, 1) * h(1, 0);
+  if (h(0, 0) > 0.0 && determinant > 1e-14 * h(0, 0) * h(1, 1)) {
+    const Eigen::Vector2d newton = -h.inverse() * model.gradient;
+    if (feasible(weights + newton, bounds)) return newton;
+  }
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  double best_value = 0.0;
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    const Eigen::Vector2d start = vertices[k] - weights;
+    const Eigen::Vector2d edge = vertices[(k + 1) % vertices.size()] - vertices[k];
+    const double curvature = edge.dot(h * edge);
+    const double slope = model.gradient.dot(edge) + start.dot(h * edge);
+    double s = 0.0;
+    if (curvature > 0.0) {
+      s = std::clamp(-slope / curvature, 0.0, 1.0);
+    } else {
+      s = model(start + edge) < model(start) ? 1.0 : 0.0;
+    }
+    const Eigen::Vector2d candidate = start + s * edge;
+    const double candidate_value = model(candidate);
+    if (candidate_value < best_value) {
+      best_value = candidate_value;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+std::string describe(const LmdpWeights& weights) {
+  return "(w_r, w_g) = (" + std::to_string(weights(0)) + ", " + std::to_string(weights(1)) + ")";
+}
+
+}  // namespace
+
+void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                     const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                     const LmdpWeights& weights, Eigen::VectorXd& log_policy) {
+  log_policy = negative_value(repulsive, attractive, weights);
+  const double top = log_policy.maxCoeff();
+  log_policy.array() -= top + std::log((log_policy.array() - top).exp().sum());
+}
+
+double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                            const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                            const LmdpWeights& weights, int heading) {
+  if (heading < 1 || heading > kHeadingCount) {
+    throw std::invalid_argument("LMDP policy: heading " + std::to_string(heading) +
+                                " outside 1..360");
+  }
+  HeadingArray exponent = negative_value(repulsive, attractive, weights).array();
+  return exponent(heading - 1) - log_sum_exp_of(exponent);
+}
+
+LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
+                               FieldEvaluation mode, double cutoff_exponent)
+    : trajectory_(&trajectory),
+      steps_(steps.begin(), steps.end()),
+      mode_(mode),
+      cutoff_exponent_(cutoff_exponent),
+      sigma_(std::numeric_limits<double>::quiet_NaN()) {
+  if (trajectory.obstacles.size() != trajectory.transitions.size()) {
+    throw InputError(describe_bad_value("likelihood data", "trajectory.obstacles",
+                                        std::to_string(trajectory.obstacles.size()) + " entries",
+                                        "one per transition (" +
+                                            std::to_string(trajectory.transitions.size()) + ")"));
+  }
+  // Only the attractive field: an evaluator without sigmas computes g and nothing else.
+  const BoundaryFieldEvaluator goal_distance({}, FieldEvaluation::kReference);
+  BoundaryFields fields;
+  headings_.reserve(steps_.size());
+  attractive_.resize(kHeadingCount, static_cast<Eigen::Index>(steps_.size()));
+  for (std::size_t j = 0; j < steps_.size(); ++j) {
+    const int index = steps_[j];
+    if (index < 0 || index >= trajectory.size()) {
+      throw InputError(describe_bad_value("likelihood data", "step index", std::to_string(index),
+                                          "0.." + std::to_string(trajectory.size() - 1)));
+    }
+    const Transition& step = trajectory.transitions[static_cast<std::size_t>(index)];
+    if (step.heading < 1 || step.heading > kHeadingCount) {
+      throw InputError(describe_bad_value("likelihood data, step " + std::to_string(index),
+                                          "heading", std::to_string(step.heading), "1..360"));
+    }
+    headings_.push_back(step.heading);
+    goal_distance.evaluate(step.position, trajectory.obstacles[static_cast<std::size_t>(index)],
+                           step.goal, fields);
+    attractive_.col(static_cast<Eigen::Index>(j)) =
+        fields.attractive.array() - fields.attractive(step.heading - 1);
+  }
+}
+
+long long LikelihoodData::set_sigma(double sigma) {
+  const BoundaryFieldEvaluator evaluator({sigma}, mode_, cutoff_exponent_);
+  BoundaryFields fields;
+  long long terms = 0;
+  repulsive_.resize(kHeadingCount, static_cast<Eigen::Index>(steps_.size()));
+  for (std::size_t j = 0; j < steps_.size(); ++j) {
+    const auto index = static_cast<std::size_t>(steps_[j]);
+    const Transition& step = trajectory_->transitions[index];
+    terms += evaluator.evaluate(step.position, trajectory_->obstacles[index], step.goal, fields);
+    repulsive_.col(static_cast<Eigen::Index>(j)) =
+        fields.repulsive.col(0).array() - fields.repulsive(headings_[j] - 1, 0);
+  }
+  sigma_ = sigma;
+  return terms;
+}
+
+double LikelihoodData::nll(const LmdpWeights& weights) const {
+  if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::nll before set_sigma");
+  double total = 0.0;
+  HeadingArray exponent;
+  for (Eigen::Index j = 0; j < repulsive_.cols(); ++j) {
+    exponent = -(weights(0) * repulsive_.col(j).array() + weights(1) * attractive_.col(j).array());
+    total += log_sum_exp_of(exponent);
+  }
+  return total;
+}
+
+NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights) const {
+  if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::evaluate before set_sigma");
+  NllEvaluation result;
+  HeadingArray probability;
+  HeadingArray centred_repulsive;
+  HeadingArray centred_attractive;
+  double rr = 0.0;
+  double rg = 0.0;
+  double gg = 0.0;
+  for (Eigen::Index j = 0; j < repulsive_.cols(); ++j) {
+    const auto repulsive = repulsive_.col(j).array();
+    const auto attractive = attractive_.col(j).array();
+    probability = -(weights(0) * repulsive + weights(1) * attractive);
+    const double top = probability.maxCoeff();
+    probability = (probability - top).exp();
+    const double total = probability.sum();
+    result.nll += top + std::log(total);
+    probability /= total;
+    // Two passes (mean, then centred second moments) so the covariance keeps its precision
+    // when the policy is concentrated away from the observed state.
+    const double mean_repulsive = (probability * repulsive).sum();
+    const double mean_attractive = (probability * attractive).sum();
+    result.gradient(0) -= mean_repulsive;
+    result.gradient(1) -= mean_attractive;
+    centred_repulsive = repulsive - mean_repulsive;
+    centred_attractive = attractive - mean_attractive;
+    rr += (probability * centred_repulsive.square()).sum();
+    rg += (probability * centred_repulsive * centred_attractive).sum();
+    gg += (probability * centred_attractive.square()).sum();
+  }
+  result.hessian << rr, rg, rg, gg;
+  return result;
+}
+
+LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& bounds) {
+  const double beta = weights.sum();
+  const double alpha = beta > 0.0 && std::isfinite(beta) ? weights(0) / beta : 0.5;
+  return lmdp_weights(std::clamp(alpha, bounds.alpha_min, bounds.alpha_max),
+                      std::clamp(std::isfinite(beta) ? beta : bounds.beta_max, bounds.beta_min,
+                                 bounds.beta_max));
+}
+
+WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
+                      const LmdpWeights& start, const WeightSolverOptions& options) {
+  check_bounds(bounds);
+  const std::array<LmdpWeights, 4> vertices = {
+      lmdp_weights(bounds.alpha_min, bounds.beta_min), lmdp_weights(bounds.alpha_max, bounds.beta_min),
+      lmdp_weights(bounds.alpha_max, bounds.beta_max), lmdp_weights(bounds.alpha_min, bounds.beta_max)};
+  const std::string where = "weight fit at sigma " + std::to_string(data.sigma()) + ": ";
+  WeightFit fit;
+  LmdpWeights weights = project_weights(start, bounds);
+  NllEvaluation current = data.evaluate(weights);
+  ++fit.evaluations;
+  if (!std::isfinite(current.nll) || !current.gradient.allFinite() ||
+      !current.hessian.allFinite()) {
+    throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));
+  }
+  bool converged = false;
+  for (; fit.iterations < options.max_iterations; ++fit.iterations) {
+    const QuadraticModel model{current.gradient, current.hessian};
+    const Eigen::Vector2d step = minimise_model(model, weights, vertices, bounds);
+    const double decrement = -model(step);
+    const double slope = current.gradient.dot(step);
+    // Below the tolerance, or at the rounding level of the sum itself: nothing left to gain.
+    const double rounding = 1e-13 * (std::abs(current.nll) + data.size());
+    if (decrement <= std::max(options.tolerance, rounding) || !(slope < 0.0)) {
+      converged = true;
+      break;
+    }
+    // Backtracking along the step (Armijo, c = 1e-4). The NLL is convex along the line, so a
+    // safeguarded quadratic interpolation finds an acceptable step in a few evaluations even
+    // when the model's minimiser lies on a far vertex.
+    double fraction = 1.0;
+    bool accepted = false;
+    LmdpWeights trial;
+    double trial_nll = 0.0;
+    for (int backtrack = 0; backtrack < 80; ++backtrack) {
+      trial = project_weights(weights + fraction * step, bounds);
+      trial_nll = data.nll(trial);
+      ++fit.evaluations;
+      if (std::isfinite(trial_nll) && trial_nll <= current.nll + 1e-4 * fraction * slope) {
+        accepted = true;
+        break;
+      }
+      double next = 0.5 * fraction;
+      if (std::isfinite(trial_nll)) {
+        const double excess = trial_nll - current.nll - slope * fraction;
+        if (excess > 0.0) next = -slope * fraction * fraction / (2.0 * excess);
+      }
+      fraction = std::clamp(next, 0.1 * fraction, 0.5 * fraction);
+    }
+    if (!accepted) {
+      if (decrement <= 1e3 * rounding) {
+        converged = true;  // rounding-limited at the optimum
+        break;
+      }
+      throw NumericalError(where + "line search failed at " + describe(weights) +
+                           " (Newton decrement " + std::to_string(decrement) + ")");
+    }
+    weights = trial;
+    current = data.evaluate(weights);
+    ++fit.evaluations;
+    if (!std::isfinite(current.nll) || !current.gradient.allFinite() ||
+        !current.hessian.allFinite()) {
+      throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));
+    }
+  }
+  if (!converged) {
+    throw NumericalError(where + "no convergence in " + std::to_string(options.max_iterations) +
+                         " Newton iterations at " + describe(weights));
+  }
+  fit.weights = weights;
+  fit.beta = weights.sum();
+  fit.alpha = weights(0) / fit.beta;
+  fit.nll = current.nll;
+  return fit;
+}
+
+}  // namespace abcirl
