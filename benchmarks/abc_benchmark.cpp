@@ -1,17 +1,16 @@
 // One ABC step and one whole ABC run (SPEC.md 4) with the three default grid schemes, on the
 // simulated run of benchmark_support.h.
 
+#include <memory>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "benchmark_support.h"
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/abc/simulator.h>
-
-#include <benchmark/benchmark.h>
-
-#include <memory>
-#include <vector>
-
-#include "benchmark_support.h"
 
 namespace abcirl {
 namespace {
@@ -73,8 +72,7 @@ void abc_step(benchmark::State& state, FieldEvaluation mode) {
 }
 
 BENCHMARK_CAPTURE(abc_step, fast, FieldEvaluation::kFast)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(abc_step, reference, FieldEvaluation::kReference)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(abc_step, reference, FieldEvaluation::kReference)->Unit(benchmark::kMicrosecond);
 
 /// One whole run of ABC: run_inference over the 2000-step trajectory with the three grid
 /// schemes. Counters split the time into shared evidence and the schemes (InferenceCost).

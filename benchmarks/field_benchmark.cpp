@@ -1,12 +1,11 @@
 // Boundary-field evaluation for one ABC step (the hot path of ABC, SPEC.md 4): the repulsive
 // field of the 14 grid sigmas at the 360 boundary states, fast against reference.
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/controllers/boundary_fields.h>
-
 #include <benchmark/benchmark.h>
 
 #include "benchmark_support.h"
+#include <abcirl/abc/prior.h>
+#include <abcirl/controllers/boundary_fields.h>
 
 namespace abcirl {
 namespace {

@@ -1,1 +1,3 @@
-# tests for abc: none yet
+abcirl_add_test(abc_tests
+  SOURCES fixture_posteriors_test.cpp registry_test.cpp schemes_test.cpp
+  LIBS abcirl::abc)

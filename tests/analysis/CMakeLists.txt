@@ -1,1 +1,1 @@
-# tests for analysis: none yet
+abcirl_add_test(analysis_tests SOURCES metrics_test.cpp run_analysis_test.cpp LIBS abcirl::analysis)

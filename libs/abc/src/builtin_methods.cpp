@@ -27,13 +27,13 @@ void register_builtin_methods() {
     schemes.add("grid", "the study's per-step grid ABC (SPEC.md 4)", "grid", true,
                 [](const Spec& spec, const std::string& kernel) {
                   return std::make_unique<GridAbcScheme>(
-                      KernelRegistry::instance().create(kernel, spec.text()));
+                      KernelRegistry::instance().create(kernel, spec.what()));
                 });
     schemes.add("windowed", "grid ABC over the last w steps; w = 1 is 'grid'", "windowed:w=5",
                 true, [](const Spec& spec, const std::string& kernel) {
                   const int window = spec.integer("w", 5, 1, 100000);
                   return std::make_unique<WindowedAbcScheme>(
-                      KernelRegistry::instance().create(kernel, spec.text()), window);
+                      KernelRegistry::instance().create(kernel, spec.what()), window);
                 });
   });
 }

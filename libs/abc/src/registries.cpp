@@ -26,7 +26,13 @@ double log_sum_exp(const Eigen::VectorXd& values) {
 }
 
 void normalise_log_weights(Eigen::VectorXd& log_weights) {
-  log_weights.array() -= log_sum_exp(log_weights);
+  if (log_weights.size() == 0) return;
+  // Shift by the maximum first: when the weights are huge in magnitude (a Gaussian kernel with
+  // a tiny s), subtracting log(n) from them directly would lose it to rounding.
+  const double top = log_weights.maxCoeff();
+  if (!std::isfinite(top)) return;
+  log_weights.array() -= top;
+  log_weights.array() -= std::log(log_weights.array().exp().sum());
 }
 
 KernelRegistry& KernelRegistry::instance() {

@@ -1,6 +1,8 @@
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,12 +13,75 @@
 namespace abcirl {
 namespace {
 
-using HeadingArray = Eigen::Array<double, kHeadingCount, 1>;
+// A boundary state whose exponent lies this far below the largest one carries less than
+// e^-45 = 2.9e-20 of its weight; all 359 others together stay below half an ulp of the sum
+// (which is at least 1), so skipping their exp changes no bit of the log-sum-exp beyond
+// rounding. At the fitted inverse temperatures most of the 360 states are that far below.
+constexpr double kNegligibleExponent = 45.0;
 
-// -v_w(b) for every boundary state, and its log-sum-exp.
-double log_sum_exp_of(const HeadingArray& exponent) {
-  const double top = exponent.maxCoeff();
-  return top + std::log((exponent - top).exp().sum());
+// NLL_t = log sum_b exp(-(w . c_b)) for one step's offsets c_b (c = 0 at the observed state, so
+// the largest exponent is >= 0 and the sum is >= 1).
+double step_nll(const double* repulsive, const double* attractive, const LmdpWeights& weights) {
+  std::array<double, kHeadingCount> exponent;
+  double top = 0.0;
+  for (int b = 0; b < kHeadingCount; ++b) {
+    exponent[b] = -(weights(0) * repulsive[b] + weights(1) * attractive[b]);
+    top = std::max(top, exponent[b]);
+  }
+  const double floor = top - kNegligibleExponent;
+  double total = 0.0;
+  for (int b = 0; b < kHeadingCount; ++b) {
+    if (exponent[b] > floor) total += std::exp(exponent[b] - top);
+  }
+  return top + std::log(total);
+}
+
+// Adds one step's NLL, gradient -E[c] and Hessian Cov[c] (upper triangle) to `result`. Two
+// passes (mean, then centred second moments) keep the covariance's precision when the policy
+// is concentrated away from the observed state.
+void accumulate_step(const double* repulsive, const double* attractive,
+                     const LmdpWeights& weights, NllEvaluation& result) {
+  std::array<double, kHeadingCount> exponent;
+  double top = 0.0;
+  for (int b = 0; b < kHeadingCount; ++b) {
+    exponent[b] = -(weights(0) * repulsive[b] + weights(1) * attractive[b]);
+    top = std::max(top, exponent[b]);
+  }
+  const double floor = top - kNegligibleExponent;
+  std::array<int, kHeadingCount> kept;
+  std::array<double, kHeadingCount> weight;
+  int count = 0;
+  double total = 0.0;
+  double sum_repulsive = 0.0;
+  double sum_attractive = 0.0;
+  for (int b = 0; b < kHeadingCount; ++b) {
+    if (exponent[b] > floor) {
+      const double w = std::exp(exponent[b] - top);
+      kept[count] = b;
+      weight[count++] = w;
+      total += w;
+      sum_repulsive += w * repulsive[b];
+      sum_attractive += w * attractive[b];
+    }
+  }
+  const double mean_repulsive = sum_repulsive / total;
+  const double mean_attractive = sum_attractive / total;
+  double rr = 0.0;
+  double rg = 0.0;
+  double gg = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const double dr = repulsive[kept[k]] - mean_repulsive;
+    const double dg = attractive[kept[k]] - mean_attractive;
+    rr += weight[k] * dr * dr;
+    rg += weight[k] * dr * dg;
+    gg += weight[k] * dg * dg;
+  }
+  result.nll += top + std::log(total);
+  result.gradient(0) -= mean_repulsive;
+  result.gradient(1) -= mean_attractive;
+  result.hessian(0, 0) += rr / total;
+  result.hessian(0, 1) += rg / total;
+  result.hessian(1, 1) += gg / total;
 }
 
 Eigen::VectorXd negative_value(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -112,8 +177,14 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
     throw std::invalid_argument("LMDP policy: heading " + std::to_string(heading) +
                                 " outside 1..360");
   }
-  HeadingArray exponent = negative_value(repulsive, attractive, weights).array();
-  return exponent(heading - 1) - log_sum_exp_of(exponent);
+  const Eigen::VectorXd exponent = negative_value(repulsive, attractive, weights);
+  const double top = exponent.maxCoeff();
+  const double floor = top - kNegligibleExponent;
+  double total = 0.0;
+  for (Eigen::Index b = 0; b < exponent.size(); ++b) {
+    if (exponent(b) > floor) total += std::exp(exponent(b) - top);
+  }
+  return exponent(heading - 1) - top - std::log(total);
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
@@ -172,10 +243,8 @@ long long LikelihoodData::set_sigma(double sigma) {
 double LikelihoodData::nll(const LmdpWeights& weights) const {
   if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::nll before set_sigma");
   double total = 0.0;
-  HeadingArray exponent;
   for (Eigen::Index j = 0; j < repulsive_.cols(); ++j) {
-    exponent = -(weights(0) * repulsive_.col(j).array() + weights(1) * attractive_.col(j).array());
-    total += log_sum_exp_of(exponent);
+    total += step_nll(repulsive_.col(j).data(), attractive_.col(j).data(), weights);
   }
   return total;
 }
@@ -183,34 +252,10 @@ double LikelihoodData::nll(const LmdpWeights& weights) const {
 NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights) const {
   if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::evaluate before set_sigma");
   NllEvaluation result;
-  HeadingArray probability;
-  HeadingArray centred_repulsive;
-  HeadingArray centred_attractive;
-  double rr = 0.0;
-  double rg = 0.0;
-  double gg = 0.0;
   for (Eigen::Index j = 0; j < repulsive_.cols(); ++j) {
-    const auto repulsive = repulsive_.col(j).array();
-    const auto attractive = attractive_.col(j).array();
-    probability = -(weights(0) * repulsive + weights(1) * attractive);
-    const double top = probability.maxCoeff();
-    probability = (probability - top).exp();
-    const double total = probability.sum();
-    result.nll += top + std::log(total);
-    probability /= total;
-    // Two passes (mean, then centred second moments) so the covariance keeps its precision
-    // when the policy is concentrated away from the observed state.
-    const double mean_repulsive = (probability * repulsive).sum();
-    const double mean_attractive = (probability * attractive).sum();
-    result.gradient(0) -= mean_repulsive;
-    result.gradient(1) -= mean_attractive;
-    centred_repulsive = repulsive - mean_repulsive;
-    centred_attractive = attractive - mean_attractive;
-    rr += (probability * centred_repulsive.square()).sum();
-    rg += (probability * centred_repulsive * centred_attractive).sum();
-    gg += (probability * centred_attractive.square()).sum();
+    accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, result);
   }
-  result.hessian << rr, rg, rg, gg;
+  result.hessian(1, 0) = result.hessian(0, 1);
   return result;
 }
 
@@ -255,13 +300,23 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
     double fraction = 1.0;
     bool accepted = false;
     LmdpWeights trial;
-    double trial_nll = 0.0;
+    NllEvaluation trial_evaluation;
     for (int backtrack = 0; backtrack < 80; ++backtrack) {
       trial = project_weights(weights + fraction * step, bounds);
-      trial_nll = data.nll(trial);
+      // The full step is usually accepted, so it is evaluated with its derivatives at once.
+      if (backtrack == 0) {
+        trial_evaluation = data.evaluate(trial);
+      } else {
+        trial_evaluation.nll = data.nll(trial);
+      }
       ++fit.evaluations;
+      const double trial_nll = trial_evaluation.nll;
       if (std::isfinite(trial_nll) && trial_nll <= current.nll + 1e-4 * fraction * slope) {
         accepted = true;
+        if (backtrack > 0) {
+          trial_evaluation = data.evaluate(trial);
+          ++fit.evaluations;
+        }
         break;
       }
       double next = 0.5 * fraction;
@@ -280,8 +335,7 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
                            " (Newton decrement " + std::to_string(decrement) + ")");
     }
     weights = trial;
-    current = data.evaluate(weights);
-    ++fit.evaluations;
+    current = trial_evaluation;
     if (!std::isfinite(current.nll) || !current.gradient.allFinite() ||
         !current.hessian.allFinite()) {
       throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));

@@ -5,7 +5,8 @@
 namespace abcirl {
 
 double population_standard_deviation(const Eigen::VectorXd& values) {
-  if (values.size() == 0) return 0.0;
+  // Exactly 0 when every value is equal (the mean of equal doubles need not equal them).
+  if (values.size() == 0 || values.minCoeff() == values.maxCoeff()) return 0.0;
   const double mean = values.mean();
   return std::sqrt((values.array() - mean).square().mean());
 }

@@ -18,6 +18,8 @@ class Spec {
 
   const std::string& name() const { return name_; }
   const std::string& text() const { return text_; }
+  /// Where the spec came from (a flag or config key), for error messages.
+  const std::string& what() const { return what_; }
 
   /// Parameter `key` as a finite number (default when absent); InputError unless
   /// `low <= value <= high` (strictly above `low` when `open_low`).

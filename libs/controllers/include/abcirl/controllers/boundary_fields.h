@@ -1,10 +1,11 @@
 #pragma once
 
-#include <abcirl/world/geometry.h>
-
-#include <Eigen/Core>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include <abcirl/world/geometry.h>
 
 namespace abcirl {
 
@@ -31,10 +32,20 @@ inline constexpr double kDefaultCutoffExponent = 41.58883083359672;  // 60 ln 2
 
 /// Evaluates r_sigma at all 360 boundary states for a fixed list of sigmas at once: the hot
 /// path of ABC (every cell of the grid shares its sigma's column across alphas) and of the
-/// likelihood baseline. Thread-safe: evaluate() is const and keeps no state.
+/// likelihood baseline. Thread-safe: evaluate() is const and keeps no state (its scratch lives
+/// on the stack, so it allocates nothing once `fields` has its size).
+///
+/// kFast (docs/performance.md): per obstacle, the squared distances to the 360 boundary states
+/// are formed once, exactly as the reference forms them, and shared by every sigma that keeps
+/// the obstacle; each kept term costs one vectorised exp (fast_exp in boundary_fields.cpp,
+/// within 2 ulp of std::exp), summed in obstacle order like the reference. So the fields
+/// differ from the reference by a few ulp plus the skipped terms, and RL choices agree except
+/// at ties within that margin (tests/controllers/boundary_fields_test.cpp counts them).
 class BoundaryFieldEvaluator {
  public:
-  /// `sigmas` must be positive. `cutoff_exponent` applies to kFast only.
+  /// `sigmas` must be positive and finite (std::invalid_argument otherwise); the list may be
+  /// empty (then only the attractive field is filled). `cutoff_exponent` (> 0; infinity keeps
+  /// every term) applies to kFast only.
   explicit BoundaryFieldEvaluator(std::vector<double> sigmas,
                                   FieldEvaluation mode = FieldEvaluation::kFast,
                                   double cutoff_exponent = kDefaultCutoffExponent);
@@ -48,6 +59,17 @@ class BoundaryFieldEvaluator {
                      BoundaryFields& fields) const;
 
  private:
+  /// What kFast needs of one sigma, computed once in the constructor.
+  struct SigmaTerms {
+    double reach_squared;   ///< keep an obstacle when its nearest boundary state is this close
+    double exponent_scale;  ///< -1 / (2 sigma^2)
+    double normaliser;      ///< sqrt(2 pi sigma^2), the divisor of gaussian_density
+    /// True when every kept term's exponent stays above fast_exp's domain floor (-708), so the
+    /// branch-free vectorised exp applies; false only for sigmas far below the study's (or a
+    /// huge cutoff), which then take std::exp.
+    bool fast_exp_domain;
+  };
+
   long long evaluate_fast(const Vec2& position, const Points& obstacles,
                           BoundaryFields& fields) const;
   long long evaluate_reference(const Vec2& position, const Points& obstacles,
@@ -56,7 +78,8 @@ class BoundaryFieldEvaluator {
   std::vector<double> sigmas_;
   FieldEvaluation mode_;
   double cutoff_exponent_;
-  double largest_sigma_ = 0.0;
+  std::vector<SigmaTerms> sigma_terms_;  ///< one per sigma, same order
+  double largest_reach_squared_ = 0.0;   ///< max of SigmaTerms::reach_squared
 };
 
 /// The 360 x 2 matrix of unit vectors u(h), row h - 1.

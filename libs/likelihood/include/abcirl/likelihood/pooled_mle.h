@@ -26,6 +26,9 @@ struct LikelihoodOptions {
   /// scan that already covers [sigma_min, sigma_max] at 0.1 spacing.
   std::string global_algorithm = "GN_DIRECT_L";
   int global_evaluations = 12;
+  /// Seed of NLopt's generator (nlopt::srand), set before the global stage, for stochastic
+  /// global algorithms; GN_DIRECT_L is deterministic.
+  unsigned long global_seed = 1;
   /// Local polish from the best sigma so far: an NLopt derivative-free local algorithm
   /// ("LN_..."), its initial step, its absolute tolerance in sigma and its budget.
   std::string local_algorithm = "LN_BOBYQA";

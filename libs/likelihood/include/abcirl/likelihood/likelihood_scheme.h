@@ -1,0 +1,56 @@
+#pragma once
+
+#include <abcirl/abc/scheme.h>
+#include <abcirl/likelihood/pooled_mle.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace abcirl {
+
+/// The per-step likelihood posterior of SPEC.md 6 as a scheme ("likelihood"): begin_run fits
+/// the pooled MLE on every step of the run for its beta; then at each step, on the prior's
+/// support (uniform prior),
+///
+///   log p_t(i) = log pi_{theta_i}(b_t | x_t) + const
+///              = -beta v_i(b_t) - logsumexp_b(-beta v_i(b)) + const,
+///
+/// v_i = alpha_i r_{sigma_i} + (1 - alpha_i) g, normalised over the cells with log-sum-exp. It
+/// uses the shared evidence's fields, so it costs no field evaluation per step; the pooled fit
+/// evaluates its own. Needs a discrete prior.
+class LikelihoodScheme : public Scheme {
+ public:
+  explicit LikelihoodScheme(LikelihoodOptions options = {});
+  std::string spec() const override { return "likelihood"; }
+  /// Fits the pooled MLE on all steps (with the simulator's field evaluation mode). Throws
+  /// std::invalid_argument without a discrete prior and NumericalError when the fit fails.
+  void begin_run(const RunContext& context) override;
+  /// Throws NumericalError when the pooled beta is not finite (an empty run has no steps).
+  void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  /// pooled_sigma, pooled_alpha, pooled_beta, pooled_nll ("n/a" when not finite) and
+  /// pooled_status of the fit.
+  std::vector<std::pair<std::string, std::string>> run_facts() const override;
+
+  /// The pooled fit of the current run (after begin_run), so callers need not refit.
+  const PooledFit& fit() const { return fit_; }
+
+ private:
+  LikelihoodOptions options_;
+  PooledFit fit_;
+  const std::vector<FieldParameters>* support_ = nullptr;
+};
+
+/// log pi_theta(b_h | x) at inverse temperature `beta` for every cell of `support`, given one
+/// step's fields (`sigma_column` maps a cell to its column of fields.repulsive): the
+/// unnormalised log posterior of LikelihoodScheme. `log_likelihood` is resized.
+void cell_log_likelihoods(const BoundaryFields& fields, const std::vector<int>& sigma_column,
+                          const std::vector<FieldParameters>& support, double beta,
+                          int heading, Eigen::VectorXd& log_likelihood);
+
+/// Registers the "likelihood" scheme with SchemeRegistry (after the built-in methods of
+/// register_builtin_methods(), which it calls first, so the default method list keeps its
+/// order). Idempotent and thread-safe.
+void register_likelihood_methods();
+
+}  // namespace abcirl

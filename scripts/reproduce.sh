@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job: set up, build, run the three experiments of the study with every method, and
+# regenerate reports/REPORT.md and reports/figures/ from the result tables. Runs whose
+# configuration and code are unchanged are reused from results/ (docs/formats.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh -DABCIRL_BUILD_TESTS=OFF
+threads="${THREADS:-$(nproc)}"
+./build/experiments/abcirl run experiments/configs/experiment1.json \
+  experiments/configs/experiment2.json experiments/configs/experiment3.json \
+  --out results --threads "$threads"
+./build/reports/abcirl-report --results results --out reports
+echo "reproduce: reports/REPORT.md regenerated"

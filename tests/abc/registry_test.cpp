@@ -1,0 +1,74 @@
+#include <abcirl/abc/grid_schemes.h>
+#include <abcirl/abc/kernels.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/core/error.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace abcirl {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A kernel written the way docs/extending.md describes: one class, one registration line.
+class TriangularKernel : public Kernel {
+ public:
+  explicit TriangularKernel(double width) : width_(width) {}
+  std::string spec() const override { return "test-triangular:width=" + std::to_string(width_); }
+  void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override {
+    out = (1.0 - distances.array() / width_).max(1e-300).log();
+  }
+
+ private:
+  double width_;
+};
+
+TEST(Registry, ARegisteredKernelBecomesAMethodOfEveryKernelScheme) {
+  register_builtin_methods();
+  KernelRegistry::instance().add("test-triangular", "a test kernel", [](const Spec& spec) {
+    return std::make_unique<TriangularKernel>(spec.number("width", 0.5, 0.0, 10.0, true));
+  });
+  const std::vector<std::string> methods = SchemeRegistry::instance().default_methods();
+  EXPECT_NE(std::find(methods.begin(), methods.end(), "grid/test-triangular"), methods.end());
+  EXPECT_NE(std::find(methods.begin(), methods.end(), "windowed:w=5/test-triangular"),
+            methods.end());
+  const auto scheme = SchemeRegistry::instance().create("grid/test-triangular:width=2", "test");
+  EXPECT_EQ(scheme->spec(), "grid/test-triangular:width=" + std::to_string(2.0));
+}
+
+TEST(Registry, CanonicalLabelsFillInDefaults) {
+  register_builtin_methods();
+  EXPECT_EQ(SchemeRegistry::instance().create("grid/exponential", "t")->spec(),
+            "grid/exponential:gamma=10");
+  EXPECT_EQ(SchemeRegistry::instance().create("windowed/gaussian", "t")->spec(),
+            "windowed:w=5/gaussian");
+  EXPECT_EQ(SchemeRegistry::instance().create("windowed:w=3/exponential:gamma=2.5", "t")->spec(),
+            "windowed:w=3/exponential:gamma=2.5");
+}
+
+void expect_input_error(const std::string& method, const std::vector<std::string>& parts) {
+  register_builtin_methods();
+  try {
+    SchemeRegistry::instance().create(method, "--method");
+    FAIL() << method << " was accepted";
+  } catch (const InputError& error) {
+    for (const std::string& part : parts) EXPECT_THAT(error.what(), HasSubstr(part)) << method;
+  }
+}
+
+TEST(Registry, BadMethodsAreRefusedWithTheValue) {
+  expect_input_error("grid/exponential:gamma=0", {"--method", "exponential:gamma", "0", "> 0"});
+  expect_input_error("grid/exponential:gamma=-3", {"-3"});
+  expect_input_error("grid/exponential:gamma=abc", {"'abc'", "finite number"});
+  expect_input_error("grid/exponential:gama=3", {"gama", "one of: gamma"});
+  expect_input_error("grid/cauchy", {"'cauchy'", "exponential"});
+  expect_input_error("grid", {"a kernel"});
+  expect_input_error("smc/exponential", {"'smc'", "grid"});
+  expect_input_error("windowed:w=0/gaussian", {"windowed:w", "1.."});
+  expect_input_error("grid/gaussian:s=2", {"gaussian:s", "no parameters"});
+}
+
+}  // namespace
+}  // namespace abcirl
