@@ -1,1 +1,7 @@
-# tests for experiments: none yet
+abcirl_add_test(experiments_tests
+  SOURCES config_test.cpp batch_test.cpp cli_test.cpp
+  LIBS abcirl::experiments)
+add_dependencies(experiments_tests abcirl)
+target_compile_definitions(experiments_tests PRIVATE
+  ABCIRL_EXECUTABLE="$<TARGET_FILE:abcirl>"
+  ABCIRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

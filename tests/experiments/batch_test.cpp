@@ -1,0 +1,129 @@
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
+#include <abcirl/experiments/commands.h>
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "support/test_support.h"
+
+namespace abcirl {
+namespace {
+
+namespace fs = std::filesystem;
+
+ExperimentConfig small_config() {
+  return parse_experiment_config(R"({
+    "name": "small",
+    "ais": [{"sigma": 0.55, "alpha": 0.72}, {"sigma": 1.0, "alpha": 0.75}],
+    "obstacle_sets": [1, 2],
+    "max_transitions": 120,
+    "secondary": {"alpha": 1.0},
+    "snapshot_steps": [5, 6]
+  })", "small.json");
+}
+
+// Every file under `root` but the wall-clock timings, by relative path.
+std::map<std::string, std::string> contents(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file() || entry.path().filename() == "timings.csv") continue;
+    files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
+  }
+  return files;
+}
+
+void expect_same_files(const fs::path& a, const fs::path& b) {
+  const auto left = contents(a);
+  const auto right = contents(b);
+  ASSERT_FALSE(left.empty());
+  ASSERT_EQ(left.size(), right.size());
+  for (const auto& [path, text] : left) {
+    ASSERT_TRUE(right.count(path)) << path;
+    EXPECT_TRUE(right.at(path) == text) << path << " differs";
+  }
+}
+
+TEST(Batch, OutputIsByteIdenticalForOneAndTwoThreads) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = small_config();
+  ExecutionOptions one;
+  ExecutionOptions two;
+  two.threads = 2;
+  run_experiment(config, folder.path() / "one", {}, one);
+  run_experiment(config, folder.path() / "two", {}, two);
+  expect_same_files(folder.path() / "one" / "small", folder.path() / "two" / "small");
+  for (const std::string& table : batch_tables()) {
+    EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / (table + ".csv"))) << table;
+  }
+  EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / "experiment.json"));
+  EXPECT_TRUE(fs::exists(folder.path() / "one/small/runs/ai1-set01/steps"));
+  EXPECT_FALSE(fs::exists(folder.path() / "one/small/runs/ai1-set02/steps"));  // set 1 only
+}
+
+TEST(Batch, ThreeShardsMergedEqualOneUnshardedRun) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = small_config();
+  run_experiment(config, folder.path() / "whole", {}, {});
+  std::vector<fs::path> shards;
+  for (int k = 1; k <= 3; ++k) {
+    ExecutionOptions options;
+    options.shard = {k, 3};
+    const fs::path out = folder.path() / ("shard" + std::to_string(k));
+    const BatchReport report = run_experiment(config, out, {}, options);
+    EXPECT_FALSE(report.assembled);
+    EXPECT_EQ(report.computed + report.other_shards, 4);
+    shards.push_back(out / "small");
+  }
+  merge_results(shards, folder.path() / "merged");
+  expect_same_files(folder.path() / "whole" / "small", folder.path() / "merged");
+}
+
+TEST(Batch, ARerunReusesFinishedRunsAndChangesNothing) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = small_config();
+  run_experiment(config, folder.path(), {}, {});
+  const auto before = contents(folder.path());
+  fs::remove_all(folder.path() / "small" / "runs" / "ai2-set01");  // as if never finished
+  const BatchReport report = run_experiment(config, folder.path(), {}, {});
+  EXPECT_EQ(report.reused, 3);
+  EXPECT_EQ(report.computed, 1);
+  EXPECT_EQ(contents(folder.path()), before);
+}
+
+TEST(Batch, MergeRefusesMissingRuns) {
+  testing::TemporaryFolder folder;
+  ExecutionOptions options;
+  options.shard = {1, 2};
+  run_experiment(small_config(), folder.path(), {}, options);
+  EXPECT_THROW(merge_results({folder.path() / "small"}, folder.path() / "merged"), InputError);
+  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "r2.csv"));
+}
+
+TEST(Batch, ShardFlagsAreValidated) {
+  EXPECT_EQ(parse_shard("2/3").index, 2);
+  EXPECT_THROW(parse_shard("0/3"), InputError);
+  EXPECT_THROW(parse_shard("4/3"), InputError);
+  EXPECT_THROW(parse_shard("1-3"), InputError);
+  EXPECT_THROW(parse_shard("a/b"), InputError);
+}
+
+TEST(Batch, InferOnASimulatedTrajectoryMatchesTheExperimentsOwnResults) {
+  testing::TemporaryFolder folder;
+  ExperimentConfig config = small_config();
+  run_experiment(config, folder.path() / "sim", {PerStepOutput::kAll, false}, {});
+  const fs::path run = folder.path() / "sim/small/runs/ai1-set02";
+  InferRequest request;
+  request.methods = config.methods;
+  infer_trajectories({{run / "trajectory.transitions.csv", run / "trajectory.obstacles.csv"}},
+                     request, folder.path() / "infer", {PerStepOutput::kAll, false}, {});
+  // Same steps, same methods: identical per-step results.
+  for (const auto& entry : fs::directory_iterator(run / "steps")) {
+    EXPECT_EQ(read_file(entry.path()),
+              read_file(folder.path() / "infer/runs/trajectory/steps" / entry.path().filename()))
+        << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace abcirl

@@ -1,0 +1,107 @@
+#include <abcirl/core/atomic_file.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "support/test_support.h"
+
+namespace abcirl {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+
+CommandResult run_command(const std::string& arguments) {
+  const std::string command = std::string(ABCIRL_EXECUTABLE) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  fs::path write_config(const std::string& text) {
+    const fs::path path = folder_.path() / "config.json";
+    write_file_atomically(path, text);
+    return path;
+  }
+  fs::path out() const { return folder_.path() / "results"; }
+  testing::TemporaryFolder folder_;
+};
+
+const char* const kConfig = R"({"name": "tiny", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+  "obstacle_sets": [1], "max_transitions": 30, "pooled_mle": false})";
+
+TEST_F(Cli, ABadConfigExitsWithCodeThreeNamesTheKeyAndWritesNothing) {
+  std::string bad = kConfig;
+  bad.replace(bad.find("0.72"), 4, "1.72");
+  const CommandResult result =
+      run_command("run " + write_config(bad).string() + " --out " + out().string());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.output, HasSubstr("'ais[0].alpha' = 1.72"));
+  EXPECT_FALSE(fs::exists(out()));
+}
+
+TEST_F(Cli, BadJsonAndAnUnknownKeyAreRefused) {
+  CommandResult result = run_command("run " + write_config("{\"name\": ").string() + " --out " +
+                                     out().string());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.output, HasSubstr("invalid JSON"));
+  std::string unknown = kConfig;
+  unknown.insert(1, "\"sigmas\": [1], ");
+  result = run_command("run " + write_config(unknown).string() + " --out " + out().string());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.output, HasSubstr("unknown key 'sigmas'"));
+  EXPECT_FALSE(fs::exists(out()));
+}
+
+TEST_F(Cli, BadFlagsExitWithCodeTwo) {
+  const fs::path config = write_config(kConfig);
+  EXPECT_EQ(run_command("run " + config.string() + " --threads 0").exit_code, 2);
+  EXPECT_EQ(run_command("run /nonexistent/config.json").exit_code, 2);
+  EXPECT_EQ(run_command("frobnicate").exit_code, 2);
+  const CommandResult shard =
+      run_command("run " + config.string() + " --shard 3/2 --out " + out().string());
+  EXPECT_EQ(shard.exit_code, 3);
+  EXPECT_THAT(shard.output, HasSubstr("'3/2'"));
+  EXPECT_FALSE(fs::exists(out()));
+}
+
+TEST_F(Cli, AGoodRunSucceedsAndInferRejectsABadTrajectoryWritingNothing) {
+  const CommandResult ok =
+      run_command("run " + write_config(kConfig).string() + " -q --out " + out().string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const fs::path run = out() / "tiny/runs/ai1-set01";
+  std::string transitions = read_file(run / "trajectory.transitions.csv");
+  transitions.replace(transitions.find(",primary\n"), 9, ",pilot\n");
+  write_file_atomically(folder_.path() / "bad.transitions.csv", transitions);
+  fs::copy_file(run / "trajectory.obstacles.csv", folder_.path() / "bad.obstacles.csv");
+  const CommandResult bad = run_command("infer " + (folder_.path() / "bad.transitions.csv").string() +
+                                        " --out " + (folder_.path() / "inferred").string());
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_THAT(bad.output, HasSubstr("bad.transitions.csv:"));
+  EXPECT_THAT(bad.output, HasSubstr("'controller' = 'pilot'"));
+  EXPECT_FALSE(fs::exists(folder_.path() / "inferred"));
+}
+
+TEST_F(Cli, MethodsListsEveryRegisteredSchemeAndKernel) {
+  const CommandResult result = run_command("methods");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("grid/exponential"));
+  EXPECT_THAT(result.output, HasSubstr("gaussian-variance"));
+  EXPECT_THAT(result.output, HasSubstr("windowed"));
+}
+
+}  // namespace
+}  // namespace abcirl

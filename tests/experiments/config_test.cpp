@@ -1,0 +1,93 @@
+#include <abcirl/core/error.h>
+#include <abcirl/experiments/config.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace abcirl {
+namespace {
+
+using ::testing::HasSubstr;
+
+const char* const kValid = R"({
+  "name": "small",
+  "ais": [{"sigma": 0.55, "alpha": 0.72}],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 50,
+  "secondary": {"alpha": 1.0}
+})";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string text = kValid;
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+void expect_error(const std::string& text, const std::vector<std::string>& parts) {
+  try {
+    parse_experiment_config(text, "cfg.json");
+    FAIL() << "accepted:\n" << text;
+  } catch (const InputError& error) {
+    for (const std::string& part : parts) EXPECT_THAT(error.what(), HasSubstr(part));
+  }
+}
+
+TEST(Config, TheStudysConfigsParse) {
+  for (int k = 1; k <= 3; ++k) {
+    const ExperimentConfig config = read_experiment_config(
+        std::filesystem::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs" /
+        ("experiment" + std::to_string(k) + ".json"));
+    EXPECT_EQ(config.ais.size(), 4u);
+    EXPECT_EQ(config.obstacle_sets.size(), 10u);
+    EXPECT_EQ(config.world.max_transitions, 2000);
+    EXPECT_EQ(config.secondary.has_value(), k > 1);
+    EXPECT_FALSE(config.methods.empty());
+  }
+}
+
+TEST(Config, DefaultsAreFilledInAndCanonical) {
+  const ExperimentConfig config = parse_experiment_config(kValid, "cfg.json");
+  EXPECT_EQ(config.secondary->switching.trigger_distance, 1.0);
+  EXPECT_EQ(config.secondary->switching.engaged_steps, 10);
+  EXPECT_EQ(config.methods.front(), "grid/exponential:gamma=10");
+  EXPECT_EQ(config.canonical_json(), parse_experiment_config(kValid, "x").canonical_json());
+}
+
+TEST(Config, OutOfRangeValuesNameTheKeyAndValue) {
+  expect_error(with("\"alpha\": 0.72", "\"alpha\": 1.5"),
+               {"cfg.json", "'ais[0].alpha' = 1.5", "[0, 1]"});
+  expect_error(with("\"alpha\": 0.72", "\"alpha\": -0.1"), {"'ais[0].alpha' = -0.1"});
+  expect_error(with("\"sigma\": 0.55", "\"sigma\": 0"), {"'ais[0].sigma' = 0", "> 0"});
+  expect_error(with("\"sigma\": 0.55", "\"sigma\": -1"), {"'ais[0].sigma' = -1"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 0"),
+               {"'max_transitions' = 0", "N > 0"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": -5"), {"-5"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 2.5"), {"2.5", "integer"});
+  expect_error(with("{\"alpha\": 1.0}", "{\"alpha\": 2}"), {"'secondary.alpha' = 2"});
+  expect_error(with("[1, 2]", "[]"), {"'obstacle_sets' = []", "non-empty"});
+  expect_error(with("[{\"sigma\": 0.55, \"alpha\": 0.72}]", "[]"), {"'ais'"});
+}
+
+TEST(Config, UnknownKeysWrongTypesAndMissingKeysAreRefused) {
+  expect_error(with("\"name\"", "\"colour\": 3, \"name\""), {"unknown key 'colour'", "3"});
+  expect_error(with("{\"alpha\": 1.0}", "{\"alpha\": 1.0, \"steps\": 4}"),
+               {"unknown key 'secondary.steps'"});
+  expect_error(with("\"sigma\": 0.55", "\"sigma\": \"wide\""), {"'ais[0].sigma' = \"wide\""});
+  expect_error(with("\"name\": \"small\",", ""), {"missing key 'name'"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"methods\": [\"grid/cauchy\"]"),
+               {"methods[0]", "'cauchy'"});
+}
+
+TEST(Config, BadJsonNamesTheLineAndColumn) {
+  expect_error("{\n  \"name\": \"x\",\n  \"ais\": [\n}", {"cfg.json:4:1", "invalid JSON"});
+  expect_error("", {"cfg.json:1:1", "invalid JSON"});
+}
+
+TEST(Config, AMissingFileIsAnInputError) {
+  EXPECT_THROW(read_experiment_config("/nonexistent/experiment.json"), InputError);
+}
+
+}  // namespace
+}  // namespace abcirl
