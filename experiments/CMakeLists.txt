@@ -3,7 +3,7 @@
 abcirl_add_library(experiments
   SOURCES src/batch.cpp src/commands.cpp src/config.cpp src/methods.cpp src/pooled_mle.cpp
   PUBLIC abcirl::analysis
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE abcirl::likelihood nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(abcirl src/main.cpp)
 target_link_libraries(abcirl PRIVATE abcirl::experiments CLI11::CLI11 abcirl_options)

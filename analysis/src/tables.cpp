@@ -82,7 +82,7 @@ void write_epsilon_table(std::ostream& out, const RunLabel& label,
       if (metrics.n_steps == 0) continue;
       out << prefix(label) << ',' << method.method << ',' << to_string(subset) << ','
           << metrics.n_steps;
-      for (const double p : metrics.epsilon) out << ',' << format_double(p);
+      for (const double p : metrics.epsilon) out << ',' << compact(p);
       out << '\n';
     }
   }

@@ -136,7 +136,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     timings.push_back({spec.methods[m], "scheme", cost.scheme_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
-  if (spec.pooled_mle) mle = pooled_mle_rows(trajectory, timings);
+  if (spec.pooled_mle) mle = pooled_mle_rows(trajectory, schemes, spec.evaluation, timings);
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();

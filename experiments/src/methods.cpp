@@ -1,8 +1,9 @@
-#include <abcirl/abc/scheme.h>
 #include <abcirl/experiments/methods.h>
+#include <abcirl/likelihood/likelihood_scheme.h>
 
 namespace abcirl {
 
-void register_all_methods() { register_builtin_methods(); }
+// One line per library that registers methods (docs/extending.md).
+void register_all_methods() { register_likelihood_methods(); }
 
 }  // namespace abcirl

@@ -1,15 +1,21 @@
 #pragma once
 
+#include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/world/trajectory.h>
 
+#include <memory>
 #include <vector>
 
 namespace abcirl {
 
-/// The pooled likelihood MLE (SPEC.md 6) of every non-empty subset of a run's steps (all,
-/// primary, secondary) as estimates.csv rows labelled "mle"; appends a "fit" timing row each.
+/// The pooled likelihood MLE (SPEC.md 6) of every subset of a run's steps (all, primary,
+/// secondary; empty ones are skipped) as estimates.csv rows labelled "mle", appending a "fit"
+/// timing row for each. When `schemes` holds the per-step likelihood scheme, its fit of all
+/// steps is reused rather than computed again.
 std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
+                                         const std::vector<std::unique_ptr<Scheme>>& schemes,
+                                         FieldEvaluation evaluation,
                                          std::vector<TimingRow>& timings);
 
 }  // namespace abcirl
