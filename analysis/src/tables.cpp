@@ -69,6 +69,24 @@ void write_r2_table(std::ostream& out, const RunLabel& label,
   }
 }
 
+// Calls `write_row` with the row's leading cells (prefix, method, subset, n_steps) for every
+// method and subset that has steps: epsilon and entropy rows exist only for those.
+template <typename WriteRow>
+void for_each_nonempty_subset(std::ostream& out, const RunLabel& label,
+                              const std::vector<MethodResults>& methods,
+                              const WriteRow& write_row) {
+  for (const MethodResults& method : methods) {
+    for (const Subset subset : kSubsets) {
+      const SubsetMetrics& metrics = method.subsets[static_cast<std::size_t>(subset)];
+      if (metrics.n_steps == 0) continue;
+      out << prefix(label) << ',' << method.method << ',' << to_string(subset) << ','
+          << metrics.n_steps;
+      write_row(metrics);
+      out << '\n';
+    }
+  }
+}
+
 void write_epsilon_table(std::ostream& out, const RunLabel& label,
                          const std::vector<MethodResults>& methods, bool header) {
   if (header) {
@@ -76,16 +94,9 @@ void write_epsilon_table(std::ostream& out, const RunLabel& label,
     for (int e = 0; e < kEpsilonBins; ++e) out << ",p" << e;
     out << '\n';
   }
-  for (const MethodResults& method : methods) {
-    for (const Subset subset : kSubsets) {
-      const SubsetMetrics& metrics = method.subsets[static_cast<std::size_t>(subset)];
-      if (metrics.n_steps == 0) continue;
-      out << prefix(label) << ',' << method.method << ',' << to_string(subset) << ','
-          << metrics.n_steps;
-      for (const double p : metrics.epsilon) out << ',' << compact(p);
-      out << '\n';
-    }
-  }
+  for_each_nonempty_subset(out, label, methods, [&](const SubsetMetrics& metrics) {
+    for (const double p : metrics.epsilon) out << ',' << compact(p);
+  });
 }
 
 void write_entropy_table(std::ostream& out, const RunLabel& label,
@@ -95,18 +106,11 @@ void write_entropy_table(std::ostream& out, const RunLabel& label,
     for (int b = 0; b < kEntropyBins; ++b) out << ",h" << b;
     out << '\n';
   }
-  for (const MethodResults& method : methods) {
-    for (const Subset subset : kSubsets) {
-      const SubsetMetrics& metrics = method.subsets[static_cast<std::size_t>(subset)];
-      if (metrics.n_steps == 0) continue;
-      out << prefix(label) << ',' << method.method << ',' << to_string(subset) << ','
-          << metrics.n_steps << ',' << format_double(metrics.entropy_mean) << ','
-          << format_double(metrics.entropy_median) << ','
-          << format_double(metrics.near_max_share);
-      for (const int count : metrics.entropy_histogram) out << ',' << count;
-      out << '\n';
-    }
-  }
+  for_each_nonempty_subset(out, label, methods, [&](const SubsetMetrics& metrics) {
+    out << ',' << format_double(metrics.entropy_mean) << ','
+        << format_double(metrics.entropy_median) << ',' << format_double(metrics.near_max_share);
+    for (const int count : metrics.entropy_histogram) out << ',' << count;
+  });
 }
 
 void write_estimates_table(std::ostream& out, const RunLabel& label,
