@@ -15,11 +15,16 @@ Measured r_squared(std::span<const Vec2> observed, std::span<const Vec2> predict
   mean /= static_cast<double>(observed.size());
   double residual = 0.0;
   double total = 0.0;
+  double scale = 0.0;
   for (std::size_t t = 0; t < observed.size(); ++t) {
     residual += (predicted[t] - observed[t]).squaredNorm();
     total += (observed[t] - mean).squaredNorm();
+    scale += observed[t].squaredNorm();
   }
-  if (total == 0.0) return Measured::missing("observations have zero spread");
+  // Steps of one heading differ only by rounding (x' - x of different positions), so "no
+  // spread" is a spread below 1e-9 of the observations' size, not exactly zero; dividing by
+  // it would report R-squared of -1e24 for a perfectly sensible subset.
+  if (total <= 1e-18 * scale) return Measured::missing("observations have zero spread");
   return Measured::of(1.0 - residual / total);
 }
 

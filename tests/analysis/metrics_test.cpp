@@ -35,6 +35,13 @@ TEST(Metrics, RSquaredIsMissingWithAReasonWhenUndefined) {
   EXPECT_EQ(few.note, "fewer than 2 steps");
   const std::vector<Vec2> same = {{1, 0}, {1, 0}, {1, 0}};
   EXPECT_EQ(r_squared(same, same).note, "observations have zero spread");
+  // The same heading from different positions: equal up to rounding, still no spread.
+  std::vector<Vec2> rounded;
+  for (const double x : {8.2179784691155113, -3.1, 25.000000000000004}) {
+    rounded.push_back((Vec2(x, 1.0) + kStepLength * heading_vector(243)) - Vec2(x, 1.0));
+  }
+  ASSERT_NE(rounded[0], rounded[1]);
+  EXPECT_EQ(r_squared(rounded, same).note, "observations have zero spread");
   EXPECT_FALSE(r_squared({}, {}).exists());
 }
 

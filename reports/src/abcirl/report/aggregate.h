@@ -1,0 +1,105 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <abcirl/report/results.h>
+#include <abcirl/report/statistics.h>
+
+namespace abcirl::report {
+
+// Selections and pooled quantities over the runs of one experiment, shared by the tables,
+// the figures and the claims so that all three print the same numbers.
+
+/// The study's measure: R-squared of the "maximum posterior predictive" (SPEC.md 5).
+inline constexpr const char* kMainPredictor = "predictive-mode";
+
+/// log2 140, the entropy of a uniform posterior on the grid (SPEC.md 4).
+inline constexpr double kMaxEntropyBits = 7.129283016944966;
+
+/// Methods with per-step posteriors (those in r2.csv), in the set's order; the pooled MLE
+/// (estimates.csv only) is not among them.
+std::vector<std::string> posterior_methods(const ResultSet& results);
+std::vector<std::string> posterior_methods(const ExperimentResults& experiment);
+
+/// Methods with rows in estimates.csv, in the set's order.
+std::vector<std::string> estimate_methods(const ResultSet& results);
+
+/// Controller subsets with at least one row of `experiment` in r2.csv with a defined value,
+/// among {primary, secondary}: the split the study makes (Figs. 3-5).
+std::vector<std::string> controller_subsets(const ExperimentResults& experiment);
+
+/// Defined R-squared values (step vectors) of one group, in run order.
+std::vector<double> r2_values(const ExperimentResults& experiment, int ai,
+                              const std::string& method, const std::string& subset,
+                              const std::string& predictor);
+
+/// Same, pooled over every AI (ai = 0) or restricted to one.
+std::vector<double> r2_values_any_ai(const ExperimentResults& experiment, int ai,
+                                     const std::string& method, const std::string& subset,
+                                     const std::string& predictor);
+
+/// Defined r2_positions values of one group (absolute positions, for comparison only).
+std::vector<double> r2_position_values(const ExperimentResults& experiment,
+                                       const std::string& method, const std::string& subset,
+                                       const std::string& predictor);
+
+/// Pairs (primary share, R-squared) of one AI and method, runs where both exist.
+struct SharePoints {
+  std::vector<double> share;
+  std::vector<double> r2;
+};
+SharePoints r2_against_share(const ExperimentResults& experiment, int ai, const std::string& method,
+                             const std::string& subset, const std::string& predictor);
+
+/// Per-run summaries of an epsilon distribution (SPEC.md 5; report Figs. 6-7).
+struct EpsilonSummary {
+  double p0 = 0.0;      ///< P(eps = 0)
+  double p_le2 = 0.0;   ///< P(eps <= 2)
+  double mean = 0.0;    ///< mean eps in degrees
+  double p_gt90 = 0.0;  ///< P(eps > 90): nearly opposite moves
+};
+EpsilonSummary summarize_epsilon(const std::vector<double>& probability);
+
+/// Epsilon rows of one group, in run order.
+std::vector<const EpsilonRecord*> epsilon_rows(const ExperimentResults& experiment, int ai,
+                                               const std::string& method,
+                                               const std::string& subset);
+
+/// The aggregate distribution of a group of steps: the mean of P_t over all its steps
+/// (SPEC.md 5), i.e. the runs' distributions weighted by their step counts. Empty when the
+/// group has no steps.
+std::vector<double> pooled_epsilon(const std::vector<const EpsilonRecord*>& rows);
+
+/// Entropy rows of one group, in run order.
+std::vector<const EntropyRecord*> entropy_rows(const ExperimentResults& experiment, int ai,
+                                               const std::string& method,
+                                               const std::string& subset);
+
+/// Summed 0.1-bit histogram of a group of entropy rows, as a share of the steps (72 bins).
+std::vector<double> pooled_entropy_histogram(const std::vector<const EntropyRecord*>& rows);
+
+/// Share of a group's steps whose entropy is below `bits` (a multiple of 0.1), from the
+/// histograms.
+double share_of_steps_below(const std::vector<const EntropyRecord*>& rows, double bits);
+
+/// Share of a group's steps within 0.01 bit of the maximum, weighted by step counts.
+double pooled_near_max_share(const std::vector<const EntropyRecord*>& rows);
+
+/// Estimate rows of one group, in run order.
+std::vector<const EstimateRecord*> estimate_rows(const ExperimentResults& experiment, int ai,
+                                                 const std::string& method,
+                                                 const std::string& subset);
+
+/// Runs of one AI, in run order.
+std::vector<const RunRecord*> run_rows(const ExperimentResults& experiment, int ai);
+
+/// Experiment-wide name as the report prints it: the folder's name, plus "(no secondary)" or
+/// "(secondary alpha = a)".
+std::string experiment_title(const ExperimentResults& experiment);
+
+/// Fixed-precision text of a parameter such as alpha = 0.01 or 0.98, without trailing zeros.
+std::string format_parameter(double value);
+
+}  // namespace abcirl::report

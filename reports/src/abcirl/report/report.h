@@ -1,0 +1,48 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <abcirl/report/claims.h>
+#include <abcirl/report/gnuplot.h>
+#include <abcirl/report/results.h>
+
+namespace abcirl::report {
+
+/// Command-line options of abcirl-report.
+struct ReportOptions {
+  std::filesystem::path results = "results";  ///< folder of experiment folders
+  std::filesystem::path out = "reports";      ///< REPORT.md, COSTS.md and figures/ go here
+  std::string gnuplot = "gnuplot";            ///< the gnuplot program
+};
+
+/// Name of the report, of the wall-clock costs beside it, and of the figure folder.
+inline constexpr const char* kReportFile = "REPORT.md";
+inline constexpr const char* kCostsFile = "COSTS.md";
+inline constexpr const char* kFiguresFolder = "figures";
+
+/// REPORT.md: header with provenance, the claims, sections 1-7 and the figures (linked as
+/// figures/<name>.svg). Depends only on the tables, never on wall-clock time.
+std::string render_report(const ResultSet& results, const std::vector<Claim>& claims,
+                          const std::vector<Figure>& figures);
+
+/// COSTS.md: the wall-clock seconds of timings.csv, which differ between reruns and so are
+/// kept out of REPORT.md.
+std::string render_costs(const ResultSet& results);
+
+/// What generate_report() wrote.
+struct GeneratedReport {
+  std::filesystem::path report;
+  std::filesystem::path costs;
+  std::vector<std::filesystem::path> figures;
+  std::vector<std::string> warnings;  ///< also printed by the command
+};
+
+/// Reads the tables, renders every figure with gnuplot in a temporary folder, and only then
+/// writes the figures, COSTS.md and REPORT.md (last), each atomically, removing SVGs of
+/// figures that no longer exist. Throws InputError (bad or missing input: nothing written)
+/// or std::runtime_error (gnuplot or I/O failure: REPORT.md untouched).
+GeneratedReport generate_report(const ReportOptions& options);
+
+}  // namespace abcirl::report

@@ -1,0 +1,181 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <abcirl/world/trajectory.h>
+
+namespace abcirl::report {
+
+// The result tables of docs/formats.md as the report reads them. Every row keeps the
+// experiment, AI, set and (where the table has one) method and subset; a value written "n/a"
+// is std::nullopt.
+
+/// A row of runs.csv: the ground truth and its behaviour.
+struct RunRecord {
+  int ai = 0;
+  long long set = 0;
+  double sigma = 0.0;
+  double alpha = 0.0;
+  std::optional<double> secondary_alpha;  ///< none in an experiment without a secondary
+  int steps = 0;
+  int goals_collected = 0;
+  int collisions = 0;
+  double primary_share = 0.0;
+};
+
+/// A row of r2.csv.
+struct R2Record {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;     ///< all, primary or secondary
+  std::string predictor;  ///< map, predictive-mode or one-step-ahead
+  int n_steps = 0;
+  std::optional<double> r2;            ///< on step vectors (SPEC.md 5)
+  std::optional<double> r2_positions;  ///< on absolute positions, for comparison only
+};
+
+/// A row of epsilon.csv: the mean over the subset's steps of P_t(eps), eps = 0..180 degrees.
+struct EpsilonRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::vector<double> probability;  ///< 181 values
+};
+
+/// A row of entropy.csv (bits).
+struct EntropyRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  double mean = 0.0;
+  double median = 0.0;
+  double near_max_share = 0.0;
+  std::vector<double> histogram;  ///< 72 counts of 0.1-bit bins, h0 = [0, 0.1)
+};
+
+/// A row of estimates.csv: a pooled grid cell (ABC, likelihood posterior) or the pooled MLE.
+struct EstimateRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::optional<double> true_sigma, true_alpha;
+  std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta, nll;
+  std::string status;
+  std::optional<long long> evaluations;
+};
+
+/// A row of snapshots.csv: one cell of a stored posterior.
+struct SnapshotRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  int t = 0;
+  int cell = 0;
+  double sigma = 0.0;
+  double alpha = 0.0;
+  double probability = 0.0;
+};
+
+/// A row of timings.csv (wall-clock: only COSTS.md shows the seconds).
+struct TimingRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;  ///< "n/a" for phases shared by every method
+  std::string phase;
+  double seconds = 0.0;
+  long long evaluations = 0;
+};
+
+/// One step of a per-step table (runs/<run>/steps/<method>.csv): what Fig. 9 needs.
+struct StepEntropy {
+  int t = 0;
+  double entropy = 0.0;
+};
+
+/// The per-step entropy of one method in the first run of one AI.
+struct StepSeries {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::vector<StepEntropy> steps;
+};
+
+/// The trajectory of the run whose posteriors snapshots.csv holds (Fig. 2).
+struct SnapshotRun {
+  int ai = 0;
+  long long set = 0;
+  Trajectory trajectory;
+};
+
+/// One results/<experiment>/ folder.
+struct ExperimentResults {
+  std::string name;
+  std::filesystem::path folder;
+  // From experiment.json.
+  std::string description;
+  std::string version;
+  std::string source_fingerprint;
+  std::string batch_fingerprint;
+  std::string config_fingerprint;  ///< fingerprint() of the sidecar's config, as JSON text
+  std::string config_json;         ///< the sidecar's config, indented JSON (sorted keys)
+  int max_transitions = 0;
+  std::vector<long long> seeds;
+  std::string per_step;  ///< which runs have steps/<method>.csv: none, first or all
+  std::optional<double> secondary_alpha;  ///< from the config; none without a secondary
+
+  std::vector<std::string> methods;  ///< in order of first appearance in the tables
+  std::vector<int> ais;              ///< in order of first appearance in runs.csv
+  std::vector<RunRecord> runs;
+  std::vector<R2Record> r2;
+  std::vector<EpsilonRecord> epsilon;
+  std::vector<EntropyRecord> entropy;
+  std::vector<EstimateRecord> estimates;
+  std::vector<SnapshotRecord> snapshots;
+  std::vector<TimingRecord> timings;
+  std::vector<StepSeries> step_series;      ///< first run of each AI, every method with steps
+  std::optional<SnapshotRun> snapshot_run;  ///< only for the first experiment with snapshots
+
+  bool has_secondary() const { return secondary_alpha.has_value(); }
+};
+
+/// Everything the report reads.
+struct ResultSet {
+  std::filesystem::path root;
+  std::vector<ExperimentResults> experiments;  ///< in natural order of folder names
+  std::vector<std::string> methods;            ///< union, in order of first appearance
+  std::vector<int> ais;                        ///< union, in order of first appearance
+  std::vector<std::string> ignored_folders;    ///< results folders of another kind (infer)
+  /// fingerprint() of every file read except timings.csv (paths relative to `root`, then the
+  /// content), so a reader can tell whether two reports come from the same tables.
+  std::string input_fingerprint;
+};
+
+/// Reads every experiment folder (a subfolder with an experiment.json of kind "experiment")
+/// of `root`. Throws InputError naming the file (and line, for a table) when the folder is
+/// missing, holds no experiment, or a table is missing or malformed.
+ResultSet load_results(const std::filesystem::path& root);
+
+/// Method labels are "<scheme>/<kernel>" (or a bare scheme, "likelihood"); the kernel part, or
+/// "" when there is none.
+std::string kernel_of(const std::string& method);
+
+/// The scheme part of a method label ("grid", "windowed:w=5", "likelihood").
+std::string scheme_of(const std::string& method);
+
+/// Run folder name "ai<k>-set<NN>" (docs/formats.md).
+std::string run_folder_name(int ai, long long set);
+
+/// a < b with digit runs compared as numbers ("experiment2" before "experiment10").
+bool natural_less(const std::string& a, const std::string& b);
+
+}  // namespace abcirl::report

@@ -1,0 +1,236 @@
+#include <algorithm>
+#include <cmath>
+
+#include <abcirl/core/format.h>
+#include <abcirl/report/aggregate.h>
+
+namespace abcirl::report {
+namespace {
+
+template <typename T>
+void add_unique(std::vector<T>& list, const T& value) {
+  if (std::find(list.begin(), list.end(), value) == list.end()) list.push_back(value);
+}
+
+// Orders `found` as `reference` lists them (the set-wide order of first appearance).
+std::vector<std::string> in_order(const std::vector<std::string>& reference,
+                                  const std::vector<std::string>& found) {
+  std::vector<std::string> ordered;
+  for (const std::string& method : reference) {
+    if (std::find(found.begin(), found.end(), method) != found.end()) ordered.push_back(method);
+  }
+  return ordered;
+}
+
+}  // namespace
+
+std::vector<std::string> posterior_methods(const ExperimentResults& experiment) {
+  std::vector<std::string> found;
+  for (const R2Record& row : experiment.r2) add_unique(found, row.method);
+  return in_order(experiment.methods, found);
+}
+
+std::vector<std::string> posterior_methods(const ResultSet& results) {
+  std::vector<std::string> found;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const R2Record& row : experiment.r2) add_unique(found, row.method);
+  }
+  return in_order(results.methods, found);
+}
+
+std::vector<std::string> estimate_methods(const ResultSet& results) {
+  std::vector<std::string> found;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const EstimateRecord& row : experiment.estimates) add_unique(found, row.method);
+  }
+  return in_order(results.methods, found);
+}
+
+std::vector<std::string> controller_subsets(const ExperimentResults& experiment) {
+  std::vector<std::string> subsets;
+  for (const std::string subset : {"primary", "secondary"}) {
+    const bool any =
+        std::any_of(experiment.r2.begin(), experiment.r2.end(),
+                    [&](const R2Record& r) { return r.subset == subset && r.r2.has_value(); });
+    if (any) subsets.push_back(subset);
+  }
+  return subsets;
+}
+
+std::vector<double> r2_values(const ExperimentResults& experiment, int ai,
+                              const std::string& method, const std::string& subset,
+                              const std::string& predictor) {
+  std::vector<double> values;
+  for (const R2Record& row : experiment.r2) {
+    if (row.ai == ai && row.method == method && row.subset == subset &&
+        row.predictor == predictor && row.r2) {
+      values.push_back(*row.r2);
+    }
+  }
+  return values;
+}
+
+std::vector<double> r2_values_any_ai(const ExperimentResults& experiment, int ai,
+                                     const std::string& method, const std::string& subset,
+                                     const std::string& predictor) {
+  if (ai != 0) return r2_values(experiment, ai, method, subset, predictor);
+  std::vector<double> values;
+  for (const int each : experiment.ais) {
+    const std::vector<double> part = r2_values(experiment, each, method, subset, predictor);
+    values.insert(values.end(), part.begin(), part.end());
+  }
+  return values;
+}
+
+std::vector<double> r2_position_values(const ExperimentResults& experiment,
+                                       const std::string& method, const std::string& subset,
+                                       const std::string& predictor) {
+  std::vector<double> values;
+  for (const R2Record& row : experiment.r2) {
+    if (row.method == method && row.subset == subset && row.predictor == predictor &&
+        row.r2_positions) {
+      values.push_back(*row.r2_positions);
+    }
+  }
+  return values;
+}
+
+SharePoints r2_against_share(const ExperimentResults& experiment, int ai, const std::string& method,
+                             const std::string& subset, const std::string& predictor) {
+  SharePoints points;
+  for (const R2Record& row : experiment.r2) {
+    if (row.ai != ai || row.method != method || row.subset != subset ||
+        row.predictor != predictor || !row.r2) {
+      continue;
+    }
+    const auto run =
+        std::find_if(experiment.runs.begin(), experiment.runs.end(),
+                     [&](const RunRecord& r) { return r.ai == ai && r.set == row.set; });
+    if (run == experiment.runs.end()) continue;
+    points.share.push_back(run->primary_share);
+    points.r2.push_back(*row.r2);
+  }
+  return points;
+}
+
+EpsilonSummary summarize_epsilon(const std::vector<double>& probability) {
+  EpsilonSummary summary;
+  for (std::size_t eps = 0; eps < probability.size(); ++eps) {
+    const double p = probability[eps];
+    if (eps == 0) summary.p0 += p;
+    if (eps <= 2) summary.p_le2 += p;
+    if (eps > 90) summary.p_gt90 += p;
+    summary.mean += static_cast<double>(eps) * p;
+  }
+  return summary;
+}
+
+std::vector<const EpsilonRecord*> epsilon_rows(const ExperimentResults& experiment, int ai,
+                                               const std::string& method,
+                                               const std::string& subset) {
+  std::vector<const EpsilonRecord*> rows;
+  for (const EpsilonRecord& row : experiment.epsilon) {
+    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset &&
+        row.n_steps > 0) {
+      rows.push_back(&row);
+    }
+  }
+  return rows;
+}
+
+std::vector<double> pooled_epsilon(const std::vector<const EpsilonRecord*>& rows) {
+  double steps = 0.0;
+  std::vector<double> pooled;
+  for (const EpsilonRecord* row : rows) {
+    if (pooled.empty()) pooled.assign(row->probability.size(), 0.0);
+    const double weight = row->n_steps;
+    for (std::size_t k = 0; k < pooled.size() && k < row->probability.size(); ++k) {
+      pooled[k] += weight * row->probability[k];
+    }
+    steps += weight;
+  }
+  if (steps <= 0.0) return {};
+  for (double& p : pooled) p /= steps;
+  return pooled;
+}
+
+std::vector<const EntropyRecord*> entropy_rows(const ExperimentResults& experiment, int ai,
+                                               const std::string& method,
+                                               const std::string& subset) {
+  std::vector<const EntropyRecord*> rows;
+  for (const EntropyRecord& row : experiment.entropy) {
+    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset &&
+        row.n_steps > 0) {
+      rows.push_back(&row);
+    }
+  }
+  return rows;
+}
+
+std::vector<double> pooled_entropy_histogram(const std::vector<const EntropyRecord*>& rows) {
+  std::vector<double> histogram;
+  double steps = 0.0;
+  for (const EntropyRecord* row : rows) {
+    if (histogram.empty()) histogram.assign(row->histogram.size(), 0.0);
+    for (std::size_t k = 0; k < histogram.size() && k < row->histogram.size(); ++k) {
+      histogram[k] += row->histogram[k];
+      steps += row->histogram[k];
+    }
+  }
+  if (steps <= 0.0) return {};
+  for (double& share : histogram) share /= steps;
+  return histogram;
+}
+
+double share_of_steps_below(const std::vector<const EntropyRecord*>& rows, double bits) {
+  const auto bins = static_cast<std::size_t>(std::lround(bits * 10.0));
+  double below = 0.0;
+  double steps = 0.0;
+  for (const EntropyRecord* row : rows) {
+    for (std::size_t k = 0; k < row->histogram.size(); ++k) {
+      if (k < bins) below += row->histogram[k];
+      steps += row->histogram[k];
+    }
+  }
+  return steps > 0.0 ? below / steps : 0.0;
+}
+
+double pooled_near_max_share(const std::vector<const EntropyRecord*>& rows) {
+  double near = 0.0;
+  double steps = 0.0;
+  for (const EntropyRecord* row : rows) {
+    near += row->near_max_share * row->n_steps;
+    steps += row->n_steps;
+  }
+  return steps > 0.0 ? near / steps : 0.0;
+}
+
+std::vector<const EstimateRecord*> estimate_rows(const ExperimentResults& experiment, int ai,
+                                                 const std::string& method,
+                                                 const std::string& subset) {
+  std::vector<const EstimateRecord*> rows;
+  for (const EstimateRecord& row : experiment.estimates) {
+    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset) {
+      rows.push_back(&row);
+    }
+  }
+  return rows;
+}
+
+std::vector<const RunRecord*> run_rows(const ExperimentResults& experiment, int ai) {
+  std::vector<const RunRecord*> rows;
+  for (const RunRecord& run : experiment.runs) {
+    if (ai == 0 || run.ai == ai) rows.push_back(&run);
+  }
+  return rows;
+}
+
+std::string format_parameter(double value) { return format_significant(value, 6); }
+
+std::string experiment_title(const ExperimentResults& experiment) {
+  if (!experiment.secondary_alpha) return experiment.name + " (no secondary)";
+  return experiment.name + " (secondary alpha = " + format_parameter(*experiment.secondary_alpha) +
+         ")";
+}
+
+}  // namespace abcirl::report

@@ -1,0 +1,64 @@
+// abcirl-report: regenerates reports/REPORT.md, COSTS.md and figures/ from the result tables
+// alone (STYLE.md 6). Exit codes as every abcirl command (core/error.h).
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include <abcirl/core/error.h>
+#include <abcirl/core/version.h>
+#include <abcirl/report/report.h>
+
+namespace {
+
+int run(int argc, char** argv) {
+  using abcirl::ExitCode;
+  abcirl::report::ReportOptions options;
+  std::string results = options.results.string();
+  std::string out = options.out.string();
+  bool quiet = false;
+  CLI::App app{"abcirl-report: the report (REPORT.md, COSTS.md, figures/*.svg) from result tables"};
+  app.set_version_flag("--version", std::string(abcirl::version()));
+  app.add_option("--results", results, "Folder of experiment result folders")
+      ->capture_default_str();
+  app.add_option("--out", out, "Where REPORT.md, COSTS.md and figures/ are written")
+      ->capture_default_str();
+  app.add_option("--gnuplot", options.gnuplot, "The gnuplot program")->capture_default_str();
+  app.add_flag("--quiet,-q", quiet, "Print nothing on success");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return static_cast<int>(ExitCode::kUsageError);
+  }
+  options.results = results;
+  options.out = out;
+  const abcirl::report::GeneratedReport generated = abcirl::report::generate_report(options);
+  for (const std::string& warning : generated.warnings) {
+    std::cerr << "abcirl-report: warning: " << warning << '\n';
+  }
+  if (!quiet) {
+    std::cerr << "abcirl-report: wrote " << generated.report.string() << ", "
+              << generated.costs.string() << " and " << generated.figures.size() << " figures\n";
+  }
+  return static_cast<int>(ExitCode::kSuccess);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using abcirl::ExitCode;
+  try {
+    return run(argc, argv);
+  } catch (const abcirl::InputError& error) {
+    std::cerr << "abcirl-report: error: " << error.what() << '\n';
+    return static_cast<int>(ExitCode::kInputError);
+  } catch (const std::exception& error) {
+    std::cerr << "abcirl-report: error: " << error.what() << '\n';
+    return static_cast<int>(ExitCode::kInternalError);
+  }
+}

@@ -1,0 +1,317 @@
+// The whole pipeline on a reduced configuration: `abcirl run` on two small experiments, then
+// `abcirl-report` on its tables, twice, and on broken copies of them.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/version.h>
+#include <abcirl/report/gnuplot.h>
+
+namespace abcirl::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two AIs, two obstacle sets, N = 200: each run takes a fraction of a second.
+constexpr const char* kExperimentA = R"({
+  "name": "e2e-primary",
+  "description": "end-to-end test: primary controller alone",
+  "ais": [ { "sigma": 0.55, "alpha": 0.72 }, { "sigma": 0.62, "alpha": 0.98 } ],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 200,
+  "snapshot_steps": [60, 61, 62, 63, 64]
+})";
+
+constexpr const char* kExperimentB = R"({
+  "name": "e2e-secondary",
+  "description": "end-to-end test: an alpha = 1 secondary controller",
+  "ais": [ { "sigma": 0.55, "alpha": 0.72 }, { "sigma": 0.62, "alpha": 0.98 } ],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 200,
+  "secondary": { "alpha": 1.0, "trigger_distance": 1.0, "engaged_steps": 10 },
+  "snapshot_steps": [60, 61, 62, 63, 64]
+})";
+
+struct CommandResult {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run_command(const std::string& command, const fs::path& log) {
+  const int status = std::system((command + " > " + shell_quote(log.string()) + " 2>&1").c_str());
+  CommandResult result;
+  result.status = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  result.output = read_file(log);
+  return result;
+}
+
+std::string report_command(const fs::path& results, const fs::path& out) {
+  return shell_quote(ABCIRL_REPORT_EXECUTABLE) + " --results " + shell_quote(results.string()) +
+         " --out " + shell_quote(out.string()) + " -q";
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Unescaped '|' characters of a Markdown table line.
+int pipes(const std::string& line) {
+  int count = 0;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    if (line[k] == '|' && (k == 0 || line[k - 1] != '\\')) ++count;
+  }
+  return count;
+}
+
+// Sections of REPORT.md by their "## " heading.
+std::map<std::string, std::string> sections_of(const std::string& report) {
+  std::map<std::string, std::string> sections;
+  std::string name = "(header)";
+  for (const std::string& line : lines_of(report)) {
+    if (line.rfind("## ", 0) == 0) {
+      name = line.substr(3);
+      continue;
+    }
+    sections[name] += line + "\n";
+  }
+  return sections;
+}
+
+std::string section_starting(const std::map<std::string, std::string>& sections,
+                             const std::string& prefix) {
+  for (const auto& [name, text] : sections) {
+    if (name.rfind(prefix, 0) == 0) return text;
+  }
+  return {};
+}
+
+class ReportEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new abcirl::testing::TemporaryFolder();
+    const fs::path root = folder_->path();
+    write_file_atomically(root / "configs" / "a.json", kExperimentA);
+    write_file_atomically(root / "configs" / "b.json", kExperimentB);
+    const CommandResult simulate = run_command(
+        shell_quote(ABCIRL_EXECUTABLE) + " run " + shell_quote((root / "configs/a.json").string()) +
+            " " + shell_quote((root / "configs/b.json").string()) + " --out " +
+            shell_quote(results().string()) + " -j 2 -q",
+        root / "run.log");
+    run_status_ = simulate.status;
+    run_output_ = new std::string(simulate.output);
+    if (run_status_ != 0) return;
+    const CommandResult first = run_command(report_command(results(), out()), root / "report.log");
+    report_status_ = first.status;
+    report_output_ = new std::string(first.output);
+  }
+
+  static void TearDownTestSuite() {
+    delete folder_;
+    delete run_output_;
+    delete report_output_;
+    folder_ = nullptr;
+  }
+
+  void SetUp() override {
+    ASSERT_EQ(run_status_, 0) << "abcirl run failed:\n" << *run_output_;
+    ASSERT_EQ(report_status_, 0) << "abcirl-report failed:\n" << *report_output_;
+  }
+
+  static fs::path results() { return folder_->path() / "results"; }
+  // Inside the results folder on purpose: the report must ignore its own output folder.
+  static fs::path out() { return results() / "report"; }
+  static fs::path scratch(const std::string& name) { return folder_->path() / name; }
+
+  static std::vector<std::string> sidecar_methods(const std::string& experiment) {
+    const auto sidecar =
+        nlohmann::json::parse(read_file(results() / experiment / "experiment.json"));
+    return sidecar.at("methods").get<std::vector<std::string>>();
+  }
+
+  static bool has_mle_rows(const std::string& experiment) {
+    return read_file(results() / experiment / "estimates.csv").find(",mle,") != std::string::npos;
+  }
+
+  static abcirl::testing::TemporaryFolder* folder_;
+  static int run_status_;
+  static int report_status_;
+  static std::string* run_output_;
+  static std::string* report_output_;
+};
+
+abcirl::testing::TemporaryFolder* ReportEndToEnd::folder_ = nullptr;
+int ReportEndToEnd::run_status_ = -1;
+int ReportEndToEnd::report_status_ = -1;
+std::string* ReportEndToEnd::run_output_ = nullptr;
+std::string* ReportEndToEnd::report_output_ = nullptr;
+
+TEST_F(ReportEndToEnd, WritesReportCostsAndEveryLinkedFigure) {
+  ASSERT_TRUE(fs::exists(out() / "REPORT.md"));
+  ASSERT_TRUE(fs::exists(out() / "COSTS.md"));
+  const std::string report = read_file(out() / "REPORT.md");
+  const std::regex link(R"(\]\(figures/([A-Za-z0-9_.-]+\.svg)\))");
+  std::set<std::string> linked;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), link);
+       it != std::sregex_iterator(); ++it) {
+    linked.insert((*it)[1]);
+  }
+  EXPECT_GE(linked.size(), 9u) << "figures 1-9 and variants";
+  std::set<std::string> present;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out() / "figures")) {
+    present.insert(entry.path().filename().string());
+  }
+  EXPECT_EQ(linked, present) << "every figure linked, every link a file";
+  EXPECT_LT(present.size(), 30u);
+  for (const std::string& name : present) {
+    const std::string svg = read_file(out() / "figures" / name);
+    EXPECT_TRUE(svg.rfind("<?xml", 0) == 0 || svg.rfind("<svg", 0) == 0) << name;
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+    EXPECT_TRUE(looks_like_svg(svg)) << name << " does not close </svg>";
+    EXPECT_LT(svg.size(), 1024u * 1024u) << name;
+  }
+  // No gnuplot scripts or data beside the report.
+  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(out())) {
+    const std::string extension = entry.path().extension().string();
+    EXPECT_TRUE(entry.is_directory() || extension == ".md" || extension == ".svg") << entry.path();
+  }
+}
+
+TEST_F(ReportEndToEnd, HeaderRecordsFingerprintsAndRegeneration) {
+  const std::string report = read_file(out() / "REPORT.md");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(report, match,
+                                std::regex(R"((^|\n)source fingerprint: ([0-9a-f]{16})\n)")));
+  EXPECT_EQ(match[2].str(), std::string(source_fingerprint()));
+  EXPECT_TRUE(std::regex_search(report, std::regex(R"(\ninput fingerprint: [0-9a-f]{16}\n)")));
+  EXPECT_NE(report.find("bash scripts/reproduce.sh"), std::string::npos);
+  EXPECT_NE(report.find("(COSTS.md)"), std::string::npos);
+  EXPECT_NE(report.find(std::string(version())), std::string::npos);
+  EXPECT_EQ(report.find("seconds per run"), std::string::npos)
+      << "wall-clock time belongs in COSTS.md";
+  EXPECT_NE(read_file(out() / "COSTS.md").find("seconds per run"), std::string::npos);
+}
+
+TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
+  const std::string report = read_file(out() / "REPORT.md");
+  // Each table's rows have as many cells as its header.
+  int header_pipes = -1;
+  int tables = 0;
+  for (const std::string& line : lines_of(report)) {
+    if (line.rfind("|", 0) != 0) {
+      header_pipes = -1;
+      continue;
+    }
+    if (header_pipes < 0) {
+      header_pipes = pipes(line);
+      ++tables;
+    }
+    EXPECT_EQ(pipes(line), header_pipes) << line;
+  }
+  EXPECT_GE(tables, 15);
+  const auto sections = sections_of(report);
+  for (const std::string heading : {"Claims", "1. ", "2. ", "3. ", "4. ", "5. ", "6. ", "7. "}) {
+    EXPECT_FALSE(section_starting(sections, heading).empty()) << "section " << heading;
+  }
+  for (const std::string experiment : {"e2e-primary", "e2e-secondary"}) {
+    EXPECT_NE(report.find("### " + experiment), std::string::npos);
+    for (const std::string& method : sidecar_methods(experiment)) {
+      for (const std::string heading : {"2. ", "3. ", "4. ", "5. ", "6. "}) {
+        EXPECT_NE(section_starting(sections, heading).find("| AI 1 | " + method + " |"),
+                  std::string::npos)
+            << "section " << heading << " has no row for " << method;
+      }
+    }
+    if (has_mle_rows(experiment)) {
+      EXPECT_NE(section_starting(sections, "6. ").find("| AI 1 | mle | primary |"),
+                std::string::npos);
+    }
+  }
+  // Every claim of the summary table has one of the four verdicts.
+  const std::regex verdict(
+      R"(^\| [0-9]+ \| .* \| \*\*(reproduced|partly reproduced|not reproduced|not assessable)\*\*)");
+  int claims = 0;
+  for (const std::string& line : lines_of(section_starting(sections, "Claims"))) {
+    if (std::regex_search(line, verdict)) ++claims;
+  }
+  EXPECT_EQ(claims, 8);
+}
+
+TEST_F(ReportEndToEnd, RegenerationIsByteIdentical) {
+  const fs::path second = scratch("second");
+  const CommandResult again = run_command(report_command(results(), second), scratch("again.log"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(read_file(out() / "REPORT.md"), read_file(second / "REPORT.md"));
+  for (const fs::directory_entry& entry : fs::directory_iterator(out() / "figures")) {
+    EXPECT_EQ(read_file(entry.path()), read_file(second / "figures" / entry.path().filename()))
+        << entry.path().filename();
+  }
+}
+
+TEST_F(ReportEndToEnd, MissingResultsFolderExitsWithInputError) {
+  const fs::path missing = scratch("no-such-folder");
+  const CommandResult result =
+      run_command(report_command(missing, scratch("none")), scratch("missing.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find(missing.string()), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(scratch("none") / "REPORT.md"));
+}
+
+TEST_F(ReportEndToEnd, BrokenTableNamesTheFileAndKeepsThePreviousReport) {
+  const fs::path broken = scratch("broken");
+  fs::copy(results(), broken, fs::copy_options::recursive);
+  fs::remove_all(broken / "report");
+  const fs::path kept = scratch("kept");
+  fs::create_directories(kept);
+  fs::copy(out() / "REPORT.md", kept / "REPORT.md");
+  const std::string before = read_file(kept / "REPORT.md");
+
+  // A truncated row: drop the last field of line 3.
+  const fs::path table = broken / "e2e-secondary" / "r2.csv";
+  std::vector<std::string> lines = lines_of(read_file(table));
+  ASSERT_GT(lines.size(), 3u);
+  lines[2] = lines[2].substr(0, lines[2].rfind(','));
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  write_file_atomically(table, text);
+  CommandResult result = run_command(report_command(broken, kept), scratch("broken.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("r2.csv:3"), std::string::npos) << result.output;
+  EXPECT_EQ(read_file(kept / "REPORT.md"), before);
+
+  // A bad number.
+  lines = lines_of(read_file(broken / "e2e-primary" / "runs.csv"));
+  ASSERT_GT(lines.size(), 1u);
+  lines[1] = std::regex_replace(lines[1], std::regex(",[^,]*$"), ",0.9x");
+  text.clear();
+  for (const std::string& line : lines) text += line + "\n";
+  write_file_atomically(broken / "e2e-primary" / "runs.csv", text);
+  result = run_command(report_command(broken, kept), scratch("number.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("runs.csv:2"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("primary_share"), std::string::npos) << result.output;
+
+  // A missing table (runs.csv repaired first).
+  fs::copy_file(results() / "e2e-primary" / "runs.csv", broken / "e2e-primary" / "runs.csv",
+                fs::copy_options::overwrite_existing);
+  fs::remove(broken / "e2e-primary" / "entropy.csv");
+  result = run_command(report_command(broken, kept), scratch("missing-table.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("entropy.csv"), std::string::npos) << result.output;
+  EXPECT_EQ(read_file(kept / "REPORT.md"), before);
+  EXPECT_FALSE(fs::exists(kept / "figures"));
+}
+
+}  // namespace
+}  // namespace abcirl::report
