@@ -6,3 +6,6 @@ abcirl_add_library(likelihood
   SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/likelihood_scheme.cpp
   PUBLIC abcirl::abc
   PRIVATE NLopt::nlopt)
+# The NLL's per-step loops use `omp simd` reductions (src/lmdp_likelihood.cpp): -fopenmp-simd
+# lets the compiler vectorise them and links no OpenMP runtime.
+target_compile_options(abcirl_likelihood PRIVATE -fopenmp-simd)

@@ -1,18 +1,18 @@
-#include <abcirl/abc/kernel.h>
-#include <abcirl/core/error.h>
-#include <abcirl/core/format.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
-
 #include <cmath>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 
+#include <abcirl/abc/kernel.h>
+#include <abcirl/core/error.h>
+#include <abcirl/core/format.h>
+#include <abcirl/likelihood/likelihood_scheme.h>
+
 namespace abcirl {
 
 void cell_log_likelihoods(const BoundaryFields& fields, const std::vector<int>& sigma_column,
-                          const std::vector<FieldParameters>& support, double beta,
-                          int heading, Eigen::VectorXd& log_likelihood) {
+                          const std::vector<FieldParameters>& support, double beta, int heading,
+                          Eigen::VectorXd& log_likelihood) {
   if (sigma_column.size() != support.size()) {
     throw std::invalid_argument("cell_log_likelihoods: one sigma column per support cell");
   }
@@ -30,7 +30,9 @@ LikelihoodScheme::LikelihoodScheme(LikelihoodOptions options) : options_(std::mo
 
 void LikelihoodScheme::begin_run(const RunContext& context) {
   support_ = &context.simulator.support();
-  if (support_->empty()) throw std::invalid_argument("the likelihood scheme needs a discrete prior");
+  if (support_->empty()) {
+    throw std::invalid_argument("the likelihood scheme needs a discrete prior");
+  }
   LikelihoodOptions options = options_;
   options.field_evaluation = context.simulator.mode();
   const std::vector<int> steps = all_steps(context.trajectory);

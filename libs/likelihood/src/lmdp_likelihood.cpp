@@ -1,8 +1,3 @@
-#include <abcirl/core/error.h>
-#include <abcirl/likelihood/lmdp_likelihood.h>
-
-#include <Eigen/LU>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,71 +5,105 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
+#include "fast_exp.h"
+#include <abcirl/core/error.h>
+#include <abcirl/likelihood/lmdp_likelihood.h>
+
 namespace abcirl {
 namespace {
 
-// A boundary state whose exponent lies this far below the largest one carries less than
-// e^-45 = 2.9e-20 of its weight; all 359 others together stay below half an ulp of the sum
-// (which is at least 1), so skipping their exp changes no bit of the log-sum-exp beyond
-// rounding. At the fitted inverse temperatures most of the 360 states are that far below.
-constexpr double kNegligibleExponent = 45.0;
+// The per-step kernels below are the NLL's hot loops: 360 boundary states per step, a few
+// passes each, written as plain loops with `omp simd` reductions (compiled with -fopenmp-simd,
+// no OpenMP runtime) so that the compiler vectorises them, the exp included (fast_exp.h). The
+// reductions' order depends on the vector width, so results can differ between builds in
+// the last bits, as Eigen's reductions do.
+
+// The largest of the 360 values: eight running maxima, updated lane-wise (a plain select, which
+// GCC and Clang both turn into vector max instructions; a max reduction is not vectorised by
+// GCC when fused with other work, nor by Clang without -ffinite-math-only).
+inline double largest(const double* __restrict values) {
+  constexpr int kLanes = 8;
+  static_assert(kHeadingCount % kLanes == 0);
+  alignas(64) std::array<double, kLanes> partial;
+  for (int lane = 0; lane < kLanes; ++lane) partial[lane] = values[lane];
+  for (int b = kLanes; b < kHeadingCount; b += kLanes) {
+#pragma omp simd
+    for (int lane = 0; lane < kLanes; ++lane) {
+      partial[lane] = values[b + lane] > partial[lane] ? values[b + lane] : partial[lane];
+    }
+  }
+  double top = partial[0];
+  for (int lane = 1; lane < kLanes; ++lane) top = std::max(top, partial[lane]);
+  return top;
+}
+
+// exponent[b] = -(w_r r[b] + w_g g[b]); returns the largest exponent.
+inline double negative_values(const double* __restrict repulsive,
+                              const double* __restrict attractive, const LmdpWeights& weights,
+                              double* __restrict exponent) {
+  const double w_r = weights(0);
+  const double w_g = weights(1);
+#pragma omp simd
+  for (int b = 0; b < kHeadingCount; ++b) {
+    exponent[b] = -(w_r * repulsive[b] + w_g * attractive[b]);
+  }
+  return largest(exponent);
+}
+
+// exponent[b] <- exp(exponent[b] - top), exponents at or below top - 708 clamped there (their
+// weight 3e-308 cannot move a sum that is at least 1); returns the sum. Separate simple loops
+// vectorise best (measured).
+inline double exponentiate(double* __restrict exponent, double top) {
+#pragma omp simd
+  for (int b = 0; b < kHeadingCount; ++b) {
+    exponent[b] = std::max(exponent[b] - top, likelihood_detail::kFastExpFloor);
+  }
+#pragma omp simd
+  for (int b = 0; b < kHeadingCount; ++b) exponent[b] = likelihood_detail::fast_exp(exponent[b]);
+  double total = 0.0;
+#pragma omp simd reduction(+ : total)
+  for (int b = 0; b < kHeadingCount; ++b) total += exponent[b];
+  return total;
+}
 
 // NLL_t = log sum_b exp(-(w . c_b)) for one step's offsets c_b (c = 0 at the observed state, so
 // the largest exponent is >= 0 and the sum is >= 1).
 double step_nll(const double* repulsive, const double* attractive, const LmdpWeights& weights) {
-  std::array<double, kHeadingCount> exponent;
-  double top = 0.0;
-  for (int b = 0; b < kHeadingCount; ++b) {
-    exponent[b] = -(weights(0) * repulsive[b] + weights(1) * attractive[b]);
-    top = std::max(top, exponent[b]);
-  }
-  const double floor = top - kNegligibleExponent;
-  double total = 0.0;
-  for (int b = 0; b < kHeadingCount; ++b) {
-    if (exponent[b] > floor) total += std::exp(exponent[b] - top);
-  }
-  return top + std::log(total);
+  alignas(64) std::array<double, kHeadingCount> exponent;
+  const double top = negative_values(repulsive, attractive, weights, exponent.data());
+  return top + std::log(exponentiate(exponent.data(), top));
 }
 
 // Adds one step's NLL, gradient -E[c] and Hessian Cov[c] (upper triangle) to `result`. Two
 // passes (mean, then centred second moments) keep the covariance's precision when the policy
 // is concentrated away from the observed state.
-void accumulate_step(const double* repulsive, const double* attractive,
+void accumulate_step(const double* __restrict repulsive, const double* __restrict attractive,
                      const LmdpWeights& weights, NllEvaluation& result) {
-  std::array<double, kHeadingCount> exponent;
-  double top = 0.0;
-  for (int b = 0; b < kHeadingCount; ++b) {
-    exponent[b] = -(weights(0) * repulsive[b] + weights(1) * attractive[b]);
-    top = std::max(top, exponent[b]);
-  }
-  const double floor = top - kNegligibleExponent;
-  std::array<int, kHeadingCount> kept;
-  std::array<double, kHeadingCount> weight;
-  int count = 0;
-  double total = 0.0;
+  alignas(64) std::array<double, kHeadingCount> exponent;
+  const double top = negative_values(repulsive, attractive, weights, exponent.data());
+  double* __restrict weight = exponent.data();  // exponentiated in place
+  const double total = exponentiate(weight, top);
   double sum_repulsive = 0.0;
   double sum_attractive = 0.0;
+#pragma omp simd reduction(+ : sum_repulsive, sum_attractive)
   for (int b = 0; b < kHeadingCount; ++b) {
-    if (exponent[b] > floor) {
-      const double w = std::exp(exponent[b] - top);
-      kept[count] = b;
-      weight[count++] = w;
-      total += w;
-      sum_repulsive += w * repulsive[b];
-      sum_attractive += w * attractive[b];
-    }
+    sum_repulsive += weight[b] * repulsive[b];
+    sum_attractive += weight[b] * attractive[b];
   }
   const double mean_repulsive = sum_repulsive / total;
   const double mean_attractive = sum_attractive / total;
   double rr = 0.0;
   double rg = 0.0;
   double gg = 0.0;
-  for (int k = 0; k < count; ++k) {
-    const double dr = repulsive[kept[k]] - mean_repulsive;
-    const double dg = attractive[kept[k]] - mean_attractive;
-    rr += weight[k] * dr * dr;
-    rg += weight[k] * dr * dg;
-    gg += weight[k] * dg * dg;
+#pragma omp simd reduction(+ : rr, rg, gg)
+  for (int b = 0; b < kHeadingCount; ++b) {
+    const double dr = repulsive[b] - mean_repulsive;
+    const double dg = attractive[b] - mean_attractive;
+    rr += weight[b] * dr * dr;
+    rg += weight[b] * dr * dg;
+    gg += weight[b] * dg * dg;
   }
   result.nll += top + std::log(total);
   result.gradient(0) -= mean_repulsive;
@@ -84,13 +113,11 @@ void accumulate_step(const double* repulsive, const double* attractive,
   result.hessian(1, 1) += gg / total;
 }
 
-Eigen::VectorXd negative_value(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
-                               const Eigen::Ref<const Eigen::VectorXd>& attractive,
-                               const LmdpWeights& weights) {
+void check_fields(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                  const Eigen::Ref<const Eigen::VectorXd>& attractive) {
   if (repulsive.size() != kHeadingCount || attractive.size() != kHeadingCount) {
     throw std::invalid_argument("LMDP policy: fields must have 360 boundary states");
   }
-  return -(weights(0) * repulsive + weights(1) * attractive);
 }
 
 void check_bounds(const WeightBounds& bounds) {
@@ -124,6 +151,7 @@ bool feasible(const LmdpWeights& weights, const WeightBounds& bounds) {
 // QP in two variables): the unconstrained Newton point when it is feasible and the model is
 // strictly convex, otherwise the best point on the four edges (the minimum of a convex
 // quadratic over a polygon lies on its boundary unless it is the interior Newton point).
+// Returns the step.
 Eigen::Vector2d minimise_model(const QuadraticModel& model, const LmdpWeights& weights,
                                const std::array<LmdpWeights, 4>& vertices,
                                const WeightBounds& bounds) {
@@ -165,9 +193,12 @@ std::string describe(const LmdpWeights& weights) {
 void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                      const Eigen::Ref<const Eigen::VectorXd>& attractive,
                      const LmdpWeights& weights, Eigen::VectorXd& log_policy) {
-  log_policy = negative_value(repulsive, attractive, weights);
-  const double top = log_policy.maxCoeff();
-  log_policy.array() -= top + std::log((log_policy.array() - top).exp().sum());
+  check_fields(repulsive, attractive);
+  alignas(64) std::array<double, kHeadingCount> exponent;
+  const double top = negative_values(repulsive.data(), attractive.data(), weights, exponent.data());
+  log_policy.resize(kHeadingCount);
+  for (int b = 0; b < kHeadingCount; ++b) log_policy(b) = exponent[b] - top;
+  log_policy.array() -= std::log(exponentiate(exponent.data(), top));
 }
 
 double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -177,14 +208,11 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
     throw std::invalid_argument("LMDP policy: heading " + std::to_string(heading) +
                                 " outside 1..360");
   }
-  const Eigen::VectorXd exponent = negative_value(repulsive, attractive, weights);
-  const double top = exponent.maxCoeff();
-  const double floor = top - kNegligibleExponent;
-  double total = 0.0;
-  for (Eigen::Index b = 0; b < exponent.size(); ++b) {
-    if (exponent(b) > floor) total += std::exp(exponent(b) - top);
-  }
-  return exponent(heading - 1) - top - std::log(total);
+  check_fields(repulsive, attractive);
+  alignas(64) std::array<double, kHeadingCount> exponent;
+  const double top = negative_values(repulsive.data(), attractive.data(), weights, exponent.data());
+  const double observed = exponent[heading - 1] - top;
+  return observed - std::log(exponentiate(exponent.data(), top));
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
@@ -195,10 +223,10 @@ LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int
       cutoff_exponent_(cutoff_exponent),
       sigma_(std::numeric_limits<double>::quiet_NaN()) {
   if (trajectory.obstacles.size() != trajectory.transitions.size()) {
-    throw InputError(describe_bad_value("likelihood data", "trajectory.obstacles",
-                                        std::to_string(trajectory.obstacles.size()) + " entries",
-                                        "one per transition (" +
-                                            std::to_string(trajectory.transitions.size()) + ")"));
+    throw InputError(describe_bad_value(
+        "likelihood data", "trajectory.obstacles",
+        std::to_string(trajectory.obstacles.size()) + " entries",
+        "one per transition (" + std::to_string(trajectory.transitions.size()) + ")"));
   }
   // Only the attractive field: an evaluator without sigmas computes g and nothing else.
   const BoundaryFieldEvaluator goal_distance({}, FieldEvaluation::kReference);
@@ -262,26 +290,31 @@ NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights) const {
 LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& bounds) {
   const double beta = weights.sum();
   const double alpha = beta > 0.0 && std::isfinite(beta) ? weights(0) / beta : 0.5;
-  return lmdp_weights(std::clamp(alpha, bounds.alpha_min, bounds.alpha_max),
-                      std::clamp(std::isfinite(beta) ? beta : bounds.beta_max, bounds.beta_min,
-                                 bounds.beta_max));
+  return lmdp_weights(
+      std::clamp(alpha, bounds.alpha_min, bounds.alpha_max),
+      std::clamp(std::isfinite(beta) ? beta : bounds.beta_max, bounds.beta_min, bounds.beta_max));
 }
 
 WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
                       const LmdpWeights& start, const WeightSolverOptions& options) {
   check_bounds(bounds);
-  const std::array<LmdpWeights, 4> vertices = {
-      lmdp_weights(bounds.alpha_min, bounds.beta_min), lmdp_weights(bounds.alpha_max, bounds.beta_min),
-      lmdp_weights(bounds.alpha_max, bounds.beta_max), lmdp_weights(bounds.alpha_min, bounds.beta_max)};
+  // The feasible quadrilateral {beta (alpha, 1 - alpha)}, counter-clockwise.
+  const std::array<LmdpWeights, 4> vertices = {lmdp_weights(bounds.alpha_min, bounds.beta_min),
+                                               lmdp_weights(bounds.alpha_max, bounds.beta_min),
+                                               lmdp_weights(bounds.alpha_max, bounds.beta_max),
+                                               lmdp_weights(bounds.alpha_min, bounds.beta_max)};
   const std::string where = "weight fit at sigma " + std::to_string(data.sigma()) + ": ";
+  const auto check = [&](const NllEvaluation& evaluation, const LmdpWeights& weights) {
+    if (!std::isfinite(evaluation.nll) || !evaluation.gradient.allFinite() ||
+        !evaluation.hessian.allFinite()) {
+      throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));
+    }
+  };
   WeightFit fit;
   LmdpWeights weights = project_weights(start, bounds);
   NllEvaluation current = data.evaluate(weights);
   ++fit.evaluations;
-  if (!std::isfinite(current.nll) || !current.gradient.allFinite() ||
-      !current.hessian.allFinite()) {
-    throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));
-  }
+  check(current, weights);
   bool converged = false;
   for (; fit.iterations < options.max_iterations; ++fit.iterations) {
     const QuadraticModel model{current.gradient, current.hessian};
@@ -336,10 +369,7 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
     }
     weights = trial;
     current = trial_evaluation;
-    if (!std::isfinite(current.nll) || !current.gradient.allFinite() ||
-        !current.hessian.allFinite()) {
-      throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));
-    }
+    check(current, weights);
   }
   if (!converged) {
     throw NumericalError(where + "no convergence in " + std::to_string(options.max_iterations) +

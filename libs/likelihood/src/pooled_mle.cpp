@@ -1,19 +1,17 @@
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <optional>
+#include <utility>
+
+#include <Eigen/LU>
+#include <nlopt.hpp>
+
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/interrupt.h>
 #include <abcirl/likelihood/pooled_mle.h>
-
-#include <Eigen/Cholesky>
-#include <nlopt.hpp>
-
-#include <algorithm>
-#include <cmath>
-#include <exception>
-#include <functional>
-#include <limits>
-#include <numbers>
-#include <optional>
-#include <utility>
 
 namespace abcirl {
 namespace {
@@ -118,7 +116,7 @@ class ProfileSearch {
   bool has_best() const { return best_.has_value(); }
   const LikelihoodData& best_data() const { return best_data_; }
   LikelihoodData& scratch() { return current_; }
-  int profile_evaluations() const { return profile_evaluations_; }
+  int& profile_evaluations() { return profile_evaluations_; }
   long long& nll_evaluations() { return nll_evaluations_; }
   long long& field_terms() { return field_terms_; }
 
@@ -149,9 +147,19 @@ class ProfileSearch {
 };
 
 // Standard errors of (sigma, alpha, log beta) at the optimum (see fit_pooled_mle).
+//
+// With I = [[a, b'], [b, D]] the observed information in (sigma, w) (D the analytic Hessian in
+// w), its inverse is C_ss = 1 / P, C_ws = w' / P, C_ww = D^-1 + w' w'^T / P, where
+// P = a - b' D^-1 b is the curvature of the profile min_w NLL(sigma, w) and w' = -D^-1 b the
+// slope of the profile path w_hat(sigma) (envelope and implicit-function theorems). Both come
+// from refitting the weights at sigma +- h. That is the same matrix as inverting I, but its
+// ingredients stay smooth when beta is large: at fixed w the NLL is then nearly piecewise
+// linear in sigma (the policy is almost an argmax), so finite differences of a and b at
+// fixed w depend on h, while the profile and its path do not.
 void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, PooledFit& fit) {
   const double sigma = fit.sigma;
-  const LmdpWeights weights = search.best().second.weights;
+  const WeightFit& optimum = search.best().second;
+  const LmdpWeights weights = optimum.weights;
   const WeightBounds& bounds = options.weights;
   const double bound_margin = 2.0 * options.sigma_tolerance;
   std::string reason;
@@ -163,28 +171,36 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
              fit.beta >= bounds.beta_max * (1.0 - 1e-9)) {
     reason = "beta at its bound";
   }
-  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   if (reason.empty()) {
-    // Analytic in w at sigma*; central differences in sigma at fixed w. The step stays
-    // inside the search interval.
-    const double step = std::min(options.hessian_relative_step * sigma,
-                                 0.5 * std::min(sigma - options.sigma_min,
-                                                options.sigma_max - sigma));
+    // The step stays inside the search interval.
+    const double step =
+        std::min(options.hessian_relative_step * sigma,
+                 0.5 * std::min(sigma - options.sigma_min, options.sigma_max - sigma));
     const NllEvaluation centre = search.best_data().evaluate(weights);
+    ++search.nll_evaluations();
     LikelihoodData& scratch = search.scratch();
-    search.field_terms() += scratch.set_sigma(sigma + step);
-    const NllEvaluation above = scratch.evaluate(weights);
-    search.field_terms() += scratch.set_sigma(sigma - step);
-    const NllEvaluation below = scratch.evaluate(weights);
-    search.nll_evaluations() += 3;
-    information(0, 0) = (above.nll - 2.0 * centre.nll + below.nll) / (step * step);
-    information.block<2, 1>(1, 0) = (above.gradient - below.gradient) / (2.0 * step);
-    information.block<1, 2>(0, 1) = information.block<2, 1>(1, 0).transpose();
-    information.block<2, 2>(1, 1) = centre.hessian;
-    const Eigen::LLT<Eigen::Matrix3d> cholesky(information);
-    if (!information.allFinite() || cholesky.info() != Eigen::Success) {
+    WeightFit sides[2];
+    for (int side = 0; side < 2; ++side) {
+      search.field_terms() += scratch.set_sigma(side == 0 ? sigma + step : sigma - step);
+      sides[side] = fit_weights(scratch, bounds, weights, options.weight_solver);
+      search.nll_evaluations() += sides[side].evaluations;
+      ++search.profile_evaluations();
+    }
+    const double curvature = (sides[0].nll - 2.0 * optimum.nll + sides[1].nll) / (step * step);
+    const Eigen::Vector2d slope = (sides[0].weights - sides[1].weights) / (2.0 * step);
+    const Eigen::Matrix2d& hessian = centre.hessian;
+    const bool positive_definite = std::isfinite(curvature) && curvature > 0.0 &&
+                                   slope.allFinite() && hessian.allFinite() &&
+                                   hessian(0, 0) > 0.0 && hessian.determinant() > 0.0;
+    if (!positive_definite) {
       reason = "observed information not positive definite";
     } else {
+      Eigen::Matrix3d covariance_in_weights;
+      covariance_in_weights(0, 0) = 1.0 / curvature;
+      covariance_in_weights.block<2, 1>(1, 0) = slope / curvature;
+      covariance_in_weights.block<1, 2>(0, 1) = slope.transpose() / curvature;
+      covariance_in_weights.block<2, 2>(1, 1) =
+          hessian.inverse() + slope * slope.transpose() / curvature;
       // Delta method from (sigma, w_r, w_g) to (sigma, alpha, log beta).
       const double beta = weights.sum();
       Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
@@ -193,8 +209,7 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
       jacobian(1, 2) = -weights(0) / (beta * beta);
       jacobian(2, 1) = 1.0 / beta;
       jacobian(2, 2) = 1.0 / beta;
-      fit.covariance = jacobian * cholesky.solve(Eigen::Matrix3d::Identity()) *
-                       jacobian.transpose();
+      fit.covariance = jacobian * covariance_in_weights * jacobian.transpose();
       const Eigen::Vector3d variance = fit.covariance.diagonal();
       if (!fit.covariance.allFinite() || (variance.array() <= 0.0).any()) {
         reason = "observed information not positive definite";
@@ -216,8 +231,7 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
 }  // namespace
 
 std::vector<double> default_profile_sigmas() {
-  return {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75,
-          0.85, 0.95, 1.05, 1.15, 1.25, 1.35, 1.5};
+  return {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95, 1.05, 1.15, 1.25, 1.35, 1.5};
 }
 
 void LikelihoodOptions::validate() const {
@@ -329,8 +343,8 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
   if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
       !std::isfinite(fit.nll)) {
     throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
-                         ", alpha " + format_or_na(fit.alpha) + ", beta " +
-                         format_or_na(fit.beta) + ", nll " + format_or_na(fit.nll) + ")");
+                         ", alpha " + format_or_na(fit.alpha) + ", beta " + format_or_na(fit.beta) +
+                         ", nll " + format_or_na(fit.nll) + ")");
   }
 
   // 4. Uncertainty at the optimum.

@@ -1,11 +1,11 @@
 #pragma once
 
-#include <abcirl/abc/scheme.h>
-#include <abcirl/likelihood/pooled_mle.h>
-
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <abcirl/abc/scheme.h>
+#include <abcirl/likelihood/pooled_mle.h>
 
 namespace abcirl {
 
@@ -45,8 +45,8 @@ class LikelihoodScheme : public Scheme {
 /// step's fields (`sigma_column` maps a cell to its column of fields.repulsive): the
 /// unnormalised log posterior of LikelihoodScheme. `log_likelihood` is resized.
 void cell_log_likelihoods(const BoundaryFields& fields, const std::vector<int>& sigma_column,
-                          const std::vector<FieldParameters>& support, double beta,
-                          int heading, Eigen::VectorXd& log_likelihood);
+                          const std::vector<FieldParameters>& support, double beta, int heading,
+                          Eigen::VectorXd& log_likelihood);
 
 /// Registers the "likelihood" scheme with SchemeRegistry (after the built-in methods of
 /// register_builtin_methods(), which it calls first, so the default method list keeps its

@@ -1,11 +1,12 @@
 #pragma once
 
-#include <abcirl/controllers/boundary_fields.h>
-#include <abcirl/world/trajectory.h>
-
-#include <Eigen/Core>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/world/trajectory.h>
 
 namespace abcirl {
 
@@ -49,8 +50,10 @@ struct NllEvaluation {
 /// which is algebraically the NLL of SPEC.md 6 and numerically better: the observed state's
 /// offset is exactly 0, and the covariances of the Hessian are formed from centred values.
 /// The fields come from BoundaryFieldEvaluator (one pass per set_sigma), so every weight
-/// evaluation at a sigma reuses them. Not thread-safe for concurrent set_sigma; the const
-/// evaluations are.
+/// evaluation at a sigma reuses them. The exponentials of the log-sum-exp use a vectorised
+/// polynomial exp within 2 ulp of std::exp (src/fast_exp.h); states more than 708 below the
+/// largest exponent are clamped there (weight 3e-308, invisible next to the sum, which is at
+/// least 1). Not thread-safe for concurrent set_sigma; the const evaluations are.
 class LikelihoodData {
  public:
   /// Steps `steps` (indices into trajectory.transitions; any order, repeats allowed) of
@@ -111,7 +114,7 @@ struct WeightBounds {
 struct WeightSolverOptions {
   /// Converged when the Newton decrement (the decrease the quadratic model predicts over the
   /// feasible set) is at most this, in NLL units.
-  double tolerance = 1e-9;
+  double tolerance = 1e-7;
   int max_iterations = 200;
 };
 
@@ -121,8 +124,8 @@ struct WeightFit {
   double alpha = 0.0;
   double beta = 0.0;
   double nll = 0.0;
-  int iterations = 0;        ///< Newton iterations
-  long long evaluations = 0; ///< NLL evaluations (with or without derivatives)
+  int iterations = 0;         ///< Newton iterations
+  long long evaluations = 0;  ///< NLL evaluations (with or without derivatives)
 };
 
 /// Minimises the NLL at the data's current sigma over `bounds` (SPEC.md 6: convex for fixed

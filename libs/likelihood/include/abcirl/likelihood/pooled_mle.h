@@ -1,12 +1,13 @@
 #pragma once
 
-#include <abcirl/likelihood/lmdp_likelihood.h>
-
-#include <Eigen/Core>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include <abcirl/likelihood/lmdp_likelihood.h>
 
 namespace abcirl {
 
@@ -18,14 +19,14 @@ std::vector<double> default_profile_sigmas();
 struct LikelihoodOptions {
   double sigma_min = 0.05;  ///< search interval of sigma (SPEC.md 6)
   double sigma_max = 1.5;
-  WeightBounds weights;     ///< alpha in [0, 1], beta in [1e-2, 1e6] (SPEC.md 6)
+  WeightBounds weights;  ///< alpha in [0, 1], beta in [1e-2, 1e6] (SPEC.md 6)
 
   /// Global search over sigma on the profile NLL(sigma) = min_w NLL(sigma, w): an NLopt
   /// derivative-free global algorithm ("GN_..."), given by its NLopt name, and its budget of
-  /// profile evaluations. The profile grid below runs first, so the global stage refines a
-  /// scan that already covers [sigma_min, sigma_max] at 0.1 spacing.
+  /// profile evaluations. The profile grid below runs first (the default one covers
+  /// [sigma_min, sigma_max] at 0.1 spacing), so the global stage refines a scan; 0 skips it.
   std::string global_algorithm = "GN_DIRECT_L";
-  int global_evaluations = 12;
+  int global_evaluations = 8;
   /// Seed of NLopt's generator (nlopt::srand), set before the global stage, for stochastic
   /// global algorithms; GN_DIRECT_L is deterministic.
   unsigned long global_seed = 1;
@@ -42,7 +43,8 @@ struct LikelihoodOptions {
   /// Sigmas at which the profile is reported (PooledFit::profile); empty for none.
   std::vector<double> profile_sigmas = default_profile_sigmas();
 
-  /// Standard errors: the sigma step of the finite differences, relative to sigma.
+  /// Standard errors: the step h of the profile's finite differences in sigma, relative to
+  /// sigma (kept inside the search interval).
   double hessian_relative_step = 1e-3;
 
   /// Field evaluation of BoundaryFieldEvaluator (fast by default) and its cutoff.
@@ -67,10 +69,10 @@ struct PooledFit {
   double se_log_beta = 0.0;
   /// Covariance of (sigma, alpha, log beta); NaN when n/a.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  std::string status;         ///< NLopt result of the local polish, e.g. "XTOL_REACHED"
-  std::string global_status;  ///< NLopt result of the global stage, e.g. "MAXEVAL_REACHED"
-  std::string se_note;        ///< why the standard errors are n/a; empty when they are not
-  std::string note;           ///< anything notable, in words (includes se_note)
+  std::string status;             ///< NLopt result of the local polish, e.g. "XTOL_REACHED"
+  std::string global_status;      ///< NLopt result of the global stage, e.g. "MAXEVAL_REACHED"
+  std::string se_note;            ///< why the standard errors are n/a; empty when they are not
+  std::string note;               ///< anything notable, in words (includes se_note)
   int profile_evaluations = 0;    ///< sigmas at which the weights were fitted
   long long nll_evaluations = 0;  ///< NLL evaluations, with or without derivatives
   long long field_terms = 0;      ///< Gaussian terms of the field evaluations
@@ -89,12 +91,15 @@ struct PooledFit {
 /// global algorithm, then polished locally from the best sigma found so far. The optimum is
 /// the best point evaluated.
 ///
-/// Standard errors: the observed information is the Hessian of the NLL in (sigma, w_r, w_g) at
-/// the optimum, analytic in (w_r, w_g) and by central finite differences in sigma (of the NLL
-/// and of its analytic w-gradient, at fixed w); its inverse is carried to (sigma, alpha,
-/// log beta) by the delta method (alpha = w_r / (w_r + w_g), log beta = log(w_r + w_g)).
-/// They are NaN, with se_note saying why, when the optimum is on a bound of sigma, alpha or
-/// beta, or the information is not positive definite.
+/// Standard errors: from the observed information (the Hessian of the NLL) in (sigma, w_r, w_g)
+/// at the optimum, inverted blockwise in terms of smooth quantities: the analytic Hessian in w
+/// at sigma*, and the curvature of the profile min_w NLL(sigma, w) and the slope of its path
+/// w_hat(sigma), both by central differences of weight refits at sigma* +- h (h =
+/// hessian_relative_step * sigma). The covariance of (sigma, w_r, w_g) is carried to
+/// (sigma, alpha, log beta) by the delta method (alpha = w_r / (w_r + w_g), log beta =
+/// log(w_r + w_g)); se_alpha is on alpha itself. They are NaN, with se_note saying why, when
+/// the optimum is on a bound of sigma (within 2 sigma_tolerance), alpha or beta, or the
+/// information is not positive definite.
 ///
 /// An empty `steps` is not an error: the result has NaN estimates, status "no-steps" and a
 /// note, because subsets such as "secondary" are legitimately empty in Experiment 1.
