@@ -17,9 +17,9 @@ constexpr int kStateStride = 97;
 /// One iteration evaluates the fields of one state of the simulated run, striding through
 /// the whole run so the figure is the average over its states. Counters: `terms` is the Gaussian
 /// terms evaluated per step; `per_term` is the time per term.
-void evaluate_fields(benchmark::State& state, FieldEvaluation mode) {
+void evaluate_fields(benchmark::State& state, FieldEvaluation mode, double cutoff_exponent) {
   const Trajectory& run = benchmarks::simulated_run();
-  const BoundaryFieldEvaluator evaluator(GridPrior::study_grid().sigmas(), mode);
+  const BoundaryFieldEvaluator evaluator(GridPrior::study_grid().sigmas(), mode, cutoff_exponent);
   BoundaryFields fields;
   long long terms = 0;
   int index = 0;
@@ -39,8 +39,19 @@ void evaluate_fields(benchmark::State& state, FieldEvaluation mode) {
   state.counters["run_steps"] = static_cast<double>(run.size());
 }
 
-BENCHMARK_CAPTURE(evaluate_fields, fast, FieldEvaluation::kFast)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(evaluate_fields, reference, FieldEvaluation::kReference)
+BENCHMARK_CAPTURE(evaluate_fields, fast, FieldEvaluation::kFast, kDefaultCutoffExponent)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(evaluate_fields, reference, FieldEvaluation::kReference, kDefaultCutoffExponent)
+    ->Unit(benchmark::kMicrosecond);
+
+// The fast path at tighter cutoffs (exponent 20, 25, 30 instead of 60 ln 2 = 41.6): cost is
+// proportional to the kept terms; docs/performance.md, "Cutoff", has what they do to the RL
+// choices.
+BENCHMARK_CAPTURE(evaluate_fields, fast_cutoff_20, FieldEvaluation::kFast, 20.0)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(evaluate_fields, fast_cutoff_25, FieldEvaluation::kFast, 25.0)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(evaluate_fields, fast_cutoff_30, FieldEvaluation::kFast, 30.0)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

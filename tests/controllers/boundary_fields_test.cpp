@@ -1,19 +1,27 @@
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/controllers/apf_controller.h>
 #include <abcirl/controllers/boundary_fields.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/controllers/rl_controller.h>
 #include <abcirl/core/csv.h>
+#include <abcirl/world/simulation.h>
 #include <abcirl/world/trajectory.h>
-#include <gtest/gtest.h>
-
-#include <map>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {
 
 const std::vector<double> kGridSigmas = {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65,
                                          0.75, 0.85, 0.95, 1.05, 1.15, 1.25, 1.35};
+const std::vector<double> kGridAlphas = {0.05, 0.15, 0.25, 0.35, 0.45,
+                                         0.55, 0.65, 0.75, 0.85, 0.95};
 
 TEST(BoundaryFields, ReferenceMatchesThePointwiseField) {
   const Points obstacles = generate_obstacle_set(2).positions;
@@ -87,6 +95,116 @@ TEST(BoundaryFields, RlHeadingsReproduceTheAbcFixture) {
           << "t " << t << " cell " << cell;
     }
   }
+}
+
+// The fast path's vectorised exp (boundary_fields.cpp) must stay within a few ulp of std::exp
+// wherever the grid uses it: one obstacle swept from the robot's position out to the cutoff
+// and beyond, for every grid sigma, against the reference's term-by-term std::exp.
+TEST(BoundaryFields, FastTermsMatchStdExpToAFewUlp) {
+  BoundaryFieldEvaluator fast(kGridSigmas, FieldEvaluation::kFast);
+  BoundaryFieldEvaluator reference(kGridSigmas, FieldEvaluation::kReference);
+  BoundaryFields a;
+  BoundaryFields b;
+  const Vec2 position(3.0, -4.0);
+  for (double offset = 0.0; offset < 13.0; offset += 0.0173) {
+    Points obstacle(2, 1);
+    obstacle.col(0) = position + Vec2(offset, 0.3 * offset);
+    fast.evaluate(position, obstacle, Vec2(0, 0), a);
+    reference.evaluate(position, obstacle, Vec2(0, 0), b);
+    for (Eigen::Index s = 0; s < a.repulsive.cols(); ++s) {
+      const double peak = 1.0 / std::sqrt(2 * M_PI * kGridSigmas[s] * kGridSigmas[s]);
+      for (Eigen::Index h = 0; h < a.repulsive.rows(); ++h) {
+        // Skipped terms are below 2^-60 of the peak; kept ones within 4 ulp plus the rounding
+        // of the exponent itself (|exponent| ulp of the term, at most 1e-16 of the peak).
+        const double expected = b.repulsive(h, s);
+        const double tolerance = 4 * std::numeric_limits<double>::epsilon() * expected +
+                                 1e-16 * peak + std::ldexp(peak, -60);
+        ASSERT_NEAR(a.repulsive(h, s), expected, tolerance)
+            << "offset " << offset << " sigma " << kGridSigmas[s] << " heading " << h + 1;
+      }
+    }
+  }
+}
+
+// Sigmas far below the grid's, and an infinite cutoff, take the std::exp2 fallback of the fast
+// path (their far-side exponents leave the vectorised exp's domain); the result is the same.
+TEST(BoundaryFields, FastFallsBackForTinySigmasAndNoCutoff) {
+  const std::vector<double> sigmas = {0.001, 0.55};
+  const Points obstacles = generate_obstacle_set(3).positions;
+  // Heading 180's boundary state lies 0.001 from obstacle 7, so even sigma = 0.001 has a
+  // sizeable term (and far-side terms that underflow).
+  const Vec2 position = obstacles.col(7) + Vec2(kStepLength, 0.001);
+  BoundaryFields reference_fields;
+  BoundaryFieldEvaluator(sigmas, FieldEvaluation::kReference)
+      .evaluate(position, obstacles, Vec2(0, 0), reference_fields);
+  for (const double cutoff : {kDefaultCutoffExponent, std::numeric_limits<double>::infinity()}) {
+    BoundaryFields fields;
+    const long long terms = BoundaryFieldEvaluator(sigmas, FieldEvaluation::kFast, cutoff)
+                                .evaluate(position, obstacles, Vec2(0, 0), fields);
+    if (std::isinf(cutoff)) {
+      EXPECT_EQ(terms, 2LL * 360 * 120);
+    }
+    for (Eigen::Index s = 0; s < 2; ++s) {
+      const double peak = 1.0 / std::sqrt(2 * M_PI * sigmas[s] * sigmas[s]);
+      const double scale = reference_fields.repulsive.col(s).cwiseAbs().maxCoeff();
+      ASSERT_GT(scale, 1e-3 * peak);
+      EXPECT_LE((fields.repulsive.col(s) - reference_fields.repulsive.col(s)).cwiseAbs().maxCoeff(),
+                1e-14 * scale + 1e-16 * peak)
+          << "cutoff " << cutoff << " sigma " << sigmas[s];
+    }
+  }
+  EXPECT_THROW(BoundaryFieldEvaluator(sigmas, FieldEvaluation::kFast, 0.0), std::invalid_argument);
+}
+
+// What ABC consumes is the RL heading of each grid cell (SPEC.md 4), so the fast path must pick
+// the reference's heading on (practically) every (step, cell) pair of realistic runs: three
+// whole 2000-step runs of different AIs and obstacle sets. The reference costs about 10 ms a
+// step (Release), so every 20th step of each run is compared (300 steps, 42,000 pairs), spread
+// over the whole run. The two paths differ by a few ulp plus terms below 2^-60 of a peak, so
+// a disagreement needs a near-exact tie between two headings.
+TEST(BoundaryFields, FastAndReferenceAgreeOnRlHeadingsOverWholeRuns) {
+  struct Run {
+    FieldParameters ai;
+    std::uint64_t obstacle_set;
+  };
+  const Run runs[] = {{{0.55, 0.72}, 1}, {{1.40, 0.75}, 2}, {{0.62, 0.98}, 3}};
+  constexpr int kStride = 20;
+  const BoundaryFieldEvaluator fast(kGridSigmas, FieldEvaluation::kFast);
+  const BoundaryFieldEvaluator reference(kGridSigmas, FieldEvaluation::kReference);
+  BoundaryFields fast_fields;
+  BoundaryFields reference_fields;
+  long long pairs = 0;
+  long long disagreements = 0;
+  std::ostringstream listing;  // every disagreement, shown if there are too many
+  for (const Run& run : runs) {
+    ApfController controller(run.ai);
+    const Trajectory trajectory =
+        simulate(WorldOptions{}, generate_obstacle_set(run.obstacle_set), controller);
+    ASSERT_EQ(trajectory.size(), 2000) << "obstacle set " << run.obstacle_set;
+    for (int k = 0; k < trajectory.size(); k += kStride) {
+      const Transition& step = trajectory.transitions[static_cast<std::size_t>(k)];
+      const Points& obstacles = trajectory.obstacles[static_cast<std::size_t>(k)];
+      fast.evaluate(step.position, obstacles, step.goal, fast_fields);
+      reference.evaluate(step.position, obstacles, step.goal, reference_fields);
+      for (Eigen::Index s = 0; s < fast_fields.repulsive.cols(); ++s) {
+        for (const double alpha : kGridAlphas) {
+          const int expected =
+              rl_heading(reference_fields.repulsive.col(s), reference_fields.attractive, alpha);
+          const int actual =
+              rl_heading(fast_fields.repulsive.col(s), fast_fields.attractive, alpha);
+          if (actual != expected) {
+            ++disagreements;
+            listing << "\n  obstacle set " << run.obstacle_set << " step " << k << " sigma "
+                    << kGridSigmas[s] << " alpha " << alpha << ": fast " << actual << ", reference "
+                    << expected;
+          }
+          ++pairs;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(pairs, 3LL * (2000 / kStride) * 140);
+  EXPECT_LE(disagreements * 10000, pairs) << disagreements << " of " << pairs << listing.str();
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace abcirl {
 namespace {
 
 /// a * b + c, fused (one rounding) when the target has FMA, else two roundings. Only
-/// fast_exp uses it, so the build flags change fast_exp's last bit and nothing else here.
+/// fast_exp2 uses it, so the build flags change fast_exp2's last bit and nothing else here.
 inline double multiply_add(double a, double b, double c) {
 #ifdef __FMA__
   return std::fma(a, b, c);
@@ -23,40 +23,36 @@ inline double multiply_add(double a, double b, double c) {
 #endif
 }
 
-/// Lowest argument of fast_exp: exp(-708) = 3.3e-308 is still a normal double, so the
-/// exponent arithmetic below cannot underflow (n >= -1021).
-constexpr double kFastExpFloor = -708.0;
+/// Lowest argument of fast_exp2: 2^-1020 is still a normal double, so the exponent
+/// arithmetic below cannot underflow.
+constexpr double kFastExp2Floor = -1020.0;
 
-/// exp(x) for x in [kFastExpFloor, 0], branch-free so that the loops calling it vectorise
-/// (4 lanes with AVX2, 8 with AVX-512; docs/performance.md). Within 2 ulp of std::exp on
-/// that interval (1 ulp with FMA). exp(0) = 1 exactly.
+/// 2^y for y in [kFastExp2Floor, 0], branch-free so that the loops calling it vectorise
+/// (4 lanes with AVX2; docs/performance.md). The fields need e^x = 2^(x log2 e); folding
+/// log2 e into the caller's scale saves the Cody-Waite reduction (three FMAs a term).
 ///
-/// x = n ln 2 + r with n = round(x / ln 2), |r| <= ln 2 / 2: adding 1.5 * 2^52 rounds x / ln 2
-/// to an integer held in the low mantissa bits (the usual shifter trick); ln 2 is split in
-/// fdlibm's high and low parts (n * high is exact), so r carries no cancellation error. e^r is
-/// the degree-11 Chebyshev fit on [-ln 2 / 2, ln 2 / 2] (mpmath chebyfit; error 3e-18, below
-/// the double rounding of its coefficients), and 2^n enters by adding n to the exponent bits.
-inline double fast_exp(double x) {
+/// y = n + f with n = round(y), |f| <= 1/2: adding 1.5 * 2^52 rounds y to an integer held in
+/// the low mantissa bits (the usual shifter trick), and f = y - n is exact. 2^f is the
+/// degree-11 Chebyshev fit on [-1/2, 1/2] (mpmath chebyfit; relative error 2e-17 with its
+/// coefficients rounded to double), and 2^n enters by adding n to the exponent bits.
+/// Relative error within 1 ulp of the exact 2^y; 2^0 = 1 exactly.
+inline double fast_exp2(double y) {
   constexpr double kShifter = 0x1.8p52;
-  constexpr double kLog2E = 0x1.71547652b82fep0;
-  constexpr double kLn2High = 0x1.62e42feep-1;
-  constexpr double kLn2Low = 0x1.a39ef35793c76p-33;
-  const double shifted = multiply_add(x, kLog2E, kShifter);
+  const double shifted = y + kShifter;
   const double n = shifted - kShifter;
-  double r = multiply_add(n, -kLn2High, x);
-  r = multiply_add(n, -kLn2Low, r);
-  double p = 0x1.af631d0059becp-26;
-  p = multiply_add(p, r, 0x1.28b4057f44145p-22);
-  p = multiply_add(p, r, 0x1.71ddf5749d126p-19);
-  p = multiply_add(p, r, 0x1.a01991ac8730ap-16);
-  p = multiply_add(p, r, 0x1.a01a01b14378fp-13);
-  p = multiply_add(p, r, 0x1.6c16c187fbe02p-10);
-  p = multiply_add(p, r, 0x1.111111110f225p-7);
-  p = multiply_add(p, r, 0x1.555555554f0cfp-5);
-  p = multiply_add(p, r, 0x1.555555555555ap-3);
-  p = multiply_add(p, r, 0x1.0000000000011p-1);
-  p = multiply_add(p, r, 1.0);
-  p = multiply_add(p, r, 1.0);
+  const double f = y - n;
+  double p = 0x1.e9ec1fcb69a7fp-32;
+  p = multiply_add(p, f, 0x1.e6228acd1c6e5p-28);
+  p = multiply_add(p, f, 0x1.b524ebd13a55fp-24);
+  p = multiply_add(p, f, 0x1.62bfc2c86d700p-20);
+  p = multiply_add(p, f, 0x1.ffcbfc6da6ed1p-17);
+  p = multiply_add(p, f, 0x1.430913112c61bp-13);
+  p = multiply_add(p, f, 0x1.5d87fe78a3f9cp-10);
+  p = multiply_add(p, f, 0x1.3b2ab6fb9f1a5p-7);
+  p = multiply_add(p, f, 0x1.c6b08d704a0c6p-5);
+  p = multiply_add(p, f, 0x1.ebfbdff82c5aep-3);
+  p = multiply_add(p, f, 0x1.62e42fefa39efp-1);
+  p = multiply_add(p, f, 1.0);
   // The low 52 bits of `shifted` are n (two's complement); shifted into the exponent field
   // they add n to p's binary exponent. Unsigned, so a negative n wraps as intended.
   const std::uint64_t exponent = std::bit_cast<std::uint64_t>(shifted) << 52;
@@ -65,17 +61,17 @@ inline double fast_exp(double x) {
 
 using HeadingArray = std::array<double, kHeadingCount>;
 
-/// column[h] += exp(scale * squared_distance[h]) for the 360 headings: the inner loop of the
-/// fast path, one vectorised exp per term. Needs every argument in fast_exp's domain.
+/// column[h] += 2^(scale * squared_distance[h]) for the 360 headings: the inner loop of the
+/// fast path, one vectorised exp per term. Needs every argument in fast_exp2's domain.
 inline void add_gaussian_terms(const double* __restrict squared_distance, double scale,
                                double* __restrict column) {
-  for (int h = 0; h < kHeadingCount; ++h) column[h] += fast_exp(squared_distance[h] * scale);
+  for (int h = 0; h < kHeadingCount; ++h) column[h] += fast_exp2(squared_distance[h] * scale);
 }
 
-/// The same with std::exp, for sigmas whose far-side terms leave fast_exp's domain.
+/// The same with std::exp2, for sigmas whose far-side terms leave fast_exp2's domain.
 inline void add_gaussian_terms_libm(const double* __restrict squared_distance, double scale,
                                     double* __restrict column) {
-  for (int h = 0; h < kHeadingCount; ++h) column[h] += std::exp(squared_distance[h] * scale);
+  for (int h = 0; h < kHeadingCount; ++h) column[h] += std::exp2(squared_distance[h] * scale);
 }
 
 }  // namespace
@@ -108,12 +104,14 @@ BoundaryFieldEvaluator::BoundaryFieldEvaluator(std::vector<double> sigmas, Field
     const double variance = sigma * sigma;
     SigmaTerms terms{};
     terms.reach_squared = 2.0 * variance * cutoff_exponent_;
-    terms.exponent_scale = -1.0 / (2.0 * variance);
-    terms.normaliser = std::sqrt(2.0 * std::numbers::pi * variance);  // as gaussian_density
+    terms.exponent_scale = -std::numbers::log2e / (2.0 * variance);
+    // 1 / sqrt(2 pi sigma^2), applied once to each column's sum (the reference divides each
+    // term; a multiply per column costs a fifth of a division, and differs in the last bit).
+    terms.inverse_normaliser = 1.0 / std::sqrt(2.0 * std::numbers::pi * variance);
     // A kept obstacle's nearest boundary state lies within sqrt(reach_squared); the farthest
     // lies at most one diameter (2 * 0.13) beyond it.
     const double farthest = std::sqrt(terms.reach_squared) + 2.0 * kStepLength;
-    terms.fast_exp_domain = farthest * farthest * terms.exponent_scale >= kFastExpFloor;
+    terms.fast_exp_domain = farthest * farthest * terms.exponent_scale >= kFastExp2Floor;
     sigma_terms_.push_back(terms);
     largest_reach_squared_ = std::max(largest_reach_squared_, terms.reach_squared);
   }
@@ -149,6 +147,7 @@ long long BoundaryFieldEvaluator::evaluate_reference(const Vec2& position, const
 
 long long BoundaryFieldEvaluator::evaluate_fast(const Vec2& position, const Points& obstacles,
                                                 BoundaryFields& fields) const {
+  if (sigma_terms_.empty()) return 0;
   // The boundary states, with the same roundings as the reference's x + 0.13 u(h), so that the
   // squared distances below are bit for bit the reference's.
   const auto& headings = heading_table();
@@ -188,7 +187,7 @@ long long BoundaryFieldEvaluator::evaluate_fast(const Vec2& position, const Poin
     }
   }
   for (std::size_t s = 0; s < sigma_terms_.size(); ++s) {
-    fields.repulsive.col(static_cast<Eigen::Index>(s)) /= sigma_terms_[s].normaliser;
+    fields.repulsive.col(static_cast<Eigen::Index>(s)) *= sigma_terms_[s].inverse_normaliser;
   }
   return terms;
 }

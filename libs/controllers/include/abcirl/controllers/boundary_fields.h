@@ -37,15 +37,16 @@ inline constexpr double kDefaultCutoffExponent = 41.58883083359672;  // 60 ln 2
 ///
 /// kFast (docs/performance.md): per obstacle, the squared distances to the 360 boundary states
 /// are formed once, exactly as the reference forms them, and shared by every sigma that keeps
-/// the obstacle; each kept term costs one vectorised exp (fast_exp in boundary_fields.cpp,
-/// within 2 ulp of std::exp), summed in obstacle order like the reference. So the fields
-/// differ from the reference by a few ulp plus the skipped terms, and RL choices agree except
-/// at ties within that margin (tests/controllers/boundary_fields_test.cpp counts them).
+/// the obstacle; each kept term costs one vectorised exp (fast_exp2 in boundary_fields.cpp,
+/// within a few ulp plus about 1e-16 of the obstacle's peak density), summed in obstacle order
+/// like the reference. So the fields differ from the reference by that plus the skipped terms,
+/// and RL choices agree except at ties within that margin (none in 1.68 million step x cell
+/// pairs; tests/controllers/boundary_fields_test.cpp checks 42,000 of them).
 class BoundaryFieldEvaluator {
  public:
-  /// `sigmas` must be positive and finite (std::invalid_argument otherwise); the list may be
-  /// empty (then only the attractive field is filled). `cutoff_exponent` (> 0; infinity keeps
-  /// every term) applies to kFast only.
+  /// `sigmas` must be positive and finite and `cutoff_exponent` positive (std::invalid_argument
+  /// otherwise); the list may be empty (then only the attractive field is filled). The cutoff
+  /// applies to kFast only; infinity keeps every term.
   explicit BoundaryFieldEvaluator(std::vector<double> sigmas,
                                   FieldEvaluation mode = FieldEvaluation::kFast,
                                   double cutoff_exponent = kDefaultCutoffExponent);
@@ -61,12 +62,13 @@ class BoundaryFieldEvaluator {
  private:
   /// What kFast needs of one sigma, computed once in the constructor.
   struct SigmaTerms {
-    double reach_squared;   ///< keep an obstacle when its nearest boundary state is this close
-    double exponent_scale;  ///< -1 / (2 sigma^2)
-    double normaliser;      ///< sqrt(2 pi sigma^2), the divisor of gaussian_density
-    /// True when every kept term's exponent stays above fast_exp's domain floor (-708), so the
-    /// branch-free vectorised exp applies; false only for sigmas far below the study's (or a
-    /// huge cutoff), which then take std::exp.
+    double reach_squared;       ///< keep an obstacle whose nearest boundary state is within
+                                ///< this squared distance: 2 sigma^2 cutoff_exponent
+    double exponent_scale;      ///< -log2(e) / (2 sigma^2): the term is 2^(scale d^2)
+    double inverse_normaliser;  ///< 1 / sqrt(2 pi sigma^2)
+    /// True when every kept term's exponent stays above fast_exp2's domain floor (2^-1020),
+    /// so the branch-free vectorised exp applies; false only for sigmas far below the study's
+    /// (or a huge cutoff), which then take std::exp2.
     bool fast_exp_domain;
   };
 
