@@ -7,57 +7,12 @@
 #include <stdexcept>
 
 #include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/controllers/fast_exp.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/error.h>
 
 namespace abcirl {
 namespace {
-
-/// a * b + c, fused (one rounding) when the target has FMA, else two roundings. Only
-/// fast_exp2 uses it, so the build flags change fast_exp2's last bit and nothing else here.
-inline double multiply_add(double a, double b, double c) {
-#ifdef __FMA__
-  return std::fma(a, b, c);
-#else
-  return a * b + c;
-#endif
-}
-
-/// Lowest argument of fast_exp2: 2^-1020 is still a normal double, so the exponent
-/// arithmetic below cannot underflow.
-constexpr double kFastExp2Floor = -1020.0;
-
-/// 2^y for y in [kFastExp2Floor, 0], branch-free so that the loops calling it vectorise
-/// (4 lanes with AVX2; docs/performance.md). The fields need e^x = 2^(x log2 e); folding
-/// log2 e into the caller's scale saves the Cody-Waite reduction (three FMAs a term).
-///
-/// y = n + f with n = round(y), |f| <= 1/2: adding 1.5 * 2^52 rounds y to an integer held in
-/// the low mantissa bits (the usual shifter trick), and f = y - n is exact. 2^f is the
-/// degree-11 Chebyshev fit on [-1/2, 1/2] (mpmath chebyfit; relative error 2e-17 with its
-/// coefficients rounded to double), and 2^n enters by adding n to the exponent bits.
-/// Relative error within 1 ulp of the exact 2^y; 2^0 = 1 exactly.
-inline double fast_exp2(double y) {
-  constexpr double kShifter = 0x1.8p52;
-  const double shifted = y + kShifter;
-  const double n = shifted - kShifter;
-  const double f = y - n;
-  double p = 0x1.e9ec1fcb69a7fp-32;
-  p = multiply_add(p, f, 0x1.e6228acd1c6e5p-28);
-  p = multiply_add(p, f, 0x1.b524ebd13a55fp-24);
-  p = multiply_add(p, f, 0x1.62bfc2c86d700p-20);
-  p = multiply_add(p, f, 0x1.ffcbfc6da6ed1p-17);
-  p = multiply_add(p, f, 0x1.430913112c61bp-13);
-  p = multiply_add(p, f, 0x1.5d87fe78a3f9cp-10);
-  p = multiply_add(p, f, 0x1.3b2ab6fb9f1a5p-7);
-  p = multiply_add(p, f, 0x1.c6b08d704a0c6p-5);
-  p = multiply_add(p, f, 0x1.ebfbdff82c5aep-3);
-  p = multiply_add(p, f, 0x1.62e42fefa39efp-1);
-  p = multiply_add(p, f, 1.0);
-  // The low 52 bits of `shifted` are n (two's complement); shifted into the exponent field
-  // they add n to p's binary exponent. Unsigned, so a negative n wraps as intended.
-  const std::uint64_t exponent = std::bit_cast<std::uint64_t>(shifted) << 52;
-  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(p) + exponent);
-}
 
 using HeadingArray = std::array<double, kHeadingCount>;
 
@@ -65,7 +20,8 @@ using HeadingArray = std::array<double, kHeadingCount>;
 /// fast path, one vectorised exp per term. Needs every argument in fast_exp2's domain.
 inline void add_gaussian_terms(const double* __restrict squared_distance, double scale,
                                double* __restrict column) {
-  for (int h = 0; h < kHeadingCount; ++h) column[h] += fast_exp2(squared_distance[h] * scale);
+  for (int h = 0; h < kHeadingCount; ++h)
+    column[h] += fast_math::fast_exp2(squared_distance[h] * scale);
 }
 
 /// The same with std::exp2, for sigmas whose far-side terms leave fast_exp2's domain.
@@ -111,7 +67,7 @@ BoundaryFieldEvaluator::BoundaryFieldEvaluator(std::vector<double> sigmas, Field
     // A kept obstacle's nearest boundary state lies within sqrt(reach_squared); the farthest
     // lies at most one diameter (2 * 0.13) beyond it.
     const double farthest = std::sqrt(terms.reach_squared) + 2.0 * kStepLength;
-    terms.fast_exp_domain = farthest * farthest * terms.exponent_scale >= kFastExp2Floor;
+    terms.fast_exp_domain = farthest * farthest * terms.exponent_scale >= fast_math::kFastExp2Floor;
     sigma_terms_.push_back(terms);
     largest_reach_squared_ = std::max(largest_reach_squared_, terms.reach_squared);
   }

@@ -1,19 +1,25 @@
 #include <abcirl/controllers/rl_controller.h>
 
+#include <algorithm>
+#include <array>
+
 namespace abcirl {
 
 int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                const Eigen::VectorXd& attractive, double alpha) {
-  int best = 0;
-  double best_value = alpha * repulsive(0) + (1.0 - alpha) * attractive(0);
-  for (int k = 1; k < kHeadingCount; ++k) {
-    const double v = alpha * repulsive(k) + (1.0 - alpha) * attractive(k);
-    if (v < best_value) {  // strict: ties keep the smallest heading
-      best_value = v;
-      best = k;
-    }
+  // Two passes: the minimum as a vectorised reduction, then the first heading that attains
+  // it (ties go to the smallest h). A single running argmin serialises on its comparison and
+  // was the larger part of an ABC step (docs/performance.md).
+  std::array<double, kHeadingCount> values;
+  const double beta = 1.0 - alpha;
+  double lowest = alpha * repulsive(0) + beta * attractive(0);
+  for (int k = 0; k < kHeadingCount; ++k) {
+    values[k] = alpha * repulsive(k) + beta * attractive(k);
+    lowest = std::min(lowest, values[k]);
   }
-  return best + 1;
+  int k = 0;
+  while (values[k] != lowest) ++k;
+  return k + 1;
 }
 
 RlController::RlController(FieldParameters parameters, FieldEvaluation mode)

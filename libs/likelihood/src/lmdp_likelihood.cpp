@@ -7,7 +7,7 @@
 
 #include <Eigen/LU>
 
-#include "fast_exp.h"
+#include <abcirl/controllers/fast_exp.h>
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 
@@ -58,10 +58,10 @@ inline double negative_values(const double* __restrict repulsive,
 inline double exponentiate(double* __restrict exponent, double top) {
 #pragma omp simd
   for (int b = 0; b < kHeadingCount; ++b) {
-    exponent[b] = std::max(exponent[b] - top, likelihood_detail::kFastExpFloor);
+    exponent[b] = std::max(exponent[b] - top, fast_math::kFastExpFloor);
   }
 #pragma omp simd
-  for (int b = 0; b < kHeadingCount; ++b) exponent[b] = likelihood_detail::fast_exp(exponent[b]);
+  for (int b = 0; b < kHeadingCount; ++b) exponent[b] = fast_math::fast_exp(exponent[b]);
   double total = 0.0;
 #pragma omp simd reduction(+ : total)
   for (int b = 0; b < kHeadingCount; ++b) total += exponent[b];
