@@ -17,6 +17,6 @@ function(abcirl_add_test name)
 endfunction()
 
 # One folder per library, mirroring libs/ (STYLE.md 7).
-foreach(folder world controllers abc likelihood analysis experiments reports)
+foreach(folder core world controllers abc likelihood analysis experiments reports)
   add_subdirectory(${folder})
 endforeach()

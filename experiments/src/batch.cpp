@@ -9,9 +9,11 @@
 #include <abcirl/experiments/batch.h>
 #include <abcirl/experiments/pooled_mle.h>
 #include <abcirl/world/trajectory_io.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -100,6 +102,26 @@ class StagingFolder {
   fs::path staging_;
   bool committed_ = false;
 };
+
+// True for a temporary ("<name>.partial-<pid>", AtomicFile and StagingFolder) whose writer no
+// longer runs: killed outright (SIGKILL, power loss), it could not clean up. A live writer's
+// temporaries, such as another shard's computing into the same results folder, are left alone.
+bool is_stale_partial(const fs::path& path) {
+  if (!is_partial_file(path)) return false;
+  const std::string name = path.filename().string();
+  const std::string_view pid_text = std::string_view(name).substr(name.rfind('-') + 1);
+  pid_t pid = 0;
+  const auto [end, error] =
+      std::from_chars(pid_text.data(), pid_text.data() + pid_text.size(), pid);
+  if (error != std::errc() || end != pid_text.data() + pid_text.size() || pid <= 0) return true;
+  return ::kill(pid, 0) != 0 && errno == ESRCH;
+}
+
+void remove_stale_partials(const fs::path& folder) {
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (is_stale_partial(entry.path())) fs::remove_all(entry.path());
+  }
+}
 
 void write_text(const fs::path& path, const std::string& text) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
@@ -291,10 +313,10 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
   std::vector<std::string> run_ids;
   for (const RunTask& task : tasks) run_ids.push_back(task.id);
   fs::create_directories(out / "runs");
-  // Temporaries of a process that was killed outright (SIGKILL, power loss).
-  for (const auto& entry : fs::directory_iterator(out / "runs")) {
-    if (is_partial_file(entry.path())) fs::remove_all(entry.path());
-  }
+  // Temporaries of a process that was killed outright: run staging folders under runs/, and
+  // experiment-level tables and sidecar (AtomicFile) that assemble() had not renamed yet.
+  remove_stale_partials(out / "runs");
+  remove_stale_partials(out);
 
   BatchReport report;
   std::vector<std::size_t> owned;
@@ -367,17 +389,28 @@ void merge_results(const std::vector<fs::path>& sources, const fs::path& out) {
     std::sort(folders.begin(), folders.end());
     for (const fs::path& folder : folders) {
       if (!fs::exists(folder / kRunSidecar)) continue;  // incomplete: not a result
-      const Json run = Json::parse(read_file(folder / kRunSidecar));
-      if (!reference) {
-        reference = run;
-        runs = run.at("batch_runs").get<std::vector<std::string>>();
-      } else if (run.at("batch_fingerprint") != reference->at("batch_fingerprint")) {
-        throw InputError(folder.string() + ": batch fingerprint " +
-                         run.at("batch_fingerprint").get<std::string>() + ": expected " +
-                         reference->at("batch_fingerprint").get<std::string>() +
-                         " (a different configuration, code version or output option)");
+      // The folders come from the user: a damaged or foreign run.json is bad input (exit 3),
+      // not an internal error. Every key assemble() reads is checked here, before any output.
+      try {
+        const Json run = Json::parse(read_file(folder / kRunSidecar));
+        for (const char* key : {"kind", "experiment", "config", "methods", "output", "version",
+                                "source_fingerprint", "seed"}) {
+          (void)run.at(key);
+        }
+        if (!reference) {
+          reference = run;
+          runs = run.at("batch_runs").get<std::vector<std::string>>();
+        } else if (run.at("batch_fingerprint") != reference->at("batch_fingerprint")) {
+          throw InputError(folder.string() + ": batch fingerprint " +
+                           run.at("batch_fingerprint").get<std::string>() + ": expected " +
+                           reference->at("batch_fingerprint").get<std::string>() +
+                           " (a different configuration, code version or output option)");
+        }
+        found.emplace(run.at("run").get<std::string>(), folder);
+      } catch (const Json::exception& error) {
+        throw InputError((folder / kRunSidecar).string() + ": unreadable run sidecar (" +
+                         error.what() + "): expected the run.json that abcirl writes");
       }
-      found.emplace(run.at("run").get<std::string>(), folder);
     }
   }
   if (!reference) throw InputError("merge: no complete runs in the given folders");

@@ -14,6 +14,8 @@ namespace {
 
 using Json = nlohmann::json;
 
+constexpr int kMaxNesting = 64;  // JSON nesting levels accepted in a config
+
 // Reads one JSON object, checking every key against the allowed set and the type and range of
 // each value, so that errors name the key path and the value (issue 7).
 class ObjectReader {
@@ -119,10 +121,22 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   register_all_methods();
   Json root;
   try {
-    root = Json::parse(text);
+    // A config is three levels deep. Refusing deep nesting bounds the recursion of dump(), which
+    // error messages use to show a bad value: a 300000-deep array overflowed the stack (issue 7).
+    root = Json::parse(text, [&source](int depth, Json::parse_event_t, Json&) {
+      if (depth > kMaxNesting) {
+        throw InputError(source + ": invalid JSON: nested deeper than " +
+                         std::to_string(kMaxNesting) + " levels: expected a config (3 levels)");
+      }
+      return true;
+    });
   } catch (const Json::parse_error& error) {
     throw InputError(source + ":" + line_and_column(text, error.byte == 0 ? 0 : error.byte - 1) +
                      ": invalid JSON: " + error.what());
+  } catch (const Json::out_of_range& error) {
+    // nlohmann refuses a number beyond double range ("1e400") with out_of_range, not
+    // parse_error; it is bad input all the same (found by fuzzing).
+    throw InputError(source + ": invalid JSON: " + error.what());
   }
   ExperimentConfig config;
   ObjectReader top(root, "", source);

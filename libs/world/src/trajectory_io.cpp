@@ -36,7 +36,8 @@ std::vector<Points> read_per_step_obstacles(const CsvTable& table,
     const long long t = row.integer(0);
     const long long index = row.integer(1);
     const Vec2 position(row.number(2), row.number(3));
-    if (t != current_t) {
+    // t < 0 must not pass as "the same step": before the first row current_t is -1.
+    if (t != current_t || t < 0) {
       if (t != current_t + 1) {
         row.fail(0, "t = " + std::to_string(current_t + 1) +
                         " (rows grouped by t, every transition's t in order)");
@@ -159,7 +160,10 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
     }
     const double length = (step.next_position - step.position).norm();
     if (std::abs(length - kStepLength) > checks.step_length_tolerance) {
-      throw InputError(row.where(4) + ": step length " + format_double(length) +
+      // Finite coordinates can still give an infinite length (1e308 - -1e308), which
+      // format_double refuses: it must stay an InputError, not an internal error.
+      const std::string shown = std::isfinite(length) ? format_double(length) : "beyond 1e308";
+      throw InputError(row.where(4) + ": step length " + shown +
                        " from (x, y) to (next_x, next_y): expected 0.13 (one move, SPEC.md 1)");
     }
     const Vec2 expected = step.position + kStepLength * heading_vector(step.heading);

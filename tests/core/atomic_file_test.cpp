@@ -1,0 +1,130 @@
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
+
+namespace abcirl {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// Every entry under `folder`, by file name: what a reader listing the folder would see.
+std::vector<std::string> names_in(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    names.push_back(fs::relative(entry.path(), folder).string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void write_plain(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+TEST(AtomicFile, LeavesNothingWhenNotCommitted) {
+  testing::TemporaryFolder folder;
+  const fs::path path = folder.path() / "table.csv";
+  {
+    AtomicFile file(path);
+    file.stream() << "a,b\n1,2\n";
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_TRUE(names_in(folder.path()).empty());
+}
+
+TEST(AtomicFile, CommitWritesTheWholeTextAndNoTemporaryRemains) {
+  testing::TemporaryFolder folder;
+  const fs::path path = folder.path() / "deep" / "er" / "table.csv";  // parents are created
+  std::string text = "a,b\n";
+  for (int k = 0; k < 10000; ++k) text += std::to_string(k) + "," + std::to_string(k * k) + "\n";
+  AtomicFile file(path);
+  file.stream() << text;
+  EXPECT_FALSE(fs::exists(path));  // nothing under the final name before commit()
+  file.commit();
+  EXPECT_EQ(read_file(path), text);
+  EXPECT_THAT(names_in(folder.path()),
+              ::testing::ElementsAre("deep", "deep/er", "deep/er/table.csv"));
+}
+
+TEST(AtomicFile, ExistingFileIsIntactUntilCommitAndIntactWhenAWriteIsAbandoned) {
+  testing::TemporaryFolder folder;
+  const fs::path path = folder.path() / "run.json";
+  write_plain(path, "old\n");
+  try {
+    AtomicFile file(path);
+    file.stream() << "new, but never finished";
+    EXPECT_EQ(read_file(path), "old\n");    // readers still see the old text mid-write
+    throw std::runtime_error("abandoned");  // as an exception or an interrupt would
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(read_file(path), "old\n");
+  EXPECT_THAT(names_in(folder.path()), ::testing::ElementsAre("run.json"));
+}
+
+TEST(AtomicFile, CommitReplacesTheFileRatherThanRewritingItInPlace) {
+  testing::TemporaryFolder folder;
+  const fs::path path = folder.path() / "r2.csv";
+  write_plain(path, "old text\n");
+  // A reader that opened the old file before the commit keeps reading the old text to its end:
+  // the new file is a different file renamed over the name, never the old one truncated.
+  std::ifstream reader(path, std::ios::binary);
+  ASSERT_TRUE(reader);
+  write_file_atomically(path, "new text, longer than the old one\n");
+  const std::string seen((std::istreambuf_iterator<char>(reader)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_EQ(seen, "old text\n");
+  EXPECT_EQ(read_file(path), "new text, longer than the old one\n");
+  EXPECT_THAT(names_in(folder.path()), ::testing::ElementsAre("r2.csv"));
+}
+
+TEST(AtomicFile, AFailedCommitThrowsAndLeavesNoTemporary) {
+  testing::TemporaryFolder folder;
+  const fs::path path = folder.path() / "occupied";
+  fs::create_directories(path / "not-empty");  // a folder cannot be replaced by a file
+  {
+    AtomicFile file(path);
+    file.stream() << "text";
+    EXPECT_THROW(file.commit(), std::runtime_error);
+  }
+  EXPECT_THAT(names_in(folder.path()), ::testing::ElementsAre("occupied", "occupied/not-empty"));
+}
+
+TEST(AtomicFile, CommittingTwiceIsALogicError) {
+  testing::TemporaryFolder folder;
+  AtomicFile file(folder.path() / "once.txt");
+  file.commit();
+  EXPECT_THROW(file.commit(), std::logic_error);
+}
+
+TEST(AtomicFile, PartialNamesAreRecognised) {
+  EXPECT_TRUE(is_partial_file("results/x/r2.csv.partial-123"));
+  EXPECT_TRUE(is_partial_file("results/x/runs/ai1-set01.partial-77"));
+  EXPECT_FALSE(is_partial_file("results/x/r2.csv"));
+  EXPECT_FALSE(is_partial_file("results/x.partial-1/r2.csv"));  // only the name itself counts
+}
+
+TEST(ReadFile, AMissingFileIsAnInputErrorNamingIt) {
+  testing::TemporaryFolder folder;
+  const fs::path path = folder.path() / "missing.json";
+  try {
+    read_file(path);
+    FAIL() << "read a missing file";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr(path.string()));
+  }
+}
+
+}  // namespace
+}  // namespace abcirl

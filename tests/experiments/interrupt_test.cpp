@@ -1,0 +1,295 @@
+// End-to-end interrupt test of `abcirl run` (issue 7; README, "Exit codes"): the real executable,
+// stopped part-way by SIGINT or SIGTERM, exits with 130, keeps every finished run folder
+// complete, leaves no temporary behind, and a rerun computes only the missing runs, ending with
+// results byte-identical to an uninterrupted run (timings.csv apart: it is wall-clock).
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <signal.h>
+#include <spawn.h>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/csv.h>
+#include <abcirl/experiments/batch.h>
+
+extern char** environ;
+
+namespace abcirl {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+
+// Twelve runs of a few tenths of a second each (Release): long enough to interrupt part-way,
+// short enough for the sanitizer suite. One method keeps it cheap; the runner's logic does not
+// depend on which methods run.
+const char* const kConfig = R"({"name": "interrupt", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+  "obstacle_sets": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], "max_transitions": 2000,
+  "pooled_mle": false, "methods": ["grid/exponential"]})";
+constexpr int kRuns = 12;
+constexpr auto kDeadline = std::chrono::seconds(240);  // the ctest timeout is 300 s
+constexpr int kKilledBySignal = 1000;  // "exit code" of a process that a signal killed
+
+// The real `abcirl` executable as a child process, stdout and stderr captured in `log`.
+class AbcirlProcess {
+ public:
+  AbcirlProcess(const std::vector<std::string>& arguments, fs::path log) : log_(std::move(log)) {
+    std::vector<std::string> words = {ABCIRL_EXECUTABLE};
+    words.insert(words.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (std::string& word : words) argv.push_back(word.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+    // Whatever the test runner blocks or ignores, the child must receive the signals we send.
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    sigset_t none;
+    sigemptyset(&none);
+    sigset_t interrupts;
+    sigemptyset(&interrupts);
+    sigaddset(&interrupts, SIGINT);
+    sigaddset(&interrupts, SIGTERM);
+    posix_spawnattr_setsigmask(&attributes, &none);
+    posix_spawnattr_setsigdefault(&attributes, &interrupts);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    const int error = posix_spawn(&pid_, argv[0], &actions, &attributes, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attributes);
+    if (error != 0) {
+      pid_ = -1;
+      ADD_FAILURE() << "cannot start " << ABCIRL_EXECUTABLE << ": error " << error;
+    }
+  }
+  AbcirlProcess(const AbcirlProcess&) = delete;
+  AbcirlProcess& operator=(const AbcirlProcess&) = delete;
+  ~AbcirlProcess() {
+    if (pid_ > 0 && !exit_code_) {
+      ::kill(pid_, SIGKILL);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+    }
+  }
+
+  /// True while the process runs; records its exit once it has ended.
+  bool running() {
+    if (pid_ <= 0 || exit_code_) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) != pid_) return true;
+    // Not the shell's 128 + n: a process that did not handle SIGINT would then "exit" with 130.
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : kKilledBySignal + WTERMSIG(status);
+    return false;
+  }
+
+  void send(int signal) const { ::kill(pid_, signal); }
+
+  /// The exit code (kKilledBySignal + n when killed by signal n), or -1 when it is still running at
+  /// `deadline` (it is then killed by the destructor).
+  int wait(Clock::time_point deadline) {
+    while (running()) {
+      if (Clock::now() > deadline) return -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return exit_code_.value_or(-1);
+  }
+
+  std::string log() const { return fs::exists(log_) ? read_file(log_) : ""; }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+};
+
+// Run folders that are complete by the runner's own definition: run.json exists.
+int finished_runs(const fs::path& experiment) {
+  int count = 0;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(experiment / "runs", error)) {
+    if (!is_partial_file(entry.path()) && fs::exists(entry.path() / "run.json")) ++count;
+  }
+  return count;
+}
+
+// Every regular file under `root` but the wall-clock timings, by relative path.
+std::map<std::string, std::string> results_of(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file() || entry.path().filename() == "timings.csv") continue;
+    files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
+  }
+  return files;
+}
+
+std::vector<std::string> partial_files_under(const fs::path& root) {
+  std::vector<std::string> partials;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (is_partial_file(entry.path())) partials.push_back(entry.path().string());
+  }
+  return partials;
+}
+
+// Exactly equal file sets and bytes; names the first differences.
+::testing::AssertionResult same_results(const fs::path& actual, const fs::path& expected) {
+  const auto left = results_of(actual);
+  const auto right = results_of(expected);
+  if (right.empty()) return ::testing::AssertionFailure() << expected << " holds no results";
+  for (const auto& [path, text] : right) {
+    if (!left.count(path)) return ::testing::AssertionFailure() << path << " missing";
+    if (left.at(path) != text) return ::testing::AssertionFailure() << path << " differs";
+  }
+  for (const auto& [path, text] : left) {
+    if (!right.count(path)) return ::testing::AssertionFailure() << path << " is extra";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+class Interrupt : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_ = folder_.path() / "interrupt.json";
+    write_file_atomically(config_, kConfig);
+    // The reference: the same command, never interrupted.
+    AbcirlProcess clean(arguments(folder_.path() / "clean"), folder_.path() / "clean.log");
+    ASSERT_EQ(clean.wait(Clock::now() + kDeadline), 0) << clean.log();
+    ASSERT_EQ(finished_runs(clean_results()), kRuns);
+  }
+
+  std::vector<std::string> arguments(const fs::path& out) const {
+    return {"run", config_.string(), "--out", out.string(), "--threads", "1"};
+  }
+  fs::path clean_results() const { return folder_.path() / "clean" / "interrupt"; }
+
+  // Starts a run, sends `signal` once a run has finished, and checks what the signal left.
+  void interrupt_and_resume(int signal) {
+    const fs::path out = folder_.path() / "interrupted";
+    const fs::path results = out / "interrupt";
+    const Clock::time_point deadline = Clock::now() + kDeadline;
+    {
+      AbcirlProcess process(arguments(out), folder_.path() / "interrupted.log");
+      while (process.running() && finished_runs(results) == 0 && Clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      ASSERT_TRUE(process.running()) << "finished before it could be interrupted:\n"
+                                     << process.log();
+      process.send(signal);
+      ASSERT_EQ(process.wait(deadline), 130) << process.log();
+      EXPECT_THAT(process.log(), HasSubstr("interrupted"));
+    }
+
+    EXPECT_EQ(partial_files_under(out), std::vector<std::string>{});
+    const int finished = finished_runs(results);
+    EXPECT_GE(finished, 1);
+    EXPECT_LT(finished, kRuns) << "the signal did not stop the batch";
+    for (const auto& entry : fs::directory_iterator(results / "runs")) {
+      // Only complete runs appear under their final name: sidecar last, every table whole and
+      // byte-identical to the uninterrupted run's.
+      const fs::path run = entry.path();
+      ASSERT_TRUE(fs::exists(run / "run.json")) << run;
+      for (const std::string& table : batch_tables()) {
+        EXPECT_NO_THROW(CsvTable::read(run / (table + ".csv"))) << run << " " << table;
+      }
+      EXPECT_TRUE(same_results(run, clean_results() / "runs" / run.filename())) << run;
+    }
+    // The experiment-level tables are written only once every run is done: absent here, and
+    // never half-written.
+    for (const std::string& table : batch_tables()) {
+      EXPECT_FALSE(fs::exists(results / (table + ".csv"))) << table;
+    }
+    EXPECT_FALSE(fs::exists(results / "experiment.json"));
+
+    AbcirlProcess rerun(arguments(out), folder_.path() / "rerun.log");
+    ASSERT_EQ(rerun.wait(Clock::now() + kDeadline), 0) << rerun.log();
+    EXPECT_THAT(rerun.log(), HasSubstr("interrupt: " + std::to_string(kRuns - finished) +
+                                       " runs computed, " + std::to_string(finished) + " reused"));
+    EXPECT_EQ(partial_files_under(out), std::vector<std::string>{});
+    EXPECT_TRUE(same_results(results, clean_results()));
+  }
+
+  testing::TemporaryFolder folder_;
+  fs::path config_;
+};
+
+TEST_F(Interrupt, SigintKeepsFinishedRunsAndARerunCompletesOnlyTheRest) {
+  interrupt_and_resume(SIGINT);
+}
+
+TEST_F(Interrupt, SigtermKeepsFinishedRunsAndARerunCompletesOnlyTheRest) {
+  interrupt_and_resume(SIGTERM);
+}
+
+// A process killed outright (SIGKILL, power loss) cannot remove its temporaries; the next run
+// removes them, but never those of a writer that is still running (another shard computing
+// into the same folder).
+TEST_F(Interrupt, ARerunRemovesTemporariesOfKilledProcessesButNotOfLiveOnes) {
+  const fs::path results = clean_results();
+  const pid_t dead = [] {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return child;
+  }();
+  const std::string dead_suffix = ".partial-" + std::to_string(dead);
+  const std::string live_suffix = ".partial-" + std::to_string(::getpid());
+  write_file_atomically(results / ("r2.csv" + dead_suffix), "experiment,ai");  // half a table
+  write_file_atomically(results / ("experiment.json" + dead_suffix), "{");
+  write_file_atomically(results / "runs" / ("ai1-set05" + dead_suffix) / "runs.csv", "exp");
+  write_file_atomically(results / "runs" / ("ai1-set06" + live_suffix) / "runs.csv", "exp");
+
+  AbcirlProcess rerun(arguments(folder_.path() / "clean"), folder_.path() / "rerun.log");
+  ASSERT_EQ(rerun.wait(Clock::now() + kDeadline), 0) << rerun.log();
+  EXPECT_THAT(rerun.log(), HasSubstr("0 runs computed, 12 reused"));
+  EXPECT_THAT(partial_files_under(results),
+              ::testing::ElementsAre((results / "runs" / ("ai1-set06" + live_suffix)).string()));
+}
+
+// A run.json damaged outside abcirl's control (a disk error, a copy cut short, an edit) is bad
+// input: `merge` refuses it naming the file (exit 3) and writes nothing, and a rerun recomputes
+// that run alone.
+TEST(DamagedResults, ADamagedRunSidecarIsRefusedByMergeAndRecomputedByARerun) {
+  testing::TemporaryFolder folder;
+  const fs::path config = folder.path() / "small.json";
+  write_file_atomically(config, R"({"name": "small", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+    "obstacle_sets": [1, 2], "max_transitions": 60, "pooled_mle": false,
+    "methods": ["grid/exponential"]})");
+  const std::vector<std::string> run = {"run", config.string(), "--out",
+                                        (folder.path() / "results").string()};
+  const auto deadline = [] { return Clock::now() + kDeadline; };
+  AbcirlProcess first(run, folder.path() / "first.log");
+  ASSERT_EQ(first.wait(deadline()), 0) << first.log();
+
+  const fs::path results = folder.path() / "results" / "small";
+  const fs::path sidecar = results / "runs" / "ai1-set02" / "run.json";
+  const std::string text = read_file(sidecar);
+  write_file_atomically(sidecar, text.substr(0, text.size() / 2));
+  AbcirlProcess merge({"merge", results.string(), "--out", (folder.path() / "merged").string()},
+                      folder.path() / "merge.log");
+  EXPECT_EQ(merge.wait(deadline()), 3) << merge.log();
+  EXPECT_THAT(merge.log(), HasSubstr(sidecar.string() + ": unreadable run sidecar"));
+  EXPECT_FALSE(fs::exists(folder.path() / "merged"));
+
+  AbcirlProcess rerun(run, folder.path() / "rerun.log");
+  ASSERT_EQ(rerun.wait(deadline()), 0) << rerun.log();
+  EXPECT_THAT(rerun.log(), HasSubstr("small: 1 runs computed, 1 reused"));
+  EXPECT_EQ(read_file(sidecar), text);
+}
+
+}  // namespace
+}  // namespace abcirl
