@@ -20,8 +20,8 @@ targets=()
 for entry in "${fuzzers[@]}"; do targets+=("fuzz_${entry%%:*}"); done
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]}"
 
-# Scratch space in memory when there is some: the trajectory fuzzer writes two small files per
-# input. Everything the fuzzers write goes here or to artifacts/, never to tests/data/.
+# The corpus copies, logs and any temporary file go to one scratch folder (in memory when there
+# is /dev/shm), removed at the end; crash inputs go to artifacts/. Nothing goes to tests/data/.
 scratch_root=/dev/shm
 [ -d "$scratch_root" ] && [ -w "$scratch_root" ] || scratch_root="${TMPDIR:-/tmp}"
 work="$(mktemp -d "$scratch_root/abcirl-fuzz.XXXXXX")"

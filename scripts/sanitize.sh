@@ -15,13 +15,15 @@
 # inside libstdc++ (std::regex) and Eigen's AVX-512 code under ASan. They stay warnings here;
 # the Release build keeps them errors.
 #
-# SANITIZE_EXCLUDE (a ctest -E regex, default below) skips tests that dominate the run under
-# ASan and check nothing a sanitizer adds to; they still run in the Release suite
-# (scripts/test.sh). Set SANITIZE_EXCLUDE= (empty) to run everything.
+# Every test runs: the suite takes about 3 to 5 minutes under ASan on 2 cores, and the slowest
+# test (Schemes.FastAndReferenceEvaluationsAgreeOverAWholeRun, about 2 minutes) exercises the
+# vectorised field evaluation, where ASan is most useful. SANITIZE_EXCLUDE (a ctest -E regex)
+# skips tests when needed; they still run in the Release suite (scripts/test.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${SANITIZE_BUILD_DIR:-build-sanitize}"
-exclude="${SANITIZE_EXCLUDE-__none__}"
+exclude=()
+[ -z "${SANITIZE_EXCLUDE:-}" ] || exclude=(-E "$SANITIZE_EXCLUDE")
 bash scripts/setup.sh
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS="-Wno-error=maybe-uninitialized" \
@@ -39,7 +41,7 @@ export LSAN_OPTIONS="log_path=$reports/lsan"
 
 cmake --build "$build" --parallel "$(nproc)"
 status=0
-(cd "$build" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -E "$exclude") ||
+(cd "$build" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 "${exclude[@]}") ||
   status=$?
 
 if compgen -G "$reports/*" >/dev/null; then

@@ -78,6 +78,18 @@ bool any_accepted(const std::vector<Outcome>& outcomes) {
   return std::any_of(outcomes.begin(), outcomes.end(), [](const Outcome& o) { return o.accepted; });
 }
 
+TEST(FuzzCorpus, SeedsAreNamedForWhatTheyAre) {
+  // libFuzzer names the inputs it adds by their hash; they belong in scripts/fuzz.sh's temporary
+  // copy, never in the corpus kept in git.
+  for (const std::string reader : {"trajectory", "config"}) {
+    for (const fs::path& input : corpus(reader)) {
+      EXPECT_TRUE(starts_with(input, "valid-") || starts_with(input, "invalid-") ||
+                  starts_with(input, "regression-"))
+          << input << ": expected valid-*, invalid-* or regression-*";
+    }
+  }
+}
+
 TEST(FuzzCorpus, EveryTrajectoryInputIsReadOrRefusedWithAnInputError) {
   testing::TemporaryFolder scratch;
   const std::vector<fs::path> inputs = corpus("trajectory");

@@ -13,9 +13,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
+#include <sys/mman.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include <abcirl/core/csv.h>
@@ -26,46 +27,46 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Where the scratch folder goes: $TMPDIR when set (scripts/fuzz.sh points it at a folder of its
-// own in /dev/shm), else /dev/shm when present, else the system temporary folder. Memory, not
-// disk: on a disk-backed /tmp the two file writes per input cost ~20x the fuzzing itself.
-fs::path scratch_parent() {
-  const char* tmpdir = std::getenv("TMPDIR");
-  if (tmpdir == nullptr || *tmpdir == '\0') {
-    std::error_code error;
-    if (fs::is_directory("/dev/shm", error) && ::access("/dev/shm", W_OK) == 0) return "/dev/shm";
-  }
-  return fs::temp_directory_path();
-}
-
-// A private folder per fuzzing process: the reader takes paths, and its public interface has no
-// in-memory form for a trajectory, so every input goes through two small files. Created once,
-// removed at exit (a crash leaves it behind: scripts/fuzz.sh deletes its whole TMPDIR).
-const fs::path& scratch_folder() {
-  static const fs::path folder = [] {
-    std::string pattern = (scratch_parent() / "abcirl-fuzz-trajectory-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      std::perror("mkdtemp");
+// An in-memory file (memfd) that the reader opens by path, /proc/self/fd/<n>: the reader's public
+// interface takes paths and has no in-memory form for a trajectory. Memory, not disk: on a
+// disk-backed /tmp two file writes per input cost ~20x the fuzzing itself. And nothing is left
+// on any file system, even when a crash ends the process.
+class MemoryFile {
+ public:
+  explicit MemoryFile(const char* name) : descriptor_(::memfd_create(name, 0)) {
+    if (descriptor_ < 0) {
+      std::perror("memfd_create");
       std::abort();
     }
-    std::atexit([] {
-      std::error_code ignored;
-      fs::remove_all(scratch_folder(), ignored);
-    });
-    return fs::path(pattern);
-  }();
-  return folder;
-}
-
-void write_bytes(const fs::path& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) {
-    std::perror(path.c_str());
-    std::abort();
+    path_ = "/proc/self/fd/" + std::to_string(descriptor_);
   }
-}
+  MemoryFile(const MemoryFile&) = delete;
+  MemoryFile& operator=(const MemoryFile&) = delete;
+
+  const fs::path& path() const { return path_; }
+
+  /// Replaces the whole content by `bytes`.
+  void assign(std::string_view bytes) const {
+    if (::ftruncate(descriptor_, 0) != 0) {
+      std::perror("ftruncate");
+      std::abort();
+    }
+    std::size_t written = 0;
+    while (written < bytes.size()) {
+      const ssize_t n = ::pwrite(descriptor_, bytes.data() + written, bytes.size() - written,
+                                 static_cast<off_t>(written));
+      if (n <= 0) {
+        std::perror("pwrite");
+        std::abort();
+      }
+      written += static_cast<std::size_t>(n);
+    }
+  }
+
+ private:
+  int descriptor_;
+  fs::path path_;
+};
 
 // A broken invariant of an accepted file: the reader let through what it promises to refuse.
 [[noreturn]] void accepted_bad_input(const char* what) {
@@ -117,12 +118,14 @@ void expect_valid_or_input_error(const Read& read) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view input(reinterpret_cast<const char*>(data), size);
-  const fs::path transitions = scratch_folder() / "fuzz.transitions.csv";
-  const fs::path obstacles = scratch_folder() / "fuzz.obstacles.csv";
+  static const MemoryFile transitions_file("fuzz.transitions.csv");
+  static const MemoryFile obstacles_file("fuzz.obstacles.csv");
+  const fs::path& transitions = transitions_file.path();
+  const fs::path& obstacles = obstacles_file.path();
   const std::size_t separator = input.find('\0');
   if (separator != std::string_view::npos) {
-    write_bytes(transitions, input.substr(0, separator));
-    write_bytes(obstacles, input.substr(separator + 1));
+    transitions_file.assign(input.substr(0, separator));
+    obstacles_file.assign(input.substr(separator + 1));
     expect_valid_or_input_error([&] {
       const abcirl::Trajectory trajectory = abcirl::read_trajectory({transitions, obstacles});
       check_transitions(trajectory.transitions);
@@ -136,7 +139,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     });
     return 0;
   }
-  write_bytes(transitions, input);
+  transitions_file.assign(input);
   expect_valid_or_input_error([&] { check_transitions(abcirl::read_transitions(transitions)); });
   expect_valid_or_input_error(
       [&] { check_obstacle_set(abcirl::read_initial_obstacles(transitions)); });
