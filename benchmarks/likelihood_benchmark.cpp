@@ -6,6 +6,10 @@
 #include <benchmark/benchmark.h>
 
 #include "benchmark_support.h"
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/simulator.h>
+#include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/likelihood/pooled_mle.h>
 
 namespace abcirl {
@@ -19,19 +23,77 @@ void pooled_mle(benchmark::State& state) {
   const LikelihoodOptions options;
   double evaluations = 0.0;
   double terms = 0.0;
+  double sigmas = 0.0;
   for (auto _ : state) {
     const PooledFit fit = fit_pooled_mle(run, steps, options);
     benchmark::DoNotOptimize(fit.nll);
     evaluations += static_cast<double>(fit.nll_evaluations);
     terms += static_cast<double>(fit.field_terms);
+    sigmas += static_cast<double>(fit.profile_evaluations);
   }
   using benchmark::Counter;
   state.counters["steps"] = static_cast<double>(steps.size());
   state.counters["nll_evaluations"] = Counter(evaluations, Counter::kAvgIterations);
   state.counters["field_terms"] = Counter(terms, Counter::kAvgIterations);
+  state.counters["sigma_evaluations"] = Counter(sigmas, Counter::kAvgIterations);
 }
 
 BENCHMARK(pooled_mle)->Unit(benchmark::kMillisecond);
+
+// The parts of a fit, to tell where its time goes (docs/performance.md): the repulsive field
+// of every step at one sigma, and one NLL evaluation with and without its derivatives.
+void likelihood_set_sigma(benchmark::State& state) {
+  const Trajectory& run = benchmarks::simulated_run();
+  const std::vector<int> steps = all_steps(run);
+  LikelihoodData data(run, steps, FieldEvaluation::kFast, kDefaultCutoffExponent);
+  for (auto _ : state) benchmark::DoNotOptimize(data.set_sigma(0.55));
+}
+BENCHMARK(likelihood_set_sigma)->Unit(benchmark::kMillisecond);
+
+void likelihood_nll(benchmark::State& state) {
+  const Trajectory& run = benchmarks::simulated_run();
+  std::vector<int> steps = all_steps(run);
+  LikelihoodData data(run, steps, FieldEvaluation::kFast, kDefaultCutoffExponent);
+  data.set_sigma(0.55);
+  const LmdpWeights weights = lmdp_weights(0.72, static_cast<double>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(data.nll(weights));
+}
+BENCHMARK(likelihood_nll)->Arg(1)->Arg(300)->Arg(1000)->Arg(6760)->Unit(benchmark::kMicrosecond);
+
+void likelihood_evaluate(benchmark::State& state) {
+  const Trajectory& run = benchmarks::simulated_run();
+  const std::vector<int> steps = all_steps(run);
+  LikelihoodData data(run, steps, FieldEvaluation::kFast, kDefaultCutoffExponent);
+  data.set_sigma(0.55);
+  const LmdpWeights weights = lmdp_weights(0.72, 1000.0);
+  for (auto _ : state) benchmark::DoNotOptimize(data.evaluate(weights).nll);
+}
+BENCHMARK(likelihood_evaluate)->Unit(benchmark::kMillisecond);
+
+/// One step of the "likelihood" scheme: the 140 cells' log-likelihoods at the pooled beta
+/// from the shared evidence (evaluated beforehand for a sample of states, so only the
+/// scheme's own work is timed).
+void likelihood_scheme_step(benchmark::State& state) {
+  const Trajectory& run = benchmarks::simulated_run();
+  const GridPrior prior = GridPrior::study_grid();
+  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
+  LikelihoodScheme scheme;
+  scheme.begin_run(RunContext{run, prior, simulator});
+  std::vector<StepEvidence> sample(64);
+  for (std::size_t k = 0; k < sample.size(); ++k) {
+    simulator.evaluate(run, static_cast<int>(k * 31 % static_cast<std::size_t>(run.size())),
+                       sample[k]);
+  }
+  StepPosterior posterior;
+  std::size_t next = 0;
+  for (auto _ : state) {
+    scheme.step(sample[next], posterior);
+    benchmark::DoNotOptimize(posterior.log_probability.data());
+    next = (next + 1) % sample.size();
+  }
+  state.counters["pooled_beta"] = scheme.fit().beta;
+}
+BENCHMARK(likelihood_scheme_step)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace abcirl

@@ -98,7 +98,9 @@ void abc_study(benchmark::State& state) {
       Counter(static_cast<double>(terms) / static_cast<double>(steps), Counter::kAvgIterations);
 }
 
+// One thread and all of them: the ratio of the two wall times is the scaling of the runs.
 BENCHMARK(abc_study)
+    ->Arg(1)
     ->Arg(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))
     ->ArgName("threads")
     ->Iterations(3)

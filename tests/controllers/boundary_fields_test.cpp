@@ -61,6 +61,22 @@ TEST(BoundaryFields, FastAgreesWithReferenceAndSkipsMostTerms) {
   EXPECT_LT(fast_terms * 10, reference_terms);  // about 17x fewer terms on this dense path
 }
 
+// evaluate_repulsive() is evaluate() without the attractive field, in both modes.
+TEST(BoundaryFields, RepulsiveOnlyLeavesTheAttractiveFieldAlone) {
+  const Points obstacles = generate_obstacle_set(3).positions;
+  const Vec2 position(-3.0, 4.0);
+  for (const FieldEvaluation mode : {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
+    const BoundaryFieldEvaluator evaluator({0.35, 1.15}, mode);
+    BoundaryFields both;
+    const long long terms = evaluator.evaluate(position, obstacles, Vec2(20.0, 0.0), both);
+    BoundaryFields repulsive_only;
+    repulsive_only.attractive = Eigen::VectorXd::Constant(kHeadingCount, -1.0);
+    EXPECT_EQ(evaluator.evaluate_repulsive(position, obstacles, repulsive_only), terms);
+    EXPECT_EQ(repulsive_only.repulsive, both.repulsive);
+    EXPECT_EQ(repulsive_only.attractive, Eigen::VectorXd::Constant(kHeadingCount, -1.0));
+  }
+}
+
 // The RL headings of every grid cell at transitions 184-188 of the fixture run (SPEC.md 4).
 TEST(BoundaryFields, RlHeadingsReproduceTheAbcFixture) {
   const CsvTable transitions =

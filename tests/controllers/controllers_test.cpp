@@ -1,11 +1,13 @@
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
 #include <abcirl/controllers/apf_controller.h>
 #include <abcirl/controllers/rl_controller.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/world/simulation.h>
-#include <gtest/gtest.h>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {
@@ -26,8 +28,7 @@ TEST(Controllers, ApfRunReproducesTheFixtureTransitions) {
     const Transition& step = run.transitions[k];
     ASSERT_EQ(step.heading, row.integer(3)) << "t = " << k;
     EXPECT_TRUE(testing::points_near(step.position, Vec2(row.number(1), row.number(2)), 1e-9));
-    EXPECT_TRUE(
-        testing::points_near(step.next_position, Vec2(row.number(4), row.number(5)), 1e-9));
+    EXPECT_TRUE(testing::points_near(step.next_position, Vec2(row.number(4), row.number(5)), 1e-9));
     EXPECT_EQ(step.goal, Vec2(row.number(6), row.number(7)));
     EXPECT_EQ(to_string(step.controller), row.text(8));
   }
@@ -37,8 +38,8 @@ TEST(Controllers, ApfRunReproducesTheFixtureTransitions) {
   for (const CsvRow& row : obstacles.rows()) {
     const auto t = static_cast<int>(row.integer(0));
     const auto j = static_cast<Eigen::Index>(row.integer(1));
-    EXPECT_TRUE(testing::points_near(run.obstacles[t].col(j), Vec2(row.number(2), row.number(3)),
-                                     1e-9));
+    EXPECT_TRUE(
+        testing::points_near(run.obstacles[t].col(j), Vec2(row.number(2), row.number(3)), 1e-9));
   }
 }
 
@@ -59,6 +60,33 @@ TEST(Controllers, RlControllerPicksTheLowestValueBoundaryStateAndBreaksTiesLow) 
   repulsive(99) = 2.0;
   EXPECT_EQ(rl_heading(repulsive, attractive, 0.5), 200);
   EXPECT_EQ(rl_heading(repulsive, attractive, 0.0), 100);  // alpha 0: only the goal counts
+}
+
+// rl_heading takes its minimum in 8 lanes; it must agree with a plain running argmin (first
+// minimum wins) on values with ties inside a lane, across lanes and at both ends.
+TEST(Controllers, RlHeadingEqualsARunningArgminWithTies) {
+  std::mt19937_64 generator(7);
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Few levels (many ties, mostly early) or many (a unique minimum anywhere).
+    std::uniform_int_distribution<int> level(0, trial % 2 == 0 ? 5 : 5000);
+    Eigen::VectorXd repulsive(360);
+    Eigen::VectorXd attractive(360);
+    for (int h = 0; h < 360; ++h) {
+      repulsive(h) = level(generator);
+      attractive(h) = level(generator);
+    }
+    const double alpha = trial % 3 == 0 ? 0.0 : (trial % 3 == 1 ? 1.0 : 0.25);
+    int expected = 1;
+    double lowest = alpha * repulsive(0) + (1.0 - alpha) * attractive(0);
+    for (int h = 1; h < 360; ++h) {
+      const double value = alpha * repulsive(h) + (1.0 - alpha) * attractive(h);
+      if (value < lowest) {
+        lowest = value;
+        expected = h + 1;
+      }
+    }
+    ASSERT_EQ(rl_heading(repulsive, attractive, alpha), expected) << "trial " << trial;
+  }
 }
 
 TEST(Controllers, RlControllerWithNoObstaclesHeadsForTheGoal) {

@@ -80,11 +80,65 @@ TEST_F(LmdpLikelihood, MatchesTheDirectFormula) {
   const std::vector<int> some = testing::spread_steps(50, run.size());
   LikelihoodData data(run, some, FieldEvaluation::kReference);
   data.set_sigma(0.55);
-  for (const double beta : {1.0, 100.0, 3000.0}) {
+  // Up to the betas where the log-sum-exp skips most boundary states (their weights below
+  // 2^-60 of the largest; lmdp_likelihood.cpp).
+  for (const double beta : {1.0, 100.0, 3000.0, 10000.0, 1e5}) {
     const LmdpWeights weights = lmdp_weights(0.72, beta);
     const double expected = reference_nll(run, some, 0.55, weights);
     EXPECT_TRUE(testing::near(data.nll(weights), expected, 1e-9, 1e-12)) << "beta " << beta;
     EXPECT_TRUE(testing::near(data.evaluate(weights).nll, expected, 1e-9, 1e-12));
+  }
+}
+
+// The gradient -sum_t E[c_t] and Hessian sum_t Cov[c_t] over all 360 states in long double,
+// against evaluate(), which skips blocks of states of negligible weight: the skipped weight is
+// below 360 * 2^-60 of a step's total, so the moments agree to rounding.
+TEST_F(LmdpLikelihood, DerivativesMatchTheDirectMoments) {
+  const Trajectory& run = testing::ai1_run();
+  const std::vector<int> some = testing::spread_steps(50, run.size());
+  LikelihoodData data(run, some, FieldEvaluation::kReference);
+  data.set_sigma(0.55);
+  const Eigen::MatrixXd& r = data.repulsive_offsets();
+  const Eigen::MatrixXd& g = data.attractive_offsets();
+  for (const double beta : {3000.0, 6760.0, 1e5}) {
+    const LmdpWeights weights = lmdp_weights(0.72, beta);
+    long double gradient[2] = {0.0L, 0.0L};
+    long double hessian[3] = {0.0L, 0.0L, 0.0L};  // rr, rg, gg
+    for (Eigen::Index t = 0; t < r.cols(); ++t) {
+      long double top = -std::numeric_limits<long double>::infinity();
+      for (int b = 0; b < kHeadingCount; ++b) {
+        top =
+            std::max(top, -((long double)weights(0) * r(b, t) + (long double)weights(1) * g(b, t)));
+      }
+      long double total = 0.0L, mean_r = 0.0L, mean_g = 0.0L;
+      std::vector<long double> weight(kHeadingCount);
+      for (int b = 0; b < kHeadingCount; ++b) {
+        weight[b] = std::exp(
+            -((long double)weights(0) * r(b, t) + (long double)weights(1) * g(b, t)) - top);
+        total += weight[b];
+        mean_r += weight[b] * r(b, t);
+        mean_g += weight[b] * g(b, t);
+      }
+      mean_r /= total;
+      mean_g /= total;
+      gradient[0] -= mean_r;
+      gradient[1] -= mean_g;
+      for (int b = 0; b < kHeadingCount; ++b) {
+        const long double dr = r(b, t) - mean_r;
+        const long double dg = g(b, t) - mean_g;
+        hessian[0] += weight[b] * dr * dr / total;
+        hessian[1] += weight[b] * dr * dg / total;
+        hessian[2] += weight[b] * dg * dg / total;
+      }
+    }
+    const NllEvaluation at = data.evaluate(weights);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(testing::near(at.gradient(i), static_cast<double>(gradient[i]), 1e-12, 1e-10))
+          << "beta " << beta << " component " << i;
+    }
+    EXPECT_TRUE(testing::near(at.hessian(0, 0), static_cast<double>(hessian[0]), 1e-12, 1e-9));
+    EXPECT_TRUE(testing::near(at.hessian(0, 1), static_cast<double>(hessian[1]), 1e-12, 1e-9));
+    EXPECT_TRUE(testing::near(at.hessian(1, 1), static_cast<double>(hessian[2]), 1e-12, 1e-9));
   }
 }
 

@@ -58,17 +58,25 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   EXPECT_LT(fit.nll, 6000.0);
   EXPECT_TRUE(testing::near(fit.uniform_nll, 2000 * std::log(360.0), 1e-9));
 
-  // The profile: reported on its grid, never below the optimum, equal to the weight fit there.
+  // The profile: reported on its grid over the global stage's steps (every 4th of 2000, for
+  // LikelihoodOptions::scan_steps = 500), equal there to the weight fit on those steps; its
+  // best grid sigma is one next to the optimum.
   const std::vector<double> grid = default_profile_sigmas();
+  ASSERT_EQ(fit.scan_stride, 4);
   ASSERT_EQ(fit.profile.size(), grid.size());
+  std::size_t best_grid = 0;
   for (std::size_t k = 0; k < grid.size(); ++k) {
     EXPECT_EQ(fit.profile[k].first, grid[k]);
-    EXPECT_GE(fit.profile[k].second, fit.nll - 1e-6) << "sigma " << grid[k];
+    if (fit.profile[k].second < fit.profile[best_grid].second) best_grid = k;
   }
-  LikelihoodData data(run, steps);
-  data.set_sigma(0.55);
-  const WeightFit at_truth = fit_weights(data, {}, lmdp_weights(0.5, 1.0));
+  EXPECT_LE(std::abs(grid[best_grid] - fit.sigma), 0.1) << "best grid sigma " << grid[best_grid];
+  std::vector<int> scan_steps;
+  for (std::size_t k = 0; k < steps.size(); k += 4) scan_steps.push_back(steps[k]);
+  LikelihoodData scan(run, scan_steps);
+  scan.set_sigma(0.55);
+  const WeightFit at_truth = fit_weights(scan, {}, lmdp_weights(0.5, 1.0));
   EXPECT_TRUE(testing::near(fit.profile[5].second, at_truth.nll, 1e-5));
+  LikelihoodData data(run, steps);
   // A local minimum of the profile in sigma.
   for (const double offset : {-0.01, 0.01}) {
     data.set_sigma(fit.sigma + offset);
@@ -78,6 +86,28 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   EXPECT_TRUE(testing::near(data.nll(lmdp_weights(fit.alpha, fit.beta)), fit.nll, 1e-6));
   EXPECT_GT(fit.profile_evaluations, static_cast<int>(grid.size()));
   EXPECT_GT(fit.nll_evaluations, fit.profile_evaluations);
+}
+
+// The global stage on every 4th step (the default) and on every step lead the polish, which
+// always uses every step, to the same optimum, within the polish's tolerance in sigma.
+TEST(LikelihoodPooledMle, ScanOnASubsampleFindsTheSameOptimum) {
+  const Trajectory& run = testing::ai1_run();
+  const std::vector<int> steps = all_steps(run);
+  const PooledFit subsampled = fit_pooled_mle(run, steps);
+  LikelihoodOptions every_step;
+  every_step.scan_steps = 0;
+  const PooledFit full = fit_pooled_mle(run, steps, every_step);
+  EXPECT_EQ(subsampled.scan_stride, 4);
+  EXPECT_EQ(full.scan_stride, 1);
+  EXPECT_NEAR(subsampled.sigma, full.sigma, 2 * every_step.sigma_tolerance);
+  EXPECT_TRUE(testing::near(subsampled.alpha, full.alpha, 1e-3));
+  EXPECT_TRUE(testing::near(subsampled.beta, full.beta, 0.0, 0.01));
+  EXPECT_TRUE(testing::near(subsampled.nll, full.nll, 0.01));
+  // Fewer field terms: the scan's 23 sigmas cost a quarter each.
+  EXPECT_LT(subsampled.field_terms, full.field_terms);
+  std::cout << "[ measured ] scan on every 4th step: sigma " << subsampled.sigma << ", NLL "
+            << subsampled.nll << ", " << subsampled.field_terms << " field terms; on every step: "
+            << "sigma " << full.sigma << ", NLL " << full.nll << ", " << full.field_terms << "\n";
 }
 
 TEST(LikelihoodPooledMle, EmptySubsetGivesNanEstimatesWithANote) {
@@ -115,6 +145,7 @@ TEST(LikelihoodPooledMle, RejectsBadOptions) {
   rejects([](LikelihoodOptions& o) { o.local_evaluations = 0; });
   rejects([](LikelihoodOptions& o) { o.sigma_tolerance = -1.0; });
   rejects([](LikelihoodOptions& o) { o.profile_sigmas = {0.5, -0.1}; });
+  rejects([](LikelihoodOptions& o) { o.scan_steps = -1; });
   try {
     LikelihoodOptions options;
     options.local_algorithm = "LN_NOPE";

@@ -82,6 +82,11 @@ long long BoundaryFieldEvaluator::evaluate(const Vec2& position, const Points& o
     const Vec2 boundary = position + kStepLength * headings[static_cast<std::size_t>(h)];
     fields.attractive(h) = (boundary - goal).norm();
   }
+  return evaluate_repulsive(position, obstacles, fields);
+}
+
+long long BoundaryFieldEvaluator::evaluate_repulsive(const Vec2& position, const Points& obstacles,
+                                                     BoundaryFields& fields) const {
   fields.repulsive.resize(kHeadingCount, static_cast<Eigen::Index>(sigmas_.size()));
   return mode_ == FieldEvaluation::kFast ? evaluate_fast(position, obstacles, fields)
                                          : evaluate_reference(position, obstacles, fields);

@@ -1,25 +1,53 @@
-#include <abcirl/controllers/rl_controller.h>
-
 #include <algorithm>
 #include <array>
+
+#include <abcirl/controllers/rl_controller.h>
 
 namespace abcirl {
 
 int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                const Eigen::VectorXd& attractive, double alpha) {
-  // Two passes: the minimum as a vectorised reduction, then the first heading that attains
-  // it (ties go to the smallest h). A single running argmin serialises on its comparison and
-  // was the larger part of an ABC step (docs/performance.md).
-  std::array<double, kHeadingCount> values;
+  // Instead of a scalar running argmin, which serialises on its comparison and was the larger
+  // part of an ABC step (docs/performance.md): one vectorised pass forms the values
+  // alpha r + (1 - alpha) g (rounded as everywhere else, SPEC.md 3) and their minimum in 8
+  // lanes with a plain select (a std::min reduction is not vectorised without
+  // -ffinite-math-only; a minimum is exact in any order); then a short search finds the first
+  // heading that attains it (ties go to the smallest h, as a running argmin's would).
+  constexpr int kLanes = 8;
+  static_assert(kHeadingCount % kLanes == 0);
+  alignas(64) std::array<double, kHeadingCount> values;
+  const double* __restrict r = repulsive.data();
+  const double* __restrict g = attractive.data();
   const double beta = 1.0 - alpha;
-  double lowest = alpha * repulsive(0) + beta * attractive(0);
-  for (int k = 0; k < kHeadingCount; ++k) {
-    values[k] = alpha * repulsive(k) + beta * attractive(k);
-    lowest = std::min(lowest, values[k]);
+  alignas(64) std::array<double, kLanes> partial;
+#pragma omp simd
+  for (int lane = 0; lane < kLanes; ++lane) {
+    values[lane] = alpha * r[lane] + beta * g[lane];
+    partial[lane] = values[lane];
   }
-  int k = 0;
-  while (values[k] != lowest) ++k;
-  return k + 1;
+  for (int k = kLanes; k < kHeadingCount; k += kLanes) {
+#pragma omp simd
+    for (int lane = 0; lane < kLanes; ++lane) {
+      const double value = alpha * r[k + lane] + beta * g[k + lane];
+      values[k + lane] = value;
+      partial[lane] = value < partial[lane] ? value : partial[lane];
+    }
+  }
+  double lowest = partial[0];
+  for (int lane = 1; lane < kLanes; ++lane) lowest = std::min(lowest, partial[lane]);
+  // Only the lanes that hold the minimum can hold its first heading, and each is searched
+  // along its own headings (45, not up to 360).
+  int first = kHeadingCount;
+  for (int lane = 0; lane < kLanes; ++lane) {
+    if (partial[lane] != lowest) continue;
+    for (int k = lane; k < first; k += kLanes) {
+      if (values[k] == lowest) {
+        first = k;
+        break;
+      }
+    }
+  }
+  return first + 1;
 }
 
 RlController::RlController(FieldParameters parameters, FieldEvaluation mode)

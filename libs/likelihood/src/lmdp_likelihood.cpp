@@ -15,10 +15,10 @@ namespace abcirl {
 namespace {
 
 // The per-step kernels below are the NLL's hot loops: 360 boundary states per step, a few
-// passes each, written as plain loops with `omp simd` reductions (compiled with -fopenmp-simd,
-// no OpenMP runtime) so that the compiler vectorises them, the exp included (fast_exp.h). The
-// reductions' order depends on the vector width, so results can differ between builds in
-// the last bits, as Eigen's reductions do.
+// passes each, written as plain loops with `omp simd` (compiled with -fopenmp-simd, no OpenMP
+// runtime) so that the compiler vectorises them, the exp included (fast_exp.h). Sums go
+// through 8 lane partials added in a fixed order, so they do not depend on the vector width;
+// fast_exp's FMAs still make the last bits depend on the target (fast_exp.h).
 
 // The largest of the 360 values: eight running maxima, updated lane-wise (a plain select, which
 // GCC and Clang both turn into vector max instructions; a max reduction is not vectorised by
@@ -52,20 +52,63 @@ inline double negative_values(const double* __restrict repulsive,
   return largest(exponent);
 }
 
-// exponent[b] <- exp(exponent[b] - top), exponents at or below top - 708 clamped there (their
-// weight 3e-308 cannot move a sum that is at least 1); returns the sum. Separate simple loops
-// vectorise best (measured).
-inline double exponentiate(double* __restrict exponent, double top) {
-#pragma omp simd
-  for (int b = 0; b < kHeadingCount; ++b) {
-    exponent[b] = std::max(exponent[b] - top, fast_math::kFastExpFloor);
+// The log-sum-exps below skip blocks of boundary states that cannot move the sum. A state
+// whose exponent lies more than 60 ln 2 below the largest weighs less than 2^-60 of it, so all
+// of them together move the sum (which is at least 1) by less than 360 * 2^-60 = 3e-16, below
+// the rounding of adding 360 terms. At the betas the fits reach (hundreds to thousands) most
+// states are that far down, and they sit in arcs of neighbouring headings (the fields are
+// smooth in b), so whole blocks of 8 drop out: at the AI 1 optimum (beta 6760) 19% of the
+// states are kept (docs/performance.md). A block with one state above the threshold is
+// computed whole, exactly as without skipping.
+constexpr double kNegligibleExponent = 41.58883083359672;  // 60 ln 2
+constexpr int kBlockSize = 8;
+constexpr int kBlockCount = kHeadingCount / kBlockSize;
+static_assert(kHeadingCount % kBlockSize == 0);
+
+// The blocks (first state / kBlockSize) with at least one exponent above top - 60 ln 2, in
+// increasing order; the block of the largest exponent is always among them.
+struct KeptBlocks {
+  std::array<int, kBlockCount> index;
+  int count = 0;
+};
+
+inline KeptBlocks kept_blocks(const double* __restrict exponent, double top) {
+  // Each column of the map is one block; Eigen vectorises the column maxima.
+  const Eigen::Map<const Eigen::Matrix<double, kBlockSize, kBlockCount>, Eigen::Aligned64> blocks(
+      exponent);
+  const Eigen::Matrix<double, 1, kBlockCount> block_top = blocks.colwise().maxCoeff();
+  const double threshold = top - kNegligibleExponent;
+  KeptBlocks kept;
+  for (int k = 0; k < kBlockCount; ++k) {
+    kept.index[static_cast<std::size_t>(kept.count)] = k;
+    kept.count += block_top(k) > threshold ? 1 : 0;  // branch-free: overwritten when not kept
   }
-#pragma omp simd
-  for (int b = 0; b < kHeadingCount; ++b) exponent[b] = fast_math::fast_exp(exponent[b]);
+  return kept;
+}
+
+// The sum of kBlockSize lane partial sums, in a fixed order.
+inline double lane_sum(const std::array<double, kBlockSize>& partial) {
   double total = 0.0;
-#pragma omp simd reduction(+ : total)
-  for (int b = 0; b < kHeadingCount; ++b) total += exponent[b];
+  for (const double value : partial) total += value;
   return total;
+}
+
+// In the kept blocks, exponent[b] <- exp(exponent[b] - top), exponents at or below top - 708
+// clamped there (their weight 3e-308 cannot move a sum that is at least 1); returns their sum.
+// Other blocks are left as they are.
+inline double exponentiate(double* __restrict exponent, double top, const KeptBlocks& kept) {
+  alignas(64) std::array<double, kBlockSize> partial{};
+  for (int n = 0; n < kept.count; ++n) {
+    double* __restrict block = exponent + kept.index[static_cast<std::size_t>(n)] * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      const double weight =
+          fast_math::fast_exp(std::max(block[lane] - top, fast_math::kFastExpFloor));
+      block[lane] = weight;
+      partial[static_cast<std::size_t>(lane)] += weight;
+    }
+  }
+  return lane_sum(partial);
 }
 
 // NLL_t = log sum_b exp(-(w . c_b)) for one step's offsets c_b (c = 0 at the observed state, so
@@ -73,44 +116,54 @@ inline double exponentiate(double* __restrict exponent, double top) {
 double step_nll(const double* repulsive, const double* attractive, const LmdpWeights& weights) {
   alignas(64) std::array<double, kHeadingCount> exponent;
   const double top = negative_values(repulsive, attractive, weights, exponent.data());
-  return top + std::log(exponentiate(exponent.data(), top));
+  return top + std::log(exponentiate(exponent.data(), top, kept_blocks(exponent.data(), top)));
 }
 
-// Adds one step's NLL, gradient -E[c] and Hessian Cov[c] (upper triangle) to `result`. Two
-// passes (mean, then centred second moments) keep the covariance's precision when the policy
-// is concentrated away from the observed state.
+// Adds one step's NLL, gradient -E[c] and Hessian Cov[c] (upper triangle) to `result`, over the
+// kept blocks. Two passes (mean, then centred second moments) keep the covariance's precision
+// when the policy is concentrated away from the observed state.
 void accumulate_step(const double* __restrict repulsive, const double* __restrict attractive,
                      const LmdpWeights& weights, NllEvaluation& result) {
   alignas(64) std::array<double, kHeadingCount> exponent;
   const double top = negative_values(repulsive, attractive, weights, exponent.data());
-  double* __restrict weight = exponent.data();  // exponentiated in place
-  const double total = exponentiate(weight, top);
-  double sum_repulsive = 0.0;
-  double sum_attractive = 0.0;
-#pragma omp simd reduction(+ : sum_repulsive, sum_attractive)
-  for (int b = 0; b < kHeadingCount; ++b) {
-    sum_repulsive += weight[b] * repulsive[b];
-    sum_attractive += weight[b] * attractive[b];
+  const KeptBlocks kept = kept_blocks(exponent.data(), top);
+  const double* __restrict weight = exponent.data();  // exponentiated in place
+  const double total = exponentiate(exponent.data(), top, kept);
+  alignas(64) std::array<double, kBlockSize> sum_repulsive{};
+  alignas(64) std::array<double, kBlockSize> sum_attractive{};
+  for (int n = 0; n < kept.count; ++n) {
+    const int first = kept.index[static_cast<std::size_t>(n)] * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      const int b = first + lane;
+      sum_repulsive[static_cast<std::size_t>(lane)] += weight[b] * repulsive[b];
+      sum_attractive[static_cast<std::size_t>(lane)] += weight[b] * attractive[b];
+    }
   }
-  const double mean_repulsive = sum_repulsive / total;
-  const double mean_attractive = sum_attractive / total;
-  double rr = 0.0;
-  double rg = 0.0;
-  double gg = 0.0;
-#pragma omp simd reduction(+ : rr, rg, gg)
-  for (int b = 0; b < kHeadingCount; ++b) {
-    const double dr = repulsive[b] - mean_repulsive;
-    const double dg = attractive[b] - mean_attractive;
-    rr += weight[b] * dr * dr;
-    rg += weight[b] * dr * dg;
-    gg += weight[b] * dg * dg;
+  const double mean_repulsive = lane_sum(sum_repulsive) / total;
+  const double mean_attractive = lane_sum(sum_attractive) / total;
+  alignas(64) std::array<double, kBlockSize> rr{};
+  alignas(64) std::array<double, kBlockSize> rg{};
+  alignas(64) std::array<double, kBlockSize> gg{};
+  for (int n = 0; n < kept.count; ++n) {
+    const int first = kept.index[static_cast<std::size_t>(n)] * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      const int b = first + lane;
+      const auto l = static_cast<std::size_t>(lane);
+      const double dr = repulsive[b] - mean_repulsive;
+      const double dg = attractive[b] - mean_attractive;
+      rr[l] += weight[b] * dr * dr;
+      rg[l] += weight[b] * dr * dg;
+      gg[l] += weight[b] * dg * dg;
+    }
   }
   result.nll += top + std::log(total);
   result.gradient(0) -= mean_repulsive;
   result.gradient(1) -= mean_attractive;
-  result.hessian(0, 0) += rr / total;
-  result.hessian(0, 1) += rg / total;
-  result.hessian(1, 1) += gg / total;
+  result.hessian(0, 0) += lane_sum(rr) / total;
+  result.hessian(0, 1) += lane_sum(rg) / total;
+  result.hessian(1, 1) += lane_sum(gg) / total;
 }
 
 void check_fields(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -198,7 +251,8 @@ void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   const double top = negative_values(repulsive.data(), attractive.data(), weights, exponent.data());
   log_policy.resize(kHeadingCount);
   for (int b = 0; b < kHeadingCount; ++b) log_policy(b) = exponent[b] - top;
-  log_policy.array() -= std::log(exponentiate(exponent.data(), top));
+  log_policy.array() -=
+      std::log(exponentiate(exponent.data(), top, kept_blocks(exponent.data(), top)));
 }
 
 double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -212,7 +266,7 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   alignas(64) std::array<double, kHeadingCount> exponent;
   const double top = negative_values(repulsive.data(), attractive.data(), weights, exponent.data());
   const double observed = exponent[heading - 1] - top;
-  return observed - std::log(exponentiate(exponent.data(), top));
+  return observed - std::log(exponentiate(exponent.data(), top, kept_blocks(exponent.data(), top)));
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
@@ -260,7 +314,7 @@ long long LikelihoodData::set_sigma(double sigma) {
   for (std::size_t j = 0; j < steps_.size(); ++j) {
     const auto index = static_cast<std::size_t>(steps_[j]);
     const Transition& step = trajectory_->transitions[index];
-    terms += evaluator.evaluate(step.position, trajectory_->obstacles[index], step.goal, fields);
+    terms += evaluator.evaluate_repulsive(step.position, trajectory_->obstacles[index], fields);
     repulsive_.col(static_cast<Eigen::Index>(j)) =
         fields.repulsive.col(0).array() - fields.repulsive(headings_[j] - 1, 0);
   }

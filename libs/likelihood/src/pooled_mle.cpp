@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -115,6 +116,9 @@ class ProfileSearch {
   const std::pair<double, WeightFit>& best() const { return *best_; }
   bool has_best() const { return best_.has_value(); }
   const LikelihoodData& best_data() const { return best_data_; }
+  /// Weights fitted at `sigma` elsewhere (on the scan's steps), used as the warm start until
+  /// this search has evaluated a sigma of its own.
+  void set_warm_start(const LmdpWeights& weights) { fallback_start_ = weights; }
   LikelihoodData& scratch() { return current_; }
   int& profile_evaluations() { return profile_evaluations_; }
   long long& nll_evaluations() { return nll_evaluations_; }
@@ -122,9 +126,10 @@ class ProfileSearch {
 
  private:
   // The weights fitted at the nearest sigma evaluated so far: the convex solve then needs only
-  // a few Newton steps. A fixed point (alpha 1/2, beta 1) before the first evaluation.
+  // a few Newton steps. Before the first evaluation, the set_warm_start() weights, else a fixed
+  // point (alpha 1/2, beta 1).
   LmdpWeights warm_start(double sigma) const {
-    LmdpWeights start = lmdp_weights(0.5, 1.0);
+    LmdpWeights start = fallback_start_;
     double distance = std::numeric_limits<double>::infinity();
     for (const auto& [evaluated_sigma, fit] : evaluated_) {
       if (std::abs(evaluated_sigma - sigma) < distance) {
@@ -141,6 +146,7 @@ class ProfileSearch {
   std::vector<std::pair<double, WeightFit>> evaluated_;
   std::optional<std::pair<double, WeightFit>> best_;
   std::exception_ptr pending_;
+  LmdpWeights fallback_start_ = lmdp_weights(0.5, 1.0);
   int profile_evaluations_ = 0;
   long long nll_evaluations_ = 0;
   long long field_terms_ = 0;
@@ -273,6 +279,7 @@ void LikelihoodOptions::validate() const {
   if (weight_solver.max_iterations < 1) {
     bad("weight_solver.max_iterations", weight_solver.max_iterations, ">= 1");
   }
+  if (scan_steps < 0) bad("scan_steps", scan_steps, ">= 0");
   if (!(hessian_relative_step > 0.0 && hessian_relative_step <= 0.1)) {
     bad("hessian_relative_step", hessian_relative_step, "in (0, 0.1]");
   }
@@ -300,14 +307,35 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
     fit.note = "no steps in the subset: nothing to fit";
     return fit;
   }
+  // The global stage (steps 1 and 2) looks for the basin of the optimum, which every k-th step
+  // shows as clearly as all of them: profile differences between grid sigmas are hundreds of
+  // nats on a 2000-step run. It runs on those steps when the set is large, at a k-th of the
+  // cost; the local polish and the standard errors use every step.
+  const std::size_t stride =
+      options.scan_steps > 0 ? std::max<std::size_t>(1, steps.size() / options.scan_steps) : 1;
+  fit.scan_stride = static_cast<int>(stride);
   ProfileSearch search(trajectory, steps, options);
+  std::optional<ProfileSearch> scan_search;
+  if (stride > 1) {
+    std::vector<int> scan_steps;
+    for (std::size_t k = 0; k < steps.size(); k += stride) scan_steps.push_back(steps[k]);
+    scan_search.emplace(trajectory, scan_steps, options);
+  }
+  ProfileSearch& scan = scan_search ? *scan_search : search;
 
-  // 1. The profile on its grid: reported, and a coarse global scan.
+  // 1. The profile on its grid: reported, and a coarse global scan. Evaluated from the largest
+  // sigma down, where the fitted weights change least from one grid sigma to the next, so the
+  // warm starts save Newton steps; reported in grid order.
+  std::vector<double> descending = options.profile_sigmas;
+  std::sort(descending.begin(), descending.end(), std::greater<>());
+  for (const double sigma : descending) scan.evaluate(sigma);
   for (const double sigma : options.profile_sigmas) {
-    fit.profile.emplace_back(sigma, search.evaluate(sigma));
+    fit.profile.emplace_back(sigma, scan.evaluate(sigma));  // each one evaluated above
   }
   const double middle = 0.5 * (options.sigma_min + options.sigma_max);
-  const auto best_sigma = [&] { return search.has_best() ? search.best().first : middle; };
+  const auto best_sigma = [&](const ProfileSearch& of) {
+    return of.has_best() ? of.best().first : middle;
+  };
 
   // 2. Global refinement over [sigma_min, sigma_max].
   if (options.global_evaluations > 0) {
@@ -317,10 +345,13 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
     global.set_upper_bounds(options.sigma_max);
     global.set_maxeval(options.global_evaluations);
     global.set_xtol_abs(options.sigma_tolerance);
-    fit.global_status = result_text(search.run(global, best_sigma(), "global search"));
+    fit.global_status = result_text(scan.run(global, best_sigma(scan), "global search"));
   } else {
     fit.global_status = "skipped";
   }
+  const double polish_start = best_sigma(scan);
+  if (scan_search && scan_search->has_best())
+    search.set_warm_start(scan_search->best().second.weights);
 
   // 3. Local polish from the best sigma so far.
   nlopt::opt local(*derivative_free_algorithm(options.local_algorithm, "LN_"), 1);
@@ -329,7 +360,7 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
   local.set_maxeval(options.local_evaluations);
   local.set_xtol_abs(options.sigma_tolerance);
   local.set_initial_step(options.local_initial_step);
-  const nlopt::result local_result = search.run(local, best_sigma(), "local polish");
+  const nlopt::result local_result = search.run(local, polish_start, "local polish");
   fit.status = result_text(local_result);
   if (local_result == nlopt::MAXEVAL_REACHED) {
     append(fit.note, "local polish stopped at its evaluation budget");
@@ -352,6 +383,11 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
   fit.profile_evaluations = search.profile_evaluations();
   fit.nll_evaluations = search.nll_evaluations();
   fit.field_terms = search.field_terms();
+  if (scan_search) {
+    fit.profile_evaluations += scan_search->profile_evaluations();
+    fit.nll_evaluations += scan_search->nll_evaluations();
+    fit.field_terms += scan_search->field_terms();
+  }
   return fit;
 }
 

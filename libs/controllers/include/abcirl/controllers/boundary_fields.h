@@ -59,6 +59,11 @@ class BoundaryFieldEvaluator {
   long long evaluate(const Vec2& position, const Points& obstacles, const Vec2& goal,
                      BoundaryFields& fields) const;
 
+  /// evaluate() without the attractive field (fields.attractive is left as it is), for callers
+  /// that vary sigma over states whose attractive field they already hold (the likelihood).
+  long long evaluate_repulsive(const Vec2& position, const Points& obstacles,
+                               BoundaryFields& fields) const;
+
  private:
   /// What kFast needs of one sigma, computed once in the constructor.
   struct SigmaTerms {

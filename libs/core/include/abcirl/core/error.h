@@ -1,7 +1,9 @@
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace abcirl {
 
@@ -33,6 +35,12 @@ class Interrupted : public std::runtime_error {
  public:
   Interrupted() : std::runtime_error("interrupted") {}
 };
+
+/// Runs a command's work and maps what escapes it to the exit codes above, with one line on
+/// stderr that starts with `program`: InputError 3, NumericalError 4, Interrupted 130, any
+/// other exception 1. Returns `work`'s own code when it returns. Every abcirl executable's
+/// main() is this call, so the codes in the README hold for all of them.
+int run_command(std::string_view program, const std::function<int()>& work);
 
 /// Builds "where: parameter 'name' = value: expected what".
 std::string describe_bad_value(const std::string& where, const std::string& name,

@@ -43,6 +43,11 @@ struct LikelihoodOptions {
   /// Sigmas at which the profile is reported (PooledFit::profile); empty for none.
   std::vector<double> profile_sigmas = default_profile_sigmas();
 
+  /// The global stage (profile grid and global algorithm) runs on every k-th step of the set,
+  /// k = max(1, n / scan_steps) (integer division), so on about scan_steps of them; the local
+  /// polish and the standard errors always use every step. 0: the global stage uses every step.
+  int scan_steps = 500;
+
   /// Standard errors: the step h of the profile's finite differences in sigma, relative to
   /// sigma (kept inside the search interval).
   double hessian_relative_step = 1e-3;
@@ -76,8 +81,11 @@ struct PooledFit {
   int profile_evaluations = 0;    ///< sigmas at which the weights were fitted
   long long nll_evaluations = 0;  ///< NLL evaluations, with or without derivatives
   long long field_terms = 0;      ///< Gaussian terms of the field evaluations
-  /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order.
+  /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order, over the
+  /// global stage's steps (every scan_stride-th step of the set).
   std::vector<std::pair<double, double>> profile;
+  int scan_stride = 1;  ///< k of LikelihoodOptions::scan_steps
+
   int n_steps = 0;
   /// The uniform policy's NLL, n ln 360, for comparison.
   double uniform_nll = 0.0;
@@ -87,9 +95,10 @@ struct PooledFit {
 /// (indices into trajectory.transitions: all steps, one controller's, a window).
 ///
 /// Search: for fixed sigma the NLL is convex in (w_r, w_g), solved by fit_weights(); the
-/// profile over sigma is scanned on options.profile_sigmas, refined globally by the NLopt
-/// global algorithm, then polished locally from the best sigma found so far. The optimum is
-/// the best point evaluated.
+/// profile over sigma is scanned on options.profile_sigmas and refined globally by the NLopt
+/// global algorithm, both on every k-th step (LikelihoodOptions::scan_steps), then polished
+/// locally on every step from the best sigma of that scan. The optimum is the best point the
+/// polish evaluated.
 ///
 /// Standard errors: from the observed information (the Hessian of the NLL) in (sigma, w_r, w_g)
 /// at the optimum, inverted blockwise in terms of smooth quantities: the analytic Hessian in w
