@@ -1,4 +1,10 @@
 // abcirl: the command-line entry point (README, "Commands"; exit codes in core/error.h).
+#include <cstdio>
+#include <iostream>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
 #include <abcirl/abc/kernel.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/core/error.h>
@@ -6,11 +12,6 @@
 #include <abcirl/core/version.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
-#include <unistd.h>
-
-#include <CLI/CLI.hpp>
-#include <cstdio>
-#include <iostream>
 
 namespace abcirl {
 namespace {
@@ -30,8 +31,9 @@ void add_common_flags(CLI::App& command, CommonFlags& flags, const std::string& 
       ->capture_default_str();
   command.add_option("--shard", flags.shard, "Compute only slice K of N of the runs (K/N)")
       ->capture_default_str();
-  command.add_option("--per-step", flags.per_step,
-                     "Per-step tables for: none, first (set 1 of each AI), all")
+  command
+      .add_option("--per-step", flags.per_step,
+                  "Per-step tables for: none, first (set 1 of each AI), all")
       ->capture_default_str();
   command.add_flag("--posteriors", flags.posteriors,
                    "Also write every step's full posterior (large; docs/formats.md)");
@@ -52,8 +54,7 @@ OutputRequest output_of(const CommonFlags& flags) {
 
 void print_report(const std::string& what, const BatchReport& report,
                   const std::filesystem::path& out) {
-  std::cerr << what << ": " << report.computed << " runs computed, " << report.reused
-            << " reused";
+  std::cerr << what << ": " << report.computed << " runs computed, " << report.reused << " reused";
   if (report.other_shards > 0) std::cerr << ", " << report.other_shards << " left to other shards";
   std::cerr << (report.assembled ? "; tables in " : "; run folders in ") << out.string() << '\n';
 }
@@ -91,7 +92,8 @@ int run_main(int argc, char** argv) {
   infer->add_option("--out,-o", infer_out, "Results folder")->required();
   infer->add_option("--method,-m", request.methods,
                     "Method, e.g. grid/exponential:gamma=10 (repeatable; default: all)");
-  infer->add_option("--name", request.name, "Value of the experiment column")->capture_default_str();
+  infer->add_option("--name", request.name, "Value of the experiment column")
+      ->capture_default_str();
   infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
   infer->add_option("--field-evaluation", evaluation, "fast or reference")->capture_default_str();
   add_common_flags(*infer, infer_flags, "all");
@@ -140,8 +142,8 @@ int run_main(int argc, char** argv) {
     }
     request.pooled_mle = !no_mle;
     request.evaluation = parse_field_evaluation(evaluation);
-    const BatchReport report = infer_trajectories(inputs, request, infer_out,
-                                                  output_of(infer_flags), execution_of(infer_flags));
+    const BatchReport report = infer_trajectories(
+        inputs, request, infer_out, output_of(infer_flags), execution_of(infer_flags));
     print_report("infer", report, infer_out);
   } else if (*merge) {
     std::vector<std::filesystem::path> paths(sources.begin(), sources.end());
@@ -168,20 +170,5 @@ int run_main(int argc, char** argv) {
 }  // namespace abcirl
 
 int main(int argc, char** argv) {
-  using abcirl::ExitCode;
-  try {
-    return abcirl::run_main(argc, argv);
-  } catch (const abcirl::InputError& error) {
-    std::cerr << "abcirl: error: " << error.what() << '\n';
-    return static_cast<int>(ExitCode::kInputError);
-  } catch (const abcirl::NumericalError& error) {
-    std::cerr << "abcirl: numerical failure: " << error.what() << '\n';
-    return static_cast<int>(ExitCode::kNumericalError);
-  } catch (const abcirl::Interrupted&) {
-    std::cerr << "\nabcirl: interrupted; finished runs are kept, rerun to complete the rest\n";
-    return static_cast<int>(ExitCode::kInterrupted);
-  } catch (const std::exception& error) {
-    std::cerr << "abcirl: internal error: " << error.what() << '\n';
-    return static_cast<int>(ExitCode::kInternalError);
-  }
+  return abcirl::run_command("abcirl", [&] { return abcirl::run_main(argc, argv); });
 }

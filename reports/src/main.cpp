@@ -1,6 +1,5 @@
 // abcirl-report: regenerates reports/REPORT.md, COSTS.md and figures/ from the result tables
 // alone (STYLE.md 6). Exit codes as every abcirl command (core/error.h).
-#include <exception>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -51,14 +50,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using abcirl::ExitCode;
-  try {
-    return run(argc, argv);
-  } catch (const abcirl::InputError& error) {
-    std::cerr << "abcirl-report: error: " << error.what() << '\n';
-    return static_cast<int>(ExitCode::kInputError);
-  } catch (const std::exception& error) {
-    std::cerr << "abcirl-report: error: " << error.what() << '\n';
-    return static_cast<int>(ExitCode::kInternalError);
-  }
+  return abcirl::run_command("abcirl-report", [&] { return run(argc, argv); });
 }
