@@ -1,3 +1,19 @@
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <signal.h>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/run_analysis.h>
@@ -9,20 +25,6 @@
 #include <abcirl/experiments/batch.h>
 #include <abcirl/experiments/pooled_mle.h>
 #include <abcirl/world/trajectory_io.h>
-#include <signal.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
-#include <charconv>
-#include <chrono>
-#include <cstdio>
-#include <exception>
-#include <fstream>
-#include <mutex>
-#include <nlohmann/json.hpp>
-#include <sstream>
-#include <thread>
 
 namespace abcirl {
 namespace {
@@ -123,6 +125,24 @@ void remove_stale_partials(const fs::path& folder) {
   }
 }
 
+// The experiment-level tables in `out` when they come from another batch (another config or
+// source): they would contradict the run folders as soon as one run is recomputed, so they go
+// before any is, and an interrupted rerun leaves only self-consistent run folders behind. The
+// sidecar goes last, so a process killed in between finds the remaining tables again.
+void remove_tables_of_other_batches(const fs::path& out, const std::string& batch) {
+  const fs::path sidecar = out / kBatchSidecar;
+  if (!fs::exists(sidecar)) return;
+  std::optional<std::string> recorded;
+  try {
+    recorded = Json::parse(read_file(sidecar)).at("batch_fingerprint").get<std::string>();
+  } catch (const std::exception&) {
+    // Unreadable or damaged: not this batch's.
+  }
+  if (recorded == batch) return;
+  for (const std::string& name : batch_tables()) fs::remove(out / (name + ".csv"));
+  fs::remove(sidecar);
+}
+
 void write_text(const fs::path& path, const std::string& text) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   std::ofstream out(path, std::ios::binary);
@@ -168,9 +188,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     write(text);
     write_text(folder / (name + ".csv"), text.str());
   };
-  table("runs", [&](std::ostream& out) {
-    write_runs_table(out, task.label, task.truth, summary, true);
-  });
+  table("runs",
+        [&](std::ostream& out) { write_runs_table(out, task.label, task.truth, summary, true); });
   table("r2", [&](std::ostream& out) { write_r2_table(out, task.label, results, true); });
   table("epsilon", [&](std::ostream& out) { write_epsilon_table(out, task.label, results, true); });
   table("entropy", [&](std::ostream& out) { write_entropy_table(out, task.label, results, true); });
@@ -260,8 +279,7 @@ class Progress {
     std::lock_guard lock(mutex_);
     ++done_;
     if (reused) ++reused_;
-    std::fprintf(stderr, "\r%s: %zu/%zu runs (%zu reused)", name_.c_str(), done_, total_,
-                 reused_);
+    std::fprintf(stderr, "\r%s: %zu/%zu runs (%zu reused)", name_.c_str(), done_, total_, reused_);
     if (done_ == total_) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -317,6 +335,7 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
   // experiment-level tables and sidecar (AtomicFile) that assemble() had not renamed yet.
   remove_stale_partials(out / "runs");
   remove_stale_partials(out);
+  remove_tables_of_other_batches(out, batch);
 
   BatchReport report;
   std::vector<std::size_t> owned;

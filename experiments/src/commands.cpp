@@ -1,3 +1,8 @@
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/apf_controller.h>
 #include <abcirl/controllers/switching_controller.h>
@@ -7,10 +12,6 @@
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
 #include <abcirl/world/trajectory_io.h>
-
-#include <cstdio>
-#include <memory>
-#include <nlohmann/json.hpp>
 
 namespace abcirl {
 namespace {
@@ -75,11 +76,13 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
 std::filesystem::path obstacles_beside(const std::filesystem::path& transitions) {
   const std::string name = transitions.filename().string();
   const std::string suffix = ".transitions.csv";
-  if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
+  if (name.size() <= suffix.size() ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
     throw InputError(transitions.string() +
                      ": expected a name ending in '.transitions.csv' (or give --obstacles)");
   }
-  return transitions.parent_path() / (name.substr(0, name.size() - suffix.size()) + ".obstacles.csv");
+  return transitions.parent_path() /
+         (name.substr(0, name.size() - suffix.size()) + ".obstacles.csv");
 }
 
 BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
@@ -103,7 +106,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   std::vector<RunTask> tasks;
   nlohmann::json inputs_json = nlohmann::json::array();
   for (const TrajectoryFiles& files : inputs) {
-    auto trajectory = std::make_shared<const Trajectory>(read_trajectory(files));
+    auto trajectory =
+        std::make_shared<const Trajectory>(read_trajectory(files, {}, request.checks));
     RunTask task;
     std::string stem = files.transitions.filename().string();
     const std::string suffix = ".transitions.csv";
@@ -113,7 +117,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
       stem = files.transitions.stem().string();
     }
     for (const RunTask& other : tasks) {
-      if (other.id == stem) throw InputError(files.transitions.string() + ": a second trajectory named '" + stem + "'");
+      if (other.id == stem)
+        throw InputError(files.transitions.string() + ": a second trajectory named '" + stem + "'");
     }
     task.id = stem;
     task.label = {request.name, "n/a", stem};

@@ -1,12 +1,14 @@
 // abcirl: the command-line entry point (README, "Commands"; exit codes in core/error.h).
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
 #include <abcirl/abc/kernel.h>
 #include <abcirl/abc/scheme.h>
+#include <abcirl/core/command_line.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/interrupt.h>
 #include <abcirl/core/version.h>
@@ -96,6 +98,11 @@ int run_main(int argc, char** argv) {
       ->capture_default_str();
   infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
   infer->add_option("--field-evaluation", evaluation, "fast or reference")->capture_default_str();
+  infer
+      ->add_option("--max-track-positions", request.checks.max_track_positions,
+                   "Refuse an initial-state obstacles file whose obstacles x steps exceed this")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   add_common_flags(*infer, infer_flags, "all");
 
   std::vector<std::string> sources;
@@ -106,18 +113,7 @@ int run_main(int argc, char** argv) {
 
   CLI::App* methods = app.add_subcommand("methods", "List the registered schemes and kernels");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return static_cast<int>(ExitCode::kUsageError);
-  }
+  if (const std::optional<int> code = parse_command_line(app, argc, argv)) return *code;
 
   install_interrupt_handlers();
   register_all_methods();

@@ -1,9 +1,11 @@
 // abcirl-report: regenerates reports/REPORT.md, COSTS.md and figures/ from the result tables
 // alone (STYLE.md 6). Exit codes as every abcirl command (core/error.h).
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
+#include <abcirl/core/command_line.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/version.h>
 #include <abcirl/report/report.h>
@@ -24,15 +26,8 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--gnuplot", options.gnuplot, "The gnuplot program")->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "Print nothing on success");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return static_cast<int>(ExitCode::kUsageError);
+  if (const std::optional<int> code = abcirl::parse_command_line(app, argc, argv)) {
+    return *code;
   }
   options.results = results;
   options.out = out;

@@ -1,11 +1,11 @@
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/experiments/commands.h>
-#include <gtest/gtest.h>
-
-#include <map>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {
@@ -20,7 +20,8 @@ ExperimentConfig small_config() {
     "max_transitions": 120,
     "secondary": {"alpha": 1.0},
     "snapshot_steps": [5, 6]
-  })", "small.json");
+  })",
+                                 "small.json");
 }
 
 // Every file under `root` but the wall-clock timings, by relative path.
@@ -89,6 +90,31 @@ TEST(Batch, ARerunReusesFinishedRunsAndChangesNothing) {
   EXPECT_EQ(report.reused, 3);
   EXPECT_EQ(report.computed, 1);
   EXPECT_EQ(contents(folder.path()), before);
+}
+
+// A rerun with another configuration removes the old experiment-level tables before it
+// computes anything, so a rerun that stops early (here: a shard, which never assembles; an
+// interrupt would do the same) leaves no table that contradicts the run folders.
+TEST(Batch, ARerunWithAnotherConfigRemovesTheOldTablesFirst) {
+  testing::TemporaryFolder folder;
+  run_experiment(small_config(), folder.path(), {}, {});
+  const fs::path out = folder.path() / "small";
+  ASSERT_TRUE(fs::exists(out / "experiment.json"));
+  ExperimentConfig changed = small_config();
+  changed.world.max_transitions = 100;
+  ExecutionOptions first_half;
+  first_half.shard = {1, 2};
+  const BatchReport report = run_experiment(changed, folder.path(), {}, first_half);
+  EXPECT_EQ(report.computed, 2);
+  EXPECT_FALSE(fs::exists(out / "experiment.json"));
+  for (const std::string& table : batch_tables()) {
+    EXPECT_FALSE(fs::exists(out / (table + ".csv"))) << table;
+  }
+  // The same configuration again keeps its tables.
+  run_experiment(changed, folder.path(), {}, {});
+  const auto before = contents(out);
+  run_experiment(changed, folder.path(), {}, first_half);
+  EXPECT_EQ(contents(out), before);
 }
 
 TEST(Batch, MergeRefusesMissingRuns) {

@@ -1,12 +1,12 @@
-#include <abcirl/core/atomic_file.h>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <fstream>
+#include <sys/wait.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/core/atomic_file.h>
 
 namespace abcirl {
 namespace {
@@ -54,8 +54,8 @@ TEST_F(Cli, ABadConfigExitsWithCodeThreeNamesTheKeyAndWritesNothing) {
 }
 
 TEST_F(Cli, BadJsonAndAnUnknownKeyAreRefused) {
-  CommandResult result = run_command("run " + write_config("{\"name\": ").string() + " --out " +
-                                     out().string());
+  CommandResult result =
+      run_command("run " + write_config("{\"name\": ").string() + " --out " + out().string());
   EXPECT_EQ(result.exit_code, 3);
   EXPECT_THAT(result.output, HasSubstr("invalid JSON"));
   std::string unknown = kConfig;
@@ -87,12 +87,25 @@ TEST_F(Cli, AGoodRunSucceedsAndInferRejectsABadTrajectoryWritingNothing) {
   transitions.replace(transitions.find(",primary\n"), 9, ",pilot\n");
   write_file_atomically(folder_.path() / "bad.transitions.csv", transitions);
   fs::copy_file(run / "trajectory.obstacles.csv", folder_.path() / "bad.obstacles.csv");
-  const CommandResult bad = run_command("infer " + (folder_.path() / "bad.transitions.csv").string() +
-                                        " --out " + (folder_.path() / "inferred").string());
+  const CommandResult bad =
+      run_command("infer " + (folder_.path() / "bad.transitions.csv").string() + " --out " +
+                  (folder_.path() / "inferred").string());
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_THAT(bad.output, HasSubstr("bad.transitions.csv:"));
   EXPECT_THAT(bad.output, HasSubstr("'controller' = 'pilot'"));
   EXPECT_FALSE(fs::exists(folder_.path() / "inferred"));
+
+  // The good run's trajectory, but more obstacle positions (120 x 30) than allowed.
+  const std::string good = (run / "trajectory.transitions.csv").string();
+  const CommandResult large = run_command("infer " + good + " --max-track-positions 3599 --out " +
+                                          (folder_.path() / "inferred").string());
+  EXPECT_EQ(large.exit_code, 3);
+  EXPECT_THAT(large.output, HasSubstr("120 obstacles over 30 steps are 3600 positions"));
+  EXPECT_FALSE(fs::exists(folder_.path() / "inferred"));
+  EXPECT_EQ(run_command("infer " + good + " --max-track-positions 0 --out " +
+                        (folder_.path() / "inferred").string())
+                .exit_code,
+            2);
 }
 
 TEST_F(Cli, MethodsListsEveryRegisteredSchemeAndKernel) {

@@ -1,13 +1,13 @@
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/world/simulation.h>
 #include <abcirl/world/trajectory_io.h>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
-#include <fstream>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {
@@ -44,6 +44,29 @@ TEST(TrajectoryIo, RoundTripsExactlyWithInitialObstacles) {
     EXPECT_EQ(back.transitions[k].heading, run.transitions[k].heading);
     EXPECT_EQ(back.transitions[k].controller, run.transitions[k].controller);
     EXPECT_EQ(back.obstacles[k], run.obstacles[k]);
+  }
+}
+
+// An initial state is expanded to obstacles x steps positions in memory; beyond the limit the
+// file is refused with the counts, before anything is allocated.
+TEST(TrajectoryIo, RefusesAnInitialStateWhoseExpansionExceedsTheLimit) {
+  testing::TemporaryFolder folder;
+  const Trajectory run = small_run();  // 5 obstacles, 12 steps: 60 positions
+  const TrajectoryFiles files{folder.path() / "run.transitions.csv",
+                              folder.path() / "run.obstacles.csv"};
+  write_trajectory(run, files, "");
+  TrajectoryChecks checks;
+  checks.max_track_positions = 60;
+  EXPECT_EQ(read_trajectory(files, {}, checks).obstacles.size(), 12u);
+  checks.max_track_positions = 59;
+  try {
+    read_trajectory(files, {}, checks);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("run.obstacles.csv"));
+    EXPECT_THAT(error.what(), HasSubstr("5 obstacles over 12 steps are 60 positions"));
+    EXPECT_THAT(error.what(), HasSubstr("at most 59"));
+    EXPECT_THAT(error.what(), HasSubstr("--max-track-positions"));
   }
 }
 
@@ -100,14 +123,16 @@ TEST(TrajectoryIo, RejectsANonNumber) {
 }
 
 TEST(TrajectoryIo, RejectsAWrongColumnCount) {
-  expect_rejected([](std::string text) { return replace_first(text, ",primary\n", ",primary,9\n"); },
-                  {"10 fields: expected 9"});
+  expect_rejected(
+      [](std::string text) { return replace_first(text, ",primary\n", ",primary,9\n"); },
+      {"10 fields: expected 9"});
 }
 
 TEST(TrajectoryIo, RejectsAHeadingOutsideTheRange) {
   // Row t = 0 has heading 1 (1 + 0 * 37).
-  expect_rejected([](std::string text) { return replace_first(text, "\n0,25,0,1,", "\n0,25,0,361,"); },
-                  {"t.csv:2:4", "'heading' = '361'", "1..360"});
+  expect_rejected(
+      [](std::string text) { return replace_first(text, "\n0,25,0,1,", "\n0,25,0,361,"); },
+      {"t.csv:2:4", "'heading' = '361'", "1..360"});
 }
 
 TEST(TrajectoryIo, RejectsAStepThatIsNotOneMove) {

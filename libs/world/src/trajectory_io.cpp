@@ -1,15 +1,22 @@
-#include <abcirl/world/trajectory_io.h>
+#include <cmath>
+#include <sstream>
 
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
-
-#include <cmath>
-#include <sstream>
+#include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
 namespace {
+
+// "3.2 GB" for 3.2e9 bytes, for messages.
+std::string gigabytes(long long bytes) {
+  std::ostringstream text;
+  text.precision(2);
+  text << static_cast<double>(bytes) / 1e9 << " GB";
+  return text.str();
+}
 
 const std::vector<std::string> kInitialObstacleColumns = {"index", "x", "y", "heading"};
 const std::vector<std::string> kPerStepObstacleColumns = {"t", "index", "x", "y"};
@@ -108,8 +115,8 @@ void write_obstacles_per_step(std::ostream& out, const Trajectory& trajectory) {
   for (int k = 0; k < trajectory.size(); ++k) {
     const Points& positions = trajectory.obstacles[k];
     for (Eigen::Index j = 0; j < positions.cols(); ++j) {
-      out << trajectory.transitions[k].t << ',' << j << ',' << format_double(positions(0, j))
-          << ',' << format_double(positions(1, j)) << '\n';
+      out << trajectory.transitions[k].t << ',' << j << ',' << format_double(positions(0, j)) << ','
+          << format_double(positions(1, j)) << '\n';
     }
   }
 }
@@ -134,7 +141,8 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
                                          const TrajectoryChecks& checks) {
   const CsvTable table = CsvTable::read(path);
   table.require_header(kTransitionColumns);
-  if (table.rows().empty()) throw InputError(path.string() + ": no transitions: expected at least one row");
+  if (table.rows().empty())
+    throw InputError(path.string() + ": no transitions: expected at least one row");
   std::vector<Transition> transitions;
   transitions.reserve(table.rows().size());
   for (const CsvRow& row : table.rows()) {
@@ -170,7 +178,8 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
     if ((expected - step.next_position).norm() > checks.position_tolerance) {
       throw InputError(row.where(3) + ": 'heading' = " + std::to_string(step.heading) +
                        " does not point from (x, y) to (next_x, next_y): expected the step's "
-                       "heading, " + std::to_string(heading_of(step.next_position - step.position)));
+                       "heading, " +
+                       std::to_string(heading_of(step.next_position - step.position)));
     }
     if (!transitions.empty() &&
         (transitions.back().next_position - step.position).norm() > checks.position_tolerance) {
@@ -196,6 +205,16 @@ Trajectory read_trajectory(const TrajectoryFiles& files, const ObstacleOptions& 
   const CsvTable obstacles = CsvTable::read(files.obstacles);
   if (obstacles.header() == kInitialObstacleColumns) {
     trajectory.initial_obstacles = initial_obstacles_from(obstacles);
+    const long long positions =
+        static_cast<long long>(trajectory.initial_obstacles->positions.cols()) * trajectory.size();
+    if (positions > checks.max_track_positions) {
+      throw InputError(
+          files.obstacles.string() + ": " +
+          std::to_string(trajectory.initial_obstacles->positions.cols()) + " obstacles over " +
+          std::to_string(trajectory.size()) + " steps are " + std::to_string(positions) +
+          " positions (" + gigabytes(16 * positions) + " in memory): expected at most " +
+          std::to_string(checks.max_track_positions) + " (raise it with --max-track-positions)");
+    }
     trajectory.obstacles = obstacle_track(*trajectory.initial_obstacles, trajectory.size(), motion);
   } else if (obstacles.header() == kPerStepObstacleColumns) {
     trajectory.obstacles = read_per_step_obstacles(obstacles, trajectory.transitions);

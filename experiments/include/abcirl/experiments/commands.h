@@ -1,12 +1,12 @@
 #pragma once
 
-#include <abcirl/experiments/batch.h>
-#include <abcirl/experiments/config.h>
-#include <abcirl/world/trajectory_io.h>
-
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <abcirl/experiments/batch.h>
+#include <abcirl/experiments/config.h>
+#include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
 
@@ -29,6 +29,7 @@ struct InferRequest {
   std::vector<std::string> methods;  ///< empty: every registered method
   bool pooled_mle = true;
   FieldEvaluation evaluation = FieldEvaluation::kFast;
+  TrajectoryChecks checks;  ///< how the input trajectories are validated (--max-track-positions)
 };
 
 /// `abcirl infer`: reads and validates every trajectory first (nothing is written if any is

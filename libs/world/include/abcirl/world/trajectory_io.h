@@ -1,10 +1,10 @@
 #pragma once
 
-#include <abcirl/world/trajectory.h>
-
 #include <filesystem>
 #include <ostream>
 #include <string>
+
+#include <abcirl/world/trajectory.h>
 
 namespace abcirl {
 
@@ -21,6 +21,11 @@ struct TrajectoryFiles {
 struct TrajectoryChecks {
   double step_length_tolerance = 1e-6;  ///< | |x' - x| - 0.13 | must not exceed this
   double position_tolerance = 1e-6;     ///< x_{t+1} = x'_t and x' = x + 0.13 u(h), within this
+  /// An initial-state obstacles file is expanded to every step's positions in memory (16 bytes
+  /// each): obstacles x steps above this is refused before anything is allocated, rather than
+  /// failing later for want of memory. The default, 1e8 (1.6 GB), is 400 times the study's
+  /// largest run (120 x 2000).
+  long long max_track_positions = 100'000'000;
 };
 
 /// Header of the transitions table.
@@ -40,7 +45,8 @@ void write_trajectory(const Trajectory& trajectory, const TrajectoryFiles& files
 /// value for: a missing or empty file, a wrong header or field count (a truncated file), a
 /// non-number, t not 0, 1, 2, ... in order, a heading outside 1..360, a step whose length is
 /// not 0.13, x' inconsistent with the heading, x_{t+1} != x'_t, a controller other than
-/// primary/secondary, and obstacles missing for a step or listed out of order.
+/// primary/secondary, obstacles missing for a step or listed out of order, and an initial state
+/// whose expansion would exceed checks.max_track_positions.
 Trajectory read_trajectory(const TrajectoryFiles& files, const ObstacleOptions& motion = {},
                            const TrajectoryChecks& checks = {});
 
