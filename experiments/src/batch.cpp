@@ -79,8 +79,7 @@ std::optional<std::string> recorded_fingerprint(const fs::path& run_folder) {
 class StagingFolder {
  public:
   explicit StagingFolder(fs::path final_path)
-      : final_(std::move(final_path)),
-        staging_(final_.string() + ".partial-" + std::to_string(::getpid())) {
+      : final_(std::move(final_path)), staging_(final_.string() + partial_suffix()) {
     fs::remove_all(staging_);
     fs::create_directories(staging_);
   }
@@ -105,18 +104,16 @@ class StagingFolder {
   bool committed_ = false;
 };
 
-// True for a temporary ("<name>.partial-<pid>", AtomicFile and StagingFolder) whose writer no
+// True for a temporary (AtomicFile's and StagingFolder's, core/atomic_file.h) whose writer no
 // longer runs: killed outright (SIGKILL, power loss), it could not clean up. A live writer's
-// temporaries, such as another shard's computing into the same results folder, are left alone.
+// temporaries, such as another shard's computing into the same results folder, are left alone;
+// so are another machine's, whose writer this one cannot see (a shared file system).
 bool is_stale_partial(const fs::path& path) {
   if (!is_partial_file(path)) return false;
-  const std::string name = path.filename().string();
-  const std::string_view pid_text = std::string_view(name).substr(name.rfind('-') + 1);
-  pid_t pid = 0;
-  const auto [end, error] =
-      std::from_chars(pid_text.data(), pid_text.data() + pid_text.size(), pid);
-  if (error != std::errc() || end != pid_text.data() + pid_text.size() || pid <= 0) return true;
-  return ::kill(pid, 0) != 0 && errno == ESRCH;
+  const std::optional<PartialWriter> writer = partial_writer(path);
+  if (!writer) return true;  // no pid: no writer can own it
+  if (!writer->host.empty() && writer->host != host_name()) return false;
+  return ::kill(static_cast<pid_t>(writer->pid), 0) != 0 && errno == ESRCH;
 }
 
 void remove_stale_partials(const fs::path& folder) {

@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -113,6 +115,30 @@ TEST(AtomicFile, PartialNamesAreRecognised) {
   EXPECT_TRUE(is_partial_file("results/x/runs/ai1-set01.partial-77"));
   EXPECT_FALSE(is_partial_file("results/x/r2.csv"));
   EXPECT_FALSE(is_partial_file("results/x.partial-1/r2.csv"));  // only the name itself counts
+}
+
+// The writer's host and pid come back from a temporary's name, host names with dashes
+// included; the older form without a host has an empty host.
+TEST(AtomicFile, PartialNamesTellTheirWriter) {
+  const std::string suffix = partial_suffix();
+  EXPECT_EQ(suffix, ".partial-" + host_name() + "-" + std::to_string(::getpid()));
+  const std::optional<PartialWriter> own = partial_writer("r2.csv" + suffix);
+  ASSERT_TRUE(own.has_value());
+  EXPECT_EQ(own->host, host_name());
+  EXPECT_EQ(own->pid, ::getpid());
+  const std::optional<PartialWriter> dashed =
+      partial_writer("runs/ai1-set01" + partial_suffix("node-12.cluster", 4711));
+  ASSERT_TRUE(dashed.has_value());
+  EXPECT_EQ(dashed->host, "node-12.cluster");
+  EXPECT_EQ(dashed->pid, 4711);
+  const std::optional<PartialWriter> old = partial_writer("r2.csv.partial-99");
+  ASSERT_TRUE(old.has_value());
+  EXPECT_EQ(old->host, "");
+  EXPECT_EQ(old->pid, 99);
+  EXPECT_FALSE(partial_writer("r2.csv").has_value());
+  EXPECT_FALSE(partial_writer("r2.csv.partial-host-x1").has_value());
+  EXPECT_FALSE(partial_writer("r2.csv.partial-host-0").has_value());
+  EXPECT_TRUE(is_partial_file("r2.csv" + suffix));
 }
 
 TEST(ReadFile, AMissingFileIsAnInputErrorNamingIt) {

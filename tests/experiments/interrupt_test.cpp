@@ -2,6 +2,7 @@
 // stopped part-way by SIGINT or SIGTERM, exits with 130, keeps every finished run folder
 // complete, leaves no temporary behind, and a rerun computes only the missing runs, ending with
 // results byte-identical to an uninterrupted run (timings.csv apart: it is wall-clock).
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fcntl.h>
@@ -236,7 +237,7 @@ TEST_F(Interrupt, SigtermKeepsFinishedRunsAndARerunCompletesOnlyTheRest) {
 
 // A process killed outright (SIGKILL, power loss) cannot remove its temporaries; the next run
 // removes them, but never those of a writer that is still running (another shard computing
-// into the same folder).
+// into the same folder) or of one on another machine.
 TEST_F(Interrupt, ARerunRemovesTemporariesOfKilledProcessesButNotOfLiveOnes) {
   const fs::path results = clean_results();
   const pid_t dead = [] {
@@ -246,18 +247,27 @@ TEST_F(Interrupt, ARerunRemovesTemporariesOfKilledProcessesButNotOfLiveOnes) {
     ::waitpid(child, &status, 0);
     return child;
   }();
-  const std::string dead_suffix = ".partial-" + std::to_string(dead);
-  const std::string live_suffix = ".partial-" + std::to_string(::getpid());
+  const std::string dead_suffix = partial_suffix(host_name(), dead);
+  const std::string live_suffix = partial_suffix();
+  // Another machine's writer (a shared file system): whether it runs cannot be seen from here.
+  const std::string remote_suffix = partial_suffix(host_name() + "-elsewhere", dead);
   write_file_atomically(results / ("r2.csv" + dead_suffix), "experiment,ai");  // half a table
   write_file_atomically(results / ("experiment.json" + dead_suffix), "{");
   write_file_atomically(results / "runs" / ("ai1-set05" + dead_suffix) / "runs.csv", "exp");
+  write_file_atomically(
+      results / "runs" / ("ai1-set04.partial-" + std::to_string(dead)) / "runs.csv",
+      "exp");  // the older form, without a host: this machine's
   write_file_atomically(results / "runs" / ("ai1-set06" + live_suffix) / "runs.csv", "exp");
+  write_file_atomically(results / "runs" / ("ai1-set07" + remote_suffix) / "runs.csv", "exp");
 
   AbcirlProcess rerun(arguments(folder_.path() / "clean"), folder_.path() / "rerun.log");
   ASSERT_EQ(rerun.wait(Clock::now() + kDeadline), 0) << rerun.log();
   EXPECT_THAT(rerun.log(), HasSubstr("0 runs computed, 12 reused"));
-  EXPECT_THAT(partial_files_under(results),
-              ::testing::ElementsAre((results / "runs" / ("ai1-set06" + live_suffix)).string()));
+  std::vector<std::string> left = partial_files_under(results);
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{
+                      (results / "runs" / ("ai1-set06" + live_suffix)).string(),
+                      (results / "runs" / ("ai1-set07" + remote_suffix)).string()}));
 }
 
 // A run.json damaged outside abcirl's control (a disk error, a copy cut short, an edit) is bad

@@ -1,12 +1,12 @@
-#include <abcirl/core/atomic_file.h>
-
-#include <abcirl/core/error.h>
-#include <unistd.h>
-
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
+#include <unistd.h>
+
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
 
 namespace abcirl {
 namespace {
@@ -14,7 +14,7 @@ namespace {
 constexpr std::string_view kPartialMarker = ".partial-";
 
 std::filesystem::path temporary_path(const std::filesystem::path& path) {
-  return path.string() + std::string(kPartialMarker) + std::to_string(::getpid());
+  return path.string() + partial_suffix();
 }
 
 }  // namespace
@@ -64,6 +64,47 @@ std::string read_file(const std::filesystem::path& path) {
 
 bool is_partial_file(const std::filesystem::path& path) {
   return path.filename().string().find(kPartialMarker) != std::string::npos;
+}
+
+const std::string& host_name() {
+  static const std::string name = [] {
+    char buffer[256] = {};
+    if (::gethostname(buffer, sizeof buffer - 1) != 0 || buffer[0] == '\0')
+      return std::string("localhost");
+    std::string text(buffer);
+    // A file name must not hold a path separator.
+    for (char& c : text) {
+      if (c == '/') c = '_';
+    }
+    return text;
+  }();
+  return name;
+}
+
+std::string partial_suffix(std::string_view host, long long pid) {
+  return std::string(kPartialMarker) + std::string(host) + "-" + std::to_string(pid);
+}
+
+std::string partial_suffix() { return partial_suffix(host_name(), ::getpid()); }
+
+std::optional<PartialWriter> partial_writer(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  const std::size_t marker = name.rfind(kPartialMarker);
+  if (marker == std::string::npos) return std::nullopt;
+  const std::string_view rest = std::string_view(name).substr(marker + kPartialMarker.size());
+  const std::size_t dash = rest.rfind('-');
+  PartialWriter writer;
+  std::string_view pid_text = rest;
+  if (dash != std::string_view::npos) {
+    writer.host = std::string(rest.substr(0, dash));
+    pid_text = rest.substr(dash + 1);
+  }
+  const auto [end, error] =
+      std::from_chars(pid_text.data(), pid_text.data() + pid_text.size(), writer.pid);
+  if (error != std::errc() || end != pid_text.data() + pid_text.size() || writer.pid <= 0) {
+    return std::nullopt;
+  }
+  return writer;
 }
 
 }  // namespace abcirl

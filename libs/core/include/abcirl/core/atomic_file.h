@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -8,7 +9,7 @@
 namespace abcirl {
 
 /// An output file that appears under its final name only when complete: text goes to a
-/// temporary sibling ("<name>.partial-<pid>") and commit() renames it into place, which POSIX
+/// temporary sibling ("<name>" + partial_suffix()) and commit() renames it into place, which POSIX
 /// makes atomic. If the object is destroyed without commit() (an exception, an interrupt) the
 /// temporary is removed, so a reader never sees a half-written result (issue 7).
 class AtomicFile {
@@ -39,5 +40,28 @@ std::string read_file(const std::filesystem::path& path);
 
 /// True for the temporaries AtomicFile leaves only when a process is killed outright.
 bool is_partial_file(const std::filesystem::path& path);
+
+/// The suffix of this process's temporaries (AtomicFile, the experiments' staging folders):
+/// ".partial-<host>-<pid>". The host name tells, in a results folder shared between machines
+/// (a network file system, a cluster's shards), on which machine the writer runs, so that only
+/// that machine judges whether it is still alive.
+std::string partial_suffix();
+/// The same for another writer (for tests and tools).
+std::string partial_suffix(std::string_view host, long long pid);
+
+/// This machine's host name as it appears in partial_suffix() (gethostname; "localhost" when
+/// it cannot be read).
+const std::string& host_name();
+
+/// Who wrote a temporary: its host (empty for the older "<name>.partial-<pid>" form, which
+/// means this machine) and pid.
+struct PartialWriter {
+  std::string host;
+  long long pid = 0;
+};
+
+/// The writer named in `path`'s suffix; nullopt when `path` is not a temporary or the pid is
+/// not a positive integer.
+std::optional<PartialWriter> partial_writer(const std::filesystem::path& path);
 
 }  // namespace abcirl
