@@ -22,6 +22,24 @@ std::vector<std::string> in_order(const std::vector<std::string>& reference,
   return ordered;
 }
 
+// Rows of one table of one AI (0: every AI), method and subset, in run order, that `keep`
+// accepts.
+template <typename Record, typename Keep>
+std::vector<const Record*> group_rows(const std::vector<Record>& table, int ai,
+                                      const std::string& method, const std::string& subset,
+                                      Keep keep) {
+  std::vector<const Record*> rows;
+  for (const Record& row : table) {
+    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset && keep(row)) {
+      rows.push_back(&row);
+    }
+  }
+  return rows;
+}
+
+// Epsilon and entropy rows of a run whose subset has no steps hold no distribution.
+constexpr auto kHasSteps = [](const auto& row) { return row.n_steps > 0; };
+
 }  // namespace
 
 std::vector<std::string> posterior_methods(const ExperimentResults& experiment) {
@@ -128,14 +146,7 @@ EpsilonSummary summarize_epsilon(const std::vector<double>& probability) {
 std::vector<const EpsilonRecord*> epsilon_rows(const ExperimentResults& experiment, int ai,
                                                const std::string& method,
                                                const std::string& subset) {
-  std::vector<const EpsilonRecord*> rows;
-  for (const EpsilonRecord& row : experiment.epsilon) {
-    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset &&
-        row.n_steps > 0) {
-      rows.push_back(&row);
-    }
-  }
-  return rows;
+  return group_rows(experiment.epsilon, ai, method, subset, kHasSteps);
 }
 
 std::vector<double> pooled_epsilon(const std::vector<const EpsilonRecord*>& rows) {
@@ -157,14 +168,7 @@ std::vector<double> pooled_epsilon(const std::vector<const EpsilonRecord*>& rows
 std::vector<const EntropyRecord*> entropy_rows(const ExperimentResults& experiment, int ai,
                                                const std::string& method,
                                                const std::string& subset) {
-  std::vector<const EntropyRecord*> rows;
-  for (const EntropyRecord& row : experiment.entropy) {
-    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset &&
-        row.n_steps > 0) {
-      rows.push_back(&row);
-    }
-  }
-  return rows;
+  return group_rows(experiment.entropy, ai, method, subset, kHasSteps);
 }
 
 std::vector<double> pooled_entropy_histogram(const std::vector<const EntropyRecord*>& rows) {
@@ -208,13 +212,8 @@ double pooled_near_max_share(const std::vector<const EntropyRecord*>& rows) {
 std::vector<const EstimateRecord*> estimate_rows(const ExperimentResults& experiment, int ai,
                                                  const std::string& method,
                                                  const std::string& subset) {
-  std::vector<const EstimateRecord*> rows;
-  for (const EstimateRecord& row : experiment.estimates) {
-    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset) {
-      rows.push_back(&row);
-    }
-  }
-  return rows;
+  return group_rows(experiment.estimates, ai, method, subset,
+                    [](const EstimateRecord&) { return true; });
 }
 
 std::vector<const RunRecord*> run_rows(const ExperimentResults& experiment, int ai) {

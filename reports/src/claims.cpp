@@ -27,20 +27,6 @@ std::string out_of(int count, int total) {
          format_percent(static_cast<double>(count) / total, 0) + ")";
 }
 
-std::string code(const std::string& text) { return "`" + text + "`"; }
-
-std::string join(const std::vector<std::string>& items, const std::string& separator = ", ") {
-  std::string text;
-  for (std::size_t k = 0; k < items.size(); ++k) text += (k ? separator : "") + items[k];
-  return text;
-}
-
-std::string code_list(const std::vector<std::string>& methods) {
-  std::vector<std::string> quoted;
-  for (const std::string& method : methods) quoted.push_back(code(method));
-  return join(quoted);
-}
-
 std::optional<double> median_of(const std::vector<double>& values) {
   if (values.empty()) return std::nullopt;
   return median(values);
@@ -125,6 +111,34 @@ Verdict from_two(bool first, bool second) {
   return Verdict::kNotReproduced;
 }
 
+// For a claim made of `total` comparisons: reproduced when all of them agree with the study,
+// partly when some do.
+Verdict all_or_some(int agreeing, int total) {
+  return agreeing == total ? Verdict::kReproduced
+         : agreeing > 0    ? Verdict::kPartly
+                           : Verdict::kNotReproduced;
+}
+
+// For a claim of the study about "all cases": reproduced when every comparison agrees,
+// partly when most (more than half) do.
+Verdict all_or_most(int agreeing, int total) {
+  return agreeing == total      ? Verdict::kReproduced
+         : 2 * agreeing > total ? Verdict::kPartly
+                                : Verdict::kNotReproduced;
+}
+
+// R-squared values of one experiment and AI (0: every AI) for each method in turn.
+std::vector<double> r2_over_methods(const ExperimentResults& experiment, int ai,
+                                    const std::vector<std::string>& methods,
+                                    const std::string& subset, const std::string& predictor) {
+  std::vector<double> values;
+  for (const std::string& method : methods) {
+    const std::vector<double> part = r2_values_any_ai(experiment, ai, method, subset, predictor);
+    values.insert(values.end(), part.begin(), part.end());
+  }
+  return values;
+}
+
 // ---- Claim 1 -------------------------------------------------------------------------------
 
 Claim claim_ai2_hardest(const ResultSet& results) {
@@ -170,11 +184,9 @@ Claim claim_ai2_hardest(const ResultSet& results) {
   for (const int ai : results.ais) {
     std::vector<double> values;
     for (const ExperimentResults& experiment : results.experiments) {
-      for (const std::string& method : methods) {
-        const std::vector<double> part =
-            r2_values(experiment, ai, method, "primary", kMainPredictor);
-        values.insert(values.end(), part.begin(), part.end());
-      }
+      const std::vector<double> part =
+          r2_over_methods(experiment, ai, methods, "primary", kMainPredictor);
+      values.insert(values.end(), part.begin(), part.end());
     }
     if (ai == kTarget) target_values = values;
     if (!values.empty()) {
@@ -189,15 +201,16 @@ Claim claim_ai2_hardest(const ResultSet& results) {
   claim.verdict = cells == 0 ? Verdict::kNotAssessable : from_two(hardest, mostly_negative);
   if (claim.verdict == Verdict::kPartly && hardest) claim.qualifier = "hardest, but not negative";
   claim.finding =
-      "With the study's methods (" + code_list(methods) + ") and its measure (" +
-      code(kMainPredictor) +
+      "With the study's methods (" + code_span_list(methods) + ") and its measure (" +
+      code_span(kMainPredictor) +
       " R-squared on the primary controller's steps), AI 2 has the "
       "lowest median of the AIs in " +
       out_of(lowest, cells) +
       " experiment x method groups. Medians over all experiments and these methods: " +
       join(per_ai) + ". " + out_of(negative, total) +
       " of AI 2's runs have a negative R-squared (the study: mostly negative). With the " +
-      code("map") + " predictor AI 2 is lowest in " + out_of(map_lowest, map_cells) + " groups.";
+      code_span("map") + " predictor AI 2 is lowest in " + out_of(map_lowest, map_cells) +
+      " groups.";
   const GridExtent extent = grid_extent(results);
   const std::optional<double> alpha = true_alpha_of(results, kTarget);
   std::string off_grid;
@@ -258,8 +271,8 @@ Claim claim_exponential_best(const ResultSet& results) {
     const bool won = wins > losses && e_all && g_all && *e_all >= *g_all - kTie;
     if (won) ++schemes_won;
     parts.push_back(
-        "scheme " + code(scheme_of(exponential)) + ": " + code(exponential) +
-        " has the higher median R-squared in " + std::to_string(wins) + ", " + code(gaussian) +
+        "scheme " + code_span(scheme_of(exponential)) + ": " + code_span(exponential) +
+        " has the higher median R-squared in " + std::to_string(wins) + ", " + code_span(gaussian) +
         " in " + std::to_string(losses) + " (ties " + std::to_string(ties) +
         ") of the experiment x AI x controller groups; pooled primary medians " +
         (e_all ? fixed(*e_all) : "n/a") + " against " + (g_all ? fixed(*g_all) : "n/a"));
@@ -271,7 +284,7 @@ Claim claim_exponential_best(const ResultSet& results) {
   for (const std::string& method : posterior_methods(results)) {
     const auto m = median_of(pooled_r2(method, "primary", kMainPredictor, experiments));
     if (!m) continue;
-    ranking.push_back(code(method) + " " + fixed(*m));
+    ranking.push_back(code_span(method) + " " + fixed(*m));
     if (*m > best_median + kTie) {
       best_median = *m;
       best = method;
@@ -294,15 +307,13 @@ Claim claim_exponential_best(const ResultSet& results) {
                          2 * count_above(e, 0.0) > static_cast<int>(e.size());
     example = " The study's example, AI 1's secondary controller in " + experiment.name +
               ": positive R-squared in " + out_of(count_above(g, 0.0), static_cast<int>(g.size())) +
-              " runs with " + code(gaussian) + " and " +
+              " runs with " + code_span(gaussian) + " and " +
               out_of(count_above(e, 0.0), static_cast<int>(e.size())) + " with " +
-              code(exponential);
+              code_span(exponential);
     break;
   }
   const int scheme_count = static_cast<int>(pairs.size());
-  const Verdict overall = schemes_won == scheme_count ? Verdict::kReproduced
-                          : schemes_won > 0           ? Verdict::kPartly
-                                                      : Verdict::kNotReproduced;
+  const Verdict overall = all_or_some(schemes_won, scheme_count);
   claim.verdict = overall;
   if (example_checked && overall != Verdict::kNotReproduced && !example_reproduced) {
     claim.verdict = Verdict::kPartly;
@@ -310,7 +321,7 @@ Claim claim_exponential_best(const ResultSet& results) {
     claim.verdict = Verdict::kPartly;
   }
   if (!best.empty() && !is_exponential(best)) claim.qualifier = "best of all methods: " + best;
-  claim.finding = "Measure: " + code(kMainPredictor) +
+  claim.finding = "Measure: " + code_span(kMainPredictor) +
                   " R-squared (the only predictor that "
                   "depends on the kernel). " +
                   join(parts, "; ") + "." + example +
@@ -318,14 +329,15 @@ Claim claim_exponential_best(const ResultSet& results) {
                                                          : ": the study's contrast is not seen.")
                                    : "") +
                   " Pooled medians over every primary run, all methods: " + join(ranking) +
-                  (best.empty() ? "." : "; the best is " + code(best) + ".");
+                  (best.empty() ? "." : "; the best is " + code_span(best) + ".");
   claim.explanation =
       "The study's Gaussian kernel is read literally (SPEC.md 4: exp(-d^2/s) with s the "
       "standard deviation of the distances, as its eq. 5 is printed); " +
-      code("gaussian-variance") +
+      code_span("gaussian-variance") +
       ", the textbook exp(-d^2/(2 s^2)), is an extra kernel the study did not run. The " +
-      code("map") + " predictor is the same for every decreasing kernel (SPEC.md 5), so only " +
-      code(kMainPredictor) + " and the posterior summaries can separate kernels.";
+      code_span("map") +
+      " predictor is the same for every decreasing kernel (SPEC.md 5), so only " +
+      code_span(kMainPredictor) + " and the posterior summaries can separate kernels.";
   return claim;
 }
 
@@ -355,13 +367,11 @@ Claim claim_half_variance(const ResultSet& results) {
     std::vector<double> map_values;
     std::vector<std::string> weak;
     for (const int ai : experiment->ais) {
-      std::vector<double> ai_values;
-      for (const std::string& method : methods) {
-        const auto part = r2_values(*experiment, ai, method, "primary", kMainPredictor);
-        ai_values.insert(ai_values.end(), part.begin(), part.end());
-        const auto map_part = r2_values(*experiment, ai, method, "primary", "map");
-        map_values.insert(map_values.end(), map_part.begin(), map_part.end());
-      }
+      const std::vector<double> ai_values =
+          r2_over_methods(*experiment, ai, methods, "primary", kMainPredictor);
+      const std::vector<double> map_part =
+          r2_over_methods(*experiment, ai, methods, "primary", "map");
+      map_values.insert(map_values.end(), map_part.begin(), map_part.end());
       if (!ai_values.empty() && median(ai_values) <= 0.5) {
         weak.push_back("AI " + std::to_string(ai) + " (median " + fixed(median(ai_values)) + ")");
       }
@@ -373,37 +383,32 @@ Claim claim_half_variance(const ResultSet& results) {
     parts.push_back(
         experiment_title(*experiment) + ": " + out_of(above, total) + " primary runs above 0.5" +
         (weak.empty() ? ", every AI's median above 0.5" : "; at or below 0.5: " + join(weak)) +
-        " (" + code("map") + ": " +
+        " (" + code_span("map") + ": " +
         out_of(count_above(map_values, 0.5), static_cast<int>(map_values.size())) + ")");
   }
   std::string contrast;
   for (const ExperimentResults* experiment : others) {
-    std::vector<double> values;
-    for (const std::string& method : methods) {
-      const auto part = r2_values_any_ai(*experiment, 0, method, "primary", kMainPredictor);
-      values.insert(values.end(), part.begin(), part.end());
-    }
+    const std::vector<double> values =
+        r2_over_methods(*experiment, 0, methods, "primary", kMainPredictor);
     contrast += " For comparison, " + experiment_title(*experiment) + ": " +
                 out_of(count_above(values, 0.5), static_cast<int>(values.size())) + ".";
   }
   const int target_count = static_cast<int>(targets.size());
-  claim.verdict = mostly == target_count ? Verdict::kReproduced
-                  : mostly > 0           ? Verdict::kPartly
-                                         : Verdict::kNotReproduced;
+  claim.verdict = all_or_some(mostly, target_count);
   claim.finding =
       "Experiments without a secondary controller or with a goal-seeking one "
       "(secondary alpha < 0.5): " +
-      join(names_of(targets)) + ". " + code(kMainPredictor) +
+      join(names_of(targets)) + ". " + code_span(kMainPredictor) +
       " R-squared with the study's methods: " + join(parts, "; ") + "." + contrast;
   claim.explanation =
       "On step vectors (SPEC.md 5 [choice]) R-squared measures how well the direction of each "
       "step is predicted; the study's Jones (2019) R-squared on positions is near 1 for any "
       "predictor that stays within a step (the " +
-      code("r2_positions") + " column, section 2), so the two are not on the same scale. The " +
-      code("map") +
+      code_span("r2_positions") +
+      " column, section 2), so the two are not on the same scale. The " + code_span("map") +
       " predictor is in-sample (the cell is chosen with the step it predicts), which is why it "
       "sits near 1; " +
-      code("one-step-ahead") + " is its out-of-sample counterpart.";
+      code_span("one-step-ahead") + " is its out-of-sample counterpart.";
   return claim;
 }
 
@@ -449,9 +454,7 @@ Claim claim_primary_share(const ResultSet& results) {
     claim.finding = "No experiment has a secondary controller.";
     return claim;
   }
-  claim.verdict = typical == targets ? Verdict::kReproduced
-                  : typical > 0      ? Verdict::kPartly
-                                     : Verdict::kNotReproduced;
+  claim.verdict = all_or_some(typical, targets);
   claim.finding = "Share of steps made by the primary controller (runs.csv): " + join(parts, "; ") +
                   ". (The study points at AI 3 for the widest spread.)";
   claim.explanation =
@@ -493,7 +496,7 @@ Claim claim_avoidance_secondary(const ResultSet& results) {
     if (!a || !o) continue;
     ++compared;
     if (*a < *o - kTie) ++lower;
-    medians.push_back(code(method) + " " + fixed(*a) + " against " + fixed(*o));
+    medians.push_back(code_span(method) + " " + fixed(*a) + " against " + fixed(*o));
   }
   auto negative_share = [&](const std::vector<const ExperimentResults*>& group, int& negative,
                             int& total) {
@@ -534,7 +537,7 @@ Claim claim_avoidance_secondary(const ResultSet& results) {
                                  static_cast<double>(other_negative) / other_total;
   claim.verdict = compared == 0 ? Verdict::kNotAssessable : from_two(lowest, more_negative);
   claim.finding =
-      "Secondary-controller " + code(kMainPredictor) + " R-squared, " + join(names_of(avoid)) +
+      "Secondary-controller " + code_span(kMainPredictor) + " R-squared, " + join(names_of(avoid)) +
       " (secondary alpha = 1) against " + join(names_of(others)) +
       ", pooled medians: " + join(medians) + ": lower in " + out_of(lower, compared) +
       " methods. Negative R-squared: " + out_of(avoid_negative, avoid_total) +
@@ -583,8 +586,8 @@ Claim claim_imprecise(const ResultSet& results) {
       ++study_count;
       if (precise < 0.1) ++study_imprecise;
     }
-    parts.push_back(code(method) + ": median entropy " + fixed(median(medians), 2) + " bits, " +
-                    format_percent(pooled_near_max_share(rows), 1) +
+    parts.push_back(code_span(method) + ": median entropy " + fixed(median(medians), 2) +
+                    " bits, " + format_percent(pooled_near_max_share(rows), 1) +
                     " of steps within 0.01 bit "
                     "of the maximum, " +
                     format_percent(precise, 1) + " below " + format_fixed(kPreciseBits, 0) +
@@ -594,14 +597,12 @@ Claim claim_imprecise(const ResultSet& results) {
     claim.finding = "No entropy rows.";
     return claim;
   }
-  claim.verdict = study_imprecise == study_count ? Verdict::kReproduced
-                  : study_imprecise > 0          ? Verdict::kPartly
-                                                 : Verdict::kNotReproduced;
+  claim.verdict = all_or_some(study_imprecise, study_count);
   claim.finding =
       "Posterior entropy over all steps (entropy.csv; \"precise\" here means at most " +
       format_fixed(kPreciseBits, 0) +
       " bits, as concentrated as a uniform posterior on 16 of 140 cells): " + join(parts, "; ") +
-      ". Verdict on the study's methods (" + code_list(study) + "): below " +
+      ". Verdict on the study's methods (" + code_span_list(study) + "): below " +
       format_fixed(kPreciseBits, 0) + " bits in under 10% of steps for " +
       out_of(study_imprecise, study_count) + ".";
   claim.explanation =
@@ -611,10 +612,10 @@ Claim claim_imprecise(const ResultSet& results) {
       "posterior close to uniform by construction. The literal Gaussian's exponent d^2 / s "
       "(s the standard deviation of the step's distances) is small unless that spread is "
       "tiny, so it too stays near uniform on most steps; the textbook " +
-      code("gaussian-variance") +
+      code_span("gaussian-variance") +
       " divides by 2 s^2, far smaller, and sharpens. "
       "Posteriors are per step (no information shared between steps), as in the study; the " +
-      code("windowed") + " schemes and the " + code("likelihood") +
+      code_span("windowed") + " schemes and the " + code_span("likelihood") +
       " posterior, where present, show how much pooling or a calibrated temperature changes this.";
   return claim;
 }
@@ -647,9 +648,7 @@ Claim claim_eps_zero(const ResultSet& results) {
     claim.finding = "No epsilon rows.";
     return claim;
   }
-  claim.verdict = mode_zero == groups      ? Verdict::kReproduced
-                  : 2 * mode_zero > groups ? Verdict::kPartly
-                                           : Verdict::kNotReproduced;
+  claim.verdict = all_or_most(mode_zero, groups);
   claim.finding =
       "In " + out_of(mode_zero, groups) +
       " experiment x AI x method groups (all steps pooled) epsilon = 0 is the most "
@@ -696,17 +695,14 @@ Claim claim_gaussian_opposite(const ResultSet& results) {
     const auto e = pooled_epsilon(all_e);
     const auto g = pooled_epsilon(all_g);
     if (!e.empty() && !g.empty()) {
-      pooled_text.push_back(code(gaussian) + " " + fixed(summarize_epsilon(g).p_gt90, 4) +
-                            " against " + code(exponential) + " " +
+      pooled_text.push_back(code_span(gaussian) + " " + fixed(summarize_epsilon(g).p_gt90, 4) +
+                            " against " + code_span(exponential) + " " +
                             fixed(summarize_epsilon(e).p_gt90, 4) + "; mean epsilon " +
                             fixed(summarize_epsilon(g).mean, 1) + " against " +
                             fixed(summarize_epsilon(e).mean, 1) + " degrees");
     }
   }
-  claim.verdict = groups == 0           ? Verdict::kNotAssessable
-                  : higher == groups    ? Verdict::kReproduced
-                  : 2 * higher > groups ? Verdict::kPartly
-                                        : Verdict::kNotReproduced;
+  claim.verdict = groups == 0 ? Verdict::kNotAssessable : all_or_most(higher, groups);
   claim.finding =
       "P(epsilon > 90) is higher with the literal Gaussian than with the exponential "
       "kernel of the same scheme in " +

@@ -122,6 +122,15 @@ std::string empty_panel(const std::string& note, const std::string& ranges) {
          " at graph 0.5, graph 0.5 center tc rgb '#777777'\nplot NaN notitle\n";
 }
 
+// Adds `data` to the figure as "<prefix>-<k>.dat", k = 0, 1, ... counted by `file_index`, and
+// returns the file's name quoted for the script.
+std::string add_data_file(Figure& figure, const std::string& prefix, int& file_index,
+                          std::string data) {
+  const std::string file = prefix + "-" + std::to_string(file_index++) + ".dat";
+  figure.data.push_back({file, std::move(data)});
+  return gnuplot_quote(file);
+}
+
 // ---- Figure 1 ----------------------------------------------------------------------------
 
 std::string viridis_palette() {
@@ -571,26 +580,18 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
         }
         const std::size_t colour = index_of(results.methods, methods[m]);
         if (!data.empty()) {
-          const std::string file = name + "-" + std::to_string(file_index++) + ".dat";
-          figure.data.push_back({file, data});
-          plots.push_back(gnuplot_quote(file) + " using 1:2 notitle " +
+          plots.push_back(add_data_file(figure, name, file_index, data) + " using 1:2 notitle " +
                           style_of(SeriesStyle::kPoints, colour));
         }
         if (!below.empty()) {
-          const std::string file = name + "-" + std::to_string(file_index++) + ".dat";
-          figure.data.push_back({file, below});
-          plots.push_back(gnuplot_quote(file) +
+          plots.push_back(add_data_file(figure, name, file_index, below) +
                           " using 1:2 notitle with points pt 10 ps 0.8 lc rgb " +
                           gnuplot_quote(method_color(colour)));
         }
       }
-      const std::string median_file = name + "-" + std::to_string(file_index++) + ".dat";
-      figure.data.push_back({median_file, medians});
-      plots.push_back(gnuplot_quote(median_file) +
+      plots.push_back(add_data_file(figure, name, file_index, medians) +
                       " using 1:2:3:4 with vectors nohead lw 1.5 lc rgb 'black' notitle");
-      script += "plot ";
-      for (std::size_t k = 0; k < plots.size(); ++k) script += (k ? ", " : "") + plots[k];
-      script += "\n";
+      script += "plot " + join(plots) + "\n";
     }
   }
   script += legend(methods, results.methods, SeriesStyle::kPoints, canvas,
@@ -658,14 +659,31 @@ struct FacetFigure {
     if (c == 0) script += "set ylabel " + gnuplot_quote(ylabel) + "\n";
   }
 
+  // Every panel in turn, row by row: begin_panel, then draw(r, c) adds the rest and plots.
+  template <typename Draw>
+  void draw_panels(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                   Draw draw) {
+    for (std::size_t r = 0; r < results.experiments.size(); ++r) {
+      for (std::size_t c = 0; c < results.ais.size(); ++c) {
+        begin_panel(static_cast<int>(r), static_cast<int>(c), title, xlabel, ylabel);
+        draw(r, c);
+      }
+    }
+  }
+
   void plot(const std::vector<std::string>& plots, const std::string& ranges) {
     if (plots.empty()) {
       script += empty_panel("no data", ranges);
       return;
     }
-    script += ranges + "plot ";
-    for (std::size_t k = 0; k < plots.size(); ++k) script += (k ? ", " : "") + plots[k];
-    script += "\n";
+    script += ranges + "plot " + join(plots) + "\n";
+  }
+
+  // The legend band under the panels and the end of the script.
+  std::string finish(const std::vector<std::string>& methods, SeriesStyle style) {
+    script += legend(methods, results.methods, style, canvas);
+    script += "unset multiplot\n";
+    return script;
   }
 };
 
@@ -678,47 +696,41 @@ Figure share_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
   int file_index = 0;
-  for (std::size_t r = 0; r < results.experiments.size(); ++r) {
-    const ExperimentResults& experiment = results.experiments[r];
-    double lowest = 100.0;
-    for (const RunRecord& run : experiment.runs)
-      lowest = std::min(lowest, 100.0 * run.primary_share);
-    const double from = std::floor((lowest - 0.5) / 5.0) * 5.0;
-    const std::string ranges = "set xrange [" + num(std::min(from, 95.0)) + ":100.5]\n";
-    for (std::size_t c = 0; c < results.ais.size(); ++c) {
-      facets.begin_panel(static_cast<int>(r), static_cast<int>(c),
-                         "Fig. 5  R-squared (" + std::string(kMainPredictor) +
-                             ", all steps) against the share of primary control",
-                         "primary control (% of steps)", "R-squared");
-      std::vector<double> panel_values;
-      for (const std::string& method : methods) {
-        const SharePoints points =
-            r2_against_share(experiment, results.ais[c], method, "all", kMainPredictor);
-        panel_values.insert(panel_values.end(), points.r2.begin(), points.r2.end());
-      }
-      const YRange range = r2_range(panel_values, false);
-      const double floor = std::max(range.low, kR2Floor);
-      facets.script += range.references();
-      std::vector<std::string> plots;
-      for (const std::string& method : methods) {
-        const SharePoints points =
-            r2_against_share(experiment, results.ais[c], method, "all", kMainPredictor);
-        std::string data;
-        for (std::size_t i = 0; i < points.share.size(); ++i) {
-          data += num(100.0 * points.share[i]) + " " + num(std::max(points.r2[i], floor)) + "\n";
+  facets.draw_panels(
+      "Fig. 5  R-squared (" + std::string(kMainPredictor) +
+          ", all steps) against the share of primary control",
+      "primary control (% of steps)", "R-squared", [&](std::size_t r, std::size_t c) {
+        const ExperimentResults& experiment = results.experiments[r];
+        double lowest = 100.0;
+        for (const RunRecord& run : experiment.runs) {
+          lowest = std::min(lowest, 100.0 * run.primary_share);
         }
-        if (data.empty()) continue;
-        const std::string file = "share-" + std::to_string(file_index++) + ".dat";
-        figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2 notitle " +
-                        style_of(SeriesStyle::kPoints, index_of(results.methods, method)));
-      }
-      facets.plot(plots, ranges + range.command());
-    }
-  }
-  facets.script += legend(methods, results.methods, SeriesStyle::kPoints, facets.canvas);
-  facets.script += "unset multiplot\n";
-  figure.script = facets.script;
+        const double from = std::floor((lowest - 0.5) / 5.0) * 5.0;
+        const std::string ranges = "set xrange [" + num(std::min(from, 95.0)) + ":100.5]\n";
+        std::vector<double> panel_values;
+        for (const std::string& method : methods) {
+          const SharePoints points =
+              r2_against_share(experiment, results.ais[c], method, "all", kMainPredictor);
+          panel_values.insert(panel_values.end(), points.r2.begin(), points.r2.end());
+        }
+        const YRange range = r2_range(panel_values, false);
+        const double floor = std::max(range.low, kR2Floor);
+        facets.script += range.references();
+        std::vector<std::string> plots;
+        for (const std::string& method : methods) {
+          const SharePoints points =
+              r2_against_share(experiment, results.ais[c], method, "all", kMainPredictor);
+          std::string data;
+          for (std::size_t i = 0; i < points.share.size(); ++i) {
+            data += num(100.0 * points.share[i]) + " " + num(std::max(points.r2[i], floor)) + "\n";
+          }
+          if (data.empty()) continue;
+          plots.push_back(add_data_file(figure, "share", file_index, data) + " using 1:2 notitle " +
+                          style_of(SeriesStyle::kPoints, index_of(results.methods, method)));
+        }
+        facets.plot(plots, ranges + range.command());
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kPoints);
   figure.caption =
       "Fig. 5. R-squared of the " + std::string(kMainPredictor) +
       " predictor over all steps of a run against the share of the run's steps made by the "
@@ -738,32 +750,26 @@ Figure epsilon_log_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
   int file_index = 0;
-  for (std::size_t r = 0; r < results.experiments.size(); ++r) {
-    for (std::size_t c = 0; c < results.ais.size(); ++c) {
-      facets.begin_panel(static_cast<int>(r), static_cast<int>(c),
-                         "Fig. 6  Posterior predictive distribution over epsilon, all steps",
-                         "epsilon (degrees)", "probability");
-      facets.script += "set logscale y\nset format y '1e%L'\nset xtics 30\n";
-      std::vector<std::string> plots;
-      for (const std::string& method : methods) {
-        const std::vector<double> pooled =
-            pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], method, "all"));
-        if (pooled.empty()) continue;
-        std::string data;
-        for (std::size_t eps = 0; eps < pooled.size(); ++eps) {
-          data += std::to_string(eps) + " " + (pooled[eps] > 0.0 ? num(pooled[eps]) : "NaN") + "\n";
+  facets.draw_panels(
+      "Fig. 6  Posterior predictive distribution over epsilon, all steps", "epsilon (degrees)",
+      "probability", [&](std::size_t r, std::size_t c) {
+        facets.script += "set logscale y\nset format y '1e%L'\nset xtics 30\n";
+        std::vector<std::string> plots;
+        for (const std::string& method : methods) {
+          const std::vector<double> pooled =
+              pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], method, "all"));
+          if (pooled.empty()) continue;
+          std::string data;
+          for (std::size_t eps = 0; eps < pooled.size(); ++eps) {
+            data +=
+                std::to_string(eps) + " " + (pooled[eps] > 0.0 ? num(pooled[eps]) : "NaN") + "\n";
+          }
+          plots.push_back(add_data_file(figure, "eps", file_index, data) + " using 1:2 notitle " +
+                          style_of(SeriesStyle::kLines, index_of(results.methods, method)));
         }
-        const std::string file = "eps-" + std::to_string(file_index++) + ".dat";
-        figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2 notitle " +
-                        style_of(SeriesStyle::kLines, index_of(results.methods, method)));
-      }
-      facets.plot(plots, "set xrange [0:180]\n");
-    }
-  }
-  facets.script += legend(methods, results.methods, SeriesStyle::kLines, facets.canvas);
-  facets.script += "unset multiplot\n";
-  figure.script = facets.script;
+        facets.plot(plots, "set xrange [0:180]\n");
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 6. The posterior predictive distribution over epsilon, the angle between the "
       "observed step and the step a posterior draw predicts (epsilon.csv, SPEC.md 5), averaged "
@@ -780,35 +786,28 @@ Figure epsilon_bins_figure(const ResultSet& results) {
   FacetFigure facets(results, figure.name, 180, static_cast<int>(methods.size()));
   const double slot = 0.8 / static_cast<double>(std::max<std::size_t>(methods.size(), 1));
   int file_index = 0;
-  for (std::size_t r = 0; r < results.experiments.size(); ++r) {
-    for (std::size_t c = 0; c < results.ais.size(); ++c) {
-      facets.begin_panel(
-          static_cast<int>(r), static_cast<int>(c),
-          "Fig. 7  Probability of epsilon in the first five 2-degree bins, all steps",
-          "epsilon (degrees)", "probability");
-      facets.script += "set xtics ('0-1' 0, '2-3' 1, '4-5' 2, '6-7' 3, '8-9' 4) scale 0\n";
-      std::vector<std::string> plots;
-      for (std::size_t m = 0; m < methods.size(); ++m) {
-        const std::vector<double> pooled =
-            pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], methods[m], "all"));
-        if (pooled.size() < 10) continue;
-        std::string data;
-        for (int bin = 0; bin < 5; ++bin) {
-          const double p = pooled[2 * bin] + pooled[2 * bin + 1];
-          data += num(bin - 0.4 + (static_cast<double>(m) + 0.5) * slot) + " " + num(p) + " " +
-                  num(slot * 0.9) + "\n";
+  facets.draw_panels(
+      "Fig. 7  Probability of epsilon in the first five 2-degree bins, all steps",
+      "epsilon (degrees)", "probability", [&](std::size_t r, std::size_t c) {
+        facets.script += "set xtics ('0-1' 0, '2-3' 1, '4-5' 2, '6-7' 3, '8-9' 4) scale 0\n";
+        std::vector<std::string> plots;
+        for (std::size_t m = 0; m < methods.size(); ++m) {
+          const std::vector<double> pooled = pooled_epsilon(
+              epsilon_rows(results.experiments[r], results.ais[c], methods[m], "all"));
+          if (pooled.size() < 10) continue;
+          std::string data;
+          for (int bin = 0; bin < 5; ++bin) {
+            const double p = pooled[2 * bin] + pooled[2 * bin + 1];
+            data += num(bin - 0.4 + (static_cast<double>(m) + 0.5) * slot) + " " + num(p) + " " +
+                    num(slot * 0.9) + "\n";
+          }
+          plots.push_back(add_data_file(figure, "bins", file_index, data) +
+                          " using 1:2:3 notitle " +
+                          style_of(SeriesStyle::kBoxes, index_of(results.methods, methods[m])));
         }
-        const std::string file = "bins-" + std::to_string(file_index++) + ".dat";
-        figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2:3 notitle " +
-                        style_of(SeriesStyle::kBoxes, index_of(results.methods, methods[m])));
-      }
-      facets.plot(plots, "set xrange [-0.5:4.5]\nset yrange [0:*]\n");
-    }
-  }
-  facets.script += legend(methods, results.methods, SeriesStyle::kBoxes, facets.canvas);
-  facets.script += "unset multiplot\n";
-  figure.script = facets.script;
+        facets.plot(plots, "set xrange [-0.5:4.5]\nset yrange [0:*]\n");
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kBoxes);
   figure.caption =
       "Fig. 7. The same distributions as Fig. 6, summed over 2-degree bins starting at zero "
       "(0-1, 2-3, ..., 8-9 degrees; linear scale).";
@@ -824,35 +823,29 @@ Figure entropy_histogram_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
   int file_index = 0;
-  for (std::size_t r = 0; r < results.experiments.size(); ++r) {
-    for (std::size_t c = 0; c < results.ais.size(); ++c) {
-      facets.begin_panel(static_cast<int>(r), static_cast<int>(c),
-                         "Fig. 8  Entropy of every posterior (0.1-bit bins), all steps",
-                         "entropy (bits)", "share of steps");
-      facets.script += "set logscale y\nset format y '1e%L'\nset xtics 1\n";
-      facets.script += "set arrow 12 from first " + num(kMaxEntropyBits) + ", graph 0 to first " +
-                       num(kMaxEntropyBits) + ", graph 1 nohead dt 2 lc rgb '#999999' back\n";
-      std::vector<std::string> plots;
-      for (const std::string& method : methods) {
-        const std::vector<double> histogram = pooled_entropy_histogram(
-            entropy_rows(results.experiments[r], results.ais[c], method, "all"));
-        if (histogram.empty()) continue;
-        std::string data;
-        for (std::size_t k = 0; k < histogram.size(); ++k) {
-          data += num(0.1 * static_cast<double>(k) + 0.05) + " " +
-                  (histogram[k] > 0.0 ? num(histogram[k]) : "NaN") + "\n";
+  facets.draw_panels(
+      "Fig. 8  Entropy of every posterior (0.1-bit bins), all steps", "entropy (bits)",
+      "share of steps", [&](std::size_t r, std::size_t c) {
+        facets.script += "set logscale y\nset format y '1e%L'\nset xtics 1\n";
+        facets.script += "set arrow 12 from first " + num(kMaxEntropyBits) + ", graph 0 to first " +
+                         num(kMaxEntropyBits) + ", graph 1 nohead dt 2 lc rgb '#999999' back\n";
+        std::vector<std::string> plots;
+        for (const std::string& method : methods) {
+          const std::vector<double> histogram = pooled_entropy_histogram(
+              entropy_rows(results.experiments[r], results.ais[c], method, "all"));
+          if (histogram.empty()) continue;
+          std::string data;
+          for (std::size_t k = 0; k < histogram.size(); ++k) {
+            data += num(0.1 * static_cast<double>(k) + 0.05) + " " +
+                    (histogram[k] > 0.0 ? num(histogram[k]) : "NaN") + "\n";
+          }
+          plots.push_back(add_data_file(figure, "entropy", file_index, data) +
+                          " using 1:2 notitle with histeps lw 1.1 lc rgb " +
+                          gnuplot_quote(method_color(index_of(results.methods, method))));
         }
-        const std::string file = "entropy-" + std::to_string(file_index++) + ".dat";
-        figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2 notitle with histeps lw 1.1 lc rgb " +
-                        gnuplot_quote(method_color(index_of(results.methods, method))));
-      }
-      facets.plot(plots, "set xrange [0:7.3]\n");
-    }
-  }
-  facets.script += legend(methods, results.methods, SeriesStyle::kLines, facets.canvas);
-  facets.script += "unset multiplot\n";
-  figure.script = facets.script;
+        facets.plot(plots, "set xrange [0:7.3]\n");
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 8. Histograms of the posterior entropy of every step (entropy.csv, h0..h71, "
       "0.1-bit bins) pooled over the runs, as a share of the steps on a log scale; the dashed "
@@ -883,48 +876,42 @@ std::optional<Figure> entropy_series_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 180, static_cast<int>(methods.size()));
   int file_index = 0;
-  for (std::size_t r = 0; r < results.experiments.size(); ++r) {
-    const ExperimentResults& experiment = results.experiments[r];
-    for (std::size_t c = 0; c < results.ais.size(); ++c) {
-      long long set = 0;
-      for (const StepSeries& series : experiment.step_series) {
-        if (series.ai == results.ais[c]) set = series.set;
-      }
-      facets.begin_panel(static_cast<int>(r), static_cast<int>(c),
-                         "Fig. 9  Posterior entropy along the first run of each AI", "step t",
-                         "entropy (bits)");
-      if (set != 0) {
-        facets.script += "set title " +
-                         gnuplot_quote(experiment.name + ", " + ai_label(results.ais[c]) +
-                                       ", set " + std::to_string(set)) +
-                         " offset 0,-0.4\n";
-      }
-      std::vector<std::string> plots;
-      for (const std::string& method : methods) {
-        const auto series = std::find_if(
-            experiment.step_series.begin(), experiment.step_series.end(),
-            [&](const StepSeries& s) { return s.ai == results.ais[c] && s.method == method; });
-        if (series == experiment.step_series.end() || series->steps.empty()) continue;
-        std::string data;
-        for (std::size_t start = 0; start < series->steps.size(); start += block) {
-          const std::size_t end = std::min(series->steps.size(), start + block);
-          double sum = 0.0;
-          for (std::size_t k = start; k < end; ++k) sum += series->steps[k].entropy;
-          const double t = 0.5 * (series->steps[start].t + series->steps[end - 1].t);
-          data += num(t) + " " + num(sum / static_cast<double>(end - start)) + "\n";
+  facets.draw_panels(
+      "Fig. 9  Posterior entropy along the first run of each AI", "step t", "entropy (bits)",
+      [&](std::size_t r, std::size_t c) {
+        const ExperimentResults& experiment = results.experiments[r];
+        long long set = 0;
+        for (const StepSeries& series : experiment.step_series) {
+          if (series.ai == results.ais[c]) set = series.set;
         }
-        const std::string file = "series-" + std::to_string(file_index++) + ".dat";
-        figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2 notitle " +
-                        style_of(SeriesStyle::kLines, index_of(results.methods, method)));
-      }
-      facets.plot(plots, "set yrange [0:7.4]\nset xrange [0:" + std::to_string(longest) +
-                             "]\nset xtics " + std::to_string(tick_step) + "\n");
-    }
-  }
-  facets.script += legend(methods, results.methods, SeriesStyle::kLines, facets.canvas);
-  facets.script += "unset multiplot\n";
-  figure.script = facets.script;
+        if (set != 0) {
+          facets.script += "set title " +
+                           gnuplot_quote(experiment.name + ", " + ai_label(results.ais[c]) +
+                                         ", set " + std::to_string(set)) +
+                           " offset 0,-0.4\n";
+        }
+        std::vector<std::string> plots;
+        for (const std::string& method : methods) {
+          const auto series = std::find_if(
+              experiment.step_series.begin(), experiment.step_series.end(),
+              [&](const StepSeries& s) { return s.ai == results.ais[c] && s.method == method; });
+          if (series == experiment.step_series.end() || series->steps.empty()) continue;
+          std::string data;
+          for (std::size_t start = 0; start < series->steps.size(); start += block) {
+            const std::size_t end = std::min(series->steps.size(), start + block);
+            double sum = 0.0;
+            for (std::size_t k = start; k < end; ++k) sum += series->steps[k].entropy;
+            const double t = 0.5 * (series->steps[start].t + series->steps[end - 1].t);
+            data += num(t) + " " + num(sum / static_cast<double>(end - start)) + "\n";
+          }
+          plots.push_back(add_data_file(figure, "series", file_index, data) +
+                          " using 1:2 notitle " +
+                          style_of(SeriesStyle::kLines, index_of(results.methods, method)));
+        }
+        facets.plot(plots, "set yrange [0:7.4]\nset xrange [0:" + std::to_string(longest) +
+                               "]\nset xtics " + std::to_string(tick_step) + "\n");
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 9. Posterior entropy at every step of the first run (obstacle set) of "
       "each AI (runs/<run>/steps/<method>.csv, column entropy)" +

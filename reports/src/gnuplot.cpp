@@ -4,27 +4,12 @@
 #include <fstream>
 #include <stdexcept>
 #include <sys/wait.h>
-#include <system_error>
-#include <unistd.h>
 
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/report/gnuplot.h>
 
 namespace abcirl::report {
 namespace fs = std::filesystem;
-
-TemporaryFolder::TemporaryFolder(const std::string& prefix) {
-  std::string pattern = (fs::temp_directory_path() / (prefix + "-XXXXXX")).string();
-  if (::mkdtemp(pattern.data()) == nullptr) {
-    throw std::runtime_error(pattern + ": cannot create a temporary folder");
-  }
-  path_ = pattern;
-}
-
-TemporaryFolder::~TemporaryFolder() {
-  std::error_code ignored;
-  fs::remove_all(path_, ignored);
-}
 
 GnuplotRenderer::GnuplotRenderer(std::string gnuplot)
     : gnuplot_(std::move(gnuplot)), folder_("abcirl-report") {}

@@ -96,4 +96,18 @@ std::string format_percent(double share, int decimals) {
   return format_fixed(100.0 * share, decimals) + "%";
 }
 
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string text;
+  for (std::size_t k = 0; k < items.size(); ++k) text += (k ? separator : "") + items[k];
+  return text;
+}
+
+std::string code_span(const std::string& text) { return "`" + text + "`"; }
+
+std::string code_span_list(const std::vector<std::string>& items) {
+  std::vector<std::string> quoted;
+  for (const std::string& item : items) quoted.push_back(code_span(item));
+  return join(quoted);
+}
+
 }  // namespace abcirl::report

@@ -18,14 +18,6 @@ namespace {
 
 using Column = MarkdownTable::Column;
 
-std::string code(const std::string& text) { return "`" + text + "`"; }
-
-std::string join(const std::vector<std::string>& items, const std::string& separator = ", ") {
-  std::string text;
-  for (std::size_t k = 0; k < items.size(); ++k) text += (k ? separator : "") + items[k];
-  return text;
-}
-
 std::string summary_cell(const std::vector<double>& values, int decimals) {
   return format_summary(summarize(values), decimals);
 }
@@ -61,6 +53,33 @@ std::string figure_block(const std::vector<Figure>& figures, const std::string& 
 }
 
 std::string ai_text(int ai) { return "AI " + std::to_string(ai); }
+
+// Sections 2-5 give each experiment its own table under its title; `fill(experiment, table)`
+// adds the rows.
+template <typename Fill>
+std::string experiment_tables(const ResultSet& results, const std::vector<Column>& columns,
+                              Fill fill) {
+  std::string text;
+  for (const ExperimentResults& experiment : results.experiments) {
+    text += "### " + experiment_title(experiment) + "\n\n";
+    MarkdownTable table(columns);
+    fill(experiment, table);
+    text += table.render() + "\n";
+  }
+  return text;
+}
+
+// Calls visit(ai, method, subset) for every AI of `experiment` x method x subset, the row order
+// of the tables of sections 2 and 4-6.
+template <typename Visit>
+void for_each_group(const ExperimentResults& experiment, const std::vector<std::string>& methods,
+                    const std::vector<std::string>& subsets, Visit visit) {
+  for (const int ai : experiment.ais) {
+    for (const std::string& method : methods) {
+      for (const std::string& subset : subsets) visit(ai, method, subset);
+    }
+  }
+}
 
 // ---- Header ----------------------------------------------------------------------------------
 
@@ -117,8 +136,8 @@ std::string header_section(const ResultSet& results) {
     experiments.add_row(
         {experiment.name, experiment.description, std::to_string(experiment.runs.size()),
          experiment.max_transitions > 0 ? std::to_string(experiment.max_transitions) : "n/a",
-         seed_ranges(experiment.seeds), code(experiment.config_fingerprint),
-         code(experiment.source_fingerprint)});
+         seed_ranges(experiment.seeds), code_span(experiment.config_fingerprint),
+         code_span(experiment.source_fingerprint)});
   }
   text += experiments.render() + "\n";
   // The full configurations, folded away: they are long, and only needed to rerun.
@@ -129,15 +148,13 @@ std::string header_section(const ResultSet& results) {
     text += experiment.name + ":\n\n```json\n" + experiment.config_json + "\n```\n\n";
   }
   text += "</details>\n\n";
-  std::vector<std::string> methods;
-  for (const std::string& method : results.methods) methods.push_back(code(method));
-  text += "Methods, in the order the tables list them: " + join(methods) + ".";
+  text += "Methods, in the order the tables list them: " + code_span_list(results.methods) + ".";
   const std::vector<std::string> estimates = estimate_methods(results);
   const std::vector<std::string> posteriors = posterior_methods(results);
   std::vector<std::string> estimates_only;
   for (const std::string& method : estimates) {
     if (std::find(posteriors.begin(), posteriors.end(), method) == posteriors.end()) {
-      estimates_only.push_back(code(method));
+      estimates_only.push_back(code_span(method));
     }
   }
   if (!estimates_only.empty()) {
@@ -275,44 +292,37 @@ std::vector<double> subset_steps(const ExperimentResults& experiment, int ai,
 std::string r2_section(const ResultSet& results, const std::vector<Figure>& figures) {
   std::string text = "## 2. R-squared of the three predictors\n\n";
   const std::vector<std::string> predictors = predictors_of(results);
-  text += "R-squared (r2.csv, column `r2`, step vectors) per run, for " + join([&] {
-            std::vector<std::string> quoted;
-            for (const std::string& p : predictors) quoted.push_back(code(p));
-            return quoted;
-          }()) +
+  text += "R-squared (r2.csv, column `r2`, step vectors) per run, for " +
+          code_span_list(predictors) +
           "; `> 0` and `> 0.5` count the runs above 0 (better than the mean step) and above 0.5 "
           "(the study's Figs. 3-4). `steps` is the median number of the controller's steps per "
           "run.\n\n";
-  for (const ExperimentResults& experiment : results.experiments) {
-    text += "### " + experiment_title(experiment) + "\n\n";
-    std::vector<Column> columns = {{"AI"}, {"method"}, {"controller"}, {"steps", Align::kRight}};
-    for (const std::string& predictor : predictors) {
-      columns.push_back({predictor, Align::kRight});
-      columns.push_back({"> 0", Align::kRight});
-      columns.push_back({"> 0.5", Align::kRight});
-    }
-    MarkdownTable table(columns);
-    for (const int ai : experiment.ais) {
-      for (const std::string& method : posterior_methods(experiment)) {
-        for (const std::string& subset : controller_subsets(experiment)) {
-          std::vector<std::string> row = {ai_text(ai), method, subset};
-          const std::vector<double> steps =
-              subset_steps(experiment, ai, method, subset, predictors.front());
-          if (steps.empty()) continue;
-          row.push_back(format_fixed(median(steps), 0));
-          for (const std::string& predictor : predictors) {
-            const std::vector<double> values = r2_values(experiment, ai, method, subset, predictor);
-            const int n = static_cast<int>(values.size());
-            row.push_back(summary_cell(values, 3));
-            row.push_back(format_ratio(count_above(values, 0.0), n));
-            row.push_back(format_ratio(count_above(values, 0.5), n));
-          }
-          table.add_row(row);
-        }
-      }
-    }
-    text += table.render() + "\n";
+  std::vector<Column> columns = {{"AI"}, {"method"}, {"controller"}, {"steps", Align::kRight}};
+  for (const std::string& predictor : predictors) {
+    columns.push_back({predictor, Align::kRight});
+    columns.push_back({"> 0", Align::kRight});
+    columns.push_back({"> 0.5", Align::kRight});
   }
+  text += experiment_tables(
+      results, columns, [&](const ExperimentResults& experiment, MarkdownTable& table) {
+        for_each_group(experiment, posterior_methods(experiment), controller_subsets(experiment),
+                       [&](int ai, const std::string& method, const std::string& subset) {
+                         const std::vector<double> steps =
+                             subset_steps(experiment, ai, method, subset, predictors.front());
+                         if (steps.empty()) return;
+                         std::vector<std::string> row = {ai_text(ai), method, subset,
+                                                         format_fixed(median(steps), 0)};
+                         for (const std::string& predictor : predictors) {
+                           const std::vector<double> values =
+                               r2_values(experiment, ai, method, subset, predictor);
+                           const int n = static_cast<int>(values.size());
+                           row.push_back(summary_cell(values, 3));
+                           row.push_back(format_ratio(count_above(values, 0.0), n));
+                           row.push_back(format_ratio(count_above(values, 0.5), n));
+                         }
+                         table.add_row(row);
+                       });
+      });
   // The absolute-position variant, compactly: it says almost nothing.
   text +=
       "**R-squared on absolute positions** (column `r2_positions`, the study's variant as "
@@ -352,25 +362,25 @@ std::string share_section(const ResultSet& results, const std::vector<Figure>& f
           "`, all steps) against the share of steps made by the primary controller (the "
           "study's Fig. 5), and their Pearson correlation over the runs of each group (`n/a` "
           "when either has no spread, e.g. without a secondary controller).\n\n";
-  for (const ExperimentResults& experiment : results.experiments) {
-    text += "### " + experiment_title(experiment) + "\n\n";
-    MarkdownTable table({{"AI"},
-                         {"method"},
-                         {"runs", Align::kRight},
-                         {"primary share", Align::kRight},
-                         {"R-squared (all steps)", Align::kRight},
-                         {"Pearson r", Align::kRight}});
-    for (const int ai : experiment.ais) {
-      for (const std::string& method : posterior_methods(experiment)) {
-        const SharePoints points = r2_against_share(experiment, ai, method, "all", kMainPredictor);
-        if (points.share.empty()) continue;
-        table.add_row({ai_text(ai), method, std::to_string(points.share.size()),
-                       summary_cell(points.share, 3), summary_cell(points.r2, 3),
-                       format_fixed_or_na(pearson_correlation(points.share, points.r2), 2)});
-      }
-    }
-    text += table.render() + "\n";
-  }
+  const std::vector<Column> columns = {{"AI"},
+                                       {"method"},
+                                       {"runs", Align::kRight},
+                                       {"primary share", Align::kRight},
+                                       {"R-squared (all steps)", Align::kRight},
+                                       {"Pearson r", Align::kRight}};
+  text += experiment_tables(
+      results, columns, [](const ExperimentResults& experiment, MarkdownTable& table) {
+        for (const int ai : experiment.ais) {
+          for (const std::string& method : posterior_methods(experiment)) {
+            const SharePoints points =
+                r2_against_share(experiment, ai, method, "all", kMainPredictor);
+            if (points.share.empty()) continue;
+            table.add_row({ai_text(ai), method, std::to_string(points.share.size()),
+                           summary_cell(points.share, 3), summary_cell(points.r2, 3),
+                           format_fixed_or_na(pearson_correlation(points.share, points.r2), 2)});
+          }
+        }
+      });
   text += figure_block(figures, "fig05-r2-vs-primary-share");
   return text;
 }
@@ -383,38 +393,34 @@ std::string epsilon_section(const ResultSet& results, const std::vector<Figure>&
       "epsilon is the angle between the observed step and the step a posterior draw "
       "predicts (epsilon.csv, SPEC.md 5). Per run: P(eps = 0), P(eps <= 2), the mean angle "
       "in degrees and P(eps > 90) (nearly opposite moves); medians over the runs.\n\n";
-  for (const ExperimentResults& experiment : results.experiments) {
-    text += "### " + experiment_title(experiment) + "\n\n";
-    MarkdownTable table({{"AI"},
-                         {"method"},
-                         {"controller"},
-                         {"runs", Align::kRight},
-                         {"P(eps = 0)", Align::kRight},
-                         {"P(eps <= 2)", Align::kRight},
-                         {"mean eps", Align::kRight},
-                         {"P(eps > 90)", Align::kRight}});
-    for (const int ai : experiment.ais) {
-      for (const std::string& method : posterior_methods(experiment)) {
-        for (const std::string& subset : controller_subsets(experiment)) {
-          const std::vector<const EpsilonRecord*> rows =
-              epsilon_rows(experiment, ai, method, subset);
-          if (rows.empty()) continue;
-          std::vector<double> p0, p2, mean_eps, p90;
-          for (const EpsilonRecord* row : rows) {
-            const EpsilonSummary summary = summarize_epsilon(row->probability);
-            p0.push_back(summary.p0);
-            p2.push_back(summary.p_le2);
-            mean_eps.push_back(summary.mean);
-            p90.push_back(summary.p_gt90);
-          }
-          table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
-                         summary_cell(p0, 3), summary_cell(p2, 3), summary_cell(mean_eps, 1),
-                         summary_cell(p90, 4)});
-        }
-      }
-    }
-    text += table.render() + "\n";
-  }
+  const std::vector<Column> columns = {{"AI"},
+                                       {"method"},
+                                       {"controller"},
+                                       {"runs", Align::kRight},
+                                       {"P(eps = 0)", Align::kRight},
+                                       {"P(eps <= 2)", Align::kRight},
+                                       {"mean eps", Align::kRight},
+                                       {"P(eps > 90)", Align::kRight}};
+  text += experiment_tables(
+      results, columns, [](const ExperimentResults& experiment, MarkdownTable& table) {
+        for_each_group(experiment, posterior_methods(experiment), controller_subsets(experiment),
+                       [&](int ai, const std::string& method, const std::string& subset) {
+                         const std::vector<const EpsilonRecord*> rows =
+                             epsilon_rows(experiment, ai, method, subset);
+                         if (rows.empty()) return;
+                         std::vector<double> p0, p2, mean_eps, p90;
+                         for (const EpsilonRecord* row : rows) {
+                           const EpsilonSummary summary = summarize_epsilon(row->probability);
+                           p0.push_back(summary.p0);
+                           p2.push_back(summary.p_le2);
+                           mean_eps.push_back(summary.mean);
+                           p90.push_back(summary.p_gt90);
+                         }
+                         table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
+                                        summary_cell(p0, 3), summary_cell(p2, 3),
+                                        summary_cell(mean_eps, 1), summary_cell(p90, 4)});
+                       });
+      });
   text += figure_block(figures, "fig06-epsilon-log");
   text += figure_block(figures, "fig07-epsilon-first-bins");
   return text;
@@ -430,36 +436,33 @@ std::string entropy_section(const ResultSet& results, const std::vector<Figure>&
       "the controller's steps, and the share of steps within 0.01 bit of the maximum; "
       "`below 4 bits` is the share of all the group's steps under 4 bits (from the "
       "histograms).\n\n";
-  for (const ExperimentResults& experiment : results.experiments) {
-    text += "### " + experiment_title(experiment) + "\n\n";
-    MarkdownTable table({{"AI"},
-                         {"method"},
-                         {"controller"},
-                         {"runs", Align::kRight},
-                         {"mean", Align::kRight},
-                         {"median", Align::kRight},
-                         {"near maximum", Align::kRight},
-                         {"below 4 bits", Align::kRight}});
-    for (const int ai : experiment.ais) {
-      for (const std::string& method : posterior_methods(experiment)) {
-        for (const std::string& subset : controller_subsets(experiment)) {
-          const std::vector<const EntropyRecord*> rows =
-              entropy_rows(experiment, ai, method, subset);
-          if (rows.empty()) continue;
-          std::vector<double> means, medians, near;
-          for (const EntropyRecord* row : rows) {
-            means.push_back(row->mean);
-            medians.push_back(row->median);
-            near.push_back(row->near_max_share);
-          }
-          table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
-                         summary_cell(means, 3), summary_cell(medians, 3), summary_cell(near, 3),
-                         format_percent(share_of_steps_below(rows, 4.0), 1)});
-        }
-      }
-    }
-    text += table.render() + "\n";
-  }
+  const std::vector<Column> columns = {{"AI"},
+                                       {"method"},
+                                       {"controller"},
+                                       {"runs", Align::kRight},
+                                       {"mean", Align::kRight},
+                                       {"median", Align::kRight},
+                                       {"near maximum", Align::kRight},
+                                       {"below 4 bits", Align::kRight}};
+  text += experiment_tables(
+      results, columns, [](const ExperimentResults& experiment, MarkdownTable& table) {
+        for_each_group(experiment, posterior_methods(experiment), controller_subsets(experiment),
+                       [&](int ai, const std::string& method, const std::string& subset) {
+                         const std::vector<const EntropyRecord*> rows =
+                             entropy_rows(experiment, ai, method, subset);
+                         if (rows.empty()) return;
+                         std::vector<double> means, medians, near;
+                         for (const EntropyRecord* row : rows) {
+                           means.push_back(row->mean);
+                           medians.push_back(row->median);
+                           near.push_back(row->near_max_share);
+                         }
+                         table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
+                                        summary_cell(means, 3), summary_cell(medians, 3),
+                                        summary_cell(near, 3),
+                                        format_percent(share_of_steps_below(rows, 4.0), 1)});
+                       });
+      });
   text += figure_block(figures, "fig08-entropy-histograms");
   text += figure_block(figures, "fig09-entropy-series");
   return text;
@@ -607,12 +610,12 @@ std::string recovery_section(const ResultSet& results) {
                        {"NLL", Align::kRight},
                        {"evaluations", Align::kRight},
                        {"status"}});
-    for (const int ai : experiment.ais) {
-      for (const std::string& method : methods) {
-        for (const std::string& subset : estimate_subsets(experiment)) {
+    for_each_group(
+        experiment, methods, estimate_subsets(experiment),
+        [&](int ai, const std::string& method, const std::string& subset) {
           const std::vector<const EstimateRecord*> rows =
               estimate_rows(experiment, ai, method, subset);
-          if (rows.empty()) continue;
+          if (rows.empty()) return;
           const Errors errors = errors_of(rows);
           table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
                          truth_text(rows, true), truth_text(rows, false),
@@ -623,7 +626,7 @@ std::string recovery_section(const ResultSet& results) {
           const bool fitted = std::any_of(rows.begin(), rows.end(), [](const EstimateRecord* r) {
             return r->nll.has_value() || r->se_sigma.has_value() || r->beta.has_value();
           });
-          if (!fitted) continue;
+          if (!fitted) return;
           std::vector<double> beta, se_sigma, se_alpha, se_log_beta, nll, evaluations;
           std::map<std::string, int> statuses;
           for (const EstimateRecord* row : rows) {
@@ -646,9 +649,7 @@ std::string recovery_section(const ResultSet& results) {
                        summary_cell(se_sigma, 3), summary_cell(se_alpha, 3),
                        summary_cell(se_log_beta, 3), summary_cell(nll, 1),
                        summary_cell(evaluations, 0), join(status_text)});
-        }
-      }
-    }
+        });
     text += table.render() + "\n";
     if (!mle.empty()) {
       text +=
@@ -684,6 +685,19 @@ std::vector<const TimingRecord*> timing_rows(const ExperimentResults& experiment
   return rows;
 }
 
+// Calls visit(experiment, ai, key, rows) for the timing rows of every experiment x AI x
+// (method, phase), the row order of the per-run cost tables of REPORT.md and COSTS.md.
+template <typename Visit>
+void for_each_cost_group(const ResultSet& results, Visit visit) {
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const int ai : experiment.ais) {
+      for (const auto& key : cost_keys(experiment)) {
+        visit(experiment, ai, key, timing_rows(experiment, ai, key));
+      }
+    }
+  }
+}
+
 std::string cost_section(const ResultSet& results) {
   std::string text = "## 7. Cost\n\n";
   text +=
@@ -698,22 +712,18 @@ std::string cost_section(const ResultSet& results) {
                        {"phase"},
                        {"runs", Align::kRight},
                        {"evaluations per run", Align::kRight}});
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const int ai : experiment.ais) {
-      for (const auto& key : cost_keys(experiment)) {
-        const std::vector<const TimingRecord*> rows = timing_rows(experiment, ai, key);
-        std::vector<double> evaluations;
-        bool any = false;
-        for (const TimingRecord* row : rows) {
-          evaluations.push_back(static_cast<double>(row->evaluations));
-          any = any || row->evaluations > 0;
-        }
-        if (!any) continue;
-        table.add_row({experiment.name, ai_text(ai), key.first, key.second,
-                       std::to_string(rows.size()), summary_cell(evaluations, 0)});
-      }
+  for_each_cost_group(results, [&](const ExperimentResults& experiment, int ai, const auto& key,
+                                   const std::vector<const TimingRecord*>& rows) {
+    std::vector<double> evaluations;
+    bool any = false;
+    for (const TimingRecord* row : rows) {
+      evaluations.push_back(static_cast<double>(row->evaluations));
+      any = any || row->evaluations > 0;
     }
-  }
+    if (!any) return;
+    table.add_row({experiment.name, ai_text(ai), key.first, key.second, std::to_string(rows.size()),
+                   summary_cell(evaluations, 0)});
+  });
   text += table.empty() ? "No phase recorded any evaluations.\n\n" : table.render() + "\n";
   return text;
 }
@@ -771,22 +781,17 @@ std::string render_costs(const ResultSet& results) {
                        {"runs", Align::kRight},
                        {"seconds per run", Align::kRight},
                        {"evaluations per run", Align::kRight}});
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const int ai : experiment.ais) {
-      for (const auto& key : cost_keys(experiment)) {
-        const std::vector<const TimingRecord*> rows = timing_rows(experiment, ai, key);
-        if (rows.empty()) continue;
-        std::vector<double> seconds, evaluations;
-        for (const TimingRecord* row : rows) {
-          seconds.push_back(row->seconds);
-          evaluations.push_back(static_cast<double>(row->evaluations));
-        }
-        table.add_row({experiment.name, ai_text(ai), key.first, key.second,
-                       std::to_string(rows.size()), summary_cell(seconds, 4),
-                       summary_cell(evaluations, 0)});
-      }
+  for_each_cost_group(results, [&](const ExperimentResults& experiment, int ai, const auto& key,
+                                   const std::vector<const TimingRecord*>& rows) {
+    if (rows.empty()) return;
+    std::vector<double> seconds, evaluations;
+    for (const TimingRecord* row : rows) {
+      seconds.push_back(row->seconds);
+      evaluations.push_back(static_cast<double>(row->evaluations));
     }
-  }
+    table.add_row({experiment.name, ai_text(ai), key.first, key.second, std::to_string(rows.size()),
+                   summary_cell(seconds, 4), summary_cell(evaluations, 0)});
+  });
   text += table.render();
   return text;
 }

@@ -113,6 +113,32 @@ void check_experiment(const CsvRow& row, const Leading& leading, const std::stri
   }
 }
 
+// Reads the rows of one table of one experiment folder: the leading columns are looked up
+// first (so a table without them names those), checked and filled here for every table alike;
+// each table reads its own columns with `read_rest`.
+class RecordReader {
+ public:
+  RecordReader(const CsvTable& table, std::string experiment)
+      : table_(table), leading_(leading_columns(table)), experiment_(std::move(experiment)) {}
+
+  template <typename Record, typename ReadRest>
+  void read_into(std::vector<Record>& records, ReadRest read_rest) const {
+    for (const CsvRow& row : table_.rows()) {
+      check_experiment(row, leading_, experiment_);
+      Record record;
+      record.ai = positive_int(row, leading_.ai, "an AI index >= 1");
+      record.set = row.integer(leading_.set);
+      read_rest(row, record);
+      records.push_back(std::move(record));
+    }
+  }
+
+ private:
+  const CsvTable& table_;
+  Leading leading_;
+  std::string experiment_;
+};
+
 const Json& require_key(const Json& object, const std::string& key, const fs::path& path) {
   if (!object.is_object() || !object.contains(key)) {
     throw InputError(path.string() + ": missing key '" + key + "'");
@@ -177,17 +203,13 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
 }
 
 void read_runs(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t sigma = column("sigma"), alpha = column("alpha"),
                     secondary = column("secondary_alpha"), steps = column("steps"),
                     goals = column("goals_collected"), collisions = column("collisions"),
                     primary = column("primary_share");
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    RunRecord run;
-    run.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    run.set = row.integer(leading.set);
+  reader.read_into(experiment.runs, [&](const CsvRow& row, RunRecord& run) {
     run.sigma = row.number(sigma);
     run.alpha = row.number(alpha);
     run.secondary_alpha = optional_number(row, secondary);
@@ -195,22 +217,17 @@ void read_runs(const CsvTable& table, ExperimentResults& experiment) {
     run.goals_collected = count_int(row, goals);
     run.collisions = count_int(row, collisions);
     run.primary_share = share(row, primary);
-    experiment.runs.push_back(run);
-  }
+  });
   if (experiment.runs.empty()) throw InputError(table.source() + ": no runs (no rows)");
 }
 
 void read_r2(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t method = column("method"), subset = column("subset"),
                     predictor = column("predictor"), n_steps = column("n_steps"), r2 = column("r2"),
                     r2_positions = column("r2_positions");
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    R2Record record;
-    record.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    record.set = row.integer(leading.set);
+  reader.read_into(experiment.r2, [&](const CsvRow& row, R2Record& record) {
     record.method = method_of(row, method);
     record.subset = subset_of(row, subset);
     record.predictor = row.text(predictor);
@@ -218,8 +235,7 @@ void read_r2(const CsvTable& table, ExperimentResults& experiment) {
     record.n_steps = count_int(row, n_steps);
     record.r2 = optional_number(row, r2);
     record.r2_positions = optional_number(row, r2_positions);
-    experiment.r2.push_back(std::move(record));
-  }
+  });
 }
 
 std::vector<std::size_t> numbered_columns(const CsvTable& table, const std::string& prefix,
@@ -230,16 +246,12 @@ std::vector<std::size_t> numbered_columns(const CsvTable& table, const std::stri
 }
 
 void read_epsilon(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t method = column("method"), subset = column("subset"),
                     n_steps = column("n_steps");
   const std::vector<std::size_t> bins = numbered_columns(table, "p", kEpsilonBins);
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    EpsilonRecord record;
-    record.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    record.set = row.integer(leading.set);
+  reader.read_into(experiment.epsilon, [&](const CsvRow& row, EpsilonRecord& record) {
     record.method = method_of(row, method);
     record.subset = subset_of(row, subset);
     record.n_steps = count_int(row, n_steps);
@@ -248,22 +260,17 @@ void read_epsilon(const CsvTable& table, ExperimentResults& experiment) {
       if (p < -1e-9 || p > 1.0 + 1e-9) row.fail(bin, "a probability in [0, 1]");
       record.probability.push_back(p);
     }
-    experiment.epsilon.push_back(std::move(record));
-  }
+  });
 }
 
 void read_entropy(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t method = column("method"), subset = column("subset"),
                     n_steps = column("n_steps"), mean = column("mean"), median = column("median"),
                     near_max = column("near_max_share");
   const std::vector<std::size_t> bins = numbered_columns(table, "h", kEntropyBins);
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    EntropyRecord record;
-    record.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    record.set = row.integer(leading.set);
+  reader.read_into(experiment.entropy, [&](const CsvRow& row, EntropyRecord& record) {
     record.method = method_of(row, method);
     record.subset = subset_of(row, subset);
     record.n_steps = count_int(row, n_steps);
@@ -271,13 +278,12 @@ void read_entropy(const CsvTable& table, ExperimentResults& experiment) {
     record.median = row.number(median);
     record.near_max_share = share(row, near_max);
     for (const std::size_t bin : bins) record.histogram.push_back(count_int(row, bin));
-    experiment.entropy.push_back(std::move(record));
-  }
+  });
 }
 
 void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t method = column("method"), subset = column("subset"),
                     n_steps = column("n_steps"), true_sigma = column("true_sigma"),
                     true_alpha = column("true_alpha"), sigma = column("sigma"),
@@ -285,11 +291,7 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
                     se_alpha = column("se_alpha"), se_log_beta = column("se_log_beta"),
                     nll = column("nll"), status = column("status"),
                     evaluations = column("evaluations");
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    EstimateRecord record;
-    record.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    record.set = row.integer(leading.set);
+  reader.read_into(experiment.estimates, [&](const CsvRow& row, EstimateRecord& record) {
     record.method = method_of(row, method);
     record.subset = subset_of(row, subset);
     record.n_steps = count_int(row, n_steps);
@@ -304,49 +306,38 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
     record.nll = optional_number(row, nll);
     record.status = row.text(status);
     if (row.text(evaluations) != "n/a") record.evaluations = row.integer(evaluations);
-    experiment.estimates.push_back(std::move(record));
-  }
+  });
 }
 
 void read_snapshots(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t method = column("method"), t = column("t"), cell = column("cell"),
                     sigma = column("sigma"), alpha = column("alpha"),
                     probability = column("probability");
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    SnapshotRecord record;
-    record.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    record.set = row.integer(leading.set);
+  reader.read_into(experiment.snapshots, [&](const CsvRow& row, SnapshotRecord& record) {
     record.method = method_of(row, method);
     record.t = count_int(row, t);
     record.cell = count_int(row, cell);
     record.sigma = row.number(sigma);
     record.alpha = row.number(alpha);
     record.probability = share(row, probability);
-    experiment.snapshots.push_back(std::move(record));
-  }
+  });
 }
 
 void read_timings(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
   const Columns column(table);
-  const Leading leading = leading_columns(table);
   const std::size_t method = column("method"), phase = column("phase"), seconds = column("seconds"),
                     evaluations = column("evaluations");
-  for (const CsvRow& row : table.rows()) {
-    check_experiment(row, leading, experiment.name);
-    TimingRecord record;
-    record.ai = positive_int(row, leading.ai, "an AI index >= 1");
-    record.set = row.integer(leading.set);
+  reader.read_into(experiment.timings, [&](const CsvRow& row, TimingRecord& record) {
     record.method = method_of(row, method);
     record.phase = row.text(phase);
     if (record.phase.empty()) row.fail(phase, "a phase name");
     record.seconds = row.number(seconds);
     if (record.seconds < 0.0) row.fail(seconds, "seconds >= 0");
     record.evaluations = row.integer(evaluations);
-    experiment.timings.push_back(std::move(record));
-  }
+  });
 }
 
 template <typename T>

@@ -1,7 +1,6 @@
 #include "support/test_support.h"
 
 #include <cmath>
-#include <random>
 #include <sstream>
 
 namespace abcirl::testing {
@@ -10,8 +9,7 @@ std::filesystem::path data_path(const std::string& relative) {
   return std::filesystem::path(ABCIRL_TEST_DATA_DIR) / relative;
 }
 
-::testing::AssertionResult near(double actual, double expected, double absolute,
-                                double relative) {
+::testing::AssertionResult near(double actual, double expected, double absolute, double relative) {
   const double tolerance = absolute + relative * std::abs(expected);
   if (std::abs(actual - expected) <= tolerance) return ::testing::AssertionSuccess();
   std::ostringstream message;
@@ -21,27 +19,14 @@ std::filesystem::path data_path(const std::string& relative) {
   return ::testing::AssertionFailure() << message.str();
 }
 
-::testing::AssertionResult points_near(const Vec2& actual, const Vec2& expected,
-                                       double absolute) {
+::testing::AssertionResult points_near(const Vec2& actual, const Vec2& expected, double absolute) {
   const double distance = (actual - expected).cwiseAbs().maxCoeff();
   if (distance <= absolute) return ::testing::AssertionSuccess();
   std::ostringstream message;
   message.precision(17);
-  message << "(" << actual.x() << ", " << actual.y() << ") differs from (" << expected.x()
-          << ", " << expected.y() << ") by " << distance << " > " << absolute;
+  message << "(" << actual.x() << ", " << actual.y() << ") differs from (" << expected.x() << ", "
+          << expected.y() << ") by " << distance << " > " << absolute;
   return ::testing::AssertionFailure() << message.str();
-}
-
-TemporaryFolder::TemporaryFolder() {
-  std::random_device device;
-  path_ = std::filesystem::temp_directory_path() /
-          ("abcirl-test-" + std::to_string(device()) + "-" + std::to_string(device()));
-  std::filesystem::create_directories(path_);
-}
-
-TemporaryFolder::~TemporaryFolder() {
-  std::error_code ignored;
-  std::filesystem::remove_all(path_, ignored);
 }
 
 }  // namespace abcirl::testing

@@ -1,10 +1,12 @@
 #pragma once
 
-#include <abcirl/world/geometry.h>
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
+
+#include <abcirl/core/temporary_folder.h>
+#include <abcirl/world/geometry.h>
 
 namespace abcirl::testing {
 
@@ -16,20 +18,13 @@ std::filesystem::path data_path(const std::string& relative);
                                 double relative = 0.0);
 
 /// Componentwise near() for points.
-::testing::AssertionResult points_near(const Vec2& actual, const Vec2& expected,
-                                       double absolute);
+::testing::AssertionResult points_near(const Vec2& actual, const Vec2& expected, double absolute);
 
-/// A fresh empty folder under the system temporary folder, removed by the destructor.
-class TemporaryFolder {
+/// A fresh empty folder under the system temporary folder ("abcirl-test-XXXXXX"), removed by
+/// the destructor: core's TemporaryFolder with the tests' prefix.
+class TemporaryFolder : public abcirl::TemporaryFolder {
  public:
-  TemporaryFolder();
-  ~TemporaryFolder();
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
+  TemporaryFolder() : abcirl::TemporaryFolder("abcirl-test") {}
 };
 
 }  // namespace abcirl::testing

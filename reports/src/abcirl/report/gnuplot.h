@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <abcirl/core/temporary_folder.h>
+
 namespace abcirl::report {
 
 /// A data file a gnuplot script reads, by a name relative to the working folder.
@@ -22,21 +24,8 @@ struct Figure {
   std::vector<DataFile> data;
 };
 
-/// A folder under the system temporary folder that is removed with everything in it when
-/// the object goes away: gnuplot scripts and data never land in reports/.
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& prefix);
-  ~TemporaryFolder();
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-/// Runs gnuplot on figures, each in its own subfolder of a temporary folder.
+/// Runs gnuplot on figures, each in its own subfolder of a temporary folder, so that scripts
+/// and data never land in reports/.
 class GnuplotRenderer {
  public:
   /// `gnuplot` is the program to run (a name on PATH or a path).

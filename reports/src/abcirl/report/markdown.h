@@ -59,4 +59,13 @@ std::string format_ratio(int count, int total);
 /// A share in [0, 1] as a percentage with `decimals` digits and a '%' sign.
 std::string format_percent(double share, int decimals);
 
+/// `items` in order with `separator` between them ("" for none).
+std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
+
+/// `text` as a Markdown code span (`text`), as method labels and column names are printed.
+std::string code_span(const std::string& text);
+
+/// Every item as a code span, joined by ", ".
+std::string code_span_list(const std::vector<std::string>& items);
+
 }  // namespace abcirl::report
