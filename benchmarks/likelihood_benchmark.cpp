@@ -42,29 +42,30 @@ BENCHMARK(pooled_mle)->Unit(benchmark::kMillisecond);
 
 // The parts of a fit, to tell where its time goes (docs/performance.md): the repulsive field
 // of every step at one sigma, and one NLL evaluation with and without its derivatives.
-void likelihood_set_sigma(benchmark::State& state) {
+
+/// Every step of the benchmark run, with its repulsive offsets at AI 1's sigma, 0.55.
+LikelihoodData run_data() {
   const Trajectory& run = benchmarks::simulated_run();
-  const std::vector<int> steps = all_steps(run);
-  LikelihoodData data(run, steps, FieldEvaluation::kFast, kDefaultCutoffExponent);
+  LikelihoodData data(run, all_steps(run), FieldEvaluation::kFast, kDefaultCutoffExponent);
+  data.set_sigma(0.55);
+  return data;
+}
+
+void likelihood_set_sigma(benchmark::State& state) {
+  LikelihoodData data = run_data();
   for (auto _ : state) benchmark::DoNotOptimize(data.set_sigma(0.55));
 }
 BENCHMARK(likelihood_set_sigma)->Unit(benchmark::kMillisecond);
 
 void likelihood_nll(benchmark::State& state) {
-  const Trajectory& run = benchmarks::simulated_run();
-  std::vector<int> steps = all_steps(run);
-  LikelihoodData data(run, steps, FieldEvaluation::kFast, kDefaultCutoffExponent);
-  data.set_sigma(0.55);
+  const LikelihoodData data = run_data();
   const LmdpWeights weights = lmdp_weights(0.72, static_cast<double>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(data.nll(weights));
 }
 BENCHMARK(likelihood_nll)->Arg(1)->Arg(300)->Arg(1000)->Arg(6760)->Unit(benchmark::kMicrosecond);
 
 void likelihood_evaluate(benchmark::State& state) {
-  const Trajectory& run = benchmarks::simulated_run();
-  const std::vector<int> steps = all_steps(run);
-  LikelihoodData data(run, steps, FieldEvaluation::kFast, kDefaultCutoffExponent);
-  data.set_sigma(0.55);
+  const LikelihoodData data = run_data();
   const LmdpWeights weights = lmdp_weights(0.72, 1000.0);
   for (auto _ : state) benchmark::DoNotOptimize(data.evaluate(weights).nll);
 }

@@ -65,14 +65,20 @@ std::string run_fingerprint(const std::string& batch, const RunTask& task) {
   return fingerprint(batch + "\n" + task.id + "\n" + task.input_fingerprint);
 }
 
-std::optional<std::string> recorded_fingerprint(const fs::path& run_folder) {
-  const fs::path sidecar = run_folder / kRunSidecar;
+// The string `key` of a JSON sidecar; nullopt when the file is missing, unreadable, damaged or
+// lacks the key, all of which mean "not produced by this batch".
+std::optional<std::string> sidecar_string(const fs::path& sidecar, const char* key) {
   if (!fs::exists(sidecar)) return std::nullopt;
   try {
-    return Json::parse(read_file(sidecar)).at("fingerprint").get<std::string>();
+    return Json::parse(read_file(sidecar)).at(key).get<std::string>();
   } catch (const std::exception&) {
-    return std::nullopt;  // unreadable: recompute the run
+    return std::nullopt;
   }
+}
+
+// nullopt recomputes the run.
+std::optional<std::string> recorded_fingerprint(const fs::path& run_folder) {
+  return sidecar_string(run_folder / kRunSidecar, "fingerprint");
 }
 
 // A run's output folder, built under a temporary name and renamed into place when complete.
@@ -128,14 +134,7 @@ void remove_stale_partials(const fs::path& folder) {
 // sidecar goes last, so a process killed in between finds the remaining tables again.
 void remove_tables_of_other_batches(const fs::path& out, const std::string& batch) {
   const fs::path sidecar = out / kBatchSidecar;
-  if (!fs::exists(sidecar)) return;
-  std::optional<std::string> recorded;
-  try {
-    recorded = Json::parse(read_file(sidecar)).at("batch_fingerprint").get<std::string>();
-  } catch (const std::exception&) {
-    // Unreadable or damaged: not this batch's.
-  }
-  if (recorded == batch) return;
+  if (!fs::exists(sidecar) || sidecar_string(sidecar, "batch_fingerprint") == batch) return;
   for (const std::string& name : batch_tables()) fs::remove(out / (name + ".csv"));
   fs::remove(sidecar);
 }

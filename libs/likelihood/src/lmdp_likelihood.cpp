@@ -2,6 +2,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -20,38 +21,6 @@ namespace {
 // through 8 lane partials added in a fixed order, so they do not depend on the vector width;
 // fast_exp's FMAs still make the last bits depend on the target (fast_exp.h).
 
-// The largest of the 360 values: eight running maxima, updated lane-wise (a plain select, which
-// GCC and Clang both turn into vector max instructions; a max reduction is not vectorised by
-// GCC when fused with other work, nor by Clang without -ffinite-math-only).
-inline double largest(const double* __restrict values) {
-  constexpr int kLanes = 8;
-  static_assert(kHeadingCount % kLanes == 0);
-  alignas(64) std::array<double, kLanes> partial;
-  for (int lane = 0; lane < kLanes; ++lane) partial[lane] = values[lane];
-  for (int b = kLanes; b < kHeadingCount; b += kLanes) {
-#pragma omp simd
-    for (int lane = 0; lane < kLanes; ++lane) {
-      partial[lane] = values[b + lane] > partial[lane] ? values[b + lane] : partial[lane];
-    }
-  }
-  double top = partial[0];
-  for (int lane = 1; lane < kLanes; ++lane) top = std::max(top, partial[lane]);
-  return top;
-}
-
-// exponent[b] = -(w_r r[b] + w_g g[b]); returns the largest exponent.
-inline double negative_values(const double* __restrict repulsive,
-                              const double* __restrict attractive, const LmdpWeights& weights,
-                              double* __restrict exponent) {
-  const double w_r = weights(0);
-  const double w_g = weights(1);
-#pragma omp simd
-  for (int b = 0; b < kHeadingCount; ++b) {
-    exponent[b] = -(w_r * repulsive[b] + w_g * attractive[b]);
-  }
-  return largest(exponent);
-}
-
 // The log-sum-exps below skip blocks of boundary states that cannot move the sum. A state
 // whose exponent lies more than 60 ln 2 below the largest weighs less than 2^-60 of it, so all
 // of them together move the sum (which is at least 1) by less than 360 * 2^-60 = 3e-16, below
@@ -60,30 +29,41 @@ inline double negative_values(const double* __restrict repulsive,
 // smooth in b), so whole blocks of 8 drop out: at the AI 1 optimum (beta 6760) 19% of the
 // states are kept (docs/performance.md). A block with one state above the threshold is
 // computed whole, exactly as without skipping.
-constexpr double kNegligibleExponent = 41.58883083359672;  // 60 ln 2
+constexpr double kNegligibleExponent = 60.0 * std::numbers::ln2;
 constexpr int kBlockSize = 8;
 constexpr int kBlockCount = kHeadingCount / kBlockSize;
 static_assert(kHeadingCount % kBlockSize == 0);
 
-// The blocks (first state / kBlockSize) with at least one exponent above top - 60 ln 2, in
-// increasing order; the block of the largest exponent is always among them.
-struct KeptBlocks {
-  std::array<int, kBlockCount> index;
-  int count = 0;
+// One step's exponents -(w_r r[b] + w_g g[b]), their largest value, and the blocks (first
+// state / kBlockSize, in increasing order) with at least one exponent above top - 60 ln 2; the
+// block of the largest exponent is always among them.
+struct StepExponents {
+  alignas(64) std::array<double, kHeadingCount> value;
+  double top = 0.0;
+  std::array<int, kBlockCount> kept;
+  int kept_count = 0;
 };
 
-inline KeptBlocks kept_blocks(const double* __restrict exponent, double top) {
-  // Each column of the map is one block; Eigen vectorises the column maxima.
+inline void form_exponents(const double* __restrict repulsive, const double* __restrict attractive,
+                           const LmdpWeights& weights, StepExponents& exponents) {
+  const double w_r = weights(0);
+  const double w_g = weights(1);
+  double* __restrict value = exponents.value.data();
+#pragma omp simd
+  for (int b = 0; b < kHeadingCount; ++b) value[b] = -(w_r * repulsive[b] + w_g * attractive[b]);
+  // Each column of the map is one block; Eigen vectorises the column maxima, and the largest
+  // exponent is the largest of them (a maximum is exact in any order).
   const Eigen::Map<const Eigen::Matrix<double, kBlockSize, kBlockCount>, Eigen::Aligned64> blocks(
-      exponent);
+      value);
   const Eigen::Matrix<double, 1, kBlockCount> block_top = blocks.colwise().maxCoeff();
-  const double threshold = top - kNegligibleExponent;
-  KeptBlocks kept;
+  exponents.top = block_top.maxCoeff();
+  const double threshold = exponents.top - kNegligibleExponent;
+  // Branch-free: an index that is not kept is overwritten by the next one.
+  exponents.kept_count = 0;
   for (int k = 0; k < kBlockCount; ++k) {
-    kept.index[static_cast<std::size_t>(kept.count)] = k;
-    kept.count += block_top(k) > threshold ? 1 : 0;  // branch-free: overwritten when not kept
+    exponents.kept[static_cast<std::size_t>(exponents.kept_count)] = k;
+    exponents.kept_count += block_top(k) > threshold ? 1 : 0;
   }
-  return kept;
 }
 
 // The sum of kBlockSize lane partial sums, in a fixed order.
@@ -93,13 +73,15 @@ inline double lane_sum(const std::array<double, kBlockSize>& partial) {
   return total;
 }
 
-// In the kept blocks, exponent[b] <- exp(exponent[b] - top), exponents at or below top - 708
-// clamped there (their weight 3e-308 cannot move a sum that is at least 1); returns their sum.
-// Other blocks are left as they are.
-inline double exponentiate(double* __restrict exponent, double top, const KeptBlocks& kept) {
+// In the kept blocks, value[b] <- exp(value[b] - top), exponents at or below top - 708 clamped
+// there (their weight 3e-308 cannot move a sum that is at least 1); returns their sum. Other
+// blocks are left as they are.
+inline double exponentiate(StepExponents& exponents) {
   alignas(64) std::array<double, kBlockSize> partial{};
-  for (int n = 0; n < kept.count; ++n) {
-    double* __restrict block = exponent + kept.index[static_cast<std::size_t>(n)] * kBlockSize;
+  const double top = exponents.top;
+  for (int n = 0; n < exponents.kept_count; ++n) {
+    double* __restrict block =
+        exponents.value.data() + exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
 #pragma omp simd
     for (int lane = 0; lane < kBlockSize; ++lane) {
       const double weight =
@@ -114,9 +96,9 @@ inline double exponentiate(double* __restrict exponent, double top, const KeptBl
 // NLL_t = log sum_b exp(-(w . c_b)) for one step's offsets c_b (c = 0 at the observed state, so
 // the largest exponent is >= 0 and the sum is >= 1).
 double step_nll(const double* repulsive, const double* attractive, const LmdpWeights& weights) {
-  alignas(64) std::array<double, kHeadingCount> exponent;
-  const double top = negative_values(repulsive, attractive, weights, exponent.data());
-  return top + std::log(exponentiate(exponent.data(), top, kept_blocks(exponent.data(), top)));
+  StepExponents exponents;
+  form_exponents(repulsive, attractive, weights, exponents);
+  return exponents.top + std::log(exponentiate(exponents));
 }
 
 // Adds one step's NLL, gradient -E[c] and Hessian Cov[c] (upper triangle) to `result`, over the
@@ -124,15 +106,14 @@ double step_nll(const double* repulsive, const double* attractive, const LmdpWei
 // when the policy is concentrated away from the observed state.
 void accumulate_step(const double* __restrict repulsive, const double* __restrict attractive,
                      const LmdpWeights& weights, NllEvaluation& result) {
-  alignas(64) std::array<double, kHeadingCount> exponent;
-  const double top = negative_values(repulsive, attractive, weights, exponent.data());
-  const KeptBlocks kept = kept_blocks(exponent.data(), top);
-  const double* __restrict weight = exponent.data();  // exponentiated in place
-  const double total = exponentiate(exponent.data(), top, kept);
+  StepExponents exponents;
+  form_exponents(repulsive, attractive, weights, exponents);
+  const double total = exponentiate(exponents);
+  const double* __restrict weight = exponents.value.data();  // exponentiated in place
   alignas(64) std::array<double, kBlockSize> sum_repulsive{};
   alignas(64) std::array<double, kBlockSize> sum_attractive{};
-  for (int n = 0; n < kept.count; ++n) {
-    const int first = kept.index[static_cast<std::size_t>(n)] * kBlockSize;
+  for (int n = 0; n < exponents.kept_count; ++n) {
+    const int first = exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
 #pragma omp simd
     for (int lane = 0; lane < kBlockSize; ++lane) {
       const int b = first + lane;
@@ -145,8 +126,8 @@ void accumulate_step(const double* __restrict repulsive, const double* __restric
   alignas(64) std::array<double, kBlockSize> rr{};
   alignas(64) std::array<double, kBlockSize> rg{};
   alignas(64) std::array<double, kBlockSize> gg{};
-  for (int n = 0; n < kept.count; ++n) {
-    const int first = kept.index[static_cast<std::size_t>(n)] * kBlockSize;
+  for (int n = 0; n < exponents.kept_count; ++n) {
+    const int first = exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
 #pragma omp simd
     for (int lane = 0; lane < kBlockSize; ++lane) {
       const int b = first + lane;
@@ -158,7 +139,7 @@ void accumulate_step(const double* __restrict repulsive, const double* __restric
       gg[l] += weight[b] * dg * dg;
     }
   }
-  result.nll += top + std::log(total);
+  result.nll += exponents.top + std::log(total);
   result.gradient(0) -= mean_repulsive;
   result.gradient(1) -= mean_attractive;
   result.hessian(0, 0) += lane_sum(rr) / total;
@@ -247,12 +228,11 @@ void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                      const Eigen::Ref<const Eigen::VectorXd>& attractive,
                      const LmdpWeights& weights, Eigen::VectorXd& log_policy) {
   check_fields(repulsive, attractive);
-  alignas(64) std::array<double, kHeadingCount> exponent;
-  const double top = negative_values(repulsive.data(), attractive.data(), weights, exponent.data());
+  StepExponents exponents;
+  form_exponents(repulsive.data(), attractive.data(), weights, exponents);
   log_policy.resize(kHeadingCount);
-  for (int b = 0; b < kHeadingCount; ++b) log_policy(b) = exponent[b] - top;
-  log_policy.array() -=
-      std::log(exponentiate(exponent.data(), top, kept_blocks(exponent.data(), top)));
+  for (int b = 0; b < kHeadingCount; ++b) log_policy(b) = exponents.value[b] - exponents.top;
+  log_policy.array() -= std::log(exponentiate(exponents));
 }
 
 double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -263,10 +243,10 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                                 " outside 1..360");
   }
   check_fields(repulsive, attractive);
-  alignas(64) std::array<double, kHeadingCount> exponent;
-  const double top = negative_values(repulsive.data(), attractive.data(), weights, exponent.data());
-  const double observed = exponent[heading - 1] - top;
-  return observed - std::log(exponentiate(exponent.data(), top, kept_blocks(exponent.data(), top)));
+  StepExponents exponents;
+  form_exponents(repulsive.data(), attractive.data(), weights, exponents);
+  const double observed = exponents.value[heading - 1] - exponents.top;
+  return observed - std::log(exponentiate(exponents));
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,

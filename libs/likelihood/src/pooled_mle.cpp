@@ -49,7 +49,7 @@ class ProfileSearch {
                 const LikelihoodOptions& options)
       : options_(options),
         current_(trajectory, steps, options.field_evaluation, options.field_cutoff_exponent),
-        best_data_(trajectory, steps, options.field_evaluation, options.field_cutoff_exponent) {}
+        best_data_(current_) {}  // a copy: the attractive offsets are computed once
 
   // min_w NLL(sigma, w). A sigma outside [sigma_min, sigma_max] is reported but never becomes
   // the optimum.
@@ -116,7 +116,7 @@ class ProfileSearch {
   const std::pair<double, WeightFit>& best() const { return *best_; }
   bool has_best() const { return best_.has_value(); }
   const LikelihoodData& best_data() const { return best_data_; }
-  /// Weights fitted at `sigma` elsewhere (on the scan's steps), used as the warm start until
+  /// Weights fitted elsewhere (at the scan's best sigma, on its steps), the warm start until
   /// this search has evaluated a sigma of its own.
   void set_warm_start(const LmdpWeights& weights) { fallback_start_ = weights; }
   LikelihoodData& scratch() { return current_; }
@@ -333,9 +333,7 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
     fit.profile.emplace_back(sigma, scan.evaluate(sigma));  // each one evaluated above
   }
   const double middle = 0.5 * (options.sigma_min + options.sigma_max);
-  const auto best_sigma = [&](const ProfileSearch& of) {
-    return of.has_best() ? of.best().first : middle;
-  };
+  const auto best_sigma = [&] { return scan.has_best() ? scan.best().first : middle; };
 
   // 2. Global refinement over [sigma_min, sigma_max].
   if (options.global_evaluations > 0) {
@@ -345,13 +343,13 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
     global.set_upper_bounds(options.sigma_max);
     global.set_maxeval(options.global_evaluations);
     global.set_xtol_abs(options.sigma_tolerance);
-    fit.global_status = result_text(scan.run(global, best_sigma(scan), "global search"));
+    fit.global_status = result_text(scan.run(global, best_sigma(), "global search"));
   } else {
     fit.global_status = "skipped";
   }
-  const double polish_start = best_sigma(scan);
-  if (scan_search && scan_search->has_best())
-    search.set_warm_start(scan_search->best().second.weights);
+  // The polish starts from the scan's best sigma, with the weights fitted there.
+  const double polish_start = best_sigma();
+  if (scan_search && scan.has_best()) search.set_warm_start(scan.best().second.weights);
 
   // 3. Local polish from the best sigma so far.
   nlopt::opt local(*derivative_free_algorithm(options.local_algorithm, "LN_"), 1);

@@ -10,14 +10,6 @@
 namespace abcirl {
 namespace {
 
-// "3.2 GB" for 3.2e9 bytes, for messages.
-std::string gigabytes(long long bytes) {
-  std::ostringstream text;
-  text.precision(2);
-  text << static_cast<double>(bytes) / 1e9 << " GB";
-  return text.str();
-}
-
 const std::vector<std::string> kInitialObstacleColumns = {"index", "x", "y", "heading"};
 const std::vector<std::string> kPerStepObstacleColumns = {"t", "index", "x", "y"};
 
@@ -212,8 +204,9 @@ Trajectory read_trajectory(const TrajectoryFiles& files, const ObstacleOptions& 
           files.obstacles.string() + ": " +
           std::to_string(trajectory.initial_obstacles->positions.cols()) + " obstacles over " +
           std::to_string(trajectory.size()) + " steps are " + std::to_string(positions) +
-          " positions (" + gigabytes(16 * positions) + " in memory): expected at most " +
-          std::to_string(checks.max_track_positions) + " (raise it with --max-track-positions)");
+          " positions (" + format_significant(16e-9 * static_cast<double>(positions), 2) +
+          " GB in memory): expected at most " + std::to_string(checks.max_track_positions) +
+          " (raise it with --max-track-positions)");
     }
     trajectory.obstacles = obstacle_track(*trajectory.initial_obstacles, trajectory.size(), motion);
   } else if (obstacles.header() == kPerStepObstacleColumns) {
