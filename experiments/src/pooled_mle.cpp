@@ -1,6 +1,6 @@
 #include <abcirl/experiments/pooled_mle.h>
 #include <abcirl/likelihood/likelihood_scheme.h>
-#include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/run_fits.h>
 
 #include <chrono>
 #include <cmath>
@@ -25,7 +25,12 @@ EstimateRow row_of(const PooledFit& fit, Subset subset) {
   row.se_sigma = measured(fit.se_sigma, se_why);
   row.se_alpha = measured(fit.se_alpha, se_why);
   row.se_log_beta = measured(fit.se_log_beta, se_why);
+  row.robust_se_sigma = measured(fit.robust_se_sigma, se_why);
+  row.robust_se_alpha = measured(fit.robust_se_alpha, se_why);
+  row.robust_se_log_beta = measured(fit.robust_se_log_beta, se_why);
   row.nll = measured(fit.nll, why);
+  row.profile_gap = measured(fit.profile_gap, why);
+  row.sigma_identified = fit.n_steps == 0 ? "n/a" : (fit.sigma_identified ? "yes" : "no");
   row.status = fit.status;
   row.evaluations = fit.nll_evaluations;
   row.note = fit.note;
@@ -42,35 +47,27 @@ std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
   for (const auto& scheme : schemes) {
     if (const auto* found = dynamic_cast<const LikelihoodScheme*>(scheme.get())) likelihood = found;
   }
-  LikelihoodOptions options;
-  options.field_evaluation = evaluation;
-  std::vector<EstimateRow> rows;
-  for (const Subset subset : {Subset::kAll, Subset::kPrimary, Subset::kSecondary}) {
-    std::vector<int> steps;
-    if (subset == Subset::kAll) {
-      steps = all_steps(trajectory);
-    } else {
-      steps = steps_of(trajectory, subset == Subset::kPrimary ? ControllerRole::kPrimary
-                                                            : ControllerRole::kSecondary);
-    }
-    if (steps.empty()) continue;
-    if (subset == Subset::kAll && likelihood) {
-      rows.push_back(row_of(likelihood->fit(), subset));  // timed with the scheme
-      continue;
-    }
-    if (subset == Subset::kPrimary && steps.size() == trajectory.transitions.size() &&
-        !rows.empty()) {
-      rows.push_back(rows.front());  // Experiment 1: the primary made every step
-      rows.back().subset = subset;
-      continue;
-    }
+  RunFits computed;
+  if (!likelihood) {
+    // No per-step likelihood scheme ran, so nobody fitted the run yet; no prefixes needed.
+    RunFitOptions options;
+    options.likelihood.field_evaluation = evaluation;
+    options.first_checkpoint = 0;
     const auto start = std::chrono::steady_clock::now();
-    const PooledFit fit = fit_pooled_mle(trajectory, steps, options);
+    computed = fit_run(trajectory, options);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    timings.push_back({"mle", std::string("fit:") + std::string(to_string(subset)), seconds,
-                       fit.nll_evaluations});
-    rows.push_back(row_of(fit, subset));
+    timings.push_back({"mle", "fit", seconds,
+                       computed.all.nll_evaluations + computed.primary.nll_evaluations +
+                           computed.secondary.nll_evaluations});
+  }
+  // Fitted once per subset: by the scheme (timed with it) when it ran, else just above.
+  const RunFits& fits = likelihood ? likelihood->fits() : computed;
+  std::vector<EstimateRow> rows;
+  for (const auto& [fit, subset] : {std::pair{&fits.all, Subset::kAll},
+                                     std::pair{&fits.primary, Subset::kPrimary},
+                                     std::pair{&fits.secondary, Subset::kSecondary}}) {
+    if (fit->n_steps > 0) rows.push_back(row_of(*fit, subset));  // empty subsets are skipped
   }
   return rows;
 }

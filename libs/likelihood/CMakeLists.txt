@@ -3,7 +3,7 @@
 # over sigma, a convex Newton solve in the weights) and the per-step likelihood posterior as an
 # ABC scheme ("likelihood"). NLopt stays PRIVATE: no public header includes it.
 abcirl_add_library(likelihood
-  SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/likelihood_scheme.cpp
+  SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/run_fits.cpp src/likelihood_scheme.cpp
   PUBLIC abcirl::abc
   PRIVATE NLopt::nlopt)
 # The NLL's per-step loops use `omp simd` reductions (src/lmdp_likelihood.cpp): -fopenmp-simd

@@ -65,7 +65,9 @@ class CheckingSink : public PosteriorSink {
   std::map<int, Eigen::VectorXd> kept;
 };
 
-TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtThePooledBeta) {
+// p_t(i) is proportional to pi_{theta_i}(b_t | x_t) at the beta fitted on the steps before the
+// last checkpoint T_k <= t (SPEC.md 6), uniform before the first checkpoint.
+TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtALookAheadFreeBeta) {
   const Trajectory part = first_steps(150);
   const GridPrior prior = GridPrior::study_grid();
   std::vector<std::unique_ptr<Scheme>> schemes;
@@ -75,29 +77,46 @@ TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtThePooledBeta) {
   run_inference(part, prior, schemes, FieldEvaluation::kFast, sink);
   EXPECT_EQ(sink.steps, part.size());
 
-  // The scheme's fit is the pooled MLE on all steps.
-  const PooledFit& fit = scheme->fit();
+  // The scheme's all-steps fit is the pooled MLE on all steps; checkpoints at 50 and 100.
+  const RunFits& fits = scheme->fits();
   const PooledFit refit = fit_pooled_mle(part, all_steps(part));
-  EXPECT_EQ(fit.n_steps, part.size());
-  EXPECT_EQ(fit.beta, refit.beta);
-  EXPECT_EQ(fit.sigma, refit.sigma);
+  EXPECT_EQ(fits.all.n_steps, part.size());
+  EXPECT_EQ(fits.all.beta, refit.beta);
+  EXPECT_EQ(fits.all.sigma, refit.sigma);
+  ASSERT_EQ(fits.checkpoints, (std::vector<int>{50, 100}));
+  ASSERT_EQ(fits.checkpoint_betas.size(), 2u);
+  // Each checkpoint's beta is the grid fit of the steps before it.
+  for (std::size_t k = 0; k < 2; ++k) {
+    std::vector<int> prefix(static_cast<std::size_t>(fits.checkpoints[k]));
+    for (std::size_t j = 0; j < prefix.size(); ++j) prefix[j] = static_cast<int>(j);
+    const PooledFit grid_fit = fit_pooled_mles(part, {{prefix, false}}).front();
+    EXPECT_EQ(fits.checkpoint_betas[k], grid_fit.beta);
+  }
+  EXPECT_TRUE(std::isnan(fits.beta_before(49)));
+  EXPECT_EQ(fits.beta_before(50), fits.checkpoint_betas[0]);
+  EXPECT_EQ(fits.beta_before(99), fits.checkpoint_betas[0]);
+  EXPECT_EQ(fits.beta_before(149), fits.checkpoint_betas[1]);
 
-  // p_t(i) is proportional to pi_{theta_i}(b_t | x_t) at the pooled beta (SPEC.md 6).
   const std::vector<FieldParameters>& cells = prior.support();
   for (const auto& [index, log_posterior] : sink.kept) {
     const Transition& step = part.transitions[static_cast<std::size_t>(index)];
+    const double beta = fits.beta_before(index);
     Eigen::VectorXd expected(static_cast<Eigen::Index>(cells.size()));
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const BoundaryFieldEvaluator evaluator({cells[i].sigma});
-      BoundaryFields fields;
-      evaluator.evaluate(step.position, part.obstacles[static_cast<std::size_t>(index)], step.goal,
-                         fields);
-      Eigen::VectorXd log_policy;
-      lmdp_log_policy(fields.repulsive.col(0), fields.attractive,
-                      lmdp_weights(cells[i].alpha, fit.beta), log_policy);
-      expected(static_cast<Eigen::Index>(i)) = log_policy(step.heading - 1);
+    if (std::isnan(beta)) {
+      expected.setConstant(-std::log(140.0));
+    } else {
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        const BoundaryFieldEvaluator evaluator({cells[i].sigma});
+        BoundaryFields fields;
+        evaluator.evaluate(step.position, part.obstacles[static_cast<std::size_t>(index)],
+                           step.goal, fields);
+        Eigen::VectorXd log_policy;
+        lmdp_log_policy(fields.repulsive.col(0), fields.attractive,
+                        lmdp_weights(cells[i].alpha, beta), log_policy);
+        expected(static_cast<Eigen::Index>(i)) = log_policy(step.heading - 1);
+      }
+      normalise_log_weights(expected);
     }
-    normalise_log_weights(expected);
     for (Eigen::Index i = 0; i < expected.size(); ++i) {
       EXPECT_TRUE(testing::near(log_posterior(i), expected(i), 1e-8, 1e-10))
           << "step " << index << " cell " << i;
@@ -105,11 +124,44 @@ TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtThePooledBeta) {
   }
 
   const auto facts = scheme->run_facts();
-  ASSERT_EQ(facts.size(), 5u);
+  ASSERT_EQ(facts.size(), 7u);
   EXPECT_EQ(facts[0].first, "pooled_sigma");
   EXPECT_EQ(facts[2].first, "pooled_beta");
-  EXPECT_EQ(std::stod(facts[2].second), fit.beta);
-  EXPECT_EQ(facts[4].second, fit.status);
+  EXPECT_EQ(std::stod(facts[2].second), fits.all.beta);
+  EXPECT_EQ(facts[4].second, fits.all.status);
+  EXPECT_EQ(facts[5].first, "beta_before_step_50");
+}
+
+// No look-ahead: changing the headings from step 100 on changes nothing the posterior uses
+// before step 100.
+TEST(LikelihoodScheme, LaterStepsDoNotChangeEarlierPosteriors) {
+  const Trajectory part = first_steps(150);
+  Trajectory changed = part;
+  for (std::size_t k = 100; k < changed.transitions.size(); ++k) {
+    Transition& step = changed.transitions[k];
+    step.heading = step.heading % 360 + 90 > 360 ? step.heading - 270 : step.heading + 90;
+    step.next_position = step.position + kStepLength * heading_vector(step.heading);
+  }
+  const GridPrior prior = GridPrior::study_grid();
+  std::map<int, Eigen::VectorXd> kept[2];
+  std::vector<double> betas[2];
+  for (int version = 0; version < 2; ++version) {
+    std::vector<std::unique_ptr<Scheme>> schemes;
+    schemes.push_back(std::make_unique<LikelihoodScheme>());
+    CheckingSink sink;
+    run_inference(version == 0 ? part : changed, prior, schemes, FieldEvaluation::kFast, sink);
+    kept[version] = sink.kept;
+    betas[version] =
+        static_cast<const LikelihoodScheme*>(schemes.front().get())->fits().checkpoint_betas;
+  }
+  EXPECT_EQ(betas[0], betas[1]);
+  for (const auto& [index, log_posterior] : kept[0]) {
+    if (index >= 100) continue;
+    EXPECT_EQ(log_posterior, kept[1].at(index)) << "step " << index;
+  }
+  // The all-steps fit does see the change (it is not a look-ahead-free quantity).
+  EXPECT_NE(fit_pooled_mle(part, all_steps(part)).nll,
+            fit_pooled_mle(changed, all_steps(changed)).nll);
 }
 
 TEST(LikelihoodScheme, AnEmptyRunHasNoPooledBeta) {
@@ -118,15 +170,18 @@ TEST(LikelihoodScheme, AnEmptyRunHasNoPooledBeta) {
   const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
   LikelihoodScheme scheme;
   scheme.begin_run({empty, prior, simulator});
-  EXPECT_EQ(scheme.fit().status, "no-steps");
+  EXPECT_EQ(scheme.fits().all.status, "no-steps");
+  EXPECT_TRUE(scheme.fits().checkpoints.empty());
   const auto facts = scheme.run_facts();
   EXPECT_EQ(facts[2].second, "n/a");
-  // A step of another run cannot be scored without a beta.
+  // Without a fitted beta a step gets the uniform prior.
   const Trajectory part = first_steps(1);
   StepEvidence evidence;
   simulator.evaluate(part, 0, evidence);
   StepPosterior posterior;
-  EXPECT_THROW(scheme.step(evidence, posterior), NumericalError);
+  scheme.step(evidence, posterior);
+  ASSERT_EQ(posterior.log_probability.size(), 140);
+  EXPECT_TRUE((posterior.log_probability.array() == -std::log(140.0)).all());
 }
 
 TEST(LikelihoodScheme, CellLogLikelihoodsUseEachCellsSigmaColumn) {

@@ -2,7 +2,9 @@
 #include <cmath>
 #include <ctime>
 #include <iostream>
+#include <limits>
 #include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -44,7 +46,7 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
 
   EXPECT_EQ(fit.n_steps, 2000);
   EXPECT_TRUE(successful_status(fit.status)) << fit.status;
-  EXPECT_TRUE(successful_status(fit.global_status)) << fit.global_status;
+  EXPECT_EQ(fit.global_status, "skipped");  // LikelihoodOptions::global_evaluations = 0
   EXPECT_TRUE(fit.se_note.empty()) << fit.se_note;
   EXPECT_GT(fit.se_sigma, 0.0);
   EXPECT_GT(fit.se_alpha, 0.0);
@@ -58,11 +60,18 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   EXPECT_LT(fit.nll, 6000.0);
   EXPECT_TRUE(testing::near(fit.uniform_nll, 2000 * std::log(360.0), 1e-9));
 
-  // The profile: reported on its grid over the global stage's steps (every 4th of 2000, for
-  // LikelihoodOptions::scan_steps = 500), equal there to the weight fit on those steps; its
-  // best grid sigma is one next to the optimum.
+  // Robust standard errors exist beside the observed-information ones; the APF demonstrator
+  // is not an LMDP, so they are larger (misspecification).
+  EXPECT_GT(fit.robust_se_sigma, 0.0);
+  EXPECT_GT(fit.robust_se_alpha, 0.0);
+  EXPECT_GT(fit.robust_se_log_beta, 0.0);
+  EXPECT_GT(fit.robust_se_sigma, fit.se_sigma);
+  EXPECT_TRUE(fit.robust_covariance.allFinite());
+  EXPECT_TRUE(fit.sigma_identified);
+
+  // The profile: reported on its grid over every step, equal there to the weight fit; the
+  // optimum is no worse than any grid point, and the best grid sigma is next to it.
   const std::vector<double> grid = default_profile_sigmas();
-  ASSERT_EQ(fit.scan_stride, 4);
   ASSERT_EQ(fit.profile.size(), grid.size());
   std::size_t best_grid = 0;
   for (std::size_t k = 0; k < grid.size(); ++k) {
@@ -70,12 +79,15 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
     if (fit.profile[k].second < fit.profile[best_grid].second) best_grid = k;
   }
   EXPECT_LE(std::abs(grid[best_grid] - fit.sigma), 0.1) << "best grid sigma " << grid[best_grid];
-  std::vector<int> scan_steps;
-  for (std::size_t k = 0; k < steps.size(); k += 4) scan_steps.push_back(steps[k]);
-  LikelihoodData scan(run, scan_steps);
-  scan.set_sigma(0.55);
-  const WeightFit at_truth = fit_weights(scan, {}, lmdp_weights(0.5, 1.0));
-  EXPECT_TRUE(testing::near(fit.profile[5].second, at_truth.nll, 1e-5));
+  EXPECT_LE(fit.profile_gap, 0.0);
+  EXPECT_TRUE(testing::near(fit.profile_gap, fit.nll - fit.profile[best_grid].second, 1e-12));
+  EXPECT_GE(fit.basins, 1);
+  {
+    LikelihoodData everything(run, steps);
+    everything.set_sigma(0.55);
+    const WeightFit at_truth = fit_weights(everything, {}, lmdp_weights(0.5, 1.0));
+    EXPECT_TRUE(testing::near(fit.profile[5].second, at_truth.nll, 1e-5));
+  }
   LikelihoodData data(run, steps);
   // A local minimum of the profile in sigma.
   for (const double offset : {-0.01, 0.01}) {
@@ -88,26 +100,47 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   EXPECT_GT(fit.nll_evaluations, fit.profile_evaluations);
 }
 
-// The global stage on every 4th step (the default) and on every step lead the polish, which
-// always uses every step, to the same optimum, within the polish's tolerance in sigma.
-TEST(LikelihoodPooledMle, ScanOnASubsampleFindsTheSameOptimum) {
+// Several sets of one run fitted at once (sharing the scan's fields) give what each set gives
+// alone: the shared scan is an optimisation, not a different estimator.
+TEST(LikelihoodPooledMle, JointFitsEqualSeparateFits) {
   const Trajectory& run = testing::ai1_run();
-  const std::vector<int> steps = all_steps(run);
-  const PooledFit subsampled = fit_pooled_mle(run, steps);
-  LikelihoodOptions every_step;
-  every_step.scan_steps = 0;
-  const PooledFit full = fit_pooled_mle(run, steps, every_step);
-  EXPECT_EQ(subsampled.scan_stride, 4);
-  EXPECT_EQ(full.scan_stride, 1);
-  EXPECT_NEAR(subsampled.sigma, full.sigma, 2 * every_step.sigma_tolerance);
-  EXPECT_TRUE(testing::near(subsampled.alpha, full.alpha, 1e-3));
-  EXPECT_TRUE(testing::near(subsampled.beta, full.beta, 0.0, 0.01));
-  EXPECT_TRUE(testing::near(subsampled.nll, full.nll, 0.01));
-  // Fewer field terms: the scan's 23 sigmas cost a quarter each.
-  EXPECT_LT(subsampled.field_terms, full.field_terms);
-  std::cout << "[ measured ] scan on every 4th step: sigma " << subsampled.sigma << ", NLL "
-            << subsampled.nll << ", " << subsampled.field_terms << " field terms; on every step: "
-            << "sigma " << full.sigma << ", NLL " << full.nll << ", " << full.field_terms << "\n";
+  std::vector<int> first(600);
+  std::iota(first.begin(), first.end(), 0);
+  std::vector<int> late(400);
+  std::iota(late.begin(), late.end(), 1500);
+  LikelihoodOptions options;
+  const std::vector<PooledFit> joint =
+      fit_pooled_mles(run, {{first, true}, {late, true}, {{}, true}, {first, false}}, options);
+  ASSERT_EQ(joint.size(), 4u);
+  const PooledFit alone[2] = {fit_pooled_mle(run, first, options),
+                              fit_pooled_mle(run, late, options)};
+  for (int k = 0; k < 2; ++k) {
+    const PooledFit& a = joint[static_cast<std::size_t>(k)];
+    const PooledFit& b = alone[k];
+    EXPECT_EQ(a.n_steps, b.n_steps);
+    EXPECT_NEAR(a.sigma, b.sigma, 1e-9) << k;
+    EXPECT_TRUE(testing::near(a.alpha, b.alpha, 1e-9)) << k;
+    EXPECT_TRUE(testing::near(a.beta, b.beta, 1e-9)) << k;
+    EXPECT_TRUE(testing::near(a.nll, b.nll, 1e-9)) << k;
+    EXPECT_TRUE(testing::near(a.se_sigma, b.se_sigma, 1e-6)) << k;
+    EXPECT_TRUE(testing::near(a.robust_se_alpha, b.robust_se_alpha, 1e-6)) << k;
+    ASSERT_EQ(a.profile.size(), b.profile.size());
+    for (std::size_t p = 0; p < a.profile.size(); ++p) {
+      EXPECT_TRUE(testing::near(a.profile[p].second, b.profile[p].second, 1e-9)) << k;
+    }
+  }
+  EXPECT_EQ(joint[2].status, "no-steps");
+  // A grid-only request stops at the scan's best grid point: the refined fit of the same steps
+  // is at least as good, and shares its profile.
+  EXPECT_EQ(joint[3].status.rfind("grid", 0), 0u) << joint[3].status;
+  EXPECT_TRUE(std::isnan(joint[3].se_sigma));
+  EXPECT_LE(joint[0].nll, joint[3].nll);
+  EXPECT_EQ(joint[3].profile_gap, 0.0);
+  // One field evaluation per scanned sigma for all sets together: fewer terms than apart.
+  long long joint_terms = 0;
+  for (const PooledFit& fit : joint) joint_terms += fit.field_terms;
+  EXPECT_LT(joint_terms, alone[0].field_terms + alone[1].field_terms +
+                             fit_pooled_mle(run, first, options).field_terms);
 }
 
 TEST(LikelihoodPooledMle, EmptySubsetGivesNanEstimatesWithANote) {
@@ -145,7 +178,8 @@ TEST(LikelihoodPooledMle, RejectsBadOptions) {
   rejects([](LikelihoodOptions& o) { o.local_evaluations = 0; });
   rejects([](LikelihoodOptions& o) { o.sigma_tolerance = -1.0; });
   rejects([](LikelihoodOptions& o) { o.profile_sigmas = {0.5, -0.1}; });
-  rejects([](LikelihoodOptions& o) { o.scan_steps = -1; });
+  rejects([](LikelihoodOptions& o) { o.max_basins = 0; });
+  rejects([](LikelihoodOptions& o) { o.profile_sigmas.clear(); });
   try {
     LikelihoodOptions options;
     options.local_algorithm = "LN_NOPE";
@@ -172,10 +206,12 @@ TEST(LikelihoodPooledMle, SolverFailureThrowsNumericalError) {
   } catch (const NumericalError& error) {
     EXPECT_NE(std::string(error.what()).find("no convergence"), std::string::npos) << error.what();
   }
+  // The optional NLopt global stage runs when asked, and cannot make the optimum worse.
   options = {};
-  options.profile_sigmas.clear();  // the first failure then happens inside NLopt's callback
-  options.weight_solver.max_iterations = 1;
-  EXPECT_THROW(fit_pooled_mle(run, steps, options), NumericalError);
+  options.global_evaluations = 8;
+  const PooledFit with_global = fit_pooled_mle(run, steps, options);
+  EXPECT_TRUE(successful_status(with_global.global_status)) << with_global.global_status;
+  EXPECT_LE(with_global.nll, fit_pooled_mle(run, steps).nll + 1e-9);
 }
 
 // Any set of step indices: a window gives the same fit as a trajectory of just those steps.
@@ -214,20 +250,50 @@ TEST(LikelihoodPooledMle, StandardErrorsAreNotAvailableOnABound) {
       testing::ai1_run(), testing::spread_steps(200, 2000), {0.55, 0.72}, 3000.0, 7);
   const std::vector<int> steps = all_steps(sample);
   LikelihoodOptions options;
-  options.profile_sigmas.clear();
+  options.profile_sigmas = {0.7, 1.0, 1.3};
   options.sigma_min = 0.7;  // the truth, 0.55, lies below
   const PooledFit on_sigma_bound = fit_pooled_mle(sample, steps, options);
   EXPECT_NEAR(on_sigma_bound.sigma, 0.7, 2e-4);
+  EXPECT_TRUE(on_sigma_bound.sigma_at_bound);
   EXPECT_TRUE(std::isnan(on_sigma_bound.se_sigma) && std::isnan(on_sigma_bound.se_alpha));
+  EXPECT_TRUE(std::isnan(on_sigma_bound.robust_se_sigma));
   EXPECT_NE(on_sigma_bound.se_note.find("sigma at its bound"), std::string::npos);
   EXPECT_NE(on_sigma_bound.note.find(on_sigma_bound.se_note), std::string::npos);
+  // The limit is named in the status itself, not only as the optimiser's XTOL_REACHED.
+  EXPECT_NE(on_sigma_bound.status.find("sigma at its lower bound 0.7"), std::string::npos)
+      << on_sigma_bound.status;
   options = {};
-  options.profile_sigmas.clear();
   options.weights.alpha_max = 0.5;
   const PooledFit on_alpha_bound = fit_pooled_mle(sample, steps, options);
   EXPECT_NEAR(on_alpha_bound.alpha, 0.5, 1e-12);
+  EXPECT_TRUE(on_alpha_bound.alpha_at_bound);
   EXPECT_TRUE(std::isnan(on_alpha_bound.se_log_beta));
   EXPECT_NE(on_alpha_bound.se_note.find("alpha at its bound"), std::string::npos);
+  EXPECT_NE(on_alpha_bound.status.find("alpha at its upper bound 0.5"), std::string::npos)
+      << on_alpha_bound.status;
+  // Deterministic demonstrations: beta runs to its upper bound, read as the argmax limit.
+  options = {};
+  options.weights.beta_max = 50.0;  // far below the 3000 that generated the headings
+  const PooledFit on_beta_bound = fit_pooled_mle(sample, steps, options);
+  EXPECT_TRUE(on_beta_bound.beta_at_bound);
+  EXPECT_NE(on_beta_bound.status.find("deterministic limit"), std::string::npos)
+      << on_beta_bound.status;
+}
+
+// alpha near 0: the repulsive field barely enters, the profile over sigma is flat, and sigma
+// is flagged as not identified instead of being reported as a recovery.
+TEST(LikelihoodPooledMle, SigmaWithoutTheFieldIsNotIdentified) {
+  const Trajectory goal_only = testing::resample_headings(
+      testing::ai1_run(), testing::spread_steps(300, 2000), {0.55, 0.0}, 3000.0, 17);
+  LikelihoodOptions options;
+  options.weights.alpha_max = 1e-6;
+  const PooledFit fit = fit_pooled_mle(goal_only, all_steps(goal_only), options);
+  EXPECT_FALSE(fit.sigma_identified) << fit.note;
+  EXPECT_NE(fit.note.find("sigma not identified"), std::string::npos) << fit.note;
+  // With the field in the data it is identified.
+  const Trajectory with_field = testing::resample_headings(
+      testing::ai1_run(), testing::spread_steps(300, 2000), {0.55, 0.72}, 3000.0, 17);
+  EXPECT_TRUE(fit_pooled_mle(with_field, all_steps(with_field)).sigma_identified);
 }
 
 // Headings drawn from the LMDP's own policy at known (sigma, alpha, beta), at the AI-1 run's
@@ -274,38 +340,96 @@ TEST(LikelihoodConsistency, RecoversTheParametersOfItsOwnPolicy) {
   }
 }
 
-// Over repeated fixed-seed samples, the 95% intervals estimate +- 1.96 se cover the truth at
-// about the stated rate, and the standardised errors have about unit spread.
+// Over 100 fixed-seed samples of the LMDP's own policy (the model well specified), the 95%
+// Wald intervals estimate +- 1.96 se cover the truth in 90-98% of them, for the
+// observed-information and for the robust standard errors, and for each parameter. (95% of
+// 100 is 95 with a binomial sd of 2.2.) The measured rates are printed and recorded in
+// docs/performance.md.
 TEST(LikelihoodConsistency, StandardErrorsCoverTheTruth) {
   const Trajectory& run = testing::ai1_run();
   const TrueParameters truth{0.55, 0.72, 3000.0, 0, 0, 0};
-  constexpr int kReplicates = 30;
+  constexpr int kReplicates = 100;
   constexpr int kSteps = 300;
   const std::vector<int> states = testing::spread_steps(kSteps, run.size());
-  int covered[3] = {0, 0, 0};
-  double squared[3] = {0.0, 0.0, 0.0};
+  int covered[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  double squared[2][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
   for (int r = 0; r < kReplicates; ++r) {
     const Trajectory sample = testing::resample_headings(
         run, states, {truth.sigma, truth.alpha}, truth.beta, 5000 + static_cast<unsigned>(r));
     const PooledFit fit = fit_pooled_mle(sample, all_steps(sample));
     ASSERT_TRUE(fit.se_note.empty()) << "replicate " << r << ": " << fit.se_note;
-    const double z[3] = {(fit.sigma - truth.sigma) / fit.se_sigma,
-                         (fit.alpha - truth.alpha) / fit.se_alpha,
-                         (std::log(fit.beta) - std::log(truth.beta)) / fit.se_log_beta};
-    for (int i = 0; i < 3; ++i) {
-      covered[i] += std::abs(z[i]) <= 1.959964 ? 1 : 0;
-      squared[i] += z[i] * z[i];
+    const double error[3] = {fit.sigma - truth.sigma, fit.alpha - truth.alpha,
+                             std::log(fit.beta) - std::log(truth.beta)};
+    const double se[2][3] = {{fit.se_sigma, fit.se_alpha, fit.se_log_beta},
+                             {fit.robust_se_sigma, fit.robust_se_alpha, fit.robust_se_log_beta}};
+    for (int kind = 0; kind < 2; ++kind) {
+      for (int i = 0; i < 3; ++i) {
+        const double z = error[i] / se[kind][i];
+        covered[kind][i] += std::abs(z) <= 1.959964 ? 1 : 0;
+        squared[kind][i] += z * z;
+      }
     }
   }
-  // 95% of 30 is 28.5 with a binomial sd of 1.19; at least 24 (3.8 sd below) must cover.
   const char* names[3] = {"sigma", "alpha", "log beta"};
-  for (int i = 0; i < 3; ++i) {
-    const double rms = std::sqrt(squared[i] / kReplicates);
-    std::cout << "[ measured ] " << names[i] << ": " << covered[i] << "/" << kReplicates
-              << " intervals cover the truth, rms z " << rms << "\n";
-    EXPECT_GE(covered[i], 24) << names[i];
-    EXPECT_GT(rms, 0.6) << names[i];
-    EXPECT_LT(rms, 1.5) << names[i];
+  const char* kinds[2] = {"observed-information", "robust"};
+  for (int kind = 0; kind < 2; ++kind) {
+    for (int i = 0; i < 3; ++i) {
+      const double rms = std::sqrt(squared[kind][i] / kReplicates);
+      std::cout << "[ measured ] " << kinds[kind] << " " << names[i] << ": " << covered[kind][i]
+                << "/" << kReplicates << " 95% intervals cover the truth, rms z " << rms << "\n";
+      EXPECT_GE(covered[kind][i], 90) << kinds[kind] << " " << names[i];
+      EXPECT_LE(covered[kind][i], 98) << kinds[kind] << " " << names[i];
+    }
+  }
+}
+
+// The fit is the global maximum on all the data: at 12 parameter points drawn with a fixed
+// seed (sigma in [0.1, 1.5], alpha in [0.05, 0.95], beta log-uniform in [10, 1e4]) and two
+// lengths, the fit's NLL is at most the least value of a brute-force dense profile (sigma every
+// 0.01 over the whole search interval, each with the exact weight solve) + 1e-6, and at most
+// the NLL at the parameters that generated the data.
+TEST(LikelihoodConsistency, FitIsTheGlobalOptimumOfADenseProfile) {
+  const Trajectory& run = testing::ai1_run();
+  std::mt19937_64 generator(20261216);
+  const LikelihoodOptions options;
+  int case_index = 0;
+  for (int draw = 0; draw < 12; ++draw) {
+    const double sigma = 0.1 + 1.4 * testing::portable_uniform(generator);
+    const double alpha = 0.05 + 0.9 * testing::portable_uniform(generator);
+    const double beta = std::pow(10.0, 1.0 + 3.0 * testing::portable_uniform(generator));
+    for (const int n : {300, 2000}) {
+      const Trajectory sample = testing::resample_headings(
+          run, testing::spread_steps(n, run.size()), {sigma, alpha}, beta,
+          900 + static_cast<unsigned>(case_index++));
+      const std::vector<int> steps = all_steps(sample);
+      const PooledFit fit = fit_pooled_mle(sample, steps, options);
+      LikelihoodData data(sample, steps);
+      double dense_best = std::numeric_limits<double>::infinity();
+      double dense_sigma = 0.0;
+      LmdpWeights start = lmdp_weights(0.5, 1.0);
+      for (int k = 0; k <= 145; ++k) {
+        const double s = 0.05 + 0.01 * k;
+        data.set_sigma(s);
+        const WeightFit weights = fit_weights(data, options.weights, start, options.weight_solver);
+        start = weights.weights;
+        if (weights.nll < dense_best) {
+          dense_best = weights.nll;
+          dense_sigma = s;
+        }
+      }
+      data.set_sigma(sigma);
+      const double at_truth = data.nll(lmdp_weights(alpha, beta));
+      const std::string label = "truth (" + std::to_string(sigma) + ", " +
+                                std::to_string(alpha) + ", " + std::to_string(beta) +
+                                "), n = " + std::to_string(n);
+      std::cout << "[ measured ] " << label << ": fit sigma " << fit.sigma << " NLL " << fit.nll
+                << "; dense best sigma " << dense_sigma << " NLL " << dense_best
+                << "; at truth " << at_truth << "; " << fit.basins << " basins, status "
+                << fit.status << "\n";
+      EXPECT_LE(fit.nll, dense_best + 1e-6) << label;
+      EXPECT_LE(fit.nll, at_truth) << label;
+      EXPECT_LE(fit.profile_gap, 0.0) << label;
+    }
   }
 }
 

@@ -24,8 +24,8 @@ void cell_log_likelihoods(const BoundaryFields& fields, const std::vector<int>& 
   }
 }
 
-LikelihoodScheme::LikelihoodScheme(LikelihoodOptions options) : options_(std::move(options)) {
-  options_.validate();
+LikelihoodScheme::LikelihoodScheme(RunFitOptions options) : options_(std::move(options)) {
+  options_.likelihood.validate();
 }
 
 void LikelihoodScheme::begin_run(const RunContext& context) {
@@ -33,31 +33,44 @@ void LikelihoodScheme::begin_run(const RunContext& context) {
   if (support_->empty()) {
     throw std::invalid_argument("the likelihood scheme needs a discrete prior");
   }
-  LikelihoodOptions options = options_;
-  options.field_evaluation = context.simulator.mode();
-  const std::vector<int> steps = all_steps(context.trajectory);
-  fit_ = fit_pooled_mle(context.trajectory, steps, options);
+  RunFitOptions options = options_;
+  options.likelihood.field_evaluation = context.simulator.mode();
+  fits_ = fit_run(context.trajectory, options);
 }
 
 void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
-  if (!std::isfinite(fit_.beta)) {
-    throw NumericalError("likelihood scheme: no pooled beta for step " +
-                         std::to_string(evidence.index) + " (" + fit_.note + ")");
-  }
-  cell_log_likelihoods(evidence.fields, evidence.sigma_column, *support_, fit_.beta,
-                       evidence.transition->heading, posterior.log_probability);
-  normalise_log_weights(posterior.log_probability);  // uniform prior: posterior = likelihood
+  const double beta = fits_.beta_before(evidence.index);
   posterior.particles = support_;
   posterior.on_support = true;
   posterior.headings = evidence.headings;
+  if (std::isnan(beta)) {
+    // Nothing seen yet: the uniform prior.
+    posterior.log_probability.setConstant(static_cast<Eigen::Index>(support_->size()),
+                                          -std::log(static_cast<double>(support_->size())));
+    return;
+  }
+  if (!std::isfinite(beta)) {
+    throw NumericalError("likelihood scheme: no finite beta for step " +
+                         std::to_string(evidence.index));
+  }
+  cell_log_likelihoods(evidence.fields, evidence.sigma_column, *support_, beta,
+                       evidence.transition->heading, posterior.log_probability);
+  normalise_log_weights(posterior.log_probability);  // uniform prior: posterior = likelihood
 }
 
 std::vector<std::pair<std::string, std::string>> LikelihoodScheme::run_facts() const {
-  return {{"pooled_sigma", format_or_na(fit_.sigma)},
-          {"pooled_alpha", format_or_na(fit_.alpha)},
-          {"pooled_beta", format_or_na(fit_.beta)},
-          {"pooled_nll", format_or_na(fit_.nll)},
-          {"pooled_status", fit_.status}};
+  const PooledFit& fit = fits_.all;
+  std::vector<std::pair<std::string, std::string>> facts = {
+      {"pooled_sigma", format_or_na(fit.sigma)},
+      {"pooled_alpha", format_or_na(fit.alpha)},
+      {"pooled_beta", format_or_na(fit.beta)},
+      {"pooled_nll", format_or_na(fit.nll)},
+      {"pooled_status", fit.status}};
+  for (std::size_t k = 0; k < fits_.checkpoints.size(); ++k) {
+    facts.emplace_back("beta_before_step_" + std::to_string(fits_.checkpoints[k]),
+                       format_or_na(fits_.checkpoint_betas[k]));
+  }
+  return facts;
 }
 
 void register_likelihood_methods() {
@@ -66,7 +79,7 @@ void register_likelihood_methods() {
     register_builtin_methods();
     SchemeRegistry::instance().add(
         "likelihood",
-        "per-step LMDP likelihood posterior on the grid at the pooled-MLE beta (SPEC.md 6)",
+        "per-step LMDP likelihood posterior on the grid at a beta fitted on earlier steps (SPEC.md 6)",
         "likelihood", /*uses_kernel=*/false,
         [](const Spec&, const std::string&) { return std::make_unique<LikelihoodScheme>(); });
   });

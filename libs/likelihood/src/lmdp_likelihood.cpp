@@ -105,7 +105,8 @@ double step_nll(const double* repulsive, const double* attractive, const LmdpWei
 // kept blocks. Two passes (mean, then centred second moments) keep the covariance's precision
 // when the policy is concentrated away from the observed state.
 void accumulate_step(const double* __restrict repulsive, const double* __restrict attractive,
-                     const LmdpWeights& weights, NllEvaluation& result) {
+                     const LmdpWeights& weights, NllEvaluation& result, double& step_nll_out,
+                     Eigen::Vector2d& step_gradient_out) {
   StepExponents exponents;
   form_exponents(repulsive, attractive, weights, exponents);
   const double total = exponentiate(exponents);
@@ -139,9 +140,10 @@ void accumulate_step(const double* __restrict repulsive, const double* __restric
       gg[l] += weight[b] * dg * dg;
     }
   }
-  result.nll += exponents.top + std::log(total);
-  result.gradient(0) -= mean_repulsive;
-  result.gradient(1) -= mean_attractive;
+  step_nll_out = exponents.top + std::log(total);
+  step_gradient_out = Eigen::Vector2d(-mean_repulsive, -mean_attractive);
+  result.nll += step_nll_out;
+  result.gradient += step_gradient_out;
   result.hessian(0, 0) += lane_sum(rr) / total;
   result.hessian(0, 1) += lane_sum(rg) / total;
   result.hessian(1, 1) += lane_sum(gg) / total;
@@ -286,39 +288,81 @@ LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int
   }
 }
 
-long long LikelihoodData::set_sigma(double sigma) {
+long long LikelihoodData::set_sigma(double sigma) { return set_sigma(sigma, all_columns()); }
+
+long long LikelihoodData::set_sigma(double sigma, std::span<const int> columns) {
   const BoundaryFieldEvaluator evaluator({sigma}, mode_, cutoff_exponent_);
   BoundaryFields fields;
   long long terms = 0;
+  // Allocated once, at the first sigma: a fit evaluates dozens, and reallocating 360 x n
+  // doubles each time costs page faults, not arithmetic.
   repulsive_.resize(kHeadingCount, static_cast<Eigen::Index>(steps_.size()));
-  for (std::size_t j = 0; j < steps_.size(); ++j) {
-    const auto index = static_cast<std::size_t>(steps_[j]);
+  for (const int j : columns) {
+    const auto index = static_cast<std::size_t>(steps_[static_cast<std::size_t>(j)]);
     const Transition& step = trajectory_->transitions[index];
     terms += evaluator.evaluate_repulsive(step.position, trajectory_->obstacles[index], fields);
-    repulsive_.col(static_cast<Eigen::Index>(j)) =
-        fields.repulsive.col(0).array() - fields.repulsive(headings_[j] - 1, 0);
+    repulsive_.col(j) = fields.repulsive.col(0).array() -
+                        fields.repulsive(headings_[static_cast<std::size_t>(j)] - 1, 0);
   }
   sigma_ = sigma;
   return terms;
 }
 
+std::vector<int> LikelihoodData::all_columns() const {
+  std::vector<int> columns(steps_.size());
+  for (std::size_t j = 0; j < columns.size(); ++j) columns[j] = static_cast<int>(j);
+  return columns;
+}
+
 double LikelihoodData::nll(const LmdpWeights& weights) const {
+  return nll(weights, all_columns());
+}
+
+NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights) const {
+  return evaluate(weights, all_columns());
+}
+
+double LikelihoodData::nll(const LmdpWeights& weights, std::span<const int> columns) const {
   if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::nll before set_sigma");
   double total = 0.0;
-  for (Eigen::Index j = 0; j < repulsive_.cols(); ++j) {
+  for (const int j : columns) {
     total += step_nll(repulsive_.col(j).data(), attractive_.col(j).data(), weights);
   }
   return total;
 }
 
-NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights) const {
+NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights,
+                                       std::span<const int> columns) const {
   if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::evaluate before set_sigma");
   NllEvaluation result;
-  for (Eigen::Index j = 0; j < repulsive_.cols(); ++j) {
-    accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, result);
+  double step_value = 0.0;
+  Eigen::Vector2d step_gradient;
+  for (const int j : columns) {
+    accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, result,
+                    step_value, step_gradient);
   }
   result.hessian(1, 0) = result.hessian(0, 1);
   return result;
+}
+
+void LikelihoodData::step_terms(const LmdpWeights& weights, std::span<const int> columns,
+                                Eigen::VectorXd& nll, Eigen::Matrix2Xd* gradient) const {
+  if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::step_terms before set_sigma");
+  const auto count = static_cast<Eigen::Index>(columns.size());
+  nll.resize(count);
+  if (gradient != nullptr) gradient->resize(2, count);
+  NllEvaluation ignored;
+  Eigen::Vector2d step_gradient;
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const int j = columns[static_cast<std::size_t>(k)];
+    if (gradient != nullptr) {
+      accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, ignored,
+                      nll(k), step_gradient);
+      gradient->col(k) = step_gradient;
+    } else {
+      nll(k) = step_nll(repulsive_.col(j).data(), attractive_.col(j).data(), weights);
+    }
+  }
 }
 
 LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& bounds) {
@@ -331,6 +375,12 @@ LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& boun
 
 WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
                       const LmdpWeights& start, const WeightSolverOptions& options) {
+  return fit_weights(data, data.all_columns(), bounds, start, options);
+}
+
+WeightFit fit_weights(const LikelihoodData& data, std::span<const int> columns,
+                      const WeightBounds& bounds, const LmdpWeights& start,
+                      const WeightSolverOptions& options) {
   check_bounds(bounds);
   // The feasible quadrilateral {beta (alpha, 1 - alpha)}, counter-clockwise.
   const std::array<LmdpWeights, 4> vertices = {lmdp_weights(bounds.alpha_min, bounds.beta_min),
@@ -346,7 +396,7 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
   };
   WeightFit fit;
   LmdpWeights weights = project_weights(start, bounds);
-  NllEvaluation current = data.evaluate(weights);
+  NllEvaluation current = data.evaluate(weights, columns);
   ++fit.evaluations;
   check(current, weights);
   bool converged = false;
@@ -356,7 +406,7 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
     const double decrement = -model(step);
     const double slope = current.gradient.dot(step);
     // Below the tolerance, or at the rounding level of the sum itself: nothing left to gain.
-    const double rounding = 1e-13 * (std::abs(current.nll) + data.size());
+    const double rounding = 1e-13 * (std::abs(current.nll) + static_cast<double>(columns.size()));
     if (decrement <= std::max(options.tolerance, rounding) || !(slope < 0.0)) {
       converged = true;
       break;
@@ -372,16 +422,16 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
       trial = project_weights(weights + fraction * step, bounds);
       // The full step is usually accepted, so it is evaluated with its derivatives at once.
       if (backtrack == 0) {
-        trial_evaluation = data.evaluate(trial);
+        trial_evaluation = data.evaluate(trial, columns);
       } else {
-        trial_evaluation.nll = data.nll(trial);
+        trial_evaluation.nll = data.nll(trial, columns);
       }
       ++fit.evaluations;
       const double trial_nll = trial_evaluation.nll;
       if (std::isfinite(trial_nll) && trial_nll <= current.nll + 1e-4 * fraction * slope) {
         accepted = true;
         if (backtrack > 0) {
-          trial_evaluation = data.evaluate(trial);
+          trial_evaluation = data.evaluate(trial, columns);
           ++fit.evaluations;
         }
         break;

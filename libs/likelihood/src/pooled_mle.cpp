@@ -41,34 +41,30 @@ void append(std::string& note, const std::string& text) {
   note += (note.empty() ? "" : "; ") + text;
 }
 
-// The profile NLL(sigma) = min_w NLL(sigma, w), evaluated on demand, with the best point so
-// far and the fields at its sigma kept for the standard errors.
+// The profile NLL(sigma) = min_w NLL(sigma, w) of one set of steps (`columns` of a shared
+// LikelihoodData), evaluated on demand and remembered, with the best point inside the search
+// interval.
 class ProfileSearch {
  public:
-  ProfileSearch(const Trajectory& trajectory, std::span<const int> steps,
-                const LikelihoodOptions& options)
-      : options_(options),
-        current_(trajectory, steps, options.field_evaluation, options.field_cutoff_exponent),
-        best_data_(current_) {}  // a copy: the attractive offsets are computed once
+  ProfileSearch(LikelihoodData& data, std::vector<int> columns, const LikelihoodOptions& options)
+      : options_(options), data_(data), columns_(std::move(columns)) {}
 
-  // min_w NLL(sigma, w). A sigma outside [sigma_min, sigma_max] is reported but never becomes
-  // the optimum.
-  double evaluate(double sigma) {
+  // min_w NLL(sigma, w). The fields of the columns are evaluated at sigma unless
+  // `fields_ready` says the caller already did. A sigma outside [sigma_min, sigma_max] is
+  // reported but never becomes the optimum.
+  double evaluate(double sigma, bool fields_ready = false) {
     throw_if_interrupted();
     for (const auto& [evaluated_sigma, fit] : evaluated_) {
       if (evaluated_sigma == sigma) return fit.nll;
     }
-    field_terms_ += current_.set_sigma(sigma);
-    const WeightFit fit =
-        fit_weights(current_, options_.weights, warm_start(sigma), options_.weight_solver);
+    if (!fields_ready) field_terms_ += data_.set_sigma(sigma, columns_);
+    const WeightFit fit = fit_weights(data_, columns_, options_.weights, warm_start(sigma),
+                                      options_.weight_solver);
     ++profile_evaluations_;
     nll_evaluations_ += fit.evaluations;
     evaluated_.emplace_back(sigma, fit);
     const bool inside = sigma >= options_.sigma_min && sigma <= options_.sigma_max;
-    if (inside && (!best_ || fit.nll < best_->second.nll)) {
-      best_.emplace(sigma, fit);
-      std::swap(current_, best_data_);  // keep the fields at the best sigma
-    }
+    if (inside && (!best_ || fit.nll < best_->second.nll)) best_.emplace(sigma, fit);
     return fit.nll;
   }
 
@@ -115,21 +111,17 @@ class ProfileSearch {
 
   const std::pair<double, WeightFit>& best() const { return *best_; }
   bool has_best() const { return best_.has_value(); }
-  const LikelihoodData& best_data() const { return best_data_; }
-  /// Weights fitted elsewhere (at the scan's best sigma, on its steps), the warm start until
-  /// this search has evaluated a sigma of its own.
-  void set_warm_start(const LmdpWeights& weights) { fallback_start_ = weights; }
-  LikelihoodData& scratch() { return current_; }
+  LikelihoodData& data() { return data_; }
+  const std::vector<int>& columns() const { return columns_; }
   int& profile_evaluations() { return profile_evaluations_; }
   long long& nll_evaluations() { return nll_evaluations_; }
   long long& field_terms() { return field_terms_; }
 
  private:
   // The weights fitted at the nearest sigma evaluated so far: the convex solve then needs only
-  // a few Newton steps. Before the first evaluation, the set_warm_start() weights, else a fixed
-  // point (alpha 1/2, beta 1).
+  // a few Newton steps. Before the first evaluation a fixed point (alpha 1/2, beta 1).
   LmdpWeights warm_start(double sigma) const {
-    LmdpWeights start = fallback_start_;
+    LmdpWeights start = lmdp_weights(0.5, 1.0);
     double distance = std::numeric_limits<double>::infinity();
     for (const auto& [evaluated_sigma, fit] : evaluated_) {
       if (std::abs(evaluated_sigma - sigma) < distance) {
@@ -141,16 +133,65 @@ class ProfileSearch {
   }
 
   const LikelihoodOptions& options_;
-  LikelihoodData current_;
-  LikelihoodData best_data_;
+  LikelihoodData& data_;
+  std::vector<int> columns_;
   std::vector<std::pair<double, WeightFit>> evaluated_;
   std::optional<std::pair<double, WeightFit>> best_;
   std::exception_ptr pending_;
-  LmdpWeights fallback_start_ = lmdp_weights(0.5, 1.0);
   int profile_evaluations_ = 0;
   long long nll_evaluations_ = 0;
   long long field_terms_ = 0;
 };
+
+// The local minima of a profile scanned on ascending sigmas (a point no higher than its
+// neighbours; plateaus give their first point), lowest first, at most `count` of them, each
+// with the bracket between its grid neighbours.
+struct Basin {
+  double start;
+  double lower;
+  double upper;
+};
+
+std::vector<Basin> grid_basins(const std::vector<std::pair<double, double>>& ascending,
+                               int count) {
+  std::vector<std::pair<double, Basin>> minima;
+  const std::size_t n = ascending.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double value = ascending[k].second;
+    const bool left_ok = k == 0 || value < ascending[k - 1].second;
+    const bool right_ok = k + 1 == n || value <= ascending[k + 1].second;
+    if (left_ok && right_ok) {
+      minima.push_back({value,
+                        {ascending[k].first, ascending[k == 0 ? 0 : k - 1].first,
+                         ascending[k + 1 == n ? k : k + 1].first}});
+    }
+  }
+  std::stable_sort(minima.begin(), minima.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Basin> basins;
+  for (const auto& [value, basin] : minima) {
+    if (static_cast<int>(basins.size()) >= count) break;
+    basins.push_back(basin);
+  }
+  return basins;
+}
+
+// Moves the covariance of (sigma, w_r, w_g) to (sigma, alpha, log beta) (delta method).
+Eigen::Matrix3d to_natural_parameters(const Eigen::Matrix3d& covariance,
+                                      const LmdpWeights& weights) {
+  const double beta = weights.sum();
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
+  jacobian(0, 0) = 1.0;
+  jacobian(1, 1) = weights(1) / (beta * beta);
+  jacobian(1, 2) = -weights(0) / (beta * beta);
+  jacobian(2, 1) = 1.0 / beta;
+  jacobian(2, 2) = 1.0 / beta;
+  return jacobian * covariance * jacobian.transpose();
+}
+
+bool usable(const Eigen::Matrix3d& covariance) {
+  return covariance.allFinite() && (covariance.diagonal().array() > 0.0).all();
+}
 
 // Standard errors of (sigma, alpha, log beta) at the optimum (see fit_pooled_mle).
 //
@@ -162,19 +203,22 @@ class ProfileSearch {
 // ingredients stay smooth when beta is large: at fixed w the NLL is then nearly piecewise
 // linear in sigma (the policy is almost an argmax), so finite differences of a and b at
 // fixed w depend on h, while the profile and its path do not.
+//
+// The robust covariance is C M C with M = sum_t s_t s_t^T, s_t the gradient of step t's NLL in
+// (sigma, w) at the optimum: in w analytic (-E_pi[c_t]), in sigma the central difference of
+// NLL_t at fixed w between the same sigma +- h (a first derivative, which is far less sensitive
+// to h than the second derivatives above).
 void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, PooledFit& fit) {
   const double sigma = fit.sigma;
   const WeightFit& optimum = search.best().second;
   const LmdpWeights weights = optimum.weights;
   const WeightBounds& bounds = options.weights;
-  const double bound_margin = 2.0 * options.sigma_tolerance;
   std::string reason;
-  if (sigma - options.sigma_min <= bound_margin || options.sigma_max - sigma <= bound_margin) {
+  if (fit.sigma_at_bound) {
     reason = "sigma at its bound";
-  } else if (fit.alpha <= bounds.alpha_min + 1e-9 || fit.alpha >= bounds.alpha_max - 1e-9) {
+  } else if (fit.alpha_at_bound) {
     reason = "alpha at its bound";
-  } else if (fit.beta <= bounds.beta_min * (1.0 + 1e-9) ||
-             fit.beta >= bounds.beta_max * (1.0 - 1e-9)) {
+  } else if (fit.beta_at_bound) {
     reason = "beta at its bound";
   }
   if (reason.empty()) {
@@ -182,14 +226,22 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
     const double step =
         std::min(options.hessian_relative_step * sigma,
                  0.5 * std::min(sigma - options.sigma_min, options.sigma_max - sigma));
-    const NllEvaluation centre = search.best_data().evaluate(weights);
-    ++search.nll_evaluations();
-    LikelihoodData& scratch = search.scratch();
+    LikelihoodData& data = search.data();
+    const std::vector<int>& columns = search.columns();
+    const auto count = static_cast<Eigen::Index>(columns.size());
+    search.field_terms() += data.set_sigma(sigma, columns);
+    const NllEvaluation centre = data.evaluate(weights, columns);
+    Eigen::VectorXd step_nll;
+    Eigen::Matrix2Xd step_gradient;
+    data.step_terms(weights, columns, step_nll, &step_gradient);
+    search.nll_evaluations() += 2;
     WeightFit sides[2];
+    Eigen::VectorXd side_nll[2];
     for (int side = 0; side < 2; ++side) {
-      search.field_terms() += scratch.set_sigma(side == 0 ? sigma + step : sigma - step);
-      sides[side] = fit_weights(scratch, bounds, weights, options.weight_solver);
-      search.nll_evaluations() += sides[side].evaluations;
+      search.field_terms() += data.set_sigma(side == 0 ? sigma + step : sigma - step, columns);
+      sides[side] = fit_weights(data, columns, bounds, weights, options.weight_solver);
+      data.step_terms(weights, columns, side_nll[side], nullptr);
+      search.nll_evaluations() += sides[side].evaluations + 1;
       ++search.profile_evaluations();
     }
     const double curvature = (sides[0].nll - 2.0 * optimum.nll + sides[1].nll) / (step * step);
@@ -201,37 +253,158 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
     if (!positive_definite) {
       reason = "observed information not positive definite";
     } else {
-      Eigen::Matrix3d covariance_in_weights;
-      covariance_in_weights(0, 0) = 1.0 / curvature;
-      covariance_in_weights.block<2, 1>(1, 0) = slope / curvature;
-      covariance_in_weights.block<1, 2>(0, 1) = slope.transpose() / curvature;
-      covariance_in_weights.block<2, 2>(1, 1) =
+      Eigen::Matrix3d inverse_information;
+      inverse_information(0, 0) = 1.0 / curvature;
+      inverse_information.block<2, 1>(1, 0) = slope / curvature;
+      inverse_information.block<1, 2>(0, 1) = slope.transpose() / curvature;
+      inverse_information.block<2, 2>(1, 1) =
           hessian.inverse() + slope * slope.transpose() / curvature;
-      // Delta method from (sigma, w_r, w_g) to (sigma, alpha, log beta).
-      const double beta = weights.sum();
-      Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
-      jacobian(0, 0) = 1.0;
-      jacobian(1, 1) = weights(1) / (beta * beta);
-      jacobian(1, 2) = -weights(0) / (beta * beta);
-      jacobian(2, 1) = 1.0 / beta;
-      jacobian(2, 2) = 1.0 / beta;
-      fit.covariance = jacobian * covariance_in_weights * jacobian.transpose();
-      const Eigen::Vector3d variance = fit.covariance.diagonal();
-      if (!fit.covariance.allFinite() || (variance.array() <= 0.0).any()) {
+      Eigen::Matrix3Xd scores(3, count);
+      scores.row(0) = ((side_nll[0] - side_nll[1]) / (2.0 * step)).transpose();
+      scores.bottomRows<2>() = step_gradient;
+      const Eigen::Matrix3d meat = scores * scores.transpose();
+      fit.covariance = to_natural_parameters(inverse_information, weights);
+      fit.robust_covariance =
+          to_natural_parameters(inverse_information * meat * inverse_information, weights);
+      if (!usable(fit.covariance) || !usable(fit.robust_covariance)) {
         reason = "observed information not positive definite";
       } else {
-        fit.se_sigma = std::sqrt(variance(0));
-        fit.se_alpha = std::sqrt(variance(1));
-        fit.se_log_beta = std::sqrt(variance(2));
+        fit.se_sigma = std::sqrt(fit.covariance(0, 0));
+        fit.se_alpha = std::sqrt(fit.covariance(1, 1));
+        fit.se_log_beta = std::sqrt(fit.covariance(2, 2));
+        fit.robust_se_sigma = std::sqrt(fit.robust_covariance(0, 0));
+        fit.robust_se_alpha = std::sqrt(fit.robust_covariance(1, 1));
+        fit.robust_se_log_beta = std::sqrt(fit.robust_covariance(2, 2));
       }
     }
   }
   if (!reason.empty()) {
     fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
+    fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
     fit.covariance.setConstant(kNaN);
+    fit.robust_covariance.setConstant(kNaN);
     fit.se_note = "standard errors n/a: " + reason;
     append(fit.note, fit.se_note);
   }
+}
+
+PooledFit empty_fit() {
+  PooledFit fit;
+  fit.sigma = fit.alpha = fit.beta = fit.nll = kNaN;
+  fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
+  fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
+  fit.covariance.setConstant(kNaN);
+  fit.robust_covariance.setConstant(kNaN);
+  fit.profile_gap = kNaN;
+  fit.sigma_identified = false;
+  fit.status = "no-steps";
+  fit.global_status = "no-steps";
+  fit.se_note = "standard errors n/a: no steps";
+  fit.note = "no steps in the subset: nothing to fit";
+  return fit;
+}
+
+// Names the parameters at a limit in `fit.status` and `fit.note`, and flags sigma as not
+// identified when the scanned profile is flat (LikelihoodOptions::identification_nats).
+void describe_limits(const LikelihoodOptions& options, PooledFit& fit) {
+  const WeightBounds& bounds = options.weights;
+  const double margin = 2.0 * options.sigma_tolerance;
+  std::vector<std::string> limits;
+  if (fit.sigma - options.sigma_min <= margin) {
+    fit.sigma_at_bound = true;
+    limits.push_back("sigma at its lower bound " + format_significant(options.sigma_min, 6));
+  } else if (options.sigma_max - fit.sigma <= margin) {
+    fit.sigma_at_bound = true;
+    limits.push_back("sigma at its upper bound " + format_significant(options.sigma_max, 6));
+  }
+  if (fit.alpha <= bounds.alpha_min + 1e-9) {
+    fit.alpha_at_bound = true;
+    limits.push_back("alpha at its lower bound " + format_significant(bounds.alpha_min, 6));
+  } else if (fit.alpha >= bounds.alpha_max - 1e-9) {
+    fit.alpha_at_bound = true;
+    limits.push_back("alpha at its upper bound " + format_significant(bounds.alpha_max, 6));
+  }
+  if (fit.beta <= bounds.beta_min * (1.0 + 1e-9)) {
+    fit.beta_at_bound = true;
+    limits.push_back("beta at its lower bound " + format_significant(bounds.beta_min, 6) +
+                     " (a nearly uniform policy)");
+  } else if (fit.beta >= bounds.beta_max * (1.0 - 1e-9)) {
+    fit.beta_at_bound = true;
+    limits.push_back("beta at its upper bound " + format_significant(bounds.beta_max, 6) +
+                     " (the deterministic limit: every observed heading is the argmin)");
+  }
+  std::string words;
+  for (const std::string& limit : limits) words += (words.empty() ? "" : "; ") + limit;
+  if (!words.empty()) {
+    fit.status += " (" + words + ")";
+    append(fit.note, words);
+  }
+  double lowest = std::numeric_limits<double>::infinity();
+  double highest = -lowest;
+  for (const auto& [sigma, value] : fit.profile) {
+    lowest = std::min(lowest, value);
+    highest = std::max(highest, value);
+  }
+  if (fit.profile.size() >= 2 && highest - lowest < options.identification_nats) {
+    fit.sigma_identified = false;
+    append(fit.note, "sigma not identified: the profile NLL varies by " +
+                         format_significant(highest - lowest, 3) + " nats over the scan (< " +
+                         format_significant(options.identification_nats, 3) + ")");
+  }
+}
+
+// Polishes the scanned basins of one set and fills its result (see fit_pooled_mle).
+void refine(ProfileSearch& search, const LikelihoodOptions& options, PooledFit& fit) {
+  std::vector<std::pair<double, double>> ascending = fit.profile;
+  std::sort(ascending.begin(), ascending.end());
+  std::vector<Basin> basins = grid_basins(ascending, options.max_basins);
+  if (basins.empty()) {
+    const double middle = 0.5 * (options.sigma_min + options.sigma_max);
+    basins.push_back({middle, options.sigma_min, options.sigma_max});
+  }
+  // Optional global stage: its best sigma is polished like a basin of its own.
+  if (options.global_evaluations > 0) {
+    nlopt::srand(options.global_seed);
+    nlopt::opt global(*derivative_free_algorithm(options.global_algorithm, "GN_"), 1);
+    global.set_lower_bounds(options.sigma_min);
+    global.set_upper_bounds(options.sigma_max);
+    global.set_maxeval(options.global_evaluations);
+    global.set_xtol_abs(options.sigma_tolerance);
+    fit.global_status = result_text(search.run(global, basins.front().start, "global search"));
+    const double found = search.best().first;
+    basins.push_back({found, std::max(options.sigma_min, found - 0.1),
+                      std::min(options.sigma_max, found + 0.1)});
+  } else {
+    fit.global_status = "skipped";
+  }
+  std::string winning_status = "no-polish";
+  double winning_nll = std::numeric_limits<double>::infinity();
+  for (const Basin& basin : basins) {
+    const double lower = std::max(options.sigma_min, basin.lower);
+    const double upper = std::min(options.sigma_max, basin.upper);
+    const double start = std::clamp(basin.start, lower, upper);
+    nlopt::result result = nlopt::XTOL_REACHED;
+    if (upper - lower > options.sigma_tolerance) {
+      nlopt::opt local(*derivative_free_algorithm(options.local_algorithm, "LN_"), 1);
+      local.set_lower_bounds(lower);
+      local.set_upper_bounds(upper);
+      local.set_maxeval(options.local_evaluations);
+      local.set_xtol_abs(options.sigma_tolerance);
+      local.set_initial_step(std::min(options.local_initial_step, 0.5 * (upper - lower)));
+      result = search.run(local, start, "local polish");
+    } else {
+      search.evaluate(start);
+    }
+    ++fit.basins;
+    if (search.best().second.nll < winning_nll) {
+      winning_nll = search.best().second.nll;
+      winning_status = result_text(result);
+      if (result == nlopt::MAXEVAL_REACHED) {
+        append(fit.note, "local polish stopped at its evaluation budget");
+      }
+    }
+  }
+  fit.status = winning_status;
 }
 
 }  // namespace
@@ -279,7 +452,8 @@ void LikelihoodOptions::validate() const {
   if (weight_solver.max_iterations < 1) {
     bad("weight_solver.max_iterations", weight_solver.max_iterations, ">= 1");
   }
-  if (scan_steps < 0) bad("scan_steps", scan_steps, ">= 0");
+  if (max_basins < 1) bad("max_basins", max_basins, ">= 1");
+  if (!(identification_nats >= 0.0)) bad("identification_nats", identification_nats, ">= 0");
   if (!(hessian_relative_step > 0.0 && hessian_relative_step <= 0.1)) {
     bad("hessian_relative_step", hessian_relative_step, "in (0, 0.1]");
   }
@@ -289,104 +463,122 @@ void LikelihoodOptions::validate() const {
   for (const double sigma : profile_sigmas) {
     if (!(sigma > 0.0 && std::isfinite(sigma))) bad("profile_sigmas", sigma, "> 0 and finite");
   }
+  if (profile_sigmas.empty()) {
+    throw InputError(describe_bad_value(where, "profile_sigmas", "[]",
+                                        "at least one sigma: the global scan runs on them"));
+  }
 }
 
 PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> steps,
                          const LikelihoodOptions& options) {
-  options.validate();
-  PooledFit fit;
-  fit.n_steps = static_cast<int>(steps.size());
-  fit.uniform_nll = static_cast<double>(steps.size()) * std::log(double{kHeadingCount});
-  if (steps.empty()) {
-    fit.sigma = fit.alpha = fit.beta = fit.nll = kNaN;
-    fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
-    fit.covariance.setConstant(kNaN);
-    fit.status = "no-steps";
-    fit.global_status = "no-steps";
-    fit.se_note = "standard errors n/a: no steps";
-    fit.note = "no steps in the subset: nothing to fit";
-    return fit;
-  }
-  // The global stage (steps 1 and 2) looks for the basin of the optimum, which every k-th step
-  // shows as clearly as all of them: profile differences between grid sigmas are hundreds of
-  // nats on a 2000-step run. It runs on those steps when the set is large, at a k-th of the
-  // cost; the local polish and the standard errors use every step.
-  const std::size_t stride =
-      options.scan_steps > 0 ? std::max<std::size_t>(1, steps.size() / options.scan_steps) : 1;
-  fit.scan_stride = static_cast<int>(stride);
-  ProfileSearch search(trajectory, steps, options);
-  std::optional<ProfileSearch> scan_search;
-  if (stride > 1) {
-    std::vector<int> scan_steps;
-    for (std::size_t k = 0; k < steps.size(); k += stride) scan_steps.push_back(steps[k]);
-    scan_search.emplace(trajectory, scan_steps, options);
-  }
-  ProfileSearch& scan = scan_search ? *scan_search : search;
+  return fit_pooled_mles(trajectory, {FitRequest{{steps.begin(), steps.end()}, true}}, options)
+      .front();
+}
 
-  // 1. The profile on its grid: reported, and a coarse global scan. Evaluated from the largest
-  // sigma down, where the fitted weights change least from one grid sigma to the next, so the
-  // warm starts save Newton steps; reported in grid order.
+std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
+                                       const std::vector<FitRequest>& requests,
+                                       const LikelihoodOptions& options) {
+  options.validate();
+  std::vector<PooledFit> fits(requests.size());
+  // One data set over the union of the requested steps; each request is a list of its
+  // columns (a step requested twice in one set is two columns of the same step).
+  std::vector<int> union_steps;
+  for (const FitRequest& request : requests) {
+    union_steps.insert(union_steps.end(), request.steps.begin(), request.steps.end());
+  }
+  std::sort(union_steps.begin(), union_steps.end());
+  union_steps.erase(std::unique(union_steps.begin(), union_steps.end()), union_steps.end());
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    if (requests[r].steps.empty()) fits[r] = empty_fit();
+  }
+  if (union_steps.empty()) return fits;
+  LikelihoodData data(trajectory, union_steps, options.field_evaluation,
+                      options.field_cutoff_exponent);
+  std::vector<std::optional<ProfileSearch>> searches(requests.size());
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    const FitRequest& request = requests[r];
+    if (request.steps.empty()) continue;
+    std::vector<int> columns;
+    columns.reserve(request.steps.size());
+    for (const int step : request.steps) {
+      columns.push_back(static_cast<int>(
+          std::lower_bound(union_steps.begin(), union_steps.end(), step) - union_steps.begin()));
+    }
+    searches[r].emplace(data, std::move(columns), options);
+    fits[r].n_steps = static_cast<int>(request.steps.size());
+    fits[r].uniform_nll =
+        static_cast<double>(request.steps.size()) * std::log(double{kHeadingCount});
+  }
+
+  // 1. The global scan: the profile of every set on the grid, on every step, one field
+  // evaluation per sigma for all of them. From the largest sigma down, where the fitted
+  // weights change least from one grid sigma to the next, so the warm starts save Newton
+  // steps; reported in grid order.
   std::vector<double> descending = options.profile_sigmas;
   std::sort(descending.begin(), descending.end(), std::greater<>());
-  for (const double sigma : descending) scan.evaluate(sigma);
-  for (const double sigma : options.profile_sigmas) {
-    fit.profile.emplace_back(sigma, scan.evaluate(sigma));  // each one evaluated above
+  descending.erase(std::unique(descending.begin(), descending.end()), descending.end());
+  long long shared_terms = 0;
+  for (const double sigma : descending) {
+    throw_if_interrupted();
+    shared_terms += data.set_sigma(sigma);
+    for (auto& search : searches) {
+      if (search) search->evaluate(sigma, /*fields_ready=*/true);
+    }
   }
   const double middle = 0.5 * (options.sigma_min + options.sigma_max);
-  const auto best_sigma = [&] { return scan.has_best() ? scan.best().first : middle; };
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    if (!searches[r]) continue;
+    ProfileSearch& search = *searches[r];
+    PooledFit& fit = fits[r];
+    for (const double sigma : options.profile_sigmas) {
+      fit.profile.emplace_back(sigma, search.evaluate(sigma));  // each one evaluated above
+    }
+    // 2. The basins, each polished on every step of the set.
+    if (requests[r].refine) {
+      refine(search, options, fit);
+    } else {
+      if (!search.has_best()) search.evaluate(middle);
+      fit.status = "grid";
+      fit.global_status = "skipped";
+    }
+    const auto& [sigma, weights] = search.best();
+    fit.sigma = sigma;
+    fit.alpha = weights.alpha;
+    fit.beta = weights.beta;
+    fit.nll = weights.nll;
+    if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
+        !std::isfinite(fit.nll)) {
+      throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
+                           ", alpha " + format_or_na(fit.alpha) + ", beta " +
+                           format_or_na(fit.beta) + ", nll " + format_or_na(fit.nll) + ")");
+    }
+    double least_profile = std::numeric_limits<double>::infinity();
+    for (const auto& point : fit.profile) least_profile = std::min(least_profile, point.second);
+    fit.profile_gap = fit.profile.empty() ? kNaN : fit.nll - least_profile;
+    describe_limits(options, fit);
 
-  // 2. Global refinement over [sigma_min, sigma_max].
-  if (options.global_evaluations > 0) {
-    nlopt::srand(options.global_seed);
-    nlopt::opt global(*derivative_free_algorithm(options.global_algorithm, "GN_"), 1);
-    global.set_lower_bounds(options.sigma_min);
-    global.set_upper_bounds(options.sigma_max);
-    global.set_maxeval(options.global_evaluations);
-    global.set_xtol_abs(options.sigma_tolerance);
-    fit.global_status = result_text(scan.run(global, best_sigma(), "global search"));
-  } else {
-    fit.global_status = "skipped";
+    // 3. Uncertainty at the optimum.
+    if (requests[r].refine) {
+      standard_errors(search, options, fit);
+    } else {
+      fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
+      fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
+      fit.covariance.setConstant(kNaN);
+      fit.robust_covariance.setConstant(kNaN);
+      fit.se_note = "standard errors n/a: grid fit";
+    }
+    fit.profile_evaluations = search.profile_evaluations();
+    fit.nll_evaluations = search.nll_evaluations();
+    fit.field_terms = search.field_terms();
   }
-  // The polish starts from the scan's best sigma, with the weights fitted there.
-  const double polish_start = best_sigma();
-  if (scan_search && scan.has_best()) search.set_warm_start(scan.best().second.weights);
-
-  // 3. Local polish from the best sigma so far.
-  nlopt::opt local(*derivative_free_algorithm(options.local_algorithm, "LN_"), 1);
-  local.set_lower_bounds(options.sigma_min);
-  local.set_upper_bounds(options.sigma_max);
-  local.set_maxeval(options.local_evaluations);
-  local.set_xtol_abs(options.sigma_tolerance);
-  local.set_initial_step(options.local_initial_step);
-  const nlopt::result local_result = search.run(local, polish_start, "local polish");
-  fit.status = result_text(local_result);
-  if (local_result == nlopt::MAXEVAL_REACHED) {
-    append(fit.note, "local polish stopped at its evaluation budget");
+  // The shared scan's field terms are counted once, with the first set.
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    if (searches[r]) {
+      fits[r].field_terms += shared_terms;
+      break;
+    }
   }
-
-  const auto& [sigma, weights] = search.best();
-  fit.sigma = sigma;
-  fit.alpha = weights.alpha;
-  fit.beta = weights.beta;
-  fit.nll = weights.nll;
-  if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
-      !std::isfinite(fit.nll)) {
-    throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
-                         ", alpha " + format_or_na(fit.alpha) + ", beta " + format_or_na(fit.beta) +
-                         ", nll " + format_or_na(fit.nll) + ")");
-  }
-
-  // 4. Uncertainty at the optimum.
-  standard_errors(search, options, fit);
-  fit.profile_evaluations = search.profile_evaluations();
-  fit.nll_evaluations = search.nll_evaluations();
-  fit.field_terms = search.field_terms();
-  if (scan_search) {
-    fit.profile_evaluations += scan_search->profile_evaluations();
-    fit.nll_evaluations += scan_search->nll_evaluations();
-    fit.field_terms += scan_search->field_terms();
-  }
-  return fit;
+  return fits;
 }
 
 std::vector<int> all_steps(const Trajectory& trajectory) {

@@ -28,7 +28,14 @@ struct EstimateRow {
   std::string method;
   Subset subset = Subset::kAll;
   int n_steps = 0;
-  Measured sigma, alpha, beta, se_sigma, se_alpha, se_log_beta, nll;
+  Measured sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
+  /// Robust (sandwich) standard errors, beside the observed-information ones above.
+  Measured robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  Measured nll;
+  /// nll minus the least value of the fit's full-data profile scan (<= 0: no scanned sigma
+  /// beats the optimum).
+  Measured profile_gap;
+  std::string sigma_identified = "n/a";  ///< "yes", "no" or "n/a"
   std::string status;
   long long evaluations = 0;
   std::string note;

@@ -6,38 +6,41 @@
 
 #include <abcirl/abc/scheme.h>
 #include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/run_fits.h>
 
 namespace abcirl {
 
-/// The per-step likelihood posterior of SPEC.md 6 as a scheme ("likelihood"): begin_run fits
-/// the pooled MLE on every step of the run for its beta; then at each step, on the prior's
-/// support (uniform prior),
+/// The per-step likelihood posterior of SPEC.md 6 as a scheme ("likelihood"). begin_run fits
+/// the run once (fit_run(): every step, each controller's steps, and the prefixes of the
+/// look-ahead-free beta); then at step t, on the prior's support (uniform prior),
 ///
 ///   log p_t(i) = log pi_{theta_i}(b_t | x_t) + const
 ///              = -beta v_i(b_t) - logsumexp_b(-beta v_i(b)) + const,
 ///
-/// v_i = alpha_i r_{sigma_i} + (1 - alpha_i) g, normalised over the cells with log-sum-exp. It
-/// uses the shared evidence's fields, so it costs no field evaluation per step; the pooled fit
-/// evaluates its own. Needs a discrete prior.
+/// v_i = alpha_i r_{sigma_i} + (1 - alpha_i) g, normalised over the cells with log-sum-exp, at
+/// the beta fitted on the steps before the last checkpoint T_k <= t (RunFits::beta_before), so
+/// the temperature has not seen the step it scores, nor any later one. Before the first
+/// checkpoint no beta has been fitted and the posterior is the uniform prior. It uses the
+/// shared evidence's fields, so it costs no field evaluation per step; the fits evaluate their
+/// own. Needs a discrete prior.
 class LikelihoodScheme : public Scheme {
  public:
-  explicit LikelihoodScheme(LikelihoodOptions options = {});
+  explicit LikelihoodScheme(RunFitOptions options = {});
   std::string spec() const override { return "likelihood"; }
-  /// Fits the pooled MLE on all steps (with the simulator's field evaluation mode). Throws
-  /// std::invalid_argument without a discrete prior and NumericalError when the fit fails.
+  /// Fits the run (with the simulator's field evaluation mode). Throws std::invalid_argument
+  /// without a discrete prior and NumericalError when a fit fails.
   void begin_run(const RunContext& context) override;
-  /// Throws NumericalError when the pooled beta is not finite (an empty run has no steps).
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
   /// pooled_sigma, pooled_alpha, pooled_beta, pooled_nll ("n/a" when not finite) and
-  /// pooled_status of the fit.
+  /// pooled_status of the all-steps fit, and the checkpoints' betas.
   std::vector<std::pair<std::string, std::string>> run_facts() const override;
 
-  /// The pooled fit of the current run (after begin_run), so callers need not refit.
-  const PooledFit& fit() const { return fit_; }
+  /// The fits of the current run (after begin_run), so callers need not refit.
+  const RunFits& fits() const { return fits_; }
 
  private:
-  LikelihoodOptions options_;
-  PooledFit fit_;
+  RunFitOptions options_;
+  RunFits fits_;
   const std::vector<FieldParameters>* support_ = nullptr;
 };
 

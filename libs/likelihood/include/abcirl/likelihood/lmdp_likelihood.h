@@ -67,6 +67,11 @@ class LikelihoodData {
   /// Evaluates r_sigma at every boundary state of every step (sigma > 0 and finite, else
   /// std::invalid_argument). Returns the Gaussian terms evaluated.
   long long set_sigma(double sigma);
+  /// The same for the columns `columns` only (indices into steps()); the other columns keep
+  /// the fields of the sigma they had. Several fits over subsets of one run share one data set
+  /// this way: a sigma that all of them need is evaluated once for every step, and one fit's
+  /// own sigmas only on its steps. Evaluations over `columns` are then at this sigma.
+  long long set_sigma(double sigma, std::span<const int> columns);
 
   /// Sigma of the current repulsive offsets (NaN before the first set_sigma).
   double sigma() const { return sigma_; }
@@ -88,6 +93,17 @@ class LikelihoodData {
   /// (w_r, w_g), where c_t(b) = (r(b) - r(b_t), g(b) - g(b_t)); the Hessian is positive
   /// semi-definite (a multinomial-logit log-likelihood), so the NLL is convex in w.
   NllEvaluation evaluate(const LmdpWeights& weights) const;
+
+  /// nll() and evaluate() over the columns `columns` (indices into steps()) only.
+  double nll(const LmdpWeights& weights, std::span<const int> columns) const;
+  NllEvaluation evaluate(const LmdpWeights& weights, std::span<const int> columns) const;
+  /// Per-step terms over `columns`: NLL_t into `nll` and, when `gradient` is not null, the
+  /// step's gradient d NLL_t / d (w_r, w_g) = -E_pi[c_t] into its columns (the scores of the
+  /// robust standard errors). Both are resized to columns.size().
+  void step_terms(const LmdpWeights& weights, std::span<const int> columns, Eigen::VectorXd& nll,
+                  Eigen::Matrix2Xd* gradient) const;
+  /// 0 .. size() - 1.
+  std::vector<int> all_columns() const;
 
  private:
   const Trajectory* trajectory_;
@@ -137,6 +153,10 @@ struct WeightFit {
 /// std::invalid_argument for inconsistent bounds.
 WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
                       const LmdpWeights& start, const WeightSolverOptions& options = {});
+/// The same over the columns `columns` of `data` (indices into data.steps()).
+WeightFit fit_weights(const LikelihoodData& data, std::span<const int> columns,
+                      const WeightBounds& bounds, const LmdpWeights& start,
+                      const WeightSolverOptions& options = {});
 
 /// `weights` moved into `bounds` (alpha and beta clamped); alpha = 1/2 when w = 0.
 LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& bounds);

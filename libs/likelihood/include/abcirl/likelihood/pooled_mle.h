@@ -21,17 +21,27 @@ struct LikelihoodOptions {
   double sigma_max = 1.5;
   WeightBounds weights;  ///< alpha in [0, 1], beta in [1e-2, 1e6] (SPEC.md 6)
 
-  /// Global search over sigma on the profile NLL(sigma) = min_w NLL(sigma, w): an NLopt
-  /// derivative-free global algorithm ("GN_..."), given by its NLopt name, and its budget of
-  /// profile evaluations. The profile grid below runs first (the default one covers
-  /// [sigma_min, sigma_max] at 0.1 spacing), so the global stage refines a scan; 0 skips it.
+  /// Sigmas of the global scan: the profile NLL(sigma) = min_w NLL(sigma, w) is evaluated at
+  /// each of them on every step of the set (PooledFit::profile), so every fit carries the
+  /// full-data profile against which its optimum is checked. Each local minimum of that grid
+  /// profile is a candidate basin.
+  std::vector<double> profile_sigmas = default_profile_sigmas();
+  /// At most this many basins (the lowest grid minima first) are polished; each polish stays
+  /// between the grid neighbours of its minimum.
+  int max_basins = 4;
+
+  /// An optional NLopt derivative-free global algorithm ("GN_...") run on every step over
+  /// [sigma_min, sigma_max] after the grid scan, with this budget of profile evaluations; its
+  /// best sigma becomes one more basin. 0 (the default) skips it: the grid scan with a polish
+  /// of every basin finds the optimum that a dense brute-force profile finds (tested), at a
+  /// fraction of the cost.
   std::string global_algorithm = "GN_DIRECT_L";
-  int global_evaluations = 8;
+  int global_evaluations = 0;
   /// Seed of NLopt's generator (nlopt::srand), set before the global stage, for stochastic
   /// global algorithms; GN_DIRECT_L is deterministic.
   unsigned long global_seed = 1;
-  /// Local polish from the best sigma so far: an NLopt derivative-free local algorithm
-  /// ("LN_..."), its initial step, its absolute tolerance in sigma and its budget.
+  /// Local polish of each basin: an NLopt derivative-free local algorithm ("LN_..."), its
+  /// initial step, its absolute tolerance in sigma and its budget.
   std::string local_algorithm = "LN_BOBYQA";
   double local_initial_step = 0.02;
   double sigma_tolerance = 1e-4;
@@ -40,17 +50,15 @@ struct LikelihoodOptions {
   /// The convex solve in (w_r, w_g) at each sigma.
   WeightSolverOptions weight_solver;
 
-  /// Sigmas at which the profile is reported (PooledFit::profile); empty for none.
-  std::vector<double> profile_sigmas = default_profile_sigmas();
-
-  /// The global stage (profile grid and global algorithm) runs on every k-th step of the set,
-  /// k = max(1, n / scan_steps) (integer division), so on about scan_steps of them; the local
-  /// polish and the standard errors always use every step. 0: the global stage uses every step.
-  int scan_steps = 500;
-
   /// Standard errors: the step h of the profile's finite differences in sigma, relative to
   /// sigma (kept inside the search interval).
   double hessian_relative_step = 1e-3;
+
+  /// Sigma counts as not identified when the profile NLL varies by less than this over the
+  /// whole scan grid: half the 95% point of chi-square with 1 degree of freedom, so the 95%
+  /// profile-likelihood interval of sigma is the whole search interval (the field barely
+  /// enters, as when alpha is near 0).
+  double identification_nats = 1.92;
 
   /// Field evaluation of BoundaryFieldEvaluator (fast by default) and its cutoff.
   FieldEvaluation field_evaluation = FieldEvaluation::kFast;
@@ -74,41 +82,68 @@ struct PooledFit {
   double se_log_beta = 0.0;
   /// Covariance of (sigma, alpha, log beta); NaN when n/a.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  std::string status;             ///< NLopt result of the local polish, e.g. "XTOL_REACHED"
-  std::string global_status;      ///< NLopt result of the global stage, e.g. "MAXEVAL_REACHED"
+  /// Robust (sandwich, Huber-White) standard errors: H^-1 (sum_t s_t s_t^T) H^-1 with H the
+  /// observed information and s_t the score of step t. They stay honest when the model is
+  /// misspecified (the APF demonstrator is not an LMDP), where the observed-information ones
+  /// are too small. NaN exactly when the others are.
+  double robust_se_sigma = 0.0;
+  double robust_se_alpha = 0.0;
+  double robust_se_log_beta = 0.0;
+  Eigen::Matrix3d robust_covariance = Eigen::Matrix3d::Zero();
+  /// NLopt result of the winning basin's polish, e.g. "XTOL_REACHED", followed by the
+  /// parameters at a limit in words, e.g. "XTOL_REACHED (sigma at its lower bound 0.05)".
+  std::string status;
+  std::string global_status;      ///< NLopt result of the global stage, or "skipped"
   std::string se_note;            ///< why the standard errors are n/a; empty when they are not
   std::string note;               ///< anything notable, in words (includes se_note)
+  bool sigma_at_bound = false;    ///< within 2 sigma_tolerance of sigma_min or sigma_max
+  bool alpha_at_bound = false;    ///< at alpha_min or alpha_max
+  bool beta_at_bound = false;     ///< at beta_min or beta_max (beta_max: the argmax limit)
+  bool sigma_identified = true;   ///< see LikelihoodOptions::identification_nats
   int profile_evaluations = 0;    ///< sigmas at which the weights were fitted
   long long nll_evaluations = 0;  ///< NLL evaluations, with or without derivatives
   long long field_terms = 0;      ///< Gaussian terms of the field evaluations
-  /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order, over the
-  /// global stage's steps (every scan_stride-th step of the set).
+  /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order, over
+  /// every step of the set.
   std::vector<std::pair<double, double>> profile;
-  int scan_stride = 1;  ///< k of LikelihoodOptions::scan_steps
+  /// nll minus the least profile value: <= 0 when the optimum is at least as good as every
+  /// scanned sigma (the certificate that no scanned basin was missed).
+  double profile_gap = 0.0;
+  int basins = 0;  ///< basins polished
 
   int n_steps = 0;
   /// The uniform policy's NLL, n ln 360, for comparison.
   double uniform_nll = 0.0;
 };
 
+/// One set of steps to fit with fit_pooled_mles(). `refine` false gives the scan's best grid
+/// point only (no polish, no standard errors), a cheap fit where a rough beta is enough.
+struct FitRequest {
+  std::vector<int> steps;
+  bool refine = true;
+};
+
 /// Minimises NLL(sigma, alpha, beta) of SPEC.md 6 over the steps `steps` of `trajectory`
 /// (indices into trajectory.transitions: all steps, one controller's, a window).
 ///
-/// Search: for fixed sigma the NLL is convex in (w_r, w_g), solved by fit_weights(); the
-/// profile over sigma is scanned on options.profile_sigmas and refined globally by the NLopt
-/// global algorithm, both on every k-th step (LikelihoodOptions::scan_steps), then polished
-/// locally on every step from the best sigma of that scan. The optimum is the best point the
-/// polish evaluated.
+/// Search: for fixed sigma the NLL is convex in (w_r, w_g), solved by fit_weights(). The
+/// profile over sigma is scanned on options.profile_sigmas over every step (global stage);
+/// each local minimum of the scanned profile (up to max_basins, lowest first) is polished by
+/// the NLopt local algorithm between its grid neighbours, also on every step; the optimum is
+/// the best sigma evaluated. A profile with several basins (noisy, weakly informative data)
+/// thus has each of them confirmed on all the data, and PooledFit::profile_gap records that
+/// the optimum beats every scanned sigma.
 ///
 /// Standard errors: from the observed information (the Hessian of the NLL) in (sigma, w_r, w_g)
 /// at the optimum, inverted blockwise in terms of smooth quantities: the analytic Hessian in w
 /// at sigma*, and the curvature of the profile min_w NLL(sigma, w) and the slope of its path
 /// w_hat(sigma), both by central differences of weight refits at sigma* +- h (h =
-/// hessian_relative_step * sigma). The covariance of (sigma, w_r, w_g) is carried to
-/// (sigma, alpha, log beta) by the delta method (alpha = w_r / (w_r + w_g), log beta =
-/// log(w_r + w_g)); se_alpha is on alpha itself. They are NaN, with se_note saying why, when
-/// the optimum is on a bound of sigma (within 2 sigma_tolerance), alpha or beta, or the
-/// information is not positive definite.
+/// hessian_relative_step * sigma). The robust ones put the per-step scores (analytic in w,
+/// central differences at sigma* +- h in sigma) between two such inverses. The covariances of
+/// (sigma, w_r, w_g) are carried to (sigma, alpha, log beta) by the delta method (alpha =
+/// w_r / (w_r + w_g), log beta = log(w_r + w_g)); se_alpha is on alpha itself. They are NaN,
+/// with se_note saying why, when the optimum is on a bound of sigma (within 2
+/// sigma_tolerance), alpha or beta, or the information is not positive definite.
 ///
 /// An empty `steps` is not an error: the result has NaN estimates, status "no-steps" and a
 /// note, because subsets such as "secondary" are legitimately empty in Experiment 1.
@@ -117,6 +152,16 @@ struct PooledFit {
 /// and Interrupted when SIGINT or SIGTERM arrives (polled at every profile evaluation).
 PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> steps,
                          const LikelihoodOptions& options = {});
+
+/// fit_pooled_mle() of several sets of steps of one trajectory at once, one result per
+/// request, each exactly as fit_pooled_mle() would fit it alone (the same optimum, to the
+/// weight solver's tolerance). They share one field evaluation per scanned sigma for the
+/// union of their steps, and each set's polish evaluates fields on its own steps only: the
+/// subsets of a run (all, primary, secondary, the prefixes of a look-ahead-free beta) cost
+/// little more than the largest of them.
+std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
+                                       const std::vector<FitRequest>& requests,
+                                       const LikelihoodOptions& options = {});
 
 /// Indices 0 .. trajectory.size() - 1.
 std::vector<int> all_steps(const Trajectory& trajectory);

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <vector>
+
+#include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/world/trajectory.h>
+
+namespace abcirl {
+
+/// What fit_run() fits.
+struct RunFitOptions {
+  LikelihoodOptions likelihood;
+  /// Look-ahead-free betas for the per-step likelihood posterior: a fit on the steps before
+  /// each checkpoint T_k = first_checkpoint * 2^k (k = 0, 1, ... while T_k < n). 0: none.
+  int first_checkpoint = 50;
+};
+
+/// The likelihood fits of one run (SPEC.md 6), each computed once and shared by the per-step
+/// "likelihood" scheme and the `mle` rows of estimates.csv.
+struct RunFits {
+  PooledFit all;        ///< every step
+  PooledFit primary;    ///< the primary controller's steps (a copy of `all` when it made all)
+  PooledFit secondary;  ///< the secondary's ("no-steps" when it made none)
+  /// Checkpoints T_k and the beta of the scan's best grid point on steps 0 .. T_k - 1.
+  std::vector<int> checkpoints;
+  std::vector<double> checkpoint_betas;
+
+  /// The beta fitted on steps before `step` only: that of the last checkpoint T_k <= step;
+  /// NaN before the first checkpoint (nothing has been seen yet).
+  double beta_before(int step) const;
+};
+
+/// Fits every subset of `trajectory` with fit_pooled_mles(), sharing the scan's fields: all
+/// steps, each controller's, and the prefixes of RunFitOptions::first_checkpoint (grid fits
+/// only: a rough beta is all the per-step posterior needs, and it costs a fraction of a
+/// refined fit). Throws as fit_pooled_mle() does.
+RunFits fit_run(const Trajectory& trajectory, const RunFitOptions& options = {});
+
+}  // namespace abcirl
