@@ -1,6 +1,7 @@
 #pragma once
 
 #include <abcirl/controllers/apf_controller.h>
+#include <abcirl/controllers/switching_controller.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl::benchmarks {
@@ -12,6 +13,16 @@ namespace abcirl::benchmarks {
 inline const Trajectory& simulated_run() {
   static const Trajectory run = [] {
     ApfController controller({0.55, 0.72});
+    return simulate(WorldOptions{}, generate_obstacle_set(1), controller);
+  }();
+  return run;
+}
+
+/// The same AI and obstacle set in Experiment 2: a secondary controller with alpha = 1 takes
+/// over for 10 steps near obstacles (SPEC.md 3), so the run has both controllers' steps.
+inline const Trajectory& switching_run() {
+  static const Trajectory run = [] {
+    SwitchingController controller({0.55, 0.72}, {0.55, 1.0});
     return simulate(WorldOptions{}, generate_obstacle_set(1), controller);
   }();
   return run;

@@ -11,6 +11,7 @@
 #include <abcirl/likelihood/likelihood_scheme.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/run_fits.h>
 
 namespace abcirl {
 namespace {
@@ -39,6 +40,28 @@ void pooled_mle(benchmark::State& state) {
 }
 
 BENCHMARK(pooled_mle)->Unit(benchmark::kMillisecond);
+
+/// Every likelihood fit of one Experiment 2 run (fit_run: all steps, each controller's, and,
+/// with the argument 1, the prefixes of the look-ahead-free beta), as the pipeline does it.
+void run_fits(benchmark::State& state) {
+  const Trajectory& run = benchmarks::switching_run();
+  RunFitOptions options;
+  if (state.range(0) == 0) options.first_checkpoint = 0;
+  double evaluations = 0.0;
+  for (auto _ : state) {
+    const RunFits fits = fit_run(run, options);
+    benchmark::DoNotOptimize(fits.all.nll);
+    evaluations += static_cast<double>(fits.all.nll_evaluations + fits.primary.nll_evaluations +
+                                       fits.secondary.nll_evaluations);
+  }
+  using benchmark::Counter;
+  state.counters["steps"] = static_cast<double>(run.size());
+  state.counters["secondary_steps"] =
+      static_cast<double>(steps_of(run, ControllerRole::kSecondary).size());
+  state.counters["nll_evaluations"] = Counter(evaluations, Counter::kAvgIterations);
+}
+
+BENCHMARK(run_fits)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The parts of a fit, to tell where its time goes (docs/performance.md): the repulsive field
 // of every step at one sigma, and one NLL evaluation with and without its derivatives.
@@ -82,8 +105,8 @@ void likelihood_scheme_step(benchmark::State& state) {
   scheme.begin_run(RunContext{run, prior, simulator});
   std::vector<StepEvidence> sample(64);
   for (std::size_t k = 0; k < sample.size(); ++k) {
-    simulator.evaluate(run, static_cast<int>(k * 31 % static_cast<std::size_t>(run.size())),
-                       sample[k]);
+    // Steps past the first checkpoints, which all have a fitted beta.
+    simulator.evaluate(run, static_cast<int>(200 + k * 27 % 1800), sample[k]);
   }
   StepPosterior posterior;
   std::size_t next = 0;
@@ -92,7 +115,7 @@ void likelihood_scheme_step(benchmark::State& state) {
     benchmark::DoNotOptimize(posterior.log_probability.data());
     next = (next + 1) % sample.size();
   }
-  state.counters["pooled_beta"] = scheme.fit().beta;
+  state.counters["pooled_beta"] = scheme.fits().all.beta;
 }
 BENCHMARK(likelihood_scheme_step)->Unit(benchmark::kMicrosecond);
 

@@ -1,5 +1,4 @@
 #include <abcirl/analysis/tables.h>
-
 #include <abcirl/core/format.h>
 
 namespace abcirl {
@@ -147,12 +146,12 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
     }
   }
   for (const EstimateRow& row : extra) {
-    out << prefix(label) << ',' << row.method << ',' << to_string(row.subset) << ','
-        << row.n_steps << ',' << truth_cells(row.subset) << ',' << cell(row.sigma) << ','
-        << cell(row.alpha) << ',' << cell(row.beta) << ',' << cell(row.se_sigma) << ','
-        << cell(row.se_alpha) << ',' << cell(row.se_log_beta) << ',' << cell(row.robust_se_sigma)
-        << ',' << cell(row.robust_se_alpha) << ',' << cell(row.robust_se_log_beta) << ','
-        << cell(row.nll) << ',' << cell(row.profile_gap) << ',' << row.sigma_identified << ','
+    out << prefix(label) << ',' << row.method << ',' << to_string(row.subset) << ',' << row.n_steps
+        << ',' << truth_cells(row.subset) << ',' << cell(row.sigma) << ',' << cell(row.alpha) << ','
+        << cell(row.beta) << ',' << cell(row.se_sigma) << ',' << cell(row.se_alpha) << ','
+        << cell(row.se_log_beta) << ',' << cell(row.robust_se_sigma) << ','
+        << cell(row.robust_se_alpha) << ',' << cell(row.robust_se_log_beta) << ',' << cell(row.nll)
+        << ',' << cell(row.profile_gap) << ',' << row.sigma_identified << ','
         << note_cell(row.status) << ',' << row.evaluations << ',' << note_cell(row.note) << '\n';
   }
 }

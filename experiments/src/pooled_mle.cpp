@@ -1,9 +1,9 @@
+#include <chrono>
+#include <cmath>
+
 #include <abcirl/experiments/pooled_mle.h>
 #include <abcirl/likelihood/likelihood_scheme.h>
 #include <abcirl/likelihood/run_fits.h>
-
-#include <chrono>
-#include <cmath>
 
 namespace abcirl {
 namespace {
@@ -64,9 +64,9 @@ std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
   // Fitted once per subset: by the scheme (timed with it) when it ran, else just above.
   const RunFits& fits = likelihood ? likelihood->fits() : computed;
   std::vector<EstimateRow> rows;
-  for (const auto& [fit, subset] : {std::pair{&fits.all, Subset::kAll},
-                                     std::pair{&fits.primary, Subset::kPrimary},
-                                     std::pair{&fits.secondary, Subset::kSecondary}}) {
+  for (const auto& [fit, subset] :
+       {std::pair{&fits.all, Subset::kAll}, std::pair{&fits.primary, Subset::kPrimary},
+        std::pair{&fits.secondary, Subset::kSecondary}}) {
     if (fit->n_steps > 0) rows.push_back(row_of(*fit, subset));  // empty subsets are skipped
   }
   return rows;

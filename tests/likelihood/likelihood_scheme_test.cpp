@@ -68,7 +68,7 @@ class CheckingSink : public PosteriorSink {
 // p_t(i) is proportional to pi_{theta_i}(b_t | x_t) at the beta fitted on the steps before the
 // last checkpoint T_k <= t (SPEC.md 6), uniform before the first checkpoint.
 TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtALookAheadFreeBeta) {
-  const Trajectory part = first_steps(150);
+  const Trajectory part = first_steps(250);
   const GridPrior prior = GridPrior::study_grid();
   std::vector<std::unique_ptr<Scheme>> schemes;
   schemes.push_back(std::make_unique<LikelihoodScheme>());
@@ -77,13 +77,14 @@ TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtALookAheadFreeBeta) {
   run_inference(part, prior, schemes, FieldEvaluation::kFast, sink);
   EXPECT_EQ(sink.steps, part.size());
 
-  // The scheme's all-steps fit is the pooled MLE on all steps; checkpoints at 50 and 100.
+  // The scheme's all-steps fit is the pooled MLE on all steps; checkpoints at 50 and 200
+  // (RunFitOptions: first 50, growth 4).
   const RunFits& fits = scheme->fits();
   const PooledFit refit = fit_pooled_mle(part, all_steps(part));
   EXPECT_EQ(fits.all.n_steps, part.size());
   EXPECT_EQ(fits.all.beta, refit.beta);
   EXPECT_EQ(fits.all.sigma, refit.sigma);
-  ASSERT_EQ(fits.checkpoints, (std::vector<int>{50, 100}));
+  ASSERT_EQ(fits.checkpoints, (std::vector<int>{50, 200}));
   ASSERT_EQ(fits.checkpoint_betas.size(), 2u);
   // Each checkpoint's beta is the grid fit of the steps before it.
   for (std::size_t k = 0; k < 2; ++k) {
@@ -94,8 +95,8 @@ TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtALookAheadFreeBeta) {
   }
   EXPECT_TRUE(std::isnan(fits.beta_before(49)));
   EXPECT_EQ(fits.beta_before(50), fits.checkpoint_betas[0]);
-  EXPECT_EQ(fits.beta_before(99), fits.checkpoint_betas[0]);
-  EXPECT_EQ(fits.beta_before(149), fits.checkpoint_betas[1]);
+  EXPECT_EQ(fits.beta_before(199), fits.checkpoint_betas[0]);
+  EXPECT_EQ(fits.beta_before(249), fits.checkpoint_betas[1]);
 
   const std::vector<FieldParameters>& cells = prior.support();
   for (const auto& [index, log_posterior] : sink.kept) {

@@ -398,9 +398,9 @@ TEST(LikelihoodConsistency, FitIsTheGlobalOptimumOfADenseProfile) {
     const double alpha = 0.05 + 0.9 * testing::portable_uniform(generator);
     const double beta = std::pow(10.0, 1.0 + 3.0 * testing::portable_uniform(generator));
     for (const int n : {300, 2000}) {
-      const Trajectory sample = testing::resample_headings(
-          run, testing::spread_steps(n, run.size()), {sigma, alpha}, beta,
-          900 + static_cast<unsigned>(case_index++));
+      const Trajectory sample =
+          testing::resample_headings(run, testing::spread_steps(n, run.size()), {sigma, alpha},
+                                     beta, 900 + static_cast<unsigned>(case_index++));
       const std::vector<int> steps = all_steps(sample);
       const PooledFit fit = fit_pooled_mle(sample, steps, options);
       LikelihoodData data(sample, steps);
@@ -419,13 +419,11 @@ TEST(LikelihoodConsistency, FitIsTheGlobalOptimumOfADenseProfile) {
       }
       data.set_sigma(sigma);
       const double at_truth = data.nll(lmdp_weights(alpha, beta));
-      const std::string label = "truth (" + std::to_string(sigma) + ", " +
-                                std::to_string(alpha) + ", " + std::to_string(beta) +
-                                "), n = " + std::to_string(n);
+      const std::string label = "truth (" + std::to_string(sigma) + ", " + std::to_string(alpha) +
+                                ", " + std::to_string(beta) + "), n = " + std::to_string(n);
       std::cout << "[ measured ] " << label << ": fit sigma " << fit.sigma << " NLL " << fit.nll
-                << "; dense best sigma " << dense_sigma << " NLL " << dense_best
-                << "; at truth " << at_truth << "; " << fit.basins << " basins, status "
-                << fit.status << "\n";
+                << "; dense best sigma " << dense_sigma << " NLL " << dense_best << "; at truth "
+                << at_truth << "; " << fit.basins << " basins, status " << fit.status << "\n";
       EXPECT_LE(fit.nll, dense_best + 1e-6) << label;
       EXPECT_LE(fit.nll, at_truth) << label;
       EXPECT_LE(fit.profile_gap, 0.0) << label;

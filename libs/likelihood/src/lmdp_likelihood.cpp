@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -34,12 +36,13 @@ constexpr int kBlockSize = 8;
 constexpr int kBlockCount = kHeadingCount / kBlockSize;
 static_assert(kHeadingCount % kBlockSize == 0);
 
-// One step's exponents -(w_r r[b] + w_g g[b]), their largest value, and the blocks (first
-// state / kBlockSize, in increasing order) with at least one exponent above top - 60 ln 2; the
-// block of the largest exponent is always among them.
+// One step's exponents -(w_r r[b] + w_g g[b]), their largest value and the first state that
+// attains it, and the blocks (first state / kBlockSize, in increasing order) with at least one
+// exponent above top - 60 ln 2; the block of the largest exponent is always among them.
 struct StepExponents {
   alignas(64) std::array<double, kHeadingCount> value;
   double top = 0.0;
+  int top_state = 0;
   std::array<int, kBlockCount> kept;
   int kept_count = 0;
 };
@@ -49,20 +52,54 @@ inline void form_exponents(const double* __restrict repulsive, const double* __r
   const double w_r = weights(0);
   const double w_g = weights(1);
   double* __restrict value = exponents.value.data();
+  // The exponents and their maximum in one pass, the maximum kept per lane (vertical, a plain
+  // select so that it vectorises) and reduced once at the end: a maximum is exact in any order.
+  alignas(64) std::array<double, kBlockSize> lane_top;
 #pragma omp simd
-  for (int b = 0; b < kHeadingCount; ++b) value[b] = -(w_r * repulsive[b] + w_g * attractive[b]);
-  // Each column of the map is one block; Eigen vectorises the column maxima, and the largest
-  // exponent is the largest of them (a maximum is exact in any order).
-  const Eigen::Map<const Eigen::Matrix<double, kBlockSize, kBlockCount>, Eigen::Aligned64> blocks(
-      value);
-  const Eigen::Matrix<double, 1, kBlockCount> block_top = blocks.colwise().maxCoeff();
-  exponents.top = block_top.maxCoeff();
-  const double threshold = exponents.top - kNegligibleExponent;
+  for (int lane = 0; lane < kBlockSize; ++lane) {
+    value[lane] = -(w_r * repulsive[lane] + w_g * attractive[lane]);
+    lane_top[static_cast<std::size_t>(lane)] = value[lane];
+  }
+  for (int first = kBlockSize; first < kHeadingCount; first += kBlockSize) {
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      const double v = -(w_r * repulsive[first + lane] + w_g * attractive[first + lane]);
+      value[first + lane] = v;
+      const auto l = static_cast<std::size_t>(lane);
+      lane_top[l] = v > lane_top[l] ? v : lane_top[l];
+    }
+  }
+  double top = lane_top[0];
+  for (const double candidate : lane_top) top = std::max(top, candidate);
+  exponents.top = top;
+  // Which blocks hold a state above the threshold: one byte per state from a vectorised
+  // comparison, then one 8-byte word per block (no per-block horizontal maximum).
+  const double threshold = top - kNegligibleExponent;
+  alignas(64) std::array<unsigned char, kHeadingCount> above;
+#pragma omp simd
+  for (int b = 0; b < kHeadingCount; ++b) {
+    above[static_cast<std::size_t>(b)] = value[b] > threshold ? 1 : 0;
+  }
   // Branch-free: an index that is not kept is overwritten by the next one.
   exponents.kept_count = 0;
   for (int k = 0; k < kBlockCount; ++k) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, above.data() + k * kBlockSize, sizeof word);
     exponents.kept[static_cast<std::size_t>(exponents.kept_count)] = k;
-    exponents.kept_count += block_top(k) > threshold ? 1 : 0;
+    exponents.kept_count += word != 0 ? 1 : 0;
+  }
+  // The first state attaining the maximum (it lies in a kept block).
+  exponents.top_state = 0;
+  for (int n = 0; n < exponents.kept_count; ++n) {
+    const int first = exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
+    int found = -1;
+    for (int lane = 0; lane < kBlockSize && found < 0; ++lane) {
+      if (value[first + lane] == top) found = first + lane;
+    }
+    if (found >= 0) {
+      exponents.top_state = found;
+      break;
+    }
   }
 }
 
@@ -73,9 +110,14 @@ inline double lane_sum(const std::array<double, kBlockSize>& partial) {
   return total;
 }
 
-// In the kept blocks, value[b] <- exp(value[b] - top), exponents at or below top - 708 clamped
-// there (their weight 3e-308 cannot move a sum that is at least 1); returns their sum. Other
-// blocks are left as they are.
+// exp(value[b] - top) for one lane, exponents at or below top - 708 clamped there (their
+// weight 3e-308 cannot move a sum that is at least 1).
+inline double shifted_exp(double value, double top) {
+  return fast_math::fast_exp(std::max(value - top, fast_math::kFastExpFloor));
+}
+
+// In the kept blocks, value[b] <- exp(value[b] - top); returns their sum. Other blocks are left
+// as they are.
 inline double exponentiate(StepExponents& exponents) {
   alignas(64) std::array<double, kBlockSize> partial{};
   const double top = exponents.top;
@@ -84,10 +126,24 @@ inline double exponentiate(StepExponents& exponents) {
         exponents.value.data() + exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
 #pragma omp simd
     for (int lane = 0; lane < kBlockSize; ++lane) {
-      const double weight =
-          fast_math::fast_exp(std::max(block[lane] - top, fast_math::kFastExpFloor));
+      const double weight = shifted_exp(block[lane], top);
       block[lane] = weight;
       partial[static_cast<std::size_t>(lane)] += weight;
+    }
+  }
+  return lane_sum(partial);
+}
+
+// The same sum without storing the weights.
+inline double sum_exponentials(const StepExponents& exponents) {
+  alignas(64) std::array<double, kBlockSize> partial{};
+  const double top = exponents.top;
+  for (int n = 0; n < exponents.kept_count; ++n) {
+    const double* __restrict block =
+        exponents.value.data() + exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      partial[static_cast<std::size_t>(lane)] += shifted_exp(block[lane], top);
     }
   }
   return lane_sum(partial);
@@ -98,55 +154,58 @@ inline double exponentiate(StepExponents& exponents) {
 double step_nll(const double* repulsive, const double* attractive, const LmdpWeights& weights) {
   StepExponents exponents;
   form_exponents(repulsive, attractive, weights, exponents);
-  return exponents.top + std::log(exponentiate(exponents));
+  return exponents.top + std::log(sum_exponentials(exponents));
 }
 
 // Adds one step's NLL, gradient -E[c] and Hessian Cov[c] (upper triangle) to `result`, over the
-// kept blocks. Two passes (mean, then centred second moments) keep the covariance's precision
-// when the policy is concentrated away from the observed state.
+// kept blocks, and returns the step's own NLL and gradient. One pass forms the weights and
+// every moment about the policy's mode c* (the state of the largest exponent): Cov = E[(c -
+// c*)(c - c*)'] - m m' with m = E[c - c*]. Centred at the mode, the moments stay precise when
+// the policy is concentrated away from the observed state (m is then small against the
+// spread it is subtracted from), where moments about the observed state would cancel.
 void accumulate_step(const double* __restrict repulsive, const double* __restrict attractive,
                      const LmdpWeights& weights, NllEvaluation& result, double& step_nll_out,
                      Eigen::Vector2d& step_gradient_out) {
   StepExponents exponents;
   form_exponents(repulsive, attractive, weights, exponents);
-  const double total = exponentiate(exponents);
-  const double* __restrict weight = exponents.value.data();  // exponentiated in place
-  alignas(64) std::array<double, kBlockSize> sum_repulsive{};
-  alignas(64) std::array<double, kBlockSize> sum_attractive{};
-  for (int n = 0; n < exponents.kept_count; ++n) {
-    const int first = exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
-#pragma omp simd
-    for (int lane = 0; lane < kBlockSize; ++lane) {
-      const int b = first + lane;
-      sum_repulsive[static_cast<std::size_t>(lane)] += weight[b] * repulsive[b];
-      sum_attractive[static_cast<std::size_t>(lane)] += weight[b] * attractive[b];
-    }
-  }
-  const double mean_repulsive = lane_sum(sum_repulsive) / total;
-  const double mean_attractive = lane_sum(sum_attractive) / total;
+  const double top = exponents.top;
+  const double mode_repulsive = repulsive[exponents.top_state];
+  const double mode_attractive = attractive[exponents.top_state];
+  alignas(64) std::array<double, kBlockSize> s0{};
+  alignas(64) std::array<double, kBlockSize> sr{};
+  alignas(64) std::array<double, kBlockSize> sg{};
   alignas(64) std::array<double, kBlockSize> rr{};
   alignas(64) std::array<double, kBlockSize> rg{};
   alignas(64) std::array<double, kBlockSize> gg{};
+  const double* __restrict value = exponents.value.data();
   for (int n = 0; n < exponents.kept_count; ++n) {
     const int first = exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
 #pragma omp simd
     for (int lane = 0; lane < kBlockSize; ++lane) {
       const int b = first + lane;
       const auto l = static_cast<std::size_t>(lane);
-      const double dr = repulsive[b] - mean_repulsive;
-      const double dg = attractive[b] - mean_attractive;
-      rr[l] += weight[b] * dr * dr;
-      rg[l] += weight[b] * dr * dg;
-      gg[l] += weight[b] * dg * dg;
+      const double weight = shifted_exp(value[b], top);
+      const double dr = repulsive[b] - mode_repulsive;
+      const double dg = attractive[b] - mode_attractive;
+      s0[l] += weight;
+      sr[l] += weight * dr;
+      sg[l] += weight * dg;
+      rr[l] += weight * dr * dr;
+      rg[l] += weight * dr * dg;
+      gg[l] += weight * dg * dg;
     }
   }
-  step_nll_out = exponents.top + std::log(total);
-  step_gradient_out = Eigen::Vector2d(-mean_repulsive, -mean_attractive);
+  const double total = lane_sum(s0);
+  const double shift_repulsive = lane_sum(sr) / total;
+  const double shift_attractive = lane_sum(sg) / total;
+  step_nll_out = top + std::log(total);
+  step_gradient_out =
+      Eigen::Vector2d(-(mode_repulsive + shift_repulsive), -(mode_attractive + shift_attractive));
   result.nll += step_nll_out;
   result.gradient += step_gradient_out;
-  result.hessian(0, 0) += lane_sum(rr) / total;
-  result.hessian(0, 1) += lane_sum(rg) / total;
-  result.hessian(1, 1) += lane_sum(gg) / total;
+  result.hessian(0, 0) += lane_sum(rr) / total - shift_repulsive * shift_repulsive;
+  result.hessian(0, 1) += lane_sum(rg) / total - shift_repulsive * shift_attractive;
+  result.hessian(1, 1) += lane_sum(gg) / total - shift_attractive * shift_attractive;
 }
 
 void check_fields(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -248,7 +307,7 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   StepExponents exponents;
   form_exponents(repulsive.data(), attractive.data(), weights, exponents);
   const double observed = exponents.value[heading - 1] - exponents.top;
-  return observed - std::log(exponentiate(exponents));
+  return observed - std::log(sum_exponentials(exponents));
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
@@ -314,9 +373,7 @@ std::vector<int> LikelihoodData::all_columns() const {
   return columns;
 }
 
-double LikelihoodData::nll(const LmdpWeights& weights) const {
-  return nll(weights, all_columns());
-}
+double LikelihoodData::nll(const LmdpWeights& weights) const { return nll(weights, all_columns()); }
 
 NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights) const {
   return evaluate(weights, all_columns());
@@ -356,8 +413,8 @@ void LikelihoodData::step_terms(const LmdpWeights& weights, std::span<const int>
   for (Eigen::Index k = 0; k < count; ++k) {
     const int j = columns[static_cast<std::size_t>(k)];
     if (gradient != nullptr) {
-      accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, ignored,
-                      nll(k), step_gradient);
+      accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, ignored, nll(k),
+                      step_gradient);
       gradient->col(k) = step_gradient;
     } else {
       nll(k) = step_nll(repulsive_.col(j).data(), attractive_.col(j).data(), weights);

@@ -58,8 +58,8 @@ class ProfileSearch {
       if (evaluated_sigma == sigma) return fit.nll;
     }
     if (!fields_ready) field_terms_ += data_.set_sigma(sigma, columns_);
-    const WeightFit fit = fit_weights(data_, columns_, options_.weights, warm_start(sigma),
-                                      options_.weight_solver);
+    const WeightFit fit =
+        fit_weights(data_, columns_, options_.weights, warm_start(sigma), options_.weight_solver);
     ++profile_evaluations_;
     nll_evaluations_ += fit.evaluations;
     evaluated_.emplace_back(sigma, fit);
@@ -152,8 +152,7 @@ struct Basin {
   double upper;
 };
 
-std::vector<Basin> grid_basins(const std::vector<std::pair<double, double>>& ascending,
-                               int count) {
+std::vector<Basin> grid_basins(const std::vector<std::pair<double, double>>& ascending, int count) {
   std::vector<std::pair<double, Basin>> minima;
   const std::size_t n = ascending.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -161,9 +160,21 @@ std::vector<Basin> grid_basins(const std::vector<std::pair<double, double>>& asc
     const bool left_ok = k == 0 || value < ascending[k - 1].second;
     const bool right_ok = k + 1 == n || value <= ascending[k + 1].second;
     if (left_ok && right_ok) {
-      minima.push_back({value,
-                        {ascending[k].first, ascending[k == 0 ? 0 : k - 1].first,
-                         ascending[k + 1 == n ? k : k + 1].first}});
+      const std::size_t left = k == 0 ? 0 : k - 1;
+      const std::size_t right = k + 1 == n ? k : k + 1;
+      // The polish starts at the vertex of the parabola through the minimum and its two
+      // neighbours (inside their bracket), which is already close to the basin's optimum.
+      double start = ascending[k].first;
+      if (left < k && k < right) {
+        const double a = ascending[left].first, b = ascending[k].first, c = ascending[right].first;
+        const double fa = ascending[left].second, fb = value, fc = ascending[right].second;
+        const double numerator = (b - a) * (b - a) * (fb - fc) - (b - c) * (b - c) * (fb - fa);
+        const double denominator = (b - a) * (fb - fc) - (b - c) * (fb - fa);
+        if (denominator != 0.0 && std::isfinite(numerator / denominator)) {
+          start = std::clamp(b - 0.5 * numerator / denominator, a, c);
+        }
+      }
+      minima.push_back({value, {start, ascending[left].first, ascending[right].first}});
     }
   }
   std::stable_sort(minima.begin(), minima.end(),

@@ -18,6 +18,10 @@ RunFits fit_run(const Trajectory& trajectory, const RunFitOptions& options) {
     throw InputError(describe_bad_value("likelihood run fits", "first_checkpoint",
                                         std::to_string(options.first_checkpoint), ">= 0"));
   }
+  if (options.checkpoint_growth < 2) {
+    throw InputError(describe_bad_value("likelihood run fits", "checkpoint_growth",
+                                        std::to_string(options.checkpoint_growth), ">= 2"));
+  }
   const std::vector<int> all = all_steps(trajectory);
   const std::vector<int> primary = steps_of(trajectory, ControllerRole::kPrimary);
   const std::vector<int> secondary = steps_of(trajectory, ControllerRole::kSecondary);
@@ -27,7 +31,8 @@ RunFits fit_run(const Trajectory& trajectory, const RunFitOptions& options) {
   RunFits fits;
   const std::size_t first_prefix = requests.size();
   if (options.first_checkpoint > 0) {
-    for (long long t = options.first_checkpoint; t < trajectory.size(); t *= 2) {
+    for (long long t = options.first_checkpoint; t < trajectory.size();
+         t *= options.checkpoint_growth) {
       fits.checkpoints.push_back(static_cast<int>(t));
       requests.push_back({std::vector<int>(all.begin(), all.begin() + t), false});
     }

@@ -43,7 +43,7 @@ struct LikelihoodOptions {
   /// Local polish of each basin: an NLopt derivative-free local algorithm ("LN_..."), its
   /// initial step, its absolute tolerance in sigma and its budget.
   std::string local_algorithm = "LN_BOBYQA";
-  double local_initial_step = 0.02;
+  double local_initial_step = 0.01;
   double sigma_tolerance = 1e-4;
   int local_evaluations = 40;
 

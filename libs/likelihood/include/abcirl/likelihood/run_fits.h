@@ -11,8 +11,12 @@ namespace abcirl {
 struct RunFitOptions {
   LikelihoodOptions likelihood;
   /// Look-ahead-free betas for the per-step likelihood posterior: a fit on the steps before
-  /// each checkpoint T_k = first_checkpoint * 2^k (k = 0, 1, ... while T_k < n). 0: none.
+  /// each checkpoint T_k = first_checkpoint * checkpoint_growth^k (k = 0, 1, ... while
+  /// T_k < n); 0: none. The prefixes together cost about n / (checkpoint_growth - 1) steps'
+  /// worth of weight solves at every scanned sigma, so the growth trades the freshness of the
+  /// beta against that cost.
   int first_checkpoint = 50;
+  int checkpoint_growth = 4;
 };
 
 /// The likelihood fits of one run (SPEC.md 6), each computed once and shared by the per-step
