@@ -1,10 +1,11 @@
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/abc/fitted_exponential_scheme.h>
 #include <abcirl/abc/grid_schemes.h>
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/controllers/switching_controller.h>
-#include <gtest/gtest.h>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {
@@ -68,14 +69,15 @@ TEST(Kernels, PopulationStandardDeviationDividesByN) {
 std::vector<std::unique_ptr<Scheme>> schemes_of(std::initializer_list<const char*> methods) {
   register_builtin_methods();
   std::vector<std::unique_ptr<Scheme>> schemes;
-  for (const char* method : methods) schemes.push_back(SchemeRegistry::instance().create(method, "test"));
+  for (const char* method : methods)
+    schemes.push_back(SchemeRegistry::instance().create(method, "test"));
   return schemes;
 }
 
 TEST(Schemes, WindowedWithWOneIsTheStudysMethodExactly) {
   const Trajectory run = simulated_run(300, 2);
-  auto schemes = schemes_of({"grid/exponential", "windowed:w=1/exponential", "grid/gaussian",
-                             "windowed:w=1/gaussian"});
+  auto schemes = schemes_of(
+      {"grid/exponential", "windowed:w=1/exponential", "grid/gaussian", "windowed:w=1/gaussian"});
   Recorder recorder;
   run_inference(run, GridPrior::study_grid(), schemes, FieldEvaluation::kFast, recorder);
   for (std::size_t k = 0; k < recorder.posteriors[0].size(); ++k) {
@@ -140,6 +142,70 @@ TEST(Schemes, FastAndReferenceEvaluationsAgreeOverAWholeRun) {
   EXPECT_GE(static_cast<double>(same), 0.9999 * static_cast<double>(pairs));
   EXPECT_LE(worst, 1e-9);
   RecordProperty("rl_choice_agreement", std::to_string(same) + "/" + std::to_string(pairs));
+}
+
+// The fitted gamma maximises -gamma m - log Z(gamma): the kernel's own mean distance over the
+// 360 boundary states, E_gamma[d] = -d log Z / d gamma, equals the mean distance m it was fitted
+// to (moment matching), and is larger for a smaller m.
+TEST(Schemes, FittedGammaMatchesTheMeanDistance) {
+  const auto kernel_mean = [](double gamma) {
+    double weights = 0.0;
+    double moment = 0.0;
+    const Vec2 reference = kStepLength * heading_vector(360);
+    for (int h = 1; h <= 360; ++h) {
+      const double d = (kStepLength * heading_vector(h) - reference).norm();
+      weights += std::exp(-gamma * d);
+      moment += d * std::exp(-gamma * d);
+    }
+    return moment / weights;
+  };
+  double previous = 0.0;
+  for (const double m : {0.12, 0.05, 0.02, 0.005}) {
+    const double gamma = FittedExponentialScheme::fit_gamma(m);
+    EXPECT_TRUE(testing::near(kernel_mean(gamma), m, 1e-6)) << "m " << m << " gamma " << gamma;
+    EXPECT_GT(gamma, previous);
+    previous = gamma;
+  }
+  EXPECT_EQ(FittedExponentialScheme::fit_gamma(0.0), FittedExponentialScheme::kGammaMax);
+}
+
+// Before the first checkpoint the posterior is uniform; from checkpoint T on it is the
+// exponential kernel at the gamma fitted to the least mean distance of the steps before T, and
+// changing later steps changes nothing before them.
+TEST(Schemes, FittedExponentialUsesOnlyEarlierSteps) {
+  const Trajectory run = simulated_run(60, 4);
+  auto schemes = schemes_of({"fitted-exponential:first=20:growth=2", "grid/exponential"});
+  EXPECT_EQ(schemes[0]->spec(), "fitted-exponential:first=20:growth=2");
+  EXPECT_EQ(schemes_of({"fitted-exponential"})[0]->spec(), "fitted-exponential");
+  Recorder recorder;
+  run_inference(run, GridPrior::study_grid(), schemes, FieldEvaluation::kFast, recorder);
+  // Distances of every step: the fixed-gamma kernel's log weights divided by -10.
+  std::vector<Eigen::VectorXd> distances;
+  const GridPrior prior = GridPrior::study_grid();
+  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
+  for (int t = 0; t < run.size(); ++t) {
+    StepEvidence evidence;
+    simulator.evaluate(run, t, evidence);
+    distances.push_back(evidence.distances);
+  }
+  for (int t = 0; t < run.size(); ++t) {
+    const Eigen::VectorXd& posterior = recorder.posteriors[0][static_cast<std::size_t>(t)];
+    if (t < 20) {
+      EXPECT_TRUE((posterior.array() == -std::log(140.0)).all()) << t;
+      continue;
+    }
+    const int checkpoint = t < 40 ? 20 : 40;
+    Eigen::VectorXd sums = Eigen::VectorXd::Zero(140);
+    for (int s = 0; s < checkpoint; ++s) sums += distances[static_cast<std::size_t>(s)];
+    const double gamma = FittedExponentialScheme::fit_gamma(sums.minCoeff() / checkpoint);
+    Eigen::VectorXd expected = -gamma * distances[static_cast<std::size_t>(t)];
+    normalise_log_weights(expected);
+    EXPECT_LT((expected - posterior).cwiseAbs().maxCoeff(), 1e-12) << t;
+  }
+  const auto facts = schemes[0]->run_facts();
+  ASSERT_EQ(facts.size(), 2u);
+  EXPECT_EQ(facts[0].first, "gamma_before_step_20");
+  EXPECT_EQ(facts[1].first, "gamma_before_step_40");
 }
 
 }  // namespace

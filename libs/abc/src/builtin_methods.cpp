@@ -1,9 +1,10 @@
+#include <limits>
+#include <mutex>
+
+#include <abcirl/abc/fitted_exponential_scheme.h>
 #include <abcirl/abc/grid_schemes.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/abc/scheme.h>
-
-#include <limits>
-#include <mutex>
 
 namespace abcirl {
 
@@ -15,8 +16,8 @@ void register_builtin_methods() {
     KernelRegistry& kernels = KernelRegistry::instance();
     kernels.add("exponential", "log w = -gamma d (report eq. 6); gamma > 0, default 10",
                 [](const Spec& spec) {
-                  return std::make_unique<ExponentialKernel>(spec.number(
-                      "gamma", 10.0, 0.0, std::numeric_limits<double>::max(), true));
+                  return std::make_unique<ExponentialKernel>(
+                      spec.number("gamma", 10.0, 0.0, std::numeric_limits<double>::max(), true));
                 });
     kernels.add("gaussian", "log w = -d^2 / s, s = sd of the step's distances (report eq. 5)",
                 [](const Spec&) { return std::make_unique<GaussianKernel>(); });
@@ -29,11 +30,18 @@ void register_builtin_methods() {
                   return std::make_unique<GridAbcScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()));
                 });
-    schemes.add("windowed", "grid ABC over the last w steps; w = 1 is 'grid'", "windowed:w=5",
-                true, [](const Spec& spec, const std::string& kernel) {
+    schemes.add("windowed", "grid ABC over the last w steps; w = 1 is 'grid'", "windowed:w=5", true,
+                [](const Spec& spec, const std::string& kernel) {
                   const int window = spec.integer("w", 5, 1, 100000);
                   return std::make_unique<WindowedAbcScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()), window);
+                });
+    schemes.add("fitted-exponential",
+                "grid ABC, exponential kernel with gamma fitted by maximum likelihood on the "
+                "steps before each checkpoint (first, first*growth, ...)",
+                "fitted-exponential", false, [](const Spec& spec, const std::string&) {
+                  return std::make_unique<FittedExponentialScheme>(
+                      spec.integer("first", 50, 1, 1000000), spec.integer("growth", 4, 2, 1000));
                 });
   });
 }
