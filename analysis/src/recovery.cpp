@@ -1,0 +1,70 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <abcirl/analysis/recovery.h>
+
+namespace abcirl {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Median by linear interpolation between the middle order statistics; NaN when empty.
+double median_of(std::vector<double> values) {
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+RecoverySummary summarize_recovery(std::span<const PooledEstimate> estimates, double truth,
+                                   double z) {
+  RecoverySummary summary;
+  std::vector<double> values, se, robust_se;
+  for (const PooledEstimate& estimate : estimates) {
+    if (!std::isfinite(estimate.value)) continue;
+    if (!estimate.identified) {
+      ++summary.not_identified;
+      continue;
+    }
+    values.push_back(estimate.value);
+    const double error = std::abs(estimate.value - truth);
+    if (std::isfinite(estimate.se) && estimate.se > 0.0) {
+      se.push_back(estimate.se);
+      ++summary.wald_intervals;
+      summary.wald_covered += error <= z * estimate.se ? 1 : 0;
+    }
+    if (std::isfinite(estimate.robust_se) && estimate.robust_se > 0.0) {
+      robust_se.push_back(estimate.robust_se);
+      ++summary.robust_intervals;
+      summary.robust_covered += error <= z * estimate.robust_se ? 1 : 0;
+    }
+  }
+  summary.runs = static_cast<int>(values.size());
+  summary.median = median_of(values);
+  summary.median_se = median_of(se);
+  summary.median_robust_se = median_of(robust_se);
+  summary.spread = kNaN;
+  if (values.size() >= 2) {
+    double mean = 0.0;
+    for (const double v : values) mean += v;
+    mean /= static_cast<double>(values.size());
+    double squares = 0.0;
+    for (const double v : values) squares += (v - mean) * (v - mean);
+    summary.spread = std::sqrt(squares / static_cast<double>(values.size() - 1));
+  }
+  return summary;
+}
+
+double distance_to_grid(double value, std::span<const double> grid) {
+  double best = kNaN;
+  for (const double point : grid) {
+    const double distance = std::abs(value - point);
+    if (!(distance >= best)) best = distance;
+  }
+  return best;
+}
+
+}  // namespace abcirl
