@@ -118,18 +118,27 @@ class ProfileSearch {
   long long& field_terms() { return field_terms_; }
 
  private:
-  // The weights fitted at the nearest sigma evaluated so far: the convex solve then needs only
-  // a few Newton steps. Before the first evaluation a fixed point (alpha 1/2, beta 1).
+  // The weights fitted at the nearest sigma evaluated so far, moved along the line through the
+  // two nearest (the profile path w_hat(sigma) is smooth): the convex solve then needs only a
+  // few Newton steps. Before the first evaluation a fixed point (alpha 1/2, beta 1).
   LmdpWeights warm_start(double sigma) const {
-    LmdpWeights start = lmdp_weights(0.5, 1.0);
-    double distance = std::numeric_limits<double>::infinity();
-    for (const auto& [evaluated_sigma, fit] : evaluated_) {
-      if (std::abs(evaluated_sigma - sigma) < distance) {
-        distance = std::abs(evaluated_sigma - sigma);
-        start = fit.weights;
+    const std::pair<double, WeightFit>* nearest = nullptr;
+    const std::pair<double, WeightFit>* second = nullptr;
+    for (const auto& point : evaluated_) {
+      const double distance = std::abs(point.first - sigma);
+      if (!nearest || distance < std::abs(nearest->first - sigma)) {
+        second = nearest;
+        nearest = &point;
+      } else if (!second || distance < std::abs(second->first - sigma)) {
+        second = &point;
       }
     }
-    return start;
+    if (!nearest) return lmdp_weights(0.5, 1.0);
+    if (!second || second->first == nearest->first) return nearest->second.weights;
+    const double t = (sigma - nearest->first) / (nearest->first - second->first);
+    const LmdpWeights moved =
+        nearest->second.weights + t * (nearest->second.weights - second->second.weights);
+    return moved.allFinite() ? moved : nearest->second.weights;
   }
 
   const LikelihoodOptions& options_;
@@ -317,7 +326,8 @@ PooledFit empty_fit() {
 
 // Names the parameters at a limit in `fit.status` and `fit.note`, and flags sigma as not
 // identified when the scanned profile is flat (LikelihoodOptions::identification_nats).
-void describe_limits(const LikelihoodOptions& options, PooledFit& fit) {
+void describe_limits(const LikelihoodOptions& options,
+                     const std::vector<std::pair<double, double>>& scan, PooledFit& fit) {
   const WeightBounds& bounds = options.weights;
   const double margin = 2.0 * options.sigma_tolerance;
   std::vector<std::string> limits;
@@ -352,11 +362,11 @@ void describe_limits(const LikelihoodOptions& options, PooledFit& fit) {
   }
   double lowest = std::numeric_limits<double>::infinity();
   double highest = -lowest;
-  for (const auto& [sigma, value] : fit.profile) {
+  for (const auto& [sigma, value] : scan) {
     lowest = std::min(lowest, value);
     highest = std::max(highest, value);
   }
-  if (fit.profile.size() >= 2 && highest - lowest < options.identification_nats) {
+  if (scan.size() >= 2 && highest - lowest < options.identification_nats) {
     fit.sigma_identified = false;
     append(fit.note, "sigma not identified: the profile NLL varies by " +
                          format_significant(highest - lowest, 3) + " nats over the scan (< " +
@@ -364,11 +374,36 @@ void describe_limits(const LikelihoodOptions& options, PooledFit& fit) {
   }
 }
 
+// The sigmas of the global scan, ascending: the profile grid with both search bounds, and
+// between two neighbours inside the search interval whose ratio exceeds max_scan_ratio,
+// geometrically spaced points that bring every ratio below it (LikelihoodOptions).
+std::vector<double> scan_sigmas(const LikelihoodOptions& options) {
+  std::vector<double> grid = options.profile_sigmas;
+  grid.push_back(options.sigma_min);
+  grid.push_back(options.sigma_max);
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  if (options.max_scan_ratio <= 1.0) return grid;
+  std::vector<double> scan;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    scan.push_back(grid[k]);
+    if (k + 1 == grid.size() || grid[k] < options.sigma_min || grid[k + 1] > options.sigma_max) {
+      continue;
+    }
+    const double ratio = grid[k + 1] / grid[k];
+    const int pieces =
+        static_cast<int>(std::ceil(std::log(ratio) / std::log(options.max_scan_ratio) - 1e-9));
+    for (int piece = 1; piece < pieces; ++piece) {
+      scan.push_back(grid[k] * std::pow(ratio, static_cast<double>(piece) / pieces));
+    }
+  }
+  return scan;
+}
+
 // Polishes the scanned basins of one set and fills its result (see fit_pooled_mle).
-void refine(ProfileSearch& search, const LikelihoodOptions& options, PooledFit& fit) {
-  std::vector<std::pair<double, double>> ascending = fit.profile;
-  std::sort(ascending.begin(), ascending.end());
-  std::vector<Basin> basins = grid_basins(ascending, options.max_basins);
+void refine(ProfileSearch& search, const LikelihoodOptions& options,
+            const std::vector<std::pair<double, double>>& scan, PooledFit& fit) {
+  std::vector<Basin> basins = grid_basins(scan, options.max_basins);
   if (basins.empty()) {
     const double middle = 0.5 * (options.sigma_min + options.sigma_max);
     basins.push_back({middle, options.sigma_min, options.sigma_max});
@@ -464,6 +499,9 @@ void LikelihoodOptions::validate() const {
     bad("weight_solver.max_iterations", weight_solver.max_iterations, ">= 1");
   }
   if (max_basins < 1) bad("max_basins", max_basins, ">= 1");
+  if (!(max_scan_ratio == 0.0 || (max_scan_ratio > 1.0 && std::isfinite(max_scan_ratio)))) {
+    bad("max_scan_ratio", max_scan_ratio, "0 (no extra scan points) or > 1");
+  }
   if (!(identification_nats >= 0.0)) bad("identification_nats", identification_nats, ">= 0");
   if (!(hessian_relative_step > 0.0 && hessian_relative_step <= 0.1)) {
     bad("hessian_relative_step", hessian_relative_step, "in (0, 0.1]");
@@ -525,9 +563,8 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
   // evaluation per sigma for all of them. From the largest sigma down, where the fitted
   // weights change least from one grid sigma to the next, so the warm starts save Newton
   // steps; reported in grid order.
-  std::vector<double> descending = options.profile_sigmas;
-  std::sort(descending.begin(), descending.end(), std::greater<>());
-  descending.erase(std::unique(descending.begin(), descending.end()), descending.end());
+  const std::vector<double> ascending = scan_sigmas(options);
+  const std::vector<double> descending(ascending.rbegin(), ascending.rend());
   long long shared_terms = 0;
   for (const double sigma : descending) {
     throw_if_interrupted();
@@ -544,9 +581,11 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
     for (const double sigma : options.profile_sigmas) {
       fit.profile.emplace_back(sigma, search.evaluate(sigma));  // each one evaluated above
     }
+    std::vector<std::pair<double, double>> scan;
+    for (const double sigma : ascending) scan.emplace_back(sigma, search.evaluate(sigma));
     // 2. The basins, each polished on every step of the set.
     if (requests[r].refine) {
-      refine(search, options, fit);
+      refine(search, options, scan, fit);
     } else {
       if (!search.has_best()) search.evaluate(middle);
       fit.status = "grid";
@@ -564,9 +603,9 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
                            format_or_na(fit.beta) + ", nll " + format_or_na(fit.nll) + ")");
     }
     double least_profile = std::numeric_limits<double>::infinity();
-    for (const auto& point : fit.profile) least_profile = std::min(least_profile, point.second);
-    fit.profile_gap = fit.profile.empty() ? kNaN : fit.nll - least_profile;
-    describe_limits(options, fit);
+    for (const auto& point : scan) least_profile = std::min(least_profile, point.second);
+    fit.profile_gap = fit.nll - least_profile;
+    describe_limits(options, scan, fit);
 
     // 3. Uncertainty at the optimum.
     if (requests[r].refine) {

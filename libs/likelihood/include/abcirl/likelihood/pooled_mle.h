@@ -26,8 +26,14 @@ struct LikelihoodOptions {
   /// full-data profile against which its optimum is checked. Each local minimum of that grid
   /// profile is a candidate basin.
   std::vector<double> profile_sigmas = default_profile_sigmas();
-  /// At most this many basins (the lowest grid minima first) are polished; each polish stays
-  /// between the grid neighbours of its minimum.
+  /// The scan also visits, between two neighbouring grid sigmas whose ratio exceeds this,
+  /// geometrically spaced sigmas that bring every ratio of neighbours below it (0: none).
+  /// The field's shape changes with sigma / distance, so a basin is about equally wide in
+  /// log sigma: the study's 0.1-spaced grid resolves it at large sigma but can step over one
+  /// at small sigma (0.05 -> 0.15 is a factor 3). The default adds 6 sigmas below 0.35.
+  double max_scan_ratio = 1.3;
+  /// At most this many basins (the lowest minima of the scan first) are polished; each polish
+  /// stays between the scan neighbours of its minimum.
   int max_basins = 4;
 
   /// An optional NLopt derivative-free global algorithm ("GN_...") run on every step over
@@ -106,8 +112,9 @@ struct PooledFit {
   /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order, over
   /// every step of the set.
   std::vector<std::pair<double, double>> profile;
-  /// nll minus the least profile value: <= 0 when the optimum is at least as good as every
-  /// scanned sigma (the certificate that no scanned basin was missed).
+  /// nll minus the least value of the scan (the profile grid and the extra scan sigmas): <= 0
+  /// when the optimum is at least as good as every scanned sigma (the certificate that no
+  /// scanned basin was missed).
   double profile_gap = 0.0;
   int basins = 0;  ///< basins polished
 
