@@ -289,7 +289,11 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
                     true_alpha = column("true_alpha"), sigma = column("sigma"),
                     alpha = column("alpha"), beta = column("beta"), se_sigma = column("se_sigma"),
                     se_alpha = column("se_alpha"), se_log_beta = column("se_log_beta"),
-                    nll = column("nll"), status = column("status"),
+                    robust_se_sigma = column("robust_se_sigma"),
+                    robust_se_alpha = column("robust_se_alpha"),
+                    robust_se_log_beta = column("robust_se_log_beta"), nll = column("nll"),
+                    profile_gap = column("profile_gap"),
+                    sigma_identified = column("sigma_identified"), status = column("status"),
                     evaluations = column("evaluations");
   reader.read_into(experiment.estimates, [&](const CsvRow& row, EstimateRecord& record) {
     record.method = method_of(row, method);
@@ -303,7 +307,12 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
     record.se_sigma = optional_number(row, se_sigma);
     record.se_alpha = optional_number(row, se_alpha);
     record.se_log_beta = optional_number(row, se_log_beta);
+    record.robust_se_sigma = optional_number(row, robust_se_sigma);
+    record.robust_se_alpha = optional_number(row, robust_se_alpha);
+    record.robust_se_log_beta = optional_number(row, robust_se_log_beta);
     record.nll = optional_number(row, nll);
+    record.profile_gap = optional_number(row, profile_gap);
+    record.sigma_identified = row.text(sigma_identified) != "no";
     record.status = row.text(status);
     if (row.text(evaluations) != "n/a") record.evaluations = row.integer(evaluations);
   });

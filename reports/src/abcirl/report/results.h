@@ -69,7 +69,10 @@ struct EstimateRecord {
   std::string subset;
   int n_steps = 0;
   std::optional<double> true_sigma, true_alpha;
-  std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta, nll;
+  std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
+  std::optional<double> robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  std::optional<double> nll, profile_gap;
+  bool sigma_identified = true;  ///< false where the table says "no"
   std::string status;
   std::optional<long long> evaluations;
 };
