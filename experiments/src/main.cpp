@@ -1,4 +1,5 @@
-// abcirl: the command-line entry point (README, "Commands"; exit codes in core/error.h).
+// abcirl: the command-line entry point (README.md, "Running one experiment" and "Running the
+// methods on your own trajectories"; exit codes in core/error.h and README.md).
 #include <cstdio>
 #include <iostream>
 #include <optional>

@@ -25,7 +25,8 @@ class Kernel {
 /// Builds a kernel from its parsed spec; reads its parameters with Spec accessors.
 using KernelFactory = std::function<std::unique_ptr<Kernel>(const Spec& spec)>;
 
-/// Kernels by name (`--kernel exponential:gamma=10`). Registration: docs/extending.md.
+/// Kernels by name: the part of a method label after the scheme's `/` (`--method
+/// grid/exponential:gamma=10`). Registration: docs/extending.md.
 class KernelRegistry {
  public:
   /// The process-wide registry; register_builtin_methods() (scheme.h) fills in the built-ins.
