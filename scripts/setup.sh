@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Installs the Debian packages of third_party/packages (as root, or through sudo), skipping
-# apt entirely when every one is already installed.
+# Installs the Debian packages of a list (default third_party/packages; for example
+# third_party/packages-slurm for scripts/slurm-check.sh), as root or through sudo, skipping apt
+# entirely when every one is already installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t packages < <(grep -v '^\s*#' third_party/packages | grep -v '^\s*$')
+list="${1:-third_party/packages}"
+mapfile -t packages < <(grep -v '^\s*#' "$list" | grep -v '^\s*$')
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||

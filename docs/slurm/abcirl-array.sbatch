@@ -1,10 +1,18 @@
 #!/bin/bash
 # One experiment as a Slurm job array: task K of N computes the K-th slice of the runs
-# (`--shard K/N`) into its own folder; a dependent job merges them (docs/scale-out.md).
+# (`--shard K/N`) into shards/<file>-K/<name>/ (<file>: the config file's name without .json;
+# <name>: the config's "name"); a dependent job merges them (docs/scale-out.md). From the
+# repository root, after scripts/build.sh, on a file system that every node sees:
 #
-#   sbatch --array=1-8 docs/slurm/abcirl-array.sbatch experiments/configs/experiment1.json
-#   sbatch --dependency=afterok:<array job id> --wrap \
+#   mkdir -p logs
+#   array=$(sbatch --parsable --array=1-8 docs/slurm/abcirl-array.sbatch \
+#     experiments/configs/experiment1.json)
+#   sbatch --dependency=afterok:"$array" --output=logs/abcirl-merge-%j.out --wrap \
 #     "build/experiments/abcirl merge --out results/experiment1 shards/experiment1-*/experiment1"
+#
+# Slurm opens the --output file before this script runs and does not create its folder: without
+# logs/ every task fails at once, with no log. scripts/slurm-check.sh runs exactly these lines
+# on a one-node cluster and compares the merged result with an unsharded run.
 #
 #SBATCH --job-name=abcirl
 #SBATCH --cpus-per-task=2
@@ -13,8 +21,8 @@
 #SBATCH --output=logs/abcirl-%A_%a.out
 set -euo pipefail
 config="$1"
-name="$(basename "$config" .json)"
+file="$(basename "$config" .json)"
 shards="${SLURM_ARRAY_TASK_COUNT:?run as a job array}"
 shard="$((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1))"
 build/experiments/abcirl run "$config" --shard "$shard/$shards" \
-  --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --out "shards/$name-$shard"
+  --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --out "shards/$file-$shard"
