@@ -76,8 +76,8 @@ TEST(Config, UnknownKeysWrongTypesAndMissingKeysAreRefused) {
                {"unknown key 'secondary.steps'"});
   expect_error(with("\"sigma\": 0.55", "\"sigma\": \"wide\""), {"'ais[0].sigma' = \"wide\""});
   expect_error(with("\"name\": \"small\",", ""), {"missing key 'name'"});
-  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"methods\": [\"grid/cauchy\"]"),
-               {"methods[0]", "'cauchy'"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"methods\": [\"grid/no-such-kernel\"]"),
+               {"methods[0]", "'no-such-kernel'"});
 }
 
 TEST(Config, BadJsonNamesTheLineAndColumn) {
