@@ -55,6 +55,8 @@ std::string batch_fingerprint(const BatchSpec& spec) {
   hash.add(spec.config_json);
   hash.add("\n");
   hash.add(source_fingerprint());
+  hash.add("\n");
+  hash.add(build_configuration());  // results' last bits depend on it (docs/performance.md)
   hash.add("\nper_step=");
   hash.add(to_string(spec.per_step));
   hash.add(spec.posteriors ? "\nposteriors" : "\nno-posteriors");
@@ -227,6 +229,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   sidecar["output"] = {{"per_step", to_string(spec.per_step)}, {"posteriors", spec.posteriors}};
   sidecar["version"] = std::string(version());
   sidecar["source_fingerprint"] = std::string(source_fingerprint());
+  sidecar["build"] = std::string(build_configuration());
   sidecar["batch_fingerprint"] = batch;
   sidecar["fingerprint"] = run_fingerprint(batch, task);
   sidecar["batch_runs"] = batch_runs;
@@ -255,6 +258,7 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
   sidecar["output"] = first_run.at("output");
   sidecar["version"] = first_run.at("version");
   sidecar["source_fingerprint"] = first_run.at("source_fingerprint");
+  sidecar["build"] = first_run.at("build");
   sidecar["batch_fingerprint"] = first_run.at("batch_fingerprint");
   sidecar["runs"] = runs;
   Json seeds = Json::array();
@@ -409,7 +413,7 @@ void merge_results(const std::vector<fs::path>& sources, const fs::path& out) {
       try {
         const Json run = Json::parse(read_file(folder / kRunSidecar));
         for (const char* key : {"kind", "experiment", "config", "methods", "output", "version",
-                                "source_fingerprint", "seed"}) {
+                                "source_fingerprint", "build", "seed"}) {
           (void)run.at(key);
         }
         if (!reference) {
