@@ -161,19 +161,19 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   timings.push_back({"n/a", task.seed ? "simulate" : "read", seconds_since(start), 0});
 
   std::vector<std::unique_ptr<Scheme>> schemes;
-  for (const std::string& method : spec.methods) {
-    schemes.push_back(SchemeRegistry::instance().create(method, "method"));
+  for (const MethodSpec& method : spec.methods) {
+    schemes.push_back(SchemeRegistry::instance().create(method));
   }
   AnalysisOptions analysis_options;
   if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
   analysis_options.keep_posteriors = spec.posteriors;
-  RunAnalysis analysis(trajectory, spec.methods, analysis_options);
+  RunAnalysis analysis(trajectory, method_labels(spec.methods), analysis_options);
   const GridPrior prior = GridPrior::study_grid();
   const InferenceCost cost = run_inference(trajectory, prior, schemes, spec.evaluation, analysis);
   const std::vector<MethodResults> results = analysis.finish();
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
   for (std::size_t m = 0; m < schemes.size(); ++m) {
-    timings.push_back({spec.methods[m], "scheme", cost.scheme_seconds[m], 0});
+    timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle) mle = pooled_mle_rows(trajectory, schemes, spec.evaluation, timings);
@@ -224,7 +224,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   sidecar["run"] = task.id;
   sidecar["seed"] = task.seed ? Json(*task.seed) : Json(nullptr);
   sidecar["steps"] = trajectory.size();
-  sidecar["methods"] = spec.methods;
+  sidecar["methods"] = method_labels(spec.methods);
   sidecar["config"] = Json::parse(spec.config_json);
   sidecar["output"] = {{"per_step", to_string(spec.per_step)}, {"posteriors", spec.posteriors}};
   sidecar["version"] = std::string(version());

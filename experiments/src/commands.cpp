@@ -96,7 +96,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   const std::vector<std::string> requested =
       request.methods.empty() ? SchemeRegistry::instance().default_methods() : request.methods;
   for (const std::string& method : requested) {
-    spec.methods.push_back(SchemeRegistry::instance().create(method, "--method")->spec());
+    spec.methods.push_back(SchemeRegistry::instance().parse(method, "--method"));
   }
   spec.pooled_mle = request.pooled_mle;
   spec.evaluation = request.evaluation;
@@ -130,7 +130,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   }
   nlohmann::json config;
   config["name"] = request.name;
-  config["methods"] = spec.methods;
+  config["methods"] = method_labels(spec.methods);
   config["pooled_mle"] = spec.pooled_mle;
   config["field_evaluation"] = request.evaluation == FieldEvaluation::kFast ? "fast" : "reference";
   config["inputs"] = inputs_json;

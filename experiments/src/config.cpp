@@ -194,7 +194,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   }
   for (std::size_t k = 0; k < methods.size(); ++k) {
     const std::string what = source + ": 'methods[" + std::to_string(k) + "]'";
-    config.methods.push_back(SchemeRegistry::instance().create(methods[k], what)->spec());
+    config.methods.push_back(SchemeRegistry::instance().parse(methods[k], what));
   }
   if (const Json* value = top.find("pooled_mle")) {
     if (!value->is_boolean()) top.fail("pooled_mle", *value, "true or false");
@@ -239,7 +239,7 @@ std::string ExperimentConfig::canonical_json() const {
   } else {
     json["secondary"] = nullptr;
   }
-  json["methods"] = methods;
+  json["methods"] = method_labels(methods);
   json["pooled_mle"] = pooled_mle;
   json["field_evaluation"] = field_evaluation;
   json["snapshot_steps"] = snapshot_steps;

@@ -52,6 +52,7 @@ TEST(FixturePosteriors, AllThreeKernelsReproduceTheFixture) {
   const GaussianKernel gaussian;
   const GaussianVarianceKernel gaussian_variance;
   const std::vector<const Kernel*> kernels = {&exponential, &gaussian, &gaussian_variance};
+  const std::vector<std::string> kernel_names = {"exponential", "gaussian", "gaussian-variance"};
   for (const FieldEvaluation mode : {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
     const StepSimulator simulator(prior.support(), mode);
     for (int t = 184; t <= 188; ++t) {
@@ -71,7 +72,7 @@ TEST(FixturePosteriors, AllThreeKernelsReproduceTheFixture) {
           EXPECT_EQ(evidence.headings[cell], row.integer(4)) << "t " << t << " cell " << cell;
           EXPECT_TRUE(testing::near(evidence.distances(cell), row.number(5), 1e-12));
           EXPECT_TRUE(testing::near(std::exp(log_posterior(cell)), row.number(6 + k), 1e-12))
-              << "t " << t << " cell " << cell << " kernel " << kernels[k]->spec();
+              << "t " << t << " cell " << cell << " kernel " << kernel_names[k];
         }
       }
     }

@@ -16,7 +16,6 @@ using ::testing::HasSubstr;
 class TriangularKernel : public Kernel {
  public:
   explicit TriangularKernel(double width) : width_(width) {}
-  std::string spec() const override { return "test-triangular:width=" + std::to_string(width_); }
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override {
     out = (1.0 - distances.array() / width_).max(1e-300).log();
   }
@@ -31,21 +30,34 @@ TEST(Registry, ARegisteredKernelBecomesAMethodOfEveryKernelScheme) {
     return std::make_unique<TriangularKernel>(spec.number("width", 0.5, 0.0, 10.0, true));
   });
   const std::vector<std::string> methods = SchemeRegistry::instance().default_methods();
-  EXPECT_NE(std::find(methods.begin(), methods.end(), "grid/test-triangular"), methods.end());
-  EXPECT_NE(std::find(methods.begin(), methods.end(), "windowed:w=5/test-triangular"),
+  // Default methods carry canonical labels: every parameter, defaults included.
+  EXPECT_NE(std::find(methods.begin(), methods.end(), "grid/test-triangular:width=0.5"),
             methods.end());
-  const auto scheme = SchemeRegistry::instance().create("grid/test-triangular:width=2", "test");
-  EXPECT_EQ(scheme->spec(), "grid/test-triangular:width=" + std::to_string(2.0));
+  EXPECT_NE(std::find(methods.begin(), methods.end(), "windowed:w=5/test-triangular:width=0.5"),
+            methods.end());
+  EXPECT_EQ(SchemeRegistry::instance().parse("grid/test-triangular:width=2", "test").label(),
+            "grid/test-triangular:width=2");
+  EXPECT_NE(SchemeRegistry::instance().create("grid/test-triangular:width=2", "test"), nullptr);
 }
 
 TEST(Registry, CanonicalLabelsFillInDefaults) {
   register_builtin_methods();
-  EXPECT_EQ(SchemeRegistry::instance().create("grid/exponential", "t")->spec(),
+  const SchemeRegistry& registry = SchemeRegistry::instance();
+  EXPECT_EQ(registry.parse("grid/exponential", "t").label(), "grid/exponential:gamma=10");
+  EXPECT_EQ(registry.parse("grid/exponential:gamma=10.0", "t").label(),
             "grid/exponential:gamma=10");
-  EXPECT_EQ(SchemeRegistry::instance().create("windowed/gaussian", "t")->spec(),
-            "windowed:w=5/gaussian");
-  EXPECT_EQ(SchemeRegistry::instance().create("windowed:w=3/exponential:gamma=2.5", "t")->spec(),
+  EXPECT_EQ(registry.parse("windowed/gaussian", "t").label(), "windowed:w=5/gaussian");
+  EXPECT_EQ(registry.parse("windowed:w=3/exponential:gamma=2.5", "t").label(),
             "windowed:w=3/exponential:gamma=2.5");
+  // The parsed spec builds the scheme again without parsing text.
+  const MethodSpec method = registry.parse("windowed:w=3/exponential:gamma=2.5", "t");
+  EXPECT_EQ(method.scheme().name(), "windowed");
+  EXPECT_EQ(method.kernel(), "exponential:gamma=2.5");
+  EXPECT_NE(registry.create(method), nullptr);
+  // The default list is in canonical form, so it equals its own parse.
+  for (const std::string& label : registry.default_methods()) {
+    EXPECT_EQ(registry.parse(label, "t").label(), label);
+  }
 }
 
 void expect_input_error(const std::string& method, const std::vector<std::string>& parts) {

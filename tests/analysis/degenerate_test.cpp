@@ -34,8 +34,9 @@ std::vector<MethodResults> analyse(const Trajectory& run,
   std::vector<std::unique_ptr<Scheme>> schemes;
   std::vector<std::string> labels;
   for (const std::string& method : methods) {
-    schemes.push_back(SchemeRegistry::instance().create(method, "test"));
-    labels.push_back(schemes.back()->spec());
+    const MethodSpec spec = SchemeRegistry::instance().parse(method, "test");
+    schemes.push_back(SchemeRegistry::instance().create(spec));
+    labels.push_back(spec.label());
   }
   RunAnalysis analysis(run, labels);
   const GridPrior prior = GridPrior::study_grid();

@@ -17,8 +17,9 @@ TEST(RunAnalysis, SubsetsWithoutStepsAreMissingNotNan) {
   const Trajectory run = simulate(options, generate_obstacle_set(1), controller);
   register_builtin_methods();
   std::vector<std::unique_ptr<Scheme>> schemes;
-  schemes.push_back(SchemeRegistry::instance().create("grid/exponential", "test"));
-  RunAnalysis analysis(run, {schemes[0]->spec()});
+  const MethodSpec method = SchemeRegistry::instance().parse("grid/exponential", "test");
+  schemes.push_back(SchemeRegistry::instance().create(method));
+  RunAnalysis analysis(run, {method.label()});
   const GridPrior prior = GridPrior::study_grid();
   run_inference(run, prior, schemes, FieldEvaluation::kFast, analysis);
   const std::vector<MethodResults> results = analysis.finish();

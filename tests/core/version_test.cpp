@@ -1,8 +1,9 @@
-#include <abcirl/core/version.h>
+#include <string>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <string>
+#include <abcirl/core/version.h>
 
 namespace abcirl {
 namespace {
@@ -19,9 +20,9 @@ TEST(Version, BuildConfigurationNamesTheCompilerAndTheIsaOfThisBuild) {
   EXPECT_THAT(build, HasSubstr("Clang " + std::to_string(__clang_major__) + "." +
                                std::to_string(__clang_minor__)));
 #elif defined(__GNUC__)
-  EXPECT_THAT(build, HasSubstr("GNU " + std::to_string(__GNUC__) + "." +
-                               std::to_string(__GNUC_MINOR__) + "." +
-                               std::to_string(__GNUC_PATCHLEVEL__)));
+  EXPECT_THAT(build,
+              HasSubstr("GNU " + std::to_string(__GNUC__) + "." + std::to_string(__GNUC_MINOR__) +
+                        "." + std::to_string(__GNUC_PATCHLEVEL__)));
 #endif
 #if defined(__AVX512F__)
   EXPECT_THAT(build, HasSubstr("ISA -march=x86-64-v4"));

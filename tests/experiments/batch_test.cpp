@@ -140,7 +140,7 @@ TEST(Batch, InferOnASimulatedTrajectoryMatchesTheExperimentsOwnResults) {
   run_experiment(config, folder.path() / "sim", {PerStepOutput::kAll, false}, {});
   const fs::path run = folder.path() / "sim/small/runs/ai1-set02";
   InferRequest request;
-  request.methods = config.methods;
+  request.methods = method_labels(config.methods);
   infer_trajectories({{run / "trajectory.transitions.csv", run / "trajectory.obstacles.csv"}},
                      request, folder.path() / "infer", {PerStepOutput::kAll, false}, {});
   // Same steps, same methods: identical per-step results.

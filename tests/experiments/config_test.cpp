@@ -43,7 +43,13 @@ TEST(Config, TheStudysConfigsParse) {
     EXPECT_EQ(config.obstacle_sets.size(), 10u);
     EXPECT_EQ(config.world.max_transitions, 2000);
     EXPECT_EQ(config.secondary.has_value(), k > 1);
-    EXPECT_FALSE(config.methods.empty());
+    // The study pins its seven methods: registering another leaves it unchanged.
+    EXPECT_EQ(method_labels(config.methods),
+              (std::vector<std::string>{"grid/exponential:gamma=10", "grid/gaussian",
+                                        "grid/gaussian-variance",
+                                        "windowed:w=5/exponential:gamma=10",
+                                        "windowed:w=5/gaussian",
+                                        "windowed:w=5/gaussian-variance", "likelihood"}));
   }
 }
 
@@ -51,7 +57,7 @@ TEST(Config, DefaultsAreFilledInAndCanonical) {
   const ExperimentConfig config = parse_experiment_config(kValid, "cfg.json");
   EXPECT_EQ(config.secondary->switching.trigger_distance, 1.0);
   EXPECT_EQ(config.secondary->switching.engaged_steps, 10);
-  EXPECT_EQ(config.methods.front(), "grid/exponential:gamma=10");
+  EXPECT_EQ(config.methods.front().label(), "grid/exponential:gamma=10");
   EXPECT_EQ(config.canonical_json(), parse_experiment_config(kValid, "x").canonical_json());
 }
 

@@ -40,7 +40,7 @@ TEST(LikelihoodScheme, RegistersOnceAfterTheBuiltInMethods) {
   EXPECT_EQ(std::count(methods.begin(), methods.end(), "likelihood"), 1);
   EXPECT_FALSE(registry.summary("likelihood").empty());
   const std::unique_ptr<Scheme> scheme = registry.create("likelihood", "--method");
-  EXPECT_EQ(scheme->spec(), "likelihood");
+  EXPECT_EQ(registry.parse("likelihood", "--method").label(), "likelihood");
   EXPECT_NE(dynamic_cast<LikelihoodScheme*>(scheme.get()), nullptr);
   EXPECT_THROW(registry.create("likelihood/exponential", "--method"), InputError);
   EXPECT_THROW(registry.create("likelihood:beta=3", "--method"), InputError);

@@ -1,20 +1,56 @@
-#include <abcirl/abc/kernel.h>
-#include <abcirl/abc/scheme.h>
-#include <abcirl/core/error.h>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include <abcirl/abc/kernel.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/core/error.h>
+
 namespace abcirl {
 namespace {
 
+// What KernelRegistry and SchemeRegistry share: named entries in registration order, a
+// duplicate refused, a lookup that names the known names when it fails. `Entries` is their
+// std::vector<std::pair<std::string, Entry>>; `kind` ("kernel", "scheme") words the messages.
 template <typename Entries>
-std::string known_names(const Entries& entries) {
-  std::string names;
-  for (const auto& [name, entry] : entries) names += (names.empty() ? "" : ", ") + name;
-  return names;
-}
+struct Registry {
+  using Entry = typename Entries::value_type::second_type;
+
+  static const Entry* find(const Entries& entries, const std::string& name) {
+    for (const auto& [entry_name, entry] : entries) {
+      if (entry_name == name) return &entry;
+    }
+    return nullptr;
+  }
+
+  static void add(Entries& entries, const char* kind, const std::string& name, Entry entry) {
+    if (find(entries, name)) {
+      throw std::logic_error(std::string(kind) + " '" + name + "' registered twice");
+    }
+    entries.push_back({name, std::move(entry)});
+  }
+
+  // The entry of `spec`'s name; InputError naming the source, the value and the known names.
+  static const Entry& at(const Entries& entries, const char* kind, const Spec& spec) {
+    if (const Entry* entry = find(entries, spec.name())) return *entry;
+    std::string known;
+    for (const auto& [name, entry] : entries) known += (known.empty() ? "" : ", ") + name;
+    throw InputError(
+        describe_bad_value(spec.what(), kind, "'" + spec.name() + "'", "one of: " + known));
+  }
+
+  static std::vector<std::string> names(const Entries& entries) {
+    std::vector<std::string> names;
+    for (const auto& entry : entries) names.push_back(entry.first);
+    return names;
+  }
+
+  static const std::string& summary(const Entries& entries, const char* kind,
+                                    const std::string& name) {
+    if (const Entry* entry = find(entries, name)) return entry->summary;
+    throw std::out_of_range(std::string("no ") + kind + " " + name);
+  }
+};
 
 }  // namespace
 
@@ -42,37 +78,38 @@ KernelRegistry& KernelRegistry::instance() {
 
 void KernelRegistry::add(const std::string& name, const std::string& summary,
                          KernelFactory factory) {
-  for (const auto& entry : entries_) {
-    if (entry.first == name) throw std::logic_error("kernel '" + name + "' registered twice");
-  }
-  entries_.push_back({name, {summary, std::move(factory)}});
+  Registry<Entries>::add(entries_, "kernel", name, {summary, std::move(factory)});
+}
+
+Spec KernelRegistry::parse(const std::string& text, const std::string& what) const {
+  Spec spec = Spec::parse(text, what);
+  (void)Registry<Entries>::at(entries_, "kernel", spec)
+      .factory(spec);  // reads, so checks, every value
+  spec.finish();
+  return spec;
+}
+
+std::unique_ptr<Kernel> KernelRegistry::create(const Spec& spec) const {
+  return Registry<Entries>::at(entries_, "kernel", spec).factory(spec);
 }
 
 std::unique_ptr<Kernel> KernelRegistry::create(const std::string& text,
                                                const std::string& what) const {
-  const Spec spec = Spec::parse(text, what);
-  for (const auto& [name, entry] : entries_) {
-    if (name == spec.name()) {
-      std::unique_ptr<Kernel> kernel = entry.factory(spec);
-      spec.finish();
-      return kernel;
-    }
-  }
-  throw InputError(describe_bad_value(what, "kernel", "'" + spec.name() + "'",
-                                      "one of: " + known_names(entries_)));
+  return create(parse(text, what));
 }
 
 std::vector<std::string> KernelRegistry::names() const {
-  std::vector<std::string> names;
-  for (const auto& entry : entries_) names.push_back(entry.first);
-  return names;
+  return Registry<Entries>::names(entries_);
 }
 
 const std::string& KernelRegistry::summary(const std::string& name) const {
-  for (const auto& entry : entries_) {
-    if (entry.first == name) return entry.second.summary;
-  }
-  throw std::out_of_range("no kernel " + name);
+  return Registry<Entries>::summary(entries_, "kernel", name);
+}
+
+std::vector<std::string> method_labels(const std::vector<MethodSpec>& methods) {
+  std::vector<std::string> labels;
+  for (const MethodSpec& method : methods) labels.push_back(method.label());
+  return labels;
 }
 
 SchemeRegistry& SchemeRegistry::instance() {
@@ -81,69 +118,68 @@ SchemeRegistry& SchemeRegistry::instance() {
 }
 
 void SchemeRegistry::add(const std::string& name, const std::string& summary,
-                         const std::string& default_spec, bool uses_kernel,
-                         SchemeFactory factory) {
-  if (contains(name)) throw std::logic_error("scheme '" + name + "' registered twice");
-  entries_.push_back({name, {summary, default_spec, uses_kernel, std::move(factory)}});
+                         const std::string& default_spec, bool uses_kernel, SchemeFactory factory) {
+  Registry<Entries>::add(entries_, "scheme", name,
+                         {summary, default_spec, uses_kernel, std::move(factory)});
 }
 
 bool SchemeRegistry::contains(const std::string& name) const {
-  for (const auto& entry : entries_) {
-    if (entry.first == name) return true;
+  return Registry<Entries>::find(entries_, name) != nullptr;
+}
+
+MethodSpec SchemeRegistry::parse(const std::string& method, const std::string& what) const {
+  const std::size_t slash = method.find('/');
+  const std::string kernel_text = slash == std::string::npos ? "" : method.substr(slash + 1);
+  Spec spec = Spec::parse(method.substr(0, slash), what);
+  const Entry& entry = Registry<Entries>::at(entries_, "scheme", spec);
+  if (entry.uses_kernel && kernel_text.empty()) {
+    throw InputError(describe_bad_value(what, "method", "'" + method + "'",
+                                        "'" + spec.name() + "/<kernel>', a kernel for scheme '" +
+                                            spec.name() + "' (see `abcirl methods`)"));
   }
-  return false;
+  if (!entry.uses_kernel && !kernel_text.empty()) {
+    throw InputError(describe_bad_value(what, "method", "'" + method + "'",
+                                        "'" + spec.name() + "' without a kernel"));
+  }
+  const std::string kernel =
+      entry.uses_kernel ? KernelRegistry::instance().parse(kernel_text, what).canonical() : "";
+  (void)entry.factory(spec, kernel);  // reads, so checks, every scheme parameter
+  spec.finish();
+  std::string label = spec.canonical();
+  if (!kernel.empty()) label += "/" + kernel;
+  return MethodSpec(std::move(spec), kernel, std::move(label));
+}
+
+std::unique_ptr<Scheme> SchemeRegistry::create(const MethodSpec& method) const {
+  return Registry<Entries>::at(entries_, "scheme", method.scheme())
+      .factory(method.scheme(), method.kernel());
 }
 
 std::unique_ptr<Scheme> SchemeRegistry::create(const std::string& method,
                                                const std::string& what) const {
-  const std::size_t slash = method.find('/');
-  const std::string scheme_text = method.substr(0, slash);
-  const std::string kernel_text = slash == std::string::npos ? "" : method.substr(slash + 1);
-  const Spec spec = Spec::parse(scheme_text, what);
-  for (const auto& [name, entry] : entries_) {
-    if (name != spec.name()) continue;
-    if (entry.uses_kernel && kernel_text.empty()) {
-      throw InputError(describe_bad_value(what, "method", "'" + method + "'",
-                                          "'" + name + "/<kernel>', a kernel for scheme '" +
-                                              name + "' (see `abcirl methods`)"));
-    }
-    if (!entry.uses_kernel && !kernel_text.empty()) {
-      throw InputError(describe_bad_value(what, "method", "'" + method + "'",
-                                          "'" + name + "' without a kernel"));
-    }
-    std::unique_ptr<Scheme> scheme = entry.factory(spec, kernel_text);
-    spec.finish();
-    return scheme;
-  }
-  throw InputError(describe_bad_value(what, "scheme", "'" + spec.name() + "'",
-                                      "one of: " + known_names(entries_)));
+  return create(parse(method, what));
 }
 
 std::vector<std::string> SchemeRegistry::default_methods() const {
   std::vector<std::string> methods;
   for (const auto& [name, entry] : entries_) {
     if (!entry.uses_kernel) {
-      methods.push_back(entry.default_spec);
+      methods.push_back(parse(entry.default_spec, "default methods").label());
       continue;
     }
     for (const std::string& kernel : KernelRegistry::instance().names()) {
-      methods.push_back(entry.default_spec + "/" + kernel);
+      methods.push_back(parse(entry.default_spec + "/" + kernel, "default methods").label());
     }
   }
   return methods;
 }
 
 std::vector<std::string> SchemeRegistry::names() const {
-  std::vector<std::string> names;
-  for (const auto& entry : entries_) names.push_back(entry.first);
-  return names;
+  return Registry<Entries>::names(entries_);
 }
 
 const std::string& SchemeRegistry::summary(const std::string& name) const {
-  for (const auto& entry : entries_) {
-    if (entry.first == name) return entry.second.summary;
-  }
-  throw std::out_of_range("no scheme " + name);
+  return Registry<Entries>::summary(entries_, "scheme", name);
 }
 
 }  // namespace abcirl

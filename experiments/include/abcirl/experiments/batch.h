@@ -1,5 +1,6 @@
 #pragma once
 
+#include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/controllers/boundary_fields.h>
 #include <abcirl/world/simulation.h>
@@ -45,7 +46,7 @@ struct BatchSpec {
   std::string kind;         ///< "experiment" or "infer"
   std::string name;         ///< experiment name, the `experiment` column
   std::string config_json;  ///< canonical configuration, recorded in every sidecar
-  std::vector<std::string> methods;
+  std::vector<MethodSpec> methods;  ///< parsed once; schemes are built from them per run
   bool pooled_mle = true;
   FieldEvaluation evaluation = FieldEvaluation::kFast;
   std::set<int> snapshot_steps;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/world/simulation.h>
@@ -28,8 +29,8 @@ struct ExperimentConfig {
   std::vector<std::uint64_t> obstacle_sets;  ///< seeds of the obstacle sets
   WorldOptions world;                        ///< max_transitions = N
   std::optional<SecondaryConfig> secondary;
-  std::vector<std::string> methods;  ///< canonical method labels, in table order
-  bool pooled_mle = true;            ///< fit the pooled likelihood MLE per subset
+  std::vector<MethodSpec> methods;  ///< parsed and validated once, in table order
+  bool pooled_mle = true;           ///< fit the pooled likelihood MLE per subset
   std::string field_evaluation = "fast";
   std::set<int> snapshot_steps;      ///< t of full posteriors kept for set 1 of each AI
 

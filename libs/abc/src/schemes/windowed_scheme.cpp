@@ -9,10 +9,6 @@ WindowedAbcScheme::WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window)
   if (window_ < 1) throw std::invalid_argument("windowed ABC: window must be >= 1");
 }
 
-std::string WindowedAbcScheme::spec() const {
-  return "windowed:w=" + std::to_string(window_) + "/" + kernel_->spec();
-}
-
 void WindowedAbcScheme::begin_run(const RunContext& context) {
   support_ = &context.prior.support();
   if (support_->empty()) throw std::invalid_argument("windowed ABC needs a discrete prior");

@@ -13,7 +13,6 @@ namespace abcirl {
 class GridAbcScheme : public Scheme {
  public:
   explicit GridAbcScheme(std::unique_ptr<Kernel> kernel);
-  std::string spec() const override { return "grid/" + kernel_->spec(); }
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
 
@@ -29,7 +28,6 @@ class GridAbcScheme : public Scheme {
 class WindowedAbcScheme : public Scheme {
  public:
   WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window);
-  std::string spec() const override;
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
 

@@ -12,11 +12,11 @@ namespace abcirl {
 
 /// An ABC similarity kernel (SPEC.md 4): turns one step's distances d_i between simulated and
 /// observed next positions into unnormalised log weights. Schemes normalise with log-sum-exp.
+/// A kernel has no label of its own: its label is the canonical text of the Spec it was built
+/// from (Spec::canonical, e.g. "exponential:gamma=10"), so it cannot disagree with its parameters.
 class Kernel {
  public:
   virtual ~Kernel() = default;
-  /// Canonical spec, for example "exponential:gamma=10"; labels result rows.
-  virtual std::string spec() const = 0;
   /// Writes log w_i for every distance (`log_weights` is resized).
   virtual void log_weights(const Eigen::VectorXd& distances,
                            Eigen::VectorXd& log_weights) const = 0;
@@ -34,7 +34,12 @@ class KernelRegistry {
 
   /// Registers `name`; `summary` is shown by `abcirl methods`. Throws on a duplicate name.
   void add(const std::string& name, const std::string& summary, KernelFactory factory);
-  /// Parses and builds; InputError for an unknown name or bad parameter.
+  /// Parses `text` and validates it by building the kernel once; the returned Spec's
+  /// canonical() is the kernel's label. InputError for an unknown name or a bad parameter.
+  Spec parse(const std::string& text, const std::string& what) const;
+  /// Builds from a spec that parse() returned.
+  std::unique_ptr<Kernel> create(const Spec& spec) const;
+  /// parse() then create(): what a scheme factory calls with its kernel's canonical text.
   std::unique_ptr<Kernel> create(const std::string& text, const std::string& what) const;
   std::vector<std::string> names() const;
   const std::string& summary(const std::string& name) const;
@@ -44,7 +49,8 @@ class KernelRegistry {
     std::string summary;
     KernelFactory factory;
   };
-  std::vector<std::pair<std::string, Entry>> entries_;  // registration order
+  using Entries = std::vector<std::pair<std::string, Entry>>;
+  Entries entries_;  // registration order
 };
 
 /// log-sum-exp of a vector; -infinity for an empty one.

@@ -8,7 +8,6 @@ namespace abcirl {
 class ExponentialKernel : public Kernel {
  public:
   explicit ExponentialKernel(double gamma = 10.0) : gamma_(gamma) {}
-  std::string spec() const override;
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
 
  private:
@@ -20,14 +19,12 @@ class ExponentialKernel : public Kernel {
 /// standard deviation"). s = 0 gives a uniform posterior.
 class GaussianKernel : public Kernel {
  public:
-  std::string spec() const override { return "gaussian"; }
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
 };
 
 /// The textbook reading, log w = -d^2 / (2 s^2), as an extra kernel (SPEC.md 4).
 class GaussianVarianceKernel : public Kernel {
  public:
-  std::string spec() const override { return "gaussian-variance"; }
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
 };
 

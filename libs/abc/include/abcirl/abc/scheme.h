@@ -33,20 +33,45 @@ struct RunContext {
 /// How simulated outcomes become posteriors. Steps arrive in order, so a scheme may keep state
 /// across them (a window, a particle population); begin_run may look at the whole trajectory
 /// (a pooled fit). The interface assumes neither a grid prior nor a single step.
+/// A scheme has no label of its own: results are labelled with MethodSpec::label(), derived from
+/// the specs it was built from.
 class Scheme {
  public:
   virtual ~Scheme() = default;
-  /// Canonical label, for example "grid/exponential:gamma=10"; names result rows.
-  virtual std::string spec() const = 0;
   virtual void begin_run(const RunContext& context) { (void)context; }
   virtual void step(const StepEvidence& evidence, StepPosterior& posterior) = 0;
   /// Per-run facts worth recording (key, value), written beside the results; empty by default.
   virtual std::vector<std::pair<std::string, std::string>> run_facts() const { return {}; }
 };
 
-/// Builds a scheme from its spec and, for schemes that use one, a kernel spec.
+/// Builds a scheme from its spec and, for schemes that use one, the kernel's canonical text
+/// (empty otherwise), already validated: pass it to KernelRegistry::create(kernel, spec.what()).
 using SchemeFactory =
     std::function<std::unique_ptr<Scheme>(const Spec& scheme, const std::string& kernel)>;
+
+/// A method label parsed and validated once (SchemeRegistry::parse): the scheme's spec, the
+/// kernel's canonical text, and the canonical label derived from both, the one name of the
+/// method in every table. Schemes are built from it, once per run, without parsing text again.
+class MethodSpec {
+ public:
+  const Spec& scheme() const { return scheme_; }
+  /// The kernel's canonical text, e.g. "exponential:gamma=10"; empty for a scheme without one.
+  const std::string& kernel() const { return kernel_; }
+  /// "scheme[:k=v...][/kernel[:k=v...]]" with every parameter, defaults included, in key order:
+  /// "grid/exponential" and "grid/exponential:gamma=10" have the same label.
+  const std::string& label() const { return label_; }
+
+ private:
+  friend class SchemeRegistry;
+  MethodSpec(Spec scheme, std::string kernel, std::string label)
+      : scheme_(std::move(scheme)), kernel_(std::move(kernel)), label_(std::move(label)) {}
+  Spec scheme_;
+  std::string kernel_;
+  std::string label_;
+};
+
+/// The labels of `methods`, in order.
+std::vector<std::string> method_labels(const std::vector<MethodSpec>& methods);
 
 /// Schemes by name. A method is "scheme[:k=v...][/kernel[:k=v...]]", for example
 /// "grid/exponential:gamma=10", "windowed:w=5/gaussian" or "likelihood".
@@ -59,10 +84,16 @@ class SchemeRegistry {
   /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5").
   void add(const std::string& name, const std::string& summary, const std::string& default_spec,
            bool uses_kernel, SchemeFactory factory);
-  /// InputError for an unknown scheme or kernel, a missing or unexpected kernel, a bad value.
+  /// Parses and validates a method label (building the scheme once, so every parameter is
+  /// checked); `what` names its source for messages. InputError for an unknown scheme or
+  /// kernel, a missing or unexpected kernel, a bad or unknown parameter.
+  MethodSpec parse(const std::string& method, const std::string& what) const;
+  /// A fresh scheme for one run.
+  std::unique_ptr<Scheme> create(const MethodSpec& method) const;
+  /// parse() then create(), for callers that hold a label only (tests, benchmarks).
   std::unique_ptr<Scheme> create(const std::string& method, const std::string& what) const;
-  /// Every registered scheme with its default spec, each kernel-using one once per registered
-  /// kernel: the methods an experiment runs when its config names none.
+  /// The canonical labels of every registered scheme with its default spec, each kernel-using
+  /// one once per registered kernel: the methods a config without "methods" runs.
   std::vector<std::string> default_methods() const;
   std::vector<std::string> names() const;
   const std::string& summary(const std::string& name) const;
@@ -75,7 +106,8 @@ class SchemeRegistry {
     bool uses_kernel;
     SchemeFactory factory;
   };
-  std::vector<std::pair<std::string, Entry>> entries_;  // registration order
+  using Entries = std::vector<std::pair<std::string, Entry>>;
+  Entries entries_;  // registration order
 };
 
 /// Registers the kernels and schemes of libs/abc (src/builtin_methods.cpp). Idempotent.

@@ -31,7 +31,8 @@ class Spec {
   void finish() const;
 
   /// The canonical text: name then every parameter as read, in key order, so that
-  /// "exponential" and "exponential:gamma=10" label the same method identically.
+  /// "exponential" and "exponential:gamma=10" label the same method identically. Complete
+  /// once a factory has read every parameter (KernelRegistry::parse, SchemeRegistry::parse).
   std::string canonical() const;
 
  private:

@@ -26,7 +26,6 @@ namespace abcirl {
 class LikelihoodScheme : public Scheme {
  public:
   explicit LikelihoodScheme(RunFitOptions options = {});
-  std::string spec() const override { return "likelihood"; }
   /// Fits the run (with the simulator's field evaluation mode). Throws std::invalid_argument
   /// without a discrete prior and NumericalError when a fit fails.
   void begin_run(const RunContext& context) override;
