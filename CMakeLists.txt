@@ -27,8 +27,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Layering (STYLE.md 2): core -> world -> controllers -> abc / likelihood -> analysis;
-# experiments/ and reports/ sit on top. No library links one above it.
+# Layering (CONTRIBUTING.md; checked by scripts/check-layering.sh): core -> world ->
+# controllers -> abc -> {likelihood, analysis}; experiments/ sits on analysis and likelihood,
+# reports/ on analysis and controllers. No library links one above it.
 add_subdirectory(libs/core)
 add_subdirectory(libs/world)
 add_subdirectory(libs/controllers)

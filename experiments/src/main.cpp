@@ -65,7 +65,8 @@ void print_report(const std::string& what, const BatchReport& report,
 int run_main(int argc, char** argv) {
   CLI::App app{"abcirl: ABC and likelihood inverse reinforcement learning of collision avoidance"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(version()));
+  app.set_version_flag("--version",
+                       std::string(version()) + " (" + std::string(build_configuration()) + ")");
 
   CommonFlags run_flags;
   std::vector<std::string> configs;
