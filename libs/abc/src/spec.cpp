@@ -5,8 +5,32 @@
 
 #include <charconv>
 #include <cmath>
+#include <type_traits>
 
 namespace abcirl {
+namespace {
+
+// What number() and integer() share: parameter `key` parsed as a T by std::from_chars (the
+// whole text, and a finite value), or `fallback` when the spec does not set it. InputError
+// naming `where` (the source and "name:key"), the text and `expected` otherwise.
+template <typename T>
+T read_parameter(const std::map<std::string, std::string>& parameters, const std::string& key,
+                 T fallback, const std::string& what, const std::string& where,
+                 const char* expected) {
+  const auto found = parameters.find(key);
+  if (found == parameters.end()) return fallback;
+  const std::string& text = found->second;
+  T value{};
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  bool finite = true;
+  if constexpr (std::is_floating_point_v<T>) finite = std::isfinite(value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || !finite) {
+    throw InputError(describe_bad_value(what, where, "'" + text + "'", expected));
+  }
+  return value;
+}
+
+}  // namespace
 
 Spec Spec::parse(std::string_view text, std::string what) {
   Spec spec;
@@ -40,17 +64,8 @@ Spec Spec::parse(std::string_view text, std::string what) {
 
 double Spec::number(const std::string& key, double fallback, double low, double high,
                     bool open_low) const {
-  const auto found = parameters_.find(key);
-  double value = fallback;
-  if (found != parameters_.end()) {
-    const std::string& text = found->second;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
-        !std::isfinite(value)) {
-      throw InputError(describe_bad_value(what_, name_ + ":" + key, "'" + text + "'",
-                                          "a finite number"));
-    }
-  }
+  const double value =
+      read_parameter(parameters_, key, fallback, what_, name_ + ":" + key, "a finite number");
   const bool below = open_low ? !(value > low) : !(value >= low);
   if (below || !(value <= high)) {
     throw InputError(describe_bad_value(
@@ -63,16 +78,8 @@ double Spec::number(const std::string& key, double fallback, double low, double 
 }
 
 int Spec::integer(const std::string& key, int fallback, int low, int high) const {
-  const auto found = parameters_.find(key);
-  int value = fallback;
-  if (found != parameters_.end()) {
-    const std::string& text = found->second;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
-      throw InputError(describe_bad_value(what_, name_ + ":" + key, "'" + text + "'",
-                                          "an integer"));
-    }
-  }
+  const int value =
+      read_parameter(parameters_, key, fallback, what_, name_ + ":" + key, "an integer");
   if (value < low || value > high) {
     throw InputError(describe_bad_value(what_, name_ + ":" + key, std::to_string(value),
                                         "an integer in " + std::to_string(low) + ".." +
