@@ -3,20 +3,23 @@
 # machine (munged, slurmctld and slurmd on localhost, no cgroups), submits one small
 # experiment as a job array of shards with the dependent merge job exactly as docs/scale-out.md
 # says, waits (bounded), compares the merged result byte for byte (timings.csv apart: wall-clock
-# times) with an unsharded run, and shuts the cluster down.
+# times) with an unsharded run, checks the two failure paths the docs describe (no logs/; one
+# task rerun alone), and shuts the cluster down.
 #
 #   bash scripts/slurm-check.sh            # after scripts/build.sh; as root (installs packages)
 #
-# Environment: SLURM_CHECK_SHARDS (default 2 array tasks), SLURM_CHECK_TIMEOUT (seconds to wait
-# for the jobs, default 600), SLURM_CHECK_KEEP=1 keeps the work folder for inspection.
+# Environment: SLURM_CHECK_SHARDS (array tasks, 2..4, default 2), SLURM_CHECK_TIMEOUT (seconds
+# to wait for all jobs, default 600), SLURM_CHECK_KEEP=1 keeps the work folder for inspection.
 # The cluster uses its own ports (16817/16818), configuration and state under a temporary
 # folder, so it touches no system-wide Slurm setup; it needs root (slurmd starts the job steps
 # as the submitting user).
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
-shards="${SLURM_CHECK_SHARDS:-2}"
+shards="${SLURM_CHECK_SHARDS:-2}"  # 2..4: the experiment has 4 runs
 timeout="${SLURM_CHECK_TIMEOUT:-600}"
 abcirl="$repo/build/experiments/abcirl"
+[ "$shards" -ge 2 ] && [ "$shards" -le 4 ] ||
+  { echo "slurm-check: SLURM_CHECK_SHARDS = '$shards': expected 2..4" >&2; exit 2; }
 [ -x "$abcirl" ] || { echo "slurm-check: $abcirl missing: run scripts/build.sh first" >&2; exit 2; }
 [ "$(id -u)" -eq 0 ] || { echo "slurm-check: needs root (slurmd, munged)" >&2; exit 2; }
 bash "$repo/scripts/setup.sh" "$repo/third_party/packages-slurm"
@@ -170,3 +173,26 @@ if ! diff -r --exclude=timings.csv unsharded/slurm-check results/slurm-check; th
 fi
 files="$(find results/slurm-check -type f | wc -l)"
 echo "slurm-check: merged result of $shards shards equals the unsharded run ($files files)"
+
+# docs/scale-out.md's recovery: task 2 failed after finishing one of its runs; rerun it alone
+# with N given, then merge again. Shard 2 of N holds runs 1, N + 1, ... (0-based), so run 1,
+# ai1-set02, is one of its two.
+rm -rf shards/small-2/slurm-check/runs/ai1-set02
+rerun=$(sbatch --parsable --array=2 "$repo/docs/slurm/abcirl-array.sbatch" small.json "$shards")
+rerun="${rerun%%;*}"
+merge=$(sbatch --parsable --dependency=afterok:"$rerun" --output=logs/abcirl-merge-%j.out --wrap \
+  "build/experiments/abcirl merge --out results/slurm-check-again shards/small-*/slurm-check")
+merge="${merge%%;*}"
+wait_for "$rerun" "$merge"
+for job in "$rerun" "$merge"; do
+  states="$(job_states "$job")"
+  [ "$states" = "COMPLETED " ] || { echo "slurm-check: job $job ended $states" >&2; exit 1; }
+done
+mine=0  # runs of shard 2 among the experiment's 4 (r mod N = 1)
+for run in 0 1 2 3; do [ $((run % shards)) -eq 1 ] && mine=$((mine + 1)); done
+expected="1 runs computed, $((mine - 1)) reused, $((4 - mine)) left to other shards"
+grep -q "$expected" logs/abcirl-"$rerun"_2.out ||
+  { echo "slurm-check: the rerun task did not report '$expected'" >&2; exit 1; }
+diff -r --exclude=timings.csv results/slurm-check results/slurm-check-again ||
+  { echo "slurm-check: the merge after the rerun differs" >&2; exit 1; }
+echo "slurm-check: task 2 rerun alone computed its missing run only; merged again, same result"
