@@ -175,8 +175,11 @@ TEST(Schemes, FittedGammaMatchesTheMeanDistance) {
 TEST(Schemes, FittedExponentialUsesOnlyEarlierSteps) {
   const Trajectory run = simulated_run(60, 4);
   auto schemes = schemes_of({"fitted-exponential:first=20:growth=2", "grid/exponential"});
-  EXPECT_EQ(schemes[0]->spec(), "fitted-exponential:first=20:growth=2");
-  EXPECT_EQ(schemes_of({"fitted-exponential"})[0]->spec(), "fitted-exponential");
+  // Labels are canonical: every parameter, defaults included (docs/extending.md).
+  EXPECT_EQ(SchemeRegistry::instance().parse("fitted-exponential:first=20:growth=2", "t").label(),
+            "fitted-exponential:first=20:growth=2");
+  EXPECT_EQ(SchemeRegistry::instance().parse("fitted-exponential", "t").label(),
+            "fitted-exponential:first=50:growth=4");
   Recorder recorder;
   run_inference(run, GridPrior::study_grid(), schemes, FieldEvaluation::kFast, recorder);
   // Distances of every step: the fixed-gamma kernel's log weights divided by -10.

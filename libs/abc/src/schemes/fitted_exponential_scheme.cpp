@@ -41,14 +41,6 @@ FittedExponentialScheme::FittedExponentialScheme(int first, int growth)
   if (growth_ < 2) throw std::invalid_argument("fitted-exponential: growth must be >= 2");
 }
 
-std::string FittedExponentialScheme::spec() const {
-  // The defaults (those of the likelihood scheme's checkpoints) are left out of the label.
-  std::string label = "fitted-exponential";
-  if (first_ != 50) label += ":first=" + std::to_string(first_);
-  if (growth_ != 4) label += ":growth=" + std::to_string(growth_);
-  return label;
-}
-
 double FittedExponentialScheme::fit_gamma(double mean_distance) {
   if (!(mean_distance > 0.0)) return kGammaMax;
   const auto negative_log_likelihood = [&](double log_gamma) {

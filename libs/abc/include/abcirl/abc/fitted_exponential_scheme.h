@@ -27,7 +27,6 @@ class FittedExponentialScheme : public Scheme {
  public:
   /// `first` >= 1 and `growth` >= 2 (std::invalid_argument otherwise).
   FittedExponentialScheme(int first, int growth);
-  std::string spec() const override;
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
   /// The fitted gamma of each checkpoint reached ("gamma_before_step_T").
