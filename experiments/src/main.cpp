@@ -1,4 +1,5 @@
-// abcirl: the command-line entry point (README, "Commands"; exit codes in core/error.h).
+// abcirl: the command-line entry point (README.md, "Running one experiment" and "Running the
+// methods on your own trajectories"; exit codes in core/error.h and README.md).
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -64,7 +65,8 @@ void print_report(const std::string& what, const BatchReport& report,
 int run_main(int argc, char** argv) {
   CLI::App app{"abcirl: ABC and likelihood inverse reinforcement learning of collision avoidance"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(version()));
+  app.set_version_flag("--version",
+                       std::string(version()) + " (" + std::string(build_configuration()) + ")");
 
   CommonFlags run_flags;
   std::vector<std::string> configs;
