@@ -43,13 +43,13 @@ TEST(Config, TheStudysConfigsParse) {
     EXPECT_EQ(config.obstacle_sets.size(), 10u);
     EXPECT_EQ(config.world.max_transitions, 2000);
     EXPECT_EQ(config.secondary.has_value(), k > 1);
-    // The study pins its seven methods: registering another leaves it unchanged.
+    // The study pins its methods: registering another leaves it unchanged.
     EXPECT_EQ(method_labels(config.methods),
-              (std::vector<std::string>{"grid/exponential:gamma=10", "grid/gaussian",
-                                        "grid/gaussian-variance",
-                                        "windowed:w=5/exponential:gamma=10",
-                                        "windowed:w=5/gaussian",
-                                        "windowed:w=5/gaussian-variance", "likelihood"}));
+              (std::vector<std::string>{
+                  "grid/exponential:gamma=10", "grid/gaussian", "grid/gaussian-variance",
+                  "windowed:w=5/exponential:gamma=10", "windowed:w=5/gaussian",
+                  "windowed:w=5/gaussian-variance", "fitted-exponential:first=50:growth=4",
+                  "likelihood"}));
   }
 }
 
