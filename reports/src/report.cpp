@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
+#include <abcirl/analysis/recovery.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
@@ -556,8 +558,22 @@ std::string off_grid_text(const ResultSet& results) {
          ") lie: " + join(outside) + "; no grid cell can match them exactly.";
 }
 
+// The sigma and alpha values of the grid (from snapshots.csv, which stores whole posteriors
+// over the support); empty when no snapshot was written.
+std::pair<std::vector<double>, std::vector<double>> grid_values(const ResultSet& results) {
+  std::set<double> sigmas, alphas;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const SnapshotRecord& row : experiment.snapshots) {
+      sigmas.insert(row.sigma);
+      alphas.insert(row.alpha);
+    }
+  }
+  return {{sigmas.begin(), sigmas.end()}, {alphas.begin(), alphas.end()}};
+}
+
 std::string recovery_section(const ResultSet& results) {
   std::string text = "## 6. Parameter recovery\n\n";
+  const auto [grid_sigmas, grid_alphas] = grid_values(results);
   const std::vector<std::string> methods = estimate_methods(results);
   text +=
       "Pooled estimates (estimates.csv) against the truth (`true_sigma`, `true_alpha`; for "
@@ -604,12 +620,24 @@ std::string recovery_section(const ResultSet& results) {
                        {"controller"},
                        {"runs", Align::kRight},
                        {"beta", Align::kRight},
-                       {"se sigma", Align::kRight},
-                       {"se alpha", Align::kRight},
                        {"se log beta", Align::kRight},
+                       {"robust se log beta", Align::kRight},
                        {"NLL", Align::kRight},
+                       {"largest profile gap", Align::kRight},
                        {"evaluations", Align::kRight},
                        {"status"}});
+    MarkdownTable coverage({{"AI"},
+                            {"controller"},
+                            {"parameter"},
+                            {"truth", Align::kRight},
+                            {"truth to grid", Align::kRight},
+                            {"median estimate", Align::kRight},
+                            {"spread across sets", Align::kRight},
+                            {"median se", Align::kRight},
+                            {"median robust se", Align::kRight},
+                            {"95% Wald covers", Align::kRight},
+                            {"95% robust covers", Align::kRight},
+                            {"not identified", Align::kRight}});
     for_each_group(
         experiment, methods, estimate_subsets(experiment),
         [&](int ai, const std::string& method, const std::string& subset) {
@@ -627,36 +655,76 @@ std::string recovery_section(const ResultSet& results) {
             return r->nll.has_value() || r->se_sigma.has_value() || r->beta.has_value();
           });
           if (!fitted) return;
-          std::vector<double> beta, se_sigma, se_alpha, se_log_beta, nll, evaluations;
+          std::vector<double> beta, se_log_beta, robust_se_log_beta, nll, evaluations;
+          std::optional<double> largest_gap;
           std::map<std::string, int> statuses;
+          std::vector<PooledEstimate> sigmas, alphas;
           for (const EstimateRecord* row : rows) {
             if (row->beta) beta.push_back(*row->beta);
-            if (row->se_sigma) se_sigma.push_back(*row->se_sigma);
-            if (row->se_alpha) se_alpha.push_back(*row->se_alpha);
             if (row->se_log_beta) se_log_beta.push_back(*row->se_log_beta);
+            if (row->robust_se_log_beta) robust_se_log_beta.push_back(*row->robust_se_log_beta);
             if (row->nll) nll.push_back(*row->nll);
+            if (row->profile_gap) {
+              largest_gap = std::max(largest_gap.value_or(*row->profile_gap), *row->profile_gap);
+            }
             if (row->evaluations) evaluations.push_back(static_cast<double>(*row->evaluations));
             ++statuses[row->status.empty() ? "n/a" : row->status];
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            sigmas.push_back({row->sigma.value_or(nan), row->se_sigma.value_or(nan),
+                              row->robust_se_sigma.value_or(nan), row->sigma_identified});
+            alphas.push_back({row->alpha.value_or(nan), row->se_alpha.value_or(nan),
+                              row->robust_se_alpha.value_or(nan), true});
           }
           std::vector<std::string> status_text;
           for (const auto& [status, count] : statuses) {
             status_text.push_back(status + " " + std::to_string(count));
           }
           const auto beta_summary = summarize(beta);
-          mle.add_row({ai_text(ai), method == "mle" ? subset : method + ", " + subset,
-                       std::to_string(rows.size()),
+          const std::string controller = method == "mle" ? subset : method + ", " + subset;
+          mle.add_row({ai_text(ai), controller, std::to_string(rows.size()),
                        beta_summary ? format_significant_summary(*beta_summary) : "n/a",
-                       summary_cell(se_sigma, 3), summary_cell(se_alpha, 3),
-                       summary_cell(se_log_beta, 3), summary_cell(nll, 1),
+                       summary_cell(se_log_beta, 3), summary_cell(robust_se_log_beta, 3),
+                       summary_cell(nll, 1),
+                       largest_gap ? format_significant(*largest_gap, 3) : "n/a",
                        summary_cell(evaluations, 0), join(status_text)});
+          const auto add_coverage =
+              [&](const std::string& name, const std::vector<PooledEstimate>& estimates,
+                  const std::optional<double>& truth, const std::vector<double>& grid) {
+                if (!truth) return;
+                const RecoverySummary r = summarize_recovery(estimates, *truth);
+                const auto number = [](double value) {
+                  return std::isfinite(value) ? format_fixed(value, 3) : std::string("n/a");
+                };
+                coverage.add_row({ai_text(ai), controller, name, format_parameter(*truth),
+                                  grid.empty() ? "n/a" : number(distance_to_grid(*truth, grid)),
+                                  number(r.median), number(r.spread), number(r.median_se),
+                                  number(r.median_robust_se),
+                                  format_ratio(r.wald_covered, r.wald_intervals),
+                                  format_ratio(r.robust_covered, r.robust_intervals),
+                                  std::to_string(r.not_identified)});
+              };
+          add_coverage("sigma", sigmas, rows.front()->true_sigma, grid_sigmas);
+          add_coverage("alpha", alphas, rows.front()->true_alpha, grid_alphas);
         });
     text += table.render() + "\n";
     if (!mle.empty()) {
       text +=
-          "Pooled maximum-likelihood fits: inverse temperature beta, standard errors from "
-          "the observed information, the negative log-likelihood, NLL evaluations and "
-          "NLopt status.\n\n" +
+          "Pooled maximum-likelihood fits: inverse temperature beta with its two standard "
+          "errors on log beta (observed information; robust, sandwich), the negative "
+          "log-likelihood, the largest profile gap over the runs (the fit's NLL minus the "
+          "best value of its full-data scan over sigma: at most 0 when no scanned sigma beats "
+          "the optimum), NLL evaluations and NLopt status with any parameter at a limit.\n\n" +
           mle.render() + "\n";
+      text +=
+          "Uncertainty of the pooled fits against the spread of their estimates across the "
+          "obstacle sets: the median standard error each run claims, observed-information and "
+          "robust (sandwich), beside the standard deviation of the estimates across sets, and "
+          "how many runs' 95% intervals (estimate +- 1.96 se) cover the truth. `truth to "
+          "grid` is the distance from the truth to the nearest grid value, the least error a "
+          "grid method can reach. A sigma whose profile likelihood is flat (`not identified`: "
+          "the field barely enters, as with alpha near 0) is left out of the coverage "
+          "counts, not scored as a failure.\n\n" +
+          coverage.render() + "\n";
     }
   }
   return text;
