@@ -1,4 +1,4 @@
-# Google Benchmark programs for the hot paths (STYLE.md 8): measurements, never pass/fail tests.
+# Google Benchmark programs for the hot paths: measurements, never pass/fail tests.
 # Built only with -DABCIRL_BUILD_BENCHMARKS=ON. Figures, and how to read them: docs/performance.md.
 # Whole-pipeline timing is pipeline.sh, not a benchmark.
 find_package(benchmark REQUIRED)

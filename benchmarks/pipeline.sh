@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole-pipeline timing (STYLE.md 8; docs/performance.md, "Whole pipeline"): runs a command
+# Whole-pipeline timing (docs/performance.md, "Whole pipeline"): runs a command
 # under GNU time and prints its wall time and peak resident set size. A measurement, not a
 # test: it never fails because something is slow.
 #

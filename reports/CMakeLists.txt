@@ -1,4 +1,4 @@
-# The report generator (STYLE.md 6): result tables in, reports/REPORT.md, COSTS.md and
+# The report generator: result tables in, reports/REPORT.md, COSTS.md and
 # figures/*.svg out. The logic is a library so that tests drive it directly; headers live in
 # src/ because the source fingerprint (third_party/cmake/SourceFingerprint.cmake) covers
 # reports/src.

@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-# Shared test utilities (STYLE.md 7): tolerance comparisons and fixture paths.
+# Shared test utilities: tolerance comparisons and fixture paths.
 add_library(abcirl_test_support support/test_support.cpp)
 target_include_directories(abcirl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(abcirl_test_support PUBLIC abcirl::world GTest::gtest PRIVATE abcirl_options)
@@ -16,7 +16,7 @@ function(abcirl_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-# One folder per library, mirroring libs/ (STYLE.md 7).
+# One folder per library, mirroring libs/.
 foreach(folder core world controllers abc likelihood analysis experiments reports)
   add_subdirectory(${folder})
 endforeach()

@@ -17,7 +17,7 @@ using Json = nlohmann::json;
 constexpr int kMaxNesting = 64;  // JSON nesting levels accepted in a config
 
 // Reads one JSON object, checking every key against the allowed set and the type and range of
-// each value, so that errors name the key path and the value (issue 7).
+// each value, so that errors name the key path and the value.
 class ObjectReader {
  public:
   ObjectReader(const Json& object, std::string path, std::string source)
@@ -122,7 +122,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   Json root;
   try {
     // A config is three levels deep. Refusing deep nesting bounds the recursion of dump(), which
-    // error messages use to show a bad value: a 300000-deep array overflowed the stack (issue 7).
+    // error messages use to show a bad value: a 300000-deep array overflowed the stack.
     root = Json::parse(text, [&source](int depth, Json::parse_event_t, Json&) {
       if (depth > kMaxNesting) {
         throw InputError(source + ": invalid JSON: nested deeper than " +

@@ -1,5 +1,5 @@
 // abcirl-report: regenerates reports/REPORT.md, COSTS.md and figures/ from the result tables
-// alone (STYLE.md 6). Exit codes as every abcirl command (core/error.h).
+// alone. Exit codes as every abcirl command (core/error.h).
 #include <iostream>
 #include <optional>
 

@@ -112,7 +112,7 @@ TEST(Schemes, OneStepAheadUsesThePreviousStepsMapCell) {
   }
 }
 
-// The fast evaluation may not change the answer (issue 3): over whole runs the RL choices of
+// The fast evaluation may not change the answer: over whole runs the RL choices of
 // at least 99.99% of (step, cell) pairs and every posterior within 1e-9.
 TEST(Schemes, FastAndReferenceEvaluationsAgreeOverAWholeRun) {
   const Trajectory run = simulated_run(2000, 5);

@@ -1,5 +1,5 @@
 // Degenerate inputs must give finite results or an explicit n/a with a note, never NaN or
-// infinity in a result file (issue 7; SPEC.md 4 and 5; docs/formats.md, n/a).
+// infinity in a result file (SPEC.md 4 and 5; docs/formats.md, n/a).
 #include <cmath>
 #include <limits>
 #include <sstream>

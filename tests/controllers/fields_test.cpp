@@ -9,7 +9,7 @@
 namespace abcirl {
 namespace {
 
-// Central differences of a scalar field, for checking analytic gradients (STYLE.md 7).
+// Central differences of a scalar field, for checking analytic gradients.
 template <typename Field>
 Vec2 numerical_gradient(const Field& field, const Vec2& point, double step = 1e-6) {
   const Vec2 dx(step, 0.0);

@@ -21,7 +21,7 @@ double parsed(const std::string& text) {
   return value;
 }
 
-// A non-finite value must never reach a result file as "nan" or "inf" text (issue 7): the
+// A non-finite value must never reach a result file as "nan" or "inf" text: the
 // formatters refuse it, and callers that may hold one write n/a with a note instead.
 TEST(Format, NonFiniteValuesAreRefusedNotWritten) {
   for (const double bad : {kNan, kInfinity, -kInfinity}) {

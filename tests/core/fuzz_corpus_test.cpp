@@ -1,7 +1,7 @@
 // Replays the fuzzers' corpora (tests/data/fuzz/, read by tests/fuzz/*_fuzzer.cpp) through the
 // readers in the ordinary test suite: each input must be read or refused with an InputError,
 // never anything else. Files named valid-* must be read; regression-* are inputs that once
-// crashed a reader or escaped as an internal error (issue 7).
+// crashed a reader or escaped as an internal error.
 #include <algorithm>
 #include <exception>
 #include <filesystem>

@@ -1,4 +1,4 @@
-// End-to-end interrupt test of `abcirl run` (issue 7; README, "Exit codes"): the real executable,
+// End-to-end interrupt test of `abcirl run` (README, "Exit codes"): the real executable,
 // stopped part-way by SIGINT or SIGTERM, exits with 130, keeps every finished run folder
 // complete, leaves no temporary behind, and a rerun computes only the missing runs, ending with
 // results byte-identical to an uninterrupted run (timings.csv apart: it is wall-clock).

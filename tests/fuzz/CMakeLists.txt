@@ -1,4 +1,4 @@
-# libFuzzer targets for every reader of outside input (issue 7). scripts/fuzz.sh builds them in a
+# libFuzzer targets for every reader of outside input. scripts/fuzz.sh builds them in a
 # build folder of their own and runs each for a bounded time:
 #
 #   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ \

@@ -1,4 +1,4 @@
-// libFuzzer target for the experiment config reader (issue 7; experiments/configs/README.md).
+// libFuzzer target for the experiment config reader (experiments/configs/README.md).
 // The contract: any text either gives a config whose every value is in its documented range,
 // or throws abcirl::InputError. Anything else (a crash, a sanitizer report, a leak, any other
 // exception escaping) is a reader bug, which libFuzzer reports as a crash.

@@ -1,4 +1,4 @@
-// libFuzzer target for the trajectory reader (issue 7; docs/formats.md, "What the reader
+// libFuzzer target for the trajectory reader (docs/formats.md, "What the reader
 // refuses"). The reader's contract: any bytes either give a trajectory that satisfies every
 // documented check, or throw abcirl::InputError. Anything else (a crash, a sanitizer report, a
 // leak, any other exception escaping) is a reader bug, which libFuzzer reports as a crash.

@@ -26,7 +26,7 @@ bool successful_status(const std::string& status) {
 }
 
 // The pooled MLE of the AI-1 run; also the timing SPEC.md 6's callers budget for (reported,
-// not asserted: timings are not pass/fail, STYLE.md 8).
+// not asserted: a loaded machine would fail a timed test).
 TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   const Trajectory& run = testing::ai1_run();
   const std::vector<int> steps = all_steps(run);

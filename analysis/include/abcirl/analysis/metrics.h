@@ -11,7 +11,7 @@
 namespace abcirl {
 
 /// A number that may not exist; when it does not, `value` is NaN and `note` says why
-/// (written as "n/a" with that note, issue 7).
+/// (written as "n/a" with that note).
 struct Measured {
   double value = std::numeric_limits<double>::quiet_NaN();
   std::string note;

@@ -46,7 +46,7 @@ struct StepRecord {
 };
 
 /// A pooled point estimate from per-step posteriors: the support cell maximising the sum of
-/// per-step log posteriors over a subset (issue 3).
+/// per-step log posteriors over a subset.
 struct PooledCell {
   int cell = 0;
   FieldParameters theta{};

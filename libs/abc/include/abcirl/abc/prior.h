@@ -20,7 +20,7 @@ class Prior {
   virtual const std::vector<FieldParameters>& support() const = 0;
   /// log prior mass (discrete) or density (continuous) of each support point / of `theta`.
   virtual double log_density(const FieldParameters& theta) const = 0;
-  /// `count` draws, from a generator the caller owns (STYLE.md 5).
+  /// `count` draws, from a generator the caller owns, so that a result can be reproduced.
   virtual std::vector<FieldParameters> sample(std::size_t count,
                                               std::mt19937_64& generator) const = 0;
 };

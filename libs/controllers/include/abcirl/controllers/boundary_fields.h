@@ -27,7 +27,7 @@ FieldEvaluation parse_field_evaluation(std::string_view name);  // "fast" | "ref
 /// Default for BoundaryFieldEvaluator's cutoff: an obstacle is skipped at sigma when even
 /// its nearest boundary state gets exp(-d^2 / (2 sigma^2)) < 2^-60 of the obstacle's peak
 /// density, i.e. d^2 / (2 sigma^2) > 60 ln 2. A term that small cannot move a sum of fields
-/// that include the goal distance, at double precision (SPEC.md 3; issue 3).
+/// that include the goal distance, at double precision (SPEC.md 3).
 inline constexpr double kDefaultCutoffExponent = 41.58883083359672;  // 60 ln 2
 
 /// Evaluates r_sigma at all 360 boundary states for a fixed list of sigmas at once: the hot

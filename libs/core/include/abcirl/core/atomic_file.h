@@ -11,7 +11,7 @@ namespace abcirl {
 /// An output file that appears under its final name only when complete: text goes to a
 /// temporary sibling ("<name>" + partial_suffix()) and commit() renames it into place, which POSIX
 /// makes atomic. If the object is destroyed without commit() (an exception, an interrupt) the
-/// temporary is removed, so a reader never sees a half-written result (issue 7).
+/// temporary is removed, so a reader never sees a half-written result.
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path path);

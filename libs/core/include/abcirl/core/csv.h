@@ -10,7 +10,7 @@
 namespace abcirl {
 
 /// One data row of a CSV table, with the file and line it came from so that every error can
-/// name them (STYLE.md 4).
+/// name them.
 class CsvRow {
  public:
   CsvRow(const std::string* source, const std::vector<std::string>* header, std::size_t line,
