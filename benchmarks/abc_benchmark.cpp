@@ -1,6 +1,7 @@
 // One ABC step and one whole ABC run (SPEC.md 4) with the three default grid schemes, on the
 // simulated run of benchmark_support.h.
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/abc/simulator.h>
+#include <abcirl/abc/smc_scheme.h>
 
 namespace abcirl {
 namespace {
@@ -52,7 +54,7 @@ void abc_step(benchmark::State& state, FieldEvaluation mode) {
   const GridPrior prior = GridPrior::study_grid();
   const StepSimulator simulator(prior.support(), mode);
   std::vector<std::unique_ptr<Scheme>> schemes = grid_schemes();
-  const RunContext context{run, prior, simulator};
+  const RunContext context{run, prior, simulator, nullptr};
   for (auto& scheme : schemes) scheme->begin_run(context);
   StepEvidence evidence;
   StepPosterior posterior;
@@ -99,6 +101,40 @@ void abc_run(benchmark::State& state) {
 }
 
 BENCHMARK(abc_run)->Unit(benchmark::kMillisecond);
+
+/// The "smc" scheme of the default method list over the whole 2000-step run (begin_run's
+/// sampler plus the per-step output), and its cost alone (`scheme_s`, from InferenceCost;
+/// the shared evidence, which the grid schemes pay for, is the rest). The run length is the
+/// benchmark's argument: 2000 (the study's) and 400 (the calibration experiment's).
+void smc_run(benchmark::State& state) {
+  const Trajectory& full = benchmarks::simulated_run();
+  Trajectory run = full;
+  const auto steps = static_cast<std::size_t>(state.range(0));
+  run.transitions.resize(std::min(steps, run.transitions.size()));
+  run.obstacles.resize(run.transitions.size());
+  const GridPrior prior = GridPrior::study_grid();
+  register_builtin_methods();
+  double scheme_seconds = 0.0;
+  double stages = 0.0;
+  double simulations = 0.0;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<Scheme>> schemes;
+    schemes.push_back(SchemeRegistry::instance().create("smc/exponential", "bench"));
+    DiscardingSink sink;
+    const InferenceCost cost = run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
+    scheme_seconds += cost.scheme_seconds.front();
+    const auto* smc = dynamic_cast<const SmcAbcScheme*>(schemes.front().get());
+    stages += smc->stages();
+    simulations += static_cast<double>(smc->simulations());
+  }
+  using benchmark::Counter;
+  state.counters["steps"] = static_cast<double>(run.size());
+  state.counters["scheme_s"] = Counter(scheme_seconds, Counter::kAvgIterations);
+  state.counters["stages"] = Counter(stages, Counter::kAvgIterations);
+  state.counters["simulations"] = Counter(simulations, Counter::kAvgIterations);
+}
+
+BENCHMARK(smc_run)->Arg(2000)->Arg(400)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace abcirl

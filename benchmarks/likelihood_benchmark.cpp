@@ -102,7 +102,7 @@ void likelihood_scheme_step(benchmark::State& state) {
   const GridPrior prior = GridPrior::study_grid();
   const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
   LikelihoodScheme scheme;
-  scheme.begin_run(RunContext{run, prior, simulator});
+  scheme.begin_run(RunContext{run, prior, simulator, nullptr});
   std::vector<StepEvidence> sample(64);
   for (std::size_t k = 0; k < sample.size(); ++k) {
     // Steps past the first checkpoints, which all have a fitted beta.

@@ -1,5 +1,7 @@
 #include <abcirl/analysis/run_analysis.h>
 
+#include <abcirl/abc/kernel.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -167,6 +169,8 @@ std::vector<MethodResults> RunAnalysis::finish() {
       if (accumulator.all_on_support && accumulator.log_posterior_sum[s].size() > 0) {
         const int cell = argmax(accumulator.log_posterior_sum[s]);
         metrics.pooled = PooledCell{cell, (*results.particles)[static_cast<std::size_t>(cell)]};
+        metrics.pooled_log_posterior = accumulator.log_posterior_sum[s];
+        normalise_log_weights(metrics.pooled_log_posterior);
       }
     }
     all.push_back(std::move(results));

@@ -1,6 +1,8 @@
 #include <abcirl/analysis/tables.h>
 #include <abcirl/core/format.h>
 
+#include <algorithm>
+
 namespace abcirl {
 namespace {
 
@@ -133,6 +135,11 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
     for (const Subset subset : kSubsets) {
       const SubsetMetrics& metrics = method.subsets[static_cast<std::size_t>(subset)];
       if (metrics.n_steps == 0) continue;
+      // A method whose estimate is an extra row (a sampler's run posterior) has that row only.
+      const bool replaced = std::any_of(extra.begin(), extra.end(), [&](const EstimateRow& row) {
+        return row.method == method.method && row.subset == subset;
+      });
+      if (replaced) continue;
       out << prefix(label) << ',' << method.method << ',' << to_string(subset) << ','
           << metrics.n_steps << ',' << truth_cells(subset) << ',';
       if (metrics.pooled) {

@@ -23,6 +23,7 @@
 #include <abcirl/core/interrupt.h>
 #include <abcirl/core/version.h>
 #include <abcirl/experiments/batch.h>
+#include <abcirl/experiments/calibration_rows.h>
 #include <abcirl/experiments/pooled_mle.h>
 #include <abcirl/world/trajectory_io.h>
 
@@ -168,8 +169,10 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
   analysis_options.keep_posteriors = spec.posteriors;
   RunAnalysis analysis(trajectory, method_labels(spec.methods), analysis_options);
-  const GridPrior prior = GridPrior::study_grid();
-  const InferenceCost cost = run_inference(trajectory, prior, schemes, spec.evaluation, analysis);
+  const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
+  const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
+  const InferenceCost cost =
+      run_inference(trajectory, prior, schemes, spec.evaluation, analysis, &box);
   const std::vector<MethodResults> results = analysis.finish();
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
   for (std::size_t m = 0; m < schemes.size(); ++m) {
@@ -177,6 +180,14 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle) mle = pooled_mle_rows(trajectory, schemes, spec.evaluation, timings);
+  const std::vector<CalibrationRow> calibration =
+      calibration_rows(trajectory, task.truth, prior, box, results, schemes, mle,
+                       spec.reference_posterior, spec.evaluation, timings);
+  for (std::size_t m = 0; m < schemes.size(); ++m) {
+    if (const std::optional<RunPosterior> own = schemes[m]->run_posterior()) {
+      mle.push_back(estimate_of(results[m].method, *own, trajectory.size()));
+    }
+  }
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
@@ -197,6 +208,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("snapshots",
         [&](std::ostream& out) { write_snapshots_table(out, task.label, results, true); });
   table("timings", [&](std::ostream& out) { write_timings_table(out, task.label, timings, true); });
+  table("calibration",
+        [&](std::ostream& out) { write_calibration_table(out, task.label, calibration, true); });
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
   for (const MethodResults& method : results) {
@@ -297,7 +310,8 @@ class Progress {
 
 const std::vector<std::string>& batch_tables() {
   static const std::vector<std::string> tables = {"runs",      "r2",        "epsilon", "entropy",
-                                                  "estimates", "snapshots", "timings"};
+                                                  "estimates", "snapshots", "timings",
+                                                  "calibration"};
   return tables;
 }
 

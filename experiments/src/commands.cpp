@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <memory>
+#include <random>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +12,7 @@
 #include <abcirl/core/hash.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
+#include <abcirl/likelihood/lmdp_policy.h>
 #include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
@@ -22,36 +24,67 @@ std::string run_id(std::size_t ai, std::uint64_t set) {
   return buffer;
 }
 
+// `value` in decimal with at least `width` digits.
+std::string padded(std::uint64_t value, int width) {
+  std::string text = std::to_string(value);
+  if (static_cast<int>(text.size()) < width) {
+    text.insert(0, static_cast<std::size_t>(width) - text.size(), '0');
+  }
+  return text;
+}
+
 }  // namespace
 
 std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
   std::vector<RunTask> tasks;
-  for (std::size_t a = 0; a < config.ais.size(); ++a) {
-    const FieldParameters primary = config.ais[a];
-    std::optional<FieldParameters> secondary;
-    if (config.secondary) secondary = FieldParameters{primary.sigma, config.secondary->alpha};
-    for (std::size_t s = 0; s < config.obstacle_sets.size(); ++s) {
-      const std::uint64_t seed = config.obstacle_sets[s];
-      RunTask task;
-      task.id = run_id(a + 1, seed);
-      task.label = {config.name, std::to_string(a + 1), std::to_string(seed)};
-      task.truth = RunTruth{primary, secondary};
-      task.seed = seed;
-      task.first_of_group = s == 0;
-      const WorldOptions world = config.world;
-      const std::optional<SecondaryConfig> switching = config.secondary;
-      task.produce = [world, seed, primary, switching] {
-        const ObstacleSet obstacles = generate_obstacle_set(seed, world.obstacles);
-        std::unique_ptr<Policy> policy;
-        if (switching) {
-          policy = std::make_unique<SwitchingController>(
-              primary, FieldParameters{primary.sigma, switching->alpha}, switching->switching);
-        } else {
-          policy = std::make_unique<ApfController>(primary);
-        }
-        return simulate(world, obstacles, *policy);
-      };
-      tasks.push_back(std::move(task));
+  const std::vector<FieldParameters> truths = config.truths();
+  const bool study = config.is_study_layout();
+  for (const Demonstrator& demonstrator : config.demonstrators) {
+    for (std::size_t a = 0; a < truths.size(); ++a) {
+      const FieldParameters primary = truths[a];
+      std::optional<FieldParameters> secondary;
+      if (config.secondary) secondary = FieldParameters{primary.sigma, config.secondary->alpha};
+      // A theta sample puts draw k on one obstacle set, cycling through the list; AIs run on
+      // every set.
+      std::vector<std::uint64_t> sets = config.obstacle_sets;
+      if (config.theta_sample) sets = {config.obstacle_sets[a % config.obstacle_sets.size()]};
+      for (std::size_t s = 0; s < sets.size(); ++s) {
+        const std::uint64_t seed = sets[s];
+        RunTask task;
+        // The study's runs keep their names; other layouts name the demonstrator and the
+        // draw: "lmdp-draw007-set02" (docs/formats.md).
+        const std::string truth_name =
+            config.theta_sample ? "draw" + padded(a + 1, 3) : "ai" + std::to_string(a + 1);
+        task.id = study ? run_id(a + 1, seed)
+                        : demonstrator.kind + "-" + truth_name + "-set" + padded(seed, 2);
+        task.label = {config.name,
+                      study ? std::to_string(a + 1) : demonstrator.kind + "-" + std::to_string(a + 1),
+                      std::to_string(seed)};
+        task.truth = RunTruth{primary, secondary};
+        task.seed = seed;
+        task.first_of_group = s == 0 && (!config.theta_sample || a == 0);
+        const WorldOptions world = config.world;
+        const std::optional<SecondaryConfig> switching = config.secondary;
+        const Demonstrator who = demonstrator;
+        const std::uint64_t draw = a;
+        task.produce = [world, seed, primary, switching, who, draw] {
+          const ObstacleSet obstacles = generate_obstacle_set(seed, world.obstacles);
+          std::unique_ptr<Policy> policy;
+          if (who.kind == "lmdp") {
+            // std::seed_seq's mixing is specified by the standard: portable.
+            std::seed_seq mix{who.seed, draw, seed};
+            std::mt19937_64 generator(mix);
+            policy = std::make_unique<LmdpPolicy>(primary, who.beta, generator());
+          } else if (switching) {
+            policy = std::make_unique<SwitchingController>(
+                primary, FieldParameters{primary.sigma, switching->alpha}, switching->switching);
+          } else {
+            policy = std::make_unique<ApfController>(primary);
+          }
+          return simulate(world, obstacles, *policy);
+        };
+        tasks.push_back(std::move(task));
+      }
     }
   }
   return tasks;
@@ -60,7 +93,15 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
 BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem::path& out,
                            const OutputRequest& output, const ExecutionOptions& execution) {
   BatchSpec spec;
-  spec.kind = "experiment";
+  // The report's study sections read folders of kind "experiment" only, whose rows are the
+  // study's AIs on its grid; a theta sample or another grid or demonstrator is a kind of its
+  // own, which the report's calibration section reads (docs/formats.md).
+  const GridPrior study = GridPrior::study_grid();
+  const bool study_grid =
+      config.grid_sigmas == study.sigmas() && config.grid_alphas == study.alphas();
+  spec.kind = config.theta_sample                             ? "calibration"
+              : config.is_study_layout() && study_grid ? "experiment"
+                                                             : "sensitivity";
   spec.name = config.name;
   spec.config_json = config.canonical_json();
   spec.methods = config.methods;
@@ -68,6 +109,10 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   spec.evaluation = parse_field_evaluation(config.field_evaluation);
   spec.snapshot_steps = config.snapshot_steps;
   spec.world = config.world;
+  spec.grid_sigmas = config.grid_sigmas;
+  spec.grid_alphas = config.grid_alphas;
+  spec.continuous_prior = config.continuous_prior();
+  spec.reference_posterior = config.reference_posterior;
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
   return execute_batch(spec, experiment_tasks(config), out / config.name, execution);

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 namespace abcirl {
@@ -115,6 +117,81 @@ FieldParameters read_parameters(ObjectReader& reader, const std::string& path) {
   return {sigma, alpha};
 }
 
+// [low, high] with low < high, each within [min, max] (min exclusive when open_low).
+std::pair<double, double> read_range(ObjectReader& reader, const Json& value,
+                                     const std::string& path, double min, double max,
+                                     bool open_low, const std::string& expected) {
+  const Json& list = reader.array(value, path, false);
+  if (list.size() != 2) reader.fail(path, value, "[low, high] with " + expected);
+  const double low = reader.number(list[0], path + "[0]", min, max, open_low, expected);
+  const double high = reader.number(list[1], path + "[1]", min, max, open_low, expected);
+  if (!(low < high)) reader.fail(path, value, "[low, high] with low < high");
+  return {low, high};
+}
+
+// A strictly ascending non-empty list of numbers within [min, max].
+std::vector<double> read_axis(ObjectReader& reader, const Json& value, const std::string& path,
+                              double min, double max, bool open_low,
+                              const std::string& expected) {
+  const Json& list = reader.array(value, path, false);
+  std::vector<double> axis;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string key = path + "[" + std::to_string(k) + "]";
+    axis.push_back(reader.number(list[k], key, min, max, open_low, expected));
+    if (k > 0 && !(axis[k] > axis[k - 1])) reader.fail(key, list[k], "values in ascending order");
+  }
+  return axis;
+}
+
+ThetaSample read_theta_sample(const Json& value, const std::string& source) {
+  ObjectReader reader(value, "theta_sample", source);
+  ThetaSample sample;
+  if (const Json* prior = reader.find("prior")) {
+    ObjectReader box(*prior, "theta_sample.prior", source);
+    if (const Json* sigma = box.find("sigma")) {
+      std::tie(sample.sigma_low, sample.sigma_high) =
+          read_range(box, *sigma, "theta_sample.prior.sigma", 0.0,
+                     std::numeric_limits<double>::max(), true, "finite numbers > 0");
+    }
+    if (const Json* alpha = box.find("alpha")) {
+      std::tie(sample.alpha_low, sample.alpha_high) = read_range(
+          box, *alpha, "theta_sample.prior.alpha", 0.0, 1.0, false, "numbers in [0, 1]");
+    }
+    box.finish();
+  }
+  sample.count = static_cast<int>(reader.integer(reader.require("count"), "theta_sample.count",
+                                                 1, 1000000, "an integer > 0"));
+  if (const Json* seed = reader.find("seed")) {
+    sample.seed = static_cast<std::uint64_t>(reader.integer(
+        *seed, "theta_sample.seed", 0, std::numeric_limits<long long>::max(),
+        "an integer seed >= 0"));
+  }
+  reader.finish();
+  return sample;
+}
+
+Demonstrator read_demonstrator(const Json& value, const std::string& path,
+                               const std::string& source) {
+  ObjectReader reader(value, path, source);
+  Demonstrator demonstrator;
+  demonstrator.kind = reader.string(reader.require("kind"), path + ".kind");
+  if (demonstrator.kind == "lmdp") {
+    if (const Json* beta = reader.find("beta")) {
+      demonstrator.beta = reader.number(*beta, path + ".beta", 0.0, 1e12, true,
+                                        "a finite number > 0");
+    }
+    if (const Json* seed = reader.find("seed")) {
+      demonstrator.seed = static_cast<std::uint64_t>(reader.integer(
+          *seed, path + ".seed", 0, std::numeric_limits<long long>::max(),
+          "an integer seed >= 0"));
+    }
+  } else if (demonstrator.kind != "apf") {
+    reader.fail(path + ".kind", *reader.find("kind"), "\"apf\" or \"lmdp\"");
+  }
+  reader.finish();
+  return demonstrator;
+}
+
 }  // namespace
 
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
@@ -146,12 +223,51 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   }
   if (const Json* value = top.find("description")) config.description = top.string(*value, "description");
 
-  const Json& ais = top.array(top.require("ais"), "ais", false);
-  for (std::size_t k = 0; k < ais.size(); ++k) {
-    const std::string path = "ais[" + std::to_string(k) + "]";
-    ObjectReader ai(ais[k], path, source);
-    config.ais.push_back(read_parameters(ai, path));
-    ai.finish();
+  const Json* ais_value = top.find("ais");
+  const Json* sample_value = top.find("theta_sample");
+  if (!ais_value && !sample_value) {
+    throw InputError(source + ": missing key 'ais' (or 'theta_sample', truths drawn from a prior)");
+  }
+  if (ais_value && sample_value) {
+    top.fail("theta_sample", *sample_value, "either 'ais' or 'theta_sample', not both");
+  }
+  if (ais_value) {
+    const Json& ais = top.array(*ais_value, "ais", false);
+    for (std::size_t k = 0; k < ais.size(); ++k) {
+      const std::string path = "ais[" + std::to_string(k) + "]";
+      ObjectReader ai(ais[k], path, source);
+      config.ais.push_back(read_parameters(ai, path));
+      ai.finish();
+    }
+  } else {
+    config.theta_sample = read_theta_sample(*sample_value, source);
+  }
+  if (const Json* value = top.find("demonstrators")) {
+    const Json& list = top.array(*value, "demonstrators", false);
+    config.demonstrators.clear();
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      config.demonstrators.push_back(
+          read_demonstrator(list[k], "demonstrators[" + std::to_string(k) + "]", source));
+    }
+  }
+  const GridPrior study = GridPrior::study_grid();
+  config.grid_sigmas = study.sigmas();
+  config.grid_alphas = study.alphas();
+  if (const Json* value = top.find("grid")) {
+    ObjectReader grid(*value, "grid", source);
+    config.grid_sigmas = read_axis(grid, grid.require("sigmas"), "grid.sigmas", 0.0,
+                                   std::numeric_limits<double>::max(), true,
+                                   "a finite number > 0");
+    config.grid_alphas = read_axis(grid, grid.require("alphas"), "grid.alphas", 0.0, 1.0, false,
+                                   "a number in [0, 1]");
+    grid.finish();
+    if (config.grid_sigmas.size() * config.grid_alphas.size() > 100000) {
+      grid.fail("grid", *value, "at most 100000 cells");
+    }
+  }
+  if (const Json* value = top.find("reference_posterior")) {
+    if (!value->is_boolean()) top.fail("reference_posterior", *value, "true or false");
+    config.reference_posterior = value->get<bool>();
   }
   const Json& sets = top.array(top.require("obstacle_sets"), "obstacle_sets", false);
   for (std::size_t k = 0; k < sets.size(); ++k) {
@@ -182,6 +298,12 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     }
     secondary.finish();
     config.secondary = parsed;
+    for (std::size_t k = 0; k < config.demonstrators.size(); ++k) {
+      if (config.demonstrators[k].kind != "apf") {
+        top.fail("demonstrators[" + std::to_string(k) + "].kind",
+                 Json(config.demonstrators[k].kind), "\"apf\" with a secondary controller");
+      }
+    }
   }
   std::vector<std::string> methods;
   if (const Json* value = top.find("methods")) {
@@ -243,7 +365,47 @@ std::string ExperimentConfig::canonical_json() const {
   json["pooled_mle"] = pooled_mle;
   json["field_evaluation"] = field_evaluation;
   json["snapshot_steps"] = snapshot_steps;
+  if (theta_sample) {
+    json["theta_sample"] = {
+        {"prior",
+         {{"sigma", {theta_sample->sigma_low, theta_sample->sigma_high}},
+          {"alpha", {theta_sample->alpha_low, theta_sample->alpha_high}}}},
+        {"count", theta_sample->count},
+        {"seed", theta_sample->seed}};
+  } else {
+    json["theta_sample"] = nullptr;
+  }
+  Json demonstrator_list = Json::array();
+  for (const Demonstrator& demonstrator : demonstrators) {
+    Json entry = {{"kind", demonstrator.kind}};
+    if (demonstrator.kind == "lmdp") {
+      entry["beta"] = demonstrator.beta;
+      entry["seed"] = demonstrator.seed;
+    }
+    demonstrator_list.push_back(entry);
+  }
+  json["demonstrators"] = demonstrator_list;
+  json["grid"] = {{"sigmas", grid_sigmas}, {"alphas", grid_alphas}};
+  json["reference_posterior"] = reference_posterior;
   return json.dump(2);
+}
+
+std::vector<FieldParameters> ExperimentConfig::truths() const {
+  if (!theta_sample) return ais;
+  std::mt19937_64 generator(theta_sample->seed);
+  return continuous_prior().sample(static_cast<std::size_t>(theta_sample->count), generator);
+}
+
+UniformPrior ExperimentConfig::continuous_prior() const {
+  if (theta_sample) {
+    return UniformPrior(theta_sample->sigma_low, theta_sample->sigma_high,
+                        theta_sample->alpha_low, theta_sample->alpha_high);
+  }
+  return GridPrior(grid_sigmas, grid_alphas).hull();
+}
+
+bool ExperimentConfig::is_study_layout() const {
+  return !theta_sample && demonstrators.size() == 1 && demonstrators.front().kind == "apf";
 }
 
 }  // namespace abcirl

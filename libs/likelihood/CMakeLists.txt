@@ -4,6 +4,7 @@
 # ABC scheme ("likelihood"). NLopt stays PRIVATE: no public header includes it.
 abcirl_add_library(likelihood
   SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/run_fits.cpp src/likelihood_scheme.cpp
+          src/lmdp_policy.cpp src/reference_posterior.cpp
   PUBLIC abcirl::abc
   PRIVATE NLopt::nlopt)
 # The NLL's per-step loops use `omp simd` reductions (src/lmdp_likelihood.cpp): -fopenmp-simd

@@ -77,7 +77,7 @@ TEST(Registry, BadMethodsAreRefusedWithTheValue) {
   expect_input_error("grid/exponential:gama=3", {"gama", "one of: gamma"});
   expect_input_error("grid/no-such-kernel", {"'no-such-kernel'", "exponential"});
   expect_input_error("grid", {"a kernel"});
-  expect_input_error("no-such-scheme/exponential", {"'no-such-scheme'", "grid"});
+  expect_input_error("no-such-scheme/exponential", {"'no-such-scheme'", "grid", "smc"});
   expect_input_error("windowed:w=0/gaussian", {"windowed:w", "1.."});
   expect_input_error("grid/gaussian:s=2", {"gaussian:s", "no parameters"});
 }

@@ -23,11 +23,12 @@ int argmax(const Eigen::VectorXd& values) {
 
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
-                            FieldEvaluation evaluation, PosteriorSink& sink) {
+                            FieldEvaluation evaluation, PosteriorSink& sink,
+                            const Prior* continuous_prior) {
   const StepSimulator simulator(prior.support(), evaluation);
   InferenceCost cost;
   cost.scheme_seconds.assign(schemes.size(), 0.0);
-  const RunContext context{trajectory, prior, simulator};
+  const RunContext context{trajectory, prior, simulator, continuous_prior};
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     const auto start = std::chrono::steady_clock::now();
     schemes[m]->begin_run(context);

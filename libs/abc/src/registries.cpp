@@ -118,9 +118,10 @@ SchemeRegistry& SchemeRegistry::instance() {
 }
 
 void SchemeRegistry::add(const std::string& name, const std::string& summary,
-                         const std::string& default_spec, bool uses_kernel, SchemeFactory factory) {
+                         const std::string& default_spec, bool uses_kernel, SchemeFactory factory,
+                         const std::string& default_kernel) {
   Registry<Entries>::add(entries_, "scheme", name,
-                         {summary, default_spec, uses_kernel, std::move(factory)});
+                         {summary, default_spec, uses_kernel, std::move(factory), default_kernel});
 }
 
 bool SchemeRegistry::contains(const std::string& name) const {
@@ -165,6 +166,11 @@ std::vector<std::string> SchemeRegistry::default_methods() const {
   for (const auto& [name, entry] : entries_) {
     if (!entry.uses_kernel) {
       methods.push_back(parse(entry.default_spec, "default methods").label());
+      continue;
+    }
+    if (!entry.default_kernel.empty()) {
+      methods.push_back(
+          parse(entry.default_spec + "/" + entry.default_kernel, "default methods").label());
       continue;
     }
     for (const std::string& kernel : KernelRegistry::instance().names()) {

@@ -64,6 +64,9 @@ struct SubsetMetrics {
   double near_max_share = 0.0;  ///< share within 0.01 bit of log2(support size)
   std::array<int, kEntropyBins> entropy_histogram{};
   std::optional<PooledCell> pooled;
+  /// The product pooling of the per-step posteriors over the subset, normalised: log p(i) =
+  /// sum_t log p_t(i) - const (its argmax is `pooled`); empty when not on a fixed support.
+  Eigen::VectorXd pooled_log_posterior;
 };
 
 /// A method's complete results for one run.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/controllers/boundary_fields.h>
@@ -53,6 +54,12 @@ struct BatchSpec {
   WorldOptions world;
   PerStepOutput per_step = PerStepOutput::kFirst;
   bool posteriors = false;
+  /// The grid prior's axes (docs/model.md 4 by default) and the continuous prior of sampling
+  /// schemes and of the calibration metrics (the grid's hull by default).
+  std::vector<double> grid_sigmas = GridPrior::study_grid().sigmas();
+  std::vector<double> grid_alphas = GridPrior::study_grid().alphas();
+  std::optional<UniformPrior> continuous_prior;
+  bool reference_posterior = false;  ///< calibration.csv compares with the exact posterior
 };
 
 /// How a batch is executed; never changes its results.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/controllers/switching_controller.h>
@@ -20,12 +21,39 @@ struct SecondaryConfig {
   SwitchingOptions switching;
 };
 
+/// Truths drawn from a continuous uniform prior instead of a list of AIs (key "theta_sample"):
+/// `count` draws of (sigma, alpha), each on obstacle set obstacle_sets[k mod n].
+struct ThetaSample {
+  double sigma_low = 0.05;
+  double sigma_high = 1.4;
+  double alpha_low = 0.0;
+  double alpha_high = 1.0;
+  int count = 100;
+  std::uint64_t seed = 1;  ///< of the std::mt19937_64 the draws come from (UniformPrior::sample)
+};
+
+/// Who produces an experiment's runs (key "demonstrators").
+struct Demonstrator {
+  std::string kind = "apf";  ///< "apf" (the study's controller) or "lmdp" (docs/model.md 6)
+  double beta = 1000.0;      ///< the LMDP policy's inverse temperature (lmdp only)
+  std::uint64_t seed = 1;    ///< the LMDP policy's draws: seeded by (seed, draw, set) (lmdp only)
+};
+
 /// An experiment as its config file describes it (experiments/configs/*.json; every key is
 /// documented in experiments/configs/README.md).
 struct ExperimentConfig {
   std::string name;
   std::string description;
   std::vector<FieldParameters> ais;          ///< ground-truth primary controllers, AI 1..n
+  std::optional<ThetaSample> theta_sample;   ///< instead of `ais`: truths drawn from a prior
+  std::vector<Demonstrator> demonstrators{Demonstrator{}};  ///< each runs every truth
+  /// Axes of the grid prior of the discrete schemes (key "grid"; default the study's,
+  /// docs/model.md 4).
+  std::vector<double> grid_sigmas;
+  std::vector<double> grid_alphas;
+  /// Compute the exact LMDP posterior of every single-controller run for calibration.csv
+  /// (key "reference_posterior"; costly).
+  bool reference_posterior = false;
   std::vector<std::uint64_t> obstacle_sets;  ///< seeds of the obstacle sets
   WorldOptions world;                        ///< max_transitions = N
   std::optional<SecondaryConfig> secondary;
@@ -37,6 +65,13 @@ struct ExperimentConfig {
   /// Canonical JSON text of the whole configuration (defaults filled in): what result
   /// sidecars record and what the cache fingerprint hashes.
   std::string canonical_json() const;
+  /// The truths: `ais`, or the theta sample's draws.
+  std::vector<FieldParameters> truths() const;
+  /// The continuous prior of sampling schemes and of calibration: the theta sample's, else the
+  /// grid's hull (GridPrior::hull).
+  UniformPrior continuous_prior() const;
+  /// True when the runs are the study's (`ais`, the APF demonstrator alone).
+  bool is_study_layout() const;
 };
 
 /// Parses and validates a config. Throws InputError naming the file, the key path (for

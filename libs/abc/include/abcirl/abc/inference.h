@@ -27,10 +27,12 @@ struct InferenceCost {
 
 /// Runs every scheme over `trajectory` in one pass: each step's evidence (the fields and the RL
 /// choice of every support cell) is computed once and shared by all schemes. Polls for an
-/// interrupt between steps (core/interrupt.h).
+/// interrupt between steps (core/interrupt.h). `continuous_prior` is passed to the schemes
+/// (RunContext::continuous_prior); nullptr lets samplers use the grid's hull.
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
-                            FieldEvaluation evaluation, PosteriorSink& sink);
+                            FieldEvaluation evaluation, PosteriorSink& sink,
+                            const Prior* continuous_prior = nullptr);
 
 /// Index of the largest entry (ties: the lowest index).
 int argmax(const Eigen::VectorXd& values);

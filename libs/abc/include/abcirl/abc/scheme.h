@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,8 +27,19 @@ struct StepPosterior {
 /// What a scheme sees of the run as a whole before its first step.
 struct RunContext {
   const Trajectory& trajectory;
-  const Prior& prior;
+  const Prior& prior;  ///< the discrete prior whose support the shared evidence covers
   const StepSimulator& simulator;
+  /// The continuous prior of samplers whose particles are not cells (the "smc" scheme);
+  /// nullptr: such a scheme uses the hull of the grid prior (GridPrior::hull).
+  const Prior* continuous_prior = nullptr;
+};
+
+/// A run-level posterior as weighted particles, for schemes whose posterior is not a product of
+/// per-step posteriors on the support (a sampler fitted to the whole run).
+struct RunPosterior {
+  std::vector<FieldParameters> particles;
+  Eigen::VectorXd log_weights;         ///< normalised importance weights: exp() sums to one
+  double effective_sample_size = 0.0;  ///< 1 / sum w^2
 };
 
 /// How simulated outcomes become posteriors. Steps arrive in order, so a scheme may keep state
@@ -42,6 +54,9 @@ class Scheme {
   virtual void step(const StepEvidence& evidence, StepPosterior& posterior) = 0;
   /// Per-run facts worth recording (key, value), written beside the results; empty by default.
   virtual std::vector<std::pair<std::string, std::string>> run_facts() const { return {}; }
+  /// The scheme's own run-level posterior, after the last step; nullopt (the default) when its
+  /// run-level posterior is the pooling of its per-step posteriors on the support.
+  virtual std::optional<RunPosterior> run_posterior() const { return std::nullopt; }
 };
 
 /// Builds a scheme from its spec and, for schemes that use one, the kernel's canonical text
@@ -82,8 +97,10 @@ class SchemeRegistry {
   static SchemeRegistry& instance();
 
   /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5").
+  /// `default_kernel`, for a kernel-using scheme: the one kernel the default list pairs it with
+  /// (for a costly scheme); empty pairs it with every registered kernel.
   void add(const std::string& name, const std::string& summary, const std::string& default_spec,
-           bool uses_kernel, SchemeFactory factory);
+           bool uses_kernel, SchemeFactory factory, const std::string& default_kernel = "");
   /// Parses and validates a method label (building the scheme once, so every parameter is
   /// checked); `what` names its source for messages. InputError for an unknown scheme or
   /// kernel, a missing or unexpected kernel, a bad or unknown parameter.
@@ -105,6 +122,7 @@ class SchemeRegistry {
     std::string default_spec;
     bool uses_kernel;
     SchemeFactory factory;
+    std::string default_kernel;
   };
   using Entries = std::vector<std::pair<std::string, Entry>>;
   Entries entries_;  // registration order

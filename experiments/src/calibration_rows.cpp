@@ -1,0 +1,121 @@
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/LU>
+
+#include <abcirl/experiments/calibration_rows.h>
+#include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/reference_posterior.h>
+
+namespace abcirl {
+namespace {
+
+double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+}  // namespace
+
+std::vector<CalibrationRow> calibration_rows(
+    const Trajectory& trajectory, const std::optional<RunTruth>& truth, const GridPrior& grid,
+    const UniformPrior& box, const std::vector<MethodResults>& results,
+    const std::vector<std::unique_ptr<Scheme>>& schemes, const std::vector<EstimateRow>& mle,
+    bool reference, FieldEvaluation evaluation, std::vector<TimingRow>& timings) {
+  std::vector<CalibrationRow> rows;
+  if (!truth || truth->secondary || trajectory.size() == 0) return rows;
+  const FieldParameters theta = truth->primary;
+  const FineGrid fine = FineGrid::over(box, kFineGridWidth);
+  const double grid_distance = distance_to_grid(grid, theta);
+
+  std::optional<GridMass> exact;
+  if (reference) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<int> steps = all_steps(trajectory);
+    ReferenceOptions options;
+    options.field_evaluation = evaluation;
+    const ReferencePosterior posterior =
+        reference_posterior(trajectory, steps, fine.sigma_centres(), fine.alpha_centres(), options);
+    timings.push_back(
+        {"reference", "posterior",
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+         posterior.evaluations});
+    exact = posterior.probability;
+  }
+  const GridMass* against = exact ? &*exact : nullptr;
+
+  for (std::size_t m = 0; m < results.size(); ++m) {
+    const MethodResults& method = results[m];
+    const SubsetMetrics& all = method.subsets[static_cast<std::size_t>(Subset::kAll)];
+    CalibrationRow row;
+    if (const std::optional<RunPosterior> own = schemes[m]->run_posterior()) {
+      const GridMass mass = mass_of_particles(*own, fine);
+      FieldParameters mean{0.0, 0.0};
+      for (std::size_t k = 0; k < own->particles.size(); ++k) {
+        const double w = std::exp(own->log_weights(static_cast<Eigen::Index>(k)));
+        mean.sigma += w * own->particles[k].sigma;
+        mean.alpha += w * own->particles[k].alpha;
+      }
+      row = calibration_of(method.method, "particles", mass, fine, theta, mean, against);
+      const auto [rank_sigma, rank_alpha] = marginal_ranks(*own, theta);
+      row.rank_sigma = Measured::of(rank_sigma);
+      row.rank_alpha = Measured::of(rank_alpha);
+    } else if (all.pooled && all.pooled_log_posterior.size() > 0) {
+      const GridMass mass = mass_of_cells(grid, all.pooled_log_posterior, fine);
+      row = calibration_of(method.method, "product", mass, fine, theta, all.pooled->theta, against);
+    } else {
+      continue;
+    }
+    row.grid_distance = grid_distance;
+    rows.push_back(row);
+  }
+
+  for (const EstimateRow& fit : mle) {
+    if (fit.subset != Subset::kAll || !fit.sigma.exists() || !fit.alpha.exists()) continue;
+    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+    bool known = false;
+    for (const auto& scheme : schemes) {
+      if (const auto* likelihood = dynamic_cast<const LikelihoodScheme*>(scheme.get())) {
+        covariance = likelihood->fit().covariance.topLeftCorner<2, 2>();
+        known = covariance.allFinite();
+      }
+    }
+    if (!known && fit.se_sigma.exists() && fit.se_alpha.exists()) {
+      covariance.diagonal() << fit.se_sigma.value * fit.se_sigma.value,
+          fit.se_alpha.value * fit.se_alpha.value;
+      known = true;
+    }
+    const FieldParameters estimate{fit.sigma.value, fit.alpha.value};
+    CalibrationRow row;
+    if (known && covariance.determinant() > 0.0) {
+      const Eigen::Vector2d mean(estimate.sigma, estimate.alpha);
+      const GridMass mass = mass_of_normal(mean, covariance, fine);
+      row = calibration_of("mle", "wald", mass, fine, theta, estimate, against);
+      row.covered50 = Measured::of(wald_covers(mean, covariance, theta, 0.5) ? 1.0 : 0.0);
+      row.covered90 = Measured::of(wald_covers(mean, covariance, theta, 0.9) ? 1.0 : 0.0);
+      row.rank_sigma =
+          Measured::of(normal_cdf((theta.sigma - mean(0)) / std::sqrt(covariance(0, 0))));
+      row.rank_alpha =
+          Measured::of(normal_cdf((theta.alpha - mean(1)) / std::sqrt(covariance(1, 1))));
+    } else {
+      row.method = "mle";
+      row.posterior = "wald";
+      row.truth = theta;
+      row.estimate = estimate;
+      const std::string why = fit.se_sigma.exists() ? "no covariance" : fit.se_sigma.note;
+      row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = Measured::missing(why);
+      row.w1_sigma = row.w1_alpha = row.kl = Measured::missing(why);
+    }
+    row.grid_distance = grid_distance;
+    rows.push_back(row);
+  }
+
+  if (exact) {
+    CalibrationRow row =
+        calibration_of("reference", "exact", *exact, fine, theta, mean_of(*exact, fine), nullptr);
+    row.w1_sigma = row.w1_alpha = row.kl = Measured::missing("the reference itself");
+    row.grid_distance = grid_distance;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace abcirl

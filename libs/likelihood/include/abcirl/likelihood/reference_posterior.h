@@ -1,0 +1,59 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <abcirl/likelihood/lmdp_likelihood.h>
+#include <abcirl/world/trajectory.h>
+
+namespace abcirl {
+
+/// How reference_posterior() integrates.
+struct ReferenceOptions {
+  /// The prior of beta: log-uniform on [beta_min, beta_max] (docs/model.md 6's search range).
+  double beta_min = 1e-2;
+  double beta_max = 1e6;
+  FieldEvaluation field_evaluation = FieldEvaluation::kFast;
+};
+
+/// The LMDP likelihood's posterior (docs/model.md 6) over (sigma, alpha), beta integrated out,
+/// as probabilities of the bins of a grid whose bin centres are `sigmas` x `alphas` (equal
+/// spacing on each axis).
+struct ReferencePosterior {
+  /// probability(i, j) of bin (sigmas[i], alphas[j]); sums to one.
+  Eigen::MatrixXd probability;
+  Eigen::VectorXd profile;  ///< min over the weights of the NLL at each sigma
+  /// Whether the sigma marginal was narrower than a bin, so that its bin masses come from the
+  /// Gaussian through the three best profile values rather than the midpoint rule.
+  bool sigma_resolved_by_parabola = false;
+  long long evaluations = 0;  ///< NLL evaluations, with or without derivatives
+};
+
+/// p(sigma, alpha | steps) prop. to the integral over beta of exp(-NLL(sigma, alpha, beta))
+/// under uniform priors on sigma and alpha and the log-uniform prior of beta.
+///
+/// At each sigma of the grid the fields are evaluated once (LikelihoodData::set_sigma) and the
+/// weights w = beta (alpha, 1 - alpha) refitted exactly (fit_weights, warm-started from the
+/// previous sigma). The integral over w at that sigma is Laplace's: the NLL is convex in w with
+/// the analytic Hessian H at the optimum w*, so
+///
+///   m(sigma) = exp(-NLL(sigma, w*)) * 2 pi / sqrt(det H) * prior(w*),
+///
+/// prior(w) prop. to 1 / beta^2 (the Jacobian of (alpha, log beta) -> w), and alpha's
+/// conditional is the delta method's normal N(alpha*, g' H^-1 g), g = d alpha / d w,
+/// truncated to the grid's alpha range and integrated over each bin. Over sigma, m is taken at
+/// the bin centres (the midpoint rule), except when the posterior is narrower than a bin: then
+/// the Gaussian through the logs of the three best values gives each bin its mass. With hundreds
+/// of steps the likelihood is sharp and Laplace's relative error is of the order of 1/steps
+/// (tests/likelihood/reference_posterior_test.cpp checks it against a direct quadrature in
+/// (alpha, log beta)). An optimum on a bound of alpha or beta is treated like an interior one.
+/// Throws NumericalError when a weight fit fails, std::invalid_argument for an axis with fewer
+/// than two values.
+ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<const int> steps,
+                                       const std::vector<double>& sigmas,
+                                       const std::vector<double>& alphas,
+                                       const ReferenceOptions& options = {});
+
+}  // namespace abcirl
