@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 
+#include <abcirl/abc/kernel.h>
 #include <abcirl/analysis/calibration.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
@@ -112,12 +113,40 @@ GridMass mass_of_cells(const GridPrior& grid, const Eigen::VectorXd& log_probabi
 }
 
 GridMass mass_of_particles(const RunPosterior& posterior, const FineGrid& fine) {
-  GridMass mass = GridMass::Zero(fine.sigma_bins, fine.alpha_bins);
+  // Weighted mean and covariance, for the bandwidth.
+  const Eigen::VectorXd w = posterior.log_weights.array().exp();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < posterior.particles.size(); ++k) {
-    const FieldParameters& theta = posterior.particles[k];
-    mass(fine.sigma_bin(theta.sigma), fine.alpha_bin(theta.alpha)) +=
-        std::exp(posterior.log_weights(static_cast<Eigen::Index>(k)));
+    mean += w(static_cast<Eigen::Index>(k)) *
+            Eigen::Vector2d(posterior.particles[k].sigma, posterior.particles[k].alpha);
   }
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (std::size_t k = 0; k < posterior.particles.size(); ++k) {
+    const Eigen::Vector2d gap =
+        Eigen::Vector2d(posterior.particles[k].sigma, posterior.particles[k].alpha) - mean;
+    covariance += w(static_cast<Eigen::Index>(k)) * gap * gap.transpose();
+  }
+  // Scott's rule in two dimensions, n_eff^(-1/6) on the scale, and a floor of a quarter bin so
+  // that a population collapsed onto one point still has a density.
+  const double n_eff = std::max(1.0, 1.0 / w.squaredNorm());
+  Eigen::Matrix2d bandwidth = covariance * std::pow(n_eff, -1.0 / 3.0);
+  bandwidth(0, 0) += std::pow(0.25 * fine.sigma_width, 2);
+  bandwidth(1, 1) += std::pow(0.25 * fine.alpha_width, 2);
+  const Eigen::Matrix2d precision = bandwidth.inverse();
+  Eigen::MatrixXd log_mass(fine.sigma_bins, fine.alpha_bins);
+  Eigen::VectorXd terms(static_cast<Eigen::Index>(posterior.particles.size()));
+  for (int i = 0; i < fine.sigma_bins; ++i) {
+    for (int j = 0; j < fine.alpha_bins; ++j) {
+      for (std::size_t k = 0; k < posterior.particles.size(); ++k) {
+        const Eigen::Vector2d gap(fine.sigma_centre(i) - posterior.particles[k].sigma,
+                                  fine.alpha_centre(j) - posterior.particles[k].alpha);
+        terms(static_cast<Eigen::Index>(k)) =
+            posterior.log_weights(static_cast<Eigen::Index>(k)) - 0.5 * gap.dot(precision * gap);
+      }
+      log_mass(i, j) = log_sum_exp(terms);
+    }
+  }
+  GridMass mass = (log_mass.array() - log_mass.maxCoeff()).exp();
   mass /= mass.sum();
   return mass;
 }
@@ -251,6 +280,11 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
   row.posterior = posterior;
   row.truth = truth;
   row.estimate = estimate;
+  if (!mass.allFinite() || !(mass.sum() > 0.0)) {
+    row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = row.w1_sigma =
+        row.w1_alpha = row.kl = Measured::missing("posterior not finite");
+    return row;
+  }
   row.covered50 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.5) ? 1.0 : 0.0);
   row.covered90 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.9) ? 1.0 : 0.0);
   const auto [rank_sigma, rank_alpha] = marginal_ranks(mass, fine, truth);

@@ -85,7 +85,8 @@ std::vector<CalibrationRow> calibration_rows(
     }
     const FieldParameters estimate{fit.sigma.value, fit.alpha.value};
     CalibrationRow row;
-    if (known && covariance.determinant() > 0.0) {
+    if (known && covariance(0, 0) > 0.0 && covariance(1, 1) > 0.0 &&
+        covariance.determinant() > 0.0) {
       const Eigen::Vector2d mean(estimate.sigma, estimate.alpha);
       const GridMass mass = mass_of_normal(mean, covariance, fine);
       row = calibration_of("mle", "wald", mass, fine, theta, estimate, against);

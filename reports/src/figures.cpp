@@ -10,6 +10,7 @@
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/aggregate.h>
+#include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/statistics.h>
@@ -935,6 +936,7 @@ std::vector<Figure> build_figures(const ResultSet& results) {
   figures.push_back(epsilon_bins_figure(results));
   figures.push_back(entropy_histogram_figure(results));
   if (std::optional<Figure> figure = entropy_series_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = calibration_figure(results)) figures.push_back(*figure);
   return figures;
 }
 

@@ -9,6 +9,7 @@
 #include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
+#include <abcirl/report/calibration_section.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/statistics.h>
 
@@ -741,6 +742,7 @@ std::string render_report(const ResultSet& results, const std::vector<Claim>& cl
   text += entropy_section(results, figures);
   text += recovery_section(results);
   text += cost_section(results);
+  text += calibration_section(results, figures);
   return text;
 }
 

@@ -6,10 +6,14 @@
 
 #include <Eigen/LU>
 
+#include <abcirl/abc/kernel.h>
 #include <abcirl/likelihood/reference_posterior.h>
 
 namespace abcirl {
 namespace {
+
+// Midpoints per alpha bin of the Gaussian integral along alpha.
+constexpr int kAlphaPoints = 8;
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
 
@@ -60,18 +64,36 @@ ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<c
     const NllEvaluation at = data.evaluate(fit.weights);
     result.evaluations += fit.evaluations + 1;
     result.profile(i) = fit.nll;
-    // A flat direction (an empty or uninformative set) gets a tiny ridge so the determinant
-    // and the inverse exist; it only spreads the row's alpha over the grid.
+    // A flat direction (an empty or uninformative set) gets a tiny ridge so that the quadratic
+    // form stays definite; it only spreads the row's alpha over the grid.
     Eigen::Matrix2d hessian = at.hessian;
     hessian.diagonal().array() += 1e-12 * (1.0 + hessian.diagonal().array().abs());
-    const double beta = fit.weights.sum();
-    log_row_mass(i) = -fit.nll + std::log(2.0 * std::numbers::pi) -
-                      0.5 * std::log(hessian.determinant()) - 2.0 * std::log(beta);
-    const Eigen::Vector2d gradient =
-        Eigen::Vector2d(fit.weights(1), -fit.weights(0)) / (beta * beta);
-    const double variance = gradient.dot(hessian.inverse() * gradient);
-    const double sd = std::sqrt(std::max(variance, 1e-300));
-    alpha_mass.row(i) = normal_bin_masses(alphas, fit.alpha, sd).transpose();
+    // With NLL(w) ~ NLL* + (w - w*)' H (w - w*) / 2 and the prior p(alpha, log beta) = const,
+    // the integral over log beta along the ray w = beta a(alpha) is a Gaussian one in beta:
+    // exp(-NLL* - r(alpha) / 2) sqrt(2 pi / a'Ha) / beta_a, r = w*'Hw* - (a'Hw*)^2 / a'Ha at
+    // its mode beta_a = a'Hw* / a'Ha. Summed over kAlphaPoints midpoints of each alpha bin.
+    const double h_alpha = alphas[1] - alphas[0];
+    const double quadratic = fit.weights.dot(hessian * fit.weights);
+    Eigen::VectorXd log_bins(columns);
+    for (Eigen::Index j = 0; j < columns; ++j) {
+      Eigen::VectorXd terms(kAlphaPoints);
+      for (int k = 0; k < kAlphaPoints; ++k) {
+        const double alpha = alphas[static_cast<std::size_t>(j)] - 0.5 * h_alpha +
+                             (k + 0.5) * h_alpha / kAlphaPoints;
+        const Eigen::Vector2d a(alpha, 1.0 - alpha);
+        // Rounding can leave the Hessian a hair indefinite along a flat direction.
+        const double curvature = std::max(a.dot(hessian * a), 1e-300);
+        const double cross = a.dot(hessian * fit.weights);
+        const double beta = std::max(cross / curvature, options.beta_min);
+        const double residual = std::max(0.0, quadratic - cross * cross / curvature);
+        terms(k) = -0.5 * residual + 0.5 * std::log(2.0 * std::numbers::pi / curvature) -
+                   std::log(beta) + std::log(h_alpha / kAlphaPoints);
+      }
+      log_bins(j) = log_sum_exp(terms);
+    }
+    log_row_mass(i) = -fit.nll + log_sum_exp(log_bins);
+    alpha_mass.row(i) = (log_bins.array() - log_bins.maxCoeff()).exp().transpose();
+    alpha_mass.row(i) /= alpha_mass.row(i).sum();
   }
 
   // Over sigma: the midpoint rule, or the Gaussian through the best three when it is narrower

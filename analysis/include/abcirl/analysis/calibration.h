@@ -47,7 +47,11 @@ using GridMass = Eigen::MatrixXd;
 /// renormalised). So the density is uniform within each cell, as a grid posterior implies.
 GridMass mass_of_cells(const GridPrior& grid, const Eigen::VectorXd& log_probability,
                        const FineGrid& fine);
-/// Weighted particles binned (a histogram of their importance weights).
+/// Weighted particles as a Gaussian kernel density estimate at the bin centres, normalised:
+/// bandwidth the weighted covariance times n_eff^(-1/3) (Scott's rule in two dimensions, n_eff
+/// the effective sample size) plus a quarter bin on each axis. A plain histogram of a few
+/// hundred particles on thousands of bins would leave most bins of the posterior's bulk empty,
+/// and with them the truth's: its credible sets would under-cover by construction.
 GridMass mass_of_particles(const RunPosterior& posterior, const FineGrid& fine);
 /// A bivariate normal's density at the bin centres, normalised over the grid (the Wald
 /// approximation of a maximum-likelihood fit, truncated to the box).

@@ -37,18 +37,16 @@ struct ReferencePosterior {
 /// At each sigma of the grid the fields are evaluated once (LikelihoodData::set_sigma) and the
 /// weights w = beta (alpha, 1 - alpha) refitted exactly (fit_weights, warm-started from the
 /// previous sigma). The integral over w at that sigma is Laplace's: the NLL is convex in w with
-/// the analytic Hessian H at the optimum w*, so
-///
-///   m(sigma) = exp(-NLL(sigma, w*)) * 2 pi / sqrt(det H) * prior(w*),
-///
-/// prior(w) prop. to 1 / beta^2 (the Jacobian of (alpha, log beta) -> w), and alpha's
-/// conditional is the delta method's normal N(alpha*, g' H^-1 g), g = d alpha / d w,
-/// truncated to the grid's alpha range and integrated over each bin. Over sigma, m is taken at
-/// the bin centres (the midpoint rule), except when the posterior is narrower than a bin: then
-/// the Gaussian through the logs of the three best values gives each bin its mass. With hundreds
-/// of steps the likelihood is sharp and Laplace's relative error is of the order of 1/steps
-/// (tests/likelihood/reference_posterior_test.cpp checks it against a direct quadrature in
-/// (alpha, log beta)). An optimum on a bound of alpha or beta is treated like an interior one.
+/// the analytic Hessian H at the optimum w*, and under NLL(w) ~ NLL* + (w - w*)'H(w - w*) / 2
+/// the integral over log beta along each ray w = beta (alpha, 1 - alpha) is a Gaussian
+/// integral in beta, done in closed form at 8 midpoints of every alpha bin (so alpha's
+/// conditional keeps the skew that alpha = w_r / (w_r + w_g) gives it). Over sigma the row
+/// masses are taken at the bin centres (the midpoint rule), except when the posterior is
+/// narrower than a bin: then the Gaussian through the logs of the three best rows gives each
+/// bin its mass. With hundreds of steps the likelihood is sharp and Laplace's relative error
+/// is of the order of 1 / steps (tests/likelihood/reference_posterior_test.cpp checks it
+/// against a direct quadrature in (alpha, log beta) of exact NLLs). Bounds of beta are not
+/// imposed on the Gaussian integral.
 /// Throws NumericalError when a weight fit fails, std::invalid_argument for an axis with fewer
 /// than two values.
 ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<const int> steps,

@@ -1,0 +1,308 @@
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include <abcirl/analysis/calibration.h>
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/csv.h>
+#include <abcirl/report/aggregate.h>
+#include <abcirl/report/calibration_section.h>
+#include <abcirl/report/figures.h>
+#include <abcirl/report/markdown.h>
+#include <abcirl/report/statistics.h>
+
+namespace abcirl::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kRankFigure = "fig10-calibration-ranks";
+
+// Result folders under `root` whose sidecar has kind `kind`, in natural order.
+std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& kind) {
+  std::vector<fs::path> folders;
+  if (!fs::is_directory(root)) return folders;
+  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+    const fs::path sidecar = entry.path() / "experiment.json";
+    if (!entry.is_directory() || !fs::exists(sidecar)) continue;
+    try {
+      if (nlohmann::json::parse(read_file(sidecar)).at("kind") == kind) {
+        folders.push_back(entry.path());
+      }
+    } catch (const nlohmann::json::exception&) {
+      continue;  // not ours to judge: load_results() reports damaged sidecars
+    }
+  }
+  std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {
+    return natural_less(a.filename().string(), b.filename().string());
+  });
+  return folders;
+}
+
+// "apf-17" -> "apf".
+std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
+
+struct Group {
+  std::string demonstrator;
+  std::vector<std::string> methods;  // in table order
+  std::map<std::string, std::vector<CalibrationRow>> rows;
+};
+
+std::vector<Group> groups_of(const std::vector<CalibrationRecord>& records) {
+  std::vector<Group> groups;
+  for (const CalibrationRecord& record : records) {
+    const std::string who = demonstrator_of(record.ai);
+    auto group = std::find_if(groups.begin(), groups.end(),
+                              [&](const Group& g) { return g.demonstrator == who; });
+    if (group == groups.end()) {
+      groups.push_back({who, {}, {}});
+      group = groups.end() - 1;
+    }
+    if (!group->rows.count(record.row.method)) group->methods.push_back(record.row.method);
+    group->rows[record.row.method].push_back(record.row);
+  }
+  return groups;
+}
+
+std::string coverage_cell(const Proportion& p) {
+  if (p.total == 0) return "n/a";
+  return format_percent(p.share, 0) + " [" + format_percent(p.low, 0) + ", " +
+         format_percent(p.high, 0) + "]";
+}
+
+std::string demonstrator_title(const std::string& who) {
+  if (who == "apf") return "APF controller (misspecified for the LMDP and for RL-based ABC)";
+  if (who == "lmdp") return "LMDP policy (well specified for the likelihood)";
+  return who;
+}
+
+std::string calibration_tables(const fs::path& folder) {
+  const std::vector<CalibrationRecord> records = read_calibration_table(folder / "calibration.csv");
+  std::string text;
+  std::vector<double> distances;
+  for (const Group& group : groups_of(records)) {
+    MarkdownTable table({{"method"},
+                         {"runs", Align::kRight},
+                         {"bias sigma", Align::kRight},
+                         {"bias alpha", Align::kRight},
+                         {"RMSE sigma", Align::kRight},
+                         {"RMSE alpha", Align::kRight},
+                         {"50% set covers", Align::kRight},
+                         {"90% set covers", Align::kRight},
+                         {"rank chi2 sigma", Align::kRight},
+                         {"rank chi2 alpha", Align::kRight},
+                         {"W1 sigma", Align::kRight},
+                         {"W1 alpha", Align::kRight},
+                         {"KL", Align::kRight}});
+    double grid_distance = 0.0;
+    for (const std::string& method : group.methods) {
+      const CalibrationSummary s = summarize_calibration(group.rows.at(method));
+      grid_distance = s.median_grid_distance;
+      table.add_row({code_span(method), std::to_string(s.runs), format_fixed(s.bias_sigma, 3),
+                     format_fixed(s.bias_alpha, 3), format_fixed(s.rmse_sigma, 3),
+                     format_fixed(s.rmse_alpha, 3), coverage_cell(s.coverage50),
+                     coverage_cell(s.coverage90), format_fixed(s.chi_square_sigma, 1),
+                     format_fixed(s.chi_square_alpha, 1), format_fixed_or_na(s.median_w1_sigma, 3),
+                     format_fixed_or_na(s.median_w1_alpha, 3), format_fixed_or_na(s.median_kl, 2)});
+    }
+    text += "#### " + demonstrator_title(group.demonstrator) + "\n\n" + table.render() + "\n";
+    text +=
+        "Median distance from a truth to its nearest grid cell: " + format_fixed(grid_distance, 3) +
+        ".\n\n";
+  }
+  return text;
+}
+
+// Median R-squared of `method`'s rows of an r2.csv for AI `ai`, subset and predictor, over the
+// given sets.
+std::optional<double> median_r2(const std::vector<R2Record>& rows, int ai,
+                                const std::string& method, const std::string& subset,
+                                const std::vector<long long>& sets) {
+  std::vector<double> values;
+  for (const R2Record& row : rows) {
+    if (row.ai != ai || row.method != method || row.subset != subset ||
+        row.predictor != kMainPredictor || !row.r2) {
+      continue;
+    }
+    if (std::find(sets.begin(), sets.end(), row.set) == sets.end()) continue;
+    values.push_back(*row.r2);
+  }
+  if (values.empty()) return std::nullopt;
+  return median(values);
+}
+
+std::vector<R2Record> read_r2_rows(const fs::path& path) {
+  const CsvTable table = CsvTable::read(path);
+  const std::size_t ai = table.column("ai"), set = table.column("set"),
+                    method = table.column("method"), subset = table.column("subset"),
+                    predictor = table.column("predictor"), r2 = table.column("r2");
+  std::vector<R2Record> rows;
+  for (const CsvRow& row : table.rows()) {
+    R2Record record;
+    record.ai = static_cast<int>(row.integer(ai));
+    record.set = row.integer(set);
+    record.method = row.text(method);
+    record.subset = row.text(subset);
+    record.predictor = row.text(predictor);
+    if (row.text(r2) != "n/a") record.r2 = row.number(r2);
+    rows.push_back(std::move(record));
+  }
+  return rows;
+}
+
+std::string sensitivity_tables(const ResultSet& results, const fs::path& folder) {
+  // fine-grid-experimentK is compared with the study's experimentK on the same sets.
+  const std::string name = folder.filename().string();
+  const std::size_t digits = name.find_last_not_of("0123456789");
+  const std::string study_name = "experiment" + name.substr(digits + 1);
+  const auto study = std::find_if(results.experiments.begin(), results.experiments.end(),
+                                  [&](const ExperimentResults& e) { return e.name == study_name; });
+  if (study == results.experiments.end()) return "";
+  const std::vector<R2Record> fine = read_r2_rows(folder / "r2.csv");
+  std::vector<long long> sets;
+  std::vector<std::string> methods;
+  for (const R2Record& row : fine) {
+    if (std::find(sets.begin(), sets.end(), row.set) == sets.end()) sets.push_back(row.set);
+    if (std::find(methods.begin(), methods.end(), row.method) == methods.end()) {
+      methods.push_back(row.method);
+    }
+  }
+  const std::string subset = study->has_secondary() ? "secondary" : "primary";
+  MarkdownTable table(
+      {{"method"}, {"AI"}, {"study grid", Align::kRight}, {"fine grid", Align::kRight}});
+  for (const std::string& method : methods) {
+    for (const int ai : study->ais) {
+      table.add_row({code_span(method), "AI " + std::to_string(ai),
+                     format_fixed_or_na(median_r2(study->r2, ai, method, subset, sets), 3),
+                     format_fixed_or_na(median_r2(fine, ai, method, subset, sets), 3)});
+    }
+  }
+  std::string set_list;
+  for (const long long s : sets) set_list += (set_list.empty() ? "" : ", ") + std::to_string(s);
+  return "#### " + study_name + " against " + code_span(name) + " (" + subset +
+         " controller's steps, obstacle sets " + set_list + ")\n\nMedian " +
+         code_span(kMainPredictor) + " R-squared:\n\n" + table.render() + "\n";
+}
+
+}  // namespace
+
+std::string calibration_section(const ResultSet& results, const std::vector<Figure>& figures) {
+  const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
+  const std::vector<fs::path> sensitivity = folders_of_kind(results.root, "sensitivity");
+  if (calibration.empty() && sensitivity.empty()) return "";
+  std::string text = "## 8. Calibration and off-grid truths\n\n";
+  if (!calibration.empty()) {
+    text +=
+        "Truths (sigma, alpha) drawn from a continuous uniform prior (experiments/configs/"
+        "calibration.json: the box the grid's cells cover), demonstrated by the APF controller "
+        "and by the LMDP policy at a fixed beta, so that almost no truth sits on a cell. For "
+        "each method its *run-level* posterior is compared with the truth: for the grid "
+        "methods and `likelihood` the product of their per-step posteriors over all steps "
+        "(the pooling whose argmax is the pooled estimate of section 6); for `smc` its "
+        "weighted particles (a kernel density estimate of them on the fine grid); for `mle` the "
+        "Wald normal of the pooled fit; `reference` is the "
+        "LMDP likelihood's posterior with beta integrated out (Laplace in the weights, "
+        "libs/likelihood/reference_posterior.h). All are binned on one fine grid (0.025 in "
+        "sigma and alpha). Point estimates are those of estimates.csv (the pooled cell, the "
+        "particle mean, the MLE; the reference's mean). A credible set is the highest-"
+        "posterior bins up to the level (whole cells for grid methods; the Wald ellipse for "
+        "`mle`); coverage is the share of runs whose truth lies in it, with Wilson 95% "
+        "intervals; a calibrated method covers 50% and 90%. Ranks are the posterior CDF at "
+        "the truth of each marginal (the normalised rank statistic of simulation-based "
+        "calibration, Talts et al. 2018, in the limit of many posterior draws), binned in "
+        "10; chi2 is Pearson's statistic against uniform ranks (16.9 is its 95% point). W1 "
+        "and KL(reference || method) are medians over runs, on the fine grid (the method's "
+        "mass mixed with 1e-6 of the uniform so KL stays finite).\n\n";
+    for (const fs::path& folder : calibration) {
+      text += "### " + code_span(folder.filename().string()) + "\n\n" + calibration_tables(folder);
+    }
+    const Figure* figure = find_figure(figures, kRankFigure);
+    if (figure) {
+      text += "![" + figure->title + "](figures/" + figure->name + ".svg)\n\n*" + figure->caption +
+              "*\n\n";
+    }
+  }
+  if (!sensitivity.empty()) {
+    text +=
+        "### Grid sensitivity\n\nThe grid methods on a finer grid (sigma and alpha in steps of "
+        "0.05, alpha up to 1, so that AI 2's alpha 0.98 is 0.02 from a cell rather than 0.03 "
+        "beyond the last one) against the study's grid, on the same runs: how much of claims "
+        "1 (AI 2 hardest) and 5 (the alpha = 1 secondary hardest) comes from where the grid "
+        "ends.\n\n";
+    for (const fs::path& folder : sensitivity) text += sensitivity_tables(results, folder);
+  }
+  return text;
+}
+
+std::optional<Figure> calibration_figure(const ResultSet& results) {
+  const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
+  if (calibration.empty()) return std::nullopt;
+  const std::vector<Group> groups =
+      groups_of(read_calibration_table(calibration.front() / "calibration.csv"));
+  if (groups.empty()) return std::nullopt;
+  Figure figure;
+  figure.name = kRankFigure;
+  figure.title = "Fig. 10: rank histograms of the calibration experiment";
+  const int rows = static_cast<int>(groups.size());
+  figure.script = svg_terminal(1000, 300 * rows + 60) + "set output " +
+                  gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
+  const PanelGrid grid(rows, 2, Box{0.07, 0.72, 0.08, 0.92}, 0.07, 0.1);
+  std::vector<std::string> methods;
+  for (const Group& group : groups) {
+    for (const std::string& method : group.methods) {
+      if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
+        methods.push_back(method);
+      }
+    }
+  }
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < 2; ++c) {
+      const Group& group = groups[static_cast<std::size_t>(r)];
+      figure.script += place_panel(grid.panel(r, c));
+      figure.script +=
+          "set title " +
+          gnuplot_quote(group.demonstrator + ": rank of " + (c == 0 ? "sigma" : "alpha")) +
+          "\nset xrange [0:1]\nset yrange [0:*]\nset xlabel 'posterior CDF at the "
+          "truth'\nset ylabel 'runs'\nunset key\n";
+      std::vector<std::string> plots;
+      for (const std::string& method : group.methods) {
+        const CalibrationSummary s = summarize_calibration(group.rows.at(method));
+        const auto& counts = c == 0 ? s.ranks_sigma : s.ranks_alpha;
+        std::string data;
+        for (int b = 0; b < kRankBins; ++b) {
+          data += format_fixed((b + 0.5) / kRankBins, 2) + " " +
+                  std::to_string(counts[static_cast<std::size_t>(b)]) + "\n";
+        }
+        const std::size_t colour = static_cast<std::size_t>(
+            std::find(methods.begin(), methods.end(), method) - methods.begin());
+        const std::string file = "ranks-" + std::to_string(r) + "-" + std::to_string(c) + "-" +
+                                 std::to_string(colour) + ".dat";
+        figure.data.push_back({file, data});
+        plots.push_back(gnuplot_quote(file) + " using 1:2 with histeps lw 1.5 lc rgb " +
+                        gnuplot_quote(method_color(colour)));
+      }
+      figure.script += "plot " + join(plots, ", ") + "\n";
+    }
+  }
+  // The legend: one line per method, right of the panels.
+  figure.script += "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\n";
+  figure.script += place_panel(Box{0.74, 0.99, 0.08, 0.92});
+  figure.script += "set xrange [0:1]\nset yrange [0:1]\nset key left top reverse Left\n";
+  std::vector<std::string> keys;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + " title " +
+                   gnuplot_quote(methods[k].substr(0, 40)));
+  }
+  figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
+  figure.caption =
+      "Fig. 10. Histograms of the normalised ranks (posterior CDF at the truth) of sigma "
+      "(left) and alpha (right) over the calibration runs, one line per method and one row "
+      "per demonstrator. Calibrated posteriors give flat histograms at runs/10; a U shape is "
+      "over-confidence, a hump under-confidence, a slope bias.";
+  return figure;
+}
+
+}  // namespace abcirl::report

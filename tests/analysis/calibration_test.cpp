@@ -1,0 +1,95 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <abcirl/analysis/calibration.h>
+
+namespace abcirl {
+namespace {
+
+FineGrid unit_grid() { return FineGrid::over(UniformPrior(0.05, 1.4, 0.0, 1.0), 0.025); }
+
+TEST(FineGrid, BinsCoverTheBoxEvenly) {
+  const FineGrid fine = unit_grid();
+  EXPECT_EQ(fine.sigma_bins, 54);
+  EXPECT_EQ(fine.alpha_bins, 40);
+  EXPECT_NEAR(fine.sigma_centre(0), 0.0625, 1e-12);
+  EXPECT_EQ(fine.sigma_bin(1.4), 53);
+  EXPECT_EQ(fine.alpha_bin(0.0), 0);
+  EXPECT_EQ(fine.alpha_bin(0.0251), 1);
+}
+
+TEST(Calibration, CellMassIsSpreadUniformlyOverTheCellsBinsAndSumsToOne) {
+  const GridPrior grid = GridPrior::study_grid();
+  const FineGrid fine = unit_grid();
+  Eigen::VectorXd log_p = Eigen::VectorXd::Constant(140, -1e300);
+  log_p(grid.cell(5, 7)) = 0.0;  // all mass on (0.55, 0.75)
+  const GridMass mass = mass_of_cells(grid, log_p, fine);
+  EXPECT_NEAR(mass.sum(), 1.0, 1e-12);
+  // Cell (0.55, 0.75) covers sigma [0.5, 0.6) and alpha [0.7, 0.8): 4 x 4 bins.
+  EXPECT_NEAR(mass(fine.sigma_bin(0.51), fine.alpha_bin(0.71)), 1.0 / 16, 1e-12);
+  EXPECT_NEAR(mass(fine.sigma_bin(0.59), fine.alpha_bin(0.79)), 1.0 / 16, 1e-12);
+  EXPECT_EQ(mass(fine.sigma_bin(0.61), fine.alpha_bin(0.75)), 0.0);
+  // The 50% set is the whole cell (its bins are tied): it covers any truth inside it.
+  EXPECT_TRUE(highest_posterior_covers(mass, fine, {0.501, 0.799}, 0.5));
+  EXPECT_FALSE(highest_posterior_covers(mass, fine, {0.62, 0.75}, 0.9));
+  // Ranks: uniform inside the cell.
+  const auto [rank_sigma, rank_alpha] = marginal_ranks(mass, fine, {0.525, 0.8});
+  EXPECT_NEAR(rank_sigma, 0.25, 1e-12);
+  EXPECT_NEAR(rank_alpha, 1.0, 1e-12);
+}
+
+TEST(Calibration, WassersteinOfShiftedPointMassesIsTheShiftAndKlIsZeroOnlyForEqualMasses) {
+  const FineGrid fine = unit_grid();
+  GridMass p = GridMass::Zero(fine.sigma_bins, fine.alpha_bins);
+  GridMass q = p;
+  p(10, 10) = 1.0;
+  q(14, 10) = 1.0;
+  const auto [w1_sigma, w1_alpha] = marginal_wasserstein(p, q, fine);
+  EXPECT_NEAR(w1_sigma, 4 * fine.sigma_width, 1e-12);
+  EXPECT_NEAR(w1_alpha, 0.0, 1e-12);
+  EXPECT_NEAR(kl_from_reference(p, p), 0.0, 1e-5);
+  EXPECT_GT(kl_from_reference(p, q), 10.0);  // q has no mass where p has all: the floor
+  EXPECT_LT(kl_from_reference(p, q), std::log(54.0 * 40.0) + 13.9);
+}
+
+TEST(Calibration, WaldCoverageUsesTheChiSquareQuantileOfTwoDegreesOfFreedom) {
+  const Eigen::Vector2d mean(0.5, 0.5);
+  const Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity() * 0.01;
+  // Mahalanobis radius 1: inside the 50% ellipse (radius^2 1.386), and radius 2 (4 > 1.386)
+  // outside it but inside the 90% one (4.605).
+  EXPECT_TRUE(wald_covers(mean, covariance, {0.6, 0.5}, 0.5));
+  EXPECT_FALSE(wald_covers(mean, covariance, {0.7, 0.5}, 0.5));
+  EXPECT_TRUE(wald_covers(mean, covariance, {0.7, 0.5}, 0.9));
+}
+
+TEST(Calibration, SimulationBasedRanksOfACalibratedPosteriorAreUniform) {
+  // theta ~ U(0.2, 0.8) in alpha, x ~ N(theta, 0.05^2); the posterior is that normal truncated
+  // to the prior, centred on x: binned on the fine grid, its ranks at the truths must be
+  // uniform. 2000 truths: the chi-square of 10 bins stays below its 99.9% point (27.9).
+  const FineGrid fine = FineGrid::over(UniformPrior(0.5, 0.6, 0.2, 0.8), 0.005);
+  std::mt19937_64 generator(11);
+  const UniformPrior prior(0.5, 0.6, 0.2, 0.8);
+  std::vector<CalibrationRow> rows;
+  for (const FieldParameters& truth : prior.sample(2000, generator)) {
+    const double u1 = 1.0 - static_cast<double>(generator() >> 11) * 0x1p-53;
+    const double u2 = static_cast<double>(generator() >> 11) * 0x1p-53;
+    const double x =
+        truth.alpha + 0.05 * std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+    covariance(0, 0) = 1.0;  // flat in sigma
+    covariance(1, 1) = 0.05 * 0.05;
+    const GridMass mass = mass_of_normal(Eigen::Vector2d(0.55, x), covariance, fine);
+    rows.push_back(calibration_of("toy", "exact", mass, fine, truth, {0.55, x}, nullptr));
+  }
+  const CalibrationSummary summary = summarize_calibration(rows);
+  EXPECT_LT(summary.chi_square_alpha, 27.9);
+  EXPECT_NEAR(summary.coverage90.share, 0.9, 0.03);
+  EXPECT_NEAR(summary.coverage50.share, 0.5, 0.04);
+  const Proportion p = wilson_interval(45, 100);
+  EXPECT_NEAR(p.low, 0.3561, 1e-3);
+  EXPECT_NEAR(p.high, 0.5475, 1e-3);
+}
+
+}  // namespace
+}  // namespace abcirl

@@ -1,0 +1,133 @@
+#include <map>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/analysis/calibration.h>
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
+#include <abcirl/experiments/commands.h>
+
+namespace abcirl {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const char* const kSample = R"({
+  "name": "cal",
+  "theta_sample": {"prior": {"sigma": [0.3, 1.2], "alpha": [0.2, 0.9]}, "count": 4, "seed": 5},
+  "demonstrators": [{"kind": "apf"}, {"kind": "lmdp", "beta": 800, "seed": 2}],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 60,
+  "methods": ["grid/exponential", "smc:particles=30:steps=8/exponential", "likelihood"],
+  "reference_posterior": true
+})";
+
+void expect_error(const std::string& text, const std::vector<std::string>& parts) {
+  try {
+    parse_experiment_config(text, "cfg.json");
+    FAIL() << "accepted:\n" << text;
+  } catch (const InputError& error) {
+    for (const std::string& part : parts) EXPECT_THAT(error.what(), HasSubstr(part));
+  }
+}
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string text = kSample;
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(CalibrationConfig, TheCommittedConfigDrawsAtLeastAHundredTruthsFromItsPrior) {
+  const ExperimentConfig config = read_experiment_config(
+      fs::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs" / "calibration.json");
+  ASSERT_TRUE(config.theta_sample.has_value());
+  const std::vector<FieldParameters> truths = config.truths();
+  EXPECT_GE(truths.size(), 100u);
+  const UniformPrior prior = config.continuous_prior();
+  for (const FieldParameters& theta : truths) EXPECT_TRUE(prior.contains(theta));
+  ASSERT_EQ(config.demonstrators.size(), 2u);
+  EXPECT_EQ(config.demonstrators[1].kind, "lmdp");
+  EXPECT_EQ(experiment_tasks(config).size(), 2 * truths.size());   // one set per draw
+  EXPECT_EQ(config.truths().front().sigma, truths.front().sigma);  // seeded
+}
+
+TEST(CalibrationConfig, FineGridConfigsCarryTheirGridIntoTheSidecarText) {
+  const ExperimentConfig config = read_experiment_config(
+      fs::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs" / "fine-grid-experiment1.json");
+  EXPECT_EQ(config.grid_sigmas.size(), 30u);
+  EXPECT_EQ(config.grid_alphas.size(), 20u);
+  EXPECT_DOUBLE_EQ(config.grid_alphas.back(), 1.0);
+  EXPECT_THAT(config.canonical_json(), HasSubstr("\"grid\""));
+  // The study's configs record the study's grid.
+  const ExperimentConfig study = read_experiment_config(
+      fs::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs" / "experiment1.json");
+  EXPECT_EQ(study.grid_sigmas, GridPrior::study_grid().sigmas());
+  EXPECT_EQ(study.grid_alphas, GridPrior::study_grid().alphas());
+}
+
+TEST(CalibrationConfig, BadSamplesDemonstratorsAndGridsAreRefusedWithTheKey) {
+  expect_error(with("\"count\": 4", "\"count\": 0"), {"'theta_sample.count' = 0"});
+  expect_error(with("[0.3, 1.2]", "[1.2, 0.3]"), {"'theta_sample.prior.sigma'", "low < high"});
+  expect_error(with("[0.2, 0.9]", "[0.2, 1.9]"), {"'theta_sample.prior.alpha[1]' = 1.9"});
+  expect_error(with("\"kind\": \"lmdp\"", "\"kind\": \"human\""),
+               {"'demonstrators[1].kind' = \"human\"", "\"apf\" or \"lmdp\""});
+  expect_error(with("\"beta\": 800", "\"beta\": -1"), {"'demonstrators[1].beta' = -1"});
+  expect_error(with("{\"kind\": \"apf\"}", "{\"kind\": \"apf\", \"beta\": 3}"),
+               {"unknown key 'demonstrators[0].beta'"});
+  expect_error(
+      with("\"name\": \"cal\",", "\"name\": \"cal\", \"ais\": [{\"sigma\": 1, \"alpha\": 0.5}],"),
+      {"'theta_sample'", "not both"});
+  expect_error(
+      with("\"max_transitions\": 60",
+           "\"max_transitions\": 60, \"grid\": {\"sigmas\": [0.1, 0.1], \"alphas\": [0.5]}"),
+      {"'grid.sigmas[1]' = 0.1", "ascending"});
+  expect_error(
+      with("\"max_transitions\": 60", "\"max_transitions\": 60, \"secondary\": {\"alpha\": 1.0}"),
+      {"'demonstrators[1].kind'", "secondary"});
+  expect_error(with("\"reference_posterior\": true", "\"reference_posterior\": 1"),
+               {"'reference_posterior' = 1"});
+}
+
+TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = parse_experiment_config(kSample, "cal.json");
+  ExecutionOptions one;
+  ExecutionOptions two;
+  two.threads = 2;
+  run_experiment(config, folder.path() / "one", {}, one);
+  run_experiment(config, folder.path() / "two", {}, two);
+  const fs::path table = folder.path() / "one" / "cal" / "calibration.csv";
+  EXPECT_EQ(read_file(table), read_file(folder.path() / "two" / "cal" / "calibration.csv"));
+  EXPECT_EQ(read_file(folder.path() / "one" / "cal" / "estimates.csv"),
+            read_file(folder.path() / "two" / "cal" / "estimates.csv"));
+  EXPECT_TRUE(fs::exists(folder.path() / "one/cal/runs/lmdp-draw004-set02/run.json"));
+  const std::vector<CalibrationRecord> records = read_calibration_table(table);
+  // 8 runs x (grid, smc, likelihood, mle, reference).
+  ASSERT_EQ(records.size(), 40u);
+  std::map<std::string, int> per_method;
+  for (const CalibrationRecord& record : records) {
+    ++per_method[record.row.posterior];
+    EXPECT_GE(record.row.truth.sigma, 0.3);
+    EXPECT_LE(record.row.truth.alpha, 0.9);
+    if (record.row.covered50.exists() && record.row.covered90.exists()) {
+      EXPECT_LE(record.row.covered50.value, record.row.covered90.value) << record.row.method;
+    }
+    if (record.row.method != "reference" && record.row.kl.exists()) {
+      EXPECT_GE(record.row.kl.value, 0.0);
+    }
+  }
+  EXPECT_EQ(per_method["particles"], 8);
+  EXPECT_EQ(per_method["exact"], 8);
+  EXPECT_EQ(per_method["product"], 16);
+  EXPECT_EQ(per_method["wald"], 8);
+  const std::string sidecar = read_file(folder.path() / "one" / "cal" / "experiment.json");
+  EXPECT_THAT(sidecar, HasSubstr("\"kind\": \"calibration\""));
+  EXPECT_THAT(sidecar, HasSubstr("\"theta_sample\""));
+}
+
+}  // namespace
+}  // namespace abcirl
