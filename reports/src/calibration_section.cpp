@@ -42,6 +42,12 @@ std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& k
   return folders;
 }
 
+// A legend's label: the smc scheme's long parameter list shortened to its name.
+std::string short_label(const std::string& method) {
+  if (method.rfind("smc:", 0) == 0) return "smc/" + kernel_of(method);
+  return method;
+}
+
 // "apf-17" -> "apf".
 std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
 
@@ -249,7 +255,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   const int rows = static_cast<int>(groups.size());
   figure.script = svg_terminal(1000, 300 * rows + 60) + "set output " +
                   gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
-  const PanelGrid grid(rows, 2, Box{0.07, 0.72, 0.08, 0.92}, 0.07, 0.1);
+  const PanelGrid grid(rows, 2, Box{0.07, 0.7, 0.08, 0.93}, 0.07, 0.16);
   std::vector<std::string> methods;
   for (const Group& group : groups) {
     for (const std::string& method : group.methods) {
@@ -289,12 +295,12 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   }
   // The legend: one line per method, right of the panels.
   figure.script += "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\n";
-  figure.script += place_panel(Box{0.74, 0.99, 0.08, 0.92});
+  figure.script += place_panel(Box{0.72, 0.99, 0.08, 0.93});
   figure.script += "set xrange [0:1]\nset yrange [0:1]\nset key left top reverse Left\n";
   std::vector<std::string> keys;
   for (std::size_t k = 0; k < methods.size(); ++k) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + " title " +
-                   gnuplot_quote(methods[k].substr(0, 40)));
+                   gnuplot_quote(short_label(methods[k])));
   }
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =
