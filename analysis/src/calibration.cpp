@@ -256,7 +256,9 @@ EstimateRow estimate_of(const std::string& method, const RunPosterior& posterior
   row.sigma = Measured::of(mean.sigma);
   row.alpha = Measured::of(mean.alpha);
   const std::string why = "a run posterior of (sigma, alpha) only";
-  row.beta = row.se_log_beta = row.nll = Measured::missing(why);
+  row.beta = row.se_log_beta = row.nll = row.profile_gap = Measured::missing(why);
+  row.robust_se_sigma = row.robust_se_alpha = row.robust_se_log_beta =
+      Measured::missing("no sandwich for a sampler");
   row.se_sigma = Measured::of(std::sqrt(std::max(0.0, square.sigma - mean.sigma * mean.sigma)));
   row.se_alpha = Measured::of(std::sqrt(std::max(0.0, square.alpha - mean.alpha * mean.alpha)));
   row.status = "posterior-mean";

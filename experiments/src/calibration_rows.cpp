@@ -7,6 +7,7 @@
 #include <abcirl/likelihood/likelihood_scheme.h>
 #include <abcirl/likelihood/pooled_mle.h>
 #include <abcirl/likelihood/reference_posterior.h>
+#include <abcirl/likelihood/run_fits.h>
 
 namespace abcirl {
 namespace {
@@ -68,45 +69,53 @@ std::vector<CalibrationRow> calibration_rows(
     rows.push_back(row);
   }
 
+  // The pooled fit's two Wald normals: observed information ("mle") and sandwich
+  // ("mle-robust"), with the covariance of (sigma, alpha) when the likelihood scheme's fit is at
+  // hand, else the standard errors without their correlation.
+  const RunFits* fits = nullptr;
+  for (const auto& scheme : schemes) {
+    if (const auto* likelihood = dynamic_cast<const LikelihoodScheme*>(scheme.get())) {
+      fits = &likelihood->fits();
+    }
+  }
   for (const EstimateRow& fit : mle) {
     if (fit.subset != Subset::kAll || !fit.sigma.exists() || !fit.alpha.exists()) continue;
-    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-    bool known = false;
-    for (const auto& scheme : schemes) {
-      if (const auto* likelihood = dynamic_cast<const LikelihoodScheme*>(scheme.get())) {
-        covariance = likelihood->fit().covariance.topLeftCorner<2, 2>();
-        known = covariance.allFinite();
-      }
-    }
-    if (!known && fit.se_sigma.exists() && fit.se_alpha.exists()) {
-      covariance.diagonal() << fit.se_sigma.value * fit.se_sigma.value,
-          fit.se_alpha.value * fit.se_alpha.value;
-      known = true;
-    }
     const FieldParameters estimate{fit.sigma.value, fit.alpha.value};
-    CalibrationRow row;
-    if (known && covariance(0, 0) > 0.0 && covariance(1, 1) > 0.0 &&
-        covariance.determinant() > 0.0) {
-      const Eigen::Vector2d mean(estimate.sigma, estimate.alpha);
-      const GridMass mass = mass_of_normal(mean, covariance, fine);
-      row = calibration_of("mle", "wald", mass, fine, theta, estimate, against);
-      row.covered50 = Measured::of(wald_covers(mean, covariance, theta, 0.5) ? 1.0 : 0.0);
-      row.covered90 = Measured::of(wald_covers(mean, covariance, theta, 0.9) ? 1.0 : 0.0);
-      row.rank_sigma =
-          Measured::of(normal_cdf((theta.sigma - mean(0)) / std::sqrt(covariance(0, 0))));
-      row.rank_alpha =
-          Measured::of(normal_cdf((theta.alpha - mean(1)) / std::sqrt(covariance(1, 1))));
-    } else {
-      row.method = "mle";
-      row.posterior = "wald";
-      row.truth = theta;
-      row.estimate = estimate;
-      const std::string why = fit.se_sigma.exists() ? "no covariance" : fit.se_sigma.note;
-      row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = Measured::missing(why);
-      row.w1_sigma = row.w1_alpha = row.kl = Measured::missing(why);
+    for (const bool robust : {false, true}) {
+      const Measured& se_sigma = robust ? fit.robust_se_sigma : fit.se_sigma;
+      const Measured& se_alpha = robust ? fit.robust_se_alpha : fit.se_alpha;
+      Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+      if (fits) {
+        covariance =
+            (robust ? fits->all.robust_covariance : fits->all.covariance).topLeftCorner<2, 2>();
+      } else if (se_sigma.exists() && se_alpha.exists()) {
+        covariance.diagonal() << se_sigma.value * se_sigma.value, se_alpha.value * se_alpha.value;
+      }
+      const std::string label = robust ? "mle-robust" : "mle";
+      CalibrationRow row;
+      if (covariance.allFinite() && covariance(0, 0) > 0.0 && covariance(1, 1) > 0.0 &&
+          covariance.determinant() > 0.0) {
+        const Eigen::Vector2d mean(estimate.sigma, estimate.alpha);
+        const GridMass mass = mass_of_normal(mean, covariance, fine);
+        row = calibration_of(label, "wald", mass, fine, theta, estimate, against);
+        row.covered50 = Measured::of(wald_covers(mean, covariance, theta, 0.5) ? 1.0 : 0.0);
+        row.covered90 = Measured::of(wald_covers(mean, covariance, theta, 0.9) ? 1.0 : 0.0);
+        row.rank_sigma =
+            Measured::of(normal_cdf((theta.sigma - mean(0)) / std::sqrt(covariance(0, 0))));
+        row.rank_alpha =
+            Measured::of(normal_cdf((theta.alpha - mean(1)) / std::sqrt(covariance(1, 1))));
+      } else {
+        row.method = label;
+        row.posterior = "wald";
+        row.truth = theta;
+        row.estimate = estimate;
+        const std::string why = se_sigma.exists() ? "no covariance" : se_sigma.note;
+        row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = Measured::missing(why);
+        row.w1_sigma = row.w1_alpha = row.kl = Measured::missing(why);
+      }
+      row.grid_distance = grid_distance;
+      rows.push_back(row);
     }
-    row.grid_distance = grid_distance;
-    rows.push_back(row);
   }
 
   if (exact) {

@@ -106,8 +106,8 @@ TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) 
             read_file(folder.path() / "two" / "cal" / "estimates.csv"));
   EXPECT_TRUE(fs::exists(folder.path() / "one/cal/runs/lmdp-draw004-set02/run.json"));
   const std::vector<CalibrationRecord> records = read_calibration_table(table);
-  // 8 runs x (grid, smc, likelihood, mle, reference).
-  ASSERT_EQ(records.size(), 40u);
+  // 8 runs x (grid, smc, likelihood, mle, mle-robust, reference).
+  ASSERT_EQ(records.size(), 48u);
   std::map<std::string, int> per_method;
   for (const CalibrationRecord& record : records) {
     ++per_method[record.row.posterior];
@@ -123,7 +123,7 @@ TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) 
   EXPECT_EQ(per_method["particles"], 8);
   EXPECT_EQ(per_method["exact"], 8);
   EXPECT_EQ(per_method["product"], 16);
-  EXPECT_EQ(per_method["wald"], 8);
+  EXPECT_EQ(per_method["wald"], 16);
   const std::string sidecar = read_file(folder.path() / "one" / "cal" / "experiment.json");
   EXPECT_THAT(sidecar, HasSubstr("\"kind\": \"calibration\""));
   EXPECT_THAT(sidecar, HasSubstr("\"theta_sample\""));

@@ -21,9 +21,9 @@ inline constexpr double kFineGridWidth = 0.025;
 /// * methods on the grid: the product pooling of their per-step posteriors over all steps
 ///   (SubsetMetrics::pooled_log_posterior), point estimate the pooled cell;
 /// * schemes with their own run posterior (smc): its weighted particles, estimate their mean;
-/// * `mle`: the Wald approximation N(MLE, covariance) of the pooled fit (the likelihood
-///   scheme's, when it ran; else the standard errors without correlation), coverage by the
-///   Wald ellipse;
+/// * `mle` and `mle-robust`: the Wald approximation N(MLE, covariance) of the pooled fit with
+///   the observed-information and the sandwich covariance (the likelihood scheme's fit's, when
+///   it ran; else the standard errors without correlation), coverage by the Wald ellipse;
 /// * with `reference`: the exact LMDP posterior (reference_posterior, libs/likelihood) as the
 ///   row "reference", and every other row's distances from it.
 /// Appends the reference's cost to `timings` ("reference", "posterior").
