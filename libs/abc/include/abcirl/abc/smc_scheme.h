@@ -47,8 +47,10 @@ inline constexpr int kMaxSmcStages = 60;
 /// Particles are simulated through StepSimulator::simulate (BoundaryFieldEvaluator, one call
 /// for the whole population at a data step). Each step's output is `shown` particles drawn
 /// systematically from the final population (duplicates merged, weights the multiplicities),
-/// simulated through StepEvidence::simulate. As with "likelihood", which also fits the whole
-/// run in begin_run, the per-step posteriors see the future of the run.
+/// simulated through StepEvidence::simulate. The per-step posteriors see the whole run (the
+/// population is fitted in begin_run), so the one-step-ahead predictor is not out of sample
+/// for this scheme, and the per-step entropy is that of the shown particles (at most
+/// log2(shown) bits), not comparable with a grid posterior's.
 ///
 /// Single-threaded and seeded: the same run gives the same bytes whatever else runs in
 /// parallel.
