@@ -188,9 +188,61 @@ std::string sensitivity_tables(const ResultSet& results, const fs::path& folder)
   }
   std::string set_list;
   for (const long long s : sets) set_list += (set_list.empty() ? "" : ", ") + std::to_string(s);
+  // What claims 1 and 5 rest on, on each grid: in how many methods AI 2 has the lowest median
+  // (claim 1), and the median over AIs and methods of the secondary's (claim 5).
+  int lowest_study = 0, lowest_fine = 0, compared = 0;
+  std::vector<double> all_study, all_fine;
+  for (const std::string& method : methods) {
+    std::map<int, double> study_medians, fine_medians;
+    for (const int ai : study->ais) {
+      if (auto m = median_r2(study->r2, ai, method, subset, sets)) study_medians[ai] = *m;
+      if (auto m = median_r2(fine, ai, method, subset, sets)) fine_medians[ai] = *m;
+    }
+    for (const auto& [ai, value] : study_medians) all_study.push_back(value);
+    for (const auto& [ai, value] : fine_medians) all_fine.push_back(value);
+    if (!study_medians.count(2) || !fine_medians.count(2) || study_medians.size() < 2) continue;
+    ++compared;
+    const auto is_lowest = [](const std::map<int, double>& medians) {
+      return std::all_of(medians.begin(), medians.end(),
+                         [&](const auto& entry) { return medians.at(2) <= entry.second; });
+    };
+    lowest_study += is_lowest(study_medians) ? 1 : 0;
+    lowest_fine += is_lowest(fine_medians) ? 1 : 0;
+  }
+  std::string summary = "AI 2 has the lowest median in " + format_ratio(lowest_study, compared) +
+                        " methods on the study's grid and " + format_ratio(lowest_fine, compared) +
+                        " on the fine grid";
+  if (!all_study.empty() && !all_fine.empty()) {
+    summary += "; the median over AIs and methods is " + format_fixed(median(all_study), 3) +
+               " on the study's grid and " + format_fixed(median(all_fine), 3) +
+               " on the fine grid";
+  }
+  // AI 2's pooled alpha (estimates.csv, all steps): the grid's end caps it at 0.95.
+  const auto pooled_alpha = [&](const std::vector<double>& values) {
+    return values.empty() ? std::string("n/a") : format_fixed(median(values), 3);
+  };
+  std::vector<double> study_alpha, fine_alpha;
+  for (const EstimateRecord& row : study->estimates) {
+    if (row.ai == 2 && row.subset == "all" && row.alpha && row.method.rfind("grid/", 0) == 0 &&
+        std::find(sets.begin(), sets.end(), row.set) != sets.end()) {
+      study_alpha.push_back(*row.alpha);
+    }
+  }
+  const CsvTable estimates = CsvTable::read(folder / "estimates.csv");
+  const std::size_t ai_column = estimates.column("ai"), subset_column = estimates.column("subset"),
+                    alpha_column = estimates.column("alpha");
+  for (const CsvRow& row : estimates.rows()) {
+    if (row.text(ai_column) == "2" && row.text(subset_column) == "all" &&
+        row.text(alpha_column) != "n/a") {
+      fine_alpha.push_back(row.number(alpha_column));
+    }
+  }
+  summary += ". AI 2's pooled alpha (grid methods, all steps, median over runs and methods): " +
+             pooled_alpha(study_alpha) + " on the study's grid, " + pooled_alpha(fine_alpha) +
+             " on the fine grid (truth 0.98).";
   return "#### " + study_name + " against " + code_span(name) + " (" + subset +
          " controller's steps, obstacle sets " + set_list + ")\n\nMedian " +
-         code_span(kMainPredictor) + " R-squared:\n\n" + table.render() + "\n";
+         code_span(kMainPredictor) + " R-squared:\n\n" + table.render() + "\n" + summary + "\n\n";
 }
 
 }  // namespace
