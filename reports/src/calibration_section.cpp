@@ -104,6 +104,11 @@ std::string calibration_tables(const fs::path& folder) {
                          {"W1 alpha", Align::kRight},
                          {"KL", Align::kRight}});
     double grid_distance = 0.0;
+    double squared_distance = 0.0;
+    const std::vector<CalibrationRow>& first = group.rows.at(group.methods.front());
+    for (const CalibrationRow& row : first)
+      squared_distance += row.grid_distance * row.grid_distance;
+    const double rms_distance = std::sqrt(squared_distance / static_cast<double>(first.size()));
     for (const std::string& method : group.methods) {
       const CalibrationSummary s = summarize_calibration(group.rows.at(method));
       grid_distance = s.median_grid_distance;
@@ -115,9 +120,9 @@ std::string calibration_tables(const fs::path& folder) {
                      format_fixed_or_na(s.median_w1_alpha, 3), format_fixed_or_na(s.median_kl, 2)});
     }
     text += "#### " + demonstrator_title(group.demonstrator) + "\n\n" + table.render() + "\n";
-    text +=
-        "Median distance from a truth to its nearest grid cell: " + format_fixed(grid_distance, 3) +
-        ".\n\n";
+    text += "Distance from a truth to its nearest grid cell (in (sigma, alpha)): median " +
+            format_fixed(grid_distance, 3) + ", root mean square " + format_fixed(rms_distance, 3) +
+            ", the least joint RMSE a cell estimate could reach.\n\n";
   }
   return text;
 }
