@@ -68,6 +68,7 @@ Moments moments(const RunPosterior& posterior) {
 }
 
 TEST(SmcScheme, LabelNamesEveryParameterAndTheDefaultListUsesTheStudysKernelOnly) {
+  register_builtin_methods();
   EXPECT_EQ(SchemeRegistry::instance().parse("smc/exponential", "test").label(),
             "smc:ess=0.5:moves=2:particles=160:seed=1:shown=8:steps=48/exponential:gamma=10");
   int smc_methods = 0;
