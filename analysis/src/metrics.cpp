@@ -1,9 +1,9 @@
-#include <abcirl/analysis/metrics.h>
-
 #include <cassert>
 #include <cmath>
 #include <numbers>
 #include <vector>
+
+#include <abcirl/analysis/metrics.h>
 
 namespace abcirl {
 
@@ -48,9 +48,8 @@ EpsilonDistribution epsilon_distribution(const Eigen::VectorXd& probability,
                                          int observed_heading) {
   EpsilonDistribution distribution{};
   for (std::size_t i = 0; i < predicted_headings.size(); ++i) {
-    distribution[static_cast<std::size_t>(epsilon_degrees(predicted_headings[i],
-                                                          observed_heading))] +=
-        probability(static_cast<Eigen::Index>(i));
+    distribution[static_cast<std::size_t>(epsilon_degrees(
+        predicted_headings[i], observed_heading))] += probability(static_cast<Eigen::Index>(i));
   }
   return distribution;
 }

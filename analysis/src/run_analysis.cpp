@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <abcirl/analysis/run_analysis.h>
+
 namespace abcirl {
 namespace {
 
@@ -43,7 +45,8 @@ std::string_view to_string(Subset subset) {
 }
 
 bool contains(Subset subset, ControllerRole role) {
-  return subset == Subset::kAll || (subset == Subset::kPrimary) == (role == ControllerRole::kPrimary);
+  return subset == Subset::kAll ||
+         (subset == Subset::kPrimary) == (role == ControllerRole::kPrimary);
 }
 
 std::string_view to_string(Predictor predictor) {
@@ -67,6 +70,34 @@ RunAnalysis::RunAnalysis(const Trajectory& trajectory, std::vector<std::string> 
     accumulator.results.steps.reserve(static_cast<std::size_t>(trajectory.size()));
     accumulators_.push_back(std::move(accumulator));
   }
+  baselines_.push_back({"uniform-prior", {}});
+  if (options_.true_primary) baselines_.push_back({"true-theta", {}});
+}
+
+void RunAnalysis::begin_step(const StepEvidence& evidence) {
+  // Baselines are scored on the steps the methods are scored on (after the first), so that
+  // every row of scores.csv averages over the same steps.
+  if (evidence.index == 0) return;
+  const Transition& transition = *evidence.transition;
+  const auto score = [&](BaselineScores& baseline, const HeadingPredictive& predictive) {
+    const double log_score = predictive.log_score(transition.heading);
+    const int error = epsilon_degrees(predictive.mode(), transition.heading);
+    for (const Subset subset : kSubsets) {
+      if (contains(subset, transition.controller)) {
+        baseline.subsets[static_cast<std::size_t>(subset)].add(log_score, error);
+      }
+    }
+  };
+  const Eigen::VectorXd flat =
+      Eigen::VectorXd::Constant(static_cast<Eigen::Index>(evidence.headings.size()),
+                                1.0 / static_cast<double>(evidence.headings.size()));
+  score(baselines_[0], HeadingPredictive(flat, evidence.headings));
+  if (!options_.true_primary) return;
+  const std::optional<FieldParameters>& truth = transition.controller == ControllerRole::kPrimary
+                                                    ? options_.true_primary
+                                                    : options_.true_secondary;
+  if (truth)
+    score(baselines_[1], HeadingPredictive::point(evidence.simulate({&*truth, 1}).front()));
 }
 
 void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
@@ -89,6 +120,20 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
       epsilon_distribution(probability, posterior.headings, transition.heading);
   step.p_eps0 = epsilon[0];
   step.p_eps_le2 = epsilon[0] + epsilon[1] + epsilon[2];
+  step.in_sample_log_score =
+      HeadingPredictive(probability, posterior.headings).log_score(transition.heading);
+  const bool scored = accumulator.previous_particles != nullptr;
+  if (scored) {
+    // The previous posterior's particles pushed through this step's RL controller: the
+    // support cells' headings are in the evidence, other particles are simulated.
+    const HeadingPredictive predictive =
+        accumulator.previous_on_support
+            ? HeadingPredictive(accumulator.previous_probability, evidence.headings)
+            : HeadingPredictive(accumulator.previous_probability,
+                                evidence.simulate(accumulator.previous_own_particles));
+    step.predictive_heading = predictive.mode();
+    step.predictive_log_score = predictive.log_score(transition.heading);
+  }
   for (int e = 0; e < kEpsilonBins; ++e) {
     step.mean_eps += e * epsilon[static_cast<std::size_t>(e)];
     if (e > 90) step.p_eps_gt90 += epsilon[static_cast<std::size_t>(e)];
@@ -97,6 +142,12 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
   for (const Subset subset : kSubsets) {
     if (!contains(subset, transition.controller)) continue;
     const auto s = static_cast<std::size_t>(subset);
+    if (scored) {
+      SubsetMetrics& metrics = accumulator.results.subsets[s];
+      metrics.predictive.add(step.predictive_log_score,
+                             epsilon_degrees(step.predictive_heading, transition.heading));
+      metrics.in_sample_log_score += step.in_sample_log_score;
+    }
     for (int e = 0; e < kEpsilonBins; ++e) {
       accumulator.epsilon_sum[s][static_cast<std::size_t>(e)] +=
           epsilon[static_cast<std::size_t>(e)];
@@ -114,6 +165,11 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
   if (options_.keep_posteriors) accumulator.results.posteriors.push_back(probability);
   accumulator.results.particles = posterior.particles;
   accumulator.results.steps.push_back(step);
+  accumulator.previous_probability = probability;
+  accumulator.previous_particles = posterior.particles;
+  accumulator.previous_on_support = posterior.on_support;
+  // A sampler may overwrite its particles at the next step, before this one is scored.
+  if (!posterior.on_support) accumulator.previous_own_particles = *posterior.particles;
 }
 
 std::vector<MethodResults> RunAnalysis::finish() {
@@ -126,7 +182,8 @@ std::vector<MethodResults> RunAnalysis::finish() {
       SubsetMetrics& metrics = results.subsets[static_cast<std::size_t>(subset)];
       std::vector<double> entropies;
       for (std::size_t k = 0; k < results.steps.size(); ++k) {
-        if (contains(subset, results.steps[k].controller)) entropies.push_back(results.steps[k].entropy);
+        if (contains(subset, results.steps[k].controller))
+          entropies.push_back(results.steps[k].entropy);
       }
       metrics.n_steps = static_cast<int>(entropies.size());
       for (const Predictor predictor : kPredictors) {

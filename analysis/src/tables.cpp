@@ -163,6 +163,54 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
   }
 }
 
+namespace {
+
+void write_score_row(std::ostream& out, const RunLabel& label, const std::string& method,
+                     Subset subset, int subset_steps, const ScoreSums& sums,
+                     const std::string& in_sample) {
+  out << prefix(label) << ',' << method << ',' << to_string(subset) << ',' << sums.n << ',';
+  if (sums.n == 0) {
+    out << "n/a,n/a,n/a," << (subset_steps == 0 ? "no steps" : "no step after the first of the run")
+        << '\n';
+    return;
+  }
+  out << format_double(sums.log_score / sums.n) << ',' << format_double(sums.angular_error / sums.n)
+      << ',' << in_sample << ",\n";
+}
+
+}  // namespace
+
+void write_scores_table(std::ostream& out, const RunLabel& label,
+                        const std::vector<MethodResults>& methods,
+                        const std::vector<BaselineScores>& baselines, bool header) {
+  if (header) {
+    out << "experiment,ai,set,method,subset,n_steps,log_score,angular_error,"
+           "in_sample_log_score,note\n";
+  }
+  std::array<int, 3> subset_steps{};
+  for (const MethodResults& method : methods) {
+    for (const Subset subset : kSubsets) {
+      const SubsetMetrics& metrics = method.subsets[static_cast<std::size_t>(subset)];
+      subset_steps[static_cast<std::size_t>(subset)] = metrics.n_steps;
+      if (metrics.n_steps == 0) continue;
+      write_score_row(out, label, method.method, subset, metrics.n_steps, metrics.predictive,
+                      metrics.predictive.n > 0
+                          ? format_double(metrics.in_sample_log_score / metrics.predictive.n)
+                          : std::string("n/a"));
+    }
+  }
+  for (const BaselineScores& baseline : baselines) {
+    for (const Subset subset : kSubsets) {
+      const ScoreSums& sums = baseline.subsets[static_cast<std::size_t>(subset)];
+      const int steps = methods.empty() ? sums.n : subset_steps[static_cast<std::size_t>(subset)];
+      if (steps == 0) continue;
+      // A baseline predicts from no data: its in-sample score is its out-of-sample score.
+      write_score_row(out, label, baseline.name, subset, steps, sums,
+                      sums.n > 0 ? format_double(sums.log_score / sums.n) : std::string("n/a"));
+    }
+  }
+}
+
 void write_snapshots_table(std::ostream& out, const RunLabel& label,
                            const std::vector<MethodResults>& methods, bool header) {
   if (header) out << "experiment,ai,set,method,t,cell,sigma,alpha,probability\n";
@@ -181,7 +229,7 @@ void write_snapshots_table(std::ostream& out, const RunLabel& label,
 void write_steps_table(std::ostream& out, const MethodResults& method) {
   out << "t,controller,observed_heading,map_cell,map_sigma,map_alpha,map_heading,"
          "predictive_mode_heading,one_step_ahead_heading,entropy,p_eps0,p_eps_le2,mean_eps,"
-         "p_eps_gt90\n";
+         "p_eps_gt90,predictive_heading,predictive_log_score,in_sample_log_score\n";
   for (const StepRecord& step : method.steps) {
     out << step.t << ',' << to_string(step.controller) << ',' << step.observed_heading << ','
         << step.map_particle << ',' << format_double(step.map.sigma) << ','
@@ -191,7 +239,12 @@ void write_steps_table(std::ostream& out, const MethodResults& method) {
                                              : std::to_string(step.one_step_ahead_heading))
         << ',' << compact(step.entropy) << ',' << compact(step.p_eps0) << ','
         << compact(step.p_eps_le2) << ',' << compact(step.mean_eps) << ','
-        << compact(step.p_eps_gt90) << '\n';
+        << compact(step.p_eps_gt90) << ','
+        << (step.predictive_heading == 0 ? std::string("n/a")
+                                         : std::to_string(step.predictive_heading))
+        << ','
+        << (step.predictive_heading == 0 ? std::string("n/a") : compact(step.predictive_log_score))
+        << ',' << compact(step.in_sample_log_score) << '\n';
   }
 }
 

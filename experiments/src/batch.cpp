@@ -16,6 +16,7 @@
 
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
+#include <abcirl/analysis/held_out.h>
 #include <abcirl/analysis/run_analysis.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
@@ -139,6 +140,7 @@ void remove_tables_of_other_batches(const fs::path& out, const std::string& batc
   const fs::path sidecar = out / kBatchSidecar;
   if (!fs::exists(sidecar) || sidecar_string(sidecar, "batch_fingerprint") == batch) return;
   for (const std::string& name : batch_tables()) fs::remove(out / (name + ".csv"));
+  fs::remove(out / (std::string(kHeldOutTable) + ".csv"));
   fs::remove(sidecar);
 }
 
@@ -168,6 +170,10 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   AnalysisOptions analysis_options;
   if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
   analysis_options.keep_posteriors = spec.posteriors;
+  if (task.truth) {
+    analysis_options.true_primary = task.truth->primary;
+    analysis_options.true_secondary = task.truth->secondary;
+  }
   RunAnalysis analysis(trajectory, method_labels(spec.methods), analysis_options);
   const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
   const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
@@ -204,6 +210,9 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("entropy", [&](std::ostream& out) { write_entropy_table(out, task.label, results, true); });
   table("estimates", [&](std::ostream& out) {
     write_estimates_table(out, task.label, task.truth, results, mle, true);
+  });
+  table("scores", [&](std::ostream& out) {
+    write_scores_table(out, task.label, results, analysis.baselines(), true);
   });
   table("snapshots",
         [&](std::ostream& out) { write_snapshots_table(out, task.label, results, true); });
@@ -263,6 +272,13 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
     }
     file.commit();
   }
+  // Fit on some runs, score on the others: needs every run, so it is computed here.
+  const Json& config = first_run.at("config");
+  write_held_out_table(
+      out, runs,
+      parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
+                                 ? config.at("field_evaluation").get<std::string>()
+                                 : std::string("fast")));
   Json sidecar;
   sidecar["kind"] = first_run.at("kind");
   sidecar["experiment"] = first_run.at("experiment");
@@ -279,7 +295,9 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
     seeds.push_back(Json::parse(read_file(out / "runs" / id / kRunSidecar)).at("seed"));
   }
   sidecar["seeds"] = seeds;
-  sidecar["tables"] = batch_tables();
+  Json tables = batch_tables();
+  tables.push_back(kHeldOutTable);
+  sidecar["tables"] = tables;
   write_file_atomically(out / kBatchSidecar, sidecar.dump(2) + "\n");
 }
 
@@ -309,8 +327,8 @@ class Progress {
 }  // namespace
 
 const std::vector<std::string>& batch_tables() {
-  static const std::vector<std::string> tables = {"runs",      "r2",        "epsilon", "entropy",
-                                                  "estimates", "snapshots", "timings",
+  static const std::vector<std::string> tables = {"runs",   "r2",        "epsilon", "entropy",
+                                                  "estimates", "scores", "snapshots", "timings",
                                                   "calibration"};
   return tables;
 }

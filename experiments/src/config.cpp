@@ -1,3 +1,8 @@
+#include <cmath>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
 #include <abcirl/abc/scheme.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
@@ -32,7 +37,9 @@ class ObjectReader {
     throw InputError(describe_bad_value(source_, key, value.dump(), expected));
   }
 
-  std::string key(const std::string& name) const { return path_.empty() ? name : path_ + "." + name; }
+  std::string key(const std::string& name) const {
+    return path_.empty() ? name : path_ + "." + name;
+  }
 
   const Json* find(const std::string& name) {
     known_.insert(name);
@@ -46,8 +53,8 @@ class ObjectReader {
     return *value;
   }
 
-  double number(const Json& value, const std::string& name, double low, double high,
-                bool open_low, const std::string& expected) const {
+  double number(const Json& value, const std::string& name, double low, double high, bool open_low,
+                const std::string& expected) const {
     if (!value.is_number()) fail(name, value, expected);
     const double x = value.get<double>();
     const bool below = open_low ? !(x > low) : !(x >= low);
@@ -109,11 +116,11 @@ std::string line_and_column(const std::string& text, std::size_t offset) {
 }
 
 FieldParameters read_parameters(ObjectReader& reader, const std::string& path) {
-  const double sigma = reader.number(reader.require("sigma"), path + ".sigma", 0.0,
-                                     std::numeric_limits<double>::max(), true,
-                                     "a finite number > 0");
-  const double alpha =
-      reader.number(reader.require("alpha"), path + ".alpha", 0.0, 1.0, false, "a number in [0, 1]");
+  const double sigma =
+      reader.number(reader.require("sigma"), path + ".sigma", 0.0,
+                    std::numeric_limits<double>::max(), true, "a finite number > 0");
+  const double alpha = reader.number(reader.require("alpha"), path + ".alpha", 0.0, 1.0, false,
+                                     "a number in [0, 1]");
   return {sigma, alpha};
 }
 
@@ -221,7 +228,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (config.name.empty() || config.name.find_first_of("/\\,. ") != std::string::npos) {
     top.fail("name", root["name"], "a non-empty name without '/', ',', '.' or spaces");
   }
-  if (const Json* value = top.find("description")) config.description = top.string(*value, "description");
+  if (const Json* value = top.find("description"))
+    config.description = top.string(*value, "description");
 
   const Json* ais_value = top.find("ais");
   const Json* sample_value = top.find("theta_sample");
@@ -275,9 +283,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
         top.integer(sets[k], "obstacle_sets[" + std::to_string(k) + "]", 0,
                     std::numeric_limits<long long>::max(), "an integer seed >= 0")));
   }
-  config.world.max_transitions = static_cast<int>(
-      top.integer(top.require("max_transitions"), "max_transitions", 1, 10000000,
-                  "an integer N > 0"));
+  config.world.max_transitions = static_cast<int>(top.integer(
+      top.require("max_transitions"), "max_transitions", 1, 10000000, "an integer N > 0"));
   if (const Json* value = top.find("obstacle_count")) {
     config.world.obstacles.count =
         static_cast<int>(top.integer(*value, "obstacle_count", 1, 100000, "an integer > 0"));
@@ -285,8 +292,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (const Json* value = top.find("secondary"); value && !value->is_null()) {
     ObjectReader secondary(*value, "secondary", source);
     SecondaryConfig parsed;
-    parsed.alpha = secondary.number(secondary.require("alpha"), "secondary.alpha", 0.0, 1.0,
-                                    false, "a number in [0, 1]");
+    parsed.alpha = secondary.number(secondary.require("alpha"), "secondary.alpha", 0.0, 1.0, false,
+                                    "a number in [0, 1]");
     if (const Json* d = secondary.find("trigger_distance")) {
       parsed.switching.trigger_distance =
           secondary.number(*d, "secondary.trigger_distance", 0.0,
@@ -336,6 +343,10 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
                       std::numeric_limits<int>::max(), "an integer step index >= 0")));
     }
   }
+  if (const Json* value = top.find("sweep_of")) {
+    config.sweep_of = top.string(*value, "sweep_of");
+    if (config.sweep_of.empty()) top.fail("sweep_of", *value, "an experiment name");
+  }
   top.finish();
   return config;
 }
@@ -349,7 +360,8 @@ std::string ExperimentConfig::canonical_json() const {
   json["name"] = name;
   json["description"] = description;
   Json ai_list = Json::array();
-  for (const FieldParameters& ai : ais) ai_list.push_back({{"sigma", ai.sigma}, {"alpha", ai.alpha}});
+  for (const FieldParameters& ai : ais)
+    ai_list.push_back({{"sigma", ai.sigma}, {"alpha", ai.alpha}});
   json["ais"] = ai_list;
   json["obstacle_sets"] = obstacle_sets;
   json["max_transitions"] = world.max_transitions;
@@ -387,6 +399,7 @@ std::string ExperimentConfig::canonical_json() const {
   json["demonstrators"] = demonstrator_list;
   json["grid"] = {{"sigmas", grid_sigmas}, {"alphas", grid_alphas}};
   json["reference_posterior"] = reference_posterior;
+  if (!sweep_of.empty()) json["sweep_of"] = sweep_of;  // only bandwidth studies have one
   return json.dump(2);
 }
 

@@ -1,11 +1,12 @@
+#include <algorithm>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <abcirl/abc/grid_schemes.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/core/error.h>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
-#include <algorithm>
 
 namespace abcirl {
 namespace {
@@ -79,7 +80,8 @@ TEST(Registry, BadMethodsAreRefusedWithTheValue) {
   expect_input_error("grid", {"a kernel"});
   expect_input_error("no-such-scheme/exponential", {"'no-such-scheme'", "grid", "smc"});
   expect_input_error("windowed:w=0/gaussian", {"windowed:w", "1.."});
-  expect_input_error("grid/gaussian:s=2", {"gaussian:s", "no parameters"});
+  expect_input_error("grid/gaussian:s=2", {"gaussian:s", "expected one of: bandwidth"});
+  expect_input_error("grid/gaussian:bandwidth=0", {"gaussian:bandwidth", "0", "> 0"});
 }
 
 }  // namespace

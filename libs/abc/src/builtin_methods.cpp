@@ -20,10 +20,25 @@ void register_builtin_methods() {
                   return std::make_unique<ExponentialKernel>(
                       spec.number("gamma", 10.0, 0.0, std::numeric_limits<double>::max(), true));
                 });
-    kernels.add("gaussian", "log w = -d^2 / s, s = sd of the step's distances (report eq. 5)",
-                [](const Spec&) { return std::make_unique<GaussianKernel>(); });
-    kernels.add("gaussian-variance", "log w = -d^2 / (2 s^2), the textbook Gaussian",
-                [](const Spec&) { return std::make_unique<GaussianVarianceKernel>(); });
+    // The bandwidth multiple c of the Gaussian kernels serves the bandwidth study; c = 1 is
+    // the kernel as SPEC.md 4 defines it. It is read only when given, so that the study's
+    // kernels keep their labels "gaussian" and "gaussian-variance" (Spec::canonical lists
+    // every parameter read); "gaussian:bandwidth=1" is the same kernel under a longer label.
+    const auto bandwidth = [](const Spec& spec) {
+      if (spec.text().find(":bandwidth=") == std::string::npos) return 1.0;
+      return spec.number("bandwidth", 1.0, 0.0, 1e6, true);
+    };
+    kernels.add("gaussian",
+                "log w = -d^2 / (c s), s = sd of the step's distances (report eq. 5); "
+                "bandwidth c > 0, default 1",
+                [bandwidth](const Spec& spec) {
+                  return std::make_unique<GaussianKernel>(bandwidth(spec));
+                });
+    kernels.add("gaussian-variance",
+                "log w = -d^2 / (2 (c s)^2), the textbook Gaussian; bandwidth c > 0, default 1",
+                [bandwidth](const Spec& spec) {
+                  return std::make_unique<GaussianVarianceKernel>(bandwidth(spec));
+                });
 
     SchemeRegistry& schemes = SchemeRegistry::instance();
     schemes.add("grid", "the study's per-step grid ABC (SPEC.md 4)", "grid", true,

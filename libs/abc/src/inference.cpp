@@ -1,8 +1,7 @@
-#include <abcirl/abc/inference.h>
-
-#include <abcirl/core/interrupt.h>
-
 #include <chrono>
+
+#include <abcirl/abc/inference.h>
+#include <abcirl/core/interrupt.h>
 
 namespace abcirl {
 namespace {
@@ -45,6 +44,7 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
     simulator.evaluate(trajectory, k, evidence);
     cost.evidence_seconds += seconds_since(evidence_start);
     cost.field_terms += evidence.field_terms;
+    sink.begin_step(evidence);
     for (std::size_t m = 0; m < schemes.size(); ++m) {
       const auto start = std::chrono::steady_clock::now();
       schemes[m]->step(evidence, posterior);

@@ -1,12 +1,13 @@
 #pragma once
 
-#include <abcirl/world/geometry.h>
-
-#include <Eigen/Core>
 #include <array>
 #include <limits>
 #include <span>
 #include <string>
+
+#include <Eigen/Core>
+
+#include <abcirl/world/geometry.h>
 
 namespace abcirl {
 

@@ -1,14 +1,16 @@
 #pragma once
 
-#include <abcirl/abc/inference.h>
-#include <abcirl/analysis/metrics.h>
-#include <abcirl/world/trajectory.h>
-
 #include <array>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <abcirl/abc/inference.h>
+#include <abcirl/analysis/metrics.h>
+#include <abcirl/analysis/scores.h>
+#include <abcirl/world/trajectory.h>
 
 namespace abcirl {
 
@@ -43,6 +45,13 @@ struct StepRecord {
   double p_eps_le2 = 0.0;
   double mean_eps = 0.0;
   double p_eps_gt90 = 0.0;
+  /// Out of sample (docs/formats.md, scores.csv): the mode of the predictive over step t's
+  /// headings from step t - 1's posterior, and the smoothed log score of the observed heading
+  /// under it; 0 and NaN at the first step.
+  int predictive_heading = 0;
+  double predictive_log_score = std::numeric_limits<double>::quiet_NaN();
+  /// In sample, for contrast: the same score under step t's own posterior.
+  double in_sample_log_score = 0.0;
 };
 
 /// A pooled point estimate from per-step posteriors: the support cell maximising the sum of
@@ -67,6 +76,17 @@ struct SubsetMetrics {
   /// The product pooling of the per-step posteriors over the subset, normalised: log p(i) =
   /// sum_t log p_t(i) - const (its argmax is `pooled`); empty when not on a fixed support.
   Eigen::VectorXd pooled_log_posterior;
+  ScoreSums predictive;              ///< out of sample, steps after the first (scores.csv)
+  double in_sample_log_score = 0.0;  ///< sum over the same steps
+};
+
+/// Scores of a reference predictor that needs no posterior (scores.csv): `uniform-prior`, the
+/// flat posterior's predictive, and `true-theta`, the RL controller at the run's true
+/// parameters (it measures how far the APF controller that made the data is from the one-step
+/// LMDP controller every method fits; a fitted theta can come closer).
+struct BaselineScores {
+  std::string name;
+  std::array<ScoreSums, 3> subsets;  ///< by Subset, steps after the first
 };
 
 /// A method's complete results for one run.
@@ -83,8 +103,12 @@ struct MethodResults {
 
 /// Options of RunAnalysis.
 struct AnalysisOptions {
-  std::set<int> snapshot_steps;   ///< t of the steps whose full posterior is kept
-  bool keep_posteriors = false;   ///< keep every step's full posterior
+  std::set<int> snapshot_steps;  ///< t of the steps whose full posterior is kept
+  bool keep_posteriors = false;  ///< keep every step's full posterior
+  /// The run's true parameters, when known: enable the `true-theta` baseline. The secondary's
+  /// steps are scored with `true_secondary` (or not at all without it).
+  std::optional<FieldParameters> true_primary;
+  std::optional<FieldParameters> true_secondary;
 };
 
 /// A PosteriorSink that computes the study's metrics (SPEC.md 5) for every method of a run.
@@ -93,11 +117,15 @@ class RunAnalysis : public PosteriorSink {
   RunAnalysis(const Trajectory& trajectory, std::vector<std::string> methods,
               AnalysisOptions options = {});
 
+  /// Scores the baselines of the step (from the second step on).
+  void begin_step(const StepEvidence& evidence) override;
   void consume(std::size_t method, const StepEvidence& evidence, const StepPosterior& posterior,
                int one_step_ahead_heading) override;
 
   /// Computes the per-subset metrics once every step has been consumed.
   std::vector<MethodResults> finish();
+  /// The baselines' scores (complete after the last step).
+  const std::vector<BaselineScores>& baselines() const { return baselines_; }
 
  private:
   struct Accumulator {
@@ -105,11 +133,18 @@ class RunAnalysis : public PosteriorSink {
     std::array<EpsilonDistribution, 3> epsilon_sum{};
     std::array<Eigen::VectorXd, 3> log_posterior_sum;
     bool all_on_support = true;
+    // The previous step's posterior: its predictive over this step's headings is the method's
+    // out-of-sample forecast.
+    Eigen::VectorXd previous_probability;
+    const std::vector<FieldParameters>* previous_particles = nullptr;
+    bool previous_on_support = true;
+    std::vector<FieldParameters> previous_own_particles;  ///< copied when off the support
   };
 
   const Trajectory& trajectory_;
   AnalysisOptions options_;
   std::vector<Accumulator> accumulators_;
+  std::vector<BaselineScores> baselines_;
 };
 
 }  // namespace abcirl

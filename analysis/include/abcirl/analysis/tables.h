@@ -1,12 +1,12 @@
 #pragma once
 
-#include <abcirl/analysis/run_analysis.h>
-#include <abcirl/world/simulation.h>
-
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include <abcirl/analysis/run_analysis.h>
+#include <abcirl/world/simulation.h>
 
 namespace abcirl {
 
@@ -52,8 +52,7 @@ struct TimingRow {
 // Each writer puts its header line first when `header` is true; docs/formats.md describes
 // every column.
 void write_runs_table(std::ostream& out, const RunLabel& label,
-                      const std::optional<RunTruth>& truth, const RunSummary& summary,
-                      bool header);
+                      const std::optional<RunTruth>& truth, const RunSummary& summary, bool header);
 void write_r2_table(std::ostream& out, const RunLabel& label,
                     const std::vector<MethodResults>& methods, bool header);
 void write_epsilon_table(std::ostream& out, const RunLabel& label,
@@ -65,6 +64,10 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
                            const std::optional<RunTruth>& truth,
                            const std::vector<MethodResults>& methods,
                            const std::vector<EstimateRow>& extra, bool header);
+/// Out-of-sample scores (scores.csv): every method's, then the baselines'.
+void write_scores_table(std::ostream& out, const RunLabel& label,
+                        const std::vector<MethodResults>& methods,
+                        const std::vector<BaselineScores>& baselines, bool header);
 void write_snapshots_table(std::ostream& out, const RunLabel& label,
                            const std::vector<MethodResults>& methods, bool header);
 void write_steps_table(std::ostream& out, const MethodResults& method);

@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+#include <abcirl/controllers/fields.h>
+#include <abcirl/controllers/switching_controller.h>
+#include <abcirl/world/simulation.h>
+
 namespace abcirl {
 
 /// The secondary controller of Experiments 2 and 3 (SPEC.md 3).
@@ -60,7 +64,10 @@ struct ExperimentConfig {
   std::vector<MethodSpec> methods;  ///< parsed and validated once, in table order
   bool pooled_mle = true;           ///< fit the pooled likelihood MLE per subset
   std::string field_evaluation = "fast";
-  std::set<int> snapshot_steps;      ///< t of full posteriors kept for set 1 of each AI
+  std::set<int> snapshot_steps;  ///< t of full posteriors kept for set 1 of each AI
+  /// Name of the experiment whose kernel-bandwidth study this is (configs/sweep*.json), or
+  /// empty: the report shows such a batch only in its bandwidth section.
+  std::string sweep_of;
 
   /// Canonical JSON text of the whole configuration (defaults filled in): what result
   /// sidecars record and what the cache fingerprint hashes.

@@ -1,9 +1,8 @@
-#include <abcirl/abc/kernels.h>
-
 #include <cmath>
 
-namespace abcirl {
+#include <abcirl/abc/kernels.h>
 
+namespace abcirl {
 double population_standard_deviation(const Eigen::VectorXd& values) {
   // Exactly 0 when every value is equal (the mean of equal doubles need not equal them).
   if (values.size() == 0 || values.minCoeff() == values.maxCoeff()) return 0.0;
@@ -17,7 +16,7 @@ void GaussianKernel::log_weights(const Eigen::VectorXd& distances, Eigen::Vector
     out = Eigen::VectorXd::Zero(distances.size());
     return;
   }
-  out = -distances.array().square() / s;
+  out = -distances.array().square() / (bandwidth_ * s);
 }
 
 void GaussianVarianceKernel::log_weights(const Eigen::VectorXd& distances,
@@ -27,7 +26,8 @@ void GaussianVarianceKernel::log_weights(const Eigen::VectorXd& distances,
     out = Eigen::VectorXd::Zero(distances.size());
     return;
   }
-  out = -distances.array().square() / (2.0 * s * s);
+  const double width = bandwidth_ * s;
+  out = -distances.array().square() / (2.0 * width * width);
 }
 
 }  // namespace abcirl

@@ -1,10 +1,10 @@
 #pragma once
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/abc/scheme.h>
-
 #include <memory>
 #include <vector>
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
 
 namespace abcirl {
 
@@ -12,6 +12,9 @@ namespace abcirl {
 class PosteriorSink {
  public:
   virtual ~PosteriorSink() = default;
+  /// Called once per step, before any method's posterior of that step, with the shared
+  /// evidence (for scores that need no posterior, such as baselines). Does nothing by default.
+  virtual void begin_step(const StepEvidence& evidence) { (void)evidence; }
   /// `one_step_ahead_heading` is the heading that step index - 1's MAP particle predicts for
   /// this step (SPEC.md 5, one-step-ahead), or 0 at the first step.
   virtual void consume(std::size_t method, const StepEvidence& evidence,

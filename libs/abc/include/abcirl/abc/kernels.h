@@ -16,16 +16,26 @@ class ExponentialKernel : public Kernel {
 
 /// The study's Gaussian kernel read literally (report eq. 5; SPEC.md 4): log w = -d^2 / s with
 /// s the population standard deviation of the step's distances (the report calls sigma^2 "the
-/// standard deviation"). s = 0 gives a uniform posterior.
+/// standard deviation"). s = 0 gives a uniform posterior. `bandwidth` c > 0 scales the
+/// kernel's width for the bandwidth study: log w = -d^2 / (c s); c = 1 is the study's kernel.
 class GaussianKernel : public Kernel {
  public:
+  explicit GaussianKernel(double bandwidth = 1.0) : bandwidth_(bandwidth) {}
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+
+ private:
+  double bandwidth_;
 };
 
-/// The textbook reading, log w = -d^2 / (2 s^2), as an extra kernel (SPEC.md 4).
+/// The textbook reading, log w = -d^2 / (2 (c s)^2), as an extra kernel (SPEC.md 4); the
+/// bandwidth multiple c > 0 scales the standard deviation (c = 1: the textbook kernel).
 class GaussianVarianceKernel : public Kernel {
  public:
+  explicit GaussianVarianceKernel(double bandwidth = 1.0) : bandwidth_(bandwidth) {}
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+
+ private:
+  double bandwidth_;
 };
 
 /// Population standard deviation of `values` (divides by n).

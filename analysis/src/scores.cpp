@@ -1,0 +1,82 @@
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <abcirl/analysis/metrics.h>
+#include <abcirl/analysis/scores.h>
+
+namespace abcirl {
+namespace {
+
+// Type-7 quantile of a sorted sample.
+double sorted_quantile(const std::vector<double>& sorted, double p) {
+  const double h = (static_cast<double>(sorted.size()) - 1.0) * p;
+  const auto lower = static_cast<std::size_t>(std::floor(h));
+  const std::size_t upper = std::min(lower + 1, sorted.size() - 1);
+  return sorted[lower] + (h - static_cast<double>(lower)) * (sorted[upper] - sorted[lower]);
+}
+
+double median_of(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return sorted_quantile(values, 0.5);
+}
+
+}  // namespace
+
+HeadingPredictive::HeadingPredictive(const Eigen::VectorXd& probability,
+                                     std::span<const int> headings) {
+  for (std::size_t i = 0; i < headings.size(); ++i) {
+    mass_[static_cast<std::size_t>(headings[i])] += probability(static_cast<Eigen::Index>(i));
+  }
+}
+
+HeadingPredictive HeadingPredictive::point(int heading) {
+  HeadingPredictive predictive;
+  predictive.mass_[static_cast<std::size_t>(heading)] = 1.0;
+  return predictive;
+}
+
+int HeadingPredictive::mode() const {
+  int best = 1;
+  for (int h = 2; h <= kHeadingCount; ++h) {
+    if (mass_[static_cast<std::size_t>(h)] > mass_[static_cast<std::size_t>(best)]) best = h;
+  }
+  return best;
+}
+
+double HeadingPredictive::log_score(int observed) const {
+  const double q = mass_[static_cast<std::size_t>(observed)];
+  return std::log((1.0 - kPredictiveFloor) * q + kPredictiveFloor / kHeadingCount);
+}
+
+PairedDifference paired_median_difference(std::span<const double> a, std::span<const double> b,
+                                          std::uint64_t seed, int resamples) {
+  if (a.size() != b.size()) throw std::invalid_argument("paired difference: sizes differ");
+  if (a.empty()) throw std::invalid_argument("paired difference: no pairs");
+  if (resamples < 1) throw std::invalid_argument("paired difference: resamples < 1");
+  const std::size_t n = a.size();
+  std::vector<double> difference(n);
+  for (std::size_t k = 0; k < n; ++k) difference[k] = a[k] - b[k];
+  PairedDifference result;
+  result.pairs = static_cast<int>(n);
+  result.median_a = median_of({a.begin(), a.end()});
+  result.median_b = median_of({b.begin(), b.end()});
+  result.median_difference = median_of(difference);
+  std::mt19937_64 generator(seed);
+  std::vector<double> medians(static_cast<std::size_t>(resamples));
+  std::vector<double> sample(n);
+  for (double& median : medians) {
+    for (double& value : sample) {
+      const double u = static_cast<double>(generator() >> 11) * 0x1.0p-53;
+      value = difference[std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)))];
+    }
+    median = median_of(sample);
+  }
+  std::sort(medians.begin(), medians.end());
+  result.low = sorted_quantile(medians, 0.025);
+  result.high = sorted_quantile(medians, 0.975);
+  return result;
+}
+
+}  // namespace abcirl

@@ -1,0 +1,132 @@
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/abc/kernels.h>
+#include <abcirl/analysis/run_analysis.h>
+#include <abcirl/analysis/scores.h>
+#include <abcirl/analysis/tables.h>
+#include <abcirl/controllers/apf_controller.h>
+
+namespace abcirl {
+namespace {
+
+TEST(HeadingPredictive, SmoothedLogScoreOfHitsAndMisses) {
+  const HeadingPredictive point = HeadingPredictive::point(90);
+  EXPECT_EQ(point.mode(), 90);
+  EXPECT_DOUBLE_EQ(point.log_score(90), std::log(1.0 - kPredictiveFloor + kPredictiveFloor / 360));
+  EXPECT_DOUBLE_EQ(point.log_score(91), std::log(kPredictiveFloor / 360));
+  // Two cells on heading 10, one on 20: mass 2/3 and 1/3; the mode is the heavier heading.
+  const Eigen::VectorXd probability = Eigen::VectorXd::Constant(3, 1.0 / 3.0);
+  const std::vector<int> headings = {20, 10, 10};
+  const HeadingPredictive spread(probability, headings);
+  EXPECT_EQ(spread.mode(), 10);
+  EXPECT_NEAR(spread.log_score(20),
+              std::log((1.0 - kPredictiveFloor) / 3.0 + kPredictiveFloor / 360), 1e-15);
+}
+
+TEST(PairedMedianDifference, ConstantShiftHasAZeroWidthInterval) {
+  const std::vector<double> b = {0.1, 0.5, -0.3, 2.0, 0.7};
+  std::vector<double> a = b;
+  for (double& value : a) value += 0.25;
+  const PairedDifference difference = paired_median_difference(a, b);
+  EXPECT_EQ(difference.pairs, 5);
+  EXPECT_NEAR(difference.median_difference, 0.25, 1e-15);
+  EXPECT_NEAR(difference.low, 0.25, 1e-15);
+  EXPECT_NEAR(difference.high, 0.25, 1e-15);
+  EXPECT_THROW(paired_median_difference(a, std::vector<double>{1.0}), std::invalid_argument);
+}
+
+TEST(PairedMedianDifference, IntervalCoversTheShiftAtRoughlyTheNominalRate) {
+  // 200 samples of 30 pairs whose differences are N(1, 1) (Box-Muller on the portable
+  // uniform): a 95% interval should cover the true median 1 in about 95% of them; the
+  // percentile bootstrap of a median of 30 is a little liberal, so accept 85%..99%.
+  std::mt19937_64 generator(7);
+  const auto uniform = [&] { return (static_cast<double>(generator() >> 11) + 0.5) * 0x1.0p-53; };
+  int covered = 0;
+  const int samples = 200;
+  for (int s = 0; s < samples; ++s) {
+    std::vector<double> a(30), b(30, 0.0);
+    for (double& value : a) {
+      value = 1.0 + std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * M_PI * uniform());
+    }
+    const PairedDifference difference = paired_median_difference(a, b, 11, 500);
+    EXPECT_LE(difference.low, difference.median_difference);
+    EXPECT_GE(difference.high, difference.median_difference);
+    if (difference.low <= 1.0 && 1.0 <= difference.high) ++covered;
+  }
+  EXPECT_GE(covered, 170);
+  EXPECT_LE(covered, 198);
+}
+
+TEST(PairedMedianDifference, SameSeedSameInterval) {
+  const std::vector<double> a = {1, 4, 2, 8, 5, 7}, b = {2, 1, 2, 3, 3, 1};
+  const PairedDifference first = paired_median_difference(a, b, 3);
+  const PairedDifference second = paired_median_difference(a, b, 3);
+  EXPECT_EQ(first.low, second.low);
+  EXPECT_EQ(first.high, second.high);
+}
+
+TEST(GaussianKernels, BandwidthMultipleScalesTheWidth) {
+  const Eigen::VectorXd d = (Eigen::VectorXd(4) << 0.0, 0.1, 0.2, 0.26).finished();
+  const double s = population_standard_deviation(d);
+  Eigen::VectorXd out;
+  GaussianKernel(2.0).log_weights(d, out);
+  EXPECT_NEAR(out(2), -0.04 / (2.0 * s), 1e-15);
+  GaussianVarianceKernel(0.5).log_weights(d, out);
+  EXPECT_NEAR(out(3), -0.26 * 0.26 / (2.0 * 0.25 * s * s), 1e-14);
+  EXPECT_EQ(GaussianKernel().spec(), "gaussian");
+  EXPECT_EQ(GaussianKernel(0.25).spec(), "gaussian:bandwidth=0.25");
+  EXPECT_EQ(GaussianVarianceKernel(4.0).spec(), "gaussian-variance:bandwidth=4");
+}
+
+// The out-of-sample predictive of step t is step t - 1's posterior pushed through step t's RL
+// headings; the in-sample score uses step t's own posterior, so it can only be better for a
+// kernel that sharpens on the observed step.
+TEST(RunAnalysis, OutOfSampleScoresUseThePreviousPosterior) {
+  WorldOptions options;
+  options.max_transitions = 80;
+  ApfController controller({0.55, 0.72});
+  const Trajectory run = simulate(options, generate_obstacle_set(2), controller);
+  register_builtin_methods();
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  schemes.push_back(SchemeRegistry::instance().create("grid/exponential:gamma=100", "test"));
+  AnalysisOptions analysis_options;
+  analysis_options.true_primary = FieldParameters{0.55, 0.72};
+  analysis_options.keep_posteriors = true;
+  RunAnalysis analysis(run, {schemes[0]->spec()}, analysis_options);
+  const GridPrior prior = GridPrior::study_grid();
+  run_inference(run, prior, schemes, FieldEvaluation::kFast, analysis);
+  const std::vector<MethodResults> results = analysis.finish();
+  const MethodResults& method = results.front();
+  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
+  StepEvidence evidence;
+  double sum = 0.0;
+  for (int k = 1; k < run.size(); ++k) {
+    simulator.evaluate(run, k, evidence);
+    const HeadingPredictive predictive(method.posteriors[static_cast<std::size_t>(k - 1)],
+                                       evidence.headings);
+    const double expected =
+        predictive.log_score(run.transitions[static_cast<std::size_t>(k)].heading);
+    EXPECT_NEAR(method.steps[static_cast<std::size_t>(k)].predictive_log_score, expected, 1e-6);
+    sum += expected;
+  }
+  const SubsetMetrics& all = method.subsets[0];
+  EXPECT_EQ(all.predictive.n, run.size() - 1);
+  EXPECT_NEAR(all.predictive.log_score, sum, 1e-4);
+  EXPECT_GT(all.in_sample_log_score, all.predictive.log_score);
+  ASSERT_EQ(analysis.baselines().size(), 2u);
+  EXPECT_EQ(analysis.baselines()[0].name, "uniform-prior");
+  EXPECT_EQ(analysis.baselines()[1].subsets[0].n, run.size() - 1);
+
+  std::ostringstream table;
+  write_scores_table(table, {"e", "1", "1"}, results, analysis.baselines(), true);
+  EXPECT_NE(table.str().find("e,1,1,true-theta,all,79,"), std::string::npos);
+  EXPECT_EQ(table.str().find(",secondary,"), std::string::npos);  // no steps: no row
+}
+
+}  // namespace
+}  // namespace abcirl
