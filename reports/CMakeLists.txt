@@ -3,8 +3,9 @@
 # src/ because the source fingerprint (third_party/cmake/SourceFingerprint.cmake) covers
 # reports/src.
 add_library(abcirl_report_lib
-  src/aggregate.cpp src/calibration_section.cpp src/claims.cpp src/figures.cpp src/gnuplot.cpp src/markdown.cpp
-  src/report.cpp src/results.cpp src/statistics.cpp)
+  src/aggregate.cpp src/bandwidth.cpp src/calibration_section.cpp src/claims.cpp src/comparison.cpp
+  src/figures.cpp src/gnuplot.cpp src/markdown.cpp src/report.cpp src/results.cpp src/statistics.cpp
+  src/summary.cpp)
 add_library(abcirl::report ALIAS abcirl_report_lib)
 target_include_directories(abcirl_report_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(abcirl_report_lib

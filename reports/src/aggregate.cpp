@@ -3,6 +3,7 @@
 
 #include <abcirl/core/format.h>
 #include <abcirl/report/aggregate.h>
+#include <abcirl/report/markdown.h>
 
 namespace abcirl::report {
 namespace {
@@ -54,6 +55,177 @@ std::vector<std::string> posterior_methods(const ResultSet& results) {
     for (const R2Record& row : experiment.r2) add_unique(found, row.method);
   }
   return in_order(results.methods, found);
+}
+
+std::string to_string(Metric metric) {
+  switch (metric) {
+    case Metric::kLogScore:
+      return "log score";
+    case Metric::kAngularError:
+      return "angular error";
+    case Metric::kInSampleLogScore:
+      return "in-sample log score";
+    case Metric::kHeldOutLogScore:
+      return "held-out log score";
+    case Metric::kHeldOutAngularError:
+      return "held-out angular error";
+    case Metric::kR2:
+      return "R-squared (predictive-mode)";
+  }
+  return "?";
+}
+
+bool higher_is_better(Metric metric) {
+  return metric != Metric::kAngularError && metric != Metric::kHeldOutAngularError;
+}
+
+std::map<std::pair<int, long long>, double> metric_by_run(const ExperimentResults& experiment,
+                                                          int ai, const std::string& method,
+                                                          const std::string& subset,
+                                                          Metric metric) {
+  std::map<std::pair<int, long long>, double> values;
+  const auto keep = [&](const auto& row) {
+    return (ai == 0 || row.ai == ai) && row.method == method && row.subset == subset;
+  };
+  switch (metric) {
+    case Metric::kLogScore:
+    case Metric::kAngularError:
+    case Metric::kInSampleLogScore:
+      for (const ScoreRecord& row : experiment.scores) {
+        if (!keep(row)) continue;
+        const std::optional<double>& value = metric == Metric::kLogScore ? row.log_score
+                                             : metric == Metric::kAngularError
+                                                 ? row.angular_error
+                                                 : row.in_sample_log_score;
+        if (value) values[{row.ai, row.set}] = *value;
+      }
+      break;
+    case Metric::kHeldOutLogScore:
+    case Metric::kHeldOutAngularError:
+      for (const HeldOutRecord& row : experiment.held_out) {
+        if (!keep(row)) continue;
+        const std::optional<double>& value =
+            metric == Metric::kHeldOutLogScore ? row.log_score : row.angular_error;
+        if (value) values[{row.ai, row.set}] = *value;
+      }
+      break;
+    case Metric::kR2:
+      for (const R2Record& row : experiment.r2) {
+        if (keep(row) && row.predictor == kMainPredictor && row.r2) {
+          values[{row.ai, row.set}] = *row.r2;
+        }
+      }
+      break;
+  }
+  return values;
+}
+
+std::vector<double> metric_values(const std::vector<const ExperimentResults*>& experiments, int ai,
+                                  const std::string& method, const std::string& subset,
+                                  Metric metric) {
+  std::vector<double> values;
+  for (const ExperimentResults* experiment : experiments) {
+    for (const auto& [run, value] : metric_by_run(*experiment, ai, method, subset, metric)) {
+      values.push_back(value);
+    }
+  }
+  return values;
+}
+
+std::vector<std::string> scored_methods(const ExperimentResults& experiment, Metric metric) {
+  std::vector<std::string> found;
+  if (metric == Metric::kHeldOutLogScore || metric == Metric::kHeldOutAngularError) {
+    for (const HeldOutRecord& row : experiment.held_out) add_unique(found, row.method);
+  } else if (metric == Metric::kR2) {
+    for (const R2Record& row : experiment.r2) add_unique(found, row.method);
+  } else {
+    for (const ScoreRecord& row : experiment.scores) add_unique(found, row.method);
+  }
+  return found;
+}
+
+std::optional<PairedDifference> compare_methods(
+    const std::vector<const ExperimentResults*>& experiments, int ai, const std::string& a,
+    const std::string& b, const std::string& subset, Metric metric) {
+  std::vector<double> first, second;
+  for (const ExperimentResults* experiment : experiments) {
+    const auto values_a = metric_by_run(*experiment, ai, a, subset, metric);
+    const auto values_b = metric_by_run(*experiment, ai, b, subset, metric);
+    for (const auto& [run, value] : values_a) {
+      const auto other = values_b.find(run);
+      if (other == values_b.end()) continue;
+      first.push_back(value);
+      second.push_back(other->second);
+    }
+  }
+  if (first.empty()) return std::nullopt;
+  return paired_median_difference(first, second);
+}
+
+std::string format_difference(const PairedDifference& difference, int decimals) {
+  const auto signed_text = [&](double value) {
+    std::string text = format_fixed(value, decimals);
+    if (text[0] != '-') text.insert(text.begin(), '+');
+    return text;
+  };
+  return signed_text(difference.median_difference) + " [" + signed_text(difference.low) + ", " +
+         signed_text(difference.high) + "]";
+}
+
+std::string direction_of(const PairedDifference& difference) {
+  if (difference.low > 0.0) return "higher";
+  if (difference.high < 0.0) return "lower";
+  return "no difference";
+}
+
+std::vector<const ExperimentResults*> experiment_list(const ResultSet& results) {
+  std::vector<const ExperimentResults*> list;
+  for (const ExperimentResults& experiment : results.experiments) list.push_back(&experiment);
+  return list;
+}
+
+std::string method_alias(const std::string& method) {
+  if (method == kUniformBaseline) return "U";
+  if (method == kTruthBaseline) return "T";
+  if (method == "mle") return "MLE";
+  if (method == "likelihood") return "LIK";
+  std::string scheme = scheme_of(method);
+  std::string alias;
+  if (scheme == "grid") {
+    alias = "G";
+  } else if (scheme.rfind("windowed:w=", 0) == 0) {
+    alias = scheme.substr(11);
+    alias.insert(alias.begin(), 'W');  // not "W" + ...: GCC 12 -Wrestrict false positive
+  } else {
+    return method;
+  }
+  std::string kernel = kernel_of(method);
+  if (kernel.empty()) return alias;
+  std::string parameter;
+  const std::size_t colon = kernel.find(':');
+  if (colon != std::string::npos) {
+    parameter = kernel.substr(kernel.find('=', colon) + 1);
+    kernel = kernel.substr(0, colon);
+  }
+  if (kernel == "exponential") return alias + "-E" + (parameter.empty() ? "10" : parameter);
+  if (kernel == "gaussian") return alias + "-G" + (parameter.empty() ? "" : "x" + parameter);
+  if (kernel == "gaussian-variance") {
+    return alias + "-GV" + (parameter.empty() ? "" : "x" + parameter);
+  }
+  return method;
+}
+
+std::string method_legend(const std::vector<std::string>& methods) {
+  std::vector<std::string> parts;
+  for (const std::string& method : methods) {
+    const std::string alias = method_alias(method);
+    std::string meaning = code_span(method);
+    if (method == kUniformBaseline) meaning += " (baseline: the flat posterior)";
+    if (method == kTruthBaseline) meaning += " (ceiling: the RL controller at the true theta)";
+    if (method == "mle") meaning += " (pooled likelihood fit)";
+    parts.push_back(alias == method ? meaning : code_span(alias) + " = " + meaning);
+  }
+  return join(parts);
 }
 
 std::vector<std::string> estimate_methods(const ResultSet& results) {

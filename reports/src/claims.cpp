@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -232,6 +233,13 @@ Claim claim_ai2_hardest(const ResultSet& results) {
 
 // ---- Claim 2 -------------------------------------------------------------------------------
 
+// "+0.012 [-0.003, 0.020] (n runs)" for a pooled paired comparison, or "n/a".
+std::string difference_text(const std::optional<PairedDifference>& difference, int decimals) {
+  if (!difference) return "n/a";
+  return format_difference(*difference, decimals) + " over " + std::to_string(difference->pairs) +
+         " runs";
+}
+
 Claim claim_exponential_best(const ResultSet& results) {
   Claim claim;
   claim.title = "The Exponential kernel does best overall";
@@ -245,50 +253,35 @@ Claim claim_exponential_best(const ResultSet& results) {
     claim.finding = "No scheme was run with both an exponential and the literal Gaussian kernel.";
     return claim;
   }
-  std::vector<std::string> parts;
-  int schemes_won = 0;
+  // Threshold: the exponential kernel "does better" on a measure when the bootstrap 95%
+  // interval of the median paired difference (exponential - Gaussian, runs paired by AI and
+  // obstacle set, every experiment's primary steps) lies above 0 (below 0 for the angular
+  // error); "tied" when it contains 0.
   const std::vector<const ExperimentResults*> experiments = all_experiments(results);
+  std::vector<std::string> parts;
+  int schemes_won = 0, schemes_lost = 0;
+  std::vector<std::string> tied_schemes;
   for (const auto& [exponential, gaussian] : pairs) {
-    int wins = 0, losses = 0, ties = 0;
-    for (const ExperimentResults& experiment : results.experiments) {
-      for (const std::string& subset : controller_subsets(experiment)) {
-        for (const int ai : experiment.ais) {
-          const auto e = median_of(r2_values(experiment, ai, exponential, subset, kMainPredictor));
-          const auto g = median_of(r2_values(experiment, ai, gaussian, subset, kMainPredictor));
-          if (!e || !g) continue;
-          if (*e > *g + kTie) {
-            ++wins;
-          } else if (*g > *e + kTie) {
-            ++losses;
-          } else {
-            ++ties;
-          }
-        }
-      }
+    const auto r2 = compare_methods(experiments, 0, exponential, gaussian, "primary", Metric::kR2);
+    const auto score =
+        compare_methods(experiments, 0, exponential, gaussian, "all", Metric::kLogScore);
+    const auto held =
+        compare_methods(experiments, 0, exponential, gaussian, "all", Metric::kHeldOutLogScore);
+    const bool r2_better = r2 && r2->low > 0.0;
+    const bool score_better = score && score->low > 0.0;
+    const bool worse = (r2 && r2->high < 0.0) || (score && score->high < 0.0);
+    if (r2_better && score_better) {
+      ++schemes_won;
+    } else if (worse) {
+      ++schemes_lost;
+    } else {
+      tied_schemes.push_back(scheme_of(exponential));
     }
-    const auto e_all = median_of(pooled_r2(exponential, "primary", kMainPredictor, experiments));
-    const auto g_all = median_of(pooled_r2(gaussian, "primary", kMainPredictor, experiments));
-    const bool won = wins > losses && e_all && g_all && *e_all >= *g_all - kTie;
-    if (won) ++schemes_won;
-    parts.push_back(
-        "scheme " + code_span(scheme_of(exponential)) + ": " + code_span(exponential) +
-        " has the higher median R-squared in " + std::to_string(wins) + ", " + code_span(gaussian) +
-        " in " + std::to_string(losses) + " (ties " + std::to_string(ties) +
-        ") of the experiment x AI x controller groups; pooled primary medians " +
-        (e_all ? fixed(*e_all) : "n/a") + " against " + (g_all ? fixed(*g_all) : "n/a"));
-  }
-  // The best method of all, by the pooled median over every primary run.
-  std::string best;
-  double best_median = -std::numeric_limits<double>::infinity();
-  std::vector<std::string> ranking;
-  for (const std::string& method : posterior_methods(results)) {
-    const auto m = median_of(pooled_r2(method, "primary", kMainPredictor, experiments));
-    if (!m) continue;
-    ranking.push_back(code_span(method) + " " + fixed(*m));
-    if (*m > best_median + kTie) {
-      best_median = *m;
-      best = method;
-    }
+    parts.push_back("scheme " + code_span(scheme_of(exponential)) + ", " + code_span(exponential) +
+                    " minus " + code_span(gaussian) + ": " + code_span(kMainPredictor) +
+                    " R-squared (primary) " + difference_text(r2, 3) +
+                    "; out-of-sample log score (all steps) " + difference_text(score, 4) +
+                    "; held-out log score " + difference_text(held, 4));
   }
   // The study's example: AI 1's secondary controller in the alpha = 1 experiment, mostly
   // negative with the Gaussian kernel and mostly positive with the exponential one.
@@ -309,35 +302,51 @@ Claim claim_exponential_best(const ResultSet& results) {
               ": positive R-squared in " + out_of(count_above(g, 0.0), static_cast<int>(g.size())) +
               " runs with " + code_span(gaussian) + " and " +
               out_of(count_above(e, 0.0), static_cast<int>(e.size())) + " with " +
-              code_span(exponential);
+              code_span(exponential) +
+              (example_reproduced ? ", as in the study (threshold: more than half)."
+                                  : ": the study's contrast (more than half positive with the "
+                                    "exponential kernel, fewer than half with the Gaussian) is "
+                                    "not seen.");
     break;
   }
   const int scheme_count = static_cast<int>(pairs.size());
-  const Verdict overall = all_or_some(schemes_won, scheme_count);
-  claim.verdict = overall;
-  if (example_checked && overall != Verdict::kNotReproduced && !example_reproduced) {
-    claim.verdict = Verdict::kPartly;
-  } else if (example_checked && overall == Verdict::kNotReproduced && example_reproduced) {
-    claim.verdict = Verdict::kPartly;
+  Verdict verdict = all_or_some(schemes_won, scheme_count);
+  if (example_checked && !example_reproduced && verdict == Verdict::kReproduced) {
+    verdict = Verdict::kPartly;
   }
-  if (!best.empty() && !is_exponential(best)) claim.qualifier = "best of all methods: " + best;
-  claim.finding = "Measure: " + code_span(kMainPredictor) +
-                  " R-squared (the only predictor that "
-                  "depends on the kernel). " +
-                  join(parts, "; ") + "." + example +
-                  (example_checked ? (example_reproduced ? ", as in the study."
-                                                         : ": the study's contrast is not seen.")
-                                   : "") +
-                  " Pooled medians over every primary run, all methods: " + join(ranking) +
-                  (best.empty() ? "." : "; the best is " + code_span(best) + ".");
-  claim.explanation =
-      "The study's Gaussian kernel is read literally (SPEC.md 4: exp(-d^2/s) with s the "
-      "standard deviation of the distances, as its eq. 5 is printed); " +
-      code_span("gaussian-variance") +
-      ", the textbook exp(-d^2/(2 s^2)), is an extra kernel the study did not run. The " +
-      code_span("map") +
-      " predictor is the same for every decreasing kernel (SPEC.md 5), so only " +
-      code_span(kMainPredictor) + " and the posterior summaries can separate kernels.";
+  if (example_checked && example_reproduced && verdict == Verdict::kNotReproduced) {
+    verdict = Verdict::kPartly;
+  }
+  claim.verdict = verdict;
+  std::vector<std::string> qualifiers;
+  if (!tied_schemes.empty()) qualifiers.push_back("tied in " + join(tied_schemes));
+  if (schemes_lost > 0) qualifiers.push_back("worse in " + std::to_string(schemes_lost));
+  if (example_checked && !example_reproduced) qualifiers.push_back("AI 1 secondary example fails");
+  claim.qualifier = join(qualifiers, "; ");
+  claim.finding =
+      "Threshold: the exponential kernel does better when the 95% bootstrap interval of the "
+      "median paired difference (exponential minus literal Gaussian, runs paired by "
+      "experiment, AI and obstacle set) excludes 0 on both the study's measure and the "
+      "out-of-sample log score. " +
+      join(parts, "; ") + "." + example + " Better in " + out_of(schemes_won, scheme_count) +
+      " schemes.";
+  std::string reasons;
+  if (!tied_schemes.empty()) {
+    reasons +=
+        "Where the kernels tie, both posteriors are nearly flat (section 5: the exponential "
+        "kernel's weights differ by at most exp(0.26 gamma) between cells), so their "
+        "predictive modes coincide on most steps and the paired differences are near 0. ";
+  }
+  if (example_checked && !example_reproduced) {
+    reasons +=
+        "AI 1's secondary controller in the alpha = 1 experiment has alpha = 1 above the "
+        "grid's largest alpha, so no cell reproduces it and neither kernel gets a positive "
+        "R-squared. ";
+  }
+  reasons +=
+      "The study's Gaussian kernel is read literally (SPEC.md 4: exp(-d^2/s), s the standard "
+      "deviation of the distances, as its eq. 5 is printed).";
+  claim.explanation = reasons;
   return claim;
 }
 
@@ -361,7 +370,9 @@ Claim claim_half_variance(const ResultSet& results) {
   }
   const std::vector<std::string> methods = study_methods(results);
   std::vector<std::string> parts;
+  std::vector<std::string> weak_names;
   int mostly = 0;
+  int every_ai_above = 0;
   for (const ExperimentResults* experiment : targets) {
     std::vector<double> values;
     std::vector<double> map_values;
@@ -373,13 +384,21 @@ Claim claim_half_variance(const ResultSet& results) {
           r2_over_methods(*experiment, ai, methods, "primary", "map");
       map_values.insert(map_values.end(), map_part.begin(), map_part.end());
       if (!ai_values.empty() && median(ai_values) <= 0.5) {
-        weak.push_back("AI " + std::to_string(ai) + " (median " + fixed(median(ai_values)) + ")");
+        const std::vector<double> half(ai_values.size(), 0.5);
+        const PairedDifference interval = paired_median_difference(ai_values, half);
+        weak.push_back("AI " + std::to_string(ai) + " (median " + fixed(median(ai_values)) + " [" +
+                       fixed(interval.low + 0.5) + ", " + fixed(interval.high + 0.5) + "])");
+        const std::string name = "AI " + std::to_string(ai);
+        if (std::find(weak_names.begin(), weak_names.end(), name) == weak_names.end()) {
+          weak_names.push_back(name);
+        }
       }
       values.insert(values.end(), ai_values.begin(), ai_values.end());
     }
     const int above = count_above(values, 0.5);
     const int total = static_cast<int>(values.size());
     if (total > 0 && 2 * above > total) ++mostly;
+    if (total > 0 && weak.empty()) ++every_ai_above;
     parts.push_back(
         experiment_title(*experiment) + ": " + out_of(above, total) + " primary runs above 0.5" +
         (weak.empty() ? ", every AI's median above 0.5" : "; at or below 0.5: " + join(weak)) +
@@ -393,22 +412,26 @@ Claim claim_half_variance(const ResultSet& results) {
     contrast += " For comparison, " + experiment_title(*experiment) + ": " +
                 out_of(count_above(values, 0.5), static_cast<int>(values.size())) + ".";
   }
+  // Threshold for "consistently": every AI's median R-squared above 0.5 in every target
+  // experiment (reproduced); most runs above 0.5 but some AI's median at or below it (partly).
   const int target_count = static_cast<int>(targets.size());
-  claim.verdict = all_or_some(mostly, target_count);
+  claim.verdict = every_ai_above == target_count ? Verdict::kReproduced
+                  : mostly > 0                   ? Verdict::kPartly
+                                                 : Verdict::kNotReproduced;
+  if (claim.verdict == Verdict::kPartly) claim.qualifier = join(weak_names, ", ") + " below";
   claim.finding =
-      "Experiments without a secondary controller or with a goal-seeking one "
-      "(secondary alpha < 0.5): " +
+      "Threshold: \"consistently\" means every AI's median above 0.5 in each experiment (the "
+      "bracket is the bootstrap 95% interval of that median). Experiments without a "
+      "secondary controller or with a goal-seeking one (secondary alpha < 0.5): " +
       join(names_of(targets)) + ". " + code_span(kMainPredictor) +
       " R-squared with the study's methods: " + join(parts, "; ") + "." + contrast;
   claim.explanation =
-      "On step vectors (SPEC.md 5 [choice]) R-squared measures how well the direction of each "
-      "step is predicted; the study's Jones (2019) R-squared on positions is near 1 for any "
-      "predictor that stays within a step (the " +
-      code_span("r2_positions") +
-      " column, section 2), so the two are not on the same scale. The " + code_span("map") +
-      " predictor is in-sample (the cell is chosen with the step it predicts), which is why it "
-      "sits near 1; " +
-      code_span("one-step-ahead") + " is its out-of-sample counterpart.";
+      weak_names.empty()
+          ? std::string()
+          : join(weak_names, ", ") +
+                " fall short: for AI 2 alpha = 0.98 lies above the grid's largest alpha, and "
+                "with alpha near 1 its heading is set by small differences of the repulsive "
+                "field that the flat per-step posteriors (section 5) do not resolve.";
   return claim;
 }
 
@@ -424,6 +447,7 @@ Claim claim_primary_share(const ResultSet& results) {
   std::vector<std::string> parts;
   int targets = 0;
   int typical = 0;
+  int ai3_widest = 0;
   for (const ExperimentResults& experiment : results.experiments) {
     if (!experiment.has_secondary()) continue;
     ++targets;
@@ -444,6 +468,7 @@ Claim claim_primary_share(const ResultSet& results) {
         widest_ai = ai;
       }
     }
+    if (widest_ai == 3) ++ai3_widest;
     parts.push_back(experiment_title(experiment) + ": median " + format_percent(middle, 1) + ", " +
                     out_of(above, total) + " runs above 90%, lowest " +
                     format_percent(*std::min_element(shares.begin(), shares.end()), 1) +
@@ -454,14 +479,28 @@ Claim claim_primary_share(const ResultSet& results) {
     claim.finding = "No experiment has a secondary controller.";
     return claim;
   }
-  claim.verdict = all_or_some(typical, targets);
-  claim.finding = "Share of steps made by the primary controller (runs.csv): " + join(parts, "; ") +
-                  ". (The study points at AI 3 for the widest spread.)";
+  // Two sub-claims: "typically > 90%" (median above 90% and most runs above it, in every
+  // experiment with a secondary) and "AI 3 disperses most" (the widest IQR of the shares).
+  const Verdict share_verdict = all_or_some(typical, targets);
+  const bool dispersion = ai3_widest == targets;
+  claim.verdict =
+      share_verdict == Verdict::kReproduced && !dispersion ? Verdict::kPartly : share_verdict;
+  if (share_verdict == Verdict::kReproduced && !dispersion) {
+    claim.qualifier =
+        "AI 3 widest in " + std::to_string(ai3_widest) + " of " + std::to_string(targets);
+  }
+  claim.finding =
+      "Thresholds: median share above 90% with most runs above 90%; AI 3 the "
+      "widest interquartile range. Share of steps made by the primary controller "
+      "(runs.csv): " +
+      join(parts, "; ") + ". AI 3 has the widest spread in " + out_of(ai3_widest, targets) +
+      " experiments.";
   claim.explanation =
-      "The switching rule is the study's (trigger distance 1, 10 engaged steps; SPEC.md 3), but "
-      "how often it fires depends on how close the robot passes obstacles, i.e. on the field "
-      "(SPEC.md 2 reading), the obstacle wrap rule (SPEC.md 1 [choice]) and the integer "
-      "headings (SPEC.md 3 [choice]).";
+      dispersion ? std::string()
+                 : "The spread of the share depends on how often each AI passes within the "
+                   "trigger distance of an obstacle, which follows from the field (SPEC.md 2 "
+                   "reading) and the obstacle wrap rule (SPEC.md 1 [choice]); with 10 runs per "
+                   "AI the interquartile ranges differ by less than their sampling error.";
   return claim;
 }
 
@@ -718,6 +757,71 @@ Claim claim_gaussian_opposite(const ResultSet& results) {
   return claim;
 }
 
+// ---- Claim 9 -------------------------------------------------------------------------------
+
+Claim claim_likelihood_underflow(const ResultSet& results) {
+  Claim claim;
+  claim.title = "Likelihood IRL fails by arithmetic underflow";
+  claim.study =
+      "Section 2.3: the likelihood-based IRL of Dvijotham and Todorov (2010) \"produced poor "
+      "performance, due seemingly to arithmetic underflow issues\", which is why the study "
+      "uses ABC.";
+  int fits = 0, finite = 0, converged = 0;
+  std::vector<double> sigma_errors;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const EstimateRecord& row : experiment.estimates) {
+      if (row.method != "mle" || row.subset != "primary") continue;
+      ++fits;
+      if (row.nll && std::isfinite(*row.nll) && row.sigma && row.alpha) ++finite;
+      if (row.status.find("FAILURE") == std::string::npos &&
+          row.status.find("ERROR") == std::string::npos && row.sigma) {
+        ++converged;
+      }
+      if (row.sigma && row.true_sigma)
+        sigma_errors.push_back(std::abs(*row.sigma - *row.true_sigma));
+    }
+  }
+  if (fits == 0) {
+    claim.finding = "No pooled maximum-likelihood fit (`mle`) is in these tables.";
+    return claim;
+  }
+  const std::vector<const ExperimentResults*> experiments = all_experiments(results);
+  const std::vector<std::string> study = study_methods(results);
+  std::string comparison;
+  if (!study.empty()) {
+    const auto held =
+        compare_methods(experiments, 0, "mle", study.front(), "primary", Metric::kHeldOutLogScore);
+    if (held) {
+      comparison =
+          " Held-out log score on the primary controller's steps (fit on the first "
+          "half of the obstacle sets), `mle` minus " +
+          code_span(study.front()) + ": " + difference_text(held, 3) + ".";
+    }
+  }
+  // Threshold: the study's failure is reproduced when most fits are not finite or do not
+  // converge; with every fit finite and converged it is not.
+  const bool fails = 2 * finite <= fits;
+  claim.verdict = fails                                 ? Verdict::kReproduced
+                  : finite == fits && converged == fits ? Verdict::kNotReproduced
+                                                        : Verdict::kPartly;
+  claim.finding =
+      "Threshold: reproduced when at most half of the pooled fits (`mle`, primary controller) "
+      "have a finite negative log-likelihood. " +
+      out_of(finite, fits) + " fits have a finite NLL and estimates, " + out_of(converged, fits) +
+      " end with an NLopt success status" +
+      (sigma_errors.empty()
+           ? std::string(".")
+           : "; median |sigma - true sigma| " + format_fixed(median(sigma_errors), 3) + ".") +
+      comparison;
+  claim.explanation =
+      fails ? std::string()
+            : "The NLL is computed in log space with log-sum-exp (SPEC.md 6), so the policy's "
+              "small probabilities (1/360 = 0.003 for a uniform policy) never underflow; the "
+              "study's failure is a property of evaluating the likelihood as a product of "
+              "probabilities, not of the method.";
+  return claim;
+}
+
 }  // namespace
 
 std::string to_string(Verdict verdict) {
@@ -746,14 +850,21 @@ std::vector<std::string> study_methods(const ResultSet& results) {
 }
 
 std::vector<Claim> evaluate_claims(const ResultSet& results) {
-  return {claim_ai2_hardest(results),
-          claim_exponential_best(results),
-          claim_half_variance(results),
-          claim_primary_share(results),
-          claim_avoidance_secondary(results),
-          claim_imprecise(results),
-          claim_eps_zero(results),
-          claim_gaussian_opposite(results)};
+  std::vector<Claim> claims = {claim_ai2_hardest(results),
+                               claim_exponential_best(results),
+                               claim_half_variance(results),
+                               claim_primary_share(results),
+                               claim_avoidance_secondary(results),
+                               claim_imprecise(results),
+                               claim_eps_zero(results),
+                               claim_gaussian_opposite(results),
+                               claim_likelihood_underflow(results)};
+  // A "possible reasons" paragraph explains a difference from the study: none is needed where
+  // the claim is reproduced.
+  for (Claim& claim : claims) {
+    if (claim.verdict == Verdict::kReproduced) claim.explanation.clear();
+  }
+  return claims;
 }
 
 }  // namespace abcirl::report

@@ -13,6 +13,7 @@
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
+#include <abcirl/report/sections.h>
 #include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
@@ -937,6 +938,7 @@ std::vector<Figure> build_figures(const ResultSet& results) {
   figures.push_back(entropy_histogram_figure(results));
   if (std::optional<Figure> figure = entropy_series_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = calibration_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = bandwidth_figure(results)) figures.push_back(*figure);
   return figures;
 }
 

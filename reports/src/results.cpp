@@ -181,6 +181,9 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
   if (config.contains("max_transitions") && config["max_transitions"].is_number_integer()) {
     experiment.max_transitions = config["max_transitions"].get<int>();
   }
+  if (config.contains("sweep_of") && config["sweep_of"].is_string()) {
+    experiment.sweep_of = config["sweep_of"].get<std::string>();
+  }
   if (config.contains("secondary") && config["secondary"].is_object()) {
     const Json& alpha = require_key(config["secondary"], "alpha", path);
     if (!alpha.is_number()) {
@@ -315,6 +318,40 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
     record.sigma_identified = row.text(sigma_identified) != "no";
     record.status = row.text(status);
     if (row.text(evaluations) != "n/a") record.evaluations = row.integer(evaluations);
+  });
+}
+
+void read_scores(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
+  const Columns column(table);
+  const std::size_t method = column("method"), subset = column("subset"),
+                    n_steps = column("n_steps"), log_score = column("log_score"),
+                    angular_error = column("angular_error"),
+                    in_sample = column("in_sample_log_score");
+  reader.read_into(experiment.scores, [&](const CsvRow& row, ScoreRecord& record) {
+    record.method = method_of(row, method);
+    record.subset = subset_of(row, subset);
+    record.n_steps = count_int(row, n_steps);
+    record.log_score = optional_number(row, log_score);
+    record.angular_error = optional_number(row, angular_error);
+    record.in_sample_log_score = optional_number(row, in_sample);
+  });
+}
+
+void read_held_out(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
+  const Columns column(table);
+  const std::size_t method = column("method"), subset = column("subset"),
+                    n_steps = column("n_steps"), sigma = column("sigma"), alpha = column("alpha"),
+                    log_score = column("log_score"), angular_error = column("angular_error");
+  reader.read_into(experiment.held_out, [&](const CsvRow& row, HeldOutRecord& record) {
+    record.method = method_of(row, method);
+    record.subset = subset_of(row, subset);
+    record.n_steps = count_int(row, n_steps);
+    record.sigma = optional_number(row, sigma);
+    record.alpha = optional_number(row, alpha);
+    record.log_score = optional_number(row, log_score);
+    record.angular_error = optional_number(row, angular_error);
   });
 }
 
@@ -487,9 +524,15 @@ ResultSet load_results(const fs::path& root) {
     read_epsilon(reader.table(folder / "epsilon.csv"), experiment);
     read_entropy(reader.table(folder / "entropy.csv"), experiment);
     read_estimates(reader.table(folder / "estimates.csv"), experiment);
+    read_scores(reader.table(folder / "scores.csv"), experiment);
+    read_held_out(reader.table(folder / "held_out.csv"), experiment);
     read_snapshots(reader.table(folder / "snapshots.csv"), experiment);
     read_timings(reader.table(folder / "timings.csv", /*fingerprinted=*/false), experiment);
     collect_methods(experiment);
+    if (!experiment.sweep_of.empty()) {
+      results.sweeps.push_back(std::move(experiment));
+      continue;
+    }
     read_step_series(reader, experiment);
     const bool first_with_snapshots =
         std::none_of(results.experiments.begin(), results.experiments.end(),

@@ -14,6 +14,7 @@
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/version.h>
+#include <abcirl/report/aggregate.h>
 #include <abcirl/report/gnuplot.h>
 
 namespace abcirl::report {
@@ -224,14 +225,27 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
   for (const std::string heading : {"Claims", "1. ", "2. ", "3. ", "4. ", "5. ", "6. ", "7. "}) {
     EXPECT_FALSE(section_starting(sections, heading).empty()) << "section " << heading;
   }
+  // The per-AI tables of sections 2-5 are in the appendix; section 6 stays in the report.
+  const std::string appendix = read_file(out() / "APPENDIX.md");
+  const auto appendix_sections = sections_of(appendix);
+  EXPECT_EQ(report.find("## Summary"), report.find("## ")) << "the report leads with its findings";
   for (const std::string experiment : {"e2e-primary", "e2e-secondary"}) {
     EXPECT_NE(report.find("### " + experiment), std::string::npos);
     for (const std::string& method : sidecar_methods(experiment)) {
-      for (const std::string heading : {"2. ", "3. ", "4. ", "5. ", "6. "}) {
-        EXPECT_NE(section_starting(sections, heading).find("| AI 1 | " + method + " |"),
+      for (const std::string heading :
+           {"R-squared per AI", "R-squared against", "Posterior predictive", "Posterior entropy"}) {
+        EXPECT_NE(section_starting(appendix_sections, heading).find("| AI 1 | " + method + " |"),
                   std::string::npos)
-            << "section " << heading << " has no row for " << method;
+            << "appendix section " << heading << " has no row for " << method;
       }
+      EXPECT_NE(section_starting(sections, "6. ").find("| AI 1 | " + method + " |"),
+                std::string::npos)
+          << "section 6 has no row for " << method;
+      // Every method is scored out of sample, under its alias.
+      EXPECT_NE(
+          section_starting(sections, "Out-of-sample").find("| `" + method_alias(method) + "` |"),
+          std::string::npos)
+          << "no out-of-sample row for " << method;
     }
     if (has_mle_rows(experiment)) {
       EXPECT_NE(section_starting(sections, "6. ").find("| AI 1 | mle | primary |"),
@@ -242,10 +256,10 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
   const std::regex verdict(
       R"(^\| [0-9]+ \| .* \| \*\*(reproduced|partly reproduced|not reproduced|not assessable)\*\*)");
   int claims = 0;
-  for (const std::string& line : lines_of(section_starting(sections, "Claims"))) {
+  for (const std::string& line : lines_of(section_starting(sections, "Summary"))) {
     if (std::regex_search(line, verdict)) ++claims;
   }
-  EXPECT_EQ(claims, 8);
+  EXPECT_EQ(claims, 9);
 }
 
 TEST_F(ReportEndToEnd, RegenerationIsByteIdentical) {
@@ -253,6 +267,7 @@ TEST_F(ReportEndToEnd, RegenerationIsByteIdentical) {
   const CommandResult again = run_command(report_command(results(), second), scratch("again.log"));
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_EQ(read_file(out() / "REPORT.md"), read_file(second / "REPORT.md"));
+  EXPECT_EQ(read_file(out() / "APPENDIX.md"), read_file(second / "APPENDIX.md"));
   for (const fs::directory_entry& entry : fs::directory_iterator(out() / "figures")) {
     EXPECT_EQ(read_file(entry.path()), read_file(second / "figures" / entry.path().filename()))
         << entry.path().filename();

@@ -1,9 +1,11 @@
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <abcirl/analysis/scores.h>
 #include <abcirl/report/results.h>
 #include <abcirl/report/statistics.h>
 
@@ -94,6 +96,68 @@ std::vector<const EstimateRecord*> estimate_rows(const ExperimentResults& experi
 
 /// Runs of one AI, in run order.
 std::vector<const RunRecord*> run_rows(const ExperimentResults& experiment, int ai);
+
+// ---- Out-of-sample scores and paired comparisons (scores.csv, held_out.csv) -----------------
+
+/// Names of the two baselines of scores.csv and held_out.csv (docs/formats.md).
+inline constexpr const char* kUniformBaseline = "uniform-prior";
+inline constexpr const char* kTruthBaseline = "true-theta";
+
+/// A per-run quantity that methods are compared on.
+enum class Metric {
+  kLogScore,             ///< scores.csv log_score: out of sample, higher is better
+  kAngularError,         ///< scores.csv angular_error: degrees, lower is better
+  kInSampleLogScore,     ///< scores.csv in_sample_log_score, for contrast
+  kHeldOutLogScore,      ///< held_out.csv log_score (fit on other obstacle sets)
+  kHeldOutAngularError,  ///< held_out.csv angular_error
+  kR2,                   ///< r2.csv r2 of the predictive-mode predictor (the study's measure)
+};
+
+/// Short name, e.g. "log score (out of sample)".
+std::string to_string(Metric metric);
+
+/// True when larger values are better.
+bool higher_is_better(Metric metric);
+
+/// The value of `metric` for each run (keyed by AI and set) of one method and subset; AI 0
+/// means every AI. Runs without a value are left out.
+std::map<std::pair<int, long long>, double> metric_by_run(const ExperimentResults& experiment,
+                                                          int ai, const std::string& method,
+                                                          const std::string& subset, Metric metric);
+
+/// Values of `metric` of one method pooled over experiments (AI 0: every AI), in run order.
+std::vector<double> metric_values(const std::vector<const ExperimentResults*>& experiments, int ai,
+                                  const std::string& method, const std::string& subset,
+                                  Metric metric);
+
+/// Methods (and baselines) with rows for `metric`, in table order: the posterior methods, the
+/// pooled MLE (held-out only), then the two baselines.
+std::vector<std::string> scored_methods(const ExperimentResults& experiment, Metric metric);
+
+/// The paired comparison of methods `a` and `b` over the runs both have (same experiment, AI
+/// and obstacle set): the median of a - b and its bootstrap 95% interval
+/// (abcirl::paired_median_difference, fixed seed). std::nullopt without a common run.
+std::optional<PairedDifference> compare_methods(
+    const std::vector<const ExperimentResults*>& experiments, int ai, const std::string& a,
+    const std::string& b, const std::string& subset, Metric metric);
+
+/// "+0.012 [-0.003, 0.020]": a median difference with its 95% interval.
+std::string format_difference(const PairedDifference& difference, int decimals);
+
+/// How a paired difference reads against zero: "higher", "lower" (the interval excludes 0)
+/// or "no difference" (it contains 0).
+std::string direction_of(const PairedDifference& difference);
+
+/// Every experiment of `results`, as pointers (for the pooled helpers).
+std::vector<const ExperimentResults*> experiment_list(const ResultSet& results);
+
+/// A short alias of a method label for wide tables ("G-E10" for grid/exponential:gamma=10,
+/// "W5-GV" for windowed:w=5/gaussian-variance, "LIK", "MLE", "U", "T"); method_legend() lists
+/// them.
+std::string method_alias(const std::string& method);
+
+/// "`G-E10` = `grid/exponential:gamma=10`, ...": the legend of the aliases of `methods`.
+std::string method_legend(const std::vector<std::string>& methods);
 
 /// Experiment-wide name as the report prints it: the folder's name, plus "(no secondary)" or
 /// "(secondary alpha = a)".

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <abcirl/report/claims.h>
@@ -20,12 +21,23 @@ struct ReportOptions {
 /// Name of the report, of the wall-clock costs beside it, and of the figure folder.
 inline constexpr const char* kReportFile = "REPORT.md";
 inline constexpr const char* kCostsFile = "COSTS.md";
+inline constexpr const char* kAppendixFile = "APPENDIX.md";
 inline constexpr const char* kFiguresFolder = "figures";
 
 /// REPORT.md: header with provenance, the claims, sections 1-7 and the figures (linked as
 /// figures/<name>.svg). Depends only on the tables, never on wall-clock time.
 std::string render_report(const ResultSet& results, const std::vector<Claim>& claims,
                           const std::vector<Figure>& figures);
+
+/// APPENDIX.md: the per-AI tables of sections 2-5 and the configurations, linked from
+/// REPORT.md.
+std::string render_appendix(const ResultSet& results, const std::vector<Claim>& claims,
+                            const std::vector<Figure>& figures);
+
+/// Both at once (the sections fill the report and the appendix in one pass).
+std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& results,
+                                                               const std::vector<Claim>& claims,
+                                                               const std::vector<Figure>& figures);
 
 /// COSTS.md: the wall-clock seconds of timings.csv, which differ between reruns and so are
 /// kept out of REPORT.md.
@@ -35,6 +47,7 @@ std::string render_costs(const ResultSet& results);
 struct GeneratedReport {
   std::filesystem::path report;
   std::filesystem::path costs;
+  std::filesystem::path appendix;
   std::vector<std::filesystem::path> figures;
   std::vector<std::string> warnings;  ///< also printed by the command
 };

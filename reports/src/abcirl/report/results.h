@@ -77,6 +77,31 @@ struct EstimateRecord {
   std::optional<long long> evaluations;
 };
 
+/// A row of scores.csv: a method's (or baseline's) out-of-sample scores over one subset of a
+/// run's steps (docs/formats.md).
+struct ScoreRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::optional<double> log_score;      ///< mean smoothed log predictive score, nats
+  std::optional<double> angular_error;  ///< mean degrees between predictive mode and observed
+  std::optional<double> in_sample_log_score;
+};
+
+/// A row of held_out.csv: a method fitted on other obstacle sets, scored on this run.
+struct HeldOutRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::optional<double> sigma, alpha;  ///< the training fit (n/a for baselines)
+  std::optional<double> log_score;
+  std::optional<double> angular_error;
+};
+
 /// A row of snapshots.csv: one cell of a stored posterior.
 struct SnapshotRecord {
   int ai = 0;
@@ -135,6 +160,7 @@ struct ExperimentResults {
   std::vector<long long> seeds;
   std::string per_step;  ///< which runs have steps/<method>.csv: none, first or all
   std::optional<double> secondary_alpha;  ///< from the config; none without a secondary
+  std::string sweep_of;  ///< config key: the experiment whose bandwidth study this is, or ""
 
   std::vector<std::string> methods;  ///< in order of first appearance in the tables
   std::vector<int> ais;              ///< in order of first appearance in runs.csv
@@ -143,6 +169,8 @@ struct ExperimentResults {
   std::vector<EpsilonRecord> epsilon;
   std::vector<EntropyRecord> entropy;
   std::vector<EstimateRecord> estimates;
+  std::vector<ScoreRecord> scores;
+  std::vector<HeldOutRecord> held_out;
   std::vector<SnapshotRecord> snapshots;
   std::vector<TimingRecord> timings;
   std::vector<StepSeries> step_series;      ///< first run of each AI, every method with steps
@@ -155,9 +183,11 @@ struct ExperimentResults {
 struct ResultSet {
   std::filesystem::path root;
   std::vector<ExperimentResults> experiments;  ///< in natural order of folder names
-  std::vector<std::string> methods;            ///< union, in order of first appearance
-  std::vector<int> ais;                        ///< union, in order of first appearance
-  std::vector<std::string> ignored_folders;    ///< results folders of another kind (infer)
+  /// Kernel-bandwidth studies (configs with `sweep_of`), shown only in their own section.
+  std::vector<ExperimentResults> sweeps;
+  std::vector<std::string> methods;          ///< union, in order of first appearance
+  std::vector<int> ais;                      ///< union, in order of first appearance
+  std::vector<std::string> ignored_folders;  ///< results folders of another kind (infer)
   /// fingerprint() of every file read except timings.csv (paths relative to `root`, then the
   /// content), so a reader can tell whether two reports come from the same tables.
   std::string input_fingerprint;
