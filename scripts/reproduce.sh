@@ -10,5 +10,9 @@ threads="${THREADS:-$(nproc)}"
 ./build/experiments/abcirl run experiments/configs/experiment1.json \
   experiments/configs/experiment2.json experiments/configs/experiment3.json \
   --out results --threads "$threads"
+# The kernel-bandwidth study (report section 8): the grid scheme at 15 kernel widths.
+./build/experiments/abcirl run experiments/configs/sweep1.json \
+  experiments/configs/sweep2.json experiments/configs/sweep3.json \
+  --out results --threads "$threads"
 ./build/reports/abcirl-report --results results --out reports
 echo "reproduce: reports/REPORT.md regenerated"
