@@ -85,12 +85,27 @@ std::string style_of(SeriesStyle style, std::size_t method_index) {
   return {};
 }
 
+// Fig. 8 starts at the lowest bin holding at least this share of some method's steps.
+constexpr double kEntropyZoomShare = 1e-2;
+
+// Fig. 2 draws the observed step this many times its length.
+constexpr double kStepArrowScale = 5.0;
+
+// Lowest probability Fig. 6 shows.
+constexpr double kEpsilonFloor = 1e-12;
+
+// Pixels under a bottom panel taken by its tick labels and x-axis title.
+constexpr double kAxisBand = 58.0;
+
 // The legend band: an empty plot whose key lists every method.
 std::string legend(const std::vector<std::string>& methods, const std::vector<std::string>& all,
                    SeriesStyle style, const Canvas& canvas, const std::string& extra = "") {
-  const double y = 14.0 / canvas.height + 0.5 * (canvas.bottom - 48.0) / canvas.height;
+  // The band below the bottom panels' tick labels and x-axis titles (kAxisBand pixels), so the
+  // key never overlaps them.
+  const double band = std::max(10.0, canvas.bottom - kAxisBand);
+  const double y = 0.5 * band / canvas.height;
   std::string script = kPanelReset;
-  script += place_panel({0.0, 1.0, 0.0, static_cast<double>(canvas.bottom - 30) / canvas.height});
+  script += place_panel({0.0, 1.0, 0.0, band / canvas.height});
   script += "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n";
   script += "set key at screen 0.5, screen " + screen(y) +
             " center center horizontal maxcols 4 samplen 2.5 spacing 1.1 width 2\n";
@@ -419,9 +434,12 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
     }
     const std::string file = "obstacles-" + std::to_string(c) + ".dat";
     figure.data.push_back({file, obstacles});
+    // The step itself (0.13) is 4% of the panel: drawn kStepArrowScale times longer so that
+    // its direction can be seen.
+    const Vec2 arrow_tip = step.position + kStepArrowScale * (step.next_position - step.position);
     script += "set arrow 1 from " + num(step.position.x()) + "," + num(step.position.y()) + " to " +
-              num(step.next_position.x()) + "," + num(step.next_position.y()) +
-              " head filled size screen 0.008,25 lw 2 lc rgb 'black' front\n";
+              num(arrow_tip.x()) + "," + num(arrow_tip.y()) +
+              " head filled size screen 0.012,25 lw 2.5 lc rgb '#D62728' front\n";
     const Vec2 to_goal = step.goal - step.position;
     const bool goal_visible =
         std::abs(to_goal.x()) < half_width && std::abs(to_goal.y()) < half_height;
@@ -468,7 +486,8 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
       ai_label(run.ai) + ", obstacle set " + std::to_string(run.set) + ", with " + truth_text +
       "; one colour scale per row. Bottom: the task space at the same steps "
       "(trajectory.transitions.csv and trajectory.obstacles.csv): obstacles (grey, the circle "
-      "is the 0.5 collision distance), the robot R with its observed step (black arrow), its "
+      "is the 0.5 collision distance), the robot R with the direction of its observed step "
+      "(red arrow, drawn 5 times the step's length), its "
       "path (blue) and the goal G or its direction.";
   return figure;
 }
@@ -511,7 +530,8 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
   const std::vector<std::string> subsets = {"primary", "secondary"};
   const int rows = static_cast<int>(results.experiments.size());
   Canvas canvas;
-  canvas.bottom = 60 + 18 * static_cast<int>((methods.size() + 3) / 4);
+  canvas.bottom =
+      static_cast<int>(kAxisBand) + 14 + 18 * static_cast<int>((methods.size() + 3) / 4);
   canvas.height = canvas.top + canvas.bottom + rows * 200 + (rows - 1) * canvas.vertical_gap;
   const PanelGrid grid = canvas.grid(rows, 2);
   std::string script = header(name, canvas);
@@ -521,6 +541,16 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
   int clipped = 0;
   for (int r = 0; r < rows; ++r) {
     const ExperimentResults& experiment = results.experiments[r];
+    // One y range for the row, so that its two controllers compare at a glance.
+    std::vector<double> row_values;
+    for (const std::string& subset : subsets) {
+      for (const std::string& method : methods) {
+        for (const int ai : results.ais) {
+          const auto part = r2_values(experiment, ai, method, subset, predictor);
+          row_values.insert(row_values.end(), part.begin(), part.end());
+        }
+      }
+    }
     for (int c = 0; c < 2; ++c) {
       script += kPanelReset;
       if (r == 0 && c == 0) {
@@ -550,7 +580,7 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
         script += empty_panel("no steps by this controller", "set yrange [0:1]\n");
         continue;
       }
-      const YRange range = r2_range(panel_values, positive_only);
+      const YRange range = r2_range(row_values, positive_only);
       const double floor = positive_only ? -1e300 : std::max(range.low, kR2Floor);
       script += range.command() + range.references();
       std::vector<std::string> plots;
@@ -609,7 +639,8 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
                             ". R-squared") +
       (positive_only ? "" : " of the " + predictor + " predictor on step vectors (r2.csv)") +
       ": one point per run, grouped by AI and coloured by method, black bars at the medians; "
-      "rows are experiments, columns the controller whose steps are scored; dashed lines at 0 "
+      "rows are experiments (one y range per row), columns the controller whose steps are "
+      "scored; dashed lines at 0 "
       "and 0.5." +
       (positive_only ? std::string(" Runs below 0 are off the chart.")
        : clipped > 0
@@ -642,7 +673,7 @@ struct FacetFigure {
     Canvas canvas;
     const int rows = static_cast<int>(set.experiments.size());
     canvas.horizontal_gap = 50;
-    canvas.bottom = 60 + 18 * ((methods + 3) / 4);
+    canvas.bottom = static_cast<int>(kAxisBand) + 14 + 18 * ((methods + 3) / 4);
     canvas.height =
         canvas.top + canvas.bottom + rows * panel_height + (rows - 1) * canvas.vertical_gap;
     return canvas;
@@ -757,26 +788,33 @@ Figure epsilon_log_figure(const ResultSet& results) {
       "probability", [&](std::size_t r, std::size_t c) {
         facets.script += "set logscale y\nset format y '1e%L'\nset xtics 30\n";
         std::vector<std::string> plots;
+        // The axis ends where the data end, but not below kEpsilonFloor: the likelihood
+        // posterior reaches 1e-300, which would squash every other method into the top row.
+        double smallest = 1.0;
         for (const std::string& method : methods) {
           const std::vector<double> pooled =
               pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], method, "all"));
           if (pooled.empty()) continue;
           std::string data;
           for (std::size_t eps = 0; eps < pooled.size(); ++eps) {
+            if (pooled[eps] > 0.0) smallest = std::min(smallest, pooled[eps]);
             data +=
                 std::to_string(eps) + " " + (pooled[eps] > 0.0 ? num(pooled[eps]) : "NaN") + "\n";
           }
           plots.push_back(add_data_file(figure, "eps", file_index, data) + " using 1:2 notitle " +
                           style_of(SeriesStyle::kLines, index_of(results.methods, method)));
         }
-        facets.plot(plots, "set xrange [0:180]\n");
+        const double floor =
+            std::pow(10.0, std::floor(std::log10(std::max(smallest, kEpsilonFloor))));
+        facets.plot(plots, "set xrange [0:180]\nset yrange [" + num(floor) + ":1]\n");
       });
   figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 6. The posterior predictive distribution over epsilon, the angle between the "
       "observed step and the step a posterior draw predicts (epsilon.csv, SPEC.md 5), averaged "
       "over every step of every run (runs weighted by their steps); log scale, so bins with "
-      "zero probability are gaps.";
+      "zero probability are gaps; each axis ends at the decade below its smallest value, but "
+      "not below 1e-12 (the likelihood posterior's tails reach 1e-300 and are cut there).";
   return figure;
 }
 
@@ -832,6 +870,7 @@ Figure entropy_histogram_figure(const ResultSet& results) {
         facets.script += "set arrow 12 from first " + num(kMaxEntropyBits) + ", graph 0 to first " +
                          num(kMaxEntropyBits) + ", graph 1 nohead dt 2 lc rgb '#999999' back\n";
         std::vector<std::string> plots;
+        std::size_t lowest_bin = 71;
         for (const std::string& method : methods) {
           const std::vector<double> histogram = pooled_entropy_histogram(
               entropy_rows(results.experiments[r], results.ais[c], method, "all"));
@@ -844,14 +883,27 @@ Figure entropy_histogram_figure(const ResultSet& results) {
           plots.push_back(add_data_file(figure, "entropy", file_index, data) +
                           " using 1:2 notitle with histeps lw 1.1 lc rgb " +
                           gnuplot_quote(method_color(index_of(results.methods, method))));
+          // Zoom where the mass is: from the lowest bin holding 1% of any method's steps.
+          for (std::size_t k = 0; k < histogram.size(); ++k) {
+            if (histogram[k] >= kEntropyZoomShare) {
+              lowest_bin = std::min(lowest_bin, k);
+              break;
+            }
+          }
         }
-        facets.plot(plots, "set xrange [0:7.3]\n");
+        const double from = std::min(
+            6.5,
+            0.5 * std::floor(0.2 * static_cast<double>(std::min<std::size_t>(lowest_bin, 71))));
+        facets.plot(plots, "set xrange [" + num(from) + ":7.3]\nset xtics " +
+                               (from >= 5.0 ? "0.5" : "1") + "\nset yrange [1e-4:1]\n");
       });
   figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 8. Histograms of the posterior entropy of every step (entropy.csv, h0..h71, "
       "0.1-bit bins) pooled over the runs, as a share of the steps on a log scale; the dashed "
-      "line marks the maximum log2 140 = 7.129 bits of a uniform posterior.";
+      "line marks the maximum log2 140 = 7.129 bits of a uniform posterior. Each panel starts "
+      "at the half bit below the lowest bin that holds 1% of some method's steps, where the "
+      "mass is; shares below 1e-4 are off the chart.";
   return figure;
 }
 
@@ -893,33 +945,62 @@ std::optional<Figure> entropy_series_figure(const ResultSet& results) {
                            " offset 0,-0.4\n";
         }
         std::vector<std::string> plots;
+        std::string shading;
         for (const std::string& method : methods) {
           const auto series = std::find_if(
               experiment.step_series.begin(), experiment.step_series.end(),
               [&](const StepSeries& s) { return s.ai == results.ais[c] && s.method == method; });
           if (series == experiment.step_series.end() || series->steps.empty()) continue;
+          // Primary stretches are averaged over blocks (the SVG stays small); a block never
+          // crosses a change of controller, and secondary steps are drawn one by one, so the
+          // 10-step engagements keep their shape.
           std::string data;
-          for (std::size_t start = 0; start < series->steps.size(); start += block) {
-            const std::size_t end = std::min(series->steps.size(), start + block);
+          const std::vector<StepEntropy>& steps = series->steps;
+          for (std::size_t start = 0; start < steps.size();) {
+            std::size_t end = start + 1;
+            if (!steps[start].secondary) {
+              while (end < steps.size() && end - start < static_cast<std::size_t>(block) &&
+                     !steps[end].secondary) {
+                ++end;
+              }
+            }
             double sum = 0.0;
-            for (std::size_t k = start; k < end; ++k) sum += series->steps[k].entropy;
-            const double t = 0.5 * (series->steps[start].t + series->steps[end - 1].t);
+            for (std::size_t k = start; k < end; ++k) sum += steps[k].entropy;
+            const double t = 0.5 * (steps[start].t + steps[end - 1].t);
             data += num(t) + " " + num(sum / static_cast<double>(end - start)) + "\n";
+            start = end;
+          }
+          if (shading.empty()) {
+            // Grey bands where the secondary controller decides (the same for every method).
+            int object = 100;
+            for (std::size_t k = 0; k < steps.size(); ++k) {
+              if (!steps[k].secondary || (k > 0 && steps[k - 1].secondary)) continue;
+              std::size_t end = k;
+              while (end + 1 < steps.size() && steps[end + 1].secondary) ++end;
+              shading += "set object " + std::to_string(object++) + " rect from first " +
+                         num(steps[k].t - 0.5) + ", graph 0 to first " + num(steps[end].t + 0.5) +
+                         ", graph 1 fc rgb '#cccccc' fs solid 0.7 noborder behind\n";
+            }
+            if (shading.empty()) shading = "# no secondary steps\n";
           }
           plots.push_back(add_data_file(figure, "series", file_index, data) +
                           " using 1:2 notitle " +
                           style_of(SeriesStyle::kLines, index_of(results.methods, method)));
         }
-        facets.plot(plots, "set yrange [0:7.4]\nset xrange [0:" + std::to_string(longest) +
+        facets.plot(plots, shading +
+                               "set yrange [0:7.4]\nset xrange [0:" + std::to_string(longest) +
                                "]\nset xtics " + std::to_string(tick_step) + "\n");
       });
   figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 9. Posterior entropy at every step of the first run (obstacle set) of "
       "each AI (runs/<run>/steps/<method>.csv, column entropy)" +
-      std::string(block > 1 ? ", averaged over blocks of " + std::to_string(block) +
-                                  " consecutive steps to keep the figure small"
-                            : "") +
+      std::string(block > 1 ? "; the primary controller's stretches are averaged over blocks of "
+                              "at most " +
+                                  std::to_string(block) +
+                                  " consecutive steps to keep the figure small, the secondary "
+                                  "controller's steps (grey bands) are drawn one by one"
+                            : "; grey bands mark the secondary controller's steps") +
       ". The maximum is 7.129 bits.";
   return figure;
 }

@@ -102,10 +102,10 @@ std::string svg_terminal(int width, int height, int font_size) {
 }
 
 std::string method_color(std::size_t index) {
-  // Colour-blind-safe first (Okabe-Ito), then darker extras.
-  static const std::array<const char*, 10> palette = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
-                                                      "#E69F00", "#56B4E9", "#000000", "#8C564B",
-                                                      "#7F7F7F", "#B8860B"};
+  // Seven clearly distinct hues first (the seven methods of the study's tables), then extras.
+  static const std::array<const char*, 10> palette = {"#1F77B4", "#FF7F0E", "#2CA02C", "#D62728",
+                                                      "#9467BD", "#8C564B", "#000000", "#E377C2",
+                                                      "#7F7F7F", "#BCBD22"};
   return palette[index % palette.size()];
 }
 

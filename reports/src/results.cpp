@@ -416,11 +416,14 @@ void read_step_series(InputReader& reader, ExperimentResults& experiment) {
       const fs::path path = experiment.folder / "runs" / run_folder_name(ai, first->set) / "steps" /
                             (method_slug(method) + ".csv");
       const CsvTable table = reader.table(path);
-      const std::size_t t = table.column("t"), entropy = table.column("entropy");
+      const std::size_t t = table.column("t"), entropy = table.column("entropy"),
+                        controller = table.column("controller");
       StepSeries series{ai, first->set, method, {}};
       for (const CsvRow& row : table.rows()) {
         const std::optional<double> value = optional_number(row, entropy);
-        if (value) series.steps.push_back({count_int(row, t), *value});
+        if (value) {
+          series.steps.push_back({count_int(row, t), *value, row.text(controller) == "secondary"});
+        }
       }
       experiment.step_series.push_back(std::move(series));
     }

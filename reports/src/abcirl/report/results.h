@@ -128,6 +128,7 @@ struct TimingRecord {
 struct StepEntropy {
   int t = 0;
   double entropy = 0.0;
+  bool secondary = false;  ///< made by the secondary controller
 };
 
 /// The per-step entropy of one method in the first run of one AI.
