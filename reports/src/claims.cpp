@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include <abcirl/report/aggregate.h>
 #include <abcirl/report/claims.h>
@@ -140,6 +141,28 @@ std::vector<double> r2_over_methods(const ExperimentResults& experiment, int ai,
   return values;
 }
 
+// Values keyed by whatever pairs two samples (set, method, ...): the paired median difference
+// a - b over the keys both have, with its bootstrap 95% interval.
+template <typename Key>
+std::optional<PairedDifference> paired_by_key(const std::map<Key, double>& a,
+                                              const std::map<Key, double>& b) {
+  std::vector<double> first, second;
+  for (const auto& [key, value] : a) {
+    const auto other = b.find(key);
+    if (other == b.end()) continue;
+    first.push_back(value);
+    second.push_back(other->second);
+  }
+  if (first.empty()) return std::nullopt;
+  return paired_median_difference(first, second);
+}
+
+std::string interval_text(const std::optional<PairedDifference>& difference, int decimals) {
+  if (!difference) return "n/a";
+  return format_difference(*difference, decimals) + " (" + std::to_string(difference->pairs) +
+         " pairs)";
+}
+
 // ---- Claim 1 -------------------------------------------------------------------------------
 
 Claim claim_ai2_hardest(const ResultSet& results) {
@@ -194,10 +217,37 @@ Claim claim_ai2_hardest(const ResultSet& results) {
       per_ai.push_back("AI " + std::to_string(ai) + " " + fixed(median(values)));
     }
   }
+  // AI 2 against each other AI, runs paired by experiment, obstacle set and method.
+  using RunKey = std::tuple<std::string, long long, std::string>;
+  const auto keyed = [&](int ai) {
+    std::map<RunKey, double> values;
+    for (const ExperimentResults& experiment : results.experiments) {
+      for (const std::string& method : methods) {
+        for (const auto& [run, value] :
+             metric_by_run(experiment, ai, method, "primary", Metric::kR2)) {
+          values[{experiment.name, run.second, method}] = value;
+        }
+      }
+    }
+    return values;
+  };
+  const std::map<RunKey, double> target_keyed = keyed(kTarget);
+  std::vector<std::string> versus;
+  int below_every = 0, others = 0;
+  for (const int ai : results.ais) {
+    if (ai == kTarget) continue;
+    const auto difference = paired_by_key(target_keyed, keyed(ai));
+    if (!difference) continue;
+    ++others;
+    if (difference->high < 0.0) ++below_every;
+    versus.push_back("AI " + std::to_string(ai) + " " + interval_text(difference, 3));
+  }
   const int negative = static_cast<int>(
       std::count_if(target_values.begin(), target_values.end(), [](double v) { return v < 0.0; }));
   const int total = static_cast<int>(target_values.size());
-  const bool hardest = cells > 0 && 2 * lowest > cells;
+  // Thresholds: "hardest" when AI 2's paired difference to every other AI has a 95% interval
+  // below 0; "mostly negative" when more than half of its runs are below 0.
+  const bool hardest = others > 0 && below_every == others;
   const bool mostly_negative = total > 0 && 2 * negative > total;
   claim.verdict = cells == 0 ? Verdict::kNotAssessable : from_two(hardest, mostly_negative);
   if (claim.verdict == Verdict::kPartly && hardest) claim.qualifier = "hardest, but not negative";
@@ -208,8 +258,13 @@ Claim claim_ai2_hardest(const ResultSet& results) {
       "lowest median of the AIs in " +
       out_of(lowest, cells) +
       " experiment x method groups. Medians over all experiments and these methods: " +
-      join(per_ai) + ". " + out_of(negative, total) +
-      " of AI 2's runs have a negative R-squared (the study: mostly negative). With the " +
+      join(per_ai) +
+      ". AI 2 minus each other AI (median paired difference, runs paired by "
+      "experiment, obstacle set and method, 95% bootstrap interval; threshold for "
+      "\"hardest\": every interval below 0): " +
+      join(versus) + ". " + out_of(negative, total) +
+      " of AI 2's runs have a negative R-squared (the study: mostly negative; threshold: more "
+      "than half). With the " +
       code_span("map") + " predictor AI 2 is lowest in " + out_of(map_lowest, map_cells) +
       " groups.";
   const GridExtent extent = grid_extent(results);
@@ -570,7 +625,22 @@ Claim claim_avoidance_secondary(const ResultSet& results) {
   int avoid_positive = 0, avoid_defined = 0, other_positive = 0, other_defined = 0;
   positive_correlations(avoid, avoid_positive, avoid_defined);
   positive_correlations(others, other_positive, other_defined);
-  const bool lowest = compared > 0 && 2 * lower > compared;
+  // Paired by AI, obstacle set and method: the alpha = 1 experiment minus the others.
+  using RunKey = std::tuple<int, long long, std::string>;
+  const auto keyed = [&](const std::vector<const ExperimentResults*>& group) {
+    std::map<RunKey, double> values;
+    for (const ExperimentResults* experiment : group) {
+      for (const std::string& method : methods) {
+        for (const auto& [run, value] :
+             metric_by_run(*experiment, 0, method, "secondary", Metric::kR2)) {
+          values[{run.first, run.second, method}] = value;
+        }
+      }
+    }
+    return values;
+  };
+  const auto paired = paired_by_key(keyed(avoid), keyed(others));
+  const bool lowest = paired ? paired->high < 0.0 : compared > 0 && 2 * lower > compared;
   const bool more_negative = avoid_total > 0 && other_total > 0 &&
                              static_cast<double>(avoid_negative) / avoid_total >
                                  static_cast<double>(other_negative) / other_total;
@@ -579,8 +649,11 @@ Claim claim_avoidance_secondary(const ResultSet& results) {
       "Secondary-controller " + code_span(kMainPredictor) + " R-squared, " + join(names_of(avoid)) +
       " (secondary alpha = 1) against " + join(names_of(others)) +
       ", pooled medians: " + join(medians) + ": lower in " + out_of(lower, compared) +
-      " methods. Negative R-squared: " + out_of(avoid_negative, avoid_total) +
-      " secondary runs against " + out_of(other_negative, other_total) +
+      " methods; paired by AI, obstacle set and method, the median difference is " +
+      interval_text(paired, 3) +
+      " (threshold for \"hardest\": the 95% bootstrap interval below 0). Negative R-squared: " +
+      out_of(avoid_negative, avoid_total) + " secondary runs against " +
+      out_of(other_negative, other_total) +
       ". Pearson correlation of R-squared (all steps) with the primary share is positive in " +
       out_of(avoid_positive, avoid_defined) + " AI x method groups of " + join(names_of(avoid)) +
       " and " + out_of(other_positive, other_defined) + " of " + join(names_of(others)) + ".";
@@ -714,8 +787,8 @@ Claim claim_gaussian_opposite(const ResultSet& results) {
     claim.finding = "No scheme was run with both an exponential and the literal Gaussian kernel.";
     return claim;
   }
-  int groups = 0, higher = 0;
-  std::vector<std::string> pooled_text;
+  int groups = 0, higher = 0, schemes = 0, schemes_higher = 0;
+  std::vector<std::string> pooled_text, paired_text;
   for (const auto& [exponential, gaussian] : pairs) {
     std::vector<const EpsilonRecord*> all_e, all_g;
     for (const ExperimentResults& experiment : results.experiments) {
@@ -731,6 +804,24 @@ Claim claim_gaussian_opposite(const ResultSet& results) {
         if (summarize_epsilon(g).p_gt90 > summarize_epsilon(e).p_gt90) ++higher;
       }
     }
+    // Paired by run: the Gaussian's P(epsilon > 90) minus the exponential's.
+    using RunKey = std::tuple<std::string, int, long long>;
+    const auto keyed = [&](const std::string& method) {
+      std::map<RunKey, double> values;
+      for (const ExperimentResults& experiment : results.experiments) {
+        for (const EpsilonRecord& row : experiment.epsilon) {
+          if (row.method == method && row.subset == "all" && row.n_steps > 0) {
+            values[{experiment.name, row.ai, row.set}] = summarize_epsilon(row.probability).p_gt90;
+          }
+        }
+      }
+      return values;
+    };
+    const auto paired = paired_by_key(keyed(gaussian), keyed(exponential));
+    if (paired && paired->low > 0.0) ++schemes_higher;
+    ++schemes;
+    paired_text.push_back(code_span(gaussian) + " minus " + code_span(exponential) + " " +
+                          interval_text(paired, 4));
     const auto e = pooled_epsilon(all_e);
     const auto g = pooled_epsilon(all_g);
     if (!e.empty() && !g.empty()) {
@@ -741,13 +832,14 @@ Claim claim_gaussian_opposite(const ResultSet& results) {
                             fixed(summarize_epsilon(e).mean, 1) + " degrees");
     }
   }
-  claim.verdict = groups == 0 ? Verdict::kNotAssessable : all_or_most(higher, groups);
+  // Threshold: higher when the 95% interval of the per-run paired difference lies above 0,
+  // in every scheme (reproduced) or some (partly).
+  claim.verdict = groups == 0 ? Verdict::kNotAssessable : all_or_some(schemes_higher, schemes);
   claim.finding =
-      "P(epsilon > 90) is higher with the literal Gaussian than with the exponential "
-      "kernel of the same scheme in " +
-      out_of(higher, groups) +
-      " experiment x AI groups (all steps). Pooled over everything: " + join(pooled_text, "; ") +
-      ".";
+      "Threshold: the Gaussian's P(epsilon > 90) minus the exponential kernel's, paired by run "
+      "(all steps), has a 95% bootstrap interval above 0. Median paired differences: " +
+      join(paired_text, "; ") + ". Higher in " + out_of(higher, groups) +
+      " experiment x AI groups. Pooled over everything: " + join(pooled_text, "; ") + ".";
   claim.explanation =
       "The literal Gaussian (SPEC.md 4) scales d^2 by the spread of the step's distances: "
       "when every cell predicts almost the same step the spread is tiny and the posterior "
