@@ -189,6 +189,7 @@ std::string method_alias(const std::string& method) {
   if (method == kTruthBaseline) return "T";
   if (method == "mle") return "MLE";
   if (method == "likelihood") return "LIK";
+  if (method.rfind("fitted-exponential", 0) == 0) return "FE";
   std::string scheme = scheme_of(method);
   std::string alias;
   if (scheme == "grid") {

@@ -152,7 +152,8 @@ std::string direction_of(const PairedDifference& difference);
 std::vector<const ExperimentResults*> experiment_list(const ResultSet& results);
 
 /// A short alias of a method label for wide tables ("G-E10" for grid/exponential:gamma=10,
-/// "W5-GV" for windowed:w=5/gaussian-variance, "LIK", "MLE", "U", "T"); method_legend() lists
+/// "W5-GV" for windowed:w=5/gaussian-variance, "LIK", "FE" for fitted-exponential, "MLE", "U",
+/// "T"); method_legend() lists
 /// them.
 std::string method_alias(const std::string& method);
 
