@@ -62,9 +62,12 @@ std::string comparison_section(const ResultSet& results) {
                            {"held-out angular error", Align::kRight}});
       std::vector<std::string> methods = scored_methods(experiment, Metric::kLogScore);
       for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
-        if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
-          methods.insert(methods.end() - 2 * (methods.size() >= 2), method);
-        }
+        if (std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
+        // Held-out-only methods (the pooled MLE) go before the baselines.
+        const auto baseline = std::find_if(methods.begin(), methods.end(), [](const auto& m) {
+          return m == kUniformBaseline || m == kTruthBaseline;
+        });
+        methods.insert(baseline, method);
       }
       for (const std::string& method : methods) {
         if (std::find(legend.begin(), legend.end(), method) == legend.end())
