@@ -2,5 +2,6 @@
 # (docs/formats.md). Sits above abc and likelihood; experiments/ and reports/ use it.
 abcirl_add_library(analysis
   SOURCES src/calibration.cpp src/held_out.cpp src/metrics.cpp src/recovery.cpp
-          src/run_analysis.cpp src/scores.cpp src/tables.cpp
+          src/run_analysis.cpp src/scores.cpp src/statistics.cpp
+          src/tables.cpp
   PUBLIC abcirl::abc)

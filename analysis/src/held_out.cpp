@@ -8,6 +8,7 @@
 #include <abcirl/analysis/metrics.h>
 #include <abcirl/analysis/run_analysis.h>
 #include <abcirl/analysis/scores.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
@@ -45,12 +46,6 @@ Subset subset_of(const CsvRow& row, std::size_t column) {
   row.fail(column, "all, primary or secondary");
 }
 
-double median_of(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 // The fits of every (method, subset) of estimates.csv on the training runs, in table order.
 std::vector<Fit> fit_on(const fs::path& run_root, const std::vector<RunInfo>& train) {
   std::vector<Fit> fits;
@@ -80,7 +75,7 @@ std::vector<Fit> fit_on(const fs::path& run_root, const std::vector<RunInfo>& tr
     if (sigmas.empty()) {
       fit.note = "no estimate on the training runs";
     } else {
-      fit.theta = FieldParameters{median_of(sigmas), median_of(alphas)};
+      fit.theta = FieldParameters{median(sigmas), median(alphas)};
     }
   }
   return fits;

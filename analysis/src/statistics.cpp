@@ -2,9 +2,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <abcirl/report/statistics.h>
+#include <abcirl/analysis/statistics.h>
 
-namespace abcirl::report {
+namespace abcirl {
 
 double quantile(std::span<const double> values, double p) {
   if (values.empty()) throw std::invalid_argument("quantile of an empty sample");
@@ -70,4 +70,4 @@ int count_above(std::span<const double> values, double threshold) {
       std::count_if(values.begin(), values.end(), [&](double v) { return v > threshold; }));
 }
 
-}  // namespace abcirl::report
+}  // namespace abcirl
