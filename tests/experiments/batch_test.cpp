@@ -1,9 +1,11 @@
+#include <cmath>
 #include <map>
 
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/experiments/commands.h>
 
@@ -149,6 +151,62 @@ TEST(Batch, InferOnASimulatedTrajectoryMatchesTheExperimentsOwnResults) {
               read_file(folder.path() / "infer/runs/trajectory/steps" / entry.path().filename()))
         << entry.path();
   }
+}
+
+// held_out.csv: a method fitted on the first half of an AI's runs (set 1 of sets 1-2) is the
+// componentwise median of its training estimates, scored on the other half (set 2) with the
+// smoothed point forecast; the baselines copy the test run's scores.csv.
+TEST(Batch, HeldOutFitsOnTheFirstHalfAndScoresTheRest) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = parse_experiment_config(R"({
+    "name": "held",
+    "ais": [{"sigma": 0.55, "alpha": 0.72}],
+    "obstacle_sets": [1, 2],
+    "max_transitions": 60,
+    "methods": ["grid/exponential:gamma=10"],
+    "pooled_mle": false
+  })",
+                                                          "held.json");
+  run_experiment(config, folder.path(), {}, {});
+  const fs::path root = folder.path() / "held";
+  const CsvTable held = CsvTable::read(root / "held_out.csv");
+  const CsvTable estimates = CsvTable::read(root / "runs" / "ai1-set01" / "estimates.csv");
+  const CsvTable scores = CsvTable::read(root / "runs" / "ai1-set02" / "scores.csv");
+  ASSERT_FALSE(held.rows().empty());
+  int method_rows = 0, baseline_rows = 0;
+  for (const CsvRow& row : held.rows()) {
+    EXPECT_EQ(row.text(held.column("set")), "2") << "only the test half is scored";
+    const std::string& method = row.text(held.column("method"));
+    const std::string& subset = row.text(held.column("subset"));
+    if (method == "grid/exponential:gamma=10") {
+      ++method_rows;
+      EXPECT_EQ(row.text(held.column("train_sets")), "1");
+      for (const CsvRow& estimate : estimates.rows()) {
+        if (estimate.text(estimates.column("subset")) != subset) continue;
+        EXPECT_EQ(row.text(held.column("sigma")), estimate.text(estimates.column("sigma")));
+        EXPECT_EQ(row.text(held.column("alpha")), estimate.text(estimates.column("alpha")));
+      }
+      // A point forecast scores log(0.99 + 0.01/360) on a hit and log(0.01/360) on a miss,
+      // so the mean lies between them; an angular error of 0 means every step was a hit.
+      const double log_score = row.number(held.column("log_score"));
+      EXPECT_GE(log_score, std::log(0.01 / 360.0) - 1e-12);
+      EXPECT_LE(log_score, std::log(0.99 + 0.01 / 360.0) + 1e-12);
+      EXPECT_EQ(row.integer(held.column("n_steps")), 59);
+    } else {
+      ++baseline_rows;
+      EXPECT_EQ(row.text(held.column("train_sets")), "none");
+      bool copied = false;
+      for (const CsvRow& score : scores.rows()) {
+        if (score.text(scores.column("method")) == method &&
+            score.text(scores.column("subset")) == subset) {
+          copied = score.text(scores.column("log_score")) == row.text(held.column("log_score"));
+        }
+      }
+      EXPECT_TRUE(copied) << method << " " << subset;
+    }
+  }
+  EXPECT_EQ(method_rows, 2);    // all and primary (no secondary controller)
+  EXPECT_EQ(baseline_rows, 4);  // uniform-prior and true-theta, all and primary
 }
 
 }  // namespace
