@@ -1,0 +1,103 @@
+// Figs. 6-7: the posterior predictive over epsilon.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include <abcirl/controllers/fields.h>
+#include <abcirl/core/format.h>
+#include <abcirl/report/aggregate.h>
+#include <abcirl/report/figure_layout.h>
+#include <abcirl/report/figures.h>
+#include <abcirl/report/markdown.h>
+#include <abcirl/report/sections.h>
+#include <abcirl/report/statistics.h>
+
+namespace abcirl::report {
+using namespace figure_layout;
+
+// ---- Figures 6-7 -------------------------------------------------------------------------
+
+Figure epsilon_log_figure(const ResultSet& results) {
+  Figure figure;
+  figure.name = "fig06-epsilon-log";
+  figure.title = "Fig. 6: posterior predictive over epsilon (log scale)";
+  const std::vector<std::string> methods = posterior_methods(results);
+  FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
+  int file_index = 0;
+  facets.draw_panels(
+      "Fig. 6  Posterior predictive distribution over epsilon, all steps", "epsilon (degrees)",
+      "probability", [&](std::size_t r, std::size_t c) {
+        facets.script += "set logscale y\nset format y '1e%L'\nset xtics 30\n";
+        std::vector<std::string> plots;
+        // The axis ends where the data end, but not below kEpsilonFloor: the likelihood
+        // posterior reaches 1e-300, which would squash every other method into the top row.
+        double smallest = 1.0;
+        for (const std::string& method : methods) {
+          const std::vector<double> pooled =
+              pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], method, "all"));
+          if (pooled.empty()) continue;
+          std::string data;
+          for (std::size_t eps = 0; eps < pooled.size(); ++eps) {
+            if (pooled[eps] > 0.0) smallest = std::min(smallest, pooled[eps]);
+            data +=
+                std::to_string(eps) + " " + (pooled[eps] > 0.0 ? num(pooled[eps]) : "NaN") + "\n";
+          }
+          plots.push_back(add_data_file(figure, "eps", file_index, data) + " using 1:2 notitle " +
+                          style_of(SeriesStyle::kLines, index_of(results.methods, method)));
+        }
+        const double floor =
+            std::pow(10.0, std::floor(std::log10(std::max(smallest, kEpsilonFloor))));
+        facets.plot(plots, "set xrange [0:180]\nset yrange [" + num(floor) + ":1]\n");
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kLines);
+  figure.caption =
+      "Fig. 6. The posterior predictive distribution over epsilon, the angle between the "
+      "observed step and the step a posterior draw predicts (epsilon.csv, SPEC.md 5), averaged "
+      "over every step of every run (runs weighted by their steps); log scale, so bins with "
+      "zero probability are gaps; each axis ends at the decade below its smallest value, but "
+      "not below 1e-12 (the likelihood posterior's tails reach 1e-300 and are cut there).";
+  return figure;
+}
+
+Figure epsilon_bins_figure(const ResultSet& results) {
+  Figure figure;
+  figure.name = "fig07-epsilon-first-bins";
+  figure.title = "Fig. 7: probability of the first five 2-degree bins of epsilon";
+  const std::vector<std::string> methods = posterior_methods(results);
+  FacetFigure facets(results, figure.name, 180, static_cast<int>(methods.size()));
+  const double slot = 0.8 / static_cast<double>(std::max<std::size_t>(methods.size(), 1));
+  int file_index = 0;
+  facets.draw_panels(
+      "Fig. 7  Probability of epsilon in the first five 2-degree bins, all steps",
+      "epsilon (degrees)", "probability", [&](std::size_t r, std::size_t c) {
+        facets.script += "set xtics ('0-1' 0, '2-3' 1, '4-5' 2, '6-7' 3, '8-9' 4) scale 0\n";
+        std::vector<std::string> plots;
+        for (std::size_t m = 0; m < methods.size(); ++m) {
+          const std::vector<double> pooled = pooled_epsilon(
+              epsilon_rows(results.experiments[r], results.ais[c], methods[m], "all"));
+          if (pooled.size() < 10) continue;
+          std::string data;
+          for (int bin = 0; bin < 5; ++bin) {
+            const double p = pooled[2 * bin] + pooled[2 * bin + 1];
+            data += num(bin - 0.4 + (static_cast<double>(m) + 0.5) * slot) + " " + num(p) + " " +
+                    num(slot * 0.9) + "\n";
+          }
+          plots.push_back(add_data_file(figure, "bins", file_index, data) +
+                          " using 1:2:3 notitle " +
+                          style_of(SeriesStyle::kBoxes, index_of(results.methods, methods[m])));
+        }
+        facets.plot(plots, "set xrange [-0.5:4.5]\nset yrange [0:*]\n");
+      });
+  figure.script = facets.finish(methods, SeriesStyle::kBoxes);
+  figure.caption =
+      "Fig. 7. The same distributions as Fig. 6, summed over 2-degree bins starting at zero "
+      "(0-1, 2-3, ..., 8-9 degrees; linear scale).";
+  return figure;
+}
+
+}  // namespace abcirl::report
