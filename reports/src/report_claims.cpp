@@ -1,0 +1,43 @@
+// The claims of the study with their findings and verdicts (claims.cpp computes them).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/format.h>
+#include <abcirl/core/version.h>
+#include <abcirl/report/aggregate.h>
+#include <abcirl/report/figures.h>
+#include <abcirl/report/markdown.h>
+#include <abcirl/report/report.h>
+#include <abcirl/report/section_helpers.h>
+#include <abcirl/report/sections.h>
+#include <abcirl/report/statistics.h>
+
+namespace abcirl::report {
+using namespace section_helpers;
+
+// ---- Claims ----------------------------------------------------------------------------------
+
+std::string claims_section(const std::vector<Claim>& claims) {
+  std::string text = "## Claims of the study, checked\n\n";
+  text +=
+      "Each verdict is computed from the tables by `reports/src/claims.cpp` (the summary above "
+      "lists them); each finding states its threshold, and comparisons between methods cite "
+      "the bootstrap 95% interval of the median paired difference. A \"possible reasons\" "
+      "paragraph appears only where the verdict differs from the study.\n\n";
+  for (std::size_t k = 0; k < claims.size(); ++k) {
+    const Claim& claim = claims[k];
+    text += "### Claim " + std::to_string(k + 1) + ": " + claim.title + "\n\n";
+    text += "- **Study:** " + claim.study + "\n";
+    text += "- **This run:** " + claim.finding + "\n";
+    text += "- **Verdict:** " + to_string(claim.verdict) +
+            (claim.qualifier.empty() ? "" : " (" + claim.qualifier + ")") + ".\n";
+    if (!claim.explanation.empty()) text += "- **Possible reasons:** " + claim.explanation + "\n";
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace abcirl::report

@@ -1,0 +1,68 @@
+// Section 5: posterior entropy.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/format.h>
+#include <abcirl/core/version.h>
+#include <abcirl/report/aggregate.h>
+#include <abcirl/report/figures.h>
+#include <abcirl/report/markdown.h>
+#include <abcirl/report/report.h>
+#include <abcirl/report/section_helpers.h>
+#include <abcirl/report/sections.h>
+#include <abcirl/report/statistics.h>
+
+namespace abcirl::report {
+using namespace section_helpers;
+
+// ---- 5. Entropy ------------------------------------------------------------------------------
+
+std::string entropy_section(const ResultSet& results, const std::vector<Figure>& figures,
+                            std::string& appendix) {
+  std::string text = "## 5. Posterior entropy\n\n";
+  text +=
+      "Entropy of each step's posterior in bits (entropy.csv; the maximum, a uniform "
+      "posterior on 140 cells, is log2 140 = 7.129). Per run: the mean and the median over "
+      "the controller's steps, and the share of steps within 0.01 bit of the maximum; "
+      "`below 4 bits` is the share of all the group's steps under 4 bits (from the "
+      "histograms).\n\n";
+  const std::vector<Column> columns = {{"AI"},
+                                       {"method"},
+                                       {"controller"},
+                                       {"runs", Align::kRight},
+                                       {"mean", Align::kRight},
+                                       {"median", Align::kRight},
+                                       {"near maximum", Align::kRight},
+                                       {"below 4 bits", Align::kRight}};
+  text += "Per-AI tables: [APPENDIX.md](APPENDIX.md#posterior-entropy-per-ai).\n\n";
+  appendix +=
+      "## Posterior entropy, per AI\n\n" +
+      text.substr(text.find("\n\n") + 2, text.rfind("Per-AI tables") - text.find("\n\n") - 2);
+  appendix += experiment_tables(
+      results, columns, [](const ExperimentResults& experiment, MarkdownTable& table) {
+        for_each_group(experiment, posterior_methods(experiment), controller_subsets(experiment),
+                       [&](int ai, const std::string& method, const std::string& subset) {
+                         const std::vector<const EntropyRecord*> rows =
+                             entropy_rows(experiment, ai, method, subset);
+                         if (rows.empty()) return;
+                         std::vector<double> means, medians, near;
+                         for (const EntropyRecord* row : rows) {
+                           means.push_back(row->mean);
+                           medians.push_back(row->median);
+                           near.push_back(row->near_max_share);
+                         }
+                         table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
+                                        summary_cell(means, 3), summary_cell(medians, 3),
+                                        summary_cell(near, 3),
+                                        format_percent(share_of_steps_below(rows, 4.0), 1)});
+                       });
+      });
+  text += figure_block(figures, "fig08-entropy-histograms");
+  text += figure_block(figures, "fig09-entropy-series");
+  return text;
+}
+
+}  // namespace abcirl::report
