@@ -42,6 +42,20 @@ constexpr const char* kExperimentB = R"({
   "snapshot_steps": [60, 61, 62, 63, 64]
 })";
 
+// A bandwidth study of e2e-primary: three kernels at two widths each.
+constexpr const char* kSweep = R"({
+  "name": "e2e-sweep",
+  "description": "end-to-end test: kernel bandwidth study",
+  "sweep_of": "e2e-primary",
+  "ais": [ { "sigma": 0.55, "alpha": 0.72 } ],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 100,
+  "methods": [ "grid/exponential:gamma=3", "grid/exponential:gamma=10", "grid/gaussian",
+               "grid/gaussian:bandwidth=2", "grid/gaussian-variance",
+               "grid/gaussian-variance:bandwidth=0.5" ],
+  "pooled_mle": false
+})";
+
 struct CommandResult {
   int status = -1;
   std::string output;  // stdout and stderr
@@ -105,9 +119,11 @@ class ReportEndToEnd : public ::testing::Test {
     const fs::path root = folder_->path();
     write_file_atomically(root / "configs" / "a.json", kExperimentA);
     write_file_atomically(root / "configs" / "b.json", kExperimentB);
+    write_file_atomically(root / "configs" / "sweep.json", kSweep);
     const CommandResult simulate = run_command(
         shell_quote(ABCIRL_EXECUTABLE) + " run " + shell_quote((root / "configs/a.json").string()) +
-            " " + shell_quote((root / "configs/b.json").string()) + " --out " +
+            " " + shell_quote((root / "configs/b.json").string()) + " " +
+            shell_quote((root / "configs/sweep.json").string()) + " --out " +
             shell_quote(results().string()) + " -j 2 -q",
         root / "run.log");
     run_status_ = simulate.status;
@@ -260,6 +276,23 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
     if (std::regex_search(line, verdict)) ++claims;
   }
   EXPECT_EQ(claims, 9);
+}
+
+// The bandwidth study appears only in its own section, with a row per kernel width and its
+// figure; the study's sections do not list it as an experiment.
+TEST_F(ReportEndToEnd, BandwidthStudyHasItsOwnSectionOnly) {
+  const std::string report = read_file(out() / "REPORT.md");
+  const auto sections = sections_of(report);
+  const std::string bandwidth = section_starting(sections, "8. Kernel bandwidth");
+  ASSERT_FALSE(bandwidth.empty());
+  EXPECT_NE(bandwidth.find("### e2e-primary (e2e-sweep, 2 runs)"), std::string::npos);
+  for (const std::string alias : {"G-E3", "G-E10", "G-G", "G-Gx2", "G-GV", "G-GVx0.5"}) {
+    EXPECT_NE(bandwidth.find("| `" + alias + "` |"), std::string::npos) << alias;
+  }
+  EXPECT_NE(bandwidth.find("figures/fig10-bandwidth.svg"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out() / "figures" / "fig10-bandwidth.svg"));
+  EXPECT_EQ(section_starting(sections, "1. ").find("e2e-sweep"), std::string::npos);
+  EXPECT_EQ(section_starting(sections, "Summary").find("e2e-sweep"), std::string::npos);
 }
 
 TEST_F(ReportEndToEnd, RegenerationIsByteIdentical) {
