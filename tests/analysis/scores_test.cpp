@@ -78,9 +78,14 @@ TEST(GaussianKernels, BandwidthMultipleScalesTheWidth) {
   EXPECT_NEAR(out(2), -0.04 / (2.0 * s), 1e-15);
   GaussianVarianceKernel(0.5).log_weights(d, out);
   EXPECT_NEAR(out(3), -0.26 * 0.26 / (2.0 * 0.25 * s * s), 1e-14);
-  EXPECT_EQ(GaussianKernel().spec(), "gaussian");
-  EXPECT_EQ(GaussianKernel(0.25).spec(), "gaussian:bandwidth=0.25");
-  EXPECT_EQ(GaussianVarianceKernel(4.0).spec(), "gaussian-variance:bandwidth=4");
+  // The study's kernels keep their labels; a bandwidth appears in the label only when given.
+  register_builtin_methods();
+  const SchemeRegistry& registry = SchemeRegistry::instance();
+  EXPECT_EQ(registry.parse("grid/gaussian", "test").label(), "grid/gaussian");
+  EXPECT_EQ(registry.parse("grid/gaussian:bandwidth=0.25", "test").label(),
+            "grid/gaussian:bandwidth=0.25");
+  EXPECT_EQ(registry.parse("grid/gaussian-variance:bandwidth=4", "test").label(),
+            "grid/gaussian-variance:bandwidth=4");
 }
 
 // The out-of-sample predictive of step t is step t - 1's posterior pushed through step t's RL
@@ -92,12 +97,14 @@ TEST(RunAnalysis, OutOfSampleScoresUseThePreviousPosterior) {
   ApfController controller({0.55, 0.72});
   const Trajectory run = simulate(options, generate_obstacle_set(2), controller);
   register_builtin_methods();
+  const MethodSpec method_spec =
+      SchemeRegistry::instance().parse("grid/exponential:gamma=100", "test");
   std::vector<std::unique_ptr<Scheme>> schemes;
-  schemes.push_back(SchemeRegistry::instance().create("grid/exponential:gamma=100", "test"));
+  schemes.push_back(SchemeRegistry::instance().create(method_spec));
   AnalysisOptions analysis_options;
   analysis_options.true_primary = FieldParameters{0.55, 0.72};
   analysis_options.keep_posteriors = true;
-  RunAnalysis analysis(run, {schemes[0]->spec()}, analysis_options);
+  RunAnalysis analysis(run, {method_spec.label()}, analysis_options);
   const GridPrior prior = GridPrior::study_grid();
   run_inference(run, prior, schemes, FieldEvaluation::kFast, analysis);
   const std::vector<MethodResults> results = analysis.finish();

@@ -21,12 +21,11 @@ void register_builtin_methods() {
                       spec.number("gamma", 10.0, 0.0, std::numeric_limits<double>::max(), true));
                 });
     // The bandwidth multiple c of the Gaussian kernels serves the bandwidth study; c = 1 is
-    // the kernel as SPEC.md 4 defines it. It is read only when given, so that the study's
-    // kernels keep their labels "gaussian" and "gaussian-variance" (Spec::canonical lists
-    // every parameter read); "gaussian:bandwidth=1" is the same kernel under a longer label.
+    // the kernel as docs/model.md 4 defines it. It enters the label only when given, so the
+    // study's kernels keep their labels "gaussian" and "gaussian-variance";
+    // "gaussian:bandwidth=1" is the same kernel under a longer label.
     const auto bandwidth = [](const Spec& spec) {
-      if (spec.text().find(":bandwidth=") == std::string::npos) return 1.0;
-      return spec.number("bandwidth", 1.0, 0.0, 1e6, true);
+      return spec.optional_number("bandwidth", 1.0, 0.0, 1e6, true);
     };
     kernels.add("gaussian",
                 "log w = -d^2 / (c s), s = sd of the step's distances (report eq. 5); "

@@ -1,11 +1,11 @@
-#include <abcirl/abc/spec.h>
-
-#include <abcirl/core/error.h>
-#include <abcirl/core/format.h>
-
 #include <charconv>
 #include <cmath>
+#include <set>
 #include <type_traits>
+
+#include <abcirl/abc/spec.h>
+#include <abcirl/core/error.h>
+#include <abcirl/core/format.h>
 
 namespace abcirl {
 namespace {
@@ -52,8 +52,8 @@ Spec Spec::parse(std::string_view text, std::string what) {
     } else {
       const std::size_t equals = part.find('=');
       if (equals == std::string::npos || equals == 0) {
-        throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter",
-                                            "'" + part + "'", "key=value"));
+        throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter", "'" + part + "'",
+                                            "key=value"));
       }
       spec.parameters_[part.substr(0, equals)] = part.substr(equals + 1);
     }
@@ -68,22 +68,28 @@ double Spec::number(const std::string& key, double fallback, double low, double 
       read_parameter(parameters_, key, fallback, what_, name_ + ":" + key, "a finite number");
   const bool below = open_low ? !(value > low) : !(value >= low);
   if (below || !(value <= high)) {
-    throw InputError(describe_bad_value(
-        what_, name_ + ":" + key, format_double(value),
-        std::string(open_low ? "> " : ">= ") + format_double(low) + " and <= " +
-            format_double(high)));
+    throw InputError(describe_bad_value(what_, name_ + ":" + key, format_double(value),
+                                        std::string(open_low ? "> " : ">= ") + format_double(low) +
+                                            " and <= " + format_double(high)));
   }
   used_[key] = format_double(value);
   return value;
+}
+
+double Spec::optional_number(const std::string& key, double fallback, double low, double high,
+                             bool open_low) const {
+  if (parameters_.count(key)) return number(key, fallback, low, high, open_low);
+  known_.insert(key);
+  return fallback;
 }
 
 int Spec::integer(const std::string& key, int fallback, int low, int high) const {
   const int value =
       read_parameter(parameters_, key, fallback, what_, name_ + ":" + key, "an integer");
   if (value < low || value > high) {
-    throw InputError(describe_bad_value(what_, name_ + ":" + key, std::to_string(value),
-                                        "an integer in " + std::to_string(low) + ".." +
-                                            std::to_string(high)));
+    throw InputError(
+        describe_bad_value(what_, name_ + ":" + key, std::to_string(value),
+                           "an integer in " + std::to_string(low) + ".." + std::to_string(high)));
   }
   used_[key] = std::to_string(value);
   return value;
@@ -92,11 +98,13 @@ int Spec::integer(const std::string& key, int fallback, int low, int high) const
 void Spec::finish() const {
   for (const auto& [key, value] : parameters_) {
     if (!used_.count(key)) {
+      std::set<std::string> keys = known_;
+      for (const auto& [used_key, unused] : used_) keys.insert(used_key);
       std::string known;
-      for (const auto& [used_key, unused] : used_) known += (known.empty() ? "" : ", ") + used_key;
-      throw InputError(describe_bad_value(what_, name_ + ":" + key, "'" + value + "'",
-                                          known.empty() ? "no parameters for '" + name_ + "'"
-                                                        : "one of: " + known));
+      for (const std::string& known_key : keys) known += (known.empty() ? "" : ", ") + known_key;
+      throw InputError(describe_bad_value(
+          what_, name_ + ":" + key, "'" + value + "'",
+          known.empty() ? "no parameters for '" + name_ + "'" : "one of: " + known));
     }
   }
 }

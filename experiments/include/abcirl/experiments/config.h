@@ -13,10 +13,6 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/controllers/fields.h>
-#include <abcirl/controllers/switching_controller.h>
-#include <abcirl/world/simulation.h>
-
 namespace abcirl {
 
 /// The secondary controller of Experiments 2 and 3 (SPEC.md 3).
