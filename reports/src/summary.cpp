@@ -177,9 +177,11 @@ std::string deviations(const ResultSet& results) {
       if (std::find(above.begin(), above.end(), name) == above.end()) above.push_back(name);
     }
   }
-  std::string text = "**Where this reproduction departs from the study** (SPEC.md fixes each):\n\n";
+  std::string text =
+      "**Where this reproduction departs from the study** (docs/model.md fixes each; its last "
+      "section lists every difference):\n\n";
   text +=
-      "- R-squared is computed on step vectors x' - x (SPEC.md 5). On positions, the study's "
+      "- R-squared is computed on step vectors x' - x (docs/model.md 5). On positions, the study's "
       "printed variant, it is near 1 for any predictor that stays within a step (the "
       "`r2_positions` column), so it cannot separate methods.\n"
       "- The study's \"maximum posterior predictive\" is read as the `predictive-mode` "
@@ -190,7 +192,7 @@ std::string deviations(const ResultSet& results) {
       "kernel `gaussian-variance`.\n"
       "- The repulsive field is the Gaussian density, not the printed "
       "1/sqrt(2 pi sigma^2) - exp(u^2 / 2 sigma^2), under which a field cannot repel "
-      "(SPEC.md 2).\n";
+      "(docs/model.md 2).\n";
   if (grid_known) {
     text += "- The prior grid's alpha ends at " + format_parameter(max_alpha) +
             (above.empty() ? "; every true alpha lies on or inside it.\n"
