@@ -10,7 +10,7 @@ threads="${THREADS:-$(nproc)}"
 ./build/experiments/abcirl run experiments/configs/experiment1.json \
   experiments/configs/experiment2.json experiments/configs/experiment3.json \
   --out results --threads "$threads"
-# The kernel-bandwidth study (report section 8): the grid scheme at 15 kernel widths.
+# The kernel-bandwidth study (report section 9): the grid scheme at 15 kernel widths.
 ./build/experiments/abcirl run experiments/configs/sweep1.json \
   experiments/configs/sweep2.json experiments/configs/sweep3.json \
   --out results --threads "$threads"

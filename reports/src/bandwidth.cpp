@@ -146,7 +146,7 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
 }
 
 std::string bandwidth_section(const ResultSet& results, const std::vector<Figure>& figures) {
-  std::string text = "## 8. Kernel bandwidth\n\n";
+  std::string text = "## 9. Kernel bandwidth\n\n";
   if (results.sweeps.empty()) {
     return text + "No bandwidth study (configs with `sweep_of`) is in these results.\n\n";
   }

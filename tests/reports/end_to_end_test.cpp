@@ -283,7 +283,7 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
 TEST_F(ReportEndToEnd, BandwidthStudyHasItsOwnSectionOnly) {
   const std::string report = read_file(out() / "REPORT.md");
   const auto sections = sections_of(report);
-  const std::string bandwidth = section_starting(sections, "8. Kernel bandwidth");
+  const std::string bandwidth = section_starting(sections, "9. Kernel bandwidth");
   ASSERT_FALSE(bandwidth.empty());
   EXPECT_NE(bandwidth.find("### e2e-primary (e2e-sweep, 2 runs)"), std::string::npos);
   for (const std::string alias : {"G-E3", "G-E10", "G-G", "G-Gx2", "G-GV", "G-GVx0.5"}) {
