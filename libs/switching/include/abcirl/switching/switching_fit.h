@@ -1,0 +1,100 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <abcirl/abc/scheme.h>
+#include <abcirl/controllers/fields.h>
+#include <abcirl/switching/chain.h>
+#include <abcirl/world/trajectory.h>
+
+namespace abcirl {
+
+/// Which per-step emission model the switching fit ends with (docs/switching.md).
+enum class SwitchingEmissions {
+  kLmdp,    ///< log pi_theta(b_t | x_t) of docs/model.md 6 (the default)
+  kKernel,  ///< the exponential ABC kernel as a likelihood: p(b | theta) ∝ exp(-gamma d)
+};
+
+/// How fit_switching() works; every field is a documented default (docs/switching.md).
+struct SwitchingOptions {
+  DwellModel dwell_model = DwellModel::kEngaged;
+  int dwell = 10;  ///< decisions per takeover (the study's rule, docs/model.md 3)
+  SwitchingEmissions emissions = SwitchingEmissions::kLmdp;
+  /// The secondary shares the primary's sigma (the study's secondary does) or has its own.
+  bool tie_sigma = true;
+  /// Starts of the kernel stage: the share of worst-explained steps seeded as secondary.
+  std::vector<double> seed_shares = {0.1, 0.25};
+  int kernel_iterations = 60;  ///< EM iterations of the kernel stage, at most
+  int lmdp_iterations = 3;     ///< EM iterations of the LMDP stage, at most
+  double tolerance = 1e-4;     ///< stop when the log-likelihood gains less than this
+  /// The exponential kernel's gamma is fitted per controller on this grid (1/distance units).
+  std::vector<double> kernel_gammas = {10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
+  FieldEvaluation field_evaluation = FieldEvaluation::kFast;
+  /// InputError naming the bad field.
+  void validate() const;
+};
+
+/// One controller's fitted parameters.
+struct ControllerFit {
+  double sigma = 0.0;
+  double alpha = 0.0;
+  double beta = 0.0;   ///< LMDP inverse temperature (NaN for kernel emissions)
+  int cell = -1;       ///< kernel stage: the grid cell
+  double gamma = 0.0;  ///< kernel stage: the kernel's fitted gamma
+};
+
+/// The result of one unlabelled switching fit.
+struct SwitchingResult {
+  ControllerFit primary;
+  ControllerFit secondary;
+  ControllerFit single;  ///< the one-controller fit of the same emissions (baseline)
+  ChainParameters chain;
+  Eigen::VectorXd p_secondary;      ///< P(c_t = secondary | trajectory)
+  std::vector<bool> segmentation;   ///< Viterbi labels, true = secondary
+  Eigen::VectorXd single_surprise;  ///< -log p(b_t) under the single fit (naive score)
+  double log_likelihood = 0.0;      ///< two controllers, final emissions
+  double single_log_likelihood = 0.0;
+  int parameters = 0;  ///< free parameters of the two-controller model
+  int single_parameters = 0;
+  double bic = 0.0;  ///< -2 LL + k ln T, two controllers
+  double single_bic = 0.0;
+  int kernel_iterations = 0;
+  int lmdp_iterations = 0;
+  long long field_terms = 0;  ///< Gaussian terms of the LMDP stage's field evaluation
+  /// True when BIC prefers two controllers.
+  bool prefers_two() const { return bic < single_bic; }
+};
+
+/// What the switching fit keeps of each step's shared ABC evidence: the distances d_ti of every
+/// support cell (docs/model.md 4). Observes steps in order; costs one row copy a step.
+class SwitchingEvidence {
+ public:
+  /// Before the first step. `support` is the prior's (cells with sigma and alpha).
+  void begin(const Trajectory& trajectory, const std::vector<FieldParameters>& support);
+  /// Step `evidence.index`, in order (std::invalid_argument otherwise).
+  void observe(const StepEvidence& evidence);
+
+  const Trajectory& trajectory() const { return *trajectory_; }
+  const std::vector<FieldParameters>& support() const { return *support_; }
+  /// steps x cells.
+  const Eigen::MatrixXd& distances() const { return distances_; }
+  int observed() const { return observed_; }
+
+ private:
+  const Trajectory* trajectory_ = nullptr;
+  const std::vector<FieldParameters>* support_ = nullptr;
+  Eigen::MatrixXd distances_;
+  int observed_ = 0;
+};
+
+/// Fits two controllers and the switches between them without labels (docs/switching.md):
+/// EM on the kernel emissions over the grid (several seeded starts, the best kept), then, for
+/// LMDP emissions, EM with a weighted convex solve per controller at the kernel stage's
+/// sigma. Never reads Transition::controller. Throws std::invalid_argument when not every
+/// step was observed.
+SwitchingResult fit_switching(const SwitchingEvidence& evidence, const SwitchingOptions& options);
+
+}  // namespace abcirl
