@@ -23,3 +23,5 @@ abcirl_add_benchmark(likelihood_benchmark SOURCES likelihood_benchmark.cpp LIBS 
 # (e) the reference posterior of the calibration metrics.
 abcirl_add_benchmark(calibration_benchmark SOURCES calibration_benchmark.cpp
   LIBS abcirl::likelihood)
+# (f) the unlabelled switching fit of one run (docs/switching.md).
+abcirl_add_benchmark(switching_benchmark SOURCES switching_benchmark.cpp LIBS abcirl::switching)

@@ -5,3 +5,5 @@
 abcirl_add_library(switching
   SOURCES src/chain.cpp src/weighted_lmdp.cpp src/switching_fit.cpp src/attribution.cpp
   PUBLIC abcirl::likelihood)
+# The LMDP stage's per-step loops use `omp simd` (src/weighted_lmdp.cpp), as the likelihood's.
+target_compile_options(abcirl_switching PRIVATE -fopenmp-simd)

@@ -17,28 +17,34 @@ using testing::near;
 // P(labels) under the chain, walked step by step as the rule says (an implementation
 // independent of the expanded-state recursions): engaged, a takeover at a free decision lasts
 // exactly `dwell` steps (cut short only by the end of the sequence).
-double label_probability(const std::vector<bool>& labels, const ChainParameters& chain) {
+double label_probability(const std::vector<bool>& labels, const ChainParameters& chain,
+                         const Triggers& triggers = {}) {
   double p = 1.0;
+  const auto onset = [&](std::size_t t) {
+    return !triggers.empty() && triggers[t] ? chain.onset_near : chain.onset;
+  };
   if (chain.model == DwellModel::kEngaged) {
     int remaining = 0;
-    for (const bool secondary : labels) {
+    for (std::size_t t = 0; t < labels.size(); ++t) {
+      const bool secondary = labels[t];
       if (remaining > 0) {
         if (!secondary) return 0.0;
         --remaining;
         continue;
       }
       if (secondary) {
-        p *= chain.onset;
+        p *= onset(t);
         remaining = chain.dwell - 1;
       } else {
-        p *= 1.0 - chain.onset;
+        p *= 1.0 - onset(t);
       }
     }
     return p;
   }
   bool previous = false;
-  for (const bool secondary : labels) {
-    const double move = previous ? chain.release : chain.onset;
+  for (std::size_t t = 0; t < labels.size(); ++t) {
+    const bool secondary = labels[t];
+    const double move = previous ? chain.release : onset(t);
     p *= secondary != previous ? move : 1.0 - move;
     previous = secondary;
   }
@@ -51,7 +57,8 @@ struct BruteForce {
   std::vector<bool> best;
 };
 
-BruteForce enumerate(const LogEmissions& emissions, const ChainParameters& chain) {
+BruteForce enumerate(const LogEmissions& emissions, const ChainParameters& chain,
+                     const Triggers& triggers) {
   const int steps = static_cast<int>(emissions.rows());
   BruteForce result;
   result.secondary.assign(static_cast<std::size_t>(steps), 0.0);
@@ -64,7 +71,7 @@ BruteForce enumerate(const LogEmissions& emissions, const ChainParameters& chain
       labels[static_cast<std::size_t>(t)] = (code >> t) & 1u;
       emission += emissions(t, labels[static_cast<std::size_t>(t)] ? 1 : 0);
     }
-    const double joint = label_probability(labels, chain) * std::exp(emission);
+    const double joint = label_probability(labels, chain, triggers) * std::exp(emission);
     total += joint;
     for (int t = 0; t < steps; ++t) {
       if (labels[static_cast<std::size_t>(t)])
@@ -89,16 +96,21 @@ LogEmissions random_emissions(int steps, std::uint64_t seed) {
   return emissions;
 }
 
-void expect_matches_enumeration(const ChainParameters& chain, int steps, std::uint64_t seed) {
+void expect_matches_enumeration(const ChainParameters& chain, int steps, std::uint64_t seed,
+                                bool triggered) {
   const LogEmissions emissions = random_emissions(steps, seed);
-  const BruteForce truth = enumerate(emissions, chain);
-  const ChainPosterior posterior = forward_backward(emissions, chain);
+  Triggers triggers;
+  if (triggered) {
+    for (int t = 0; t < steps; ++t) triggers.push_back((t * 5 + 1) % 3 == 0 ? 1 : 0);
+  }
+  const BruteForce truth = enumerate(emissions, chain, triggers);
+  const ChainPosterior posterior = forward_backward(emissions, chain, triggers);
   EXPECT_TRUE(near(posterior.log_likelihood, truth.log_likelihood, 1e-10));
   for (int t = 0; t < steps; ++t) {
     EXPECT_TRUE(near(posterior.secondary(t), truth.secondary[static_cast<std::size_t>(t)], 1e-12))
         << "step " << t;
   }
-  EXPECT_EQ(viterbi(emissions, chain), truth.best);
+  EXPECT_EQ(viterbi(emissions, chain, triggers), truth.best);
 }
 
 TEST(ForwardBackward, EngagedChainEqualsEnumerationOverAllLabelSequences) {
@@ -108,7 +120,11 @@ TEST(ForwardBackward, EngagedChainEqualsEnumerationOverAllLabelSequences) {
       chain.model = DwellModel::kEngaged;
       chain.dwell = dwell;
       chain.onset = 0.3;
-      expect_matches_enumeration(chain, steps, static_cast<std::uint64_t>(100 * dwell + steps));
+      chain.onset_near = 0.8;
+      for (const bool triggered : {false, true}) {
+        expect_matches_enumeration(chain, steps, static_cast<std::uint64_t>(100 * dwell + steps),
+                                   triggered);
+      }
     }
   }
 }
@@ -119,7 +135,10 @@ TEST(ForwardBackward, HmmEqualsEnumerationOverAllLabelSequences) {
     chain.model = DwellModel::kHmm;
     chain.onset = 0.2;
     chain.release = 0.35;
-    expect_matches_enumeration(chain, steps, static_cast<std::uint64_t>(7 + steps));
+    chain.onset_near = 0.6;
+    for (const bool triggered : {false, true}) {
+      expect_matches_enumeration(chain, steps, static_cast<std::uint64_t>(7 + steps), triggered);
+    }
   }
 }
 
@@ -155,8 +174,8 @@ TEST(ForwardBackward, ExpectedOnsetsEqualEnumeration) {
     }
   }
   const ChainPosterior posterior = forward_backward(emissions, chain);
-  EXPECT_TRUE(near(posterior.expected_onsets, onsets / total, 1e-12));
-  EXPECT_TRUE(near(posterior.expected_opportunities, opportunities / total, 1e-12));
+  EXPECT_TRUE(near(posterior.expected_onsets[0], onsets / total, 1e-12));
+  EXPECT_TRUE(near(posterior.expected_opportunities[0], opportunities / total, 1e-12));
 }
 
 TEST(ForwardBackward, PeakedEmissionsDoNotUnderflow) {

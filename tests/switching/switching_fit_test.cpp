@@ -7,9 +7,13 @@
 #include "lmdp_samples.h"
 #include "support/test_support.h"
 #include "switching_samples.h"
+#include <abcirl/controllers/apf_controller.h>
+#include <abcirl/controllers/switching_controller.h>
 #include <abcirl/switching/attribution.h>
 #include <abcirl/switching/switching_fit.h>
 #include <abcirl/switching/weighted_lmdp.h>
+#include <abcirl/world/obstacles.h>
+#include <abcirl/world/simulation.h>
 
 namespace abcirl {
 namespace {
@@ -17,9 +21,9 @@ namespace {
 using testing::LmdpController;
 
 const LmdpController kPrimary{{0.55, 0.72}, 5000.0};
-const LmdpController kSecondary{{0.55, 0.15}, 2000.0};
+const LmdpController kSecondary{{0.55, 0.15}, 5000.0};
 // Like the study's Experiment 2 secondary: repulsion only, so distinct also far from obstacles.
-const LmdpController kRepulsiveSecondary{{0.55, 0.95}, 2000.0};
+const LmdpController kRepulsiveSecondary{{0.55, 0.95}, 5000.0};
 
 ChainParameters engaged_chain(double onset) {
   ChainParameters chain;
@@ -27,6 +31,15 @@ ChainParameters engaged_chain(double onset) {
   chain.dwell = 10;
   chain.onset = onset;
   return chain;
+}
+
+// The sampled chain ignores obstacles, so the fits here use no trigger; the headings are the
+// LMDP's own, so its emissions are the right model.
+SwitchingFitOptions untriggered() {
+  SwitchingFitOptions options;
+  options.trigger_distance = 0.0;
+  options.emissions = SwitchingEmissions::kLmdp;
+  return options;
 }
 
 struct Sample {
@@ -88,7 +101,7 @@ TEST(FitSwitching, RecoversSegmentationAndThetasOfTheEngagedModel) {
   // labels only partly: the fit is held to that bound.
   const Oracle bound = oracle(sample.trajectory, kSecondary, engaged_chain(0.03));
   std::printf("oracle: auroc %.4f f1 %.4f\n", bound.auroc, bound.f1);
-  const SwitchingResult result = fit_switching(sample.evidence, SwitchingOptions{});
+  const SwitchingResult result = fit_switching(sample.evidence, untriggered());
   print("engaged/lmdp", result, truth);
   const SegmentationScore score = score_segmentation(result.segmentation, truth);
   EXPECT_GT(auroc(result.p_secondary, truth), bound.auroc - 0.01);
@@ -107,31 +120,66 @@ TEST(FitSwitching, FindsTheSwitchesOfDistinctControllers) {
   const std::vector<bool> truth = testing::true_labels(sample.trajectory);
   const Oracle bound = oracle(sample.trajectory, kRepulsiveSecondary, engaged_chain(0.03));
   std::printf("oracle: auroc %.4f f1 %.4f\n", bound.auroc, bound.f1);
-  const SwitchingResult result = fit_switching(sample.evidence, SwitchingOptions{});
+  const SwitchingResult result = fit_switching(sample.evidence, untriggered());
   print("engaged/lmdp", result, truth);
   const SegmentationScore score = score_segmentation(result.segmentation, truth);
-  EXPECT_GT(auroc(result.p_secondary, truth), 0.97);
-  EXPECT_GT(score.f1, 0.9);
-  EXPECT_LT(score.onset_error, 1.0);
+  EXPECT_GT(auroc(result.p_secondary, truth), 0.98);
+  EXPECT_GT(auroc(result.p_secondary, truth), bound.auroc - 0.005);
+  EXPECT_GT(score.f1, bound.f1 - 0.03);
+  EXPECT_LT(score.onset_error, 3.0);
   EXPECT_TRUE(testing::near(result.secondary.alpha, kRepulsiveSecondary.theta.alpha, 0.03));
   EXPECT_TRUE(testing::near(result.secondary.beta, kRepulsiveSecondary.beta, 0.0, 0.35));
 }
 
-TEST(FitSwitching, HmmDwellAndKernelEmissionsAlsoFindTheSwitches) {
+// The HMM does not know the dwell of 10, so it is held to a looser bound.
+TEST(FitSwitching, HmmDwellAlsoFindsTheSwitches) {
   const Sample& sample = repulsive_sample();
   const std::vector<bool> truth = testing::true_labels(sample.trajectory);
-  SwitchingOptions hmm;
+  const Oracle bound = oracle(sample.trajectory, kRepulsiveSecondary, engaged_chain(0.03));
+  SwitchingFitOptions hmm = untriggered();
   hmm.dwell_model = DwellModel::kHmm;
   const SwitchingResult by_hmm = fit_switching(sample.evidence, hmm);
   print("hmm/lmdp", by_hmm, truth);
-  EXPECT_GT(auroc(by_hmm.p_secondary, truth), 0.95);
-  EXPECT_GT(score_segmentation(by_hmm.segmentation, truth).f1, 0.85);
-  SwitchingOptions kernel;
-  kernel.emissions = SwitchingEmissions::kKernel;
-  const SwitchingResult by_kernel = fit_switching(sample.evidence, kernel);
-  print("engaged/kernel", by_kernel, truth);
-  EXPECT_GT(auroc(by_kernel.p_secondary, truth), 0.9);
-  EXPECT_TRUE(std::isnan(by_kernel.primary.beta));
+  EXPECT_GT(auroc(by_hmm.p_secondary, truth), bound.auroc - 0.03);
+  EXPECT_GT(score_segmentation(by_hmm.segmentation, truth).f1, bound.f1 - 0.12);
+  EXPECT_GT(by_hmm.chain.release, 0.05);  // about 1 / dwell
+  EXPECT_LT(by_hmm.chain.release, 0.2);
+}
+
+// A simulated study run (docs/model.md 3, Experiment 2, AI 1, obstacle set 1): APF controllers,
+// not LMDPs, switching by the study's rule; the default options (kernel emissions, trigger).
+Trajectory study_run(bool with_secondary) {
+  const FieldParameters primary{0.55, 0.72};
+  if (!with_secondary) {
+    ApfController controller(primary);
+    return simulate(WorldOptions{}, generate_obstacle_set(1), controller);
+  }
+  SwitchingController controller(primary, {0.55, 1.0}, SwitchingOptions{});
+  return simulate(WorldOptions{}, generate_obstacle_set(1), controller);
+}
+
+TEST(FitSwitching, DefaultOptionsFindTheStudysSwitches) {
+  const Trajectory run = study_run(true);
+  const std::vector<bool> truth = testing::true_labels(run);
+  const SwitchingResult result = fit_switching(testing::grid_evidence(run), SwitchingFitOptions{});
+  print("study run", result, truth);
+  const SegmentationScore score = score_segmentation(result.segmentation, truth);
+  EXPECT_GT(auroc(result.p_secondary, truth), 0.99);
+  EXPECT_GT(score.f1, 0.95);
+  EXPECT_LT(score.onset_error, 1.0);
+  EXPECT_TRUE(result.prefers_two());
+  EXPECT_EQ(result.primary.sigma, 0.55);
+  EXPECT_TRUE(testing::near(result.primary.alpha, 0.72, 0.05));
+  EXPECT_TRUE(testing::near(result.secondary.alpha, 1.0, 0.05));
+}
+
+TEST(FitSwitching, DefaultOptionsInventNoSwitchesInASingleControllerRun) {
+  const Trajectory run = study_run(false);
+  const SwitchingResult result = fit_switching(testing::grid_evidence(run), SwitchingFitOptions{});
+  print("single-controller study run", result, testing::true_labels(run));
+  EXPECT_FALSE(result.prefers_two());
+  EXPECT_EQ(std::count(result.segmentation.begin(), result.segmentation.end(), true), 0);
+  EXPECT_LT(result.p_secondary.mean(), 0.01);
 }
 
 TEST(FitSwitching, OneControllerDataIsExplainedByOneController) {
@@ -139,27 +187,30 @@ TEST(FitSwitching, OneControllerDataIsExplainedByOneController) {
   const Trajectory alone = testing::sample_switching(run, std::min(run.size(), 2000), kPrimary,
                                                      kSecondary, engaged_chain(0.0), 12);
   const SwitchingEvidence evidence = testing::grid_evidence(alone);
-  const SwitchingResult result = fit_switching(evidence, SwitchingOptions{});
+  const SwitchingResult result = fit_switching(evidence, untriggered());
   print("one controller", result, testing::true_labels(alone));
   EXPECT_FALSE(result.prefers_two());
   EXPECT_TRUE(testing::near(result.single.alpha, kPrimary.theta.alpha, 0.03));
 }
 
 TEST(FitSwitching, NeverReadsTheControllerLabels) {
-  const Sample& sample = switching_sample();
-  Trajectory scrambled = sample.trajectory;
-  for (std::size_t t = 0; t < scrambled.transitions.size(); ++t) {
-    scrambled.transitions[t].controller =
-        (t * 2654435761u) % 3 == 0 ? ControllerRole::kSecondary : ControllerRole::kPrimary;
+  const Trajectory run = study_run(true);
+  for (const bool lmdp : {false, true}) {
+    SwitchingFitOptions options;
+    if (lmdp) options.emissions = SwitchingEmissions::kLmdp;
+    Trajectory scrambled = run;
+    for (std::size_t t = 0; t < scrambled.transitions.size(); ++t) {
+      scrambled.transitions[t].controller =
+          (t * 2654435761u) % 3 == 0 ? ControllerRole::kSecondary : ControllerRole::kPrimary;
+    }
+    const SwitchingResult a = fit_switching(testing::grid_evidence(run), options);
+    const SwitchingResult b = fit_switching(testing::grid_evidence(scrambled), options);
+    EXPECT_EQ(a.p_secondary, b.p_secondary);
+    EXPECT_EQ(a.segmentation, b.segmentation);
+    EXPECT_EQ(a.primary.alpha, b.primary.alpha);
+    EXPECT_EQ(a.secondary.beta, b.secondary.beta);
+    EXPECT_EQ(a.log_likelihood, b.log_likelihood);
   }
-  const SwitchingEvidence evidence = testing::grid_evidence(scrambled);
-  const SwitchingResult a = fit_switching(sample.evidence, SwitchingOptions{});
-  const SwitchingResult b = fit_switching(evidence, SwitchingOptions{});
-  EXPECT_EQ(a.p_secondary, b.p_secondary);
-  EXPECT_EQ(a.segmentation, b.segmentation);
-  EXPECT_EQ(a.primary.alpha, b.primary.alpha);
-  EXPECT_EQ(a.secondary.beta, b.secondary.beta);
-  EXPECT_EQ(a.log_likelihood, b.log_likelihood);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ struct KernelChoice {
 // per controller; M-step = argmax of responsibility-weighted column sums.
 class KernelStage {
  public:
-  KernelStage(const SwitchingEvidence& evidence, const SwitchingOptions& options)
+  KernelStage(const SwitchingEvidence& evidence, const SwitchingFitOptions& options)
       : distances_(evidence.distances()), options_(options) {
     for (const double gamma : options.kernel_gammas) {
       log_normaliser_.push_back(log_kernel_normaliser(gamma));
@@ -82,38 +82,59 @@ class KernelStage {
     return choice;
   }
 
-  // M-step for both controllers; with tie_sigma the two cells share their sigma.
+  // M-step for both controllers: with tie_sigma the two cells share their sigma, with
+  // tie_temperature their gamma. For each gamma the objective separates into the two
+  // controllers' column sums, so the search is a loop over gammas and sigmas.
   std::pair<KernelChoice, KernelChoice> pair(const Eigen::VectorXd& secondary) const {
     const Eigen::VectorXd primary = Eigen::VectorXd::Ones(secondary.size()) - secondary;
-    if (!options_.tie_sigma) return {single(primary), single(secondary)};
-    Eigen::VectorXd value_primary, value_secondary;
-    std::vector<int> gamma_primary, gamma_secondary;
-    cell_values(primary, value_primary, gamma_primary);
-    cell_values(secondary, value_secondary, gamma_secondary);
+    if (!options_.tie_temperature && !options_.tie_sigma) {
+      return {single(primary), single(secondary)};
+    }
+    const Eigen::VectorXd sums_primary = distances_.transpose() * primary;
+    const Eigen::VectorXd sums_secondary = distances_.transpose() * secondary;
+    const double total_primary = primary.sum();
+    const double total_secondary = secondary.sum();
+    const std::size_t gammas = log_normaliser_.size();
+    const Eigen::Index cells = sums_primary.size();
+    // value(c, i, g) = -gamma_g S_c(i) - N_c log Z(gamma_g).
+    const auto value = [&](int c, Eigen::Index i, std::size_t g) {
+      const double gamma = options_.kernel_gammas[g];
+      return c == 0 ? -gamma * sums_primary(i) - total_primary * log_normaliser_[g]
+                    : -gamma * sums_secondary(i) - total_secondary * log_normaliser_[g];
+    };
     const double none = -std::numeric_limits<double>::infinity();
-    std::vector<int> best_primary(sigmas_.size(), -1), best_secondary(sigmas_.size(), -1);
-    for (int i = 0; i < static_cast<int>(value_primary.size()); ++i) {
-      const auto s = static_cast<std::size_t>(cell_sigma_[static_cast<std::size_t>(i)]);
-      if (best_primary[s] < 0 || value_primary(i) > value_primary(best_primary[s])) {
-        best_primary[s] = i;
-      }
-      if (best_secondary[s] < 0 || value_secondary(i) > value_secondary(best_secondary[s])) {
-        best_secondary[s] = i;
-      }
-    }
     double best = none;
-    std::size_t chosen = 0;
-    for (std::size_t s = 0; s < sigmas_.size(); ++s) {
-      const double v = value_primary(best_primary[s]) + value_secondary(best_secondary[s]);
-      if (v > best) {
-        best = v;
-        chosen = s;
+    std::pair<KernelChoice, KernelChoice> chosen;
+    const std::size_t sigma_groups = options_.tie_sigma ? sigmas_.size() : 1;
+    // Untied gamma with tied sigma: each controller's best gamma per cell, then per sigma.
+    const std::size_t gamma_loops = options_.tie_temperature ? gammas : 1;
+    for (std::size_t shared_gamma = 0; shared_gamma < gamma_loops; ++shared_gamma) {
+      for (std::size_t s = 0; s < sigma_groups; ++s) {
+        KernelChoice pick[2];
+        double pick_value[2] = {none, none};
+        for (Eigen::Index i = 0; i < cells; ++i) {
+          if (options_.tie_sigma &&
+              static_cast<std::size_t>(cell_sigma_[static_cast<std::size_t>(i)]) != s) {
+            continue;
+          }
+          for (int c = 0; c < 2; ++c) {
+            for (std::size_t g = 0; g < gammas; ++g) {
+              if (options_.tie_temperature && g != shared_gamma) continue;
+              const double v = value(c, i, g);
+              if (v > pick_value[c]) {
+                pick_value[c] = v;
+                pick[c] = {static_cast<int>(i), static_cast<int>(g)};
+              }
+            }
+          }
+        }
+        if (pick_value[0] + pick_value[1] > best) {
+          best = pick_value[0] + pick_value[1];
+          chosen = {pick[0], pick[1]};
+        }
       }
     }
-    const int p = best_primary[chosen];
-    const int q = best_secondary[chosen];
-    return {{p, gamma_primary[static_cast<std::size_t>(p)]},
-            {q, gamma_secondary[static_cast<std::size_t>(q)]}};
+    return chosen;
   }
 
   void emissions(const KernelChoice& choice, Eigen::Ref<Eigen::VectorXd> out) const {
@@ -127,24 +148,34 @@ class KernelStage {
 
  private:
   const Eigen::MatrixXd& distances_;
-  const SwitchingOptions& options_;
+  const SwitchingFitOptions& options_;
   std::vector<double> log_normaliser_;
   std::vector<double> sigmas_;
   std::vector<int> cell_sigma_;
 };
 
-ChainParameters initial_chain(const SwitchingOptions& options, double secondary_share) {
+ChainParameters initial_chain(const SwitchingFitOptions& options, double secondary_share) {
   ChainParameters chain;
   chain.model = options.dwell_model;
   chain.dwell = options.dwell;
   const double share = std::clamp(secondary_share, 1e-3, 0.5);
   if (chain.model == DwellModel::kEngaged) {
     chain.onset = share / (options.dwell * (1.0 - share) + share);
+    chain.onset_near = chain.onset;
   } else {
     chain.release = 0.1;
     chain.onset = share * chain.release / (1.0 - share);
+    chain.onset_near = chain.onset;
   }
   return chain;
+}
+
+// The study's rule starts takeovers only at triggered steps: with a trigger and a fixed
+// untriggered onset, the chain's M-step leaves that one alone.
+void fix_untriggered(const SwitchingFitOptions& options, const Triggers& triggers,
+                     ChainParameters& chain) {
+  if (!triggers.empty() && options.untriggered_onset >= 0.0)
+    chain.onset = options.untriggered_onset;
 }
 
 struct KernelRun {
@@ -154,22 +185,30 @@ struct KernelRun {
   int iterations = 0;
 };
 
-// EM from one seed of the secondary's responsibilities.
-KernelRun kernel_em(const KernelStage& stage, const SwitchingOptions& options,
-                    Eigen::VectorXd secondary) {
+// EM from one seed of the secondary's responsibilities, or from given cells (`start`: the
+// first E-step uses them).
+KernelRun kernel_em(const KernelStage& stage, const SwitchingFitOptions& options,
+                    const Triggers& triggers, Eigen::VectorXd secondary,
+                    const std::pair<KernelChoice, KernelChoice>* start = nullptr) {
   KernelRun run;
   run.chain = initial_chain(options, secondary.mean());
+  fix_untriggered(options, triggers, run.chain);
   LogEmissions emissions(secondary.size(), 2);
   double previous = -std::numeric_limits<double>::infinity();
   for (run.iterations = 1; run.iterations <= options.kernel_iterations; ++run.iterations) {
-    std::tie(run.primary, run.secondary) = stage.pair(secondary);
+    if (start != nullptr && run.iterations == 1) {
+      std::tie(run.primary, run.secondary) = *start;
+    } else {
+      std::tie(run.primary, run.secondary) = stage.pair(secondary);
+    }
     stage.emissions(run.primary, emissions.col(0));
     stage.emissions(run.secondary, emissions.col(1));
-    run.posterior = forward_backward(emissions, run.chain);
+    run.posterior = forward_backward(emissions, run.chain, triggers);
     secondary = run.posterior.secondary;
     const double gain = run.posterior.log_likelihood - previous;
     previous = run.posterior.log_likelihood;
     update_chain(run.posterior, run.chain);
+    fix_untriggered(options, triggers, run.chain);
     if (gain < options.tolerance) break;
   }
   run.iterations = std::min(run.iterations, options.kernel_iterations);
@@ -204,7 +243,7 @@ int chain_parameters(const ChainParameters& chain) {
 
 }  // namespace
 
-void SwitchingOptions::validate() const {
+void SwitchingFitOptions::validate() const {
   const auto bad = [](const std::string& name, const std::string& value,
                       const std::string& expected) {
     throw InputError(describe_bad_value("switching", name, value, expected));
@@ -217,6 +256,12 @@ void SwitchingOptions::validate() const {
   if (kernel_iterations < 1) bad("kernel_iterations", std::to_string(kernel_iterations), ">= 1");
   if (lmdp_iterations < 1) bad("lmdp_iterations", std::to_string(lmdp_iterations), ">= 1");
   if (!(tolerance > 0.0)) bad("tolerance", format_double(tolerance), "> 0");
+  if (!(untriggered_onset < 1.0)) {
+    bad("untriggered_onset", format_double(untriggered_onset), "below 1 (negative: fitted)");
+  }
+  if (!(trigger_distance >= 0.0) || !std::isfinite(trigger_distance)) {
+    bad("trigger_distance", format_double(trigger_distance), ">= 0 (0: no trigger)");
+  }
   if (kernel_gammas.empty()) bad("kernel_gammas", "[]", "at least one gamma");
   for (const double gamma : kernel_gammas) {
     if (!(gamma > 0.0) || !std::isfinite(gamma)) bad("kernel_gammas", format_double(gamma), "> 0");
@@ -241,7 +286,8 @@ void SwitchingEvidence::observe(const StepEvidence& evidence) {
   ++observed_;
 }
 
-SwitchingResult fit_switching(const SwitchingEvidence& evidence, const SwitchingOptions& options) {
+SwitchingResult fit_switching(const SwitchingEvidence& evidence,
+                              const SwitchingFitOptions& options) {
   options.validate();
   const Trajectory& trajectory = evidence.trajectory();
   const int steps = trajectory.size();
@@ -252,6 +298,16 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence, const Switching
   const std::vector<FieldParameters>& support = evidence.support();
   const KernelStage stage(evidence, options);
   SwitchingResult result;
+  // The observed trigger of each step: positions and obstacles only, never the labels.
+  Triggers triggers;
+  if (options.trigger_distance > 0.0) {
+    for (int t = 0; t < steps; ++t) {
+      const double distance =
+          nearest_obstacle_distance(trajectory.transitions[static_cast<std::size_t>(t)].position,
+                                    trajectory.obstacles[static_cast<std::size_t>(t)]);
+      triggers.push_back(distance < options.trigger_distance ? 1 : 0);
+    }
+  }
 
   // The single-controller kernel fit: the baseline and the source of the seeds.
   const KernelChoice single = stage.single(Eigen::VectorXd::Ones(steps));
@@ -262,12 +318,21 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence, const Switching
   bool have_best = false;
   for (const double share : options.seed_shares) {
     KernelRun run =
-        kernel_em(stage, options, seed_secondary(single_emission, share, options.dwell));
+        kernel_em(stage, options, triggers, seed_secondary(single_emission, share, options.dwell));
     result.kernel_iterations += run.iterations;
     if (!have_best || run.posterior.log_likelihood > best.posterior.log_likelihood) {
       best = std::move(run);
       have_best = true;
     }
+  }
+  // The roles swapped: far from obstacles two controllers can choose alike, and then which one
+  // is "primary" is a local optimum of EM; the start with the better likelihood wins.
+  if (best.primary.cell != best.secondary.cell) {
+    const std::pair<KernelChoice, KernelChoice> swapped{best.secondary, best.primary};
+    KernelRun run =
+        kernel_em(stage, options, triggers, Eigen::VectorXd::Constant(steps, 0.1), &swapped);
+    result.kernel_iterations += run.iterations;
+    if (run.posterior.log_likelihood > best.posterior.log_likelihood) best = std::move(run);
   }
   const auto cell_fit = [&](const KernelChoice& choice) {
     ControllerFit fit;
@@ -283,31 +348,41 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence, const Switching
   result.single = cell_fit(single);
   result.chain = best.chain;
   const int sigma_parameters = options.tie_sigma ? 1 : 2;
-  result.parameters = sigma_parameters + 4 + chain_parameters(result.chain);
+  const int temperature_parameters = options.tie_temperature ? 1 : 2;
+  result.parameters = sigma_parameters + 2 + temperature_parameters +
+                      chain_parameters(result.chain) + (triggers.empty() ? 0 : 1);
   result.single_parameters = 3;
 
   LogEmissions emissions(steps, 2);
-  if (options.emissions == SwitchingEmissions::kKernel) {
+  const bool lmdp_emissions = options.emissions == SwitchingEmissions::kLmdp;
+  std::vector<std::unique_ptr<WeightedLmdpSteps>> tables;
+  const auto table_at = [&](double sigma) -> const WeightedLmdpSteps& {
+    for (const auto& table : tables) {
+      if (table->sigma() == sigma) return *table;
+    }
+    tables.push_back(
+        std::make_unique<WeightedLmdpSteps>(trajectory, sigma, options.field_evaluation));
+    result.field_terms += tables.back()->field_terms();
+    return *tables.back();
+  };
+  const auto set_weights = [](ControllerFit& fit, const LmdpWeights& w) {
+    fit.beta = w.sum();
+    fit.alpha = w(0) / fit.beta;
+  };
+  constexpr double kStartBeta = 1000.0;
+  if (!lmdp_emissions) {
     stage.emissions(best.primary, emissions.col(0));
     stage.emissions(best.secondary, emissions.col(1));
     result.single_log_likelihood = single_emission.sum();
     result.single_surprise = -single_emission;
-  } else {
+  }
+  if (lmdp_emissions || options.refine_thetas) {
     // LMDP stage at the kernel stage's sigma(s): a weighted convex solve per controller (M),
-    // forward-backward (E). Fields are evaluated once per sigma used.
-    std::vector<std::unique_ptr<WeightedLmdpSteps>> tables;
-    const auto table_at = [&](double sigma) -> const WeightedLmdpSteps& {
-      for (const auto& table : tables) {
-        if (table->sigma() == sigma) return *table;
-      }
-      tables.push_back(
-          std::make_unique<WeightedLmdpSteps>(trajectory, sigma, options.field_evaluation));
-      result.field_terms += tables.back()->field_terms();
-      return *tables.back();
-    };
+    // then, for LMDP emissions, forward-backward (E); for kernel emissions the M-step alone
+    // turns the kernel stage's responsibilities into continuous thetas. Fields are evaluated
+    // once per sigma used.
     const WeightedLmdpSteps& primary_table = table_at(result.primary.sigma);
     const WeightedLmdpSteps& secondary_table = table_at(result.secondary.sigma);
-    constexpr double kStartBeta = 1000.0;
     LmdpWeights primary_weights = lmdp_weights(result.primary.alpha, kStartBeta);
     LmdpWeights secondary_weights = lmdp_weights(result.secondary.alpha, kStartBeta);
     Eigen::VectorXd secondary = best.posterior.secondary;
@@ -316,38 +391,53 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence, const Switching
     for (result.lmdp_iterations = 1; result.lmdp_iterations <= options.lmdp_iterations;
          ++result.lmdp_iterations) {
       const Eigen::VectorXd primary_share = Eigen::VectorXd::Ones(steps) - secondary;
-      primary_weights = fit_weighted_lmdp(primary_table, primary_share, primary_weights).weights;
-      secondary_weights = fit_weighted_lmdp(secondary_table, secondary, secondary_weights).weights;
+      if (options.tie_temperature) {
+        const auto fits =
+            fit_tied_lmdp(primary_table, primary_share, secondary_table, secondary,
+                          primary_weights(0) / primary_weights.sum(),
+                          secondary_weights(0) / secondary_weights.sum(), primary_weights.sum());
+        primary_weights = fits.first.weights;
+        secondary_weights = fits.second.weights;
+        result.lmdp_evaluations += 2 * fits.first.evaluations;
+      } else {
+        const WeightedLmdpFit primary_fit =
+            fit_weighted_lmdp(primary_table, primary_share, primary_weights);
+        const WeightedLmdpFit secondary_fit =
+            fit_weighted_lmdp(secondary_table, secondary, secondary_weights);
+        primary_weights = primary_fit.weights;
+        secondary_weights = secondary_fit.weights;
+        result.lmdp_evaluations += primary_fit.evaluations + secondary_fit.evaluations;
+      }
+      if (!lmdp_emissions) break;
       emissions.col(0) = primary_table.log_probabilities(primary_weights);
       emissions.col(1) = secondary_table.log_probabilities(secondary_weights);
-      const ChainPosterior posterior = forward_backward(emissions, chain);
+      const ChainPosterior posterior = forward_backward(emissions, chain, triggers);
       secondary = posterior.secondary;
       update_chain(posterior, chain);
+      fix_untriggered(options, triggers, chain);
       const double gain = posterior.log_likelihood - previous;
       previous = posterior.log_likelihood;
       if (gain < options.tolerance) break;
     }
     result.lmdp_iterations = std::min(result.lmdp_iterations, options.lmdp_iterations);
-    result.chain = chain;
-    const auto set_weights = [](ControllerFit& fit, const LmdpWeights& w) {
-      fit.beta = w.sum();
-      fit.alpha = w(0) / fit.beta;
-    };
+    if (lmdp_emissions) result.chain = chain;
     set_weights(result.primary, primary_weights);
     set_weights(result.secondary, secondary_weights);
-
+  }
+  if (lmdp_emissions) {
     const WeightedLmdpSteps& single_table = table_at(result.single.sigma);
     const WeightedLmdpFit single_fit = fit_weighted_lmdp(
         single_table, Eigen::VectorXd::Ones(steps), lmdp_weights(result.single.alpha, kStartBeta));
     set_weights(result.single, single_fit.weights);
+    result.lmdp_evaluations += single_fit.evaluations;
     const Eigen::VectorXd single_log = single_table.log_probabilities(single_fit.weights);
     result.single_log_likelihood = single_log.sum();
     result.single_surprise = -single_log;
   }
-  const ChainPosterior posterior = forward_backward(emissions, result.chain);
+  const ChainPosterior posterior = forward_backward(emissions, result.chain, triggers);
   result.p_secondary = posterior.secondary;
   result.log_likelihood = posterior.log_likelihood;
-  result.segmentation = viterbi(emissions, result.chain);
+  result.segmentation = viterbi(emissions, result.chain, triggers);
   const double log_steps = std::log(static_cast<double>(steps));
   result.bic = -2.0 * result.log_likelihood + result.parameters * log_steps;
   result.single_bic = -2.0 * result.single_log_likelihood + result.single_parameters * log_steps;

@@ -14,21 +14,40 @@ namespace abcirl {
 
 /// Which per-step emission model the switching fit ends with (docs/switching.md).
 enum class SwitchingEmissions {
-  kLmdp,    ///< log pi_theta(b_t | x_t) of docs/model.md 6 (the default)
-  kKernel,  ///< the exponential ABC kernel as a likelihood: p(b | theta) ∝ exp(-gamma d)
+  kLmdp,    ///< log pi_theta(b_t | x_t) of docs/model.md 6 throughout EM
+  kKernel,  ///< the exponential ABC kernel as a likelihood, p(b | theta) ∝ exp(-gamma d): the
+            ///< default, more robust to the APF controllers not being LMDPs (docs/switching.md)
 };
 
 /// How fit_switching() works; every field is a documented default (docs/switching.md).
-struct SwitchingOptions {
+struct SwitchingFitOptions {
   DwellModel dwell_model = DwellModel::kEngaged;
   int dwell = 10;  ///< decisions per takeover (the study's rule, docs/model.md 3)
-  SwitchingEmissions emissions = SwitchingEmissions::kLmdp;
+  /// The takeover's observed trigger: an obstacle within this distance of x_t at decision
+  /// time (docs/model.md 3: 1). The onset probability is fitted separately at triggered and
+  /// other steps, so a wrong distance costs fit, not correctness; 0 disables the trigger (the
+  /// onset is then the same at every step).
+  double trigger_distance = 1.0;
+  /// With a trigger: the onset probability at untriggered steps, fixed (the study's rule has
+  /// none there; a small value keeps a takeover elsewhere possible at a cost of -log of it),
+  /// or fitted when negative. Far from obstacles two controllers that differ only in their
+  /// repulsion choose alike, so without this the chain, not the data, decides who is in
+  /// control there (docs/switching.md).
+  double untriggered_onset = 1e-6;
+  SwitchingEmissions emissions = SwitchingEmissions::kKernel;
+  /// With kernel emissions: turn the kernel stage's responsibilities into continuous
+  /// (alpha, beta) per controller by one LMDP M-step at its sigma (docs/model.md 6).
+  bool refine_thetas = true;
   /// The secondary shares the primary's sigma (the study's secondary does) or has its own.
   bool tie_sigma = true;
+  /// Both controllers share one temperature: the LMDP's beta (and the kernel stage's gamma).
+  /// Without it EM can split steps into "matched exactly" (a controller with beta -> infinity)
+  /// and "the rest" instead of into controllers (docs/switching.md).
+  bool tie_temperature = true;
   /// Starts of the kernel stage: the share of worst-explained steps seeded as secondary.
   std::vector<double> seed_shares = {0.1, 0.25};
   int kernel_iterations = 60;  ///< EM iterations of the kernel stage, at most
-  int lmdp_iterations = 3;     ///< EM iterations of the LMDP stage, at most
+  int lmdp_iterations = 2;     ///< EM iterations of the LMDP stage, at most
   double tolerance = 1e-4;     ///< stop when the log-likelihood gains less than this
   /// The exponential kernel's gamma is fitted per controller on this grid (1/distance units).
   std::vector<double> kernel_gammas = {10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
@@ -63,6 +82,7 @@ struct SwitchingResult {
   double single_bic = 0.0;
   int kernel_iterations = 0;
   int lmdp_iterations = 0;
+  int lmdp_evaluations = 0;   ///< weighted NLL passes (one controller's steps each)
   long long field_terms = 0;  ///< Gaussian terms of the LMDP stage's field evaluation
   /// True when BIC prefers two controllers.
   bool prefers_two() const { return bic < single_bic; }
@@ -95,6 +115,7 @@ class SwitchingEvidence {
 /// LMDP emissions, EM with a weighted convex solve per controller at the kernel stage's
 /// sigma. Never reads Transition::controller. Throws std::invalid_argument when not every
 /// step was observed.
-SwitchingResult fit_switching(const SwitchingEvidence& evidence, const SwitchingOptions& options);
+SwitchingResult fit_switching(const SwitchingEvidence& evidence,
+                              const SwitchingFitOptions& options);
 
 }  // namespace abcirl

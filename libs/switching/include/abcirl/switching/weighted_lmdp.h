@@ -1,5 +1,6 @@
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +51,7 @@ struct WeightedLmdpFit {
   double beta = 0.0;
   double nll = 0.0;  ///< weighted NLL at the optimum
   int iterations = 0;
+  int evaluations = 0;  ///< passes over the steps
   bool converged = false;
 };
 
@@ -62,5 +64,16 @@ WeightedLmdpFit fit_weighted_lmdp(const WeightedLmdpSteps& steps,
                                   double beta_min = 1e-2, double beta_max = 1e6,
                                   double tolerance = 1e-6, int max_iterations = 50,
                                   double skip_below = 1e-6);
+
+/// Two controllers' fits with one shared beta: minimises sum_c sum_t weight_ct NLL_ct(w_c)
+/// over w_c = beta (alpha_c, 1 - alpha_c), alpha_c in [0, 1], beta in [beta_min, beta_max]. The
+/// constraint w_1r + w_1g = w_2r + w_2g is linear, so the problem stays convex; it is solved by
+/// projected Newton in (w_1r, w_2r, beta), a controller at alpha = 0 or 1 held there while its
+/// gradient points outward. `first` and `second` may be the same steps (a shared sigma).
+std::pair<WeightedLmdpFit, WeightedLmdpFit> fit_tied_lmdp(
+    const WeightedLmdpSteps& first, const Eigen::VectorXd& first_weights,
+    const WeightedLmdpSteps& second, const Eigen::VectorXd& second_weights, double start_alpha_1,
+    double start_alpha_2, double start_beta, double beta_min = 1e-2, double beta_max = 1e6,
+    double tolerance = 1e-6, int max_iterations = 50, double skip_below = 1e-6);
 
 }  // namespace abcirl
