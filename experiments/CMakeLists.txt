@@ -2,8 +2,8 @@
 # tests drive it directly, and the `abcirl` command on top.
 abcirl_add_library(experiments
   SOURCES src/batch.cpp src/calibration_rows.cpp src/commands.cpp src/config.cpp src/methods.cpp
-          src/pooled_mle.cpp
-  PUBLIC abcirl::analysis
+          src/pooled_mle.cpp src/attribution.cpp
+  PUBLIC abcirl::analysis abcirl::switching
   PRIVATE abcirl::likelihood nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(abcirl src/main.cpp)

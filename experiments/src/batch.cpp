@@ -22,6 +22,7 @@
 #include <abcirl/core/hash.h>
 #include <abcirl/core/interrupt.h>
 #include <abcirl/core/version.h>
+#include <abcirl/experiments/attribution.h>
 #include <abcirl/experiments/batch.h>
 #include <abcirl/experiments/calibration_rows.h>
 #include <abcirl/experiments/pooled_mle.h>
@@ -171,8 +172,11 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   RunAnalysis analysis(trajectory, method_labels(spec.methods), analysis_options);
   const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
   const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
+  // Who was in control, inferred without the labels (docs/switching.md).
+  SwitchingAnalysis switching(trajectory, prior.support());
   const InferenceCost cost =
-      run_inference(trajectory, prior, schemes, spec.evaluation, analysis, &box);
+      run_inference(trajectory, prior, schemes, spec.evaluation, analysis, &box, &switching);
+  const SwitchingResult& attribution = switching.finish();
   const std::vector<MethodResults> results = analysis.finish();
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
   for (std::size_t m = 0; m < schemes.size(); ++m) {
@@ -188,6 +192,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
       mle.push_back(estimate_of(results[m].method, *own, trajectory.size()));
     }
   }
+  timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
@@ -210,8 +215,16 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("timings", [&](std::ostream& out) { write_timings_table(out, task.label, timings, true); });
   table("calibration",
         [&](std::ostream& out) { write_calibration_table(out, task.label, calibration, true); });
+  table("attribution", [&](std::ostream& out) {
+    write_attribution_table(out, task.label, task.truth, trajectory, switching, attribution, mle,
+                            true);
+  });
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
+  if (per_step) {
+    table("switching",
+          [&](std::ostream& out) { write_switching_steps(out, trajectory, attribution); });
+  }
   for (const MethodResults& method : results) {
     if (per_step) {
       std::ostringstream text;
@@ -311,7 +324,7 @@ class Progress {
 const std::vector<std::string>& batch_tables() {
   static const std::vector<std::string> tables = {"runs",      "r2",        "epsilon", "entropy",
                                                   "estimates", "snapshots", "timings",
-                                                  "calibration"};
+                                                  "calibration", "attribution"};
   return tables;
 }
 

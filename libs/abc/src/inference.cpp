@@ -1,8 +1,7 @@
-#include <abcirl/abc/inference.h>
-
-#include <abcirl/core/interrupt.h>
-
 #include <chrono>
+
+#include <abcirl/abc/inference.h>
+#include <abcirl/core/interrupt.h>
 
 namespace abcirl {
 namespace {
@@ -24,7 +23,7 @@ int argmax(const Eigen::VectorXd& values) {
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
                             FieldEvaluation evaluation, PosteriorSink& sink,
-                            const Prior* continuous_prior) {
+                            const Prior* continuous_prior, EvidenceObserver* observer) {
   const StepSimulator simulator(prior.support(), evaluation);
   InferenceCost cost;
   cost.scheme_seconds.assign(schemes.size(), 0.0);
@@ -45,6 +44,11 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
     simulator.evaluate(trajectory, k, evidence);
     cost.evidence_seconds += seconds_since(evidence_start);
     cost.field_terms += evidence.field_terms;
+    if (observer != nullptr) {
+      const auto observer_start = std::chrono::steady_clock::now();
+      observer->observe(evidence);
+      cost.observer_seconds += seconds_since(observer_start);
+    }
     for (std::size_t m = 0; m < schemes.size(); ++m) {
       const auto start = std::chrono::steady_clock::now();
       schemes[m]->step(evidence, posterior);

@@ -1,10 +1,10 @@
 #pragma once
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/abc/scheme.h>
-
 #include <memory>
 #include <vector>
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
 
 namespace abcirl {
 
@@ -18,21 +18,32 @@ class PosteriorSink {
                        const StepPosterior& posterior, int one_step_ahead_heading) = 0;
 };
 
+/// Sees every step's shared evidence once, in step order, before the schemes do: for per-run
+/// analyses that need the evidence but give no posterior (the switching fit, docs/switching.md).
+class EvidenceObserver {
+ public:
+  virtual ~EvidenceObserver() = default;
+  virtual void observe(const StepEvidence& evidence) = 0;
+};
+
 /// Cost of one run of inference.
 struct InferenceCost {
   long long field_terms = 0;  ///< Gaussian terms evaluated for the shared evidence
   double evidence_seconds = 0.0;
   std::vector<double> scheme_seconds;  ///< per method: begin_run plus every step
+  double observer_seconds = 0.0;       ///< the EvidenceObserver's observe() calls
 };
 
 /// Runs every scheme over `trajectory` in one pass: each step's evidence (the fields and the RL
 /// choice of every support cell) is computed once and shared by all schemes. Polls for an
 /// interrupt between steps (core/interrupt.h). `continuous_prior` is passed to the schemes
-/// (RunContext::continuous_prior); nullptr lets samplers use the grid's hull.
+/// (RunContext::continuous_prior); nullptr lets samplers use the grid's hull. `observer`, when
+/// given, sees every step's evidence too.
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
                             FieldEvaluation evaluation, PosteriorSink& sink,
-                            const Prior* continuous_prior = nullptr);
+                            const Prior* continuous_prior = nullptr,
+                            EvidenceObserver* observer = nullptr);
 
 /// Index of the largest entry (ties: the lowest index).
 int argmax(const Eigen::VectorXd& values);

@@ -1,12 +1,12 @@
 #pragma once
 
-#include <abcirl/world/geometry.h>
-#include <abcirl/world/obstacles.h>
-
 #include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
+
+#include <abcirl/world/geometry.h>
+#include <abcirl/world/obstacles.h>
 
 namespace abcirl {
 
@@ -33,6 +33,10 @@ struct Trajectory {
   std::vector<Transition> transitions;
   std::vector<Points> obstacles;  ///< obstacles[k]: positions O_t of transitions[k]
   std::optional<ObstacleSet> initial_obstacles;
+  /// False when the recorded data does not say who was in control (docs/formats.md: no
+  /// `controller` column, or `unknown`); every Transition::controller is then kPrimary and
+  /// means nothing.
+  bool controllers_known = true;
 
   int size() const { return static_cast<int>(transitions.size()); }
 };
