@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 
+#include <abcirl/abc/prior.h>
 #include <abcirl/core/format.h>
 #include <abcirl/experiments/attribution.h>
 #include <abcirl/switching/attribution.h>
@@ -50,6 +51,26 @@ const SwitchingResult& SwitchingAnalysis::finish() {
     seconds_ += seconds_since(start);
   }
   return *result_;
+}
+
+Trajectory relabelled_by_switching(const Trajectory& trajectory, FieldEvaluation evaluation) {
+  class NoPosteriors : public PosteriorSink {
+   public:
+    void consume(std::size_t, const StepEvidence&, const StepPosterior&, int) override {}
+  };
+  const GridPrior prior = GridPrior::study_grid();
+  SwitchingAnalysis switching(trajectory, prior.support());
+  std::vector<std::unique_ptr<Scheme>> no_schemes;
+  NoPosteriors sink;
+  run_inference(trajectory, prior, no_schemes, evaluation, sink, &switching);
+  const SwitchingResult& result = switching.finish();
+  Trajectory relabelled = trajectory;
+  for (std::size_t t = 0; t < relabelled.transitions.size(); ++t) {
+    relabelled.transitions[t].controller =
+        result.segmentation[t] ? ControllerRole::kSecondary : ControllerRole::kPrimary;
+  }
+  relabelled.controllers_known = true;
+  return relabelled;
 }
 
 std::string switching_model_label(const SwitchingFitOptions& options) {

@@ -161,6 +161,15 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   auto start = std::chrono::steady_clock::now();
   const Trajectory trajectory = task.produce();
   timings.push_back({"n/a", task.seed ? "simulate" : "read", seconds_since(start), 0});
+  // The trajectory the methods' tables see: with inferred controllers, its labels are the
+  // switching fit's (one extra evidence pass); attribution.csv scores the recorded ones.
+  std::optional<Trajectory> relabelled;
+  if (spec.inferred_controllers) {
+    start = std::chrono::steady_clock::now();
+    relabelled = relabelled_by_switching(trajectory, spec.evaluation);
+    timings.push_back({"switching", "relabel", seconds_since(start), 0});
+  }
+  const Trajectory& analysed = relabelled ? *relabelled : trajectory;
 
   std::vector<std::unique_ptr<Scheme>> schemes;
   for (const MethodSpec& method : spec.methods) {
@@ -169,13 +178,13 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   AnalysisOptions analysis_options;
   if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
   analysis_options.keep_posteriors = spec.posteriors;
-  RunAnalysis analysis(trajectory, method_labels(spec.methods), analysis_options);
+  RunAnalysis analysis(analysed, method_labels(spec.methods), analysis_options);
   const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
   const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
   // Who was in control, inferred without the labels (docs/switching.md).
   SwitchingAnalysis switching(trajectory, prior.support());
   const InferenceCost cost =
-      run_inference(trajectory, prior, schemes, spec.evaluation, analysis, &box, &switching);
+      run_inference(analysed, prior, schemes, spec.evaluation, analysis, &box, &switching);
   const SwitchingResult& attribution = switching.finish();
   const std::vector<MethodResults> results = analysis.finish();
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
@@ -183,20 +192,20 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
-  if (spec.pooled_mle) mle = pooled_mle_rows(trajectory, schemes, spec.evaluation, timings);
+  if (spec.pooled_mle) mle = pooled_mle_rows(analysed, schemes, spec.evaluation, timings);
   const std::vector<CalibrationRow> calibration =
-      calibration_rows(trajectory, task.truth, prior, box, results, schemes, mle,
+      calibration_rows(analysed, task.truth, prior, box, results, schemes, mle,
                        spec.reference_posterior, spec.evaluation, timings);
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     if (const std::optional<RunPosterior> own = schemes[m]->run_posterior()) {
-      mle.push_back(estimate_of(results[m].method, *own, trajectory.size()));
+      mle.push_back(estimate_of(results[m].method, *own, analysed.size()));
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
-  const RunSummary summary = summarize(trajectory, spec.world);
+  const RunSummary summary = summarize(analysed, spec.world);
   const auto table = [&](const std::string& name, const auto& write) {
     std::ostringstream text;
     write(text);

@@ -147,6 +147,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   spec.evaluation = request.evaluation;
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
+  spec.inferred_controllers = request.inferred_controllers;
 
   std::vector<RunTask> tasks;
   nlohmann::json inputs_json = nlohmann::json::array();
@@ -179,6 +180,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   config["pooled_mle"] = spec.pooled_mle;
   config["field_evaluation"] = request.evaluation == FieldEvaluation::kFast ? "fast" : "reference";
   config["inputs"] = inputs_json;
+  config["controllers"] = request.inferred_controllers ? "inferred" : "recorded";
   spec.config_json = config.dump(2);
   return execute_batch(spec, tasks, out, execution);
 }

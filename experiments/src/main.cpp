@@ -99,6 +99,9 @@ int run_main(int argc, char** argv) {
   infer->add_option("--name", request.name, "Value of the experiment column")
       ->capture_default_str();
   infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
+  infer->add_flag("--inferred-controllers", request.inferred_controllers,
+                  "Per-controller tables on the labels the switching fit infers "
+                  "(docs/switching.md)");
   infer->add_option("--field-evaluation", evaluation, "fast or reference")->capture_default_str();
   infer
       ->add_option("--max-track-positions", request.checks.max_track_positions,

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <abcirl/core/atomic_file.h>
@@ -90,7 +91,7 @@ void write_transitions(std::ostream& out, const Trajectory& trajectory) {
         << format_double(step.position.y()) << ',' << step.heading << ','
         << format_double(step.next_position.x()) << ',' << format_double(step.next_position.y())
         << ',' << format_double(step.goal.x()) << ',' << format_double(step.goal.y()) << ','
-        << to_string(step.controller) << '\n';
+        << (trajectory.controllers_known ? to_string(step.controller) : "unknown") << '\n';
   }
 }
 
@@ -130,9 +131,16 @@ void write_trajectory(const Trajectory& trajectory, const TrajectoryFiles& files
 }
 
 std::vector<Transition> read_transitions(const std::filesystem::path& path,
-                                         const TrajectoryChecks& checks) {
+                                         const TrajectoryChecks& checks, bool* controllers_known) {
   const CsvTable table = CsvTable::read(path);
-  table.require_header(kTransitionColumns);
+  // The controller column is optional: without it nobody says who was in control.
+  const std::vector<std::string> unlabelled(kTransitionColumns.begin(),
+                                            kTransitionColumns.end() - 1);
+  const bool has_controller = table.header() != unlabelled;
+  if (has_controller) table.require_header(kTransitionColumns);
+  // Known from the first row on: a column mixing "unknown" with roles is refused.
+  std::optional<bool> known;
+  if (!has_controller) known = false;
   if (table.rows().empty())
     throw InputError(path.string() + ": no transitions: expected at least one row");
   std::vector<Transition> transitions;
@@ -150,13 +158,23 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
     step.heading = static_cast<int>(heading);
     step.next_position = Vec2(row.number(4), row.number(5));
     step.goal = Vec2(row.number(6), row.number(7));
-    const std::string& controller = row.text(8);
-    if (controller == "primary") {
-      step.controller = ControllerRole::kPrimary;
-    } else if (controller == "secondary") {
-      step.controller = ControllerRole::kSecondary;
-    } else {
-      row.fail(8, "'primary' or 'secondary'");
+    if (has_controller) {
+      const std::string& controller = row.text(8);
+      const bool unknown = controller == "unknown";
+      if (!known) known = !unknown;
+      if (unknown && *known) {
+        row.fail(8, "'primary' or 'secondary' (as in the rows before; 'unknown' only in all rows)");
+      } else if (unknown) {
+        step.controller = ControllerRole::kPrimary;
+      } else if (!*known) {
+        row.fail(8, "'unknown' (as in the rows before)");
+      } else if (controller == "primary") {
+        step.controller = ControllerRole::kPrimary;
+      } else if (controller == "secondary") {
+        step.controller = ControllerRole::kSecondary;
+      } else {
+        row.fail(8, "'primary', 'secondary' or 'unknown'");
+      }
     }
     const double length = (step.next_position - step.position).norm();
     if (std::abs(length - kStepLength) > checks.step_length_tolerance) {
@@ -181,6 +199,7 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
     }
     transitions.push_back(step);
   }
+  if (controllers_known != nullptr) *controllers_known = known.value_or(true);
   return transitions;
 }
 
@@ -193,7 +212,8 @@ ObstacleSet read_initial_obstacles(const std::filesystem::path& path) {
 Trajectory read_trajectory(const TrajectoryFiles& files, const ObstacleOptions& motion,
                            const TrajectoryChecks& checks) {
   Trajectory trajectory;
-  trajectory.transitions = read_transitions(files.transitions, checks);
+  trajectory.transitions =
+      read_transitions(files.transitions, checks, &trajectory.controllers_known);
   const CsvTable obstacles = CsvTable::read(files.obstacles);
   if (obstacles.header() == kInitialObstacleColumns) {
     trajectory.initial_obstacles = initial_obstacles_from(obstacles);

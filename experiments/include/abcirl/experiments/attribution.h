@@ -31,6 +31,10 @@ class SwitchingAnalysis : public EvidenceObserver {
   double seconds_ = 0.0;
 };
 
+/// A copy of `trajectory` whose controller labels are the switching fit's Viterbi labels
+/// (an evidence-only inference pass with `evaluation`, then the fit with default options).
+Trajectory relabelled_by_switching(const Trajectory& trajectory, FieldEvaluation evaluation);
+
 /// The model's label in result rows, e.g. "engaged:dwell=10:trigger=1/kernel".
 std::string switching_model_label(const SwitchingFitOptions& options);
 

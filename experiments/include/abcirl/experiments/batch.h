@@ -60,6 +60,10 @@ struct BatchSpec {
   std::vector<double> grid_alphas = GridPrior::study_grid().alphas();
   std::optional<UniformPrior> continuous_prior;
   bool reference_posterior = false;  ///< calibration.csv compares with the exact posterior
+  /// Per-controller tables (and the pooled MLE's subsets) on the labels the switching fit
+  /// infers, not the recorded ones (docs/switching.md); attribution.csv still scores against
+  /// the recorded labels.
+  bool inferred_controllers = false;
 };
 
 /// How a batch is executed; never changes its results.

@@ -30,6 +30,9 @@ struct InferRequest {
   bool pooled_mle = true;
   FieldEvaluation evaluation = FieldEvaluation::kFast;
   TrajectoryChecks checks;  ///< how the input trajectories are validated (--max-track-positions)
+  /// Per-controller tables on the switching fit's labels instead of the recorded ones
+  /// (--inferred-controllers; docs/switching.md).
+  bool inferred_controllers = false;
 };
 
 /// `abcirl infer`: reads and validates every trajectory first (nothing is written if any is

@@ -50,9 +50,13 @@ void write_trajectory(const Trajectory& trajectory, const TrajectoryFiles& files
 Trajectory read_trajectory(const TrajectoryFiles& files, const ObstacleOptions& motion = {},
                            const TrajectoryChecks& checks = {});
 
-/// The part of read_trajectory() that reads the transitions table.
+/// The part of read_trajectory() that reads the transitions table. The `controller` column
+/// may be absent, or `unknown` in every row (recorded data that does not say who was in
+/// control): then every Transition::controller is kPrimary and `controllers_known`, when
+/// given, is set false (docs/formats.md).
 std::vector<Transition> read_transitions(const std::filesystem::path& path,
-                                         const TrajectoryChecks& checks = {});
+                                         const TrajectoryChecks& checks = {},
+                                         bool* controllers_known = nullptr);
 
 /// Reads an initial-state obstacles table ("index,x,y,heading").
 ObstacleSet read_initial_obstacles(const std::filesystem::path& path);
