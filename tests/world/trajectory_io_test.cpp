@@ -156,5 +156,51 @@ TEST(TrajectoryIo, RejectsAMissingFileAndAWrongHeader) {
                   {"t.csv:1", "expected 't,x,y,heading"});
 }
 
+// Recorded data need not say who was in control: no controller column, or "unknown" in every
+// row (docs/formats.md); mixing "unknown" with roles is refused with the row.
+TEST(TrajectoryIo, ControllerColumnIsOptional) {
+  testing::TemporaryFolder folder;
+  Trajectory run = small_run();
+  const TrajectoryFiles files{folder.path() / "run.transitions.csv",
+                              folder.path() / "run.obstacles.csv"};
+  write_trajectory(run, files, "");
+  const std::string text = read_file(files.transitions);
+  // Drop the last column of every line.
+  std::string without;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    const std::string line = text.substr(begin, end - begin);
+    without += line.substr(0, line.rfind(',')) + "\n";
+    begin = end + 1;
+  }
+  write_file_atomically(files.transitions, without);
+  const Trajectory unlabelled = read_trajectory(files);
+  EXPECT_FALSE(unlabelled.controllers_known);
+  ASSERT_EQ(unlabelled.size(), run.size());
+  for (const Transition& step : unlabelled.transitions) {
+    EXPECT_EQ(step.controller, ControllerRole::kPrimary);
+  }
+  // Written back, the unknown labels stay unknown.
+  write_trajectory(unlabelled, files, "");
+  EXPECT_THAT(read_file(files.transitions), HasSubstr(",unknown\n"));
+  EXPECT_FALSE(read_trajectory(files).controllers_known);
+
+  write_trajectory(run, files, "");
+  EXPECT_TRUE(read_trajectory(files).controllers_known);
+  std::string mixed = read_file(files.transitions);
+  const std::size_t first = mixed.find(",primary\n");
+  ASSERT_NE(first, std::string::npos);
+  mixed.replace(first, 9, ",unknown\n");
+  write_file_atomically(files.transitions, mixed);
+  try {
+    read_trajectory(files);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("'unknown'"));
+    EXPECT_THAT(error.what(), HasSubstr("run.transitions.csv:"));
+  }
+}
+
 }  // namespace
 }  // namespace abcirl
