@@ -4,7 +4,8 @@
 # reports/src.
 add_library(abcirl_report_lib
   src/aggregate.cpp src/calibration_section.cpp src/claims.cpp src/figures.cpp src/gnuplot.cpp src/markdown.cpp
-  src/report.cpp src/results.cpp src/statistics.cpp)
+  src/report.cpp src/results.cpp src/statistics.cpp
+  src/switching_section.cpp)
 add_library(abcirl::report ALIAS abcirl_report_lib)
 target_include_directories(abcirl_report_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(abcirl_report_lib

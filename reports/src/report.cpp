@@ -14,6 +14,7 @@
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/statistics.h>
+#include <abcirl/report/switching_section.h>
 
 namespace abcirl::report {
 namespace fs = std::filesystem;
@@ -809,6 +810,7 @@ std::string render_report(const ResultSet& results, const std::vector<Claim>& cl
   text += epsilon_section(results, figures);
   text += entropy_section(results, figures);
   text += recovery_section(results);
+  text += switching_section(results, figures);
   text += cost_section(results);
   text += calibration_section(results, figures);
   return text;
@@ -869,7 +871,8 @@ std::string render_costs(const ResultSet& results) {
 GeneratedReport generate_report(const ReportOptions& options) {
   const ResultSet results = load_results(options.results);
   const std::vector<Claim> claims = evaluate_claims(results);
-  const std::vector<Figure> figures = build_figures(results);
+  std::vector<Figure> figures = build_figures(results);
+  if (std::optional<Figure> switching = switching_figure(results)) figures.push_back(*switching);
   const std::string report = render_report(results, claims, figures);
   const std::string costs = render_costs(results);
 
