@@ -4,6 +4,7 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/experiments/commands.h>
 
@@ -149,6 +150,58 @@ TEST(Batch, InferOnASimulatedTrajectoryMatchesTheExperimentsOwnResults) {
               read_file(folder.path() / "infer/runs/trajectory/steps" / entry.path().filename()))
         << entry.path();
   }
+}
+
+// Recorded data without labels (docs/formats.md): the switching fit is the same as on the
+// labelled run (it never reads them), attribution.csv has no scores, and with inferred
+// controllers the per-controller tables count the inferred labels.
+TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
+  testing::TemporaryFolder folder;
+  ExperimentConfig config = small_config();
+  run_experiment(config, folder.path() / "sim", {PerStepOutput::kAll, false}, {});
+  const fs::path run = folder.path() / "sim/small/runs/ai1-set02";
+  // The transitions without their last column (controller).
+  std::string unlabelled;
+  {
+    const std::string text = read_file(run / "trajectory.transitions.csv");
+    std::size_t begin = 0;
+    while (begin < text.size()) {
+      const std::size_t end = text.find('\n', begin);
+      const std::string line = text.substr(begin, end - begin);
+      unlabelled += (line.starts_with("#") ? line : line.substr(0, line.rfind(','))) + "\n";
+      begin = end + 1;
+    }
+  }
+  write_file_atomically(folder.path() / "human.transitions.csv", unlabelled);
+  fs::copy_file(run / "trajectory.obstacles.csv", folder.path() / "human.obstacles.csv");
+  InferRequest request;
+  request.methods = config.methods;
+  request.pooled_mle = false;
+  request.inferred_controllers = true;
+  infer_trajectories(
+      {{folder.path() / "human.transitions.csv", folder.path() / "human.obstacles.csv"}}, request,
+      folder.path() / "infer", {PerStepOutput::kAll, false}, {});
+  const std::string attribution = read_file(folder.path() / "infer/attribution.csv");
+  EXPECT_NE(attribution.find("no recorded labels"), std::string::npos) << attribution;
+  const CsvTable labelled = CsvTable::read(run / "switching.csv");
+  const CsvTable inferred = CsvTable::read(folder.path() / "infer/runs/human/switching.csv");
+  ASSERT_EQ(labelled.rows().size(), inferred.rows().size());
+  long long inferred_primary = 0;
+  for (std::size_t k = 0; k < inferred.rows().size(); ++k) {
+    EXPECT_EQ(inferred.rows()[k].text(1), "unknown");
+    EXPECT_EQ(inferred.rows()[k].text(2), labelled.rows()[k].text(2)) << "step " << k;
+    EXPECT_EQ(inferred.rows()[k].text(3), labelled.rows()[k].text(3)) << "step " << k;
+    inferred_primary += inferred.rows()[k].text(3) == "primary" ? 1 : 0;
+  }
+  const CsvTable r2 = CsvTable::read(folder.path() / "infer/r2.csv");
+  bool found = false;
+  for (const CsvRow& row : r2.rows()) {
+    if (row.text(r2.column("subset")) != "primary") continue;
+    if (row.text(r2.column("predictor")) != "map") continue;
+    EXPECT_EQ(row.integer(r2.column("n_steps")), inferred_primary);
+    found = true;
+  }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace
