@@ -383,9 +383,35 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence,
     // once per sigma used.
     const WeightedLmdpSteps& primary_table = table_at(result.primary.sigma);
     const WeightedLmdpSteps& secondary_table = table_at(result.secondary.sigma);
-    LmdpWeights primary_weights = lmdp_weights(result.primary.alpha, kStartBeta);
-    LmdpWeights secondary_weights = lmdp_weights(result.secondary.alpha, kStartBeta);
     Eigen::VectorXd secondary = best.posterior.secondary;
+    // The starting beta: the best of a coarse scan at the kernel stage's alphas on every 8th
+    // step. The optimum lies anywhere in 1e2..1e5 (docs/model.md 6), and each Newton step
+    // from far away costs a pass over all steps; the scan costs about one.
+    double start_beta = kStartBeta;
+    {
+      Eigen::VectorXd sample_primary = Eigen::VectorXd::Zero(steps);
+      Eigen::VectorXd sample_secondary = Eigen::VectorXd::Zero(steps);
+      for (int t = 0; t < steps; t += 8) {
+        sample_primary(t) = 1.0 - secondary(t);
+        sample_secondary(t) = secondary(t);
+      }
+      double best_nll = std::numeric_limits<double>::infinity();
+      for (const double beta : {1e2, 3e2, 1e3, 3e3, 1e4, 3e4, 1e5}) {
+        const double nll =
+            primary_table
+                .evaluate(lmdp_weights(result.primary.alpha, beta), sample_primary, false, 1e-6)
+                .nll +
+            secondary_table
+                .evaluate(lmdp_weights(result.secondary.alpha, beta), sample_secondary, false, 1e-6)
+                .nll;
+        if (nll < best_nll) {
+          best_nll = nll;
+          start_beta = beta;
+        }
+      }
+    }
+    LmdpWeights primary_weights = lmdp_weights(result.primary.alpha, start_beta);
+    LmdpWeights secondary_weights = lmdp_weights(result.secondary.alpha, start_beta);
     ChainParameters chain = best.chain;
     double previous = -std::numeric_limits<double>::infinity();
     for (result.lmdp_iterations = 1; result.lmdp_iterations <= options.lmdp_iterations;
