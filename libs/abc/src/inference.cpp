@@ -1,7 +1,8 @@
-#include <chrono>
-
 #include <abcirl/abc/inference.h>
+
 #include <abcirl/core/interrupt.h>
+
+#include <chrono>
 
 namespace abcirl {
 namespace {

@@ -1,11 +1,11 @@
 #pragma once
 
-#include <memory>
-#include <vector>
-
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/world/trajectory.h>
+
+#include <memory>
+#include <vector>
 
 namespace abcirl {
 

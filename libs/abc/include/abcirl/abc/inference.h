@@ -1,10 +1,10 @@
 #pragma once
 
-#include <memory>
-#include <vector>
-
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
+
+#include <memory>
+#include <vector>
 
 namespace abcirl {
 

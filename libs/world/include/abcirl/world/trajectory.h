@@ -1,12 +1,12 @@
 #pragma once
 
+#include <abcirl/world/geometry.h>
+#include <abcirl/world/obstacles.h>
+
 #include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
-
-#include <abcirl/world/geometry.h>
-#include <abcirl/world/obstacles.h>
 
 namespace abcirl {
 
