@@ -15,8 +15,9 @@ layers=(
   "controllers  libs/controllers  world"
   "abc          libs/abc          controllers"
   "likelihood   libs/likelihood   abc"
+  "switching    libs/switching    likelihood"
   "analysis     analysis          abc"
-  "experiments  experiments       analysis likelihood"
+  "experiments  experiments       analysis likelihood switching"
   "report       reports           analysis controllers"
 )
 declare -A folder_of direct below

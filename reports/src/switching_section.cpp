@@ -3,6 +3,7 @@
 #include <limits>
 #include <map>
 
+#include <abcirl/analysis/tables.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
@@ -12,6 +13,7 @@
 #include <abcirl/report/report.h>
 #include <abcirl/report/statistics.h>
 #include <abcirl/report/switching_section.h>
+#include <abcirl/world/geometry.h>
 
 namespace abcirl::report {
 namespace fs = std::filesystem;
@@ -96,6 +98,96 @@ std::vector<double> errors(const std::vector<const AttributionRow*>& rows, bool 
     values.push_back(std::abs(estimate - truth));
   }
   return values;
+}
+
+// R-squared of the MAP predictor on step vectors (docs/model.md 5) and the mean entropy over
+// the steps of one label, from a run's per-step table, labelled by `labels`.
+struct SubsetFit {
+  double r2 = kMissing;
+  double entropy = kMissing;
+  int steps = 0;
+};
+
+SubsetFit subset_fit(const CsvTable& steps, const std::vector<bool>& labels, bool secondary) {
+  const std::size_t observed = steps.column("observed_heading");
+  const std::size_t map = steps.column("map_heading");
+  const std::size_t entropy = steps.column("entropy");
+  std::vector<Vec2> y, yhat;
+  double entropy_sum = 0.0;
+  for (std::size_t k = 0; k < steps.rows().size(); ++k) {
+    if (labels[k] != secondary) continue;
+    const CsvRow& row = steps.rows()[k];
+    y.push_back(kStepLength * heading_vector(static_cast<int>(row.integer(observed))));
+    yhat.push_back(kStepLength * heading_vector(static_cast<int>(row.integer(map))));
+    entropy_sum += row.number(entropy);
+  }
+  SubsetFit fit;
+  fit.steps = static_cast<int>(y.size());
+  if (y.empty()) return fit;
+  fit.entropy = entropy_sum / static_cast<double>(y.size());
+  Vec2 mean = Vec2::Zero();
+  for (const Vec2& v : y) mean += v;
+  mean /= static_cast<double>(y.size());
+  double residual = 0.0, spread = 0.0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    residual += (yhat[k] - y[k]).squaredNorm();
+    spread += (y[k] - mean).squaredNorm();
+  }
+  if (y.size() >= 2 && spread > 0.0) fit.r2 = 1.0 - residual / spread;
+  return fit;
+}
+
+std::string fixed_or_na(double value, int decimals) {
+  return std::isfinite(value) ? format_fixed(value, decimals) : "n/a";
+}
+
+// Per-controller R-squared and entropy of the first method on recorded and on inferred labels,
+// for the runs with per-step tables and switching.csv (set 1 of each AI by default).
+std::string inferred_labels_table(const ResultSet& results) {
+  if (results.methods.empty()) return "";
+  const std::string& method = results.methods.front();
+  MarkdownTable table({{"experiment"},
+                       {"AI"},
+                       {"controller"},
+                       {"steps: recorded / inferred", Align::kRight},
+                       {"R-squared (map): recorded / inferred", Align::kRight},
+                       {"mean entropy (bits): recorded / inferred", Align::kRight}});
+  int rows = 0;
+  for (const ExperimentResults& experiment : results.experiments) {
+    if (!experiment.has_secondary() || experiment.seeds.empty()) continue;
+    for (const int ai : experiment.ais) {
+      const fs::path run =
+          experiment.folder / "runs" / run_folder_name(ai, experiment.seeds.front());
+      const fs::path steps_path = run / "steps" / (method_slug(method) + ".csv");
+      if (!fs::exists(steps_path) || !fs::exists(run / "switching.csv")) continue;
+      const CsvTable steps = CsvTable::read(steps_path);
+      const CsvTable switching = CsvTable::read(run / "switching.csv");
+      if (steps.rows().size() != switching.rows().size()) {
+        throw InputError(steps_path.string() + ": " + std::to_string(steps.rows().size()) +
+                         " steps: expected " + std::to_string(switching.rows().size()) +
+                         " as in switching.csv");
+      }
+      std::vector<bool> recorded, inferred;
+      for (const CsvRow& row : switching.rows()) {
+        recorded.push_back(row.text(switching.column("controller")) == "secondary");
+        inferred.push_back(row.text(switching.column("inferred")) == "secondary");
+      }
+      for (const bool secondary : {false, true}) {
+        const SubsetFit a = subset_fit(steps, recorded, secondary);
+        const SubsetFit b = subset_fit(steps, inferred, secondary);
+        table.add_row({experiment.name, "AI " + std::to_string(ai),
+                       secondary ? "secondary" : "primary",
+                       std::to_string(a.steps) + " / " + std::to_string(b.steps),
+                       fixed_or_na(a.r2, 3) + " / " + fixed_or_na(b.r2, 3),
+                       fixed_or_na(a.entropy, 3) + " / " + fixed_or_na(b.entropy, 3)});
+        ++rows;
+      }
+    }
+  }
+  if (rows == 0) return "";
+  return "Per-controller results of `" + method +
+         "` on the recorded and on the inferred labels (the Viterbi segmentation; set " +
+         "1 of each AI, the runs with per-step tables):\n\n" + table.render() + "\n";
 }
 
 }  // namespace
@@ -231,6 +323,7 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
     }
   }
   text += table.render() + "\n";
+  text += inferred_labels_table(results);
   const Figure* figure = find_figure(figures, kFigureName);
   if (figure != nullptr) {
     text += "![" + figure->title + "](" + std::string(kFiguresFolder) + "/" + figure->name +

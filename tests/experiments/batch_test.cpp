@@ -175,7 +175,7 @@ TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
   write_file_atomically(folder.path() / "human.transitions.csv", unlabelled);
   fs::copy_file(run / "trajectory.obstacles.csv", folder.path() / "human.obstacles.csv");
   InferRequest request;
-  request.methods = config.methods;
+  request.methods = method_labels(config.methods);
   request.pooled_mle = false;
   request.inferred_controllers = true;
   infer_trajectories(
