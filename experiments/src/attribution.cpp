@@ -76,7 +76,8 @@ Trajectory relabelled_by_switching(const Trajectory& trajectory, FieldEvaluation
 std::string switching_model_label(const SwitchingFitOptions& options) {
   std::string label(to_string(options.dwell_model));
   if (options.dwell_model == DwellModel::kEngaged) {
-    label += ":dwell=" + std::to_string(options.dwell);
+    label += options.dwell_candidates.empty() ? ":dwell=" + std::to_string(options.dwell)
+                                              : std::string(":dwell=fitted");
   }
   if (options.trigger_distance > 0.0)
     label += ":trigger=" + format_double(options.trigger_distance);
@@ -95,7 +96,7 @@ void write_attribution_table(std::ostream& out, const RunLabel& label,
            "true_primary_alpha,true_secondary_alpha,labelled_primary_sigma,"
            "labelled_primary_alpha,labelled_secondary_sigma,labelled_secondary_alpha,"
            "naive_sigma,naive_alpha,log_likelihood,naive_log_likelihood,bic,naive_bic,"
-           "controllers,note\n";
+           "controllers,dwell,note\n";
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::size_t steps = trajectory.transitions.size();
@@ -141,7 +142,9 @@ void write_attribution_table(std::ostream& out, const RunLabel& label,
       << measured_or_na(secondary_mle, &EstimateRow::alpha) << ',' << na_or(result.single.sigma)
       << ',' << na_or(result.single.alpha) << ',' << na_or(result.log_likelihood) << ','
       << na_or(result.single_log_likelihood) << ',' << na_or(result.bic) << ','
-      << na_or(result.single_bic) << ',' << (result.prefers_two() ? 2 : 1) << ',' << note << '\n';
+      << na_or(result.single_bic) << ',' << (result.prefers_two() ? 2 : 1) << ','
+      << (result.chain.model == DwellModel::kEngaged ? std::to_string(result.chain.dwell) : "n/a")
+      << ',' << note << '\n';
 }
 
 void write_switching_steps(std::ostream& out, const Trajectory& trajectory,

@@ -9,6 +9,7 @@
 #include "switching_samples.h"
 #include <abcirl/controllers/apf_controller.h>
 #include <abcirl/controllers/switching_controller.h>
+#include <abcirl/core/error.h>
 #include <abcirl/switching/attribution.h>
 #include <abcirl/switching/switching_fit.h>
 #include <abcirl/switching/weighted_lmdp.h>
@@ -211,6 +212,19 @@ TEST(FitSwitching, NeverReadsTheControllerLabels) {
     EXPECT_EQ(a.secondary.beta, b.secondary.beta);
     EXPECT_EQ(a.log_likelihood, b.log_likelihood);
   }
+}
+
+// The dwell fitted among candidates: the sample's takeovers last 10 decisions.
+TEST(FitSwitching, FitsTheDwellAmongCandidates) {
+  const Sample& sample = repulsive_sample();
+  SwitchingFitOptions options = untriggered();
+  options.emissions = SwitchingEmissions::kKernel;
+  options.refine_thetas = false;
+  options.dwell_candidates = {5, 10, 15};
+  const SwitchingResult result = fit_switching(sample.evidence, options);
+  EXPECT_EQ(result.chain.dwell, 10);
+  options.dwell_candidates = {0};
+  EXPECT_THROW(fit_switching(sample.evidence, options), InputError);
 }
 
 }  // namespace

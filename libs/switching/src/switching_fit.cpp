@@ -249,6 +249,11 @@ void SwitchingFitOptions::validate() const {
     throw InputError(describe_bad_value("switching", name, value, expected));
   };
   if (dwell < 1 || dwell > 1000) bad("dwell", std::to_string(dwell), "an integer in 1..1000");
+  for (const int candidate : dwell_candidates) {
+    if (candidate < 1 || candidate > 1000) {
+      bad("dwell_candidates", std::to_string(candidate), "integers in 1..1000");
+    }
+  }
   if (seed_shares.empty()) bad("seed_shares", "[]", "at least one share");
   for (const double share : seed_shares) {
     if (!(share > 0.0 && share < 1.0)) bad("seed_shares", format_double(share), "in (0, 1)");
@@ -314,25 +319,44 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence,
   Eigen::VectorXd single_emission(steps);
   stage.emissions(single, single_emission);
 
+  // The kernel stage from every start, for the given dwell or each candidate dwell (the one
+  // with the highest likelihood wins).
+  std::vector<int> dwells = {options.dwell};
+  if (options.dwell_model == DwellModel::kEngaged && !options.dwell_candidates.empty()) {
+    dwells = options.dwell_candidates;
+  }
   KernelRun best;
   bool have_best = false;
-  for (const double share : options.seed_shares) {
-    KernelRun run =
-        kernel_em(stage, options, triggers, seed_secondary(single_emission, share, options.dwell));
-    result.kernel_iterations += run.iterations;
-    if (!have_best || run.posterior.log_likelihood > best.posterior.log_likelihood) {
-      best = std::move(run);
+  for (const int dwell : dwells) {
+    SwitchingFitOptions local = options;
+    local.dwell = dwell;
+    KernelRun best_of_dwell;
+    bool have = false;
+    for (const double share : options.seed_shares) {
+      KernelRun run =
+          kernel_em(stage, local, triggers, seed_secondary(single_emission, share, dwell));
+      result.kernel_iterations += run.iterations;
+      if (!have || run.posterior.log_likelihood > best_of_dwell.posterior.log_likelihood) {
+        best_of_dwell = std::move(run);
+        have = true;
+      }
+    }
+    // The roles swapped: far from obstacles two controllers can choose alike, and then which
+    // one is "primary" is a local optimum of EM; the start with the better likelihood wins.
+    if (best_of_dwell.primary.cell != best_of_dwell.secondary.cell) {
+      const std::pair<KernelChoice, KernelChoice> swapped{best_of_dwell.secondary,
+                                                          best_of_dwell.primary};
+      KernelRun run =
+          kernel_em(stage, local, triggers, Eigen::VectorXd::Constant(steps, 0.1), &swapped);
+      result.kernel_iterations += run.iterations;
+      if (run.posterior.log_likelihood > best_of_dwell.posterior.log_likelihood) {
+        best_of_dwell = std::move(run);
+      }
+    }
+    if (!have_best || best_of_dwell.posterior.log_likelihood > best.posterior.log_likelihood) {
+      best = std::move(best_of_dwell);
       have_best = true;
     }
-  }
-  // The roles swapped: far from obstacles two controllers can choose alike, and then which one
-  // is "primary" is a local optimum of EM; the start with the better likelihood wins.
-  if (best.primary.cell != best.secondary.cell) {
-    const std::pair<KernelChoice, KernelChoice> swapped{best.secondary, best.primary};
-    KernelRun run =
-        kernel_em(stage, options, triggers, Eigen::VectorXd::Constant(steps, 0.1), &swapped);
-    result.kernel_iterations += run.iterations;
-    if (run.posterior.log_likelihood > best.posterior.log_likelihood) best = std::move(run);
   }
   const auto cell_fit = [&](const KernelChoice& choice) {
     ControllerFit fit;

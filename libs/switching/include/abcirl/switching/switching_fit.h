@@ -23,6 +23,10 @@ enum class SwitchingEmissions {
 struct SwitchingFitOptions {
   DwellModel dwell_model = DwellModel::kEngaged;
   int dwell = 10;  ///< decisions per takeover (the study's rule, docs/model.md 3)
+  /// When not empty (kEngaged): the dwell is fitted, the candidate with the highest
+  /// likelihood of the kernel stage (one more parameter in the BIC); SwitchingResult::chain
+  /// holds it. Each candidate costs one kernel stage.
+  std::vector<int> dwell_candidates;
   /// The takeover's observed trigger: an obstacle within this distance of x_t at decision
   /// time (docs/model.md 3: 1). The onset probability is fitted separately at triggered and
   /// other steps, so a wrong distance costs fit, not correctness; 0 disables the trigger (the
