@@ -53,16 +53,16 @@ const SwitchingResult& SwitchingAnalysis::finish() {
   return *result_;
 }
 
-Trajectory relabelled_by_switching(const Trajectory& trajectory, FieldEvaluation evaluation) {
+Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior& prior,
+                                   FieldEvaluation evaluation) {
   class NoPosteriors : public PosteriorSink {
    public:
     void consume(std::size_t, const StepEvidence&, const StepPosterior&, int) override {}
   };
-  const GridPrior prior = GridPrior::study_grid();
   SwitchingAnalysis switching(trajectory, prior.support());
   std::vector<std::unique_ptr<Scheme>> no_schemes;
   NoPosteriors sink;
-  run_inference(trajectory, prior, no_schemes, evaluation, sink, &switching);
+  run_inference(trajectory, prior, no_schemes, evaluation, sink, nullptr, &switching);
   const SwitchingResult& result = switching.finish();
   Trajectory relabelled = trajectory;
   for (std::size_t t = 0; t < relabelled.transitions.size(); ++t) {

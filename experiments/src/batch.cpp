@@ -166,7 +166,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   std::optional<Trajectory> relabelled;
   if (spec.inferred_controllers) {
     start = std::chrono::steady_clock::now();
-    relabelled = relabelled_by_switching(trajectory, spec.evaluation);
+    relabelled = relabelled_by_switching(trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas),
+                                         spec.evaluation);
     timings.push_back({"switching", "relabel", seconds_since(start), 0});
   }
   const Trajectory& analysed = relabelled ? *relabelled : trajectory;

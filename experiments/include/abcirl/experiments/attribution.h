@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <abcirl/abc/inference.h>
+#include <abcirl/abc/prior.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/switching/switching_fit.h>
 
@@ -32,8 +33,10 @@ class SwitchingAnalysis : public EvidenceObserver {
 };
 
 /// A copy of `trajectory` whose controller labels are the switching fit's Viterbi labels
-/// (an evidence-only inference pass with `evaluation`, then the fit with default options).
-Trajectory relabelled_by_switching(const Trajectory& trajectory, FieldEvaluation evaluation);
+/// (an evidence-only inference pass on `prior`'s support with `evaluation`, then the fit with
+/// default options).
+Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior& prior,
+                                   FieldEvaluation evaluation);
 
 /// The model's label in result rows, e.g. "engaged:dwell=10:trigger=1/kernel".
 std::string switching_model_label(const SwitchingFitOptions& options);
