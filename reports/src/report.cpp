@@ -16,6 +16,7 @@
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
 #include <abcirl/report/statistics.h>
+#include <abcirl/report/switching_section.h>
 
 namespace abcirl::report {
 namespace fs = std::filesystem;
@@ -368,6 +369,7 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += epsilon_section(results, figures, appendix);
   text += entropy_section(results, figures, appendix);
   text += recovery_section(results);
+  text += switching_section(results, figures);
   text += cost_section(results);
   text += calibration_section(results, figures);
   text += bandwidth_section(results, figures);
@@ -440,7 +442,8 @@ std::string render_costs(const ResultSet& results) {
 GeneratedReport generate_report(const ReportOptions& options) {
   const ResultSet results = load_results(options.results);
   const std::vector<Claim> claims = evaluate_claims(results);
-  const std::vector<Figure> figures = build_figures(results);
+  std::vector<Figure> figures = build_figures(results);
+  if (std::optional<Figure> switching = switching_figure(results)) figures.push_back(*switching);
   const auto [report, appendix] = render_report_and_appendix(results, claims, figures);
   const std::string costs = render_costs(results);
 
