@@ -1,8 +1,9 @@
 # The experiment runner: configs in, result tables out (docs/formats.md). A library, so that
 # tests drive it directly, and the `abcirl` command on top.
 abcirl_add_library(experiments
-  SOURCES src/batch.cpp src/calibration_rows.cpp src/commands.cpp src/config.cpp src/methods.cpp
-          src/pooled_mle.cpp
+  SOURCES src/assembly.cpp src/batch.cpp src/calibration_rows.cpp src/commands.cpp
+          src/config.cpp src/methods.cpp src/pooled_mle.cpp src/run_pipeline.cpp
+          src/run_store.cpp
   PUBLIC abcirl::analysis
   PRIVATE abcirl::likelihood nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -10,6 +10,7 @@
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
+#include <abcirl/core/path_name.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
 #include <abcirl/likelihood/lmdp_policy.h>
@@ -135,13 +136,25 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
                                const OutputRequest& output, const ExecutionOptions& execution) {
   register_all_methods();
   if (inputs.empty()) throw InputError("infer: no trajectory given");
+  if (const std::optional<std::string> problem = path_name_problem(request.name)) {
+    throw UsageError("--name = '" + request.name + "': " + *problem);
+  }
   BatchSpec spec;
   spec.kind = "infer";
   spec.name = request.name;
   const std::vector<std::string> requested =
       request.methods.empty() ? SchemeRegistry::instance().default_methods() : request.methods;
   for (const std::string& method : requested) {
-    spec.methods.push_back(SchemeRegistry::instance().parse(method, "--method"));
+    try {
+      spec.methods.push_back(SchemeRegistry::instance().parse(method, "--method"));
+    } catch (const InputError& error) {
+      throw UsageError(error.what());  // a flag value: exit 2 as every other flag
+    }
+  }
+  if (const auto twice = first_duplicate(method_labels(spec.methods))) {
+    throw UsageError("--method = '" + requested[twice->second] + "': the method " +
+                     spec.methods[twice->second].label() + " again (as --method '" +
+                     requested[twice->first] + "'): expected each method once");
   }
   spec.pooled_mle = request.pooled_mle;
   spec.evaluation = request.evaluation;
@@ -161,6 +174,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
     } else {
       stem = files.transitions.stem().string();
     }
+    // The name becomes the run's folder: "..transitions.csv" would name runs/. itself.
+    require_path_name(stem, files.transitions.string(), "trajectory name");
     for (const RunTask& other : tasks) {
       if (other.id == stem)
         throw InputError(files.transitions.string() + ": a second trajectory named '" + stem + "'");

@@ -1,5 +1,7 @@
 #include <cmath>
 #include <limits>
+#include <random>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -7,14 +9,9 @@
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/path_name.h>
 #include <abcirl/experiments/config.h>
 #include <abcirl/experiments/methods.h>
-
-#include <cmath>
-#include <limits>
-#include <random>
-#include <tuple>
-#include <nlohmann/json.hpp>
 
 namespace abcirl {
 namespace {
@@ -22,6 +19,11 @@ namespace {
 using Json = nlohmann::json;
 
 constexpr int kMaxNesting = 64;  // JSON nesting levels accepted in a config
+// A config is a few hundred bytes; its description is copied into every run.json. The bounds
+// keep a mistaken or hostile file (a 100 MB description) from costing memory and disk in every
+// run (docs/formats.md, Configs).
+constexpr std::size_t kMaxConfigBytes = 1 << 20;
+constexpr std::size_t kMaxDescriptionBytes = 4096;
 
 // Reads one JSON object, checking every key against the allowed set and the type and range of
 // each value, so that errors name the key path and the value.
@@ -203,14 +205,33 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
 
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
   register_all_methods();
+  if (text.size() > kMaxConfigBytes) {
+    throw InputError(source + ": " + std::to_string(text.size()) +
+                     " bytes: expected a config of at most " + std::to_string(kMaxConfigBytes) +
+                     " bytes");
+  }
   Json root;
+  // The keys seen so far in each object being parsed, innermost last: JSON allows a key twice
+  // and nlohmann keeps the last, which would silently drop the first value.
+  std::vector<std::set<std::string>> keys;
   try {
     // A config is three levels deep. Refusing deep nesting bounds the recursion of dump(), which
     // error messages use to show a bad value: a 300000-deep array overflowed the stack.
-    root = Json::parse(text, [&source](int depth, Json::parse_event_t, Json&) {
+    root = Json::parse(text, [&source, &keys](int depth, Json::parse_event_t event, Json& parsed) {
       if (depth > kMaxNesting) {
         throw InputError(source + ": invalid JSON: nested deeper than " +
                          std::to_string(kMaxNesting) + " levels: expected a config (3 levels)");
+      }
+      if (event == Json::parse_event_t::object_start) {
+        keys.emplace_back();
+      } else if (event == Json::parse_event_t::object_end && !keys.empty()) {
+        keys.pop_back();
+      } else if (event == Json::parse_event_t::key && !keys.empty()) {
+        const std::string key = parsed.get<std::string>();
+        if (!keys.back().insert(key).second) {
+          throw InputError(source + ": key '" + key +
+                           "' appears twice in one object: expected each key once");
+        }
       }
       return true;
     });
@@ -225,11 +246,15 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   ExperimentConfig config;
   ObjectReader top(root, "", source);
   config.name = top.string(top.require("name"), "name");
-  if (config.name.empty() || config.name.find_first_of("/\\,. ") != std::string::npos) {
-    top.fail("name", root["name"], "a non-empty name without '/', ',', '.' or spaces");
-  }
-  if (const Json* value = top.find("description"))
+  require_path_name(config.name, source, "name");  // it names the results folder
+  if (const Json* value = top.find("description")) {
     config.description = top.string(*value, "description");
+    if (config.description.size() > kMaxDescriptionBytes) {
+      throw InputError(describe_bad_value(
+          source, "description", std::to_string(config.description.size()) + " bytes",
+          "at most " + std::to_string(kMaxDescriptionBytes) + " bytes"));
+    }
+  }
 
   const Json* ais_value = top.find("ais");
   const Json* sample_value = top.find("theta_sample");
@@ -279,15 +304,24 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   }
   const Json& sets = top.array(top.require("obstacle_sets"), "obstacle_sets", false);
   for (std::size_t k = 0; k < sets.size(); ++k) {
-    config.obstacle_sets.push_back(static_cast<std::uint64_t>(
-        top.integer(sets[k], "obstacle_sets[" + std::to_string(k) + "]", 0,
-                    std::numeric_limits<long long>::max(), "an integer seed >= 0")));
+    const std::string key = "obstacle_sets[" + std::to_string(k) + "]";
+    const auto seed = static_cast<std::uint64_t>(top.integer(
+        sets[k], key, 0, std::numeric_limits<long long>::max(), "an integer seed >= 0"));
+    // Two runs with one id would write one folder (and race with 2 threads).
+    for (std::size_t j = 0; j < config.obstacle_sets.size(); ++j) {
+      if (config.obstacle_sets[j] == seed) {
+        top.fail(key, sets[k],
+                 "a seed not listed before (obstacle_sets[" + std::to_string(j) + "])");
+      }
+    }
+    config.obstacle_sets.push_back(seed);
   }
-  config.world.max_transitions = static_cast<int>(top.integer(
-      top.require("max_transitions"), "max_transitions", 1, 10000000, "an integer N > 0"));
+  config.world.max_transitions =
+      static_cast<int>(top.integer(top.require("max_transitions"), "max_transitions", 1, 10000000,
+                                   "an integer N in [1, 10000000]"));
   if (const Json* value = top.find("obstacle_count")) {
-    config.world.obstacles.count =
-        static_cast<int>(top.integer(*value, "obstacle_count", 1, 100000, "an integer > 0"));
+    config.world.obstacles.count = static_cast<int>(
+        top.integer(*value, "obstacle_count", 1, 100000, "an integer in [1, 100000]"));
   }
   if (const Json* value = top.find("secondary"); value && !value->is_null()) {
     ObjectReader secondary(*value, "secondary", source);
@@ -300,8 +334,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
                            std::numeric_limits<double>::max(), true, "a finite number > 0");
     }
     if (const Json* n = secondary.find("engaged_steps")) {
-      parsed.switching.engaged_steps = static_cast<int>(
-          secondary.integer(*n, "secondary.engaged_steps", 1, 1000000, "an integer > 0"));
+      parsed.switching.engaged_steps = static_cast<int>(secondary.integer(
+          *n, "secondary.engaged_steps", 1, 1000000, "an integer in [1, 1000000]"));
     }
     secondary.finish();
     config.secondary = parsed;
@@ -324,6 +358,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   for (std::size_t k = 0; k < methods.size(); ++k) {
     const std::string what = source + ": 'methods[" + std::to_string(k) + "]'";
     config.methods.push_back(SchemeRegistry::instance().parse(methods[k], what));
+  }
+  if (const std::optional<std::pair<std::size_t, std::size_t>> twice =
+          first_duplicate(method_labels(config.methods))) {
+    top.fail("methods[" + std::to_string(twice->second) + "]", Json(methods[twice->second]),
+             "a method not listed before: it is " + config.methods[twice->second].label() +
+                 ", as methods[" + std::to_string(twice->first) + "] (" + methods[twice->first] +
+                 ")");
   }
   if (const Json* value = top.find("pooled_mle")) {
     if (!value->is_boolean()) top.fail("pooled_mle", *value, "true or false");
@@ -352,6 +393,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
 }
 
 ExperimentConfig read_experiment_config(const std::filesystem::path& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > kMaxConfigBytes) {  // refused before it is read into memory
+    throw InputError(path.string() + ": " + std::to_string(size) +
+                     " bytes: expected a config of at most " + std::to_string(kMaxConfigBytes) +
+                     " bytes");
+  }
   return parse_experiment_config(read_file(path), path.string());
 }
 

@@ -12,6 +12,7 @@
 #include <abcirl/core/command_line.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/interrupt.h>
+#include <abcirl/core/path_name.h>
 #include <abcirl/core/version.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
@@ -25,6 +26,7 @@ struct CommonFlags {
   std::string per_step;
   bool posteriors = false;
   bool quiet = false;
+  bool replace = false;
 };
 
 void add_common_flags(CLI::App& command, CommonFlags& flags, const std::string& per_step_default) {
@@ -41,6 +43,10 @@ void add_common_flags(CLI::App& command, CommonFlags& flags, const std::string& 
   command.add_flag("--posteriors", flags.posteriors,
                    "Also write every step's full posterior (large; docs/formats.md)");
   command.add_flag("--quiet,-q", flags.quiet, "No progress display");
+  command.add_flag("--replace", flags.replace,
+                   "Write into a results folder that holds another batch's results (another "
+                   "experiment name or kind, or other runs), replacing them once the new ones "
+                   "are complete");
 }
 
 ExecutionOptions execution_of(const CommonFlags& flags) {
@@ -48,6 +54,7 @@ ExecutionOptions execution_of(const CommonFlags& flags) {
   options.threads = flags.threads;
   options.shard = parse_shard(flags.shard);
   options.progress = !flags.quiet && ::isatty(STDERR_FILENO) != 0;
+  options.replace = flags.replace;
   return options;
 }
 
@@ -97,9 +104,13 @@ int run_main(int argc, char** argv) {
   infer->add_option("--method,-m", request.methods,
                     "Method, e.g. grid/exponential:gamma=10 (repeatable; default: all)");
   infer->add_option("--name", request.name, "Value of the experiment column")
+      ->check(CLI::Validator(
+          [](const std::string& name) { return path_name_problem(name).value_or(""); }, "NAME"))
       ->capture_default_str();
   infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
-  infer->add_option("--field-evaluation", evaluation, "fast or reference")->capture_default_str();
+  infer->add_option("--field-evaluation", evaluation, "fast or reference")
+      ->check(CLI::IsMember({"fast", "reference"}))
+      ->capture_default_str();
   infer
       ->add_option("--max-track-positions", request.checks.max_track_positions,
                    "Refuse an initial-state obstacles file whose obstacles x steps exceed this")
@@ -125,13 +136,24 @@ int run_main(int argc, char** argv) {
     // Every config is validated before anything runs, so a bad one writes nothing.
     std::vector<ExperimentConfig> parsed;
     for (const std::string& path : configs) parsed.push_back(read_experiment_config(path));
+    // Two configs of one name would write one folder, the second replacing the first.
+    for (std::size_t k = 1; k < parsed.size(); ++k) {
+      for (std::size_t j = 0; j < k; ++j) {
+        if (parsed[j].name == parsed[k].name) {
+          throw InputError(configs[k] + ": 'name' = \"" + parsed[k].name + "\", as in " +
+                           configs[j] +
+                           ": expected each config of one run to have its own "
+                           "name (it names the results folder)");
+        }
+      }
+    }
     for (const ExperimentConfig& config : parsed) {
       const BatchReport report = run_experiment(config, run_out, output, execution);
       print_report(config.name, report, std::filesystem::path(run_out) / config.name);
     }
   } else if (*infer) {
     if (!obstacles.empty() && transitions.size() != 1) {
-      throw InputError("--obstacles = '" + obstacles + "': only with a single transitions file");
+      throw UsageError("--obstacles = '" + obstacles + "': only with a single transitions file");
     }
     std::vector<TrajectoryFiles> inputs;
     for (const std::string& path : transitions) {

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
 #include <abcirl/report/gnuplot.h>
 
 namespace abcirl::report {
@@ -42,8 +43,11 @@ void GnuplotRenderer::check_available() const {
   const std::string command =
       shell_quote(gnuplot_) + " --version > " + shell_quote(log.string()) + " 2>&1";
   if (run_command(command) != 0) {
-    throw std::runtime_error("cannot run gnuplot '" + gnuplot_ +
-                             "' (install gnuplot-nox or pass --gnuplot PATH)");
+    std::string log = read_plain(folder_.path() / "version.log");
+    if (log.size() > 300) log = log.substr(0, 300);
+    throw UsageError("--gnuplot = '" + gnuplot_ + "': cannot run it (" +
+                     log.substr(0, log.find_last_not_of(" \n") + 1) +
+                     "): expected a gnuplot program (install gnuplot-nox or pass --gnuplot PATH)");
   }
 }
 

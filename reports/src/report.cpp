@@ -2,10 +2,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
+#include <sstream>
 
 #include <abcirl/analysis/recovery.h>
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
 #include <abcirl/report/aggregate.h>
@@ -437,6 +440,90 @@ std::string render_costs(const ResultSet& results) {
   return text;
 }
 
+// ---- Output files ----------------------------------------------------------------------------
+
+namespace {
+
+// The files that the previous run wrote into `out`, by relative path (the manifest); empty when
+// there is none.
+std::set<std::string> previous_manifest(const fs::path& out) {
+  std::set<std::string> listed;
+  const fs::path manifest = out / kManifestFile;
+  if (!fs::exists(manifest)) return listed;
+  std::istringstream in(read_file(manifest));
+  for (std::string line; std::getline(in, line);) {
+    // Only plain names under `out`: a damaged or edited manifest must not reach elsewhere.
+    if (!line.empty() && line.front() != '#' && line.find("..") == std::string::npos &&
+        line.front() != '/') {
+      listed.insert(line);
+    }
+  }
+  return listed;
+}
+
+// A report or costs file written before manifests existed: its first line is the one this
+// generator writes, and it names the generator.
+bool looks_generated(const fs::path& path, const std::string& content) {
+  const std::string text = read_file(path);
+  const std::string first_line = content.substr(0, content.find('\n') + 1);
+  return text.rfind(first_line, 0) == 0 && text.find("by `abcirl-report`") != std::string::npos;
+}
+
+}  // namespace
+
+void write_report_files(const fs::path& out,
+                        const std::vector<std::pair<std::string, std::string>>& files,
+                        std::vector<std::string>& warnings) {
+  const std::set<std::string> previous = previous_manifest(out);
+  // Without a manifest, a figure that a generated REPORT.md links is this generator's too.
+  std::string legacy_report;
+  if (previous.empty() && fs::exists(out / kReportFile)) {
+    for (const auto& [name, content] : files) {
+      if (name == kReportFile && looks_generated(out / kReportFile, content)) {
+        legacy_report = read_file(out / kReportFile);
+      }
+    }
+  }
+  // Nothing that another hand wrote is overwritten.
+  for (const auto& [name, content] : files) {
+    const fs::path path = out / name;
+    if (!fs::exists(path) || previous.count(name)) continue;
+    const bool ours = fs::is_regular_file(path) &&
+                      (name.rfind(kFiguresFolder, 0) == 0
+                           ? legacy_report.find("](" + name + ")") != std::string::npos
+                           : looks_generated(path, content));
+    if (!ours) {
+      throw UsageError(path.string() +
+                       ": exists and abcirl-report did not write it (it is not in " +
+                       (out / kManifestFile).string() +
+                       "): nothing was written: move it, or choose another --out");
+    }
+  }
+  // Every file is staged before any is replaced: a failure (a full disk) leaves the previous
+  // report, costs, figures and manifest exactly as they were.
+  std::vector<std::unique_ptr<AtomicFile>> staged;
+  std::string manifest =
+      "# Files abcirl-report wrote here; it removes only these when they become stale.\n";
+  for (const auto& [name, content] : files) {
+    staged.push_back(std::make_unique<AtomicFile>(out / name));
+    staged.back()->stream() << content;
+    manifest += name + "\n";
+  }
+  staged.push_back(std::make_unique<AtomicFile>(out / kManifestFile));
+  staged.back()->stream() << manifest;
+  std::vector<AtomicFile*> all;
+  for (const auto& file : staged) all.push_back(file.get());
+  commit_together(all);
+  // Figures this version no longer draws would be stale links; only those it wrote go.
+  std::set<std::string> written;
+  for (const auto& [name, content] : files) written.insert(name);
+  for (const std::string& name : previous) {
+    if (written.count(name) || !fs::is_regular_file(out / name)) continue;
+    fs::remove(out / name);
+    warnings.push_back("removed stale " + (out / name).string());
+  }
+}
+
 GeneratedReport generate_report(const ReportOptions& options) {
   const ResultSet results = load_results(options.results);
   const std::vector<Claim> claims = evaluate_claims(results);
@@ -452,34 +539,18 @@ GeneratedReport generate_report(const ReportOptions& options) {
   for (const Figure& figure : figures) svgs.emplace_back(figure.name, renderer.render(figure));
 
   GeneratedReport generated;
-  const fs::path figure_folder = options.out / kFiguresFolder;
-  std::set<std::string> written;
+  std::vector<std::pair<std::string, std::string>> files;  // relative path, content
   for (const auto& [name, svg] : svgs) {
-    const fs::path path = figure_folder / (name + ".svg");
-    write_file_atomically(path, svg);
-    generated.figures.push_back(path);
-    written.insert(path.filename().string());
+    files.emplace_back(std::string(kFiguresFolder) + "/" + name + ".svg", svg);
+    generated.figures.push_back(options.out / kFiguresFolder / (name + ".svg"));
   }
-  // SVGs of figures this version no longer draws would be stale links.
-  if (fs::is_directory(figure_folder)) {
-    std::vector<fs::path> stale;
-    for (const fs::directory_entry& entry : fs::directory_iterator(figure_folder)) {
-      if (entry.path().extension() == ".svg" && !written.count(entry.path().filename().string())) {
-        stale.push_back(entry.path());
-      }
-    }
-    std::sort(stale.begin(), stale.end());
-    for (const fs::path& path : stale) {
-      fs::remove(path);
-      generated.warnings.push_back("removed stale figure " + path.string());
-    }
-  }
+  files.emplace_back(kCostsFile, costs);
+  files.emplace_back(kReportFile, report);
   generated.costs = options.out / kCostsFile;
-  write_file_atomically(generated.costs, costs);
   generated.appendix = options.out / kAppendixFile;
-  write_file_atomically(generated.appendix, appendix);
+  files.emplace_back(kAppendixFile, appendix);
   generated.report = options.out / kReportFile;
-  write_file_atomically(generated.report, report);  // last: the report is complete or old
+  write_report_files(options.out, files, generated.warnings);
   const std::string source = source_fingerprint_of(results);
   if (source != std::string(source_fingerprint())) {
     generated.warnings.push_back("the tables were produced by source fingerprint " + source +

@@ -55,7 +55,12 @@ Spec Spec::parse(std::string_view text, std::string what) {
         throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter", "'" + part + "'",
                                             "key=value"));
       }
-      spec.parameters_[part.substr(0, equals)] = part.substr(equals + 1);
+      // A key given twice would silently keep one of its values.
+      if (!spec.parameters_.emplace(part.substr(0, equals), part.substr(equals + 1)).second) {
+        throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter",
+                                            "'" + part + "'",
+                                            "each key once (in '" + spec.text_ + "')"));
+      }
     }
     start = end + 1;
   }

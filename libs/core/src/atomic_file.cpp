@@ -1,3 +1,4 @@
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -28,24 +29,37 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::commit() {
-  if (committed_) throw std::logic_error("AtomicFile::commit called twice for " + path_.string());
+void AtomicFile::stage() {
+  if (committed_ || staged_) throw std::logic_error("AtomicFile staged twice: " + path_.string());
   if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path());
   const std::filesystem::path temporary = temporary_path(path_);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(temporary.string() + ": cannot open for writing");
-    const std::string text = buffer_.str();
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(temporary);
-      throw std::runtime_error(temporary.string() + ": write failed (disk full?)");
-    }
+  errno = 0;
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (!out) throw_file_error("cannot open for writing", temporary.string());
+  const std::string text = buffer_.str();
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.flush();
+  if (!out) {
+    const int reason = errno;
+    out.close();
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    errno = reason;
+    throw_file_error("cannot write", temporary.string());
   }
-  std::filesystem::rename(temporary, path_);
+  staged_ = true;
+}
+
+void AtomicFile::commit() {
+  if (committed_) throw std::logic_error("AtomicFile::commit called twice for " + path_.string());
+  if (!staged_) stage();
+  std::filesystem::rename(temporary_path(path_), path_);
   committed_ = true;
+}
+
+void commit_together(const std::vector<AtomicFile*>& files) {
+  for (AtomicFile* file : files) file->stage();
+  for (AtomicFile* file : files) file->commit();
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {

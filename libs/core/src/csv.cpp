@@ -1,11 +1,11 @@
-#include <abcirl/core/csv.h>
-
-#include <abcirl/core/error.h>
-
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include <abcirl/core/csv.h>
+#include <abcirl/core/error.h>
 
 namespace abcirl {
 namespace {
@@ -33,8 +33,8 @@ std::string shown_text(std::string_view text) {
 
 }  // namespace
 
-CsvRow::CsvRow(const std::string* source, const std::vector<std::string>* header,
-               std::size_t line, std::vector<std::string> fields)
+CsvRow::CsvRow(const std::string* source, const std::vector<std::string>* header, std::size_t line,
+               std::vector<std::string> fields)
     : source_(source), header_(header), line_(line), fields_(std::move(fields)) {}
 
 std::string CsvRow::where(std::size_t column) const {
@@ -43,7 +43,8 @@ std::string CsvRow::where(std::size_t column) const {
 
 void CsvRow::fail(std::size_t column, const std::string& expected) const {
   const std::string name = column < header_->size() ? (*header_)[column] : "?";
-  throw InputError(describe_bad_value(where(column), name, shown_text(fields_.at(column)), expected));
+  throw InputError(
+      describe_bad_value(where(column), name, shown_text(fields_.at(column)), expected));
 }
 
 double CsvRow::number(std::size_t column) const {
@@ -62,8 +63,12 @@ double CsvRow::number(std::size_t column) const {
 long long CsvRow::integer(std::size_t column) const {
   const std::string& text = fields_.at(column);
   long long value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  // "+180" is how some tools write a positive number; from_chars refuses the sign.
+  if (text.size() > 1 && *first == '+' && first[1] != '-') ++first;
+  const auto [end, error] = std::from_chars(first, last, value);
+  if (text.empty() || error != std::errc() || end != last) {
     fail(column, "an integer");
   }
   return value;
@@ -82,6 +87,11 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
   CsvTable table;
   table.source_ = std::make_shared<const std::string>(std::move(source_name));
   const std::string& source = *table.source_;
+  // A UTF-8 byte order mark, which spreadsheet programs write at the start of a CSV file.
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  if (text.substr(0, kByteOrderMark.size()) == kByteOrderMark) {
+    text.remove_prefix(kByteOrderMark.size());
+  }
   std::vector<std::string> header;
   bool have_header = false;
   std::size_t line_number = 0;
@@ -112,7 +122,11 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
       continue;
     }
     if (line.empty()) {
-      if (position >= text.size()) break;  // a final newline
+      // Blank lines at the end of a file (editors and exports add them) end the table.
+      if (text.find_first_not_of("\r\n", std::min(position, text.size())) ==
+          std::string_view::npos) {
+        break;
+      }
       throw InputError(source + ":" + std::to_string(line_number) +
                        ": blank line: expected a row of " + std::to_string(header.size()) +
                        " fields");

@@ -67,6 +67,10 @@ struct ExecutionOptions {
   int threads = 1;
   Shard shard;
   bool progress = false;  ///< a progress line on stderr
+  /// Write even when the results folder holds another batch (another kind, name or run list):
+  /// its tables and sidecar are replaced and its run folders that the new batch does not have
+  /// are removed, once the new results are complete. Without it, UsageError.
+  bool replace = false;
 };
 
 struct BatchReport {

@@ -1,9 +1,21 @@
 #pragma once
 
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace abcirl {
 
 /// Registers every built-in kernel and scheme (libs/abc and libs/likelihood). Commands call this
 /// once before reading a config or a --method flag. Idempotent.
 void register_all_methods();
+
+/// The indices (first, second) of the first label that equals an earlier one, or nullopt.
+/// Callers pass canonical labels (Scheme::spec()), so that "grid/exponential" and
+/// "grid/exponential:gamma=10", one method, count as the same.
+std::optional<std::pair<std::size_t, std::size_t>> first_duplicate(
+    const std::vector<std::string>& labels);
 
 }  // namespace abcirl

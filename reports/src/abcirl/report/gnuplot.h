@@ -31,7 +31,8 @@ class GnuplotRenderer {
   /// `gnuplot` is the program to run (a name on PATH or a path).
   explicit GnuplotRenderer(std::string gnuplot);
 
-  /// Throws std::runtime_error when the program cannot be run (`gnuplot --version` fails).
+  /// Throws UsageError naming the --gnuplot value when the program cannot be run
+  /// (`gnuplot --version` fails).
   void check_available() const;
 
   /// Writes the figure's script and data, runs gnuplot, and returns the SVG text. Throws

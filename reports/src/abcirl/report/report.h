@@ -23,6 +23,9 @@ inline constexpr const char* kReportFile = "REPORT.md";
 inline constexpr const char* kCostsFile = "COSTS.md";
 inline constexpr const char* kAppendixFile = "APPENDIX.md";
 inline constexpr const char* kFiguresFolder = "figures";
+/// The list of files abcirl-report wrote into its output folder (one relative path a line):
+/// the only files a later run may replace or remove.
+inline constexpr const char* kManifestFile = ".abcirl-report-manifest";
 
 /// REPORT.md: header with provenance, the claims, sections 1-7 and the figures (linked as
 /// figures/<name>.svg). Depends only on the tables, never on wall-clock time.
@@ -52,10 +55,20 @@ struct GeneratedReport {
   std::vector<std::string> warnings;  ///< also printed by the command
 };
 
+/// Writes `files` (path relative to `out`, content) and the manifest into `out`, all staged
+/// before any replaces its old version, then removes the files of the previous manifest that
+/// are not written now (a warning each). UsageError, before anything is written, when one of
+/// `files` exists and was not written by abcirl-report (not in the manifest; without one, not
+/// recognisably generated).
+void write_report_files(const std::filesystem::path& out,
+                        const std::vector<std::pair<std::string, std::string>>& files,
+                        std::vector<std::string>& warnings);
+
 /// Reads the tables, renders every figure with gnuplot in a temporary folder, and only then
-/// writes the figures, COSTS.md and REPORT.md (last), each atomically, removing SVGs of
-/// figures that no longer exist. Throws InputError (bad or missing input: nothing written)
-/// or std::runtime_error (gnuplot or I/O failure: REPORT.md untouched).
+/// writes the figures, COSTS.md and REPORT.md (write_report_files()). Throws InputError (bad
+/// or missing input: nothing written), UsageError (gnuplot cannot be run, or out holds files
+/// abcirl-report did not write) or std::runtime_error (gnuplot or I/O failure: the previous
+/// files untouched).
 GeneratedReport generate_report(const ReportOptions& options);
 
 }  // namespace abcirl::report

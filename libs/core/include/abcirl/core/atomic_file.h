@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace abcirl {
 
@@ -20,8 +21,13 @@ class AtomicFile {
   ~AtomicFile();
 
   std::ostream& stream() { return buffer_; }
-  /// Writes the buffered text to the temporary, flushes it, and renames it to the final path.
-  /// Creates missing parent folders. Throws std::runtime_error on any I/O failure.
+  /// Writes the buffered text to the temporary and flushes it, without renaming it. Several
+  /// files that must change together stage first and commit only when all staged: a full disk
+  /// then fails a stage() and leaves every final file as it was (commit_together()).
+  void stage();
+  /// Stages (unless staged) and renames the temporary to the final path.
+  /// Creates missing parent folders. Throws std::filesystem::filesystem_error (a
+  /// std::runtime_error) naming the path and the reason on any I/O failure.
   void commit();
 
   const std::filesystem::path& path() const { return path_; }
@@ -29,8 +35,13 @@ class AtomicFile {
  private:
   std::filesystem::path path_;
   std::ostringstream buffer_;
+  bool staged_ = false;
   bool committed_ = false;
 };
+
+/// Stages every file, then commits them all: each final file is either all new or (after a
+/// failure while staging, such as a full disk) all old.
+void commit_together(const std::vector<AtomicFile*>& files);
 
 /// Writes `content` to `path` through an AtomicFile.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);

@@ -23,7 +23,8 @@ class CsvRow {
   /// The field of `column` (0-based) as a finite double; throws InputError naming
   /// file:line:column, the column's name and the text otherwise.
   double number(std::size_t column) const;
-  /// The field as an integer (no fraction, no exponent); throws InputError otherwise.
+  /// The field as an integer (an optional '+', no fraction, no exponent); throws InputError
+  /// otherwise.
   long long integer(std::size_t column) const;
   /// "file:line:column" of a field (column 0-based here, printed 1-based).
   std::string where(std::size_t column) const;
@@ -37,8 +38,9 @@ class CsvRow {
   std::vector<std::string> fields_;
 };
 
-/// A whole CSV file read into memory: leading lines starting with '#' are comments, the first
-/// other line is the header, and every further line must have as many fields as the header.
+/// A whole CSV file read into memory: a UTF-8 byte order mark at the start is skipped, leading
+/// lines starting with '#' are comments, the first other line is the header, every further
+/// line must have as many fields as the header, and blank lines at the end are ignored.
 /// Fields are split on ',' (no quoting: abcirl's numeric tables never need it).
 class CsvTable {
  public:

@@ -1,0 +1,263 @@
+#include "run_store.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <fstream>
+#include <set>
+#include <signal.h>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
+#include <abcirl/core/hash.h>
+#include <abcirl/core/path_name.h>
+#include <abcirl/core/version.h>
+
+namespace abcirl {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+std::string_view to_string(PerStepOutput output) {
+  switch (output) {
+    case PerStepOutput::kNone:
+      return "none";
+    case PerStepOutput::kFirst:
+      return "first";
+    case PerStepOutput::kAll:
+      return "all";
+  }
+  return "?";
+}
+
+std::string batch_fingerprint(const BatchSpec& spec) {
+  Fingerprint hash;
+  hash.add(spec.kind);
+  hash.add("\n");
+  hash.add(spec.config_json);
+  hash.add("\n");
+  hash.add(source_fingerprint());
+  hash.add("\n");
+  hash.add(build_configuration());  // results' last bits depend on it (docs/performance.md)
+  hash.add("\nper_step=");
+  hash.add(to_string(spec.per_step));
+  hash.add(spec.posteriors ? "\nposteriors" : "\nno-posteriors");
+  return hash.hex();
+}
+
+std::string run_fingerprint(const std::string& batch, const RunTask& task) {
+  return fingerprint(batch + "\n" + task.id + "\n" + task.input_fingerprint);
+}
+
+std::optional<std::string> sidecar_string(const fs::path& sidecar, const char* key) {
+  if (!fs::exists(sidecar)) return std::nullopt;
+  try {
+    return Json::parse(read_file(sidecar)).at(key).get<std::string>();
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::optional<std::string> recorded_fingerprint(const fs::path& run_folder) {
+  return sidecar_string(run_folder / kRunSidecar, "fingerprint");
+}
+
+std::map<std::string, std::string> folder_checksums(const fs::path& folder) {
+  std::map<std::string, std::string> checksums;
+  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(folder)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string relative = fs::relative(entry.path(), folder).generic_string();
+    if (relative == kRunSidecar) continue;
+    checksums[relative] = fingerprint(read_file(entry.path()));
+  }
+  return checksums;
+}
+
+std::optional<std::string> run_folder_problem(const fs::path& run_folder) {
+  const fs::path sidecar = run_folder / kRunSidecar;
+  if (!fs::exists(sidecar)) return sidecar.string() + ": missing (the run did not finish)";
+  Json recorded;
+  try {
+    recorded = Json::parse(read_file(sidecar)).at("files");
+    if (!recorded.is_object()) throw std::runtime_error("not an object");
+  } catch (const std::exception&) {
+    return sidecar.string() + ": no \"files\" checksums (damaged, or written by an older version)";
+  }
+  const std::map<std::string, std::string> found = folder_checksums(run_folder);
+  for (const auto& [name, checksum] : recorded.items()) {
+    const auto file = found.find(name);
+    if (file == found.end()) return (run_folder / name).string() + ": missing";
+    if (!checksum.is_string() || file->second != checksum.get<std::string>()) {
+      return (run_folder / name).string() + ": checksum " + file->second + ", run.json records " +
+             checksum.dump() + " (a truncated, emptied or edited file)";
+    }
+  }
+  for (const auto& [name, checksum] : found) {
+    if (!recorded.contains(name)) {
+      return (run_folder / name).string() + ": not listed in run.json (not written by this run)";
+    }
+  }
+  return std::nullopt;
+}
+
+bool is_reusable_run(const fs::path& run_folder, const std::string& fingerprint) {
+  return recorded_fingerprint(run_folder) == fingerprint && !run_folder_problem(run_folder);
+}
+
+namespace {
+
+std::optional<FolderOwner> owner_of(const fs::path& sidecar, const char* runs_key) {
+  try {
+    const Json json = Json::parse(read_file(sidecar));
+    return FolderOwner{json.at("kind").get<std::string>(), json.at("experiment").get<std::string>(),
+                       json.at(runs_key).get<std::vector<std::string>>()};
+  } catch (const std::exception&) {
+    return std::nullopt;  // damaged: its owner cannot be told, so it does not block
+  }
+}
+
+std::string describe(const FolderOwner& owner) {
+  std::string runs;
+  for (std::size_t k = 0; k < owner.runs.size() && k < 3; ++k) {
+    runs += (k == 0 ? "" : ", ") + owner.runs[k];
+  }
+  if (owner.runs.size() > 3) runs += ", ...";
+  return owner.kind + " '" + owner.name + "' with " + std::to_string(owner.runs.size()) +
+         " runs (" + runs + ")";
+}
+
+}  // namespace
+
+std::optional<FolderOwner> recorded_owner(const fs::path& out) {
+  if (fs::exists(out / kBatchSidecar)) return owner_of(out / kBatchSidecar, "runs");
+  if (!fs::is_directory(out / "runs")) return std::nullopt;
+  std::vector<fs::path> sidecars;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out / "runs")) {
+    if (!is_partial_file(entry.path()) && fs::exists(entry.path() / kRunSidecar)) {
+      sidecars.push_back(entry.path() / kRunSidecar);
+    }
+  }
+  std::sort(sidecars.begin(), sidecars.end());
+  for (const fs::path& sidecar : sidecars) {
+    if (std::optional<FolderOwner> owner = owner_of(sidecar, "batch_runs")) return owner;
+  }
+  return std::nullopt;
+}
+
+void check_folder_owner(const fs::path& out, const FolderOwner& owner, bool replace) {
+  if (replace) return;
+  const std::optional<FolderOwner> recorded = recorded_owner(out);
+  if (recorded && !(*recorded == owner)) {
+    throw UsageError(out.string() + ": holds the results of " + describe(*recorded) + "; writing " +
+                     describe(owner) +
+                     " there would replace them: nothing was written: choose another --out, or "
+                     "pass --replace to replace them");
+  }
+  if (!recorded && !fs::exists(out / kBatchSidecar)) {
+    for (const std::string& table : batch_tables()) {
+      const fs::path path = out / (table + ".csv");
+      if (fs::exists(path)) {
+        throw UsageError(path.string() +
+                         ": exists, but no experiment.json says abcirl wrote it: nothing was "
+                         "written: choose another --out, or pass --replace to overwrite it");
+      }
+    }
+  }
+}
+
+namespace {
+
+// A folder that abcirl may replace: one it wrote, or an empty one.
+bool is_replaceable_run_folder(const fs::path& folder) {
+  return fs::exists(folder / kRunSidecar) || fs::is_empty(folder);
+}
+
+}  // namespace
+
+void remove_other_runs(const fs::path& out, const std::vector<std::string>& keep) {
+  const fs::path root = out / "runs";
+  if (!fs::is_directory(root)) return;
+  const std::set<std::string> kept(keep.begin(), keep.end());
+  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory() && !kept.count(name) && !is_partial_file(entry.path()) &&
+        fs::exists(entry.path() / kRunSidecar)) {
+      fs::remove_all(entry.path());
+    }
+  }
+}
+
+StagingFolder::StagingFolder(fs::path final_path)
+    : final_(std::move(final_path)), staging_(final_.string() + partial_suffix()) {
+  // Defence in depth behind path_name_problem() at every input: this class only ever writes
+  // and replaces <results>/runs/<name>.
+  const std::string name = final_.filename().string();
+  if (path_name_problem(name) || final_.parent_path().filename() != "runs") {
+    throw std::logic_error(final_.string() + ": not a run folder path <results>/runs/<name>");
+  }
+  fs::remove_all(staging_);  // this process's own name: only ever its own temporary
+  fs::create_directories(staging_);
+}
+
+StagingFolder::~StagingFolder() {
+  if (!committed_) {
+    std::error_code ignored;
+    fs::remove_all(staging_, ignored);
+  }
+}
+
+void StagingFolder::commit() {
+  if (fs::exists(final_)) {
+    // A stale run (another configuration, or damaged). It moves aside under a temporary name
+    // first, so the new run is in place before the old one is removed.
+    if (!fs::is_directory(final_) || !is_replaceable_run_folder(final_)) {
+      throw InputError(final_.string() +
+                       ": exists and is not a run folder that abcirl wrote (no run.json): "
+                       "expected to replace only abcirl's own run folders; move it away");
+    }
+    const fs::path old = final_.string() + ".old" + partial_suffix();
+    fs::rename(final_, old);
+    fs::rename(staging_, final_);
+    committed_ = true;
+    fs::remove_all(old);
+    return;
+  }
+  fs::rename(staging_, final_);
+  committed_ = true;
+}
+
+// True for a temporary (AtomicFile's and StagingFolder's, core/atomic_file.h) whose writer no
+// longer runs: killed outright (SIGKILL, power loss), it could not clean up. A live writer's
+// temporaries, such as another shard's computing into the same results folder, are left alone;
+// so are another machine's, whose writer this one cannot see (a shared file system).
+namespace {
+
+bool is_stale_partial(const fs::path& path) {
+  if (!is_partial_file(path)) return false;
+  const std::optional<PartialWriter> writer = partial_writer(path);
+  if (!writer) return true;  // no pid: no writer can own it
+  if (!writer->host.empty() && writer->host != host_name()) return false;
+  return ::kill(static_cast<pid_t>(writer->pid), 0) != 0 && errno == ESRCH;
+}
+
+}  // namespace
+
+void remove_stale_partials(const fs::path& folder) {
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (is_stale_partial(entry.path())) fs::remove_all(entry.path());
+  }
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  errno = 0;
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw_file_error("cannot open for writing", path.string());
+  out << text;
+  out.flush();
+  if (!out) throw_file_error("cannot write", path.string());
+}
+
+}  // namespace abcirl

@@ -1,0 +1,98 @@
+#pragma once
+
+// The run store: where a batch's results live on disk and how a finished run is recognised.
+// Fingerprints of batches and runs, the run sidecar, staging folders renamed into place when
+// complete, and the temporaries of killed writers. Private to the experiments library.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <abcirl/experiments/batch.h>
+
+namespace abcirl {
+
+inline constexpr const char* kRunSidecar = "run.json";
+inline constexpr const char* kBatchSidecar = "experiment.json";
+
+std::string_view to_string(PerStepOutput output);
+
+/// Everything that makes two batches produce the same bytes, apart from which run it is.
+std::string batch_fingerprint(const BatchSpec& spec);
+
+/// The fingerprint a run folder records when it was computed by `batch` for `task`.
+std::string run_fingerprint(const std::string& batch, const RunTask& task);
+
+/// The string `key` of a JSON sidecar; nullopt when the file is missing, unreadable, damaged or
+/// lacks the key, all of which mean "not produced by this batch".
+std::optional<std::string> sidecar_string(const std::filesystem::path& sidecar, const char* key);
+
+/// The fingerprint recorded in a run folder's sidecar; nullopt recomputes the run.
+std::optional<std::string> recorded_fingerprint(const std::filesystem::path& run_folder);
+
+/// Checksums (core fingerprint()) of every file under `folder` but the run sidecar, by path
+/// relative to it with '/' separators: what run.json records under "files".
+std::map<std::string, std::string> folder_checksums(const std::filesystem::path& folder);
+
+/// Why the run folder does not hold the complete, undamaged output its run.json describes
+/// (a missing, truncated or changed file, or a sidecar without checksums), or nullopt when it
+/// does. Reuse recomputes such a run; merge refuses it.
+std::optional<std::string> run_folder_problem(const std::filesystem::path& run_folder);
+
+/// True when `run_folder` holds the complete output of `fingerprint`, every file verified.
+bool is_reusable_run(const std::filesystem::path& run_folder, const std::string& fingerprint);
+
+/// Who a results folder belongs to: the batch's kind, name and run list. Reruns of one
+/// experiment (another config value, code version or output option) keep it and may update
+/// the folder; anything else is another batch's folder.
+struct FolderOwner {
+  std::string kind;
+  std::string name;
+  std::vector<std::string> runs;
+  bool operator==(const FolderOwner&) const = default;
+};
+
+/// The owner that `out`'s experiment.json (or else its first complete run.json) records;
+/// nullopt for a folder without abcirl results.
+std::optional<FolderOwner> recorded_owner(const std::filesystem::path& out);
+
+/// Throws UsageError unless `out` may receive the results of `owner`: it holds none, or
+/// holds `owner`'s, or `replace` is set. Also refuses (unless `replace`) a folder whose
+/// experiment-level table names exist without abcirl's sidecar: they are someone else's files.
+void check_folder_owner(const std::filesystem::path& out, const FolderOwner& owner, bool replace);
+
+/// Removes the run folders under out/runs that abcirl wrote (they hold a run.json) and that
+/// `keep` does not list: the runs of the batch that `--replace` replaced.
+void remove_other_runs(const std::filesystem::path& out, const std::vector<std::string>& keep);
+
+/// A run's output folder, built under a temporary name and renamed into place when complete.
+/// Its final path must be <results>/runs/<valid path name>: commit() replaces only a folder
+/// there, and only one that abcirl wrote (it holds a run.json) or an empty one.
+class StagingFolder {
+ public:
+  explicit StagingFolder(std::filesystem::path final_path);
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+  ~StagingFolder();
+  const std::filesystem::path& path() const { return staging_; }
+  void commit();
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path staging_;
+  bool committed_ = false;
+};
+
+/// Removes the temporaries (AtomicFile's and StagingFolder's) directly in `folder` whose
+/// writer no longer runs on this machine.
+void remove_stale_partials(const std::filesystem::path& folder);
+
+/// Writes `text` to `path`, creating its parent folders; throws on a write failure.
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace abcirl
