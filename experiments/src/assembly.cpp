@@ -17,13 +17,14 @@ namespace abcirl {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs) {
-  // Every table and the sidecar are staged before any replaces its old version, so a failure
-  // (a full disk) leaves the previous tables and sidecar exactly as they were.
-  std::vector<std::unique_ptr<AtomicFile>> files;
-  Json checksums = Json::object();
+namespace {
+
+// The experiment-level tables of `runs`, by file name: each run's table under the first run's
+// header.
+std::map<std::string, std::string> assembled_tables(const fs::path& out,
+                                                    const std::vector<std::string>& runs) {
+  std::map<std::string, std::string> tables;
   for (const std::string& name : batch_tables()) {
-    auto file = std::make_unique<AtomicFile>(out / (name + ".csv"));
     std::string header;
     std::string text;
     for (const std::string& id : runs) {
@@ -43,10 +44,16 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
       }
       text.append(run_text, end + 1);
     }
-    checksums[name + ".csv"] = fingerprint(text);
-    file->stream() << text;
-    files.push_back(std::move(file));
+    tables[name + ".csv"] = text;
   }
+  return tables;
+}
+
+// The batch sidecar's text for `runs`. Every value is fixed by the runs' sidecars, which hold no
+// wall-clock time, so it is the same bytes whatever the thread count.
+std::string batch_sidecar(const fs::path& out, const Json& first_run,
+                          const std::vector<std::string>& runs,
+                          const std::map<std::string, std::string>& tables) {
   Json sidecar;
   sidecar["kind"] = first_run.at("kind");
   sidecar["experiment"] = first_run.at("experiment");
@@ -67,37 +74,44 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
   }
   sidecar["seeds"] = seeds;
   sidecar["tables"] = batch_tables();
+  Json checksums = Json::object();
+  for (const auto& [name, text] : tables) {
+    if (name != kWallClockTable) checksums[name] = fingerprint(text);
+  }
   sidecar["files"] = checksums;
   sidecar["run_sidecars"] = run_sidecars;
-  auto file = std::make_unique<AtomicFile>(out / kBatchSidecar);
-  file->stream() << sidecar.dump(2) << "\n";
-  files.push_back(std::move(file));  // last: committed after every table
+  return sidecar.dump(2) + "\n";
+}
+
+}  // namespace
+
+void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs) {
+  const std::map<std::string, std::string> tables = assembled_tables(out, runs);
+  // Every table and the sidecar are staged before any replaces its old version, so a failure
+  // (a full disk) leaves the previous tables and sidecar exactly as they were.
+  std::vector<std::unique_ptr<AtomicFile>> files;
+  for (const auto& [name, text] : tables) {
+    files.push_back(std::make_unique<AtomicFile>(out / name));
+    files.back()->stream() << text;
+  }
+  files.push_back(std::make_unique<AtomicFile>(out / kBatchSidecar));
+  files.back()->stream() << batch_sidecar(out, first_run, runs, tables);  // committed last
   std::vector<AtomicFile*> all;
   for (const auto& staged : files) all.push_back(staged.get());
   commit_together(all);
 }
 
-bool assembly_is_current(const fs::path& out, const std::vector<std::string>& runs) {
+bool assembly_is_current(const fs::path& out, const Json& first_run,
+                         const std::vector<std::string>& runs) {
   try {
-    const Json sidecar = Json::parse(read_file(out / kBatchSidecar));
-    if (sidecar.at("runs").get<std::vector<std::string>>() != runs) return false;
-    const Json& run_sidecars = sidecar.at("run_sidecars");
-    for (const std::string& id : runs) {
-      if (run_sidecars.at(id).get<std::string>() !=
-          fingerprint(read_file(out / "runs" / id / kRunSidecar))) {
-        return false;
-      }
+    const std::map<std::string, std::string> tables = assembled_tables(out, runs);
+    for (const auto& [name, text] : tables) {
+      if (!fs::exists(out / name) || read_file(out / name) != text) return false;
     }
-    for (const std::string& name : batch_tables()) {
-      const fs::path table = out / (name + ".csv");
-      if (!fs::exists(table) || sidecar.at("files").at(name + ".csv").get<std::string>() !=
-                                    fingerprint(read_file(table))) {
-        return false;
-      }
-    }
-    return true;
+    return fs::exists(out / kBatchSidecar) &&
+           read_file(out / kBatchSidecar) == batch_sidecar(out, first_run, runs, tables);
   } catch (const std::exception&) {
-    return false;  // missing, damaged or older: assemble again
+    return false;  // missing or damaged: assemble again, which names the problem
   }
 }
 

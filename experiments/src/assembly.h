@@ -12,15 +12,15 @@
 namespace abcirl {
 
 /// Concatenates the tables of `runs` (folders under out/runs/) under one header, and writes
-/// the batch sidecar from `first_run`'s sidecar, with the checksums of the tables ("files")
-/// and of each run's run.json ("run_sidecars"). Every file is staged before any is replaced,
-/// so a failure leaves the previous tables and sidecar as they were.
+/// the batch sidecar from `first_run`'s sidecar, with the checksums of the tables but
+/// timings.csv ("files") and of each run's run.json ("run_sidecars"). Every file is staged before
+/// any is replaced, so a failure leaves the previous tables and sidecar as they were.
 void assemble(const std::filesystem::path& out, const nlohmann::json& first_run,
               const std::vector<std::string>& runs);
 
-/// True when out's tables and sidecar are exactly what assemble() would write for `runs` as
-/// they are now (checked by checksums), so that a rerun of a complete, unchanged result
-/// writes nothing and needs no write access.
-bool assembly_is_current(const std::filesystem::path& out, const std::vector<std::string>& runs);
+/// True when out's tables and sidecar are exactly the bytes assemble() would write now, so
+/// that a rerun of a complete, unchanged result writes nothing and needs no write access.
+bool assembly_is_current(const std::filesystem::path& out, const nlohmann::json& first_run,
+                         const std::vector<std::string>& runs);
 
 }  // namespace abcirl

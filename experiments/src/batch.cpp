@@ -87,11 +87,12 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
   if (fs::exists(out) && !fs::is_directory(out)) {
     throw UsageError(out.string() + ": exists and is not a folder: expected a results folder");
   }
-  if (!fs::is_directory(out / "runs")) fs::create_directories(out / "runs");
+  if (!fs::is_directory(out)) fs::create_directories(out);
   // One process assembles a folder at a time; the shards of one batch share it.
   const FolderLock folder_lock(
       out, options.shard.is_whole() ? FolderLock::Mode::kExclusive : FolderLock::Mode::kShared);
   check_folder_owner(out, {spec.kind, spec.name, run_ids}, options.replace);
+  if (!fs::is_directory(out / "runs")) fs::create_directories(out / "runs");
   // Temporaries of a process that was killed outright: run staging folders under runs/, and
   // experiment-level tables and sidecar (AtomicFile) that assemble() had not renamed yet.
   // The old experiment-level tables stay until the new ones replace them (assemble()).
@@ -146,8 +147,9 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
   report.computed = computed.load();
   report.reused = reused.load();
   if (options.shard.is_whole() && !tasks.empty()) {
-    if (report.computed > 0 || !assembly_is_current(out, run_ids)) {
-      assemble(out, Json::parse(read_file(out / "runs" / tasks.front().id / kRunSidecar)), run_ids);
+    const Json first_run = Json::parse(read_file(out / "runs" / tasks.front().id / kRunSidecar));
+    if (report.computed > 0 || !assembly_is_current(out, first_run, run_ids)) {
+      assemble(out, first_run, run_ids);
     }
     if (options.replace) remove_other_runs(out, run_ids);
     report.assembled = true;

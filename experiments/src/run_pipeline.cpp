@@ -10,6 +10,7 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/run_analysis.h>
+#include <abcirl/core/atomic_file.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/version.h>
 #include <abcirl/experiments/calibration_rows.h>
@@ -129,6 +130,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   sidecar["batch_runs"] = batch_runs;
   // What reuse and merge verify before they trust this run (a truncated or emptied table).
   sidecar["files"] = folder_checksums(folder);
+  sidecar["timing_rows"] = table_rows(read_file(folder / kWallClockTable));
   write_text(folder / kRunSidecar, sidecar.dump(2) + "\n");  // last: marks the run complete
   staging.commit();
 }

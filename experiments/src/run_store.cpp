@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/path_name.h>
@@ -69,18 +70,25 @@ std::map<std::string, std::string> folder_checksums(const fs::path& folder) {
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(folder)) {
     if (!entry.is_regular_file()) continue;
     const std::string relative = fs::relative(entry.path(), folder).generic_string();
-    if (relative == kRunSidecar) continue;
+    if (relative == kRunSidecar || relative == kWallClockTable) continue;
     checksums[relative] = fingerprint(read_file(entry.path()));
   }
   return checksums;
+}
+
+std::size_t table_rows(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
 }
 
 std::optional<std::string> run_folder_problem(const fs::path& run_folder) {
   const fs::path sidecar = run_folder / kRunSidecar;
   if (!fs::exists(sidecar)) return sidecar.string() + ": missing (the run did not finish)";
   Json recorded;
+  std::size_t timing_rows = 0;
   try {
-    recorded = Json::parse(read_file(sidecar)).at("files");
+    const Json json = Json::parse(read_file(sidecar));
+    recorded = json.at("files");
+    timing_rows = json.at("timing_rows").get<std::size_t>();
     if (!recorded.is_object()) throw std::runtime_error("not an object");
   } catch (const std::exception&) {
     return sidecar.string() + ": no \"files\" checksums (damaged, or written by an older version)";
@@ -98,6 +106,18 @@ std::optional<std::string> run_folder_problem(const fs::path& run_folder) {
     if (!recorded.contains(name)) {
       return (run_folder / name).string() + ": not listed in run.json (not written by this run)";
     }
+  }
+  // Wall-clock times differ between reruns, so run.json records the row count, not a checksum.
+  const fs::path timings = run_folder / kWallClockTable;
+  try {
+    const std::string text = read_file(timings);
+    if (CsvTable::parse(text, timings.string()).rows().size() != timing_rows || text.empty() ||
+        text.back() != '\n') {
+      return timings.string() + ": not the " + std::to_string(timing_rows) +
+             " rows run.json records (a truncated or edited file)";
+    }
+  } catch (const InputError& error) {
+    return error.what();
   }
   return std::nullopt;
 }

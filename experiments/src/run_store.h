@@ -19,6 +19,9 @@ namespace abcirl {
 
 inline constexpr const char* kRunSidecar = "run.json";
 inline constexpr const char* kBatchSidecar = "experiment.json";
+/// The one table of wall-clock times, which differs between reruns: checksums leave it out
+/// (run.json records its row count instead), so that sidecars are the same bytes every time.
+inline constexpr const char* kWallClockTable = "timings.csv";
 
 std::string_view to_string(PerStepOutput output);
 
@@ -35,9 +38,14 @@ std::optional<std::string> sidecar_string(const std::filesystem::path& sidecar, 
 /// The fingerprint recorded in a run folder's sidecar; nullopt recomputes the run.
 std::optional<std::string> recorded_fingerprint(const std::filesystem::path& run_folder);
 
-/// Checksums (core fingerprint()) of every file under `folder` but the run sidecar, by path
-/// relative to it with '/' separators: what run.json records under "files".
+/// Checksums (core fingerprint()) of every file under `folder` but the run sidecar and
+/// timings.csv, by path relative to it with '/' separators: what run.json records under
+/// "files".
 std::map<std::string, std::string> folder_checksums(const std::filesystem::path& folder);
+
+/// The number of data rows of a table as abcirl writes it (one header line, '\n' endings):
+/// what run.json records for timings.csv ("timing_rows").
+std::size_t table_rows(const std::string& text);
 
 /// Why the run folder does not hold the complete, undamaged output its run.json describes
 /// (a missing, truncated or changed file, or a sidecar without checksums), or nullopt when it

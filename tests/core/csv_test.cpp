@@ -83,6 +83,19 @@ TEST(CsvTable, AWrongFieldCountNamesTheLineAndHintsAtTruncation) {
   EXPECT_THAT(truncated, HasSubstr("truncated"));
 }
 
+// What real files hold: a spreadsheet's byte order mark, an editor's blank lines at the end,
+// an explicit '+' on an integer.
+TEST(CsvTable, AByteOrderMarkTrailingBlankLinesAndAPlusSignAreAccepted) {
+  const CsvTable table = CsvTable::parse("\xEF\xBB\xBFheading\n+180\n7\n\n\r\n\n", "data.csv");
+  EXPECT_EQ(table.header(), std::vector<std::string>{"heading"});
+  ASSERT_EQ(table.rows().size(), 2u);
+  EXPECT_EQ(table.rows()[0].integer(0), 180);
+  EXPECT_THAT(error_of([&] { CsvTable::parse("n\n+-1\n", "d.csv").rows()[0].integer(0); }),
+              HasSubstr("an integer"));
+  EXPECT_THAT(error_of([&] { CsvTable::parse("n\n+\n", "d.csv").rows()[0].integer(0); }),
+              HasSubstr("an integer"));
+}
+
 TEST(CsvTable, BlankLinesEmptyFilesAndBinaryDataAreRefused) {
   EXPECT_THAT(parse_error("a\n1\n\n2\n"), HasSubstr("data.csv:3: blank line"));
   EXPECT_THAT(parse_error(""), HasSubstr("data.csv: empty file"));

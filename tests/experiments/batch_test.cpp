@@ -94,26 +94,32 @@ TEST(Batch, ARerunReusesFinishedRunsAndChangesNothing) {
   EXPECT_EQ(contents(folder.path()), before);
 }
 
-// A rerun with another configuration removes the old experiment-level tables before it
-// computes anything, so a rerun that stops early (here: a shard, which never assembles; an
-// interrupt would do the same) leaves no table that contradicts the run folders.
-TEST(Batch, ARerunWithAnotherConfigRemovesTheOldTablesFirst) {
+// A rerun with another configuration keeps the old experiment-level tables and sidecar until
+// the new ones are complete: a rerun that stops early (here: a shard, which never assembles; an
+// interrupt or a full disk would do the same) leaves the previous results whole.
+TEST(Batch, ARerunWithAnotherConfigKeepsTheOldTablesUntilTheNewAreComplete) {
   testing::TemporaryFolder folder;
   run_experiment(small_config(), folder.path(), {}, {});
   const fs::path out = folder.path() / "small";
   ASSERT_TRUE(fs::exists(out / "experiment.json"));
+  std::map<std::string, std::string> old_tables;
+  for (const std::string& table : batch_tables()) {
+    old_tables[table] = read_file(out / (table + ".csv"));
+  }
+  const std::string old_sidecar = read_file(out / "experiment.json");
   ExperimentConfig changed = small_config();
   changed.world.max_transitions = 100;
   ExecutionOptions first_half;
   first_half.shard = {1, 2};
   const BatchReport report = run_experiment(changed, folder.path(), {}, first_half);
   EXPECT_EQ(report.computed, 2);
-  EXPECT_FALSE(fs::exists(out / "experiment.json"));
+  EXPECT_EQ(read_file(out / "experiment.json"), old_sidecar);
   for (const std::string& table : batch_tables()) {
-    EXPECT_FALSE(fs::exists(out / (table + ".csv"))) << table;
+    EXPECT_EQ(read_file(out / (table + ".csv")), old_tables.at(table)) << table;
   }
-  // The same configuration again keeps its tables.
+  // The whole rerun replaces them; the same configuration again keeps its tables.
   run_experiment(changed, folder.path(), {}, {});
+  EXPECT_NE(read_file(out / "experiment.json"), old_sidecar);
   const auto before = contents(out);
   run_experiment(changed, folder.path(), {}, first_half);
   EXPECT_EQ(contents(out), before);

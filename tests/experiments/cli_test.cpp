@@ -73,7 +73,7 @@ TEST_F(Cli, BadFlagsExitWithCodeTwo) {
   EXPECT_EQ(run_command("frobnicate").exit_code, 2);
   const CommandResult shard =
       run_command("run " + config.string() + " --shard 3/2 --out " + out().string());
-  EXPECT_EQ(shard.exit_code, 3);
+  EXPECT_EQ(shard.exit_code, 2);  // a flag value, as --threads 0
   EXPECT_THAT(shard.output, HasSubstr("'3/2'"));
   EXPECT_FALSE(fs::exists(out()));
 }

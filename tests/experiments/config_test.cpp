@@ -68,7 +68,7 @@ TEST(Config, OutOfRangeValuesNameTheKeyAndValue) {
   expect_error(with("\"sigma\": 0.55", "\"sigma\": 0"), {"'ais[0].sigma' = 0", "> 0"});
   expect_error(with("\"sigma\": 0.55", "\"sigma\": -1"), {"'ais[0].sigma' = -1"});
   expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 0"),
-               {"'max_transitions' = 0", "N > 0"});
+               {"'max_transitions' = 0", "N in [1, 10000000]"});
   expect_error(with("\"max_transitions\": 50", "\"max_transitions\": -5"), {"-5"});
   expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 2.5"), {"2.5", "integer"});
   expect_error(with("{\"alpha\": 1.0}", "{\"alpha\": 2}"), {"'secondary.alpha' = 2"});

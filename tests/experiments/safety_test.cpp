@@ -1,0 +1,283 @@
+// Output safety of the experiment runner: no input or earlier result is lost, and repeated or
+// concurrent runs stay correct (docs/formats.md, "What the runner refuses").
+#include <map>
+#include <sys/stat.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
+#include <abcirl/core/folder_lock.h>
+#include <abcirl/experiments/commands.h>
+
+namespace abcirl {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// One AI, two sets, 40 steps, one method: a few milliseconds a run.
+ExperimentConfig tiny_config(const std::string& name = "tiny") {
+  return parse_experiment_config(R"({"name": ")" + name + R"(",
+    "ais": [{"sigma": 0.55, "alpha": 0.72}], "obstacle_sets": [1, 2], "max_transitions": 40,
+    "pooled_mle": false, "methods": ["grid/exponential"]})",
+                                 name + ".json");
+}
+
+// Every file under `root` (timings.csv too) by relative path.
+std::map<std::string, std::string> contents(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) {
+      files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
+    }
+  }
+  return files;
+}
+
+// The experiment-level tables and sidecar of `out`.
+std::map<std::string, std::string> top_files(const fs::path& out) {
+  std::map<std::string, std::string> files;
+  for (const std::string& table : batch_tables()) {
+    files[table] = read_file(out / (table + ".csv"));
+  }
+  files["experiment.json"] = read_file(out / "experiment.json");
+  return files;
+}
+
+template <typename Action>
+std::string input_error_of(const Action& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return "";
+}
+
+// A three-step trajectory (tests/data/fuzz) copied as <folder>/<name>.{transitions,obstacles}.csv.
+TrajectoryFiles trajectory_named(const fs::path& folder, const std::string& name) {
+  const TrajectoryFiles files{folder / (name + ".transitions.csv"),
+                              folder / (name + ".obstacles.csv")};
+  fs::create_directories(folder);
+  fs::copy_file(testing::data_path("fuzz/trajectory/valid-transitions.csv"), files.transitions);
+  fs::copy_file(testing::data_path("fuzz/trajectory/valid-initial-obstacles.csv"), files.obstacles);
+  return files;
+}
+
+InferRequest one_method() {
+  InferRequest request;
+  request.methods = {"grid/exponential"};
+  request.pooled_mle = false;
+  return request;
+}
+
+// Item: a trajectory file named "..transitions.csv" named the run ".", and the staging commit
+// removed <out>/runs/. -- with --out . the whole working directory.
+TEST(Safety, TrajectoryNamesThatAreNotPlainNamesAreRefusedAndNothingIsRemoved) {
+  testing::TemporaryFolder folder;
+  const fs::path out = folder.path() / "out";
+  fs::create_directories(out);
+  write_file_atomically(out / "keep.txt", "a user's file");
+  for (const std::string name : {".", "..", "a,b", "with space"}) {
+    const TrajectoryFiles files =
+        trajectory_named(folder.path() / "in" / std::to_string(name.size()), name);
+    const std::string message =
+        input_error_of([&] { infer_trajectories({files}, one_method(), out, {}, {}); });
+    EXPECT_THAT(message, HasSubstr("'trajectory name' = '" + name + "'")) << message;
+  }
+  EXPECT_EQ(read_file(out / "keep.txt"), "a user's file");
+  EXPECT_FALSE(fs::exists(out / "runs"));
+}
+
+TEST(Safety, InferNameAndConfigNameGoThroughTheSameCheck) {
+  testing::TemporaryFolder folder;
+  InferRequest request = one_method();
+  request.name = "..";
+  const TrajectoryFiles files = trajectory_named(folder.path(), "p7");
+  EXPECT_THROW(infer_trajectories({files}, request, folder.path() / "out", {}, {}), UsageError);
+  for (const std::string name : {"..", ".hidden", "a/b", "a\\nb"}) {
+    EXPECT_THROW(tiny_config(name), InputError) << name;
+  }
+  EXPECT_THROW(tiny_config(std::string(101, 'x')), InputError);
+  EXPECT_NO_THROW(tiny_config("pilot.2-b_c"));
+}
+
+// Item: infer --out into an experiment's folder replaced its tables and orphaned its runs.
+TEST(Safety, AnotherBatchIsRefusedInAResultsFolderUnlessReplaceIsAsked) {
+  testing::TemporaryFolder folder;
+  run_experiment(tiny_config(), folder.path(), {}, {});
+  const fs::path experiment = folder.path() / "tiny";
+  const auto before = contents(experiment);
+  const TrajectoryFiles files = trajectory_named(folder.path() / "in", "p7");
+  try {
+    infer_trajectories({files}, one_method(), experiment, {}, {});
+    ADD_FAILURE() << "no UsageError";
+  } catch (const UsageError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("holds the results of experiment 'tiny' with 2 runs"));
+    EXPECT_THAT(error.what(), HasSubstr("--replace"));
+  }
+  EXPECT_EQ(contents(experiment), before);
+
+  // Another run list of the same experiment is another batch too (it would orphan runs).
+  ExperimentConfig more = tiny_config();
+  more.obstacle_sets = {1, 2, 3};
+  EXPECT_THROW(run_experiment(more, folder.path(), {}, {}), UsageError);
+  EXPECT_EQ(contents(experiment), before);
+
+  ExecutionOptions replace;
+  replace.replace = true;
+  infer_trajectories({files}, one_method(), experiment, {}, replace);
+  EXPECT_TRUE(fs::exists(experiment / "runs" / "p7" / "run.json"));
+  EXPECT_FALSE(fs::exists(experiment / "runs" / "ai1-set01"));  // the replaced batch's runs
+  EXPECT_THAT(read_file(experiment / "experiment.json"), HasSubstr("\"kind\": \"infer\""));
+}
+
+TEST(Safety, TablesThatAbcirlDidNotWriteAreNotOverwritten) {
+  testing::TemporaryFolder folder;
+  write_file_atomically(folder.path() / "tiny" / "r2.csv", "my own table\n");
+  EXPECT_THROW(run_experiment(tiny_config(), folder.path(), {}, {}), UsageError);
+  EXPECT_EQ(read_file(folder.path() / "tiny" / "r2.csv"), "my own table\n");
+}
+
+// Item: a rerun with other output options deleted the old tables and sidecar before the new
+// run was complete. They now stay until the new ones replace them.
+TEST(Safety, OldTablesStayUntilTheNewOnesAreComplete) {
+  testing::TemporaryFolder folder;
+  run_experiment(tiny_config(), folder.path(), {PerStepOutput::kNone, false}, {});
+  const fs::path out = folder.path() / "tiny";
+  const auto before = top_files(out);
+  ExecutionOptions first_half;
+  first_half.shard = {1, 2};
+  const BatchReport report =
+      run_experiment(tiny_config(), folder.path(), {PerStepOutput::kAll, false}, first_half);
+  EXPECT_EQ(report.computed, 1);
+  EXPECT_EQ(top_files(out), before);  // the old, complete results
+  run_experiment(tiny_config(), folder.path(), {PerStepOutput::kAll, false}, {});
+  EXPECT_NE(top_files(out).at("experiment.json"), before.at("experiment.json"));
+  EXPECT_THAT(top_files(out).at("experiment.json"), HasSubstr("\"per_step\": \"all\""));
+}
+
+// Item: two configs with one seed twice ran the same run twice into one folder.
+TEST(Safety, DuplicatesAreRefusedByValueAfterCanonicalisation) {
+  const auto config = [](const std::string& fields) {
+    return input_error_of([&] {
+      parse_experiment_config(R"({"name": "d", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+        "max_transitions": 40, )" +
+                                  fields + "}",
+                              "d.json");
+    });
+  };
+  EXPECT_THAT(config(R"("obstacle_sets": [1, 1, 2])"),
+              HasSubstr("'obstacle_sets[1]' = 1: expected a seed not listed before"));
+  EXPECT_THAT(config(R"("obstacle_sets": [1], "methods": ["grid/exponential",
+                        "grid/exponential:gamma=10"])"),
+              HasSubstr("'methods[1]'"));
+  EXPECT_THAT(config(R"("obstacle_sets": [1], "methods": ["grid/exponential:gamma=10:gamma=20"])"),
+              HasSubstr("each key once"));
+  EXPECT_THAT(config(R"("obstacle_sets": [1], "max_transitions": 50)"),
+              HasSubstr("key 'max_transitions' appears twice"));
+  EXPECT_THAT(config(R"("obstacle_sets": [1], "secondary": {"alpha": 1, "alpha": 0.9})"),
+              HasSubstr("key 'alpha' appears twice"));
+
+  testing::TemporaryFolder folder;
+  InferRequest request = one_method();
+  request.methods = {"grid/exponential", "grid/exponential:gamma=10"};
+  EXPECT_THROW(infer_trajectories({trajectory_named(folder.path(), "p7")}, request,
+                                  folder.path() / "out", {}, {}),
+               UsageError);
+}
+
+TEST(Safety, LimitsAreNamedAndInputSizesBounded) {
+  EXPECT_THAT(input_error_of([] {
+                parse_experiment_config(R"({"name": "d", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+                  "obstacle_sets": [1], "max_transitions": 10000001})",
+                                        "d.json");
+              }),
+              HasSubstr("an integer N in [1, 10000000]"));
+  const std::string description(5000, 'x');
+  EXPECT_THAT(input_error_of([&] {
+                parse_experiment_config(R"({"name": "d", "description": ")" + description +
+                                            R"(", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+                  "obstacle_sets": [1], "max_transitions": 40})",
+                                        "d.json");
+              }),
+              HasSubstr("'description' = 5000 bytes: expected at most 4096 bytes"));
+  testing::TemporaryFolder folder;
+  write_file_atomically(folder.path() / "big.json", std::string(2 << 20, ' '));
+  EXPECT_THAT(input_error_of([&] { read_experiment_config(folder.path() / "big.json"); }),
+              HasSubstr("expected a config of at most 1048576 bytes"));
+}
+
+// Item: reuse trusted run.json alone, so a truncated table was reused and spliced into the
+// experiment tables, and an emptied one silently dropped its run.
+TEST(Safety, ReuseVerifiesEveryFileAndRecomputesADamagedRun) {
+  testing::TemporaryFolder folder;
+  run_experiment(tiny_config(), folder.path(), {}, {});
+  const fs::path out = folder.path() / "tiny";
+  const std::string r2 = read_file(out / "r2.csv");
+  const fs::path truncated = out / "runs" / "ai1-set02" / "r2.csv";
+  const std::string text = read_file(truncated);
+  write_file_atomically(truncated, text.substr(0, text.size() - 20));
+  write_file_atomically(out / "runs" / "ai1-set01" / "epsilon.csv", "");
+  const BatchReport report = run_experiment(tiny_config(), folder.path(), {}, {});
+  EXPECT_EQ(report.computed, 2);
+  EXPECT_EQ(report.reused, 0);
+  EXPECT_EQ(read_file(truncated), text);
+  EXPECT_EQ(read_file(out / "r2.csv"), r2);
+
+  // merge refuses a damaged run, naming the file.
+  write_file_atomically(truncated, text.substr(0, text.size() - 20));
+  EXPECT_THAT(input_error_of([&] { merge_results({out}, folder.path() / "merged"); }),
+              HasSubstr(truncated.string() + ": checksum"));
+  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "r2.csv"));
+}
+
+// Item: two processes on one results folder: the second failed renaming into place, or both.
+TEST(Safety, AResultsFolderThatAnotherProcessIsWritingIsRefused) {
+  testing::TemporaryFolder folder;
+  fs::create_directories(folder.path() / "tiny");
+  {
+    const FolderLock other(folder.path() / "tiny", FolderLock::Mode::kExclusive);
+    try {
+      run_experiment(tiny_config(), folder.path(), {}, {});
+      ADD_FAILURE() << "no UsageError";
+    } catch (const UsageError& error) {
+      EXPECT_THAT(error.what(), HasSubstr("another abcirl process is writing"));
+    }
+    EXPECT_FALSE(fs::exists(folder.path() / "tiny" / "runs"));
+  }
+  // Shards of one batch share the folder; an unsharded run waits for none of them.
+  ExecutionOptions shard;
+  shard.shard = {1, 2};
+  {
+    const FolderLock other(folder.path() / "tiny", FolderLock::Mode::kShared);
+    EXPECT_NO_THROW(run_experiment(tiny_config(), folder.path(), {}, shard));
+    EXPECT_THROW(run_experiment(tiny_config(), folder.path(), {}, {}), UsageError);
+  }
+  EXPECT_NO_THROW(run_experiment(tiny_config(), folder.path(), {}, {}));
+}
+
+// Item: a rerun of a complete, unchanged result rewrote every table (and needed write access).
+TEST(Safety, ARerunOfACompleteResultWritesNothing) {
+  testing::TemporaryFolder folder;
+  run_experiment(tiny_config(), folder.path(), {}, {});
+  const fs::path sidecar = folder.path() / "tiny" / "experiment.json";
+  const auto inode = [](const fs::path& path) {
+    struct stat info {};
+    ::stat(path.c_str(), &info);
+    return info.st_ino;
+  };
+  const auto before = inode(sidecar);
+  const auto table = inode(folder.path() / "tiny" / "r2.csv");
+  const BatchReport report = run_experiment(tiny_config(), folder.path(), {}, {});
+  EXPECT_EQ(report.reused, 2);
+  EXPECT_EQ(inode(sidecar), before);  // not replaced by a rename
+  EXPECT_EQ(inode(folder.path() / "tiny" / "r2.csv"), table);
+}
+
+}  // namespace
+}  // namespace abcirl
