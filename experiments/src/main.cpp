@@ -105,7 +105,11 @@ int run_main(int argc, char** argv) {
                     "Method, e.g. grid/exponential:gamma=10 (repeatable; default: all)");
   infer->add_option("--name", request.name, "Value of the experiment column")
       ->check(CLI::Validator(
-          [](const std::string& name) { return path_name_problem(name).value_or(""); }, "NAME"))
+          [](const std::string& name) {
+            const std::optional<std::string> problem = path_name_problem(name);
+            return problem ? "'" + name + "': " + *problem : std::string();
+          },
+          "NAME"))
       ->capture_default_str();
   infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
   infer->add_option("--field-evaluation", evaluation, "fast or reference")

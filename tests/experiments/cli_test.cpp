@@ -7,6 +7,7 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/folder_lock.h>
 
 namespace abcirl {
 namespace {
@@ -106,6 +107,72 @@ TEST_F(Cli, AGoodRunSucceedsAndInferRejectsABadTrajectoryWritingNothing) {
                         (folder_.path() / "inferred").string())
                 .exit_code,
             2);
+}
+
+// Every bad flag value has the one exit code of the README (2), whoever checks it.
+TEST_F(Cli, EveryBadFlagValueExitsWithTwo) {
+  const std::string config = write_config(kConfig).string() + " --out " + out().string();
+  const std::string infer =
+      "infer " + testing::data_path("fuzz/trajectory/valid-transitions.csv").string() +
+      " --obstacles " + testing::data_path("fuzz/trajectory/valid-initial-obstacles.csv").string() +
+      " --out " + out().string();
+  for (const std::string& arguments :
+       {"run " + config + " --shard 0/1", "run " + config + " --threads 0",
+        "run " + config + " --per-step some", infer + " --name ..", infer + " --name a,b",
+        infer + " --method grid/exponential:gamma=0", infer + " --field-evaluation slow",
+        infer + " --method grid/exponential --method grid/exponential:gamma=10"}) {
+    const CommandResult result = run_command(arguments);
+    EXPECT_EQ(result.exit_code, 2) << arguments << "\n" << result.output;
+  }
+  EXPECT_FALSE(fs::exists(out() / "runs"));
+  EXPECT_FALSE(fs::exists(out() / "tiny" / "runs"));
+}
+
+TEST_F(Cli, TwoConfigsWithOneNameAreRefusedNamingBothFiles) {
+  const fs::path first = write_config(kConfig);
+  const fs::path second = folder_.path() / "copy.json";
+  fs::copy_file(first, second);
+  const CommandResult result =
+      run_command("run " + first.string() + " " + second.string() + " --out " + out().string());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.output,
+              HasSubstr(second.string() + ": 'name' = \"tiny\", as in " + first.string()));
+  EXPECT_FALSE(fs::exists(out()));
+}
+
+// Filesystem problems name the path and the system's reason, with exit 2, not "internal error".
+TEST_F(Cli, FilesystemProblemsExitWithTwoNamingThePathAndTheReason) {
+  const std::string config = write_config(kConfig).string();
+  write_file_atomically(folder_.path() / "a-file", "x");
+  CommandResult result =
+      run_command("run " + config + " --out " + (folder_.path() / "a-file").string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr((folder_.path() / "a-file").string()));
+  EXPECT_THAT(result.output, HasSubstr("Not a directory"));
+  EXPECT_THAT(result.output, ::testing::Not(HasSubstr("internal error")));
+
+  const fs::path long_name = folder_.path() / std::string(300, 'n');
+  result = run_command("run " + config + " --out " + long_name.string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("File name too long"));
+
+  std::string long_path = folder_.path().string();
+  while (long_path.size() < 5000) long_path += "/" + std::string(200, 'p');
+  result = run_command("run " + config + " --out " + long_path);
+  EXPECT_EQ(result.exit_code, 2) << result.output.substr(0, 300);
+  EXPECT_THAT(result.output, HasSubstr("File name too long"));
+}
+
+// A second process on a results folder that one is writing stops at once, exit 2, and
+// leaves the folder alone.
+TEST_F(Cli, ASecondProcessOnABusyResultsFolderExitsWithTwo) {
+  fs::create_directories(out() / "tiny");
+  const FolderLock first(out() / "tiny", FolderLock::Mode::kExclusive);
+  const CommandResult result =
+      run_command("run " + write_config(kConfig).string() + " --out " + out().string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("another abcirl process is writing"));
+  EXPECT_TRUE(fs::is_empty(out() / "tiny"));
 }
 
 TEST_F(Cli, MethodsListsEveryRegisteredSchemeAndKernel) {
