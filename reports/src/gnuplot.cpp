@@ -43,10 +43,10 @@ void GnuplotRenderer::check_available() const {
   const std::string command =
       shell_quote(gnuplot_) + " --version > " + shell_quote(log.string()) + " 2>&1";
   if (run_command(command) != 0) {
-    std::string log = read_plain(folder_.path() / "version.log");
-    if (log.size() > 300) log = log.substr(0, 300);
+    std::string output = read_plain(log);
+    if (output.size() > 300) output = output.substr(0, 300);
     throw UsageError("--gnuplot = '" + gnuplot_ + "': cannot run it (" +
-                     log.substr(0, log.find_last_not_of(" \n") + 1) +
+                     output.substr(0, output.find_last_not_of(" \n") + 1) +
                      "): expected a gnuplot program (install gnuplot-nox or pass --gnuplot PATH)");
   }
 }

@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <set>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -202,7 +204,84 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
       sidecar["output"].contains("per_step") && sidecar["output"]["per_step"].is_string()) {
     experiment.per_step = sidecar["output"]["per_step"].get<std::string>();
   }
+  for (const auto& [key, list] : {std::pair{"runs", &experiment.sidecar_runs},
+                                  std::pair{"methods", &experiment.sidecar_methods}}) {
+    const Json& value = require_key(sidecar, key, path);
+    if (!value.is_array()) {
+      throw InputError(path.string() + ": '" + key + "' is not an array: expected a list of names");
+    }
+    for (const Json& item : value) {
+      if (!item.is_string()) {
+        throw InputError(path.string() + ": '" + key + "' holds " + item.dump() +
+                         ": expected a list of names");
+      }
+      list->push_back(item.get<std::string>());
+    }
+  }
   return sidecar.value("kind", std::string());
+}
+
+// The tables must hold what experiment.json says: one runs.csv row per listed run, rows of
+// listed runs and methods only (and `mle`, the pooled fit), and no row twice, which would
+// count twice in every summary.
+void check_rows_against_sidecar(const ExperimentResults& experiment) {
+  const std::set<std::string> runs(experiment.sidecar_runs.begin(), experiment.sidecar_runs.end());
+  std::set<std::string> methods(experiment.sidecar_methods.begin(),
+                                experiment.sidecar_methods.end());
+  methods.insert("mle");
+  const fs::path& folder = experiment.folder;
+  const std::string listed = " (experiment.json lists " + std::to_string(runs.size()) +
+                             " runs and " + std::to_string(experiment.sidecar_methods.size()) +
+                             " methods)";
+  const auto check = [&](const std::string& table, const auto& records, auto key_of) {
+    std::set<std::string> seen;
+    for (const auto& record : records) {
+      const std::string run = run_folder_name(record.ai, record.set);
+      if (!runs.count(run)) {
+        throw InputError((folder / table).string() + ": a row of run " + run +
+                         ": expected only the runs of experiment.json" + listed);
+      }
+      if constexpr (requires { record.method; }) {
+        if (record.method != "n/a" && !methods.count(record.method)) {
+          throw InputError((folder / table).string() + ": a row of method " + record.method +
+                           ": expected only the methods of experiment.json" + listed);
+        }
+      }
+      const std::string key = key_of(record);
+      if (!key.empty() && !seen.insert(run + " " + key).second) {
+        throw InputError((folder / table).string() + ": the row of run " + run + ", " + key +
+                         " appears twice: expected each once" + listed);
+      }
+    }
+  };
+  check("runs.csv", experiment.runs, [](const RunRecord&) { return std::string("-"); });
+  check("r2.csv", experiment.r2, [](const R2Record& r) {
+    return "method " + r.method + ", subset " + r.subset + ", predictor " + r.predictor;
+  });
+  check("epsilon.csv", experiment.epsilon,
+        [](const EpsilonRecord& r) { return "method " + r.method + ", subset " + r.subset; });
+  check("entropy.csv", experiment.entropy,
+        [](const EntropyRecord& r) { return "method " + r.method + ", subset " + r.subset; });
+  check("estimates.csv", experiment.estimates,
+        [](const EstimateRecord& r) { return "method " + r.method + ", subset " + r.subset; });
+  check("snapshots.csv", experiment.snapshots, [](const SnapshotRecord&) { return std::string(); });
+  check("timings.csv", experiment.timings, [](const TimingRecord&) { return std::string(); });
+  if (experiment.runs.size() != runs.size()) {
+    throw InputError((folder / "runs.csv").string() + ": " +
+                     std::to_string(experiment.runs.size()) + " rows: expected one per run" +
+                     listed);
+  }
+  // A header-only table has nothing to summarise or plot (gnuplot fails on an empty series).
+  for (const auto& [table, empty] : {std::pair{"r2.csv", experiment.r2.empty()},
+                                     std::pair{"epsilon.csv", experiment.epsilon.empty()},
+                                     std::pair{"entropy.csv", experiment.entropy.empty()},
+                                     std::pair{"estimates.csv", experiment.estimates.empty()}}) {
+    if (empty) {
+      throw InputError((folder / table).string() +
+                       ": no rows (a header only): expected rows for its runs and methods" +
+                       listed);
+    }
+  }
 }
 
 void read_runs(const CsvTable& table, ExperimentResults& experiment) {
@@ -531,6 +610,7 @@ ResultSet load_results(const fs::path& root) {
     read_held_out(reader.table(folder / "held_out.csv"), experiment);
     read_snapshots(reader.table(folder / "snapshots.csv"), experiment);
     read_timings(reader.table(folder / "timings.csv", /*fingerprinted=*/false), experiment);
+    check_rows_against_sidecar(experiment);
     collect_methods(experiment);
     if (!experiment.sweep_of.empty()) {
       results.sweeps.push_back(std::move(experiment));

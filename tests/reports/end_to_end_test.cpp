@@ -16,6 +16,7 @@
 #include <abcirl/core/version.h>
 #include <abcirl/report/aggregate.h>
 #include <abcirl/report/gnuplot.h>
+#include <abcirl/report/report.h>
 
 namespace abcirl::report {
 namespace {
@@ -198,10 +199,17 @@ TEST_F(ReportEndToEnd, WritesReportCostsAndEveryLinkedFigure) {
     EXPECT_TRUE(looks_like_svg(svg)) << name << " does not close </svg>";
     EXPECT_LT(svg.size(), 1024u * 1024u) << name;
   }
-  // No gnuplot scripts or data beside the report.
+  // No gnuplot scripts or data beside the report; the manifest lists what was written.
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(out())) {
     const std::string extension = entry.path().extension().string();
-    EXPECT_TRUE(entry.is_directory() || extension == ".md" || extension == ".svg") << entry.path();
+    EXPECT_TRUE(entry.is_directory() || extension == ".md" || extension == ".svg" ||
+                entry.path().filename() == kManifestFile)
+        << entry.path();
+  }
+  const std::string manifest = read_file(out() / kManifestFile);
+  EXPECT_NE(manifest.find("\nREPORT.md\n"), std::string::npos) << manifest;
+  for (const std::string& name : present) {
+    EXPECT_NE(manifest.find("\nfigures/" + name + "\n"), std::string::npos) << name;
   }
 }
 
@@ -359,6 +367,116 @@ TEST_F(ReportEndToEnd, BrokenTableNamesTheFileAndKeepsThePreviousReport) {
   EXPECT_NE(result.output.find("entropy.csv"), std::string::npos) << result.output;
   EXPECT_EQ(read_file(kept / "REPORT.md"), before);
   EXPECT_FALSE(fs::exists(kept / "figures"));
+}
+
+// Every file under `root` by relative path.
+std::map<std::string, std::string> contents(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) {
+      files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
+    }
+  }
+  return files;
+}
+
+// The generator removed every SVG under figures/ that it did not draw, a user's own diagram
+// too, and overwrote any REPORT.md. It now removes only what its manifest says it wrote.
+TEST_F(ReportEndToEnd, OnlyFilesItWroteAreReplacedOrRemoved) {
+  const fs::path own = scratch("own");
+  fs::copy(out(), own, fs::copy_options::recursive);
+  write_file_atomically(own / "figures" / "my-diagram.svg", "<svg>mine</svg>\n");
+  write_file_atomically(own / "figures" / "fig99-dropped.svg", "<svg>old figure</svg>\n");
+  write_file_atomically(own / kManifestFile,
+                        read_file(own / kManifestFile) + "figures/fig99-dropped.svg\n");
+  CommandResult result = run_command(report_command(results(), own), scratch("own.log"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(read_file(own / "figures" / "my-diagram.svg"), "<svg>mine</svg>\n");
+  EXPECT_FALSE(fs::exists(own / "figures" / "fig99-dropped.svg"));
+  EXPECT_EQ(read_file(own / "REPORT.md"), read_file(out() / "REPORT.md"));
+
+  // A REPORT.md that someone else wrote is refused, and nothing is written beside it.
+  const fs::path notes = scratch("notes");
+  write_file_atomically(notes / "REPORT.md", "# My notes\n");
+  result = run_command(report_command(results(), notes), scratch("notes.log"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find((notes / "REPORT.md").string() + ": exists and abcirl-report did "
+                                                                "not write it"),
+            std::string::npos)
+      << result.output;
+  EXPECT_EQ(read_file(notes / "REPORT.md"), "# My notes\n");
+  EXPECT_FALSE(fs::exists(notes / "figures"));
+}
+
+// A failure while writing (here a file-size limit standing in for a full disk, hit by the
+// last figure) leaves the previous report and figures exactly as they were: everything is
+// staged before anything is replaced.
+TEST_F(ReportEndToEnd, AFailureWhileWritingLeavesThePreviousReportExactlyAsItWas) {
+  const fs::path subset = scratch("subset");
+  fs::create_directories(subset);
+  fs::copy(results() / "e2e-primary", subset / "e2e-primary", fs::copy_options::recursive);
+  const fs::path previous = scratch("previous");
+  CommandResult result = run_command(report_command(subset, previous), scratch("previous.log"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto before = contents(previous);
+
+  // gnuplot itself runs without the limit, and pads the last figure past it.
+  const fs::path wrapper = scratch("padding-gnuplot");
+  write_file_atomically(wrapper, R"(#!/bin/bash
+ulimit -S -f unlimited
+gnuplot "$@" || exit $?
+case "$1" in fig09*)
+  for svg in fig09*.svg; do
+    { head -n 1 "$svg"; head -c 4000000 /dev/zero | tr '\0' ' '; echo; tail -n +2 "$svg"; } > padded
+    mv padded "$svg"
+  done;;
+esac
+)");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const std::string limited = "ulimit -S -f 2048; trap '' XFSZ; exec " +
+                              report_command(results(), previous) + " --gnuplot " +
+                              shell_quote(wrapper.string());
+  result = run_command("bash -c " + shell_quote(limited), scratch("limited.log"));
+  EXPECT_NE(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("File too large"), std::string::npos) << result.output;
+  EXPECT_EQ(contents(previous), before);
+}
+
+TEST_F(ReportEndToEnd, AMissingGnuplotIsAUsageErrorNamingTheFlag) {
+  const CommandResult result =
+      run_command(report_command(results(), scratch("no-gnuplot")) + " --gnuplot /nonexistent",
+                  scratch("no-gnuplot.log"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("--gnuplot = '/nonexistent'"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(scratch("no-gnuplot") / "REPORT.md"));
+}
+
+// Rows that disagree with experiment.json: a duplicated row would count twice, a header-only
+// table sent a NaN into gnuplot.
+TEST_F(ReportEndToEnd, RowsMustAgreeWithTheSidecarAndTablesMustHaveRows) {
+  const fs::path copy = scratch("disagreeing");
+  fs::copy(results(), copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "report");
+  const fs::path table = copy / "e2e-primary" / "r2.csv";
+  const std::string original = read_file(table);
+  const std::vector<std::string> lines = lines_of(original);
+  write_file_atomically(table, original + lines[1] + "\n");
+  CommandResult result = run_command(report_command(copy, scratch("d1")), scratch("d1.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("appears twice"), std::string::npos) << result.output;
+
+  write_file_atomically(table, lines[0] + "\n");
+  result = run_command(report_command(copy, scratch("d2")), scratch("d2.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find(table.string() + ": no rows"), std::string::npos) << result.output;
+
+  write_file_atomically(table, original);
+  const fs::path runs = copy / "e2e-primary" / "runs.csv";
+  const std::vector<std::string> run_lines = lines_of(read_file(runs));
+  write_file_atomically(runs, run_lines[0] + "\n" + run_lines[1] + "\n");
+  result = run_command(report_command(copy, scratch("d3")), scratch("d3.log"));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("1 rows: expected one per run"), std::string::npos) << result.output;
 }
 
 }  // namespace
