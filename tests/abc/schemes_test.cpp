@@ -1,3 +1,6 @@
+#include <cmath>
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
@@ -209,6 +212,56 @@ TEST(Schemes, FittedExponentialUsesOnlyEarlierSteps) {
   ASSERT_EQ(facts.size(), 2u);
   EXPECT_EQ(facts[0].first, "gamma_before_step_20");
   EXPECT_EQ(facts[1].first, "gamma_before_step_40");
+}
+
+// A scheme that breaks the contract of Scheme::step: `mode` says how.
+class FaultyScheme : public Scheme {
+ public:
+  enum class Mode { kSetsNothing, kSetsOnlyProbabilities, kUnnormalised };
+  FaultyScheme(Mode mode, const std::vector<FieldParameters>& support)
+      : mode_(mode), support_(&support) {}
+  void step(const StepEvidence& evidence, StepPosterior& posterior) override {
+    if (mode_ == Mode::kSetsNothing) return;
+    const auto cells = static_cast<Eigen::Index>(support_->size());
+    posterior.log_probability =
+        Eigen::VectorXd::Constant(cells, -std::log(static_cast<double>(cells)));
+    if (mode_ == Mode::kSetsOnlyProbabilities) return;
+    posterior.log_probability.array() += 1.0;
+    posterior.particles = support_;
+    posterior.headings = evidence.headings;
+  }
+
+ private:
+  Mode mode_;
+  const std::vector<FieldParameters>* support_;
+};
+
+// A scheme that left the posterior unset segfaulted when first, and silently inherited the
+// previous method's particles and headings when not; a missing normalisation went unseen.
+TEST(Inference, WhatASchemeReturnsIsCheckedWithANamedError) {
+  const Trajectory run = simulated_run(5, 6);
+  const GridPrior prior = GridPrior::study_grid();
+  for (const auto mode :
+       {FaultyScheme::Mode::kSetsNothing, FaultyScheme::Mode::kSetsOnlyProbabilities,
+        FaultyScheme::Mode::kUnnormalised}) {
+    std::vector<std::unique_ptr<Scheme>> schemes;
+    schemes.push_back(std::make_unique<GridAbcScheme>(std::make_unique<ExponentialKernel>(10.0)));
+    schemes.push_back(std::make_unique<FaultyScheme>(mode, prior.support()));
+    Recorder recorder;
+    try {
+      run_inference(run, prior, schemes, FieldEvaluation::kFast, recorder);
+      ADD_FAILURE() << "no SchemeContractError";
+    } catch (const SchemeContractError& error) {
+      EXPECT_NE(std::string(error.what())
+                    .find("scheme abcirl::(anonymous namespace)::FaultyScheme at step 0: "),
+                std::string::npos)
+          << error.what();
+    }
+    // First in the list, with nothing before it to inherit from.
+    std::swap(schemes[0], schemes[1]);
+    EXPECT_THROW(run_inference(run, prior, schemes, FieldEvaluation::kFast, recorder),
+                 SchemeContractError);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <abcirl/abc/prior.h>
@@ -28,8 +30,22 @@ struct InferenceCost {
   std::vector<double> scheme_seconds;  ///< per method: begin_run plus every step
 };
 
+/// A scheme broke the contract of Scheme::step (a bug in the scheme, exit 1).
+class SchemeContractError : public std::logic_error {
+ public:
+  explicit SchemeContractError(const std::string& message) : std::logic_error(message) {}
+};
+
+/// Throws SchemeContractError naming the scheme class, the step and the fault unless `posterior` is
+/// what Scheme::step must return: particles set and non-empty (the prior's support when
+/// on_support), one log probability and one heading per particle, probabilities that sum to 1
+/// (checked at step 0 and every 64th step).
+void check_step_posterior(const Scheme& scheme, const StepPosterior& posterior, const Prior& prior,
+                          int step);
+
 /// Runs every scheme over `trajectory` in one pass: each step's evidence (the fields and the RL
-/// choice of every support cell) is computed once and shared by all schemes. Polls for an
+/// choice of every support cell) is computed once and shared by all schemes. Each method has
+/// its own StepPosterior, checked after every step (check_step_posterior()). Polls for an
 /// interrupt between steps (core/interrupt.h). `continuous_prior` is passed to the schemes
 /// (RunContext::continuous_prior); nullptr lets samplers use the grid's hull.
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
