@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz/) with clang, ASan and UBSan into build-fuzz/ and
 # runs each for FUZZ_SECONDS (default 60) on a temporary copy of its seed corpus
-# (tests/data/fuzz/<reader>/), so the corpus in git is never written to. The two fuzzers run at
-# the same time, one per core. Fails on any crash, leak, timeout, out-of-memory or sanitizer
+# (tests/data/fuzz/<reader>/), so the corpus in git is never written to. The fuzzers run at
+# the same time, sharing the cores. Fails on any crash, leak, timeout, out-of-memory or sanitizer
 # report; the input that caused it is kept in build-fuzz/artifacts/ and its log printed.
 # RelWithDebInfo without -DNDEBUG: assertions stay on, so an input that trips one is a crash.
 # Extra arguments go to CMake.
@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-60}"
 build="${FUZZ_BUILD_DIR:-build-fuzz}"
-fuzzers=(trajectory_reader:trajectory config_reader:config)
+fuzzers=(trajectory_reader:trajectory config_reader:config path_name:path_name run_sidecar:run_sidecar)
 
 bash scripts/setup.sh
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \

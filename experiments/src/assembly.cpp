@@ -10,6 +10,7 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/core/hash.h>
+#include <abcirl/core/path_name.h>
 #include <abcirl/experiments/batch.h>
 
 namespace abcirl {
@@ -136,13 +137,19 @@ void merge_results(const std::vector<fs::path>& sources, const fs::path& out) {
       // not an internal error. Every key assemble() reads is checked here, before any output.
       try {
         const Json run = Json::parse(read_file(folder / kRunSidecar));
-        for (const char* key : {"kind", "experiment", "config", "methods", "output", "version",
-                                "source_fingerprint", "build", "seed"}) {
-          (void)run.at(key);
+        for (const char* key : {"config", "methods", "output", "seed"}) (void)run.at(key);
+        for (const char* key : {"kind", "experiment", "version", "source_fingerprint", "build",
+                                "batch_fingerprint", "run"}) {
+          (void)run.at(key).get<std::string>();  // a type_error when not a string
         }
+        // Run names become folder names under <out>/runs: the one check of every such name.
+        const std::string where = (folder / kRunSidecar).string();
+        require_path_name(run.at("run").get<std::string>(), where, "run");
+        const auto batch_runs = run.at("batch_runs").get<std::vector<std::string>>();
+        for (const std::string& id : batch_runs) require_path_name(id, where, "batch_runs");
         if (!reference) {
           reference = run;
-          runs = run.at("batch_runs").get<std::vector<std::string>>();
+          runs = batch_runs;
         } else if (run.at("batch_fingerprint") != reference->at("batch_fingerprint")) {
           throw InputError(folder.string() + ": batch fingerprint " +
                            run.at("batch_fingerprint").get<std::string>() + ": expected " +

@@ -11,10 +11,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "fuzz/run_sidecar_harness.h"
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
+#include <abcirl/core/path_name.h>
+#include <abcirl/experiments/batch.h>
 #include <abcirl/experiments/config.h>
 #include <abcirl/world/trajectory_io.h>
 
@@ -81,7 +84,7 @@ bool any_accepted(const std::vector<Outcome>& outcomes) {
 TEST(FuzzCorpus, SeedsAreNamedForWhatTheyAre) {
   // libFuzzer names the inputs it adds by their hash; they belong in scripts/fuzz.sh's temporary
   // copy, never in the corpus kept in git.
-  for (const std::string reader : {"trajectory", "config"}) {
+  for (const std::string reader : {"trajectory", "config", "path_name", "run_sidecar"}) {
     for (const fs::path& input : corpus(reader)) {
       EXPECT_TRUE(starts_with(input, "valid-") || starts_with(input, "invalid-") ||
                   starts_with(input, "regression-"))
@@ -156,6 +159,33 @@ TEST(FuzzCorpus, DeepNestingIsRefusedBeforeItCanExhaustTheStack) {
       "{\"name\": " + std::string(depth, '[') + std::string(depth, ']') + ", \"ais\": []}";
   const Outcome outcome = attempt("deep.json", [&] { parse_experiment_config(text, "deep.json"); });
   EXPECT_THAT(outcome.refusal, HasSubstr("deep.json: invalid JSON: nested deeper than 64 levels"));
+}
+
+TEST(FuzzCorpus, EveryPathNameInputIsAcceptedOrRefusedAsNamed) {
+  const std::vector<fs::path> inputs = corpus("path_name");
+  ASSERT_GE(inputs.size(), 5u);
+  for (const fs::path& input : inputs) {
+    const Outcome outcome =
+        attempt(input, [&] { require_path_name(read_file(input), "", "name"); });
+    EXPECT_EQ(outcome.accepted, starts_with(input, "valid-")) << input << outcome.refusal;
+  }
+}
+
+// The run-sidecar fuzzer's reading (tests/fuzz/run_sidecar_fuzzer.cpp): the input as the
+// run.json of a fixed run folder, merged.
+TEST(FuzzCorpus, EveryRunSidecarInputIsMergedOrRefusedWithAnInputError) {
+  const std::vector<fs::path> inputs = corpus("run_sidecar");
+  ASSERT_GE(inputs.size(), 5u);
+  for (const fs::path& input : inputs) {
+    testing::TemporaryFolder scratch;
+    fuzz::write_run_folder(scratch.path() / "source", read_file(input));
+    const Outcome outcome =
+        attempt(input, [&] { merge_results({scratch.path() / "source"}, scratch.path() / "out"); });
+    EXPECT_EQ(outcome.accepted, starts_with(input, "valid-")) << input << outcome.refusal;
+    if (!outcome.accepted) {
+      EXPECT_FALSE(fs::exists(scratch.path() / "out" / "r2.csv")) << input;
+    }
+  }
 }
 
 }  // namespace

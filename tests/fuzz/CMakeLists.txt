@@ -3,7 +3,8 @@
 #
 #   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
 #         -DABCIRL_BUILD_FUZZERS=ON -DABCIRL_BUILD_TESTS=OFF
-#   cmake --build build-fuzz --target fuzz_trajectory_reader fuzz_config_reader
+#   cmake --build build-fuzz --target fuzz_trajectory_reader fuzz_config_reader \
+#     fuzz_path_name fuzz_run_sidecar
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "ABCIRL_BUILD_FUZZERS needs clang (libFuzzer): configure with "
                       "-DCMAKE_CXX_COMPILER=clang++ in a build folder of its own")
@@ -33,3 +34,5 @@ endfunction()
 
 abcirl_add_fuzzer(fuzz_trajectory_reader SOURCE trajectory_reader_fuzzer.cpp LIBS abcirl::world)
 abcirl_add_fuzzer(fuzz_config_reader SOURCE config_reader_fuzzer.cpp LIBS abcirl::experiments)
+abcirl_add_fuzzer(fuzz_path_name SOURCE path_name_fuzzer.cpp LIBS abcirl::core)
+abcirl_add_fuzzer(fuzz_run_sidecar SOURCE run_sidecar_fuzzer.cpp LIBS abcirl::experiments)
