@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sys/wait.h>
 
 #include <gmock/gmock.h>
@@ -173,6 +174,33 @@ TEST_F(Cli, ASecondProcessOnABusyResultsFolderExitsWithTwo) {
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_THAT(result.output, HasSubstr("another abcirl process is writing"));
   EXPECT_TRUE(fs::is_empty(out() / "tiny"));
+}
+
+// A rerun with other output options on a full disk (a 1 KiB file-size limit stands in for
+// it) fails with exit 2 and leaves the previous tables and sidecar exactly as they were.
+TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
+  const std::string run = "run " + write_config(kConfig).string() + " -q --out " + out().string();
+  ASSERT_EQ(run_command(run + " --per-step none").exit_code, 0);
+  std::map<std::string, std::string> before;
+  for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
+    if (entry.is_regular_file()) before[entry.path().filename()] = read_file(entry.path());
+  }
+  ASSERT_EQ(before.size(), 8u);
+  const std::string limited = "ulimit -S -f 1; trap '' XFSZ; exec " +
+                              std::string(ABCIRL_EXECUTABLE) + " " + run + " --per-step all";
+  const std::string command = "bash -c \"" + limited + "\" 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << output;
+  EXPECT_THAT(output, HasSubstr("File too large"));
+  std::map<std::string, std::string> after;
+  for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
+    if (entry.is_regular_file()) after[entry.path().filename()] = read_file(entry.path());
+  }
+  EXPECT_EQ(after, before);
 }
 
 TEST_F(Cli, MethodsListsEveryRegisteredSchemeAndKernel) {
