@@ -474,25 +474,34 @@ bool looks_generated(const fs::path& path, const std::string& content) {
 void write_report_files(const fs::path& out,
                         const std::vector<std::pair<std::string, std::string>>& files,
                         std::vector<std::string>& warnings) {
-  const std::set<std::string> previous = previous_manifest(out);
-  // Without a manifest, a figure that a generated REPORT.md links is this generator's too.
-  std::string legacy_report;
-  if (previous.empty() && fs::exists(out / kReportFile)) {
+  std::set<std::string> previous = previous_manifest(out);
+  if (!fs::exists(out / kManifestFile)) {
+    // A report written before manifests existed: a REPORT.md and COSTS.md recognisably
+    // generated, and the figures such a REPORT.md links, are this generator's.
     for (const auto& [name, content] : files) {
-      if (name == kReportFile && looks_generated(out / kReportFile, content)) {
-        legacy_report = read_file(out / kReportFile);
+      const fs::path path = out / name;
+      if ((name == kReportFile || name == kCostsFile) && fs::is_regular_file(path) &&
+          looks_generated(path, content)) {
+        previous.insert(name);
+      }
+    }
+    if (previous.count(kReportFile)) {
+      const std::string report = read_file(out / kReportFile);
+      const std::string link = "](" + std::string(kFiguresFolder) + "/";
+      for (std::size_t at = report.find(link); at != std::string::npos;
+           at = report.find(link, at + 1)) {
+        const std::size_t end = report.find(')', at);
+        const std::string name = report.substr(at + 2, end == std::string::npos ? 0 : end - at - 2);
+        if (name.size() > 4 && name.ends_with(".svg") && name.find("..") == std::string::npos) {
+          previous.insert(name);
+        }
       }
     }
   }
   // Nothing that another hand wrote is overwritten.
   for (const auto& [name, content] : files) {
     const fs::path path = out / name;
-    if (!fs::exists(path) || previous.count(name)) continue;
-    const bool ours = fs::is_regular_file(path) &&
-                      (name.rfind(kFiguresFolder, 0) == 0
-                           ? legacy_report.find("](" + name + ")") != std::string::npos
-                           : looks_generated(path, content));
-    if (!ours) {
+    if (fs::exists(path) && !(previous.count(name) && fs::is_regular_file(path))) {
       throw UsageError(path.string() +
                        ": exists and abcirl-report did not write it (it is not in " +
                        (out / kManifestFile).string() +

@@ -395,6 +395,20 @@ TEST_F(ReportEndToEnd, OnlyFilesItWroteAreReplacedOrRemoved) {
   EXPECT_FALSE(fs::exists(own / "figures" / "fig99-dropped.svg"));
   EXPECT_EQ(read_file(own / "REPORT.md"), read_file(out() / "REPORT.md"));
 
+  // A report written before manifests existed: the figures its REPORT.md links are its own.
+  const fs::path legacy = scratch("legacy");
+  fs::copy(out(), legacy, fs::copy_options::recursive);
+  fs::remove(legacy / kManifestFile);
+  write_file_atomically(legacy / "figures" / "fig98-linked.svg", "<svg>old</svg>\n");
+  write_file_atomically(legacy / "figures" / "my-diagram.svg", "<svg>mine</svg>\n");
+  write_file_atomically(legacy / "REPORT.md",
+                        read_file(legacy / "REPORT.md") + "\n![old](figures/fig98-linked.svg)\n");
+  result = run_command(report_command(results(), legacy), scratch("legacy.log"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_FALSE(fs::exists(legacy / "figures" / "fig98-linked.svg"));
+  EXPECT_EQ(read_file(legacy / "figures" / "my-diagram.svg"), "<svg>mine</svg>\n");
+  EXPECT_TRUE(fs::exists(legacy / kManifestFile));
+
   // A REPORT.md that someone else wrote is refused, and nothing is written beside it.
   const fs::path notes = scratch("notes");
   write_file_atomically(notes / "REPORT.md", "# My notes\n");
