@@ -420,6 +420,13 @@ TEST_F(ReportEndToEnd, OnlyFilesItWroteAreReplacedOrRemoved) {
       << result.output;
   EXPECT_EQ(read_file(notes / "REPORT.md"), "# My notes\n");
   EXPECT_FALSE(fs::exists(notes / "figures"));
+
+  // A --gnuplot that cannot run is a bad flag value (exit 2), found before anything is written.
+  result = run_command(report_command(results(), scratch("no-gnuplot")) + " --gnuplot /nonexistent",
+                       scratch("no-gnuplot.log"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("--gnuplot = '/nonexistent'"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(scratch("no-gnuplot") / "REPORT.md"));
 }
 
 // A failure while writing (here a file-size limit standing in for a full disk, hit by the
@@ -454,15 +461,6 @@ esac
   EXPECT_NE(result.status, 0) << result.output;
   EXPECT_NE(result.output.find("File too large"), std::string::npos) << result.output;
   EXPECT_EQ(contents(previous), before);
-}
-
-TEST_F(ReportEndToEnd, AMissingGnuplotIsAUsageErrorNamingTheFlag) {
-  const CommandResult result =
-      run_command(report_command(results(), scratch("no-gnuplot")) + " --gnuplot /nonexistent",
-                  scratch("no-gnuplot.log"));
-  EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("--gnuplot = '/nonexistent'"), std::string::npos) << result.output;
-  EXPECT_FALSE(fs::exists(scratch("no-gnuplot") / "REPORT.md"));
 }
 
 // Rows that disagree with experiment.json: a duplicated row would count twice, a header-only
