@@ -7,12 +7,14 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh -DABCIRL_BUILD_TESTS=OFF
 threads="${THREADS:-$(nproc)}"
+# results/<name>/ belongs to this script: a config whose list of runs changed replaces its old
+# results (--replace) instead of stopping (docs/formats.md, "What the runner refuses").
 ./build/experiments/abcirl run experiments/configs/experiment1.json \
   experiments/configs/experiment2.json experiments/configs/experiment3.json \
-  --out results --threads "$threads"
+  --out results --threads "$threads" --replace
 # The kernel-bandwidth study (report section 9): the grid scheme at 15 kernel widths.
 ./build/experiments/abcirl run experiments/configs/sweep1.json \
   experiments/configs/sweep2.json experiments/configs/sweep3.json \
-  --out results --threads "$threads"
+  --out results --threads "$threads" --replace
 ./build/reports/abcirl-report --results results --out reports
 echo "reproduce: reports/REPORT.md regenerated"
