@@ -9,6 +9,7 @@
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/folder_lock.h>
+#include <abcirl/experiments/batch.h>
 
 namespace abcirl {
 namespace {
@@ -185,7 +186,7 @@ TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
   for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
     if (entry.is_regular_file()) before[entry.path().filename()] = read_file(entry.path());
   }
-  ASSERT_EQ(before.size(), 8u);
+  ASSERT_EQ(before.size(), batch_tables().size() + 1);  // and experiment.json
   const std::string limited = "ulimit -S -f 1; trap '' XFSZ; exec " +
                               std::string(ABCIRL_EXECUTABLE) + " " + run + " --per-step all";
   const std::string command = "bash -c \"" + limited + "\" 2>&1";
