@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "run_store.h"
+#include <abcirl/analysis/held_out.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/folder_lock.h>
@@ -74,7 +75,9 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
     run_sidecars[id] = fingerprint(text);
   }
   sidecar["seeds"] = seeds;
-  sidecar["tables"] = batch_tables();
+  Json table_names = batch_tables();
+  table_names.push_back(kHeldOutTable);
+  sidecar["tables"] = table_names;
   Json checksums = Json::object();
   for (const auto& [name, text] : tables) {
     if (name != kWallClockTable) checksums[name] = fingerprint(text);
@@ -95,11 +98,22 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
     files.push_back(std::make_unique<AtomicFile>(out / name));
     files.back()->stream() << text;
   }
-  files.push_back(std::make_unique<AtomicFile>(out / kBatchSidecar));
-  files.back()->stream() << batch_sidecar(out, first_run, runs, tables);  // committed last
+  AtomicFile sidecar(out / kBatchSidecar);
+  sidecar.stream() << batch_sidecar(out, first_run, runs, tables);
+  sidecar.stage();
   std::vector<AtomicFile*> all;
   for (const auto& staged : files) all.push_back(staged.get());
   commit_together(all);
+  // Fit on some runs, score on the others: it needs every run, so it is computed here, from
+  // the run folders (held_out.csv, written atomically by its own writer). The sidecar is
+  // committed last: until then, the previous one says the tables are not its own.
+  const Json& config = first_run.at("config");
+  write_held_out_table(
+      out, runs,
+      parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
+                                 ? config.at("field_evaluation").get<std::string>()
+                                 : std::string("fast")));
+  sidecar.commit();
 }
 
 bool assembly_is_current(const fs::path& out, const Json& first_run,
@@ -109,7 +123,8 @@ bool assembly_is_current(const fs::path& out, const Json& first_run,
     for (const auto& [name, text] : tables) {
       if (!fs::exists(out / name) || read_file(out / name) != text) return false;
     }
-    return fs::exists(out / kBatchSidecar) &&
+    return fs::exists(out / (std::string(kHeldOutTable) + ".csv")) &&
+           fs::exists(out / kBatchSidecar) &&
            read_file(out / kBatchSidecar) == batch_sidecar(out, first_run, runs, tables);
   } catch (const std::exception&) {
     return false;  // missing or damaged: assemble again, which names the problem

@@ -49,9 +49,9 @@ class Progress {
 }  // namespace
 
 const std::vector<std::string>& batch_tables() {
-  static const std::vector<std::string> tables = {"runs",   "r2",        "epsilon", "entropy",
-                                                  "estimates", "scores", "snapshots", "timings",
-                                                  "calibration"};
+  static const std::vector<std::string> tables = {"runs",      "r2",        "epsilon",
+                                                  "entropy",   "estimates", "scores",
+                                                  "snapshots", "timings",   "calibration"};
   return tables;
 }
 

@@ -58,9 +58,10 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
             config.theta_sample ? "draw" + padded(a + 1, 3) : "ai" + std::to_string(a + 1);
         task.id = study ? run_id(a + 1, seed)
                         : demonstrator.kind + "-" + truth_name + "-set" + padded(seed, 2);
-        task.label = {config.name,
-                      study ? std::to_string(a + 1) : demonstrator.kind + "-" + std::to_string(a + 1),
-                      std::to_string(seed)};
+        task.label = {
+            config.name,
+            study ? std::to_string(a + 1) : demonstrator.kind + "-" + std::to_string(a + 1),
+            std::to_string(seed)};
         task.truth = RunTruth{primary, secondary};
         task.seed = seed;
         task.first_of_group = s == 0 && (!config.theta_sample || a == 0);
@@ -100,9 +101,9 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   const GridPrior study = GridPrior::study_grid();
   const bool study_grid =
       config.grid_sigmas == study.sigmas() && config.grid_alphas == study.alphas();
-  spec.kind = config.theta_sample                             ? "calibration"
+  spec.kind = config.theta_sample                      ? "calibration"
               : config.is_study_layout() && study_grid ? "experiment"
-                                                             : "sensitivity";
+                                                       : "sensitivity";
   spec.name = config.name;
   spec.config_json = config.canonical_json();
   spec.methods = config.methods;

@@ -128,8 +128,8 @@ FieldParameters read_parameters(ObjectReader& reader, const std::string& path) {
 
 // [low, high] with low < high, each within [min, max] (min exclusive when open_low).
 std::pair<double, double> read_range(ObjectReader& reader, const Json& value,
-                                     const std::string& path, double min, double max,
-                                     bool open_low, const std::string& expected) {
+                                     const std::string& path, double min, double max, bool open_low,
+                                     const std::string& expected) {
   const Json& list = reader.array(value, path, false);
   if (list.size() != 2) reader.fail(path, value, "[low, high] with " + expected);
   const double low = reader.number(list[0], path + "[0]", min, max, open_low, expected);
@@ -140,8 +140,7 @@ std::pair<double, double> read_range(ObjectReader& reader, const Json& value,
 
 // A strictly ascending non-empty list of numbers within [min, max].
 std::vector<double> read_axis(ObjectReader& reader, const Json& value, const std::string& path,
-                              double min, double max, bool open_low,
-                              const std::string& expected) {
+                              double min, double max, bool open_low, const std::string& expected) {
   const Json& list = reader.array(value, path, false);
   std::vector<double> axis;
   for (std::size_t k = 0; k < list.size(); ++k) {
@@ -163,17 +162,17 @@ ThetaSample read_theta_sample(const Json& value, const std::string& source) {
                      std::numeric_limits<double>::max(), true, "finite numbers > 0");
     }
     if (const Json* alpha = box.find("alpha")) {
-      std::tie(sample.alpha_low, sample.alpha_high) = read_range(
-          box, *alpha, "theta_sample.prior.alpha", 0.0, 1.0, false, "numbers in [0, 1]");
+      std::tie(sample.alpha_low, sample.alpha_high) =
+          read_range(box, *alpha, "theta_sample.prior.alpha", 0.0, 1.0, false, "numbers in [0, 1]");
     }
     box.finish();
   }
-  sample.count = static_cast<int>(reader.integer(reader.require("count"), "theta_sample.count",
-                                                 1, 1000000, "an integer > 0"));
+  sample.count = static_cast<int>(
+      reader.integer(reader.require("count"), "theta_sample.count", 1, 1000000, "an integer > 0"));
   if (const Json* seed = reader.find("seed")) {
-    sample.seed = static_cast<std::uint64_t>(reader.integer(
-        *seed, "theta_sample.seed", 0, std::numeric_limits<long long>::max(),
-        "an integer seed >= 0"));
+    sample.seed = static_cast<std::uint64_t>(reader.integer(*seed, "theta_sample.seed", 0,
+                                                            std::numeric_limits<long long>::max(),
+                                                            "an integer seed >= 0"));
   }
   reader.finish();
   return sample;
@@ -186,13 +185,12 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
   demonstrator.kind = reader.string(reader.require("kind"), path + ".kind");
   if (demonstrator.kind == "lmdp") {
     if (const Json* beta = reader.find("beta")) {
-      demonstrator.beta = reader.number(*beta, path + ".beta", 0.0, 1e12, true,
-                                        "a finite number > 0");
+      demonstrator.beta =
+          reader.number(*beta, path + ".beta", 0.0, 1e12, true, "a finite number > 0");
     }
     if (const Json* seed = reader.find("seed")) {
       demonstrator.seed = static_cast<std::uint64_t>(reader.integer(
-          *seed, path + ".seed", 0, std::numeric_limits<long long>::max(),
-          "an integer seed >= 0"));
+          *seed, path + ".seed", 0, std::numeric_limits<long long>::max(), "an integer seed >= 0"));
     }
   } else if (demonstrator.kind != "apf") {
     reader.fail(path + ".kind", *reader.find("kind"), "\"apf\" or \"lmdp\"");
@@ -289,8 +287,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (const Json* value = top.find("grid")) {
     ObjectReader grid(*value, "grid", source);
     config.grid_sigmas = read_axis(grid, grid.require("sigmas"), "grid.sigmas", 0.0,
-                                   std::numeric_limits<double>::max(), true,
-                                   "a finite number > 0");
+                                   std::numeric_limits<double>::max(), true, "a finite number > 0");
     config.grid_alphas = read_axis(grid, grid.require("alphas"), "grid.alphas", 0.0, 1.0, false,
                                    "a number in [0, 1]");
     grid.finish();
@@ -426,12 +423,11 @@ std::string ExperimentConfig::canonical_json() const {
   json["field_evaluation"] = field_evaluation;
   json["snapshot_steps"] = snapshot_steps;
   if (theta_sample) {
-    json["theta_sample"] = {
-        {"prior",
-         {{"sigma", {theta_sample->sigma_low, theta_sample->sigma_high}},
-          {"alpha", {theta_sample->alpha_low, theta_sample->alpha_high}}}},
-        {"count", theta_sample->count},
-        {"seed", theta_sample->seed}};
+    json["theta_sample"] = {{"prior",
+                             {{"sigma", {theta_sample->sigma_low, theta_sample->sigma_high}},
+                              {"alpha", {theta_sample->alpha_low, theta_sample->alpha_high}}}},
+                            {"count", theta_sample->count},
+                            {"seed", theta_sample->seed}};
   } else {
     json["theta_sample"] = nullptr;
   }
@@ -459,8 +455,8 @@ std::vector<FieldParameters> ExperimentConfig::truths() const {
 
 UniformPrior ExperimentConfig::continuous_prior() const {
   if (theta_sample) {
-    return UniformPrior(theta_sample->sigma_low, theta_sample->sigma_high,
-                        theta_sample->alpha_low, theta_sample->alpha_high);
+    return UniformPrior(theta_sample->sigma_low, theta_sample->sigma_high, theta_sample->alpha_low,
+                        theta_sample->alpha_high);
   }
   return GridPrior(grid_sigmas, grid_alphas).hull();
 }

@@ -12,9 +12,9 @@
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
 #include <abcirl/report/aggregate.h>
+#include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
-#include <abcirl/report/calibration_section.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
@@ -486,6 +486,14 @@ void write_report_files(const fs::path& out,
       }
     }
     if (previous.count(kReportFile)) {
+      // The appendix is the report's: the same first line as this generator's is enough.
+      for (const auto& [name, content] : files) {
+        const fs::path path = out / name;
+        if (name == kAppendixFile && fs::is_regular_file(path) &&
+            read_file(path).rfind(content.substr(0, content.find('\n') + 1), 0) == 0) {
+          previous.insert(name);
+        }
+      }
       const std::string report = read_file(out / kReportFile);
       const std::string link = "](" + std::string(kFiguresFolder) + "/";
       for (std::size_t at = report.find(link); at != std::string::npos;

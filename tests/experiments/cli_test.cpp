@@ -186,7 +186,7 @@ TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
   for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
     if (entry.is_regular_file()) before[entry.path().filename()] = read_file(entry.path());
   }
-  ASSERT_EQ(before.size(), batch_tables().size() + 1);  // and experiment.json
+  ASSERT_EQ(before.size(), batch_tables().size() + 2);  // and held_out.csv, experiment.json
   const std::string limited = "ulimit -S -f 1; trap '' XFSZ; exec " +
                               std::string(ABCIRL_EXECUTABLE) + " " + run + " --per-step all";
   const std::string command = "bash -c \"" + limited + "\" 2>&1";

@@ -1,9 +1,10 @@
-#include <abcirl/core/error.h>
-#include <abcirl/experiments/config.h>
+#include <filesystem>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <abcirl/core/error.h>
+#include <abcirl/experiments/config.h>
 
 namespace abcirl {
 namespace {
@@ -36,20 +37,20 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
 
 TEST(Config, TheStudysConfigsParse) {
   for (int k = 1; k <= 3; ++k) {
-    const ExperimentConfig config = read_experiment_config(
-        std::filesystem::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs" /
-        ("experiment" + std::to_string(k) + ".json"));
+    const ExperimentConfig config =
+        read_experiment_config(std::filesystem::path(ABCIRL_SOURCE_DIR) / "experiments" /
+                               "configs" / ("experiment" + std::to_string(k) + ".json"));
     EXPECT_EQ(config.ais.size(), 4u);
     EXPECT_EQ(config.obstacle_sets.size(), 10u);
     EXPECT_EQ(config.world.max_transitions, 2000);
     EXPECT_EQ(config.secondary.has_value(), k > 1);
     // The study pins its methods: registering another leaves it unchanged.
-    EXPECT_EQ(method_labels(config.methods),
-              (std::vector<std::string>{
-                  "grid/exponential:gamma=10", "grid/gaussian", "grid/gaussian-variance",
-                  "windowed:w=5/exponential:gamma=10", "windowed:w=5/gaussian",
-                  "windowed:w=5/gaussian-variance", "fitted-exponential:first=50:growth=4",
-                  "likelihood"}));
+    EXPECT_EQ(
+        method_labels(config.methods),
+        (std::vector<std::string>{"grid/exponential:gamma=10", "grid/gaussian",
+                                  "grid/gaussian-variance", "windowed:w=5/exponential:gamma=10",
+                                  "windowed:w=5/gaussian", "windowed:w=5/gaussian-variance",
+                                  "fitted-exponential:first=50:growth=4", "likelihood"}));
   }
 }
 
@@ -82,7 +83,8 @@ TEST(Config, UnknownKeysWrongTypesAndMissingKeysAreRefused) {
                {"unknown key 'secondary.steps'"});
   expect_error(with("\"sigma\": 0.55", "\"sigma\": \"wide\""), {"'ais[0].sigma' = \"wide\""});
   expect_error(with("\"name\": \"small\",", ""), {"missing key 'name'"});
-  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"methods\": [\"grid/no-such-kernel\"]"),
+  expect_error(with("\"max_transitions\": 50",
+                    "\"max_transitions\": 50, \"methods\": [\"grid/no-such-kernel\"]"),
                {"methods[0]", "'no-such-kernel'"});
 }
 

@@ -8,9 +8,6 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/core/interrupt.h>
 
-#include <abcirl/abc/inference.h>
-#include <abcirl/core/interrupt.h>
-
 namespace abcirl {
 namespace {
 

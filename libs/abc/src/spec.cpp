@@ -57,8 +57,7 @@ Spec Spec::parse(std::string_view text, std::string what) {
       }
       // A key given twice would silently keep one of its values.
       if (!spec.parameters_.emplace(part.substr(0, equals), part.substr(equals + 1)).second) {
-        throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter",
-                                            "'" + part + "'",
+        throw InputError(describe_bad_value(spec.what_, spec.name_ + " parameter", "'" + part + "'",
                                             "each key once (in '" + spec.text_ + "')"));
       }
     }

@@ -1,11 +1,5 @@
 #pragma once
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/tables.h>
-#include <abcirl/controllers/boundary_fields.h>
-#include <abcirl/world/simulation.h>
-
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -13,6 +7,12 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/analysis/tables.h>
+#include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/world/simulation.h>
 
 namespace abcirl {
 
@@ -44,9 +44,9 @@ struct RunTask {
 
 /// Everything that determines a batch's results, apart from its tasks.
 struct BatchSpec {
-  std::string kind;         ///< "experiment" or "infer"
-  std::string name;         ///< experiment name, the `experiment` column
-  std::string config_json;  ///< canonical configuration, recorded in every sidecar
+  std::string kind;                 ///< "experiment" or "infer"
+  std::string name;                 ///< experiment name, the `experiment` column
+  std::string config_json;          ///< canonical configuration, recorded in every sidecar
   std::vector<MethodSpec> methods;  ///< parsed once; schemes are built from them per run
   bool pooled_mle = true;
   FieldEvaluation evaluation = FieldEvaluation::kFast;

@@ -160,7 +160,7 @@ struct ExperimentResults {
   int max_transitions = 0;
   std::vector<long long> seeds;
   std::string per_step;  ///< which runs have steps/<method>.csv: none, first or all
-  std::optional<double> secondary_alpha;     ///< from the config; none without a secondary
+  std::optional<double> secondary_alpha;  ///< from the config; none without a secondary
   std::string sweep_of;  ///< config key: the experiment whose bandwidth study this is, or ""
   std::vector<std::string> sidecar_runs;     ///< the run folders experiment.json lists
   std::vector<std::string> sidecar_methods;  ///< the methods experiment.json lists
