@@ -10,6 +10,7 @@
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
+#include <abcirl/core/path_name.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
 #include <abcirl/likelihood/lmdp_policy.h>
@@ -57,9 +58,10 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
             config.theta_sample ? "draw" + padded(a + 1, 3) : "ai" + std::to_string(a + 1);
         task.id = study ? run_id(a + 1, seed)
                         : demonstrator.kind + "-" + truth_name + "-set" + padded(seed, 2);
-        task.label = {config.name,
-                      study ? std::to_string(a + 1) : demonstrator.kind + "-" + std::to_string(a + 1),
-                      std::to_string(seed)};
+        task.label = {
+            config.name,
+            study ? std::to_string(a + 1) : demonstrator.kind + "-" + std::to_string(a + 1),
+            std::to_string(seed)};
         task.truth = RunTruth{primary, secondary};
         task.seed = seed;
         task.first_of_group = s == 0 && (!config.theta_sample || a == 0);
@@ -99,9 +101,9 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   const GridPrior study = GridPrior::study_grid();
   const bool study_grid =
       config.grid_sigmas == study.sigmas() && config.grid_alphas == study.alphas();
-  spec.kind = config.theta_sample                             ? "calibration"
+  spec.kind = config.theta_sample                      ? "calibration"
               : config.is_study_layout() && study_grid ? "experiment"
-                                                             : "sensitivity";
+                                                       : "sensitivity";
   spec.name = config.name;
   spec.config_json = config.canonical_json();
   spec.methods = config.methods;
@@ -135,13 +137,25 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
                                const OutputRequest& output, const ExecutionOptions& execution) {
   register_all_methods();
   if (inputs.empty()) throw InputError("infer: no trajectory given");
+  if (const std::optional<std::string> problem = path_name_problem(request.name)) {
+    throw UsageError("--name = '" + request.name + "': " + *problem);
+  }
   BatchSpec spec;
   spec.kind = "infer";
   spec.name = request.name;
   const std::vector<std::string> requested =
       request.methods.empty() ? SchemeRegistry::instance().default_methods() : request.methods;
   for (const std::string& method : requested) {
-    spec.methods.push_back(SchemeRegistry::instance().parse(method, "--method"));
+    try {
+      spec.methods.push_back(SchemeRegistry::instance().parse(method, "--method"));
+    } catch (const InputError& error) {
+      throw UsageError(error.what());  // a flag value: exit 2 as every other flag
+    }
+  }
+  if (const auto twice = first_duplicate(method_labels(spec.methods))) {
+    throw UsageError("--method = '" + requested[twice->second] + "': the method " +
+                     spec.methods[twice->second].label() + " again (as --method '" +
+                     requested[twice->first] + "'): expected each method once");
   }
   spec.pooled_mle = request.pooled_mle;
   spec.evaluation = request.evaluation;
@@ -162,6 +176,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
     } else {
       stem = files.transitions.stem().string();
     }
+    // The name becomes the run's folder: "..transitions.csv" would name runs/. itself.
+    require_path_name(stem, files.transitions.string(), "trajectory name");
     for (const RunTask& other : tasks) {
       if (other.id == stem)
         throw InputError(files.transitions.string() + ": a second trajectory named '" + stem + "'");

@@ -1,5 +1,7 @@
 #include <cmath>
 #include <limits>
+#include <random>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -7,14 +9,9 @@
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/path_name.h>
 #include <abcirl/experiments/config.h>
 #include <abcirl/experiments/methods.h>
-
-#include <cmath>
-#include <limits>
-#include <random>
-#include <tuple>
-#include <nlohmann/json.hpp>
 
 namespace abcirl {
 namespace {
@@ -22,6 +19,11 @@ namespace {
 using Json = nlohmann::json;
 
 constexpr int kMaxNesting = 64;  // JSON nesting levels accepted in a config
+// A config is a few hundred bytes; its description is copied into every run.json. The bounds
+// keep a mistaken or hostile file (a 100 MB description) from costing memory and disk in every
+// run (docs/formats.md, Configs).
+constexpr std::size_t kMaxConfigBytes = 1 << 20;
+constexpr std::size_t kMaxDescriptionBytes = 4096;
 
 // Reads one JSON object, checking every key against the allowed set and the type and range of
 // each value, so that errors name the key path and the value.
@@ -126,8 +128,8 @@ FieldParameters read_parameters(ObjectReader& reader, const std::string& path) {
 
 // [low, high] with low < high, each within [min, max] (min exclusive when open_low).
 std::pair<double, double> read_range(ObjectReader& reader, const Json& value,
-                                     const std::string& path, double min, double max,
-                                     bool open_low, const std::string& expected) {
+                                     const std::string& path, double min, double max, bool open_low,
+                                     const std::string& expected) {
   const Json& list = reader.array(value, path, false);
   if (list.size() != 2) reader.fail(path, value, "[low, high] with " + expected);
   const double low = reader.number(list[0], path + "[0]", min, max, open_low, expected);
@@ -138,8 +140,7 @@ std::pair<double, double> read_range(ObjectReader& reader, const Json& value,
 
 // A strictly ascending non-empty list of numbers within [min, max].
 std::vector<double> read_axis(ObjectReader& reader, const Json& value, const std::string& path,
-                              double min, double max, bool open_low,
-                              const std::string& expected) {
+                              double min, double max, bool open_low, const std::string& expected) {
   const Json& list = reader.array(value, path, false);
   std::vector<double> axis;
   for (std::size_t k = 0; k < list.size(); ++k) {
@@ -161,17 +162,17 @@ ThetaSample read_theta_sample(const Json& value, const std::string& source) {
                      std::numeric_limits<double>::max(), true, "finite numbers > 0");
     }
     if (const Json* alpha = box.find("alpha")) {
-      std::tie(sample.alpha_low, sample.alpha_high) = read_range(
-          box, *alpha, "theta_sample.prior.alpha", 0.0, 1.0, false, "numbers in [0, 1]");
+      std::tie(sample.alpha_low, sample.alpha_high) =
+          read_range(box, *alpha, "theta_sample.prior.alpha", 0.0, 1.0, false, "numbers in [0, 1]");
     }
     box.finish();
   }
-  sample.count = static_cast<int>(reader.integer(reader.require("count"), "theta_sample.count",
-                                                 1, 1000000, "an integer > 0"));
+  sample.count = static_cast<int>(
+      reader.integer(reader.require("count"), "theta_sample.count", 1, 1000000, "an integer > 0"));
   if (const Json* seed = reader.find("seed")) {
-    sample.seed = static_cast<std::uint64_t>(reader.integer(
-        *seed, "theta_sample.seed", 0, std::numeric_limits<long long>::max(),
-        "an integer seed >= 0"));
+    sample.seed = static_cast<std::uint64_t>(reader.integer(*seed, "theta_sample.seed", 0,
+                                                            std::numeric_limits<long long>::max(),
+                                                            "an integer seed >= 0"));
   }
   reader.finish();
   return sample;
@@ -184,13 +185,12 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
   demonstrator.kind = reader.string(reader.require("kind"), path + ".kind");
   if (demonstrator.kind == "lmdp") {
     if (const Json* beta = reader.find("beta")) {
-      demonstrator.beta = reader.number(*beta, path + ".beta", 0.0, 1e12, true,
-                                        "a finite number > 0");
+      demonstrator.beta =
+          reader.number(*beta, path + ".beta", 0.0, 1e12, true, "a finite number > 0");
     }
     if (const Json* seed = reader.find("seed")) {
       demonstrator.seed = static_cast<std::uint64_t>(reader.integer(
-          *seed, path + ".seed", 0, std::numeric_limits<long long>::max(),
-          "an integer seed >= 0"));
+          *seed, path + ".seed", 0, std::numeric_limits<long long>::max(), "an integer seed >= 0"));
     }
   } else if (demonstrator.kind != "apf") {
     reader.fail(path + ".kind", *reader.find("kind"), "\"apf\" or \"lmdp\"");
@@ -203,14 +203,33 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
 
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
   register_all_methods();
+  if (text.size() > kMaxConfigBytes) {
+    throw InputError(source + ": " + std::to_string(text.size()) +
+                     " bytes: expected a config of at most " + std::to_string(kMaxConfigBytes) +
+                     " bytes");
+  }
   Json root;
+  // The keys seen so far in each object being parsed, innermost last: JSON allows a key twice
+  // and nlohmann keeps the last, which would silently drop the first value.
+  std::vector<std::set<std::string>> keys;
   try {
     // A config is three levels deep. Refusing deep nesting bounds the recursion of dump(), which
     // error messages use to show a bad value: a 300000-deep array overflowed the stack.
-    root = Json::parse(text, [&source](int depth, Json::parse_event_t, Json&) {
+    root = Json::parse(text, [&source, &keys](int depth, Json::parse_event_t event, Json& parsed) {
       if (depth > kMaxNesting) {
         throw InputError(source + ": invalid JSON: nested deeper than " +
                          std::to_string(kMaxNesting) + " levels: expected a config (3 levels)");
+      }
+      if (event == Json::parse_event_t::object_start) {
+        keys.emplace_back();
+      } else if (event == Json::parse_event_t::object_end && !keys.empty()) {
+        keys.pop_back();
+      } else if (event == Json::parse_event_t::key && !keys.empty()) {
+        const std::string key = parsed.get<std::string>();
+        if (!keys.back().insert(key).second) {
+          throw InputError(source + ": key '" + key +
+                           "' appears twice in one object: expected each key once");
+        }
       }
       return true;
     });
@@ -225,11 +244,15 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   ExperimentConfig config;
   ObjectReader top(root, "", source);
   config.name = top.string(top.require("name"), "name");
-  if (config.name.empty() || config.name.find_first_of("/\\,. ") != std::string::npos) {
-    top.fail("name", root["name"], "a non-empty name without '/', ',', '.' or spaces");
-  }
-  if (const Json* value = top.find("description"))
+  require_path_name(config.name, source, "name");  // it names the results folder
+  if (const Json* value = top.find("description")) {
     config.description = top.string(*value, "description");
+    if (config.description.size() > kMaxDescriptionBytes) {
+      throw InputError(describe_bad_value(
+          source, "description", std::to_string(config.description.size()) + " bytes",
+          "at most " + std::to_string(kMaxDescriptionBytes) + " bytes"));
+    }
+  }
 
   const Json* ais_value = top.find("ais");
   const Json* sample_value = top.find("theta_sample");
@@ -264,8 +287,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (const Json* value = top.find("grid")) {
     ObjectReader grid(*value, "grid", source);
     config.grid_sigmas = read_axis(grid, grid.require("sigmas"), "grid.sigmas", 0.0,
-                                   std::numeric_limits<double>::max(), true,
-                                   "a finite number > 0");
+                                   std::numeric_limits<double>::max(), true, "a finite number > 0");
     config.grid_alphas = read_axis(grid, grid.require("alphas"), "grid.alphas", 0.0, 1.0, false,
                                    "a number in [0, 1]");
     grid.finish();
@@ -279,15 +301,24 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   }
   const Json& sets = top.array(top.require("obstacle_sets"), "obstacle_sets", false);
   for (std::size_t k = 0; k < sets.size(); ++k) {
-    config.obstacle_sets.push_back(static_cast<std::uint64_t>(
-        top.integer(sets[k], "obstacle_sets[" + std::to_string(k) + "]", 0,
-                    std::numeric_limits<long long>::max(), "an integer seed >= 0")));
+    const std::string key = "obstacle_sets[" + std::to_string(k) + "]";
+    const auto seed = static_cast<std::uint64_t>(top.integer(
+        sets[k], key, 0, std::numeric_limits<long long>::max(), "an integer seed >= 0"));
+    // Two runs with one id would write one folder (and race with 2 threads).
+    for (std::size_t j = 0; j < config.obstacle_sets.size(); ++j) {
+      if (config.obstacle_sets[j] == seed) {
+        top.fail(key, sets[k],
+                 "a seed not listed before (obstacle_sets[" + std::to_string(j) + "])");
+      }
+    }
+    config.obstacle_sets.push_back(seed);
   }
-  config.world.max_transitions = static_cast<int>(top.integer(
-      top.require("max_transitions"), "max_transitions", 1, 10000000, "an integer N > 0"));
+  config.world.max_transitions =
+      static_cast<int>(top.integer(top.require("max_transitions"), "max_transitions", 1, 10000000,
+                                   "an integer N in [1, 10000000]"));
   if (const Json* value = top.find("obstacle_count")) {
-    config.world.obstacles.count =
-        static_cast<int>(top.integer(*value, "obstacle_count", 1, 100000, "an integer > 0"));
+    config.world.obstacles.count = static_cast<int>(
+        top.integer(*value, "obstacle_count", 1, 100000, "an integer in [1, 100000]"));
   }
   if (const Json* value = top.find("secondary"); value && !value->is_null()) {
     ObjectReader secondary(*value, "secondary", source);
@@ -300,8 +331,8 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
                            std::numeric_limits<double>::max(), true, "a finite number > 0");
     }
     if (const Json* n = secondary.find("engaged_steps")) {
-      parsed.switching.engaged_steps = static_cast<int>(
-          secondary.integer(*n, "secondary.engaged_steps", 1, 1000000, "an integer > 0"));
+      parsed.switching.engaged_steps = static_cast<int>(secondary.integer(
+          *n, "secondary.engaged_steps", 1, 1000000, "an integer in [1, 1000000]"));
     }
     secondary.finish();
     config.secondary = parsed;
@@ -324,6 +355,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   for (std::size_t k = 0; k < methods.size(); ++k) {
     const std::string what = source + ": 'methods[" + std::to_string(k) + "]'";
     config.methods.push_back(SchemeRegistry::instance().parse(methods[k], what));
+  }
+  if (const std::optional<std::pair<std::size_t, std::size_t>> twice =
+          first_duplicate(method_labels(config.methods))) {
+    top.fail("methods[" + std::to_string(twice->second) + "]", Json(methods[twice->second]),
+             "a method not listed before: it is " + config.methods[twice->second].label() +
+                 ", as methods[" + std::to_string(twice->first) + "] (" + methods[twice->first] +
+                 ")");
   }
   if (const Json* value = top.find("pooled_mle")) {
     if (!value->is_boolean()) top.fail("pooled_mle", *value, "true or false");
@@ -352,6 +390,13 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
 }
 
 ExperimentConfig read_experiment_config(const std::filesystem::path& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > kMaxConfigBytes) {  // refused before it is read into memory
+    throw InputError(path.string() + ": " + std::to_string(size) +
+                     " bytes: expected a config of at most " + std::to_string(kMaxConfigBytes) +
+                     " bytes");
+  }
   return parse_experiment_config(read_file(path), path.string());
 }
 
@@ -378,12 +423,11 @@ std::string ExperimentConfig::canonical_json() const {
   json["field_evaluation"] = field_evaluation;
   json["snapshot_steps"] = snapshot_steps;
   if (theta_sample) {
-    json["theta_sample"] = {
-        {"prior",
-         {{"sigma", {theta_sample->sigma_low, theta_sample->sigma_high}},
-          {"alpha", {theta_sample->alpha_low, theta_sample->alpha_high}}}},
-        {"count", theta_sample->count},
-        {"seed", theta_sample->seed}};
+    json["theta_sample"] = {{"prior",
+                             {{"sigma", {theta_sample->sigma_low, theta_sample->sigma_high}},
+                              {"alpha", {theta_sample->alpha_low, theta_sample->alpha_high}}}},
+                            {"count", theta_sample->count},
+                            {"seed", theta_sample->seed}};
   } else {
     json["theta_sample"] = nullptr;
   }
@@ -411,8 +455,8 @@ std::vector<FieldParameters> ExperimentConfig::truths() const {
 
 UniformPrior ExperimentConfig::continuous_prior() const {
   if (theta_sample) {
-    return UniformPrior(theta_sample->sigma_low, theta_sample->sigma_high,
-                        theta_sample->alpha_low, theta_sample->alpha_high);
+    return UniformPrior(theta_sample->sigma_low, theta_sample->sigma_high, theta_sample->alpha_low,
+                        theta_sample->alpha_high);
   }
   return GridPrior(grid_sigmas, grid_alphas).hull();
 }

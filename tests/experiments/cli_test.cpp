@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sys/wait.h>
 
 #include <gmock/gmock.h>
@@ -7,6 +8,8 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/folder_lock.h>
+#include <abcirl/experiments/batch.h>
 
 namespace abcirl {
 namespace {
@@ -73,7 +76,7 @@ TEST_F(Cli, BadFlagsExitWithCodeTwo) {
   EXPECT_EQ(run_command("frobnicate").exit_code, 2);
   const CommandResult shard =
       run_command("run " + config.string() + " --shard 3/2 --out " + out().string());
-  EXPECT_EQ(shard.exit_code, 3);
+  EXPECT_EQ(shard.exit_code, 2);  // a flag value, as --threads 0
   EXPECT_THAT(shard.output, HasSubstr("'3/2'"));
   EXPECT_FALSE(fs::exists(out()));
 }
@@ -106,6 +109,99 @@ TEST_F(Cli, AGoodRunSucceedsAndInferRejectsABadTrajectoryWritingNothing) {
                         (folder_.path() / "inferred").string())
                 .exit_code,
             2);
+}
+
+// Every bad flag value has the one exit code of the README (2), whoever checks it.
+TEST_F(Cli, EveryBadFlagValueExitsWithTwo) {
+  const std::string config = write_config(kConfig).string() + " --out " + out().string();
+  const std::string infer =
+      "infer " + testing::data_path("fuzz/trajectory/valid-transitions.csv").string() +
+      " --obstacles " + testing::data_path("fuzz/trajectory/valid-initial-obstacles.csv").string() +
+      " --out " + out().string();
+  for (const std::string& arguments :
+       {"run " + config + " --shard 0/1", "run " + config + " --threads 0",
+        "run " + config + " --per-step some", infer + " --name ..", infer + " --name a,b",
+        infer + " --method grid/exponential:gamma=0", infer + " --field-evaluation slow",
+        infer + " --method grid/exponential --method grid/exponential:gamma=10"}) {
+    const CommandResult result = run_command(arguments);
+    EXPECT_EQ(result.exit_code, 2) << arguments << "\n" << result.output;
+  }
+  EXPECT_FALSE(fs::exists(out() / "runs"));
+  EXPECT_FALSE(fs::exists(out() / "tiny" / "runs"));
+}
+
+TEST_F(Cli, TwoConfigsWithOneNameAreRefusedNamingBothFiles) {
+  const fs::path first = write_config(kConfig);
+  const fs::path second = folder_.path() / "copy.json";
+  fs::copy_file(first, second);
+  const CommandResult result =
+      run_command("run " + first.string() + " " + second.string() + " --out " + out().string());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.output,
+              HasSubstr(second.string() + ": 'name' = \"tiny\", as in " + first.string()));
+  EXPECT_FALSE(fs::exists(out()));
+}
+
+// Filesystem problems name the path and the system's reason, with exit 2, not "internal error".
+TEST_F(Cli, FilesystemProblemsExitWithTwoNamingThePathAndTheReason) {
+  const std::string config = write_config(kConfig).string();
+  write_file_atomically(folder_.path() / "a-file", "x");
+  CommandResult result =
+      run_command("run " + config + " --out " + (folder_.path() / "a-file").string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr((folder_.path() / "a-file").string()));
+  EXPECT_THAT(result.output, HasSubstr("Not a directory"));
+  EXPECT_THAT(result.output, ::testing::Not(HasSubstr("internal error")));
+
+  const fs::path long_name = folder_.path() / std::string(300, 'n');
+  result = run_command("run " + config + " --out " + long_name.string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("File name too long"));
+
+  std::string long_path = folder_.path().string();
+  while (long_path.size() < 5000) long_path += "/" + std::string(200, 'p');
+  result = run_command("run " + config + " --out " + long_path);
+  EXPECT_EQ(result.exit_code, 2) << result.output.substr(0, 300);
+  EXPECT_THAT(result.output, HasSubstr("File name too long"));
+}
+
+// A second process on a results folder that one is writing stops at once, exit 2, and
+// leaves the folder alone.
+TEST_F(Cli, ASecondProcessOnABusyResultsFolderExitsWithTwo) {
+  fs::create_directories(out() / "tiny");
+  const FolderLock first(out() / "tiny", FolderLock::Mode::kExclusive);
+  const CommandResult result =
+      run_command("run " + write_config(kConfig).string() + " --out " + out().string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("another abcirl process is writing"));
+  EXPECT_TRUE(fs::is_empty(out() / "tiny"));
+}
+
+// A rerun with other output options on a full disk (a 1 KiB file-size limit stands in for
+// it) fails with exit 2 and leaves the previous tables and sidecar exactly as they were.
+TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
+  const std::string run = "run " + write_config(kConfig).string() + " -q --out " + out().string();
+  ASSERT_EQ(run_command(run + " --per-step none").exit_code, 0);
+  std::map<std::string, std::string> before;
+  for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
+    if (entry.is_regular_file()) before[entry.path().filename()] = read_file(entry.path());
+  }
+  ASSERT_EQ(before.size(), batch_tables().size() + 2);  // and held_out.csv, experiment.json
+  const std::string limited = "ulimit -S -f 1; trap '' XFSZ; exec " +
+                              std::string(ABCIRL_EXECUTABLE) + " " + run + " --per-step all";
+  const std::string command = "bash -c \"" + limited + "\" 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << output;
+  EXPECT_THAT(output, HasSubstr("File too large"));
+  std::map<std::string, std::string> after;
+  for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
+    if (entry.is_regular_file()) after[entry.path().filename()] = read_file(entry.path());
+  }
+  EXPECT_EQ(after, before);
 }
 
 TEST_F(Cli, MethodsListsEveryRegisteredSchemeAndKernel) {

@@ -1,11 +1,5 @@
 #pragma once
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/tables.h>
-#include <abcirl/controllers/boundary_fields.h>
-#include <abcirl/world/simulation.h>
-
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -13,6 +7,12 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/analysis/tables.h>
+#include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/world/simulation.h>
 
 namespace abcirl {
 
@@ -44,9 +44,9 @@ struct RunTask {
 
 /// Everything that determines a batch's results, apart from its tasks.
 struct BatchSpec {
-  std::string kind;         ///< "experiment" or "infer"
-  std::string name;         ///< experiment name, the `experiment` column
-  std::string config_json;  ///< canonical configuration, recorded in every sidecar
+  std::string kind;                 ///< "experiment" or "infer"
+  std::string name;                 ///< experiment name, the `experiment` column
+  std::string config_json;          ///< canonical configuration, recorded in every sidecar
   std::vector<MethodSpec> methods;  ///< parsed once; schemes are built from them per run
   bool pooled_mle = true;
   FieldEvaluation evaluation = FieldEvaluation::kFast;
@@ -71,6 +71,10 @@ struct ExecutionOptions {
   int threads = 1;
   Shard shard;
   bool progress = false;  ///< a progress line on stderr
+  /// Write even when the results folder holds another batch (another kind, name or run list):
+  /// its tables and sidecar are replaced and its run folders that the new batch does not have
+  /// are removed, once the new results are complete. Without it, UsageError.
+  bool replace = false;
 };
 
 struct BatchReport {
