@@ -1,4 +1,4 @@
-// One ABC step and one whole ABC run (SPEC.md 4) with the three default grid schemes, on the
+// One ABC step and one whole ABC run (docs/model.md 4) with the three default grid schemes, on the
 // simulated run of benchmark_support.h.
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Boundary-field evaluation for one ABC step (the hot path of ABC, SPEC.md 4): the repulsive
+// Boundary-field evaluation for one ABC step (the hot path of ABC, docs/model.md 4): the repulsive
 // field of the 14 grid sigmas at the 360 boundary states, fast against reference.
 
 #include <benchmark/benchmark.h>

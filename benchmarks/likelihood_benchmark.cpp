@@ -1,4 +1,4 @@
-// One pooled maximum-likelihood fit (SPEC.md 6) over every step of the simulated run of
+// One pooled maximum-likelihood fit (docs/model.md 6) over every step of the simulated run of
 // benchmark_support.h, with the default LikelihoodOptions.
 
 #include <vector>

@@ -1,5 +1,5 @@
 // The ABC part of the full reproduction: run_inference with the three grid schemes over the
-// study's 120 runs (4 AIs x 3 experiments x 10 obstacle sets; SPEC.md 3), spread over the
+// study's 120 runs (4 AIs x 3 experiments x 10 obstacle sets; docs/model.md 3), spread over the
 // machine's cores as the experiments spread them. Compare with the arithmetic estimate in
 // docs/performance.md (terms x time per vectorised exp / cores).
 

@@ -16,5 +16,10 @@ threads="${THREADS:-$(nproc)}"
 ./build/experiments/abcirl run experiments/configs/sweep1.json \
   experiments/configs/sweep2.json experiments/configs/sweep3.json \
   --out results --threads "$threads" --replace
+# Off-grid truths (report section 8): the calibration experiment, and the grid methods on a
+# finer grid for the study's runs.
+./build/experiments/abcirl run experiments/configs/calibration.json \
+  experiments/configs/fine-grid-experiment1.json experiments/configs/fine-grid-experiment2.json \
+  --out results --threads "$threads" --replace
 ./build/reports/abcirl-report --results results --out reports
 echo "reproduce: reports/REPORT.md regenerated"

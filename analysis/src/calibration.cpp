@@ -283,8 +283,8 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
   row.truth = truth;
   row.estimate = estimate;
   if (!mass.allFinite() || !(mass.sum() > 0.0)) {
-    row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = row.w1_sigma =
-        row.w1_alpha = row.kl = Measured::missing("posterior not finite");
+    row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = row.w1_sigma = row.w1_alpha =
+        row.kl = Measured::missing("posterior not finite");
     return row;
   }
   row.covered50 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.5) ? 1.0 : 0.0);

@@ -1,10 +1,7 @@
-#include <abcirl/analysis/run_analysis.h>
-
-#include <abcirl/abc/kernel.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include <abcirl/abc/kernel.h>
 #include <abcirl/analysis/run_analysis.h>
 
 namespace abcirl {

@@ -1,7 +1,7 @@
+#include <algorithm>
+
 #include <abcirl/analysis/tables.h>
 #include <abcirl/core/format.h>
-
-#include <algorithm>
 
 namespace abcirl {
 namespace {

@@ -50,8 +50,8 @@ class Progress {
 
 const std::vector<std::string>& batch_tables() {
   static const std::vector<std::string> tables = {
-      "runs",      "r2",      "epsilon",     "entropy",    "estimates",
-      "scores",    "snapshots", "timings", "calibration", "attribution"};
+      "runs",   "r2",        "epsilon", "entropy",     "estimates",
+      "scores", "snapshots", "timings", "calibration", "attribution"};
   return tables;
 }
 

@@ -131,7 +131,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     }
   }
   if (task.seed) {
-    // A simulated run stores its trajectory with the initial obstacle state (SPEC.md 1).
+    // A simulated run stores its trajectory with the initial obstacle state (docs/model.md 1).
     write_trajectory(trajectory,
                      {folder / "trajectory.transitions.csv", folder / "trajectory.obstacles.csv"},
                      "abcirl trajectory of run " + task.id + " (" + spec.name + ")\nversion " +

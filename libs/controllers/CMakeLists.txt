@@ -1,5 +1,5 @@
-# abcirl::controllers: fields and value (SPEC.md 2), the APF, RL (one-step LMDP) and switching
-# controllers (SPEC.md 3), and the batched boundary-state field evaluation they share with
+# abcirl::controllers: fields and value (docs/model.md 2), the APF, RL (one-step LMDP) and switching
+# controllers (docs/model.md 3), and the batched boundary-state field evaluation they share with
 # ABC and the likelihood baseline.
 abcirl_add_library(controllers
   SOURCES src/apf_controller.cpp src/boundary_fields.cpp src/fields.cpp src/rl_controller.cpp

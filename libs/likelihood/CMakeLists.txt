@@ -1,4 +1,4 @@
-# abcirl::likelihood: the likelihood IRL baseline of Dvijotham & Todorov 2010 (SPEC.md 6): the
+# abcirl::likelihood: the likelihood IRL baseline of Dvijotham & Todorov 2010 (docs/model.md 6): the
 # LMDP negative log-likelihood with its derivatives, the pooled maximum-likelihood fit (NLopt
 # over sigma, a convex Newton solve in the weights) and the per-step likelihood posterior as an
 # ABC scheme ("likelihood"). NLopt stays PRIVATE: no public header includes it.

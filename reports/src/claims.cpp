@@ -273,15 +273,16 @@ Claim claim_ai2_hardest(const ResultSet& results) {
   if (extent.known && alpha && *alpha > extent.max_alpha + kTie) {
     off_grid = "AI 2's alpha = " + format_parameter(*alpha) +
                " lies above the grid's largest alpha " + format_parameter(extent.max_alpha) +
-               " (SPEC.md 4), so no cell holds the truth. ";
+               " (docs/model.md 4), so no cell holds the truth. ";
   }
   claim.explanation =
       off_grid +
       "With alpha near 1 AI 2 barely seeks the goal, so its heading is set by small differences "
       "of the repulsive field that many cells reproduce only roughly. R-squared is computed on "
-      "step vectors (SPEC.md 5 [choice]); a negative value then means a prediction worse than "
+      "step vectors (docs/model.md 5 [choice]); a negative value then means a prediction worse "
+      "than "
       "the mean step. The study's sign pattern may come from its R-squared variant or from "
-      "the literal reading of its printed field formula, which SPEC.md 2 replaces by the "
+      "the literal reading of its printed field formula, which docs/model.md 2 replaces by the "
       "Gaussian density.";
   return claim;
 }
@@ -399,7 +400,7 @@ Claim claim_exponential_best(const ResultSet& results) {
         "R-squared. ";
   }
   reasons +=
-      "The study's Gaussian kernel is read literally (SPEC.md 4: exp(-d^2/s), s the standard "
+      "The study's Gaussian kernel is read literally (docs/model.md 4: exp(-d^2/s), s the standard "
       "deviation of the distances, as its eq. 5 is printed).";
   claim.explanation = reasons;
   return claim;
@@ -551,11 +552,12 @@ Claim claim_primary_share(const ResultSet& results) {
       join(parts, "; ") + ". AI 3 has the widest spread in " + out_of(ai3_widest, targets) +
       " experiments.";
   claim.explanation =
-      dispersion ? std::string()
-                 : "The spread of the share depends on how often each AI passes within the "
-                   "trigger distance of an obstacle, which follows from the field (SPEC.md 2 "
-                   "reading) and the obstacle wrap rule (SPEC.md 1 [choice]); with 10 runs per "
-                   "AI the interquartile ranges differ by less than their sampling error.";
+      dispersion
+          ? std::string()
+          : "The spread of the share depends on how often each AI passes within the "
+            "trigger distance of an obstacle, which follows from the field (docs/model.md 2 "
+            "reading) and the obstacle wrap rule (docs/model.md 1 [choice]); with 10 runs per "
+            "AI the interquartile ranges differ by less than their sampling error.";
   return claim;
 }
 
@@ -662,7 +664,7 @@ Claim claim_avoidance_secondary(const ResultSet& results) {
       std::string(extent.known && 1.0 > extent.max_alpha + kTie
                       ? "alpha = 1 lies above the grid's largest alpha " +
                             format_parameter(extent.max_alpha) +
-                            " (SPEC.md 4), so the secondary's truth is off the grid. "
+                            " (docs/model.md 4), so the secondary's truth is off the grid. "
                       : "") +
       "The secondary controller's steps are few (10 per engagement) and all happen next to "
       "obstacles, where the heading depends on the whole repulsive field; the obstacle-only "
@@ -719,7 +721,7 @@ Claim claim_imprecise(const ResultSet& results) {
       out_of(study_imprecise, study_count) + ".";
   claim.explanation =
       "A step moves the robot 0.13, so the distances d between predicted and observed next "
-      "positions lie in [0, 0.26]; with the exponential kernel (gamma = 10, SPEC.md 4) the "
+      "positions lie in [0, 0.26]; with the exponential kernel (gamma = 10, docs/model.md 4) the "
       "weights of two cells then differ by a factor of at most exp(2.6) = 13.5, which keeps the "
       "posterior close to uniform by construction. The literal Gaussian's exponent d^2 / s "
       "(s the standard deviation of the step's distances) is small unless that spread is "
@@ -770,7 +772,7 @@ Claim claim_eps_zero(const ResultSet& results) {
            : "; P(0) over the next most probable angle: median " + fixed(median(ratios), 1) +
                  ", lowest " + fixed(*std::min_element(ratios.begin(), ratios.end()), 1) + ".");
   claim.explanation =
-      "Headings are integers (SPEC.md 3 [choice]), so a cell that reproduces the observed "
+      "Headings are integers (docs/model.md 3 [choice]), so a cell that reproduces the observed "
       "heading exactly lands in the epsilon = 0 bin; with continuous headings the mass would "
       "spread over the first few degrees.";
   return claim;
@@ -841,7 +843,7 @@ Claim claim_gaussian_opposite(const ResultSet& results) {
       join(paired_text, "; ") + ". Higher in " + out_of(higher, groups) +
       " experiment x AI groups. Pooled over everything: " + join(pooled_text, "; ") + ".";
   claim.explanation =
-      "The literal Gaussian (SPEC.md 4) scales d^2 by the spread of the step's distances: "
+      "The literal Gaussian (docs/model.md 4) scales d^2 by the spread of the step's distances: "
       "when every cell predicts almost the same step the spread is tiny and the posterior "
       "sharpens on small differences, and when the spread is large it flattens; the "
       "exponential kernel uses a fixed scale. A different reading of eq. 5 changes this "
@@ -906,11 +908,12 @@ Claim claim_likelihood_underflow(const ResultSet& results) {
            : "; median |sigma - true sigma| " + format_fixed(median(sigma_errors), 3) + ".") +
       comparison;
   claim.explanation =
-      fails ? std::string()
-            : "The NLL is computed in log space with log-sum-exp (SPEC.md 6), so the policy's "
-              "small probabilities (1/360 = 0.003 for a uniform policy) never underflow; the "
-              "study's failure is a property of evaluating the likelihood as a product of "
-              "probabilities, not of the method.";
+      fails
+          ? std::string()
+          : "The NLL is computed in log space with log-sum-exp (docs/model.md 6), so the policy's "
+            "small probabilities (1/360 = 0.003 for a uniform policy) never underflow; the "
+            "study's failure is a property of evaluating the likelihood as a product of "
+            "probabilities, not of the method.";
   return claim;
 }
 

@@ -57,7 +57,8 @@ Figure epsilon_log_figure(const ResultSet& results) {
   figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 6. The posterior predictive distribution over epsilon, the angle between the "
-      "observed step and the step a posterior draw predicts (epsilon.csv, SPEC.md 5), averaged "
+      "observed step and the step a posterior draw predicts (epsilon.csv, docs/model.md 5), "
+      "averaged "
       "over every step of every run (runs weighted by their steps); log scale, so bins with "
       "zero probability are gaps; each axis ends at the decade below its smallest value, but "
       "not below 1e-12 (the likelihood posterior's tails reach 1e-300 and are cut there).";

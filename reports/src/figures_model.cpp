@@ -80,7 +80,7 @@ Figure field_figure(const FieldFigureOptions& options) {
     script += kPanelReset;
     if (k == 0)
       script += figure_title(
-          "Fig. 1  Fields of SPEC.md 2: goal at the origin, "
+          "Fig. 1  Fields of docs/model.md 2: goal at the origin, "
           "eight stationary obstacles");
     script += place_panel(box);
     script += viridis_palette();
@@ -98,13 +98,13 @@ Figure field_figure(const FieldFigureOptions& options) {
   script += "unset multiplot\n";
   figure.script = script;
   figure.caption =
-      "Fig. 1. The fields of SPEC.md 2 for sigma = " + format_parameter(options.sigma) +
+      "Fig. 1. The fields of docs/model.md 2 for sigma = " + format_parameter(options.sigma) +
       ", alpha = " + format_parameter(options.alpha) +
       ": a goal at the origin (red cross) and eight stationary obstacles (white circles) at "
       "distance " +
       format_parameter(options.obstacle_radius) +
       " around it. The controllers move towards low values of the sum (right); the repulsion "
-      "is the Gaussian density that SPEC.md reads the study's printed formula as.";
+      "is the Gaussian density that docs/model.md reads the study's printed formula as.";
   return figure;
 }
 
@@ -117,7 +117,7 @@ namespace {
 // 14 x 10 image when scaling it up would blur the cells; 8 x 8 points per cell keep them sharp
 // with a far smaller file than one polygon per cell.
 constexpr int kCellPixels = 8;
-constexpr double kCellWidth = 0.1;  // the grid spacing of SPEC.md 4
+constexpr double kCellWidth = 0.1;  // the grid spacing of docs/model.md 4
 
 std::string upsampled_cells(const std::map<std::pair<double, double>, double>& cells) {
   std::set<double> sigmas, alphas;

@@ -135,7 +135,7 @@ std::string recovery_section(const ResultSet& results) {
       "Pooled estimates (estimates.csv) against the truth (`true_sigma`, `true_alpha`; for "
       "the secondary controller its own alpha): for an ABC or per-step likelihood method the "
       "grid cell that maximises the summed log posterior over the controller's steps, for "
-      "`mle` the pooled maximum-likelihood fit (SPEC.md 6). `within 0.1` counts runs "
+      "`mle` the pooled maximum-likelihood fit (docs/model.md 6). `within 0.1` counts runs "
       "whose estimate is within one grid step (0.1) of the truth in both parameters." +
       off_grid_text(results) + "\n\n";
   // Compact comparison first: every method, pooled over AIs.

@@ -25,7 +25,7 @@ std::string epsilon_section(const ResultSet& results, const std::vector<Figure>&
   std::string text = "## 4. Posterior predictive over epsilon\n\n";
   text +=
       "epsilon is the angle between the observed step and the step a posterior draw "
-      "predicts (epsilon.csv, SPEC.md 5). Per run: P(eps = 0), P(eps <= 2), the mean angle "
+      "predicts (epsilon.csv, docs/model.md 5). Per run: P(eps = 0), P(eps <= 2), the mean angle "
       "in degrees and P(eps > 90) (nearly opposite moves); medians over the runs.\n\n";
   const std::vector<Column> columns = {{"AI"},
                                        {"method"},

@@ -25,7 +25,7 @@ std::string ground_truth_section(const ResultSet& results, const std::vector<Fig
   text +=
       "The study's Table 1 (sigma, alpha per AI; runs.csv), and what the controllers did in "
       "each run: steps recorded (the run ends at N or after the sixth goal), goals "
-      "collected, collisions (steps that start within 0.5 of an obstacle, SPEC.md 1) and "
+      "collected, collisions (steps that start within 0.5 of an obstacle, docs/model.md 1) and "
       "the share of steps the primary controller made.\n\n";
   MarkdownTable table({{"experiment"},
                        {"AI"},

@@ -95,7 +95,8 @@ std::string r2_section(const ResultSet& results, const std::vector<Figure>& figu
   text +=
       "**R-squared on absolute positions** (column `r2_positions`, the study's variant as "
       "printed; near 1 for any predictor that stays within a step of the truth, so it does "
-      "not separate methods; SPEC.md 5), pooled over AIs and methods, primary controller:\n\n";
+      "not separate methods; docs/model.md 5), pooled over AIs and methods, primary "
+      "controller:\n\n";
   MarkdownTable positions({{"experiment"},
                            {"predictor"},
                            {"runs", Align::kRight},

@@ -1,12 +1,12 @@
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
 #include <abcirl/abc/grid_schemes.h>
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/core/csv.h>
-#include <gtest/gtest.h>
-
-#include <map>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {
@@ -40,7 +40,7 @@ Trajectory fixture_trajectory() {
   return trajectory;
 }
 
-// SPEC.md 4: posteriors of transitions 184-188 for the three kernels, reproduced within 1e-12
+// docs/model.md 4: posteriors of transitions 184-188 for the three kernels, reproduced within 1e-12
 // by both field evaluations.
 TEST(FixturePosteriors, AllThreeKernelsReproduceTheFixture) {
   const Trajectory trajectory = fixture_trajectory();

@@ -1,5 +1,5 @@
 // Degenerate inputs must give finite results or an explicit n/a with a note, never NaN or
-// infinity in a result file (SPEC.md 4 and 5; docs/formats.md, n/a).
+// infinity in a result file (docs/model.md 4 and 5; docs/formats.md, n/a).
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -73,7 +73,7 @@ TEST(Degenerate, ZeroVarianceDistancesGiveAUniformFinitePosterior) {
   for (const std::string name : {"gaussian", "gaussian-variance", "exponential"}) {
     const std::unique_ptr<Kernel> kernel = KernelRegistry::instance().create(name, "test");
     for (const double distance : {0.0, 0.13, 0.26}) {
-      // Every cell predicts the same point: s = 0 for the Gaussian kernels (SPEC.md 4).
+      // Every cell predicts the same point: s = 0 for the Gaussian kernels (docs/model.md 4).
       const Eigen::VectorXd distances = Eigen::VectorXd::Constant(140, distance);
       Eigen::VectorXd log_weights;
       kernel->log_weights(distances, log_weights);

@@ -1,10 +1,10 @@
-#include <abcirl/analysis/metrics.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "support/test_support.h"
+#include <abcirl/analysis/metrics.h>
 
 namespace abcirl {
 namespace {
@@ -64,9 +64,8 @@ TEST(Metrics, EpsilonIsZeroForTheObservedStepAnd180ForItsOpposite) {
   EXPECT_EQ(epsilon_degrees(2, 359), 3);
   EXPECT_EQ(epsilon_degrees(360, 180), 180);
   for (int h = 1; h <= 360; ++h) {
-    EXPECT_TRUE(testing::near(
-        angle_between_degrees(heading_vector(h), heading_vector(100)), epsilon_degrees(h, 100),
-        1e-9));
+    EXPECT_TRUE(testing::near(angle_between_degrees(heading_vector(h), heading_vector(100)),
+                              epsilon_degrees(h, 100), 1e-9));
   }
 }
 

@@ -1,11 +1,11 @@
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
 #include <abcirl/analysis/run_analysis.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/controllers/apf_controller.h>
-#include <gtest/gtest.h>
-
-#include <sstream>
-
-#include "support/test_support.h"
 
 namespace abcirl {
 namespace {

@@ -77,7 +77,7 @@ TEST(BoundaryFields, RepulsiveOnlyLeavesTheAttractiveFieldAlone) {
   }
 }
 
-// The RL headings of every grid cell at transitions 184-188 of the fixture run (SPEC.md 4).
+// The RL headings of every grid cell at transitions 184-188 of the fixture run (docs/model.md 4).
 TEST(BoundaryFields, RlHeadingsReproduceTheAbcFixture) {
   const CsvTable transitions =
       CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-transitions.csv"));
@@ -172,8 +172,8 @@ TEST(BoundaryFields, FastFallsBackForTinySigmasAndNoCutoff) {
   EXPECT_THROW(BoundaryFieldEvaluator(sigmas, FieldEvaluation::kFast, 0.0), std::invalid_argument);
 }
 
-// What ABC consumes is the RL heading of each grid cell (SPEC.md 4), so the fast path must pick
-// the reference's heading on (practically) every (step, cell) pair of realistic runs: three
+// What ABC consumes is the RL heading of each grid cell (docs/model.md 4), so the fast path must
+// pick the reference's heading on (practically) every (step, cell) pair of realistic runs: three
 // whole 2000-step runs of different AIs and obstacle sets. The reference costs about 10 ms a
 // step (Release), so every 20th step of each run is compared (300 steps, 42,000 pairs), spread
 // over the whole run. The two paths differ by a few ulp plus terms below 2^-60 of a peak, so

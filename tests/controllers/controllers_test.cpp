@@ -13,7 +13,7 @@ namespace abcirl {
 namespace {
 
 // The 200 transitions of AI 1 (sigma 0.55, alpha 0.72), Experiment 1, obstacle set 1
-// (SPEC.md 1 and 3), computed independently from SPEC.md.
+// (docs/model.md 1 and 3), computed independently from docs/model.md.
 TEST(Controllers, ApfRunReproducesTheFixtureTransitions) {
   WorldOptions options;
   options.max_transitions = 200;
@@ -97,7 +97,7 @@ TEST(Controllers, RlControllerWithNoObstaclesHeadsForTheGoal) {
   EXPECT_EQ(rl.decide({0, position, none, goal}).heading, 135);
 }
 
-// Secondary schedule (SPEC.md 3): triggered when not engaged and an obstacle is within 1; it
+// Secondary schedule (docs/model.md 3): triggered when not engaged and an obstacle is within 1; it
 // then makes that decision and the next 9, after which the primary decides and the trigger is
 // checked again.
 TEST(Controllers, SwitchingControllerRunsTheSecondaryForTenDecisions) {

@@ -1,10 +1,10 @@
-#include <abcirl/controllers/fields.h>
-#include <abcirl/world/obstacles.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "support/test_support.h"
+#include <abcirl/controllers/fields.h>
+#include <abcirl/world/obstacles.h>
 
 namespace abcirl {
 namespace {

@@ -66,7 +66,7 @@ class CheckingSink : public PosteriorSink {
 };
 
 // p_t(i) is proportional to pi_{theta_i}(b_t | x_t) at the beta fitted on the steps before the
-// last checkpoint T_k <= t (SPEC.md 6), uniform before the first checkpoint.
+// last checkpoint T_k <= t (docs/model.md 6), uniform before the first checkpoint.
 TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtALookAheadFreeBeta) {
   const Trajectory part = first_steps(250);
   const GridPrior prior = GridPrior::study_grid();

@@ -18,7 +18,7 @@ namespace {
 
 const double kLog360 = std::log(360.0);
 
-// NLL of SPEC.md 6 straight from the fields: sum_t [v(b_t) + log sum_b exp(-v(b))], with the
+// NLL of docs/model.md 6 straight from the fields: sum_t [v(b_t) + log sum_b exp(-v(b))], with the
 // log-sum-exp in long double.
 double reference_nll(const Trajectory& run, const std::vector<int>& steps, double sigma,
                      const LmdpWeights& weights) {
@@ -48,7 +48,7 @@ class LmdpLikelihood : public ::testing::Test {
   LikelihoodData data_;
 };
 
-// SPEC.md 6's check values on AI 1, Experiment 1, obstacle set 1 at the true sigma and alpha.
+// docs/model.md 6's check values on AI 1, Experiment 1, obstacle set 1 at the true sigma and alpha.
 TEST_F(LmdpLikelihood, ReproducesTheSpecCheckValues) {
   const Trajectory& run = testing::ai1_run();
   ASSERT_EQ(run.size(), 2000);  // N = 2000: the run does not collect all six goals
@@ -169,7 +169,7 @@ TEST_F(LmdpLikelihood, GradientAndHessianMatchFiniteDifferences) {
   }
 }
 
-// At beta = 1 the LMDP's policy is almost uniform (SPEC.md 6), which is why beta is free.
+// At beta = 1 the LMDP's policy is almost uniform (docs/model.md 6), which is why beta is free.
 TEST_F(LmdpLikelihood, PolicyAtBetaOneIsNearlyUniform) {
   const Trajectory& run = testing::ai1_run();
   const BoundaryFieldEvaluator evaluator({0.55});

@@ -25,7 +25,7 @@ bool successful_status(const std::string& status) {
          status == "MAXEVAL_REACHED";
 }
 
-// The pooled MLE of the AI-1 run; also the timing SPEC.md 6's callers budget for (reported,
+// The pooled MLE of the AI-1 run; also the timing docs/model.md 6's callers budget for (reported,
 // not asserted: a loaded machine would fail a timed test).
 TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   const Trajectory& run = testing::ai1_run();

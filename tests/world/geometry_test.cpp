@@ -1,13 +1,14 @@
-#include <abcirl/world/geometry.h>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <abcirl/world/geometry.h>
 
 namespace abcirl {
 namespace {
 
 TEST(Geometry, HeadingVectorFollowsTheSpecConvention) {
-  // SPEC.md 1: 0 deg = +x, counter-clockwise; 360 is due +x.
+  // docs/model.md 1: 0 deg = +x, counter-clockwise; 360 is due +x.
   EXPECT_NEAR(heading_vector(90).x(), 0.0, 1e-15);
   EXPECT_DOUBLE_EQ(heading_vector(90).y(), 1.0);
   EXPECT_DOUBLE_EQ(heading_vector(180).x(), -1.0);

@@ -1,8 +1,8 @@
-#include <abcirl/core/csv.h>
-#include <abcirl/world/obstacles.h>
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/core/csv.h>
+#include <abcirl/world/obstacles.h>
 
 namespace abcirl {
 namespace {
@@ -35,9 +35,9 @@ TEST(Obstacles, DrawsStayInRange) {
 TEST(Obstacles, WrapsOnlyWhenOutsideAndMovingOutward) {
   ObstacleSet set;
   set.positions.resize(2, 3);
-  set.positions.col(0) = Vec2(49.9, 0.0);   // moves out past 50 heading +x: wraps
-  set.positions.col(1) = Vec2(50.5, 0.0);   // beyond 50 but heading inward: no wrap
-  set.positions.col(2) = Vec2(49.0, 0.0);   // stays inside
+  set.positions.col(0) = Vec2(49.9, 0.0);  // moves out past 50 heading +x: wraps
+  set.positions.col(1) = Vec2(50.5, 0.0);  // beyond 50 but heading inward: no wrap
+  set.positions.col(2) = Vec2(49.0, 0.0);  // stays inside
   set.headings = {360, 180, 360};
   advance_obstacles(set);
   EXPECT_NEAR(set.positions(0, 0), -(49.9 + 0.13), 1e-12);

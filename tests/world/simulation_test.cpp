@@ -1,5 +1,6 @@
-#include <abcirl/world/simulation.h>
 #include <gtest/gtest.h>
+
+#include <abcirl/world/simulation.h>
 
 namespace abcirl {
 namespace {
@@ -35,7 +36,7 @@ TEST(Simulation, CollectsGoalsInOrderAndEndsAfterTheLast) {
   EXPECT_LT((run.transitions.back().next_position - Vec2(25.0, 2.0)).norm(), 0.6);
   EXPECT_LT(run.size(), 20);
   EXPECT_EQ(summarize(run, options).goals_collected, 2);
-  // The goal switches right after the step that came within 0.6 of it (SPEC.md 1, step 5).
+  // The goal switches right after the step that came within 0.6 of it (docs/model.md 1, step 5).
   for (int k = 1; k < run.size(); ++k) {
     const Transition& before = run.transitions[k - 1];
     const bool collected = (before.next_position - before.goal).norm() < 0.6;
@@ -56,7 +57,7 @@ TEST(Simulation, StopsAtNTransitionsAndRecordsEveryStep) {
       EXPECT_EQ(run.transitions[k].position, run.transitions[k - 1].next_position);
     }
   }
-  // Obstacles move before the first decision (SPEC.md 1, step 1).
+  // Obstacles move before the first decision (docs/model.md 1, step 1).
   ObstacleSet moved = generate_obstacle_set(3);
   advance_obstacles(moved);
   EXPECT_EQ(run.obstacles[0], moved.positions);

@@ -40,7 +40,7 @@ void register_builtin_methods() {
                 });
 
     SchemeRegistry& schemes = SchemeRegistry::instance();
-    schemes.add("grid", "the study's per-step grid ABC (SPEC.md 4)", "grid", true,
+    schemes.add("grid", "the study's per-step grid ABC (docs/model.md 4)", "grid", true,
                 [](const Spec& spec, const std::string& kernel) {
                   return std::make_unique<GridAbcScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()));

@@ -1,8 +1,8 @@
-#include <abcirl/abc/prior.h>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include <abcirl/abc/prior.h>
 
 namespace abcirl {
 

@@ -1,8 +1,7 @@
-#include <abcirl/abc/simulator.h>
-
-#include <abcirl/controllers/rl_controller.h>
-
 #include <algorithm>
+
+#include <abcirl/abc/simulator.h>
+#include <abcirl/controllers/rl_controller.h>
 
 namespace abcirl {
 namespace {

@@ -1,7 +1,7 @@
-#include <abcirl/controllers/fields.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <abcirl/controllers/fields.h>
 
 namespace abcirl {
 

@@ -9,7 +9,7 @@ int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                const Eigen::VectorXd& attractive, double alpha) {
   // Instead of a scalar running argmin, which serialises on its comparison and was the larger
   // part of an ABC step (docs/performance.md): one vectorised pass forms the values
-  // alpha r + (1 - alpha) g (rounded as everywhere else, SPEC.md 3) and their minimum in 8
+  // alpha r + (1 - alpha) g (rounded as everywhere else, docs/model.md 3) and their minimum in 8
   // lanes with a plain select (a std::min reduction is not vectorised without
   // -ffinite-math-only; a minimum is exact in any order); then a short search finds the first
   // heading that attains it (ties go to the smallest h, as a running argmin's would).

@@ -1,9 +1,9 @@
-#include <abcirl/core/format.h>
-
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
+
+#include <abcirl/core/format.h>
 
 namespace abcirl {
 

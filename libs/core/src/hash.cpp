@@ -1,7 +1,7 @@
-#include <abcirl/core/hash.h>
-
 #include <array>
 #include <cstdio>
+
+#include <abcirl/core/hash.h>
 
 namespace abcirl {
 
@@ -14,8 +14,7 @@ void Fingerprint::add(std::string_view text) {
 
 std::string Fingerprint::hex() const {
   std::array<char, 17> buffer{};
-  std::snprintf(buffer.data(), buffer.size(), "%016llx",
-                static_cast<unsigned long long>(state_));
+  std::snprintf(buffer.data(), buffer.size(), "%016llx", static_cast<unsigned long long>(state_));
   return std::string(buffer.data(), 16);
 }
 

@@ -1,8 +1,8 @@
-#include <abcirl/core/error.h>
-#include <abcirl/core/interrupt.h>
-
 #include <atomic>
 #include <csignal>
+
+#include <abcirl/core/error.h>
+#include <abcirl/core/interrupt.h>
 
 namespace abcirl {
 namespace {

@@ -79,7 +79,8 @@ void register_likelihood_methods() {
     register_builtin_methods();
     SchemeRegistry::instance().add(
         "likelihood",
-        "per-step LMDP likelihood posterior on the grid at a beta fitted on earlier steps (SPEC.md "
+        "per-step LMDP likelihood posterior on the grid at a beta fitted on earlier steps "
+        "(docs/model.md "
         "6)",
         "likelihood", /*uses_kernel=*/false,
         [](const Spec&, const std::string&) { return std::make_unique<LikelihoodScheme>(); });

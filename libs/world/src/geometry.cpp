@@ -1,8 +1,8 @@
-#include <abcirl/world/geometry.h>
-
 #include <cassert>
 #include <cmath>
 #include <numbers>
+
+#include <abcirl/world/geometry.h>
 
 namespace abcirl {
 namespace {

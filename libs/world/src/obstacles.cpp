@@ -1,12 +1,12 @@
-#include <abcirl/world/obstacles.h>
-
 #include <cmath>
 #include <random>
+
+#include <abcirl/world/obstacles.h>
 
 namespace abcirl {
 namespace {
 
-// SPEC.md 1: the top 53 bits of one 64-bit draw, scaled into [0, 1).
+// docs/model.md 1: the top 53 bits of one 64-bit draw, scaled into [0, 1).
 double uniform_unit(std::mt19937_64& generator) {
   constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
   return static_cast<double>(generator() >> 11) * kTwoToMinus53;

@@ -1,6 +1,6 @@
-#include <abcirl/world/simulation.h>
-
 #include <cassert>
+
+#include <abcirl/world/simulation.h>
 
 namespace abcirl {
 
@@ -15,14 +15,14 @@ Trajectory simulate(const WorldOptions& options, const ObstacleSet& initial, Pol
   Vec2 position = options.robot_start;
   std::size_t goal_index = 0;
   for (int t = 0; t < options.max_transitions && goal_index < options.goals.size(); ++t) {
-    advance_obstacles(obstacles, options.obstacles);                     // step 1
+    advance_obstacles(obstacles, options.obstacles);  // step 1
     const Vec2& goal = options.goals[goal_index];
     const Decision decision = policy.decide({t, position, obstacles.positions, goal});  // 2
     const Vec2 next = position + kStepLength * heading_vector(decision.heading);        // 3
-    trajectory.transitions.push_back({t, position, next, decision.heading, goal,
-                                      decision.controller});                            // 4
+    trajectory.transitions.push_back(
+        {t, position, next, decision.heading, goal, decision.controller});  // 4
     trajectory.obstacles.push_back(obstacles.positions);
-    if ((next - goal).norm() < options.goal_radius) ++goal_index;                        // 5
+    if ((next - goal).norm() < options.goal_radius) ++goal_index;  // 5
     position = next;
   }
   return trajectory;

@@ -1,7 +1,7 @@
-#include <abcirl/world/trajectory.h>
-
 #include <cmath>
 #include <limits>
+
+#include <abcirl/world/trajectory.h>
 
 namespace abcirl {
 

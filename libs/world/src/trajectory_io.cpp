@@ -181,8 +181,9 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
       // Finite coordinates can still give an infinite length (1e308 - -1e308), which
       // format_double refuses: it must stay an InputError, not an internal error.
       const std::string shown = std::isfinite(length) ? format_double(length) : "beyond 1e308";
-      throw InputError(row.where(4) + ": step length " + shown +
-                       " from (x, y) to (next_x, next_y): expected 0.13 (one move, SPEC.md 1)");
+      throw InputError(
+          row.where(4) + ": step length " + shown +
+          " from (x, y) to (next_x, next_y): expected 0.13 (one move, docs/model.md 1)");
     }
     const Vec2 expected = step.position + kStepLength * heading_vector(step.heading);
     if ((expected - step.next_position).norm() > checks.position_tolerance) {

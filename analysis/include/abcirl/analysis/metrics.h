@@ -24,15 +24,15 @@ struct Measured {
   }
 };
 
-/// Multivariate R-squared of Jones (2019), SPEC.md 5:
+/// Multivariate R-squared of Jones (2019), docs/model.md 5:
 /// 1 - sum |yhat_t - y_t|^2 / sum |y_t - ybar|^2. Missing for fewer than 2 points or zero
 /// spread of the observations.
 Measured r_squared(std::span<const Vec2> observed, std::span<const Vec2> predicted);
 
-/// Shannon entropy in bits of a normalised log-probability vector (0 log 0 = 0; SPEC.md 4).
+/// Shannon entropy in bits of a normalised log-probability vector (0 log 0 = 0; docs/model.md 4).
 double entropy_bits(const Eigen::VectorXd& log_probability);
 
-/// Angle in whole degrees, 0..180, between the steps of two integer headings (SPEC.md 5,
+/// Angle in whole degrees, 0..180, between the steps of two integer headings (docs/model.md 5,
 /// epsilon). Exact: with integer headings the angle is an integer.
 int epsilon_degrees(int predicted_heading, int observed_heading);
 
@@ -42,13 +42,13 @@ inline constexpr int kEpsilonBins = 181;
 using EpsilonDistribution = std::array<double, kEpsilonBins>;
 
 /// P_t(eps) = sum over particles whose predicted heading is eps degrees from the observed one
-/// of their posterior probability (SPEC.md 5).
+/// of their posterior probability (docs/model.md 5).
 EpsilonDistribution epsilon_distribution(const Eigen::VectorXd& probability,
                                          std::span<const int> predicted_headings,
                                          int observed_heading);
 
 /// The heading with the largest posterior predictive mass sum_{i: h_i = h} p_i; ties go to the
-/// smallest heading (SPEC.md 5, predictive-mode).
+/// smallest heading (docs/model.md 5, predictive-mode).
 int predictive_mode(const Eigen::VectorXd& probability, std::span<const int> predicted_headings);
 
 }  // namespace abcirl

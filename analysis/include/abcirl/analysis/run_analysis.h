@@ -14,14 +14,14 @@
 
 namespace abcirl {
 
-/// Which steps a metric covers (SPEC.md 5): all, or those of one controller.
+/// Which steps a metric covers (docs/model.md 5): all, or those of one controller.
 enum class Subset : int { kAll = 0, kPrimary = 1, kSecondary = 2 };
 inline constexpr std::array<Subset, 3> kSubsets = {Subset::kAll, Subset::kPrimary,
                                                    Subset::kSecondary};
 std::string_view to_string(Subset subset);
 bool contains(Subset subset, ControllerRole role);
 
-/// The three predictors of SPEC.md 5.
+/// The three predictors of docs/model.md 5.
 enum class Predictor : int { kMap = 0, kPredictiveMode = 1, kOneStepAhead = 2 };
 inline constexpr std::array<Predictor, 3> kPredictors = {
     Predictor::kMap, Predictor::kPredictiveMode, Predictor::kOneStepAhead};
@@ -111,7 +111,7 @@ struct AnalysisOptions {
   std::optional<FieldParameters> true_secondary;
 };
 
-/// A PosteriorSink that computes the study's metrics (SPEC.md 5) for every method of a run.
+/// A PosteriorSink that computes the study's metrics (docs/model.md 5) for every method of a run.
 class RunAnalysis : public PosteriorSink {
  public:
   RunAnalysis(const Trajectory& trajectory, std::vector<std::string> methods,

@@ -1,11 +1,5 @@
 #pragma once
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/abc/scheme.h>
-#include <abcirl/controllers/fields.h>
-#include <abcirl/controllers/switching_controller.h>
-#include <abcirl/world/simulation.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -13,9 +7,15 @@
 #include <string>
 #include <vector>
 
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/scheme.h>
+#include <abcirl/controllers/fields.h>
+#include <abcirl/controllers/switching_controller.h>
+#include <abcirl/world/simulation.h>
+
 namespace abcirl {
 
-/// The secondary controller of Experiments 2 and 3 (SPEC.md 3).
+/// The secondary controller of Experiments 2 and 3 (docs/model.md 3).
 struct SecondaryConfig {
   double alpha = 1.0;  ///< the secondary's alpha; its sigma is the primary's
   SwitchingOptions switching;
@@ -44,8 +44,8 @@ struct Demonstrator {
 struct ExperimentConfig {
   std::string name;
   std::string description;
-  std::vector<FieldParameters> ais;          ///< ground-truth primary controllers, AI 1..n
-  std::optional<ThetaSample> theta_sample;   ///< instead of `ais`: truths drawn from a prior
+  std::vector<FieldParameters> ais;         ///< ground-truth primary controllers, AI 1..n
+  std::optional<ThetaSample> theta_sample;  ///< instead of `ais`: truths drawn from a prior
   std::vector<Demonstrator> demonstrators{Demonstrator{}};  ///< each runs every truth
   /// Axes of the grid prior of the discrete schemes (key "grid"; default the study's,
   /// docs/model.md 4).

@@ -1,15 +1,15 @@
 #pragma once
 
+#include <memory>
+#include <vector>
+
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/world/trajectory.h>
 
-#include <memory>
-#include <vector>
-
 namespace abcirl {
 
-/// The pooled likelihood MLE (SPEC.md 6) of every subset of a run's steps (all, primary,
+/// The pooled likelihood MLE (docs/model.md 6) of every subset of a run's steps (all, primary,
 /// secondary; empty ones are skipped) as estimates.csv rows labelled "mle", appending a "fit"
 /// timing row for each. When `schemes` holds the per-step likelihood scheme, its fit of all
 /// steps is reused rather than computed again.

@@ -1,6 +1,6 @@
-#include <abcirl/abc/grid_schemes.h>
-
 #include <stdexcept>
+
+#include <abcirl/abc/grid_schemes.h>
 
 namespace abcirl {
 

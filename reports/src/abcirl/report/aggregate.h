@@ -14,10 +14,10 @@ namespace abcirl::report {
 // Selections and pooled quantities over the runs of one experiment, shared by the tables,
 // the figures and the claims so that all three print the same numbers.
 
-/// The study's measure: R-squared of the "maximum posterior predictive" (SPEC.md 5).
+/// The study's measure: R-squared of the "maximum posterior predictive" (docs/model.md 5).
 inline constexpr const char* kMainPredictor = "predictive-mode";
 
-/// log2 140, the entropy of a uniform posterior on the grid (SPEC.md 4).
+/// log2 140, the entropy of a uniform posterior on the grid (docs/model.md 4).
 inline constexpr double kMaxEntropyBits = 7.129283016944966;
 
 /// Methods with per-step posteriors (those in r2.csv), in the set's order; the pooled MLE
@@ -55,7 +55,7 @@ struct SharePoints {
 SharePoints r2_against_share(const ExperimentResults& experiment, int ai, const std::string& method,
                              const std::string& subset, const std::string& predictor);
 
-/// Per-run summaries of an epsilon distribution (SPEC.md 5; report Figs. 6-7).
+/// Per-run summaries of an epsilon distribution (docs/model.md 5; report Figs. 6-7).
 struct EpsilonSummary {
   double p0 = 0.0;      ///< P(eps = 0)
   double p_le2 = 0.0;   ///< P(eps <= 2)
@@ -70,7 +70,7 @@ std::vector<const EpsilonRecord*> epsilon_rows(const ExperimentResults& experime
                                                const std::string& subset);
 
 /// The aggregate distribution of a group of steps: the mean of P_t over all its steps
-/// (SPEC.md 5), i.e. the runs' distributions weighted by their step counts. Empty when the
+/// (docs/model.md 5), i.e. the runs' distributions weighted by their step counts. Empty when the
 /// group has no steps.
 std::vector<double> pooled_epsilon(const std::vector<const EpsilonRecord*>& rows);
 

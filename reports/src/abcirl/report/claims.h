@@ -21,7 +21,7 @@ struct Claim {
   std::string finding;  ///< this run's numbers (Markdown)
   Verdict verdict = Verdict::kNotAssessable;
   std::string qualifier;    ///< a few words that narrow the verdict, may be empty
-  std::string explanation;  ///< SPEC.md choices that could explain a difference (Markdown)
+  std::string explanation;  ///< docs/model.md choices that could explain a difference (Markdown)
 };
 
 /// The methods the study itself ran: grid-scheme methods with its two kernels (exponential and

@@ -34,7 +34,7 @@ struct R2Record {
   std::string subset;     ///< all, primary or secondary
   std::string predictor;  ///< map, predictive-mode or one-step-ahead
   int n_steps = 0;
-  std::optional<double> r2;            ///< on step vectors (SPEC.md 5)
+  std::optional<double> r2;            ///< on step vectors (docs/model.md 5)
   std::optional<double> r2_positions;  ///< on absolute positions, for comparison only
 };
 

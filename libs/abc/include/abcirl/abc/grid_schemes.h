@@ -1,15 +1,15 @@
 #pragma once
 
-#include <abcirl/abc/kernel.h>
-#include <abcirl/abc/scheme.h>
-
 #include <deque>
 #include <memory>
 
+#include <abcirl/abc/kernel.h>
+#include <abcirl/abc/scheme.h>
+
 namespace abcirl {
 
-/// The study's method (report section 2.3; SPEC.md 4): at each step, the kernel weight of every
-/// support cell's distance, normalised. Uses no information from other steps.
+/// The study's method (report section 2.3; docs/model.md 4): at each step, the kernel weight of
+/// every support cell's distance, normalised. Uses no information from other steps.
 class GridAbcScheme : public Scheme {
  public:
   explicit GridAbcScheme(std::unique_ptr<Kernel> kernel);

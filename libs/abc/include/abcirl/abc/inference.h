@@ -18,7 +18,7 @@ class PosteriorSink {
   /// evidence (for scores that need no posterior, such as baselines). Does nothing by default.
   virtual void begin_step(const StepEvidence& evidence) { (void)evidence; }
   /// `one_step_ahead_heading` is the heading that step index - 1's MAP particle predicts for
-  /// this step (SPEC.md 5, one-step-ahead), or 0 at the first step.
+  /// this step (docs/model.md 5, one-step-ahead), or 0 at the first step.
   virtual void consume(std::size_t method, const StepEvidence& evidence,
                        const StepPosterior& posterior, int one_step_ahead_heading) = 0;
 };

@@ -1,16 +1,17 @@
 #pragma once
 
-#include <abcirl/abc/spec.h>
-
-#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include <abcirl/abc/spec.h>
+
 namespace abcirl {
 
-/// An ABC similarity kernel (SPEC.md 4): turns one step's distances d_i between simulated and
+/// An ABC similarity kernel (docs/model.md 4): turns one step's distances d_i between simulated and
 /// observed next positions into unnormalised log weights. Schemes normalise with log-sum-exp.
 /// A kernel has no label of its own: its label is the canonical text of the Spec it was built
 /// from (Spec::canonical, e.g. "exponential:gamma=10"), so it cannot disagree with its parameters.

@@ -4,7 +4,7 @@
 
 namespace abcirl {
 
-/// log w = -gamma d (report eq. 6; SPEC.md 4). gamma > 0, default 10.
+/// log w = -gamma d (report eq. 6; docs/model.md 4). gamma > 0, default 10.
 class ExponentialKernel : public Kernel {
  public:
   explicit ExponentialKernel(double gamma = 10.0) : gamma_(gamma) {}
@@ -14,8 +14,8 @@ class ExponentialKernel : public Kernel {
   double gamma_;
 };
 
-/// The study's Gaussian kernel read literally (report eq. 5; SPEC.md 4): log w = -d^2 / s with
-/// s the population standard deviation of the step's distances (the report calls sigma^2 "the
+/// The study's Gaussian kernel read literally (report eq. 5; docs/model.md 4): log w = -d^2 / s
+/// with s the population standard deviation of the step's distances (the report calls sigma^2 "the
 /// standard deviation"). s = 0 gives a uniform posterior. `bandwidth` c > 0 scales the
 /// kernel's width for the bandwidth study: log w = -d^2 / (c s); c = 1 is the study's kernel.
 class GaussianKernel : public Kernel {
@@ -27,7 +27,7 @@ class GaussianKernel : public Kernel {
   double bandwidth_;
 };
 
-/// The textbook reading, log w = -d^2 / (2 (c s)^2), as an extra kernel (SPEC.md 4); the
+/// The textbook reading, log w = -d^2 / (2 (c s)^2), as an extra kernel (docs/model.md 4); the
 /// bandwidth multiple c > 0 scales the standard deviation (c = 1: the textbook kernel).
 class GaussianVarianceKernel : public Kernel {
  public:

@@ -1,11 +1,11 @@
 #pragma once
 
-#include <abcirl/controllers/fields.h>
-
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <abcirl/controllers/fields.h>
 
 namespace abcirl {
 
@@ -27,12 +27,12 @@ class Prior {
 
 class UniformPrior;
 
-/// The study's uniform grid (SPEC.md 4): sigma in {0.05, 0.15, ..., 1.35} (14 values), alpha in
-/// {0.05, 0.15, ..., 0.95} (10 values); cell i = 10 * sigma_index + alpha_index.
+/// The study's uniform grid (docs/model.md 4): sigma in {0.05, 0.15, ..., 1.35} (14 values), alpha
+/// in {0.05, 0.15, ..., 0.95} (10 values); cell i = 10 * sigma_index + alpha_index.
 class GridPrior : public Prior {
  public:
   GridPrior(std::vector<double> sigmas, std::vector<double> alphas);
-  /// The grid of SPEC.md 4.
+  /// The grid of docs/model.md 4.
   static GridPrior study_grid();
   /// The continuous uniform prior over the box the cells cover: each axis from half a spacing
   /// below its first value to half a spacing above its last, except that sigma starts at the
@@ -43,8 +43,7 @@ class GridPrior : public Prior {
   std::string name() const override { return "grid"; }
   const std::vector<FieldParameters>& support() const override { return cells_; }
   double log_density(const FieldParameters& theta) const override;
-  std::vector<FieldParameters> sample(std::size_t count,
-                                      std::mt19937_64& generator) const override;
+  std::vector<FieldParameters> sample(std::size_t count, std::mt19937_64& generator) const override;
 
   const std::vector<double>& sigmas() const { return sigmas_; }
   const std::vector<double>& alphas() const { return alphas_; }
@@ -74,8 +73,7 @@ class UniformPrior : public Prior {
   double log_density(const FieldParameters& theta) const override;
   bool contains(const FieldParameters& theta) const;
   /// Each draw takes sigma, then alpha, from portable uniforms (core/random.h).
-  std::vector<FieldParameters> sample(std::size_t count,
-                                      std::mt19937_64& generator) const override;
+  std::vector<FieldParameters> sample(std::size_t count, std::mt19937_64& generator) const override;
 
   double sigma_low() const { return sigma_low_; }
   double sigma_high() const { return sigma_high_; }

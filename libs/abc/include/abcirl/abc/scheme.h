@@ -1,16 +1,17 @@
 #pragma once
 
-#include <abcirl/abc/prior.h>
-#include <abcirl/abc/simulator.h>
-#include <abcirl/abc/spec.h>
-
-#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include <abcirl/abc/prior.h>
+#include <abcirl/abc/simulator.h>
+#include <abcirl/abc/spec.h>
 
 namespace abcirl {
 

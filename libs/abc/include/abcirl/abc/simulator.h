@@ -1,18 +1,19 @@
 #pragma once
 
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
 #include <abcirl/abc/prior.h>
 #include <abcirl/controllers/boundary_fields.h>
 #include <abcirl/world/trajectory.h>
-
-#include <Eigen/Core>
-#include <span>
-#include <vector>
 
 namespace abcirl {
 
 class StepSimulator;
 
-/// What every scheme of a run learns from one observed step (SPEC.md 4, "Per step"): the
+/// What every scheme of a run learns from one observed step (docs/model.md 4, "Per step"): the
 /// transition and obstacles, the fields at the 360 boundary states for the support's sigmas,
 /// and for every support cell i the RL heading h*_i and distance d_i = |xhat'_i - x'_t|.
 /// Computed once per step and shared by all methods, so adding a kernel costs no field work.
@@ -20,11 +21,11 @@ struct StepEvidence {
   int index = 0;  ///< position of the step in the trajectory
   const Transition* transition = nullptr;
   const Points* obstacles = nullptr;
-  BoundaryFields fields;            ///< repulsive column per distinct support sigma
-  std::vector<int> sigma_column;    ///< support cell -> column of fields.repulsive
-  std::vector<int> headings;        ///< support cell -> RL heading h*_i
-  Eigen::VectorXd distances;        ///< support cell -> d_i
-  long long field_terms = 0;        ///< Gaussian terms evaluated (cost accounting)
+  BoundaryFields fields;          ///< repulsive column per distinct support sigma
+  std::vector<int> sigma_column;  ///< support cell -> column of fields.repulsive
+  std::vector<int> headings;      ///< support cell -> RL heading h*_i
+  Eigen::VectorXd distances;      ///< support cell -> d_i
+  long long field_terms = 0;      ///< Gaussian terms evaluated (cost accounting)
   const StepSimulator* simulator = nullptr;
 
   /// RL headings of arbitrary parameters at this step (for schemes whose particles leave the
@@ -32,8 +33,8 @@ struct StepEvidence {
   std::vector<int> simulate(std::span<const FieldParameters> particles) const;
 };
 
-/// The one-step RL simulator of ABC over a prior's support (SPEC.md 3 and 4). The field of each
-/// distinct sigma is evaluated once and shared by every alpha of that sigma.
+/// The one-step RL simulator of ABC over a prior's support (docs/model.md 3 and 4). The field of
+/// each distinct sigma is evaluated once and shared by every alpha of that sigma.
 class StepSimulator {
  public:
   /// `support` must outlive the simulator (it is the prior's, which posteriors point into).

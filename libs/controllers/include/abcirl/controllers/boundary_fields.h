@@ -9,7 +9,7 @@
 
 namespace abcirl {
 
-/// The fields at the 360 boundary states b_h = x + 0.13 u(h) of one decision (SPEC.md 3).
+/// The fields at the 360 boundary states b_h = x + 0.13 u(h) of one decision (docs/model.md 3).
 /// Row h - 1 belongs to heading h.
 struct BoundaryFields {
   Eigen::MatrixXd repulsive;   ///< 360 x (number of sigmas): r_sigma(b_h), one column a sigma
@@ -27,7 +27,7 @@ FieldEvaluation parse_field_evaluation(std::string_view name);  // "fast" | "ref
 /// Default for BoundaryFieldEvaluator's cutoff: an obstacle is skipped at sigma when even
 /// its nearest boundary state gets exp(-d^2 / (2 sigma^2)) < 2^-60 of the obstacle's peak
 /// density, i.e. d^2 / (2 sigma^2) > 60 ln 2. A term that small cannot move a sum of fields
-/// that include the goal distance, at double precision (SPEC.md 3).
+/// that include the goal distance, at double precision (docs/model.md 3).
 inline constexpr double kDefaultCutoffExponent = 41.58883083359672;  // 60 ln 2
 
 /// Evaluates r_sigma at all 360 boundary states for a fixed list of sigmas at once: the hot

@@ -6,17 +6,16 @@
 
 namespace abcirl {
 
-/// The RL (one-step LMDP) controller's heading (SPEC.md 3): the boundary state with the largest
-/// desirability z = exp(-v), i.e. h* = argmin_h alpha r(b_h) + (1 - alpha) g(b_h); ties go to
-/// the smallest h. `repulsive` is one column of BoundaryFields::repulsive.
+/// The RL (one-step LMDP) controller's heading (docs/model.md 3): the boundary state with the
+/// largest desirability z = exp(-v), i.e. h* = argmin_h alpha r(b_h) + (1 - alpha) g(b_h); ties go
+/// to the smallest h. `repulsive` is one column of BoundaryFields::repulsive.
 int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                const Eigen::VectorXd& attractive, double alpha);
 
 /// The RL controller as a Policy, so it can also drive the world.
 class RlController : public Policy {
  public:
-  explicit RlController(FieldParameters parameters,
-                        FieldEvaluation mode = FieldEvaluation::kFast);
+  explicit RlController(FieldParameters parameters, FieldEvaluation mode = FieldEvaluation::kFast);
   Decision decide(const DecisionContext& context) override;
 
  private:

@@ -4,7 +4,7 @@
 
 namespace abcirl {
 
-/// When the secondary controller takes over (SPEC.md 3, Experiments 2 and 3).
+/// When the secondary controller takes over (docs/model.md 3, Experiments 2 and 3).
 struct SwitchingOptions {
   double trigger_distance = 1.0;  ///< engage when min_j |x - o_j| < this and not engaged
   int engaged_steps = 10;         ///< decisions the secondary makes once engaged

@@ -7,7 +7,7 @@ namespace abcirl {
 
 /// Shortest decimal text that reads back to exactly `value` (std::to_chars), so result files
 /// are byte-identical across runs and round-trip without loss. Non-finite values are an
-/// error here: callers that may hold one write `format_or_na` instead (SPEC.md 5, n/a).
+/// error here: callers that may hold one write `format_or_na` instead (docs/model.md 5, n/a).
 std::string format_double(double value);
 
 /// `value` with `digits` significant digits (%.{digits}g), for compact tables.

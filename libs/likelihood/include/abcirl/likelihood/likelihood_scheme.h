@@ -10,7 +10,7 @@
 
 namespace abcirl {
 
-/// The per-step likelihood posterior of SPEC.md 6 as a scheme ("likelihood"). begin_run fits
+/// The per-step likelihood posterior of docs/model.md 6 as a scheme ("likelihood"). begin_run fits
 /// the run once (fit_run(): every step, each controller's steps, and the prefixes of the
 /// look-ahead-free beta); then at step t, on the prior's support (uniform prior),
 ///

@@ -10,17 +10,17 @@
 
 namespace abcirl {
 
-/// The LMDP weights (w_r, w_g) = beta (alpha, 1 - alpha) of SPEC.md 6: the value of boundary
+/// The LMDP weights (w_r, w_g) = beta (alpha, 1 - alpha) of docs/model.md 6: the value of boundary
 /// state b is v_w(b) = w_r r_sigma(b) + w_g g(b).
 using LmdpWeights = Eigen::Vector2d;
 
-/// (w_r, w_g) for `alpha` and inverse temperature `beta` (SPEC.md 6).
+/// (w_r, w_g) for `alpha` and inverse temperature `beta` (docs/model.md 6).
 inline LmdpWeights lmdp_weights(double alpha, double beta) {
   return LmdpWeights(beta * alpha, beta * (1.0 - alpha));
 }
 
 /// log pi(b_h | x) = -v_w(b_h) - logsumexp_b(-v_w(b)) for the 360 boundary states of one decision
-/// (SPEC.md 6; row h - 1 is heading h), computed with log-sum-exp so nothing underflows.
+/// (docs/model.md 6; row h - 1 is heading h), computed with log-sum-exp so nothing underflows.
 /// `repulsive` is one column of BoundaryFields::repulsive, `attractive` its attractive field.
 void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                      const Eigen::Ref<const Eigen::VectorXd>& attractive,
@@ -38,7 +38,8 @@ struct NllEvaluation {
   Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();   ///< d^2 NLL / d (w_r, w_g)^2
 };
 
-/// The observed steps of one likelihood fit and their fields at the current sigma (SPEC.md 6).
+/// The observed steps of one likelihood fit and their fields at the current sigma (docs/model.md
+/// 6).
 ///
 /// For every step t of the set and every boundary state b_h = x_t + 0.13 u(h), it keeps
 /// r_sigma(b_h) - r_sigma(b_t) and g(b_h) - g(b_t), b_t being the observed heading's boundary
@@ -47,7 +48,7 @@ struct NllEvaluation {
 ///
 ///   NLL_t = v_w(b_t) + log sum_b exp(-v_w(b)) = log sum_b exp(-(v_w(b) - v_w(b_t))),
 ///
-/// which is algebraically the NLL of SPEC.md 6 and numerically better: the observed state's
+/// which is algebraically the NLL of docs/model.md 6 and numerically better: the observed state's
 /// offset is exactly 0, and the covariances of the Hessian are formed from centred values.
 /// The fields come from BoundaryFieldEvaluator (one pass per set_sigma), so every weight
 /// evaluation at a sigma reuses them. The exponentials of the log-sum-exp use a vectorised
@@ -86,7 +87,7 @@ class LikelihoodData {
   /// 360 x steps: g(b_h) - g(b_t).
   const Eigen::MatrixXd& attractive_offsets() const { return attractive_; }
 
-  /// NLL(sigma, w) = sum_t NLL_t at the current sigma (SPEC.md 6), with log-sum-exp. 0 for an
+  /// NLL(sigma, w) = sum_t NLL_t at the current sigma (docs/model.md 6), with log-sum-exp. 0 for an
   /// empty set; n ln 360 at w = 0 (the uniform policy).
   double nll(const LmdpWeights& weights) const;
   /// NLL with its analytic gradient sum_t -E_pi[c_t] and Hessian sum_t Cov_pi[c_t] in
@@ -116,7 +117,7 @@ class LikelihoodData {
   Eigen::MatrixXd attractive_;
 };
 
-/// The feasible weights of SPEC.md 6: alpha in [alpha_min, alpha_max], beta in
+/// The feasible weights of docs/model.md 6: alpha in [alpha_min, alpha_max], beta in
 /// [beta_min, beta_max], i.e. the quadrilateral {beta (alpha, 1 - alpha)} in (w_r, w_g), which
 /// for the defaults is w_r, w_g >= 0 with w_r + w_g in [1e-2, 1e6].
 struct WeightBounds {
@@ -144,7 +145,7 @@ struct WeightFit {
   long long evaluations = 0;  ///< NLL evaluations (with or without derivatives)
 };
 
-/// Minimises the NLL at the data's current sigma over `bounds` (SPEC.md 6: convex for fixed
+/// Minimises the NLL at the data's current sigma over `bounds` (docs/model.md 6: convex for fixed
 /// sigma). Projected Newton: each iteration minimises the quadratic model exactly over the
 /// feasible quadrilateral (interior Newton point, else the best point of its edges), then
 /// backtracks along that direction (Armijo); quadratic convergence near the optimum, also when

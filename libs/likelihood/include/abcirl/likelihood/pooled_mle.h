@@ -11,15 +11,15 @@
 
 namespace abcirl {
 
-/// The profile sigmas of SPEC.md 6's defaults: the ABC grid's 14 sigmas 0.05..1.35 (SPEC.md 4)
-/// and the upper search bound 1.5 (0.05 is also the lower bound).
+/// The profile sigmas of docs/model.md 6's defaults: the ABC grid's 14 sigmas 0.05..1.35
+/// (docs/model.md 4) and the upper search bound 1.5 (0.05 is also the lower bound).
 std::vector<double> default_profile_sigmas();
 
-/// How fit_pooled_mle() searches (SPEC.md 6). Every field is a documented default.
+/// How fit_pooled_mle() searches (docs/model.md 6). Every field is a documented default.
 struct LikelihoodOptions {
-  double sigma_min = 0.05;  ///< search interval of sigma (SPEC.md 6)
+  double sigma_min = 0.05;  ///< search interval of sigma (docs/model.md 6)
   double sigma_max = 1.5;
-  WeightBounds weights;  ///< alpha in [0, 1], beta in [1e-2, 1e6] (SPEC.md 6)
+  WeightBounds weights;  ///< alpha in [0, 1], beta in [1e-2, 1e6] (docs/model.md 6)
 
   /// Sigmas of the global scan: the profile NLL(sigma) = min_w NLL(sigma, w) is evaluated at
   /// each of them on every step of the set (PooledFit::profile), so every fit carries the
@@ -75,7 +75,7 @@ struct LikelihoodOptions {
   void validate() const;
 };
 
-/// The pooled maximum-likelihood fit of SPEC.md 6 over one set of steps.
+/// The pooled maximum-likelihood fit of docs/model.md 6 over one set of steps.
 struct PooledFit {
   double sigma = 0.0;
   double alpha = 0.0;
@@ -130,7 +130,7 @@ struct FitRequest {
   bool refine = true;
 };
 
-/// Minimises NLL(sigma, alpha, beta) of SPEC.md 6 over the steps `steps` of `trajectory`
+/// Minimises NLL(sigma, alpha, beta) of docs/model.md 6 over the steps `steps` of `trajectory`
 /// (indices into trajectory.transitions: all steps, one controller's, a window).
 ///
 /// Search: for fixed sigma the NLL is convex in (w_r, w_g), solved by fit_weights(). The

@@ -19,7 +19,7 @@ struct RunFitOptions {
   int checkpoint_growth = 4;
 };
 
-/// The likelihood fits of one run (SPEC.md 6), each computed once and shared by the per-step
+/// The likelihood fits of one run (docs/model.md 6), each computed once and shared by the per-step
 /// "likelihood" scheme and the `mle` rows of estimates.csv.
 struct RunFits {
   PooledFit all;        ///< every step

@@ -1,22 +1,22 @@
 #pragma once
 
-#include <abcirl/world/geometry.h>
-#include <abcirl/world/obstacles.h>
-
 #include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
 
+#include <abcirl/world/geometry.h>
+#include <abcirl/world/obstacles.h>
+
 namespace abcirl {
 
-/// Which controller made a decision (SPEC.md 3, Experiments 2 and 3).
+/// Which controller made a decision (docs/model.md 3, Experiments 2 and 3).
 enum class ControllerRole : std::uint8_t { kPrimary, kSecondary };
 
 /// "primary" or "secondary".
 std::string_view to_string(ControllerRole role);
 
-/// One recorded transition (SPEC.md 1, step 4). Obstacles live in Trajectory::obstacles.
+/// One recorded transition (docs/model.md 1, step 4). Obstacles live in Trajectory::obstacles.
 struct Transition {
   int t = 0;
   Vec2 position;       ///< x_t
@@ -27,7 +27,7 @@ struct Transition {
 };
 
 /// A run: its transitions and the obstacle positions at each decision. A simulated run also
-/// keeps the initial obstacle set, from which every later position follows (SPEC.md 1), so it
+/// keeps the initial obstacle set, from which every later position follows (docs/model.md 1), so it
 /// can be stored compactly; a recorded run has only the per-step positions.
 struct Trajectory {
   std::vector<Transition> transitions;
@@ -42,7 +42,7 @@ struct Trajectory {
 };
 
 /// Positions at decision time for `steps` steps starting from `initial` (each step moves the
-/// obstacles once before the decision, SPEC.md 1).
+/// obstacles once before the decision, docs/model.md 1).
 std::vector<Points> obstacle_track(const ObstacleSet& initial, int steps,
                                    const ObstacleOptions& options = {});
 

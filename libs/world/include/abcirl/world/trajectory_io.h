@@ -9,7 +9,7 @@
 namespace abcirl {
 
 /// The two files of a trajectory (docs/formats.md): the transitions table, and the obstacles
-/// either as an initial state ("index,x,y,heading", positions before step 0, which SPEC.md 1
+/// either as an initial state ("index,x,y,heading", positions before step 0, which docs/model.md 1
 /// motion turns into every later position) or per step ("t,index,x,y", positions at each
 /// decision, for recorded data where the motion is unknown).
 struct TrajectoryFiles {
