@@ -13,13 +13,14 @@ threads="${THREADS:-$(nproc)}"
   experiments/configs/experiment2.json experiments/configs/experiment3.json \
   --out results --threads "$threads" --replace
 # The kernel-bandwidth study (report section 9): the grid scheme at 15 kernel widths.
+# Their report sections read the tables only, so no per-step files (results stay small).
 ./build/experiments/abcirl run experiments/configs/sweep1.json \
   experiments/configs/sweep2.json experiments/configs/sweep3.json \
-  --out results --threads "$threads" --replace
+  --out results --threads "$threads" --replace --per-step none
 # Off-grid truths (report section 8): the calibration experiment, and the grid methods on a
 # finer grid for the study's runs.
 ./build/experiments/abcirl run experiments/configs/calibration.json \
   experiments/configs/fine-grid-experiment1.json experiments/configs/fine-grid-experiment2.json \
-  --out results --threads "$threads" --replace
+  --out results --threads "$threads" --replace --per-step none
 ./build/reports/abcirl-report --results results --out reports
 echo "reproduce: reports/REPORT.md regenerated"

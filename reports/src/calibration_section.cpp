@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kRankFigure = "fig10-calibration-ranks";
+constexpr const char* kRankFigure = "fig12-calibration-ranks";
 
 // Result folders under `root` whose sidecar has kind `kind`, in natural order.
 std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& kind) {
@@ -308,7 +308,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   if (groups.empty()) return std::nullopt;
   Figure figure;
   figure.name = kRankFigure;
-  figure.title = "Fig. 10: rank histograms of the calibration experiment";
+  figure.title = "Fig. 12: rank histograms of the calibration experiment";
   const int rows = static_cast<int>(groups.size());
   figure.script = svg_terminal(1000, 300 * rows + 60) + "set output " +
                   gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
@@ -361,7 +361,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   }
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =
-      "Fig. 10. Histograms of the normalised ranks (posterior CDF at the truth) of sigma "
+      "Fig. 12. Histograms of the normalised ranks (posterior CDF at the truth) of sigma "
       "(left) and alpha (right) over the calibration runs, one line per method and one row "
       "per demonstrator. Calibrated posteriors give flat histograms at runs/10; a U shape is "
       "over-confidence, a hump under-confidence, a slope bias.";

@@ -372,10 +372,10 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += epsilon_section(results, figures, appendix);
   text += entropy_section(results, figures, appendix);
   text += recovery_section(results);
-  text += switching_section(results, figures);
   text += cost_section(results);
   text += calibration_section(results, figures);
   text += bandwidth_section(results, figures);
+  text += switching_section(results, figures);
   appendix += configurations_appendix(results);
   return {text, appendix};
 }

@@ -19,7 +19,7 @@ namespace abcirl::report {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kFigureName = "fig10-switching";
+constexpr const char* kFigureName = "fig11-switching";
 constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 // One row of attribution.csv, the columns the section uses; NaN for "n/a".
@@ -229,8 +229,8 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
     }
     Figure figure;
     figure.name = kFigureName;
-    figure.title = "Fig. 10: P(secondary) along one run";
-    figure.caption = "Fig. 10. " + experiment.name + ", AI " + std::to_string(ai) +
+    figure.title = "Fig. 11: P(secondary) along one run";
+    figure.caption = "Fig. 11. " + experiment.name + ", AI " + std::to_string(ai) +
                      ", obstacle set " + std::to_string(set) +
                      ": the robot's path coloured by the switching fit's P(secondary | "
                      "trajectory), inferred without the labels; circles mark the recorded "
@@ -263,7 +263,7 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
     if (!tables[experiment.name].empty()) model = tables[experiment.name].front().model;
   }
   if (tables.empty()) return "";
-  std::string text = "## Who is in control: switches inferred without labels\n\n";
+  std::string text = "## 10. Who is in control: switches inferred without labels\n\n";
   text +=
       "Every run is refitted as two controllers taking turns, without the recorded `controller` "
       "labels (docs/switching.md; model `" +

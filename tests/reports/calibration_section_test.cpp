@@ -47,7 +47,7 @@ TEST(CalibrationSection, SummarisesCoverageBiasAndRanksPerDemonstrator) {
   EXPECT_THAT(text, HasSubstr("| 6.0 | 6.0 | 0.010 | 0.020 | 1.50 |"));
   const std::optional<Figure> figure = calibration_figure(results);
   ASSERT_TRUE(figure.has_value());
-  EXPECT_EQ(figure->name, "fig10-calibration-ranks");
+  EXPECT_EQ(figure->name, "fig12-calibration-ranks");
   EXPECT_FALSE(figure->data.empty());
 }
 
