@@ -17,14 +17,7 @@
 namespace abcirl {
 namespace {
 
-// The first `count` steps of the AI-1 run, so the scheme's pooled fit stays cheap.
-Trajectory first_steps(int count) {
-  const Trajectory& run = testing::ai1_run();
-  Trajectory part;
-  part.transitions.assign(run.transitions.begin(), run.transitions.begin() + count);
-  part.obstacles.assign(run.obstacles.begin(), run.obstacles.begin() + count);
-  return part;
-}
+using testing::first_steps;
 
 TEST(LikelihoodScheme, RegistersOnceAfterTheBuiltInMethods) {
   register_likelihood_methods();

@@ -22,6 +22,24 @@ double portable_uniform(std::mt19937_64& generator) {
   return static_cast<double>(generator() >> 11) * 0x1.0p-53;
 }
 
+int draw_heading(const Eigen::VectorXd& log_policy, std::mt19937_64& generator) {
+  const double u = portable_uniform(generator);
+  double cumulative = 0.0;
+  for (int h = 1; h <= kHeadingCount; ++h) {
+    cumulative += std::exp(log_policy(h - 1));
+    if (u < cumulative) return h;
+  }
+  return kHeadingCount;
+}
+
+Trajectory first_steps(int count) {
+  const Trajectory& run = ai1_run();
+  Trajectory part;
+  part.transitions.assign(run.transitions.begin(), run.transitions.begin() + count);
+  part.obstacles.assign(run.obstacles.begin(), run.obstacles.begin() + count);
+  return part;
+}
+
 std::vector<int> spread_steps(int count, int total) {
   std::vector<int> steps;
   for (int k = 0; k < count; ++k) {
@@ -43,16 +61,7 @@ Trajectory resample_headings(const Trajectory& run, const std::vector<int>& step
     evaluator.evaluate(step.position, obstacles, step.goal, fields);
     lmdp_log_policy(fields.repulsive.col(0), fields.attractive, lmdp_weights(theta.alpha, beta),
                     log_policy);
-    const double u = portable_uniform(generator);
-    double cumulative = 0.0;
-    int heading = kHeadingCount;
-    for (int h = 1; h <= kHeadingCount; ++h) {
-      cumulative += std::exp(log_policy(h - 1));
-      if (u < cumulative) {
-        heading = h;
-        break;
-      }
-    }
+    const int heading = draw_heading(log_policy, generator);
     step.t = sample.size();
     step.heading = heading;
     step.next_position = step.position + kStepLength * heading_vector(heading);

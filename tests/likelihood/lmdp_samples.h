@@ -4,6 +4,8 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include <abcirl/controllers/fields.h>
 #include <abcirl/world/trajectory.h>
 
@@ -15,6 +17,13 @@ const Trajectory& ai1_run();
 
 /// u = (draw >> 11) * 2^-53, the portable uniform of docs/model.md 1.
 double portable_uniform(std::mt19937_64& generator);
+
+/// A heading drawn from a normalised log policy (row h - 1 = heading h) by inverting its CDF at
+/// one portable_uniform draw.
+int draw_heading(const Eigen::VectorXd& log_policy, std::mt19937_64& generator);
+
+/// The first `count` steps of ai1_run().
+Trajectory first_steps(int count);
 
 /// `count` step indices spread evenly over 0 .. total - 1.
 std::vector<int> spread_steps(int count, int total);

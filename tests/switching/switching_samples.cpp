@@ -36,16 +36,7 @@ Trajectory sample_switching(const Trajectory& run, int steps, const LmdpControll
     evaluator.evaluate(step.position, obstacles, step.goal, fields);
     lmdp_log_policy(fields.repulsive.col(in_secondary ? 1 : 0), fields.attractive,
                     lmdp_weights(active.theta.alpha, active.beta), log_policy);
-    const double u = portable_uniform(generator);
-    double cumulative = 0.0;
-    int heading = kHeadingCount;
-    for (int h = 1; h <= kHeadingCount; ++h) {
-      cumulative += std::exp(log_policy(h - 1));
-      if (u < cumulative) {
-        heading = h;
-        break;
-      }
-    }
+    const int heading = draw_heading(log_policy, generator);
     step.t = t;
     step.heading = heading;
     step.next_position = step.position + kStepLength * heading_vector(heading);

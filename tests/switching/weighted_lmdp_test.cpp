@@ -13,13 +13,7 @@ namespace {
 
 using testing::near;
 
-Trajectory first_steps(int count) {
-  const Trajectory& run = testing::ai1_run();
-  Trajectory part;
-  part.transitions.assign(run.transitions.begin(), run.transitions.begin() + count);
-  part.obstacles.assign(run.obstacles.begin(), run.obstacles.begin() + count);
-  return part;
-}
+using testing::first_steps;
 
 TEST(WeightedLmdpSteps, LogProbabilitiesEqualTheLmdpPolicy) {
   const Trajectory part = first_steps(40);
