@@ -37,6 +37,8 @@ Errors errors_of(const std::vector<const EstimateRecord*>& rows) {
   Errors errors;
   for (const EstimateRecord* row : rows) {
     if (!row->sigma || !row->alpha) continue;
+    // A fit whose sigma the data do not identify is no recovery result, good or bad.
+    if (!row->sigma_identified) continue;
     errors.sigma.push_back(*row->sigma);
     errors.alpha.push_back(*row->alpha);
     if (row->true_sigma && row->true_alpha) {
@@ -136,7 +138,9 @@ std::string recovery_section(const ResultSet& results) {
       "the secondary controller its own alpha): for an ABC or per-step likelihood method the "
       "grid cell that maximises the summed log posterior over the controller's steps, for "
       "`mle` the pooled maximum-likelihood fit (docs/model.md 6). `within 0.1` counts runs "
-      "whose estimate is within one grid step (0.1) of the truth in both parameters." +
+      "whose estimate is within one grid step (0.1) of the truth in both parameters; `mle` fits "
+      "whose sigma is not identified (a flat profile likelihood) are left out of these "
+      "columns." +
       off_grid_text(results) + "\n\n";
   // Compact comparison first: every method, pooled over AIs.
   text +=
