@@ -114,10 +114,10 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   });
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
-  if (per_step) {
-    table("switching",
-          [&](std::ostream& out) { write_switching_steps(out, trajectory, attribution); });
-  }
+  // Every run keeps its inferred segmentation (P(secondary) and the Viterbi label of each
+  // step), whatever --per-step says: it is the switching fit's result, not a diagnostic.
+  table("switching",
+        [&](std::ostream& out) { write_switching_steps(out, trajectory, attribution); });
   for (const MethodResults& method : results) {
     if (per_step) {
       std::ostringstream text;
