@@ -404,10 +404,14 @@ std::string ExperimentConfig::canonical_json() const {
   Json json;
   json["name"] = name;
   json["description"] = description;
-  Json ai_list = Json::array();
-  for (const FieldParameters& ai : ais)
-    ai_list.push_back({{"sigma", ai.sigma}, {"alpha", ai.alpha}});
-  json["ais"] = ai_list;
+  // Truths come from either "ais" or "theta_sample"; only the one in use is written, so the
+  // canonical text reads back as the same config.
+  if (!theta_sample) {
+    Json ai_list = Json::array();
+    for (const FieldParameters& ai : ais)
+      ai_list.push_back({{"sigma", ai.sigma}, {"alpha", ai.alpha}});
+    json["ais"] = ai_list;
+  }
   json["obstacle_sets"] = obstacle_sets;
   json["max_transitions"] = world.max_transitions;
   json["obstacle_count"] = world.obstacles.count;
@@ -428,8 +432,6 @@ std::string ExperimentConfig::canonical_json() const {
                               {"alpha", {theta_sample->alpha_low, theta_sample->alpha_high}}}},
                             {"count", theta_sample->count},
                             {"seed", theta_sample->seed}};
-  } else {
-    json["theta_sample"] = nullptr;
   }
   Json demonstrator_list = Json::array();
   for (const Demonstrator& demonstrator : demonstrators) {

@@ -62,6 +62,23 @@ TEST(Config, DefaultsAreFilledInAndCanonical) {
   EXPECT_EQ(config.canonical_json(), parse_experiment_config(kValid, "x").canonical_json());
 }
 
+// A config's canonical JSON (what the sidecar records and the fingerprint hashes) reads back
+// as the same config, for every committed config: the truths from "ais" and from
+// "theta_sample" alike.
+TEST(Config, CanonicalJsonReadsBackAsTheSameConfig) {
+  const std::filesystem::path folder =
+      std::filesystem::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string canonical = read_experiment_config(entry.path()).canonical_json();
+    EXPECT_EQ(parse_experiment_config(canonical, "canonical.json").canonical_json(), canonical)
+        << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
+}
+
 TEST(Config, OutOfRangeValuesNameTheKeyAndValue) {
   expect_error(with("\"alpha\": 0.72", "\"alpha\": 1.5"),
                {"cfg.json", "'ais[0].alpha' = 1.5", "[0, 1]"});
