@@ -69,8 +69,9 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   EXPECT_TRUE(fit.robust_covariance.allFinite());
   EXPECT_TRUE(fit.sigma_identified);
 
-  // The profile: reported on its grid over every step, equal there to the weight fit; the
-  // optimum is no worse than any grid point, and the best grid sigma is next to it.
+  // The profile: reported on its grid over every step, there at most the scan tolerance above
+  // the exact weight fit and never below it; the optimum is no worse than any grid point, and
+  // the best grid sigma is next to it.
   const std::vector<double> grid = default_profile_sigmas();
   ASSERT_EQ(fit.profile.size(), grid.size());
   std::size_t best_grid = 0;
@@ -86,7 +87,8 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
     LikelihoodData everything(run, steps);
     everything.set_sigma(0.55);
     const WeightFit at_truth = fit_weights(everything, {}, lmdp_weights(0.5, 1.0));
-    EXPECT_TRUE(testing::near(fit.profile[5].second, at_truth.nll, 1e-5));
+    EXPECT_GE(fit.profile[5].second, at_truth.nll - 1e-9);
+    EXPECT_LE(fit.profile[5].second, at_truth.nll + LikelihoodOptions{}.scan_tolerance);
   }
   LikelihoodData data(run, steps);
   // A local minimum of the profile in sigma.

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <functional>
@@ -41,6 +42,13 @@ void append(std::string& note, const std::string& text) {
   note += (note.empty() ? "" : "; ") + text;
 }
 
+// One point of a profile: the weights solved at sigma, to `tolerance` (Newton decrement).
+struct ProfilePoint {
+  double sigma;
+  WeightFit fit;
+  double tolerance;
+};
+
 // The profile NLL(sigma) = min_w NLL(sigma, w) of one set of steps (`columns` of a shared
 // LikelihoodData), evaluated on demand and remembered, with the best point inside the search
 // interval.
@@ -51,21 +59,46 @@ class ProfileSearch {
 
   // min_w NLL(sigma, w). The fields of the columns are evaluated at sigma unless
   // `fields_ready` says the caller already did. A sigma outside [sigma_min, sigma_max] is
-  // reported but never becomes the optimum.
-  double evaluate(double sigma, bool fields_ready = false) {
+  // reported but never becomes the optimum. The weights are solved to `tolerance`
+  // (WeightSolverOptions::tolerance by default); a sigma solved before to a looser one is
+  // solved again from its weights.
+  double evaluate(double sigma, bool fields_ready = false, double tolerance = 0.0) {
     throw_if_interrupted();
-    for (const auto& [evaluated_sigma, fit] : evaluated_) {
-      if (evaluated_sigma == sigma) return fit.nll;
+    const double wanted = tolerance > 0.0 ? tolerance : options_.weight_solver.tolerance;
+    ProfilePoint* known = nullptr;
+    for (ProfilePoint& point : evaluated_) {
+      if (point.sigma == sigma) known = &point;
     }
+    if (known && known->tolerance <= wanted) return known->fit.nll;
     if (!fields_ready) field_terms_ += data_.set_sigma(sigma, columns_);
-    const WeightFit fit =
-        fit_weights(data_, columns_, options_.weights, warm_start(sigma), options_.weight_solver);
+    WeightSolverOptions solver = options_.weight_solver;
+    solver.tolerance = wanted;
+    const LmdpWeights start = known ? known->fit.weights : warm_start(sigma);
+    const WeightFit fit = fit_weights(data_, columns_, options_.weights, start, solver);
     ++profile_evaluations_;
     nll_evaluations_ += fit.evaluations;
-    evaluated_.emplace_back(sigma, fit);
+    if (known) {
+      *known = {sigma, fit, wanted};
+    } else {
+      evaluated_.push_back({sigma, fit, wanted});
+    }
     const bool inside = sigma >= options_.sigma_min && sigma <= options_.sigma_max;
-    if (inside && (!best_ || fit.nll < best_->second.nll)) best_.emplace(sigma, fit);
+    if (inside && (!best_ || fit.nll < best_->fit.nll)) best_ = ProfilePoint{sigma, fit, wanted};
     return fit.nll;
+  }
+
+  // The profile value at a sigma evaluated before, at whatever tolerance it was solved to.
+  double known_value(double sigma) const {
+    for (const ProfilePoint& point : evaluated_) {
+      if (point.sigma == sigma) return point.fit.nll;
+    }
+    throw std::logic_error("ProfileSearch::known_value: sigma not evaluated");
+  }
+
+  // Solves the best point again to the weight solver's tolerance when the scan solved it to a
+  // looser one, so that every reported optimum is solved alike.
+  void tighten_best() {
+    if (best_ && best_->tolerance > options_.weight_solver.tolerance) evaluate(best_->sigma);
   }
 
   // The objective for NLopt. Exceptions cannot cross NLopt's C code intact, so the first one
@@ -109,7 +142,7 @@ class ProfileSearch {
     return result;
   }
 
-  const std::pair<double, WeightFit>& best() const { return *best_; }
+  const ProfilePoint& best() const { return *best_; }
   bool has_best() const { return best_.has_value(); }
   LikelihoodData& data() { return data_; }
   const std::vector<int>& columns() const { return columns_; }
@@ -118,34 +151,49 @@ class ProfileSearch {
   long long& field_terms() { return field_terms_; }
 
  private:
-  // The weights fitted at the nearest sigma evaluated so far, moved along the line through the
-  // two nearest (the profile path w_hat(sigma) is smooth): the convex solve then needs only a
-  // few Newton steps. Before the first evaluation a fixed point (alpha 1/2, beta 1).
+  // The weights fitted at the nearest sigmas evaluated so far, extrapolated along the
+  // profile path w_hat(sigma), which is smooth: through the three nearest (quadratic), else
+  // the two nearest (linear), else the nearest itself, whichever first lands inside the
+  // bounds. The convex solve then needs only a few Newton steps. Before the first evaluation a
+  // fixed point (alpha 1/2, beta 1).
   LmdpWeights warm_start(double sigma) const {
-    const std::pair<double, WeightFit>* nearest = nullptr;
-    const std::pair<double, WeightFit>* second = nullptr;
-    for (const auto& point : evaluated_) {
-      const double distance = std::abs(point.first - sigma);
-      if (!nearest || distance < std::abs(nearest->first - sigma)) {
-        second = nearest;
-        nearest = &point;
-      } else if (!second || distance < std::abs(second->first - sigma)) {
-        second = &point;
+    std::array<const ProfilePoint*, 3> nearest{nullptr, nullptr, nullptr};
+    for (const ProfilePoint& point : evaluated_) {
+      const ProfilePoint* candidate = &point;
+      for (const ProfilePoint*& slot : nearest) {
+        if (!slot || std::abs(candidate->sigma - sigma) < std::abs(slot->sigma - sigma)) {
+          std::swap(slot, candidate);
+        }
+        if (!candidate) break;
       }
     }
-    if (!nearest) return lmdp_weights(0.5, 1.0);
-    if (!second || second->first == nearest->first) return nearest->second.weights;
-    const double t = (sigma - nearest->first) / (nearest->first - second->first);
-    const LmdpWeights moved =
-        nearest->second.weights + t * (nearest->second.weights - second->second.weights);
-    return moved.allFinite() ? moved : nearest->second.weights;
+    if (!nearest[0]) return lmdp_weights(0.5, 1.0);
+    const WeightBounds& bounds = options_.weights;
+    for (std::size_t order = nearest[2] ? 3 : nearest[1] ? 2 : 1; order >= 2; --order) {
+      LmdpWeights moved = LmdpWeights::Zero();
+      for (std::size_t i = 0; i < order; ++i) {
+        double basis = 1.0;  // Lagrange basis polynomial of point i, at sigma
+        for (std::size_t k = 0; k < order; ++k) {
+          if (k != i) {
+            basis *= (sigma - nearest[k]->sigma) / (nearest[i]->sigma - nearest[k]->sigma);
+          }
+        }
+        moved += basis * nearest[i]->fit.weights;
+      }
+      const double beta = moved.sum();
+      if (moved.allFinite() && (moved.array() >= 0.0).all() && beta >= bounds.beta_min &&
+          beta <= bounds.beta_max) {
+        return moved;
+      }
+    }
+    return nearest[0]->fit.weights;
   }
 
   const LikelihoodOptions& options_;
   LikelihoodData& data_;
   std::vector<int> columns_;
-  std::vector<std::pair<double, WeightFit>> evaluated_;
-  std::optional<std::pair<double, WeightFit>> best_;
+  std::vector<ProfilePoint> evaluated_;
+  std::optional<ProfilePoint> best_;
   std::exception_ptr pending_;
   int profile_evaluations_ = 0;
   long long nll_evaluations_ = 0;
@@ -230,7 +278,7 @@ bool usable(const Eigen::Matrix3d& covariance) {
 // to h than the second derivatives above).
 void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, PooledFit& fit) {
   const double sigma = fit.sigma;
-  const WeightFit& optimum = search.best().second;
+  const WeightFit& optimum = search.best().fit;
   const LmdpWeights weights = optimum.weights;
   const WeightBounds& bounds = options.weights;
   std::string reason;
@@ -417,7 +465,7 @@ void refine(ProfileSearch& search, const LikelihoodOptions& options,
     global.set_maxeval(options.global_evaluations);
     global.set_xtol_abs(options.sigma_tolerance);
     fit.global_status = result_text(search.run(global, basins.front().start, "global search"));
-    const double found = search.best().first;
+    const double found = search.best().sigma;
     basins.push_back({found, std::max(options.sigma_min, found - 0.1),
                       std::min(options.sigma_max, found + 0.1)});
   } else {
@@ -442,8 +490,8 @@ void refine(ProfileSearch& search, const LikelihoodOptions& options,
       search.evaluate(start);
     }
     ++fit.basins;
-    if (search.best().second.nll < winning_nll) {
-      winning_nll = search.best().second.nll;
+    if (search.best().fit.nll < winning_nll) {
+      winning_nll = search.best().fit.nll;
       winning_status = result_text(result);
       if (result == nlopt::MAXEVAL_REACHED) {
         append(fit.note, "local polish stopped at its evaluation budget");
@@ -492,6 +540,7 @@ void LikelihoodOptions::validate() const {
   if (local_evaluations < 1) bad("local_evaluations", local_evaluations, ">= 1");
   if (!(local_initial_step > 0.0)) bad("local_initial_step", local_initial_step, "> 0");
   if (!(sigma_tolerance > 0.0)) bad("sigma_tolerance", sigma_tolerance, "> 0");
+  if (!(scan_tolerance > 0.0)) bad("scan_tolerance", scan_tolerance, "> 0");
   if (!(weight_solver.tolerance > 0.0)) {
     bad("weight_solver.tolerance", weight_solver.tolerance, "> 0");
   }
@@ -560,17 +609,24 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
   }
 
   // 1. The global scan: the profile of every set on the grid, on every step, one field
-  // evaluation per sigma for all of them. From the largest sigma down, where the fitted
-  // weights change least from one grid sigma to the next, so the warm starts save Newton
-  // steps; reported in grid order.
+  // evaluation per sigma for all of them, each solved to the scan tolerance. From the largest
+  // sigma down, where the fitted weights change least from one grid sigma to the next, so the
+  // warm starts save Newton steps; reported in grid order. A grid fit (no polish) visits the
+  // profile sigmas only.
   const std::vector<double> ascending = scan_sigmas(options);
   const std::vector<double> descending(ascending.rbegin(), ascending.rend());
+  const auto on_profile_grid = [&](double sigma) {
+    return std::find(options.profile_sigmas.begin(), options.profile_sigmas.end(), sigma) !=
+           options.profile_sigmas.end();
+  };
   long long shared_terms = 0;
   for (const double sigma : descending) {
     throw_if_interrupted();
     shared_terms += data.set_sigma(sigma);
-    for (auto& search : searches) {
-      if (search) search->evaluate(sigma, /*fields_ready=*/true);
+    for (std::size_t r = 0; r < requests.size(); ++r) {
+      if (searches[r] && (requests[r].refine || on_profile_grid(sigma))) {
+        searches[r]->evaluate(sigma, /*fields_ready=*/true, options.scan_tolerance);
+      }
     }
   }
   const double middle = 0.5 * (options.sigma_min + options.sigma_max);
@@ -579,11 +635,16 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
     ProfileSearch& search = *searches[r];
     PooledFit& fit = fits[r];
     for (const double sigma : options.profile_sigmas) {
-      fit.profile.emplace_back(sigma, search.evaluate(sigma));  // each one evaluated above
+      fit.profile.emplace_back(sigma, search.known_value(sigma));
     }
     std::vector<std::pair<double, double>> scan;
-    for (const double sigma : ascending) scan.emplace_back(sigma, search.evaluate(sigma));
-    // 2. The basins, each polished on every step of the set.
+    for (const double sigma : ascending) {
+      if (requests[r].refine || on_profile_grid(sigma)) {
+        scan.emplace_back(sigma, search.known_value(sigma));
+      }
+    }
+    // 2. The basins, each polished on every step of the set; the optimum is solved to the
+    // weight solver's tolerance.
     if (requests[r].refine) {
       refine(search, options, scan, fit);
     } else {
@@ -591,7 +652,8 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
       fit.status = "grid";
       fit.global_status = "skipped";
     }
-    const auto& [sigma, weights] = search.best();
+    search.tighten_best();
+    const auto& [sigma, weights, tolerance] = search.best();
     fit.sigma = sigma;
     fit.alpha = weights.alpha;
     fit.beta = weights.beta;

@@ -32,6 +32,11 @@ struct LikelihoodOptions {
   /// log sigma: the study's 0.1-spaced grid resolves it at large sigma but can step over one
   /// at small sigma (0.05 -> 0.15 is a factor 3). The default adds 6 sigmas below 0.35.
   double max_scan_ratio = 1.3;
+  /// The scan solves the weights at each of its sigmas to this Newton decrement (in nats), so
+  /// each scanned profile value lies at most about this far above the exact one: ample to rank
+  /// basins that are polished anyway, and it saves the last Newton step at every scanned
+  /// sigma. The polish and the reported optimum are solved to weight_solver's tolerance.
+  double scan_tolerance = 1e-3;
   /// At most this many basins (the lowest minima of the scan first) are polished; each polish
   /// stays between the scan neighbours of its minimum.
   int max_basins = 4;
@@ -110,7 +115,7 @@ struct PooledFit {
   long long nll_evaluations = 0;  ///< NLL evaluations, with or without derivatives
   long long field_terms = 0;      ///< Gaussian terms of the field evaluations
   /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order, over
-  /// every step of the set.
+  /// every step of the set, solved to LikelihoodOptions::scan_tolerance.
   std::vector<std::pair<double, double>> profile;
   /// nll minus the least value of the scan (the profile grid and the extra scan sigmas): <= 0
   /// when the optimum is at least as good as every scanned sigma (the certificate that no
@@ -123,8 +128,9 @@ struct PooledFit {
   double uniform_nll = 0.0;
 };
 
-/// One set of steps to fit with fit_pooled_mles(). `refine` false gives the scan's best grid
-/// point only (no polish, no standard errors), a cheap fit where a rough beta is enough.
+/// One set of steps to fit with fit_pooled_mles(). `refine` false gives the best point of the
+/// profile sigmas only (no extra scan sigmas, no polish, no standard errors), a cheap fit where
+/// a rough beta is enough.
 struct FitRequest {
   std::vector<int> steps;
   bool refine = true;
