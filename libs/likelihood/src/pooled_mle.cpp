@@ -261,6 +261,15 @@ bool usable(const Eigen::Matrix3d& covariance) {
   return covariance.allFinite() && (covariance.diagonal().array() > 0.0).all();
 }
 
+// Every standard error and covariance of `fit` NaN, with `reason` in its se_note.
+void set_no_standard_errors(const std::string& reason, PooledFit& fit) {
+  fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
+  fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
+  fit.covariance.setConstant(kNaN);
+  fit.robust_covariance.setConstant(kNaN);
+  fit.se_note = "standard errors n/a: " + reason;
+}
+
 // Standard errors of (sigma, alpha, log beta) at the optimum (see fit_pooled_mle).
 //
 // With I = [[a, b'], [b, D]] the observed information in (sigma, w) (D the analytic Hessian in
@@ -347,11 +356,7 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
     }
   }
   if (!reason.empty()) {
-    fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
-    fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
-    fit.covariance.setConstant(kNaN);
-    fit.robust_covariance.setConstant(kNaN);
-    fit.se_note = "standard errors n/a: " + reason;
+    set_no_standard_errors(reason, fit);
     append(fit.note, fit.se_note);
   }
 }
@@ -359,15 +364,11 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
 PooledFit empty_fit() {
   PooledFit fit;
   fit.sigma = fit.alpha = fit.beta = fit.nll = kNaN;
-  fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
-  fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
-  fit.covariance.setConstant(kNaN);
-  fit.robust_covariance.setConstant(kNaN);
+  set_no_standard_errors("no steps", fit);
   fit.profile_gap = kNaN;
   fit.sigma_identified = false;
   fit.status = "no-steps";
   fit.global_status = "no-steps";
-  fit.se_note = "standard errors n/a: no steps";
   fit.note = "no steps in the subset: nothing to fit";
   return fit;
 }
@@ -673,11 +674,7 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
     if (requests[r].refine) {
       standard_errors(search, options, fit);
     } else {
-      fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
-      fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
-      fit.covariance.setConstant(kNaN);
-      fit.robust_covariance.setConstant(kNaN);
-      fit.se_note = "standard errors n/a: grid fit";
+      set_no_standard_errors("grid fit", fit);
     }
     fit.profile_evaluations = search.profile_evaluations();
     fit.nll_evaluations = search.nll_evaluations();
