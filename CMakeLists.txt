@@ -31,6 +31,7 @@ find_package(Threads REQUIRED)
 # controllers -> abc -> {likelihood, analysis}; experiments/ sits on analysis and likelihood,
 # reports/ on analysis and controllers. No library links one above it.
 add_subdirectory(libs/core)
+add_subdirectory(libs/numerics)
 add_subdirectory(libs/world)
 add_subdirectory(libs/controllers)
 add_subdirectory(libs/abc)

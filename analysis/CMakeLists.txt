@@ -4,4 +4,5 @@ abcirl_add_library(analysis
   SOURCES src/calibration.cpp src/held_out.cpp src/metrics.cpp src/recovery.cpp
           src/run_analysis.cpp src/scores.cpp src/statistics.cpp
           src/tables.cpp
-  PUBLIC abcirl::abc)
+  PUBLIC abcirl::abc
+  PRIVATE abcirl::numerics)

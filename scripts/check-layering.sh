@@ -11,12 +11,13 @@ cd "$(dirname "$0")/.."
 # may use is this list's transitive closure. A new library gets a line here.
 layers=(
   "core         libs/core"
+  "numerics     libs/numerics"
   "world        libs/world        core"
-  "controllers  libs/controllers  world"
-  "abc          libs/abc          controllers"
-  "likelihood   libs/likelihood   abc"
-  "switching    libs/switching    likelihood"
-  "analysis     analysis          abc"
+  "controllers  libs/controllers  world numerics"
+  "abc          libs/abc          controllers numerics"
+  "likelihood   libs/likelihood   abc numerics"
+  "switching    libs/switching    likelihood numerics"
+  "analysis     analysis          abc numerics"
   "experiments  experiments       analysis likelihood switching"
   "report       reports           analysis controllers"
 )

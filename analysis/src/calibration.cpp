@@ -5,10 +5,10 @@
 
 #include <Eigen/LU>
 
-#include <abcirl/abc/kernel.h>
 #include <abcirl/analysis/calibration.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

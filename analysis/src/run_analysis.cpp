@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <abcirl/abc/kernel.h>
 #include <abcirl/analysis/run_analysis.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

@@ -4,7 +4,8 @@
 abcirl_add_library(controllers
   SOURCES src/apf_controller.cpp src/boundary_fields.cpp src/fields.cpp src/rl_controller.cpp
           src/switching_controller.cpp
-  PUBLIC abcirl::world)
+  PUBLIC abcirl::world
+  PRIVATE abcirl::numerics)
 # rl_heading's lane-wise minimum uses `omp simd` (src/rl_controller.cpp): -fopenmp-simd lets the
 # compiler vectorise it and links no OpenMP runtime.
 target_compile_options(abcirl_controllers PRIVATE -fopenmp-simd)

@@ -6,7 +6,7 @@ abcirl_add_library(likelihood
   SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/run_fits.cpp src/likelihood_scheme.cpp
           src/lmdp_policy.cpp src/reference_posterior.cpp
   PUBLIC abcirl::abc
-  PRIVATE NLopt::nlopt)
+  PRIVATE abcirl::numerics NLopt::nlopt)
 # The NLL's per-step loops use `omp simd` reductions (src/lmdp_likelihood.cpp): -fopenmp-simd
 # lets the compiler vectorise them and links no OpenMP runtime.
 target_compile_options(abcirl_likelihood PRIVATE -fopenmp-simd)

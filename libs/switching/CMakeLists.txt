@@ -4,6 +4,7 @@
 # (the LMDP policy); nothing below it depends on it.
 abcirl_add_library(switching
   SOURCES src/chain.cpp src/weighted_lmdp.cpp src/switching_fit.cpp src/attribution.cpp
-  PUBLIC abcirl::likelihood)
+  PUBLIC abcirl::likelihood
+  PRIVATE abcirl::numerics)
 # The LMDP stage's per-step loops use `omp simd` (src/weighted_lmdp.cpp), as the likelihood's.
 target_compile_options(abcirl_switching PRIVATE -fopenmp-simd)

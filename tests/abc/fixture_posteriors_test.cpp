@@ -7,6 +7,7 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/core/csv.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

@@ -9,6 +9,7 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/controllers/switching_controller.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

@@ -17,6 +17,7 @@
 #include <abcirl/analysis/run_analysis.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/controllers/switching_controller.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

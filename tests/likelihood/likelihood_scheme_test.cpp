@@ -9,10 +9,10 @@
 #include "likelihood/lmdp_samples.h"
 #include "support/test_support.h"
 #include <abcirl/abc/inference.h>
-#include <abcirl/abc/kernel.h>
 #include <abcirl/abc/prior.h>
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

@@ -7,9 +7,9 @@
 #include <stdexcept>
 
 #include <abcirl/controllers/boundary_fields.h>
-#include <abcirl/controllers/fast_exp.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/error.h>
+#include <abcirl/numerics/fast_exp.h>
 
 namespace abcirl {
 namespace {

@@ -3,10 +3,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <abcirl/abc/kernel.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 

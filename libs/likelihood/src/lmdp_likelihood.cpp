@@ -10,9 +10,10 @@
 
 #include <Eigen/LU>
 
-#include <abcirl/controllers/fast_exp.h>
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
+#include <abcirl/numerics/fast_exp.h>
+#include <abcirl/numerics/lane_sum.h>
 
 namespace abcirl {
 namespace {
@@ -20,8 +21,8 @@ namespace {
 // The per-step kernels below are the NLL's hot loops: 360 boundary states per step, a few
 // passes each, written as plain loops with `omp simd` (compiled with -fopenmp-simd, no OpenMP
 // runtime) so that the compiler vectorises them, the exp included (fast_exp.h). Sums go
-// through 8 lane partials added in a fixed order, so they do not depend on the vector width;
-// fast_exp's FMAs still make the last bits depend on the target (fast_exp.h).
+// through 8 lane partials added in a fixed order (lane_sum.h), so they do not depend on the vector
+// width; fast_exp's FMAs still make the last bits depend on the target (fast_exp.h).
 
 // The log-sum-exps below skip blocks of boundary states that cannot move the sum. A state
 // whose exponent lies more than 60 ln 2 below the largest weighs less than 2^-60 of it, so all
@@ -101,13 +102,6 @@ inline void form_exponents(const double* __restrict repulsive, const double* __r
       break;
     }
   }
-}
-
-// The sum of kBlockSize lane partial sums, in a fixed order.
-inline double lane_sum(const std::array<double, kBlockSize>& partial) {
-  double total = 0.0;
-  for (const double value : partial) total += value;
-  return total;
 }
 
 // exp(value[b] - top) for one lane, exponents at or below top - 708 clamped there (their

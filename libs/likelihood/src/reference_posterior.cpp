@@ -6,8 +6,8 @@
 
 #include <Eigen/LU>
 
-#include <abcirl/abc/kernel.h>
 #include <abcirl/likelihood/reference_posterior.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

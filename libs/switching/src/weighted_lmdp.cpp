@@ -7,7 +7,8 @@
 
 #include <Eigen/Dense>
 
-#include <abcirl/controllers/fast_exp.h>
+#include <abcirl/numerics/fast_exp.h>
+#include <abcirl/numerics/lane_sum.h>
 #include <abcirl/switching/weighted_lmdp.h>
 
 namespace abcirl {
@@ -44,7 +45,7 @@ namespace {
 
 // One step's -log pi_w(b_t) and, when asked, the moments of c = (dr, dg) under pi_w: the hot
 // loop of the LMDP stage, 360 boundary states a step. Plain loops with `omp simd` and the
-// vectorisable fast_exp (controllers/fast_exp.h), so the compiler vectorises them; sums go
+// vectorisable fast_exp (numerics/fast_exp.h), so the compiler vectorises them; sums go
 // through kBlockSize lane partials added in a fixed order. As in the likelihood library,
 // blocks of boundary states whose exponents all lie more than 60 ln 2 below the largest are
 // skipped: together they move the sum (at least 1) by less than 360 * 2^-60.
@@ -58,12 +59,6 @@ struct StepMoments {
   double mean_r = 0.0, mean_g = 0.0;
   double rr = 0.0, rg = 0.0, gg = 0.0;
 };
-
-double lane_sum(const std::array<double, kBlockSize>& partial) {
-  double total = 0.0;
-  for (const double value : partial) total += value;
-  return total;
-}
 
 void step_moments(const double* __restrict repulsive, const double* __restrict attractive,
                   const LmdpWeights& weights, bool derivatives, StepMoments& out) {

@@ -7,6 +7,7 @@
 #include <abcirl/abc/fitted_exponential_scheme.h>
 #include <abcirl/abc/kernel.h>
 #include <abcirl/core/format.h>
+#include <abcirl/numerics/log_sum_exp.h>
 #include <abcirl/world/geometry.h>
 
 namespace abcirl {

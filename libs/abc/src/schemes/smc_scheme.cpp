@@ -7,6 +7,7 @@
 #include <abcirl/abc/smc_scheme.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/random.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {

@@ -1,6 +1,7 @@
 #include <stdexcept>
 
 #include <abcirl/abc/grid_schemes.h>
+#include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 

@@ -54,10 +54,4 @@ class KernelRegistry {
   Entries entries_;  // registration order
 };
 
-/// log-sum-exp of a vector; -infinity for an empty one.
-double log_sum_exp(const Eigen::VectorXd& values);
-
-/// Normalises log weights in place so that exp() sums to one.
-void normalise_log_weights(Eigen::VectorXd& log_weights);
-
 }  // namespace abcirl

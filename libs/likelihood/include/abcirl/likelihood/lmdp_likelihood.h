@@ -52,7 +52,7 @@ struct NllEvaluation {
 /// offset is exactly 0, and the covariances of the Hessian are formed from centred values.
 /// The fields come from BoundaryFieldEvaluator (one pass per set_sigma), so every weight
 /// evaluation at a sigma reuses them. The exponentials of the log-sum-exp use a vectorised
-/// polynomial exp within 2 ulp of std::exp (src/fast_exp.h); states more than 708 below the
+/// polynomial exp within 2 ulp of std::exp (numerics/fast_exp.h); states more than 708 below the
 /// largest exponent are clamped there (weight 3e-308, invisible next to the sum, which is at
 /// least 1). Not thread-safe for concurrent set_sigma; the const evaluations are.
 class LikelihoodData {

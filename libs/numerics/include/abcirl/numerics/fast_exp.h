@@ -5,8 +5,9 @@
 #include <cstdint>
 
 // Branch-free exponentials for the hot loops of the field evaluation (controllers) and the
-// likelihood's log-sum-exp: loops that call them vectorise, which std::exp does not allow
-// (docs/performance.md). Results within 2 ulp of libm on the stated domains.
+// log-sum-exps of the likelihood and the switching fit: loops that call them vectorise, which
+// std::exp does not allow (docs/performance.md). Results within 2 ulp of libm on the stated
+// domains (tests/numerics/fast_exp_test.cpp).
 namespace abcirl::fast_math {
 
 /// a * b + c, fused (one rounding) when the target has FMA, else two roundings. Only
