@@ -28,14 +28,17 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Layering (CONTRIBUTING.md; checked by scripts/check-layering.sh): core -> world ->
-# controllers -> abc -> {likelihood, analysis}; experiments/ sits on analysis and likelihood,
-# reports/ on analysis and controllers. No library links one above it.
+# controllers -> {abc, likelihood}, numerics beside core (used from controllers up);
+# likelihood_scheme (the likelihood as an ABC scheme) and switching sit on abc and likelihood,
+# analysis on abc; experiments/ on analysis, likelihood_scheme and switching, reports/ on
+# analysis and controllers. No library links one above it.
 add_subdirectory(libs/core)
 add_subdirectory(libs/numerics)
 add_subdirectory(libs/world)
 add_subdirectory(libs/controllers)
 add_subdirectory(libs/abc)
 add_subdirectory(libs/likelihood)
+add_subdirectory(libs/likelihood_scheme)
 add_subdirectory(libs/switching)
 add_subdirectory(analysis)
 add_subdirectory(experiments)

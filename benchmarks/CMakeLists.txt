@@ -19,7 +19,8 @@ abcirl_add_benchmark(abc_benchmark SOURCES abc_benchmark.cpp LIBS abcirl::abc)
 # The ABC part of the full reproduction: 120 runs on all cores (several seconds).
 abcirl_add_benchmark(study_benchmark SOURCES study_benchmark.cpp LIBS abcirl::abc Threads::Threads)
 # (d) one pooled maximum-likelihood fit.
-abcirl_add_benchmark(likelihood_benchmark SOURCES likelihood_benchmark.cpp LIBS abcirl::likelihood)
+abcirl_add_benchmark(likelihood_benchmark SOURCES likelihood_benchmark.cpp
+  LIBS abcirl::likelihood_scheme)
 # (e) the reference posterior of the calibration metrics.
 abcirl_add_benchmark(calibration_benchmark SOURCES calibration_benchmark.cpp
   LIBS abcirl::likelihood)

@@ -8,10 +8,10 @@
 #include "benchmark_support.h"
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/simulator.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/likelihood/pooled_mle.h>
 #include <abcirl/likelihood/run_fits.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 
 namespace abcirl {
 namespace {

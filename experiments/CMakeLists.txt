@@ -5,7 +5,7 @@ abcirl_add_library(experiments
           src/commands.cpp src/config.cpp src/methods.cpp src/pooled_mle.cpp
           src/run_pipeline.cpp src/run_store.cpp
   PUBLIC abcirl::analysis abcirl::switching
-  PRIVATE abcirl::likelihood nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE abcirl::likelihood abcirl::likelihood_scheme nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(abcirl src/main.cpp)
 target_link_libraries(abcirl PRIVATE abcirl::experiments CLI11::CLI11 abcirl_options)

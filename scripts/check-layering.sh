@@ -15,10 +15,11 @@ layers=(
   "world        libs/world        core"
   "controllers  libs/controllers  world numerics"
   "abc          libs/abc          controllers numerics"
-  "likelihood   libs/likelihood   abc numerics"
-  "switching    libs/switching    likelihood numerics"
+  "likelihood   libs/likelihood   controllers numerics"
+  "likelihood_scheme libs/likelihood_scheme abc likelihood numerics"
+  "switching    libs/switching    abc likelihood numerics"
   "analysis     analysis          abc numerics"
-  "experiments  experiments       analysis likelihood switching"
+  "experiments  experiments       analysis likelihood likelihood_scheme switching"
   "report       reports           analysis controllers"
 )
 declare -A folder_of direct below

@@ -4,10 +4,10 @@
 #include <Eigen/LU>
 
 #include <abcirl/experiments/calibration_rows.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
 #include <abcirl/likelihood/pooled_mle.h>
 #include <abcirl/likelihood/reference_posterior.h>
 #include <abcirl/likelihood/run_fits.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 
 namespace abcirl {
 namespace {

@@ -1,5 +1,5 @@
 #include <abcirl/experiments/methods.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 
 namespace abcirl {
 

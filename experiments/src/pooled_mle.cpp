@@ -2,8 +2,8 @@
 #include <cmath>
 
 #include <abcirl/experiments/pooled_mle.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
 #include <abcirl/likelihood/run_fits.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 
 namespace abcirl {
 namespace {

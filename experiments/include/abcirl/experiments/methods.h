@@ -8,8 +8,8 @@
 
 namespace abcirl {
 
-/// Registers every built-in kernel and scheme (libs/abc and libs/likelihood). Commands call this
-/// once before reading a config or a --method flag. Idempotent.
+/// Registers every built-in kernel and scheme (libs/abc and libs/likelihood_scheme). Commands call
+/// this once before reading a config or a --method flag. Idempotent.
 void register_all_methods();
 
 /// The indices (first, second) of the first label that equals an earlier one, or nullopt.

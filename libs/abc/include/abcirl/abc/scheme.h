@@ -94,7 +94,7 @@ std::vector<std::string> method_labels(const std::vector<MethodSpec>& methods);
 class SchemeRegistry {
  public:
   /// The process-wide registry. Built-in schemes register through register_builtin_methods()
-  /// (libs/abc) and register_likelihood_methods() (libs/likelihood).
+  /// (libs/abc) and register_likelihood_methods() (libs/likelihood_scheme).
   static SchemeRegistry& instance();
 
   /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5").

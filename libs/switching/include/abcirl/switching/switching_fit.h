@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include <abcirl/abc/scheme.h>
+#include <abcirl/abc/simulator.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/switching/chain.h>
 #include <abcirl/world/trajectory.h>

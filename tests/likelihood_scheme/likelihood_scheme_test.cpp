@@ -11,7 +11,7 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/prior.h>
 #include <abcirl/core/error.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {

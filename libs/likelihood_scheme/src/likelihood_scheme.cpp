@@ -5,7 +5,7 @@
 
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
-#include <abcirl/likelihood/likelihood_scheme.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
