@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include <abcirl/abc/prior.h>
+#include <abcirl/controllers/study_grid.h>
 
 namespace abcirl {
 
@@ -14,17 +15,7 @@ GridPrior::GridPrior(std::vector<double> sigmas, std::vector<double> alphas)
   }
 }
 
-GridPrior GridPrior::study_grid() {
-  std::vector<double> sigmas;
-  std::vector<double> alphas;
-  // Written as k/10 + 0.05 in decimal so each value is the double nearest 0.05, 0.15, ...
-  const double sigma_values[] = {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65,
-                                 0.75, 0.85, 0.95, 1.05, 1.15, 1.25, 1.35};
-  const double alpha_values[] = {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95};
-  sigmas.assign(std::begin(sigma_values), std::end(sigma_values));
-  alphas.assign(std::begin(alpha_values), std::end(alpha_values));
-  return GridPrior(sigmas, alphas);
-}
+GridPrior GridPrior::study_grid() { return GridPrior(study_grid_sigmas(), study_grid_alphas()); }
 
 double GridPrior::log_density(const FieldParameters& theta) const {
   for (const FieldParameters& cell : cells_) {

@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <nlopt.hpp>
 
+#include <abcirl/controllers/study_grid.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/interrupt.h>
@@ -505,7 +506,9 @@ void refine(ProfileSearch& search, const LikelihoodOptions& options,
 }  // namespace
 
 std::vector<double> default_profile_sigmas() {
-  return {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95, 1.05, 1.15, 1.25, 1.35, 1.5};
+  std::vector<double> sigmas = study_grid_sigmas();
+  sigmas.push_back(kDefaultSigmaMax);
+  return sigmas;
 }
 
 void LikelihoodOptions::validate() const {

@@ -11,14 +11,19 @@
 
 namespace abcirl {
 
-/// The profile sigmas of docs/model.md 6's defaults: the ABC grid's 14 sigmas 0.05..1.35
-/// (docs/model.md 4) and the upper search bound 1.5 (0.05 is also the lower bound).
+/// The default search interval of sigma (docs/model.md 6).
+inline constexpr double kDefaultSigmaMin = 0.05;
+inline constexpr double kDefaultSigmaMax = 1.5;
+
+/// The profile sigmas of docs/model.md 6's defaults: the study grid's 14 sigmas 0.05..1.35
+/// (study_grid_sigmas(), docs/model.md 4) and the upper search bound 1.5 (0.05 is also the
+/// lower bound).
 std::vector<double> default_profile_sigmas();
 
 /// How fit_pooled_mle() searches (docs/model.md 6). Every field is a documented default.
 struct LikelihoodOptions {
-  double sigma_min = 0.05;  ///< search interval of sigma (docs/model.md 6)
-  double sigma_max = 1.5;
+  double sigma_min = kDefaultSigmaMin;  ///< search interval of sigma (docs/model.md 6)
+  double sigma_max = kDefaultSigmaMax;
   WeightBounds weights;  ///< alpha in [0, 1], beta in [1e-2, 1e6] (docs/model.md 6)
 
   /// Sigmas of the global scan: the profile NLL(sigma) = min_w NLL(sigma, w) is evaluated at
