@@ -132,12 +132,14 @@ TEST(LikelihoodPooledMle, JointFitsEqualSeparateFits) {
     }
   }
   EXPECT_EQ(joint[2].status, "no-steps");
-  // A grid-only request stops at the scan's best grid point: the refined fit of the same steps
-  // is at least as good, and shares its profile.
+  // A grid-only request stops at the scan's best grid point, solved again to the weight
+  // solver's tolerance (so at most the scan tolerance below its scanned value): the refined fit
+  // of the same steps is at least as good, and shares its profile.
   EXPECT_EQ(joint[3].status.rfind("grid", 0), 0u) << joint[3].status;
   EXPECT_TRUE(std::isnan(joint[3].se_sigma));
   EXPECT_LE(joint[0].nll, joint[3].nll);
-  EXPECT_EQ(joint[3].profile_gap, 0.0);
+  EXPECT_LE(joint[3].profile_gap, 0.0);
+  EXPECT_GE(joint[3].profile_gap, -options.scan_tolerance);
   // One field evaluation per scanned sigma for all sets together: fewer terms than apart.
   long long joint_terms = 0;
   for (const PooledFit& fit : joint) joint_terms += fit.field_terms;

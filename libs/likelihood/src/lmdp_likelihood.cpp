@@ -455,8 +455,15 @@ WeightFit fit_weights(const LikelihoodData& data, std::span<const int> columns,
   bool converged = false;
   for (; fit.iterations < options.max_iterations; ++fit.iterations) {
     const QuadraticModel model{current.gradient, current.hessian};
-    const Eigen::Vector2d step = minimise_model(model, weights, vertices, bounds);
+    Eigen::Vector2d step = minimise_model(model, weights, vertices, bounds);
     const double decrement = -model(step);
+    // Above the optimum in beta the policy is nearly deterministic, the curvature
+    // exponentially small and the Newton step lands far below the optimum (then climbs back
+    // in several steps): a step that would more than halve beta is shortened to halve it.
+    // The shortened step is still feasible (the feasible set is convex) and a descent step.
+    const double beta = weights.sum();
+    const double new_beta = beta + step.sum();
+    if (new_beta < 0.5 * beta) step *= 0.5 * beta / (beta - new_beta);
     const double slope = current.gradient.dot(step);
     // Below the tolerance, or at the rounding level of the sum itself: nothing left to gain.
     const double rounding = 1e-13 * (std::abs(current.nll) + static_cast<double>(columns.size()));

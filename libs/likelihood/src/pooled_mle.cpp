@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <exception>
 #include <functional>
@@ -152,42 +151,34 @@ class ProfileSearch {
   long long& field_terms() { return field_terms_; }
 
  private:
-  // The weights fitted at the nearest sigmas evaluated so far, extrapolated along the
-  // profile path w_hat(sigma), which is smooth: through the three nearest (quadratic), else
-  // the two nearest (linear), else the nearest itself, whichever first lands inside the
-  // bounds. The convex solve then needs only a few Newton steps. Before the first evaluation a
-  // fixed point (alpha 1/2, beta 1).
+  // The weights fitted at the nearest sigma evaluated so far, moved along the line through the
+  // two nearest (the profile path w_hat(sigma) is smooth): the convex solve then needs only a
+  // few Newton steps. The nearest weights themselves when that line leaves the bounds (a
+  // projected start can be far off). Before the first evaluation a fixed point
+  // (alpha 1/2, beta 1), whatever other sets are fitted alongside, so that a set's fit does
+  // not depend on its company. A quadratic through the three nearest
+  // overshoots where beta grows fast and cost more Newton steps on the study's runs.
   LmdpWeights warm_start(double sigma) const {
-    std::array<const ProfilePoint*, 3> nearest{nullptr, nullptr, nullptr};
+    const ProfilePoint* nearest = nullptr;
+    const ProfilePoint* second = nullptr;
     for (const ProfilePoint& point : evaluated_) {
-      const ProfilePoint* candidate = &point;
-      for (const ProfilePoint*& slot : nearest) {
-        if (!slot || std::abs(candidate->sigma - sigma) < std::abs(slot->sigma - sigma)) {
-          std::swap(slot, candidate);
-        }
-        if (!candidate) break;
+      const double distance = std::abs(point.sigma - sigma);
+      if (!nearest || distance < std::abs(nearest->sigma - sigma)) {
+        second = nearest;
+        nearest = &point;
+      } else if (!second || distance < std::abs(second->sigma - sigma)) {
+        second = &point;
       }
     }
-    if (!nearest[0]) return lmdp_weights(0.5, 1.0);
-    const WeightBounds& bounds = options_.weights;
-    for (std::size_t order = nearest[2] ? 3 : nearest[1] ? 2 : 1; order >= 2; --order) {
-      LmdpWeights moved = LmdpWeights::Zero();
-      for (std::size_t i = 0; i < order; ++i) {
-        double basis = 1.0;  // Lagrange basis polynomial of point i, at sigma
-        for (std::size_t k = 0; k < order; ++k) {
-          if (k != i) {
-            basis *= (sigma - nearest[k]->sigma) / (nearest[i]->sigma - nearest[k]->sigma);
-          }
-        }
-        moved += basis * nearest[i]->fit.weights;
-      }
-      const double beta = moved.sum();
-      if (moved.allFinite() && (moved.array() >= 0.0).all() && beta >= bounds.beta_min &&
-          beta <= bounds.beta_max) {
-        return moved;
-      }
-    }
-    return nearest[0]->fit.weights;
+    if (!nearest) return lmdp_weights(0.5, 1.0);
+    if (!second) return nearest->fit.weights;
+    const double t = (sigma - nearest->sigma) / (nearest->sigma - second->sigma);
+    const LmdpWeights moved =
+        nearest->fit.weights + t * (nearest->fit.weights - second->fit.weights);
+    const double beta = moved.sum();
+    const bool inside = moved.allFinite() && (moved.array() >= 0.0).all() &&
+                        beta >= options_.weights.beta_min && beta <= options_.weights.beta_max;
+    return inside ? moved : nearest->fit.weights;
   }
 
   const LikelihoodOptions& options_;

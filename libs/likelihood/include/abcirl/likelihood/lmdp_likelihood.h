@@ -148,7 +148,9 @@ struct WeightFit {
 /// Minimises the NLL at the data's current sigma over `bounds` (docs/model.md 6: convex for fixed
 /// sigma). Projected Newton: each iteration minimises the quadratic model exactly over the
 /// feasible quadrilateral (interior Newton point, else the best point of its edges), then
-/// backtracks along that direction (Armijo); quadratic convergence near the optimum, also when
+/// backtracks along that direction (Armijo), a step that would more than halve beta shortened
+/// to halve it (far above the optimum the curvature is tiny and the full step overshoots);
+/// quadratic convergence near the optimum, also when
 /// it lies on a bound. `start` is projected onto the bounds. Throws NumericalError when the NLL
 /// is not finite, the line search fails, or the tolerance is not met in max_iterations, and
 /// std::invalid_argument for inconsistent bounds.
