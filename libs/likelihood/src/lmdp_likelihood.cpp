@@ -48,6 +48,8 @@ struct StepExponents {
   int kept_count = 0;
 };
 
+// `find_top_state`: also find StepExponents::top_state (only the moments need it).
+template <bool find_top_state = false>
 inline void form_exponents(const double* __restrict repulsive, const double* __restrict attractive,
                            const LmdpWeights& weights, StepExponents& exponents) {
   const double w_r = weights(0);
@@ -89,6 +91,7 @@ inline void form_exponents(const double* __restrict repulsive, const double* __r
     exponents.kept[static_cast<std::size_t>(exponents.kept_count)] = k;
     exponents.kept_count += word != 0 ? 1 : 0;
   }
+  if constexpr (!find_top_state) return;
   // The first state attaining the maximum (it lies in a kept block).
   exponents.top_state = 0;
   for (int n = 0; n < exponents.kept_count; ++n) {
@@ -161,7 +164,7 @@ void accumulate_step(const double* __restrict repulsive, const double* __restric
                      const LmdpWeights& weights, NllEvaluation& result, double& step_nll_out,
                      Eigen::Vector2d& step_gradient_out) {
   StepExponents exponents;
-  form_exponents(repulsive, attractive, weights, exponents);
+  form_exponents</*find_top_state=*/true>(repulsive, attractive, weights, exponents);
   const double top = exponents.top;
   const double mode_repulsive = repulsive[exponents.top_state];
   const double mode_attractive = attractive[exponents.top_state];
