@@ -4,10 +4,12 @@
 #include <cmath>
 #include <map>
 
+#include <abcirl/analysis/method_comparison.h>
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/core/format.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/gnuplot.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
 

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/analysis/calibration.h>
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>

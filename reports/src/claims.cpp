@@ -6,8 +6,11 @@
 #include <set>
 #include <tuple>
 
-#include <abcirl/report/aggregate.h>
+#include <abcirl/analysis/method_comparison.h>
+#include <abcirl/analysis/pooled_distributions.h>
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/report/claims.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/statistics.h>
 

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <set>
 
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>

@@ -8,9 +8,10 @@
 #include <numbers>
 #include <set>
 
+#include <abcirl/analysis/pooled_distributions.h>
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>

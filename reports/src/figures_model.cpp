@@ -10,9 +10,9 @@
 
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
 #include <abcirl/report/statistics.h>

@@ -7,7 +7,6 @@
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>

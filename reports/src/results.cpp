@@ -531,13 +531,6 @@ bool looks_like_results(const fs::path& folder) {
 
 }  // namespace
 
-std::string kernel_of(const std::string& method) {
-  const std::size_t slash = method.find('/');
-  return slash == std::string::npos ? std::string() : method.substr(slash + 1);
-}
-
-std::string scheme_of(const std::string& method) { return method.substr(0, method.find('/')); }
-
 std::string run_folder_name(int ai, long long set) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "ai%d-set%02lld", ai, set);

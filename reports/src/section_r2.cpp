@@ -4,10 +4,10 @@
 #include <map>
 #include <set>
 
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include <abcirl/analysis/method_comparison.h>
+#include <abcirl/analysis/result_groups.h>
 #include <abcirl/analysis/scores.h>
-#include <abcirl/report/aggregate.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
 

@@ -7,7 +7,6 @@
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>

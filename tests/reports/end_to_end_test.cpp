@@ -14,8 +14,8 @@
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/version.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/gnuplot.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/report.h>
 
 namespace abcirl::report {

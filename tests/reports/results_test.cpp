@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/analysis/pooled_distributions.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/results.h>
 
 namespace abcirl::report {

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include <abcirl/core/format.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/statistics.h>

@@ -1,0 +1,200 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <abcirl/world/trajectory.h>
+
+namespace abcirl {
+
+// The result tables of docs/formats.md as they are read back (the report generator reads
+// them; the aggregates and the claims of analysis/ take them as input). Every row keeps the
+// experiment, AI, set and (where the table has one) method and subset; a value written "n/a"
+// is std::nullopt.
+
+/// A row of runs.csv: the ground truth and its behaviour.
+struct RunRecord {
+  int ai = 0;
+  long long set = 0;
+  double sigma = 0.0;
+  double alpha = 0.0;
+  std::optional<double> secondary_alpha;  ///< none in an experiment without a secondary
+  int steps = 0;
+  int goals_collected = 0;
+  int collisions = 0;
+  double primary_share = 0.0;
+};
+
+/// A row of r2.csv.
+struct R2Record {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;     ///< all, primary or secondary
+  std::string predictor;  ///< map, predictive-mode or one-step-ahead
+  int n_steps = 0;
+  std::optional<double> r2;            ///< on step vectors (docs/model.md 5)
+  std::optional<double> r2_positions;  ///< on absolute positions, for comparison only
+};
+
+/// A row of epsilon.csv: the mean over the subset's steps of P_t(eps), eps = 0..180 degrees.
+struct EpsilonRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::vector<double> probability;  ///< 181 values
+};
+
+/// A row of entropy.csv (bits).
+struct EntropyRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  double mean = 0.0;
+  double median = 0.0;
+  double near_max_share = 0.0;
+  std::vector<double> histogram;  ///< 72 counts of 0.1-bit bins, h0 = [0, 0.1)
+};
+
+/// A row of estimates.csv: a pooled grid cell (ABC, likelihood posterior) or the pooled MLE.
+struct EstimateRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::optional<double> true_sigma, true_alpha;
+  std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
+  std::optional<double> robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  std::optional<double> nll, profile_gap;
+  bool sigma_identified = true;  ///< false where the table says "no"
+  std::string status;
+  std::optional<long long> evaluations;
+};
+
+/// A row of scores.csv: a method's (or baseline's) out-of-sample scores over one subset of a
+/// run's steps (docs/formats.md).
+struct ScoreRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::optional<double> log_score;      ///< mean smoothed log predictive score, nats
+  std::optional<double> angular_error;  ///< mean degrees between predictive mode and observed
+  std::optional<double> in_sample_log_score;
+};
+
+/// A row of held_out.csv: a method fitted on other obstacle sets, scored on this run.
+struct HeldOutRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::string subset;
+  int n_steps = 0;
+  std::optional<double> sigma, alpha;  ///< the training fit (n/a for baselines)
+  std::optional<double> log_score;
+  std::optional<double> angular_error;
+};
+
+/// A row of snapshots.csv: one cell of a stored posterior.
+struct SnapshotRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  int t = 0;
+  int cell = 0;
+  double sigma = 0.0;
+  double alpha = 0.0;
+  double probability = 0.0;
+};
+
+/// A row of timings.csv (wall-clock: only COSTS.md shows the seconds).
+struct TimingRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;  ///< "n/a" for phases shared by every method
+  std::string phase;
+  double seconds = 0.0;
+  long long evaluations = 0;
+};
+
+/// One step of a per-step table (runs/<run>/steps/<method>.csv): what Fig. 9 needs.
+struct StepEntropy {
+  int t = 0;
+  double entropy = 0.0;
+  bool secondary = false;  ///< made by the secondary controller
+};
+
+/// The per-step entropy of one method in the first run of one AI.
+struct StepSeries {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  std::vector<StepEntropy> steps;
+};
+
+/// The trajectory of the run whose posteriors snapshots.csv holds (Fig. 2).
+struct SnapshotRun {
+  int ai = 0;
+  long long set = 0;
+  Trajectory trajectory;
+};
+
+/// One results/<experiment>/ folder.
+struct ExperimentResults {
+  std::string name;
+  std::filesystem::path folder;
+  // From experiment.json.
+  std::string description;
+  std::string version;
+  std::string source_fingerprint;
+  std::string batch_fingerprint;
+  std::string config_fingerprint;  ///< fingerprint() of the sidecar's config, as JSON text
+  std::string config_json;         ///< the sidecar's config, indented JSON (sorted keys)
+  int max_transitions = 0;
+  std::vector<long long> seeds;
+  std::string per_step;  ///< which runs have steps/<method>.csv: none, first or all
+  std::optional<double> secondary_alpha;  ///< from the config; none without a secondary
+  std::string sweep_of;  ///< config key: the experiment whose bandwidth study this is, or ""
+  std::vector<std::string> sidecar_runs;     ///< the run folders experiment.json lists
+  std::vector<std::string> sidecar_methods;  ///< the methods experiment.json lists
+
+  std::vector<std::string> methods;  ///< in order of first appearance in the tables
+  std::vector<int> ais;              ///< in order of first appearance in runs.csv
+  std::vector<RunRecord> runs;
+  std::vector<R2Record> r2;
+  std::vector<EpsilonRecord> epsilon;
+  std::vector<EntropyRecord> entropy;
+  std::vector<EstimateRecord> estimates;
+  std::vector<ScoreRecord> scores;
+  std::vector<HeldOutRecord> held_out;
+  std::vector<SnapshotRecord> snapshots;
+  std::vector<TimingRecord> timings;
+  std::vector<StepSeries> step_series;      ///< first run of each AI, every method with steps
+  std::optional<SnapshotRun> snapshot_run;  ///< only for the first experiment with snapshots
+
+  bool has_secondary() const { return secondary_alpha.has_value(); }
+};
+
+/// Everything the report reads.
+struct ResultSet {
+  std::filesystem::path root;
+  std::vector<ExperimentResults> experiments;  ///< in natural order of folder names
+  /// Kernel-bandwidth studies (configs with `sweep_of`), shown only in their own section.
+  std::vector<ExperimentResults> sweeps;
+  std::vector<std::string> methods;          ///< union, in order of first appearance
+  std::vector<int> ais;                      ///< union, in order of first appearance
+  std::vector<std::string> ignored_folders;  ///< results folders of another kind (infer)
+  /// fingerprint() of every file read except timings.csv (paths relative to `root`, then the
+  /// content), so a reader can tell whether two reports come from the same tables.
+  std::string input_fingerprint;
+};
+
+}  // namespace abcirl

@@ -1,0 +1,78 @@
+#include <abcirl/analysis/method_comparison.h>
+#include <abcirl/analysis/method_labels.h>
+#include <abcirl/core/format.h>
+#include <abcirl/report/labels.h>
+#include <abcirl/report/markdown.h>
+
+namespace abcirl::report {
+
+std::string format_difference(const PairedDifference& difference, int decimals) {
+  const auto signed_text = [&](double value) {
+    std::string text = format_fixed(value, decimals);
+    if (text[0] != '-') text.insert(text.begin(), '+');
+    return text;
+  };
+  return signed_text(difference.median_difference) + " [" + signed_text(difference.low) + ", " +
+         signed_text(difference.high) + "]";
+}
+
+std::string direction_of(const PairedDifference& difference) {
+  if (difference.low > 0.0) return "higher";
+  if (difference.high < 0.0) return "lower";
+  return "no difference";
+}
+
+std::string method_alias(const std::string& method) {
+  if (method == kUniformBaseline) return "U";
+  if (method == kTruthBaseline) return "T";
+  if (method == "mle") return "MLE";
+  if (method == "likelihood") return "LIK";
+  if (method.rfind("fitted-exponential", 0) == 0) return "FE";
+  std::string scheme = scheme_of(method);
+  std::string alias;
+  if (scheme == "grid") {
+    alias = "G";
+  } else if (scheme.rfind("windowed:w=", 0) == 0) {
+    alias = scheme.substr(11);
+    alias.insert(alias.begin(), 'W');  // not "W" + ...: GCC 12 -Wrestrict false positive
+  } else {
+    return method;
+  }
+  std::string kernel = kernel_of(method);
+  if (kernel.empty()) return alias;
+  std::string parameter;
+  const std::size_t colon = kernel.find(':');
+  if (colon != std::string::npos) {
+    parameter = kernel.substr(kernel.find('=', colon) + 1);
+    kernel = kernel.substr(0, colon);
+  }
+  if (kernel == "exponential") return alias + "-E" + (parameter.empty() ? "10" : parameter);
+  if (kernel == "gaussian") return alias + "-G" + (parameter.empty() ? "" : "x" + parameter);
+  if (kernel == "gaussian-variance") {
+    return alias + "-GV" + (parameter.empty() ? "" : "x" + parameter);
+  }
+  return method;
+}
+
+std::string method_legend(const std::vector<std::string>& methods) {
+  std::vector<std::string> parts;
+  for (const std::string& method : methods) {
+    const std::string alias = method_alias(method);
+    std::string meaning = code_span(method);
+    if (method == kUniformBaseline) meaning += " (baseline: the flat posterior)";
+    if (method == kTruthBaseline) meaning += " (ceiling: the RL controller at the true theta)";
+    if (method == "mle") meaning += " (pooled likelihood fit)";
+    parts.push_back(alias == method ? meaning : code_span(alias) + " = " + meaning);
+  }
+  return join(parts);
+}
+
+std::string format_parameter(double value) { return format_significant(value, 6); }
+
+std::string experiment_title(const ExperimentResults& experiment) {
+  if (!experiment.secondary_alpha) return experiment.name + " (no secondary)";
+  return experiment.name + " (secondary alpha = " + format_parameter(*experiment.secondary_alpha) +
+         ")";
+}
+
+}  // namespace abcirl::report
