@@ -1,8 +1,9 @@
 # abcirl::analysis: the study's metrics (docs/model.md 5), the per-run result tables
 # (docs/formats.md) and what is computed from them read back: aggregates over runs and the
-# comparisons of methods. Sits above abc and likelihood; experiments/ and reports/ use it.
+# comparisons of methods, and the study's claims judged on them. Sits above abc and likelihood; experiments/ and reports/ use it.
 abcirl_add_library(analysis
-  SOURCES src/calibration.cpp
+  SOURCES src/calibration.cpp src/claim_rules.cpp src/claims_likelihood.cpp
+          src/claims_posteriors.cpp src/claims_primary_share.cpp src/claims_r2.cpp
           src/held_out.cpp src/method_comparison.cpp src/method_labels.cpp src/metrics.cpp
           src/pooled_distributions.cpp src/recovery.cpp src/result_groups.cpp
           src/run_analysis.cpp src/scores.cpp src/statistics.cpp src/tables.cpp

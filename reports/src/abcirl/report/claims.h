@@ -3,18 +3,16 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/report/results.h>
+#include <abcirl/analysis/claims.h>
+#include <abcirl/analysis/result_records.h>
 
 namespace abcirl::report {
-
-/// How this run's numbers compare with a claim of the study.
-enum class Verdict { kReproduced, kPartly, kNotReproduced, kNotAssessable };
 
 /// "reproduced", "partly reproduced", "not reproduced" or "not assessable".
 std::string to_string(Verdict verdict);
 
-/// One claim of the study, checked against the tables. Every number in `finding` is
-/// computed from them; nothing here is fixed text about results.
+/// One claim of the study in words, with the verdict abcirl/analysis/claims.h judges it by.
+/// Every number in `finding` comes from the tables; nothing here is fixed text about results.
 struct Claim {
   std::string title;    ///< short name, e.g. "AI 2 is hardest to learn"
   std::string study;    ///< what the study says, with its figure or section
@@ -24,11 +22,7 @@ struct Claim {
   std::string explanation;  ///< docs/model.md choices that could explain a difference (Markdown)
 };
 
-/// The methods the study itself ran: grid-scheme methods with its two kernels (exponential and
-/// the Gaussian read literally). Every posterior method when none is present.
-std::vector<std::string> study_methods(const ResultSet& results);
-
-/// Checks each claim of the study (report sections 3-4) against `results`.
+/// Each claim of the study (report sections 3-4) judged on `results` and worded.
 std::vector<Claim> evaluate_claims(const ResultSet& results);
 
 }  // namespace abcirl::report
