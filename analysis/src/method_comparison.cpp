@@ -41,9 +41,7 @@ std::map<std::pair<int, long long>, double> metric_by_run(const ExperimentResult
                                                           const std::string& subset,
                                                           Metric metric) {
   std::map<std::pair<int, long long>, double> values;
-  const auto keep = [&](const auto& row) {
-    return (ai == 0 || row.ai == ai) && row.method == method && row.subset == subset;
-  };
+  const auto keep = [&](const MethodRow& row) { return in_group(row, ai, method, subset); };
   switch (metric) {
     case Metric::kLogScore:
     case Metric::kAngularError:

@@ -28,7 +28,7 @@ std::vector<const Record*> group_rows(const std::vector<Record>& table, int ai,
                                       Keep keep) {
   std::vector<const Record*> rows;
   for (const Record& row : table) {
-    if ((ai == 0 || row.ai == ai) && row.method == method && row.subset == subset && keep(row)) {
+    if (in_group(row, ai, method, subset) && keep(row)) {
       rows.push_back(&row);
     }
   }
@@ -39,6 +39,10 @@ std::vector<const Record*> group_rows(const std::vector<Record>& table, int ai,
 constexpr auto kHasSteps = [](const auto& row) { return row.n_steps > 0; };
 
 }  // namespace
+
+bool in_group(const MethodRow& row, int ai, const std::string& method, const std::string& subset) {
+  return (ai == 0 || row.ai == ai) && row.method == method && row.subset == subset;
+}
 
 std::vector<std::string> posterior_methods(const ExperimentResults& experiment) {
   std::vector<std::string> found;

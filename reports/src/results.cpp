@@ -141,6 +141,31 @@ class RecordReader {
   std::string experiment_;
 };
 
+// A RecordReader for the per-method tables: their method, subset and n_steps columns are
+// looked up, checked and filled here too, for every such table alike.
+class MethodRowReader {
+ public:
+  MethodRowReader(const CsvTable& table, std::string experiment)
+      : records_(table, std::move(experiment)),
+        method_(table.column("method")),
+        subset_(table.column("subset")),
+        n_steps_(table.column("n_steps")) {}
+
+  template <typename Record, typename ReadRest>
+  void read_into(std::vector<Record>& records, ReadRest read_rest) const {
+    records_.read_into(records, [&](const CsvRow& row, Record& record) {
+      record.method = method_of(row, method_);
+      record.subset = subset_of(row, subset_);
+      record.n_steps = count_int(row, n_steps_);
+      read_rest(row, record);
+    });
+  }
+
+ private:
+  RecordReader records_;
+  std::size_t method_, subset_, n_steps_;
+};
+
 const Json& require_key(const Json& object, const std::string& key, const fs::path& path) {
   if (!object.is_object() || !object.contains(key)) {
     throw InputError(path.string() + ": missing key '" + key + "'");
@@ -305,17 +330,13 @@ void read_runs(const CsvTable& table, ExperimentResults& experiment) {
 }
 
 void read_r2(const CsvTable& table, ExperimentResults& experiment) {
-  const RecordReader reader(table, experiment.name);
+  const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
-  const std::size_t method = column("method"), subset = column("subset"),
-                    predictor = column("predictor"), n_steps = column("n_steps"), r2 = column("r2"),
+  const std::size_t predictor = column("predictor"), r2 = column("r2"),
                     r2_positions = column("r2_positions");
   reader.read_into(experiment.r2, [&](const CsvRow& row, R2Record& record) {
-    record.method = method_of(row, method);
-    record.subset = subset_of(row, subset);
     record.predictor = row.text(predictor);
     if (record.predictor.empty()) row.fail(predictor, "a predictor name");
-    record.n_steps = count_int(row, n_steps);
     record.r2 = optional_number(row, r2);
     record.r2_positions = optional_number(row, r2_positions);
   });
@@ -329,15 +350,9 @@ std::vector<std::size_t> numbered_columns(const CsvTable& table, const std::stri
 }
 
 void read_epsilon(const CsvTable& table, ExperimentResults& experiment) {
-  const RecordReader reader(table, experiment.name);
-  const Columns column(table);
-  const std::size_t method = column("method"), subset = column("subset"),
-                    n_steps = column("n_steps");
+  const MethodRowReader reader(table, experiment.name);
   const std::vector<std::size_t> bins = numbered_columns(table, "p", kEpsilonBins);
   reader.read_into(experiment.epsilon, [&](const CsvRow& row, EpsilonRecord& record) {
-    record.method = method_of(row, method);
-    record.subset = subset_of(row, subset);
-    record.n_steps = count_int(row, n_steps);
     for (const std::size_t bin : bins) {
       const double p = row.number(bin);
       if (p < -1e-9 || p > 1.0 + 1e-9) row.fail(bin, "a probability in [0, 1]");
@@ -347,16 +362,12 @@ void read_epsilon(const CsvTable& table, ExperimentResults& experiment) {
 }
 
 void read_entropy(const CsvTable& table, ExperimentResults& experiment) {
-  const RecordReader reader(table, experiment.name);
+  const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
-  const std::size_t method = column("method"), subset = column("subset"),
-                    n_steps = column("n_steps"), mean = column("mean"), median = column("median"),
+  const std::size_t mean = column("mean"), median = column("median"),
                     near_max = column("near_max_share");
   const std::vector<std::size_t> bins = numbered_columns(table, "h", kEntropyBins);
   reader.read_into(experiment.entropy, [&](const CsvRow& row, EntropyRecord& record) {
-    record.method = method_of(row, method);
-    record.subset = subset_of(row, subset);
-    record.n_steps = count_int(row, n_steps);
     record.mean = row.number(mean);
     record.median = row.number(median);
     record.near_max_share = share(row, near_max);
@@ -365,13 +376,12 @@ void read_entropy(const CsvTable& table, ExperimentResults& experiment) {
 }
 
 void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
-  const RecordReader reader(table, experiment.name);
+  const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
-  const std::size_t method = column("method"), subset = column("subset"),
-                    n_steps = column("n_steps"), true_sigma = column("true_sigma"),
-                    true_alpha = column("true_alpha"), sigma = column("sigma"),
-                    alpha = column("alpha"), beta = column("beta"), se_sigma = column("se_sigma"),
-                    se_alpha = column("se_alpha"), se_log_beta = column("se_log_beta"),
+  const std::size_t true_sigma = column("true_sigma"), true_alpha = column("true_alpha"),
+                    sigma = column("sigma"), alpha = column("alpha"), beta = column("beta"),
+                    se_sigma = column("se_sigma"), se_alpha = column("se_alpha"),
+                    se_log_beta = column("se_log_beta"),
                     robust_se_sigma = column("robust_se_sigma"),
                     robust_se_alpha = column("robust_se_alpha"),
                     robust_se_log_beta = column("robust_se_log_beta"), nll = column("nll"),
@@ -379,9 +389,6 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
                     sigma_identified = column("sigma_identified"), status = column("status"),
                     evaluations = column("evaluations");
   reader.read_into(experiment.estimates, [&](const CsvRow& row, EstimateRecord& record) {
-    record.method = method_of(row, method);
-    record.subset = subset_of(row, subset);
-    record.n_steps = count_int(row, n_steps);
     record.true_sigma = optional_number(row, true_sigma);
     record.true_alpha = optional_number(row, true_alpha);
     record.sigma = optional_number(row, sigma);
@@ -402,16 +409,11 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
 }
 
 void read_scores(const CsvTable& table, ExperimentResults& experiment) {
-  const RecordReader reader(table, experiment.name);
+  const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
-  const std::size_t method = column("method"), subset = column("subset"),
-                    n_steps = column("n_steps"), log_score = column("log_score"),
-                    angular_error = column("angular_error"),
+  const std::size_t log_score = column("log_score"), angular_error = column("angular_error"),
                     in_sample = column("in_sample_log_score");
   reader.read_into(experiment.scores, [&](const CsvRow& row, ScoreRecord& record) {
-    record.method = method_of(row, method);
-    record.subset = subset_of(row, subset);
-    record.n_steps = count_int(row, n_steps);
     record.log_score = optional_number(row, log_score);
     record.angular_error = optional_number(row, angular_error);
     record.in_sample_log_score = optional_number(row, in_sample);
@@ -419,15 +421,11 @@ void read_scores(const CsvTable& table, ExperimentResults& experiment) {
 }
 
 void read_held_out(const CsvTable& table, ExperimentResults& experiment) {
-  const RecordReader reader(table, experiment.name);
+  const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
-  const std::size_t method = column("method"), subset = column("subset"),
-                    n_steps = column("n_steps"), sigma = column("sigma"), alpha = column("alpha"),
+  const std::size_t sigma = column("sigma"), alpha = column("alpha"),
                     log_score = column("log_score"), angular_error = column("angular_error");
   reader.read_into(experiment.held_out, [&](const CsvRow& row, HeldOutRecord& record) {
-    record.method = method_of(row, method);
-    record.subset = subset_of(row, subset);
-    record.n_steps = count_int(row, n_steps);
     record.sigma = optional_number(row, sigma);
     record.alpha = optional_number(row, alpha);
     record.log_score = optional_number(row, log_score);

@@ -13,6 +13,9 @@ namespace abcirl {
 /// The study's measure: R-squared of the "maximum posterior predictive" (docs/model.md 5).
 inline constexpr const char* kMainPredictor = "predictive-mode";
 
+/// True when `row` belongs to the group of AI `ai` (0: every AI), `method` and `subset`.
+bool in_group(const MethodRow& row, int ai, const std::string& method, const std::string& subset);
+
 /// Methods with per-step posteriors (those in r2.csv), in the set's order; the pooled MLE
 /// (estimates.csv only) is not among them.
 std::vector<std::string> posterior_methods(const ResultSet& results);

@@ -27,35 +27,30 @@ struct RunRecord {
   double primary_share = 0.0;
 };
 
-/// A row of r2.csv.
-struct R2Record {
+/// The columns every per-method table (r2, epsilon, entropy, estimates, scores, held_out) has:
+/// the run, the method, and the subset of the run's steps with their number.
+struct MethodRow {
   int ai = 0;
   long long set = 0;
   std::string method;
-  std::string subset;     ///< all, primary or secondary
-  std::string predictor;  ///< map, predictive-mode or one-step-ahead
+  std::string subset;  ///< all, primary or secondary
   int n_steps = 0;
+};
+
+/// A row of r2.csv.
+struct R2Record : MethodRow {
+  std::string predictor;               ///< map, predictive-mode or one-step-ahead
   std::optional<double> r2;            ///< on step vectors (docs/model.md 5)
   std::optional<double> r2_positions;  ///< on absolute positions, for comparison only
 };
 
 /// A row of epsilon.csv: the mean over the subset's steps of P_t(eps), eps = 0..180 degrees.
-struct EpsilonRecord {
-  int ai = 0;
-  long long set = 0;
-  std::string method;
-  std::string subset;
-  int n_steps = 0;
+struct EpsilonRecord : MethodRow {
   std::vector<double> probability;  ///< 181 values
 };
 
 /// A row of entropy.csv (bits).
-struct EntropyRecord {
-  int ai = 0;
-  long long set = 0;
-  std::string method;
-  std::string subset;
-  int n_steps = 0;
+struct EntropyRecord : MethodRow {
   double mean = 0.0;
   double median = 0.0;
   double near_max_share = 0.0;
@@ -63,12 +58,7 @@ struct EntropyRecord {
 };
 
 /// A row of estimates.csv: a pooled grid cell (ABC, likelihood posterior) or the pooled MLE.
-struct EstimateRecord {
-  int ai = 0;
-  long long set = 0;
-  std::string method;
-  std::string subset;
-  int n_steps = 0;
+struct EstimateRecord : MethodRow {
   std::optional<double> true_sigma, true_alpha;
   std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
   std::optional<double> robust_se_sigma, robust_se_alpha, robust_se_log_beta;
@@ -80,24 +70,14 @@ struct EstimateRecord {
 
 /// A row of scores.csv: a method's (or baseline's) out-of-sample scores over one subset of a
 /// run's steps (docs/formats.md).
-struct ScoreRecord {
-  int ai = 0;
-  long long set = 0;
-  std::string method;
-  std::string subset;
-  int n_steps = 0;
+struct ScoreRecord : MethodRow {
   std::optional<double> log_score;      ///< mean smoothed log predictive score, nats
   std::optional<double> angular_error;  ///< mean degrees between predictive mode and observed
   std::optional<double> in_sample_log_score;
 };
 
 /// A row of held_out.csv: a method fitted on other obstacle sets, scored on this run.
-struct HeldOutRecord {
-  int ai = 0;
-  long long set = 0;
-  std::string method;
-  std::string subset;
-  int n_steps = 0;
+struct HeldOutRecord : MethodRow {
   std::optional<double> sigma, alpha;  ///< the training fit (n/a for baselines)
   std::optional<double> log_score;
   std::optional<double> angular_error;
