@@ -1,0 +1,88 @@
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include <abcirl/analysis/method_comparison.h>
+#include <abcirl/analysis/result_groups.h>
+
+namespace abcirl {
+namespace {
+
+ScoreRecord score_row(int ai, long long set, const std::string& method,
+                      std::optional<double> log_score, std::optional<double> angular_error) {
+  ScoreRecord row;
+  row.ai = ai;
+  row.set = set;
+  row.method = method;
+  row.subset = "all";
+  row.n_steps = 10;
+  row.log_score = log_score;
+  row.angular_error = angular_error;
+  return row;
+}
+
+TEST(MethodComparison, MetricByRunReadsItsColumnAndLeavesOutMissingValues) {
+  ExperimentResults experiment;
+  experiment.scores = {score_row(1, 1, "a", -1.0, 10.0), score_row(1, 2, "a", std::nullopt, 20.0),
+                       score_row(2, 1, "a", -3.0, 30.0), score_row(1, 1, "b", -9.0, 90.0)};
+  const auto log_scores = metric_by_run(experiment, 0, "a", "all", Metric::kLogScore);
+  EXPECT_EQ(log_scores.size(), 2u);
+  EXPECT_EQ(log_scores.at({2, 1}), -3.0);
+  const auto errors = metric_by_run(experiment, 1, "a", "all", Metric::kAngularError);
+  EXPECT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors.at({1, 2}), 20.0);
+  EXPECT_TRUE(metric_by_run(experiment, 0, "a", "primary", Metric::kLogScore).empty());
+  EXPECT_EQ(scored_methods(experiment, Metric::kLogScore), (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(higher_is_better(Metric::kLogScore));
+  EXPECT_FALSE(higher_is_better(Metric::kHeldOutAngularError));
+}
+
+TEST(MethodComparison, R2IsThePredictiveModePredictors) {
+  ExperimentResults experiment;
+  R2Record mode, map;
+  mode.ai = map.ai = 1;
+  mode.set = map.set = 1;
+  mode.method = map.method = "a";
+  mode.subset = map.subset = "primary";
+  mode.predictor = kMainPredictor;
+  mode.r2 = 0.4;
+  map.predictor = "map";
+  map.r2 = 0.9;
+  experiment.r2 = {map, mode};
+  const auto values = metric_by_run(experiment, 0, "a", "primary", Metric::kR2);
+  ASSERT_EQ(values.size(), 1u);
+  EXPECT_EQ(values.begin()->second, 0.4);
+}
+
+TEST(MethodComparison, PairsRunsOfTheSameExperimentAiAndSetOnly) {
+  // Two experiments with the same runs: four pairs, not two; set 3 has only method a.
+  ExperimentResults first, second;
+  for (ExperimentResults* experiment : {&first, &second}) {
+    experiment->scores = {
+        score_row(1, 1, "a", 1.0, std::nullopt), score_row(1, 2, "a", 2.0, std::nullopt),
+        score_row(1, 3, "a", 100.0, std::nullopt), score_row(1, 1, "b", 0.5, std::nullopt),
+        score_row(1, 2, "b", 1.5, std::nullopt)};
+  }
+  const auto difference = compare_methods({&first, &second}, 0, "a", "b", "all", Metric::kLogScore);
+  ASSERT_TRUE(difference.has_value());
+  EXPECT_EQ(difference->pairs, 4);
+  EXPECT_DOUBLE_EQ(difference->median_difference, 0.5);
+  EXPECT_DOUBLE_EQ(difference->low, 0.5);
+  EXPECT_DOUBLE_EQ(difference->high, 0.5);
+  EXPECT_FALSE(compare_methods({&first}, 0, "a", "c", "all", Metric::kLogScore).has_value());
+}
+
+TEST(MethodComparison, PairedByKeyUsesTheCommonKeysInKeyOrder) {
+  const std::map<int, double> a = {{1, 3.0}, {2, 5.0}, {4, 9.0}};
+  const std::map<int, double> b = {{2, 1.0}, {3, 7.0}, {4, 2.0}};
+  const auto difference = paired_by_key(a, b);
+  ASSERT_TRUE(difference.has_value());
+  EXPECT_EQ(difference->pairs, 2);
+  EXPECT_DOUBLE_EQ(difference->median_a, 7.0);
+  EXPECT_DOUBLE_EQ(difference->median_b, 1.5);
+  EXPECT_DOUBLE_EQ(difference->median_difference, 5.5);
+  EXPECT_FALSE(paired_by_key(a, std::map<int, double>{{7, 1.0}}).has_value());
+}
+
+}  // namespace
+}  // namespace abcirl
