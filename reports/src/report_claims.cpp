@@ -1,4 +1,5 @@
-// The claims of the study with their findings and verdicts (claims.cpp computes them).
+// The section of the claims of the study: their findings and verdicts (analysis/ judges them,
+// claims.cpp words them).
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -22,8 +23,9 @@ using namespace section_helpers;
 std::string claims_section(const std::vector<Claim>& claims) {
   std::string text = "## Claims of the study, checked\n\n";
   text +=
-      "Each verdict is computed from the tables by `reports/src/claims.cpp` (the summary above "
-      "lists them); each finding states its threshold, and comparisons between methods cite "
+      "Each verdict is computed from the tables in `analysis/` (`abcirl/analysis/claims.h`) and "
+      "listed in the summary above; each finding states its threshold, and comparisons between "
+      "methods cite "
       "the bootstrap 95% interval of the median paired difference. A \"possible reasons\" "
       "paragraph appears only where the verdict differs from the study.\n\n";
   for (std::size_t k = 0; k < claims.size(); ++k) {
