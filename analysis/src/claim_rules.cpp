@@ -1,7 +1,4 @@
-// What the claims share: the verdict rules, the study's methods, the kernel pairs and the
-// prior grid's extent.
-#include <algorithm>
-
+// What the claims share: the verdict rules, the study's methods and the kernel pairs.
 #include <abcirl/analysis/claims.h>
 #include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
@@ -58,18 +55,6 @@ std::vector<std::pair<std::string, std::string>> kernel_pairs(const ResultSet& r
     }
   }
   return pairs;
-}
-
-GridExtent grid_extent(const ResultSet& results) {
-  GridExtent extent;
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const SnapshotRecord& row : experiment.snapshots) {
-      extent.known = true;
-      extent.max_sigma = std::max(extent.max_sigma, row.sigma);
-      extent.max_alpha = std::max(extent.max_alpha, row.alpha);
-    }
-  }
-  return extent;
 }
 
 }  // namespace abcirl

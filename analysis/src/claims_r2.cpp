@@ -14,11 +14,6 @@
 namespace abcirl {
 namespace {
 
-std::optional<double> median_of(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
-  return median(values);
-}
-
 // R-squared values of one experiment and AI (0: every AI) for each method in turn.
 std::vector<double> r2_over_methods(const ExperimentResults& experiment, int ai,
                                     const std::vector<std::string>& methods,
@@ -89,7 +84,7 @@ Ai2HardestEvidence judge_ai2_hardest(const ResultSet& results) {
       for (const std::string& method : methods) {
         std::map<int, double> medians;
         for (const int ai : experiment.ais) {
-          if (auto m = median_of(r2_values(experiment, ai, method, "primary", predictor))) {
+          if (auto m = median_or_none(r2_values(experiment, ai, method, "primary", predictor))) {
             medians[ai] = *m;
           }
         }
@@ -286,8 +281,8 @@ AvoidanceSecondaryEvidence judge_avoidance_secondary(const ResultSet& results) {
   if (evidence.alpha_one.empty() || evidence.others.empty()) return evidence;
   const std::vector<std::string> methods = study_methods(results);
   for (const std::string& method : methods) {
-    const auto a = median_of(pooled_r2(method, "secondary", evidence.alpha_one));
-    const auto o = median_of(pooled_r2(method, "secondary", evidence.others));
+    const auto a = median_or_none(pooled_r2(method, "secondary", evidence.alpha_one));
+    const auto o = median_or_none(pooled_r2(method, "secondary", evidence.others));
     if (!a || !o) continue;
     if (*a < *o - kClaimTie) ++evidence.lower;
     evidence.medians.push_back({method, *a, *o});

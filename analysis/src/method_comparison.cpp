@@ -1,8 +1,10 @@
 #include <algorithm>
+#include <limits>
 #include <tuple>
 
 #include <abcirl/analysis/method_comparison.h>
 #include <abcirl/analysis/result_groups.h>
+#include <abcirl/analysis/statistics.h>
 
 namespace abcirl {
 namespace {
@@ -114,6 +116,52 @@ std::optional<PairedDifference> compare_methods(
     }
   }
   return paired_by_key(values_a, values_b);
+}
+
+Direction direction_of(const PairedDifference& difference) {
+  if (difference.low > 0.0) return Direction::kHigher;
+  if (difference.high < 0.0) return Direction::kLower;
+  return Direction::kNoDifference;
+}
+
+DirectionCounts count_directions(const std::vector<const ExperimentResults*>& experiments,
+                                 const std::vector<std::string>& methods,
+                                 const std::string& reference, const std::string& subset,
+                                 Metric metric) {
+  DirectionCounts counts;
+  for (const std::string& method : methods) {
+    const auto difference = compare_methods(experiments, 0, method, reference, subset, metric);
+    if (!difference) continue;
+    switch (direction_of(*difference)) {
+      case Direction::kHigher:
+        ++counts.higher;
+        break;
+      case Direction::kLower:
+        ++counts.lower;
+        break;
+      case Direction::kNoDifference:
+        ++counts.no_difference;
+        break;
+    }
+  }
+  return counts;
+}
+
+std::string best_method(const std::vector<const ExperimentResults*>& experiments,
+                        const std::vector<std::string>& methods, const std::string& subset,
+                        Metric metric) {
+  std::string best;
+  double best_value = -std::numeric_limits<double>::infinity();
+  for (const std::string& method : methods) {
+    const auto value = median_or_none(metric_values(experiments, 0, method, subset, metric));
+    if (!value) continue;
+    const double signed_value = higher_is_better(metric) ? *value : -*value;
+    if (signed_value > best_value) {
+      best_value = signed_value;
+      best = method;
+    }
+  }
+  return best;
 }
 
 }  // namespace abcirl

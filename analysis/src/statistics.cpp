@@ -20,6 +20,11 @@ double quantile(std::span<const double> values, double p) {
 
 double median(std::span<const double> values) { return quantile(values, 0.5); }
 
+std::optional<double> median_or_none(std::span<const double> values) {
+  if (values.empty()) return std::nullopt;
+  return median(values);
+}
+
 double mean(std::span<const double> values) {
   if (values.empty()) throw std::invalid_argument("mean of an empty sample");
   double sum = 0.0;

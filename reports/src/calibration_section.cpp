@@ -7,12 +7,12 @@
 
 #include <abcirl/analysis/calibration.h>
 #include <abcirl/analysis/result_groups.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
 namespace {

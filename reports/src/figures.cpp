@@ -9,6 +9,7 @@
 #include <set>
 
 #include <abcirl/analysis/result_groups.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/calibration_section.h>
@@ -16,7 +17,6 @@
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
 

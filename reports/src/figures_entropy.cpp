@@ -10,13 +10,13 @@
 
 #include <abcirl/analysis/pooled_distributions.h>
 #include <abcirl/analysis/result_groups.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
 using namespace figure_layout;

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/figure_layout.h>
@@ -15,7 +16,6 @@
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
 using namespace figure_layout;

@@ -16,12 +16,6 @@ std::string format_difference(const PairedDifference& difference, int decimals) 
          signed_text(difference.high) + "]";
 }
 
-std::string direction_of(const PairedDifference& difference) {
-  if (difference.low > 0.0) return "higher";
-  if (difference.high < 0.0) return "lower";
-  return "no difference";
-}
-
 std::string method_alias(const std::string& method) {
   if (method == kUniformBaseline) return "U";
   if (method == kTruthBaseline) return "T";

@@ -8,6 +8,7 @@
 
 #include <abcirl/analysis/recovery.h>
 #include <abcirl/analysis/result_groups.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
@@ -19,7 +20,6 @@
 #include <abcirl/report/report.h>
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/report/statistics.h>
 #include <abcirl/report/switching_section.h>
 
 namespace abcirl::report {

@@ -5,6 +5,7 @@
 #include <set>
 
 #include <abcirl/analysis/result_groups.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
@@ -14,7 +15,6 @@
 #include <abcirl/report/report.h>
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
 using namespace section_helpers;

@@ -2,11 +2,12 @@
 // from the study, and the methods at a glance on out-of-sample scores.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
+#include <abcirl/analysis/grid_extent.h>
 #include <abcirl/analysis/method_comparison.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/analysis/scores.h>
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
@@ -15,29 +16,6 @@ namespace abcirl::report {
 namespace {
 
 using Column = MarkdownTable::Column;
-
-std::optional<double> median_or_none(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
-  return median(values);
-}
-
-// The posterior method with the highest median of `metric` over every experiment's runs.
-std::string best_method(const ResultSet& results, const std::vector<std::string>& methods,
-                        const std::string& subset, Metric metric) {
-  const std::vector<const ExperimentResults*> experiments = experiment_list(results);
-  std::string best;
-  double best_value = -std::numeric_limits<double>::infinity();
-  for (const std::string& method : methods) {
-    const auto value = median_or_none(metric_values(experiments, 0, method, subset, metric));
-    if (!value) continue;
-    const double signed_value = higher_is_better(metric) ? *value : -*value;
-    if (signed_value > best_value) {
-      best_value = signed_value;
-      best = method;
-    }
-  }
-  return best;
-}
 
 std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& claims) {
   const std::vector<const ExperimentResults*> experiments = experiment_list(results);
@@ -57,24 +35,18 @@ std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& 
          " partly and " + std::to_string(not_reproduced) + " not (table below).");
 
   // Every method against the flat posterior, out of sample.
-  int better = 0, tied = 0, worse = 0;
-  for (const std::string& method : methods) {
-    const auto difference =
-        compare_methods(experiments, 0, method, kUniformBaseline, "all", Metric::kLogScore);
-    if (!difference) continue;
-    const std::string direction = direction_of(*difference);
-    (direction == "higher" ? better : direction == "lower" ? worse : tied)++;
-  }
-  const std::string best = best_method(results, methods, "all", Metric::kLogScore);
+  const DirectionCounts versus_uniform =
+      count_directions(experiments, methods, kUniformBaseline, "all", Metric::kLogScore);
+  const std::string best = best_method(experiments, methods, "all", Metric::kLogScore);
   if (!best.empty()) {
     const auto vs_uniform =
         compare_methods(experiments, 0, best, kUniformBaseline, "all", Metric::kLogScore);
     std::string line =
         "Out of sample (the log score of the observed heading under the forecast "
         "from the steps before it, all experiments and steps), " +
-        std::to_string(better) + " of " + std::to_string(methods.size()) +
-        " methods beat the uniform prior, " + std::to_string(tied) + " tie with it and " +
-        std::to_string(worse) +
+        std::to_string(versus_uniform.higher) + " of " + std::to_string(methods.size()) +
+        " methods beat the uniform prior, " + std::to_string(versus_uniform.no_difference) +
+        " tie with it and " + std::to_string(versus_uniform.lower) +
         " do worse (95% bootstrap interval of the median paired difference). "
         "The best is " +
         code_span(best);
@@ -113,7 +85,7 @@ std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& 
     if (method != kUniformBaseline && method != kTruthBaseline) held_methods.push_back(method);
   }
   const std::string held_best =
-      best_method(results, held_methods, "primary", Metric::kHeldOutAngularError);
+      best_method(experiments, held_methods, "primary", Metric::kHeldOutAngularError);
   if (!held_best.empty()) {
     const auto held_error = median_or_none(
         metric_values(experiments, 0, held_best, "primary", Metric::kHeldOutAngularError));
@@ -156,28 +128,14 @@ std::string deviations(const ResultSet& results) {
       if (run.goals_collected >= 6) ++finished;
     }
   }
-  double max_alpha = 0.0;
-  bool grid_known = false;
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const SnapshotRecord& row : experiment.snapshots) {
-      grid_known = true;
-      max_alpha = std::max(max_alpha, row.alpha);
-    }
-  }
+  const GridExtent extent = grid_extent(results);
   std::vector<std::string> above;
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const RunRecord& run : experiment.runs) {
-      if (grid_known && run.alpha > max_alpha + 1e-9) {
-        const std::string name =
-            "AI " + std::to_string(run.ai) + " (alpha = " + format_parameter(run.alpha) + ")";
-        if (std::find(above.begin(), above.end(), name) == above.end()) above.push_back(name);
-      }
-    }
-    if (grid_known && experiment.secondary_alpha && *experiment.secondary_alpha > max_alpha) {
-      const std::string name = "the secondary controller of " + experiment.name +
-                               " (alpha = " + format_parameter(*experiment.secondary_alpha) + ")";
-      if (std::find(above.begin(), above.end(), name) == above.end()) above.push_back(name);
-    }
+  for (const TruthAboveGrid& truth : truths_above_grid(results, extent)) {
+    above.push_back(truth.experiment.empty()
+                        ? "AI " + std::to_string(truth.ai) +
+                              " (alpha = " + format_parameter(truth.alpha) + ")"
+                        : "the secondary controller of " + truth.experiment +
+                              " (alpha = " + format_parameter(truth.alpha) + ")");
   }
   std::string text =
       "**Where this reproduction departs from the study** (docs/model.md fixes each; its last "
@@ -195,8 +153,8 @@ std::string deviations(const ResultSet& results) {
       "- The repulsive field is the Gaussian density, not the printed "
       "1/sqrt(2 pi sigma^2) - exp(u^2 / 2 sigma^2), under which a field cannot repel "
       "(docs/model.md 2).\n";
-  if (grid_known) {
-    text += "- The prior grid's alpha ends at " + format_parameter(max_alpha) +
+  if (extent.known) {
+    text += "- The prior grid's alpha ends at " + format_parameter(extent.max_alpha) +
             (above.empty() ? "; every true alpha lies on or inside it.\n"
                            : ", so no cell holds the truth of " + join(above) + ".\n");
   }

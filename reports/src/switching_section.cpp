@@ -3,6 +3,7 @@
 #include <limits>
 #include <map>
 
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
@@ -10,7 +11,6 @@
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
-#include <abcirl/report/statistics.h>
 #include <abcirl/report/switching_section.h>
 #include <abcirl/world/geometry.h>
 

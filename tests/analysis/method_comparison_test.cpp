@@ -84,5 +84,29 @@ TEST(MethodComparison, PairedByKeyUsesTheCommonKeysInKeyOrder) {
   EXPECT_FALSE(paired_by_key(a, std::map<int, double>{{7, 1.0}}).has_value());
 }
 
+TEST(MethodComparison, DirectionsAndTheBestMethodOverRuns) {
+  ExperimentResults experiment;
+  // Per set: a beats u by 1, b ties with it (differences -1 and +1), c loses by 2; d has no run
+  // in common with u.
+  for (long long set = 1; set <= 4; ++set) {
+    const double u = static_cast<double>(set);
+    experiment.scores.push_back(score_row(1, set, "u", u, 10.0));
+    experiment.scores.push_back(score_row(1, set, "a", u + 1.0, 5.0));
+    experiment.scores.push_back(score_row(1, set, "b", u + (set % 2 == 0 ? 1.0 : -1.0), 1.0));
+    experiment.scores.push_back(score_row(1, set, "c", u - 2.0, 20.0));
+    experiment.scores.push_back(score_row(1, set + 10, "d", 100.0, 0.5));
+  }
+  const std::vector<const ExperimentResults*> experiments = {&experiment};
+  const DirectionCounts counts =
+      count_directions(experiments, {"a", "b", "c", "d"}, "u", "all", Metric::kLogScore);
+  EXPECT_EQ(counts.higher, 1);
+  EXPECT_EQ(counts.no_difference, 1);
+  EXPECT_EQ(counts.lower, 1);
+  // The highest median log score, and the lowest median angular error.
+  EXPECT_EQ(best_method(experiments, {"a", "b", "c"}, "all", Metric::kLogScore), "a");
+  EXPECT_EQ(best_method(experiments, {"a", "b", "c", "d"}, "all", Metric::kAngularError), "d");
+  EXPECT_EQ(best_method(experiments, {"missing"}, "all", Metric::kLogScore), "");
+}
+
 }  // namespace
 }  // namespace abcirl

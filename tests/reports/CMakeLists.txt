@@ -1,7 +1,7 @@
-# Tests of the report generator (reports/): statistics, Markdown tables, table loading, the
+# Tests of the report generator (reports/): Markdown tables, table loading, the
 # whole pipeline on a reduced configuration, and the committed reports/REPORT.md.
 abcirl_add_test(reports_tests
-  SOURCES statistics_test.cpp markdown_test.cpp results_test.cpp end_to_end_test.cpp
+  SOURCES markdown_test.cpp results_test.cpp end_to_end_test.cpp
           committed_report_test.cpp calibration_section_test.cpp
   LIBS abcirl::report nlohmann_json::nlohmann_json)
 # The end-to-end test runs the real commands.

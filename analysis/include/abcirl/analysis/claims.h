@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include <abcirl/analysis/grid_extent.h>
 #include <abcirl/analysis/pooled_distributions.h>
 #include <abcirl/analysis/result_records.h>
 #include <abcirl/analysis/scores.h>
@@ -45,15 +46,6 @@ std::vector<std::string> study_methods(const ResultSet& results);
 /// Pairs (exponential, literal Gaussian) of posterior methods that share a scheme, in method
 /// order.
 std::vector<std::pair<std::string, std::string>> kernel_pairs(const ResultSet& results);
-
-/// The largest sigma and alpha of the prior grid, from the stored posteriors (snapshots.csv);
-/// `known` is false without any.
-struct GridExtent {
-  bool known = false;
-  double max_sigma = 0.0;
-  double max_alpha = 0.0;
-};
-GridExtent grid_extent(const ResultSet& results);
 
 // ---- Claim 1: AI 2 is the hardest to learn (section 3.1, Figs. 3-4) --------------------------
 

@@ -73,4 +73,28 @@ std::optional<PairedDifference> compare_methods(
     const std::vector<const ExperimentResults*>& experiments, int ai, const std::string& a,
     const std::string& b, const std::string& subset, Metric metric);
 
+/// Which way a paired difference a - b points: kHigher when its 95% interval lies above 0,
+/// kLower when it lies below, kNoDifference when it contains 0.
+enum class Direction { kHigher, kLower, kNoDifference };
+Direction direction_of(const PairedDifference& difference);
+
+/// How many of `methods` score higher than `reference` on `metric`, the same, or lower
+/// (direction_of() of compare_methods()); methods without a common run are not counted.
+struct DirectionCounts {
+  int higher = 0;
+  int no_difference = 0;
+  int lower = 0;
+};
+DirectionCounts count_directions(const std::vector<const ExperimentResults*>& experiments,
+                                 const std::vector<std::string>& methods,
+                                 const std::string& reference, const std::string& subset,
+                                 Metric metric);
+
+/// The method of `methods` with the best median of `metric` over every run of `experiments`
+/// (the highest, or the lowest where lower is better), the first of equals; "" when none has
+/// a value.
+std::string best_method(const std::vector<const ExperimentResults*>& experiments,
+                        const std::vector<std::string>& methods, const std::string& subset,
+                        Metric metric);
+
 }  // namespace abcirl

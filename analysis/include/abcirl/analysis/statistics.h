@@ -26,6 +26,9 @@ double quantile(std::span<const double> values, double p);
 /// quantile(values, 0.5); the mean of the two middle values for an even count.
 double median(std::span<const double> values);
 
+/// median(values), or std::nullopt for an empty sample.
+std::optional<double> median_or_none(std::span<const double> values);
+
 /// Arithmetic mean; throws std::invalid_argument for an empty sample.
 double mean(std::span<const double> values);
 

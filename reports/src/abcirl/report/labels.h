@@ -13,10 +13,6 @@ namespace abcirl::report {
 /// "+0.012 [-0.003, 0.020]": a median difference with its 95% interval.
 std::string format_difference(const PairedDifference& difference, int decimals);
 
-/// How a paired difference reads against zero: "higher", "lower" (the interval excludes 0)
-/// or "no difference" (it contains 0).
-std::string direction_of(const PairedDifference& difference);
-
 /// A short alias of a method label for wide tables ("G-E10" for grid/exponential:gamma=10,
 /// "W5-GV" for windowed:w=5/gaussian-variance, "LIK", "FE" for fitted-exponential, "MLE", "U",
 /// "T"); method_legend() lists them.

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/report/statistics.h>
+#include <abcirl/analysis/statistics.h>
 
 namespace abcirl::report {
 

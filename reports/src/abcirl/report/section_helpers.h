@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report::section_helpers {
 

@@ -4,20 +4,22 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
-#include <abcirl/report/statistics.h>
+#include <abcirl/analysis/statistics.h>
 
-namespace abcirl::report {
+namespace abcirl {
 namespace {
 
 using abcirl::testing::near;
 
-TEST(ReportStatistics, MedianOfOddAndEvenCounts) {
+TEST(Statistics, MedianOfOddAndEvenCounts) {
   EXPECT_DOUBLE_EQ(median(std::vector<double>{3.0, 1.0, 2.0}), 2.0);
   EXPECT_DOUBLE_EQ(median(std::vector<double>{4.0, 1.0, 3.0, 2.0}), 2.5);
   EXPECT_DOUBLE_EQ(median(std::vector<double>{-7.0}), -7.0);
+  EXPECT_EQ(median_or_none(std::vector<double>{4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_FALSE(median_or_none(std::vector<double>{}).has_value());
 }
 
-TEST(ReportStatistics, QuartilesInterpolateLinearly) {
+TEST(Statistics, QuartilesInterpolateLinearly) {
   // R type 7: h = (n - 1) p; for 1..4, Q1 at h = 0.75 and Q3 at h = 2.25.
   const std::vector<double> values = {4.0, 2.0, 1.0, 3.0};
   EXPECT_DOUBLE_EQ(quantile(values, 0.25), 1.75);
@@ -30,7 +32,7 @@ TEST(ReportStatistics, QuartilesInterpolateLinearly) {
   EXPECT_DOUBLE_EQ(quantile(ten, 0.75), 7.75);
 }
 
-TEST(ReportStatistics, SummaryHoldsCountQuartilesAndRange) {
+TEST(Statistics, SummaryHoldsCountQuartilesAndRange) {
   const auto summary = summarize(std::vector<double>{5.0, 1.0, 3.0, 2.0, 4.0});
   ASSERT_TRUE(summary.has_value());
   EXPECT_EQ(summary->count, 5);
@@ -43,13 +45,13 @@ TEST(ReportStatistics, SummaryHoldsCountQuartilesAndRange) {
   EXPECT_FALSE(summarize(std::vector<double>{}).has_value());
 }
 
-TEST(ReportStatistics, EmptySampleOrBadProbabilityThrows) {
+TEST(Statistics, EmptySampleOrBadProbabilityThrows) {
   EXPECT_THROW(median(std::vector<double>{}), std::invalid_argument);
   EXPECT_THROW(mean(std::vector<double>{}), std::invalid_argument);
   EXPECT_THROW(quantile(std::vector<double>{1.0}, 1.5), std::invalid_argument);
 }
 
-TEST(ReportStatistics, PearsonMatchesHandComputedValue) {
+TEST(Statistics, PearsonMatchesHandComputedValue) {
   // x mean 3, y mean 4: Sxy = 6, Sxx = 10, Syy = 6, so r = 6 / sqrt(60).
   const std::vector<double> x = {1, 2, 3, 4, 5};
   const std::vector<double> y = {2, 4, 5, 4, 5};
@@ -61,7 +63,7 @@ TEST(ReportStatistics, PearsonMatchesHandComputedValue) {
   EXPECT_DOUBLE_EQ(*negative, -1.0);
 }
 
-TEST(ReportStatistics, PearsonDoesNotExistWithoutSpreadOrPairs) {
+TEST(Statistics, PearsonDoesNotExistWithoutSpreadOrPairs) {
   // Experiment 1: every run at a primary share of 1.
   EXPECT_FALSE(
       pearson_correlation(std::vector<double>{1, 1, 1, 1}, std::vector<double>{0.2, 0.5, 0.7, 0.9})
@@ -72,10 +74,10 @@ TEST(ReportStatistics, PearsonDoesNotExistWithoutSpreadOrPairs) {
                std::invalid_argument);
 }
 
-TEST(ReportStatistics, CountAboveIsStrict) {
+TEST(Statistics, CountAboveIsStrict) {
   EXPECT_EQ(count_above(std::vector<double>{-1.0, 0.0, 0.5, 0.51, 2.0}, 0.5), 2);
   EXPECT_EQ(count_above(std::vector<double>{}, 0.0), 0);
 }
 
 }  // namespace
-}  // namespace abcirl::report
+}  // namespace abcirl

@@ -1,0 +1,39 @@
+#include <algorithm>
+
+#include <abcirl/analysis/grid_extent.h>
+
+namespace abcirl {
+
+GridExtent grid_extent(const ResultSet& results) {
+  GridExtent extent;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const SnapshotRecord& row : experiment.snapshots) {
+      extent.known = true;
+      extent.max_sigma = std::max(extent.max_sigma, row.sigma);
+      extent.max_alpha = std::max(extent.max_alpha, row.alpha);
+    }
+  }
+  return extent;
+}
+
+std::vector<TruthAboveGrid> truths_above_grid(const ResultSet& results, const GridExtent& extent) {
+  std::vector<TruthAboveGrid> above;
+  if (!extent.known) return above;
+  const auto add = [&](const TruthAboveGrid& truth) {
+    const bool listed = std::any_of(above.begin(), above.end(), [&](const TruthAboveGrid& t) {
+      return t.ai == truth.ai && t.experiment == truth.experiment && t.alpha == truth.alpha;
+    });
+    if (!listed) above.push_back(truth);
+  };
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const RunRecord& run : experiment.runs) {
+      if (run.alpha > extent.max_alpha + 1e-9) add({run.ai, "", run.alpha});
+    }
+    if (experiment.secondary_alpha && *experiment.secondary_alpha > extent.max_alpha) {
+      add({0, experiment.name, *experiment.secondary_alpha});
+    }
+  }
+  return above;
+}
+
+}  // namespace abcirl
