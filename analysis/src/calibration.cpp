@@ -404,6 +404,7 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   summary.runs = static_cast<int>(rows.size());
   if (rows.empty()) return summary;
   std::vector<double> distances, w1_sigma, w1_alpha, kl;
+  double squared_distance = 0.0;
   int covered50 = 0, total50 = 0, covered90 = 0, total90 = 0;
   for (const CalibrationRow& row : rows) {
     const double es = row.estimate.sigma - row.truth.sigma;
@@ -413,6 +414,7 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
     summary.rmse_sigma += es * es / summary.runs;
     summary.rmse_alpha += ea * ea / summary.runs;
     distances.push_back(row.grid_distance);
+    squared_distance += row.grid_distance * row.grid_distance;
     if (row.covered50.exists()) {
       ++total50;
       covered50 += row.covered50.value > 0.5 ? 1 : 0;
@@ -432,6 +434,7 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   summary.rmse_sigma = std::sqrt(summary.rmse_sigma);
   summary.rmse_alpha = std::sqrt(summary.rmse_alpha);
   summary.median_grid_distance = *median_of(distances);
+  summary.rms_grid_distance = std::sqrt(squared_distance / summary.runs);
   summary.coverage50 = wilson_interval(covered50, total50);
   summary.coverage90 = wilson_interval(covered90, total90);
   summary.chi_square_sigma = chi_square(summary.ranks_sigma);

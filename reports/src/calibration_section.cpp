@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/analysis/calibration.h>
+#include <abcirl/analysis/grid_sensitivity.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
@@ -103,14 +104,13 @@ std::string calibration_tables(const fs::path& folder) {
                          {"W1 sigma", Align::kRight},
                          {"W1 alpha", Align::kRight},
                          {"KL", Align::kRight}});
+    // The distances of the truths to the grid: the root mean square of the first method's runs,
+    // the median of the last's.
     double grid_distance = 0.0;
-    double squared_distance = 0.0;
-    const std::vector<CalibrationRow>& first = group.rows.at(group.methods.front());
-    for (const CalibrationRow& row : first)
-      squared_distance += row.grid_distance * row.grid_distance;
-    const double rms_distance = std::sqrt(squared_distance / static_cast<double>(first.size()));
+    double rms_distance = 0.0;
     for (const std::string& method : group.methods) {
       const CalibrationSummary s = summarize_calibration(group.rows.at(method));
+      if (method == group.methods.front()) rms_distance = s.rms_grid_distance;
       grid_distance = s.median_grid_distance;
       table.add_row({code_span(method), std::to_string(s.runs), format_fixed(s.bias_sigma, 3),
                      format_fixed(s.bias_alpha, 3), format_fixed(s.rmse_sigma, 3),
@@ -125,24 +125,6 @@ std::string calibration_tables(const fs::path& folder) {
             ", the least joint RMSE a cell estimate could reach.\n\n";
   }
   return text;
-}
-
-// Median R-squared of `method`'s rows of an r2.csv for AI `ai`, subset and predictor, over the
-// given sets.
-std::optional<double> median_r2(const std::vector<R2Record>& rows, int ai,
-                                const std::string& method, const std::string& subset,
-                                const std::vector<long long>& sets) {
-  std::vector<double> values;
-  for (const R2Record& row : rows) {
-    if (row.ai != ai || row.method != method || row.subset != subset ||
-        row.predictor != kMainPredictor || !row.r2) {
-      continue;
-    }
-    if (std::find(sets.begin(), sets.end(), row.set) == sets.end()) continue;
-    values.push_back(*row.r2);
-  }
-  if (values.empty()) return std::nullopt;
-  return median(values);
 }
 
 std::vector<R2Record> read_r2_rows(const fs::path& path) {
@@ -164,6 +146,25 @@ std::vector<R2Record> read_r2_rows(const fs::path& path) {
   return rows;
 }
 
+// The AI, set, method, subset and alpha of an estimates.csv: what the grid comparison uses.
+std::vector<EstimateRecord> read_estimate_rows(const fs::path& path) {
+  const CsvTable table = CsvTable::read(path);
+  const std::size_t ai = table.column("ai"), set = table.column("set"),
+                    method = table.column("method"), subset = table.column("subset"),
+                    alpha = table.column("alpha");
+  std::vector<EstimateRecord> rows;
+  for (const CsvRow& row : table.rows()) {
+    EstimateRecord record;
+    record.ai = static_cast<int>(row.integer(ai));
+    record.set = row.integer(set);
+    record.method = row.text(method);
+    record.subset = row.text(subset);
+    if (row.text(alpha) != "n/a") record.alpha = row.number(alpha);
+    rows.push_back(std::move(record));
+  }
+  return rows;
+}
+
 std::string sensitivity_tables(const ResultSet& results, const fs::path& folder) {
   // fine-grid-experimentK is compared with the study's experimentK on the same sets.
   const std::string name = folder.filename().string();
@@ -172,79 +173,34 @@ std::string sensitivity_tables(const ResultSet& results, const fs::path& folder)
   const auto study = std::find_if(results.experiments.begin(), results.experiments.end(),
                                   [&](const ExperimentResults& e) { return e.name == study_name; });
   if (study == results.experiments.end()) return "";
-  const std::vector<R2Record> fine = read_r2_rows(folder / "r2.csv");
-  std::vector<long long> sets;
-  std::vector<std::string> methods;
-  for (const R2Record& row : fine) {
-    if (std::find(sets.begin(), sets.end(), row.set) == sets.end()) sets.push_back(row.set);
-    if (std::find(methods.begin(), methods.end(), row.method) == methods.end()) {
-      methods.push_back(row.method);
-    }
-  }
-  const std::string subset = study->has_secondary() ? "secondary" : "primary";
+  const GridSensitivity grids = compare_grids(*study, read_r2_rows(folder / "r2.csv"),
+                                              read_estimate_rows(folder / "estimates.csv"));
   MarkdownTable table(
       {{"method"}, {"AI"}, {"study grid", Align::kRight}, {"fine grid", Align::kRight}});
-  for (const std::string& method : methods) {
-    for (const int ai : study->ais) {
-      table.add_row({code_span(method), "AI " + std::to_string(ai),
-                     format_fixed_or_na(median_r2(study->r2, ai, method, subset, sets), 3),
-                     format_fixed_or_na(median_r2(fine, ai, method, subset, sets), 3)});
-    }
+  for (const GridSensitivity::Medians& row : grids.medians) {
+    table.add_row({code_span(row.method), "AI " + std::to_string(row.ai),
+                   format_fixed_or_na(row.study, 3), format_fixed_or_na(row.fine, 3)});
   }
   std::string set_list;
-  for (const long long s : sets) set_list += (set_list.empty() ? "" : ", ") + std::to_string(s);
-  // What claims 1 and 5 rest on, on each grid: in how many methods AI 2 has the lowest median
-  // (claim 1), and the median over AIs and methods of the secondary's (claim 5).
-  int lowest_study = 0, lowest_fine = 0, compared = 0;
-  std::vector<double> all_study, all_fine;
-  for (const std::string& method : methods) {
-    std::map<int, double> study_medians, fine_medians;
-    for (const int ai : study->ais) {
-      if (auto m = median_r2(study->r2, ai, method, subset, sets)) study_medians[ai] = *m;
-      if (auto m = median_r2(fine, ai, method, subset, sets)) fine_medians[ai] = *m;
-    }
-    for (const auto& [ai, value] : study_medians) all_study.push_back(value);
-    for (const auto& [ai, value] : fine_medians) all_fine.push_back(value);
-    if (!study_medians.count(2) || !fine_medians.count(2) || study_medians.size() < 2) continue;
-    ++compared;
-    const auto is_lowest = [](const std::map<int, double>& medians) {
-      return std::all_of(medians.begin(), medians.end(),
-                         [&](const auto& entry) { return medians.at(2) <= entry.second; });
-    };
-    lowest_study += is_lowest(study_medians) ? 1 : 0;
-    lowest_fine += is_lowest(fine_medians) ? 1 : 0;
+  for (const long long s : grids.sets) {
+    set_list += (set_list.empty() ? "" : ", ") + std::to_string(s);
   }
-  std::string summary = "AI 2 has the lowest median in " + format_ratio(lowest_study, compared) +
-                        " methods on the study's grid and " + format_ratio(lowest_fine, compared) +
-                        " on the fine grid";
-  if (!all_study.empty() && !all_fine.empty()) {
-    summary += "; the median over AIs and methods is " + format_fixed(median(all_study), 3) +
-               " on the study's grid and " + format_fixed(median(all_fine), 3) +
+  std::string summary = "AI 2 has the lowest median in " +
+                        format_ratio(grids.ai2_lowest_study, grids.compared) +
+                        " methods on the study's grid and " +
+                        format_ratio(grids.ai2_lowest_fine, grids.compared) + " on the fine grid";
+  if (grids.median_study && grids.median_fine) {
+    summary += "; the median over AIs and methods is " + format_fixed(*grids.median_study, 3) +
+               " on the study's grid and " + format_fixed(*grids.median_fine, 3) +
                " on the fine grid";
   }
-  // AI 2's pooled alpha (estimates.csv, all steps): the grid's end caps it at 0.95.
-  const auto pooled_alpha = [&](const std::vector<double>& values) {
-    return values.empty() ? std::string("n/a") : format_fixed(median(values), 3);
+  const auto pooled_alpha = [](const std::optional<double>& value) {
+    return value ? format_fixed(*value, 3) : std::string("n/a");
   };
-  std::vector<double> study_alpha, fine_alpha;
-  for (const EstimateRecord& row : study->estimates) {
-    if (row.ai == 2 && row.subset == "all" && row.alpha && row.method.rfind("grid/", 0) == 0 &&
-        std::find(sets.begin(), sets.end(), row.set) != sets.end()) {
-      study_alpha.push_back(*row.alpha);
-    }
-  }
-  const CsvTable estimates = CsvTable::read(folder / "estimates.csv");
-  const std::size_t ai_column = estimates.column("ai"), subset_column = estimates.column("subset"),
-                    alpha_column = estimates.column("alpha");
-  for (const CsvRow& row : estimates.rows()) {
-    if (row.text(ai_column) == "2" && row.text(subset_column) == "all" &&
-        row.text(alpha_column) != "n/a") {
-      fine_alpha.push_back(row.number(alpha_column));
-    }
-  }
   summary += ". AI 2's pooled alpha (grid methods, all steps, median over runs and methods): " +
-             pooled_alpha(study_alpha) + " on the study's grid, " + pooled_alpha(fine_alpha) +
-             " on the fine grid (truth 0.98).";
+             pooled_alpha(grids.ai2_alpha_study) + " on the study's grid, " +
+             pooled_alpha(grids.ai2_alpha_fine) + " on the fine grid (truth 0.98).";
+  const std::string& subset = grids.subset;
   return "#### " + study_name + " against " + code_span(name) + " (" + subset +
          " controller's steps, obstacle sets " + set_list + ")\n\nMedian " +
          code_span(kMainPredictor) + " R-squared:\n\n" + table.render() + "\n" + summary + "\n\n";

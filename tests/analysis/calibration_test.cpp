@@ -91,5 +91,25 @@ TEST(Calibration, SimulationBasedRanksOfACalibratedPosteriorAreUniform) {
   EXPECT_NEAR(p.high, 0.5475, 1e-3);
 }
 
+TEST(CalibrationSummary, GridDistancesAndErrorsOverRuns) {
+  std::vector<CalibrationRow> rows(2);
+  rows[0].grid_distance = 3.0;
+  rows[1].grid_distance = 4.0;
+  rows[0].truth = {0.5, 0.5};
+  rows[1].truth = {0.5, 0.5};
+  rows[0].estimate = {0.6, 0.5};
+  rows[1].estimate = {0.2, 0.5};
+  rows[0].covered50 = Measured::of(1.0);
+  rows[1].covered50 = Measured::missing("no credible set");
+  const CalibrationSummary summary = summarize_calibration(rows);
+  EXPECT_EQ(summary.runs, 2);
+  EXPECT_DOUBLE_EQ(summary.median_grid_distance, 3.5);
+  EXPECT_DOUBLE_EQ(summary.rms_grid_distance, std::sqrt(12.5));
+  EXPECT_NEAR(summary.bias_sigma, -0.1, 1e-15);
+  EXPECT_NEAR(summary.rmse_sigma, std::sqrt(0.05), 1e-15);
+  EXPECT_EQ(summary.coverage50.total, 1);  // only the run with a credible set
+  EXPECT_EQ(summary.coverage50.count, 1);
+}
+
 }  // namespace
 }  // namespace abcirl

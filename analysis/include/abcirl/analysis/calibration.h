@@ -148,7 +148,8 @@ struct CalibrationSummary {
   double bias_sigma = 0.0, bias_alpha = 0.0;  ///< mean of estimate - truth
   double rmse_sigma = 0.0, rmse_alpha = 0.0;
   double median_grid_distance = 0.0;
-  Proportion coverage50, coverage90;                        ///< over the runs where the set exists
+  double rms_grid_distance = 0.0;     ///< root mean square distance of the truths to the grid
+  Proportion coverage50, coverage90;  ///< over the runs where the set exists
   std::array<int, kRankBins> ranks_sigma{}, ranks_alpha{};  ///< rank histograms
   /// Pearson's chi-square of each rank histogram against the uniform one (kRankBins - 1
   /// degrees of freedom; 16.9 is its 95% point).
