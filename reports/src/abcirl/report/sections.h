@@ -51,9 +51,4 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
 /// std::nullopt without a bandwidth study in the results (bandwidth.cpp).
 std::optional<Figure> bandwidth_figure(const ResultSet& results);
 
-/// The bandwidth of a kernel relative to the study's (exponential: 10 / gamma; the Gaussian
-/// kernels: the multiple c) and its family ("exponential", "gaussian", "gaussian-variance");
-/// std::nullopt for other methods.
-std::optional<std::pair<std::string, double>> relative_bandwidth(const std::string& method);
-
 }  // namespace abcirl::report
