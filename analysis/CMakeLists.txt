@@ -5,7 +5,7 @@
 abcirl_add_library(analysis
   SOURCES src/bandwidth_sweep.cpp src/calibration.cpp src/claim_rules.cpp
           src/claims_likelihood.cpp src/claims_posteriors.cpp src/claims_primary_share.cpp
-          src/claims_r2.cpp src/grid_extent.cpp src/grid_sensitivity.cpp src/held_out.cpp
+          src/claims_r2.cpp src/estimate_errors.cpp src/grid_extent.cpp src/grid_sensitivity.cpp src/held_out.cpp
           src/method_comparison.cpp src/method_labels.cpp src/metrics.cpp
           src/pooled_distributions.cpp src/recovery.cpp src/result_groups.cpp
           src/run_analysis.cpp src/scores.cpp src/statistics.cpp src/tables.cpp

@@ -1,18 +1,28 @@
 #include <algorithm>
+#include <set>
 
 #include <abcirl/analysis/grid_extent.h>
 
 namespace abcirl {
 
-GridExtent grid_extent(const ResultSet& results) {
-  GridExtent extent;
+GridValues grid_values(const ResultSet& results) {
+  std::set<double> sigmas, alphas;
   for (const ExperimentResults& experiment : results.experiments) {
     for (const SnapshotRecord& row : experiment.snapshots) {
-      extent.known = true;
-      extent.max_sigma = std::max(extent.max_sigma, row.sigma);
-      extent.max_alpha = std::max(extent.max_alpha, row.alpha);
+      sigmas.insert(row.sigma);
+      alphas.insert(row.alpha);
     }
   }
+  return {{sigmas.begin(), sigmas.end()}, {alphas.begin(), alphas.end()}};
+}
+
+GridExtent grid_extent(const ResultSet& results) {
+  const GridValues values = grid_values(results);
+  GridExtent extent;
+  if (values.sigmas.empty()) return extent;
+  extent.known = true;
+  extent.max_sigma = std::max(0.0, values.sigmas.back());
+  extent.max_alpha = std::max(0.0, values.alphas.back());
   return extent;
 }
 

@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include <abcirl/analysis/estimate_errors.h>
+#include <abcirl/analysis/grid_extent.h>
 #include <abcirl/analysis/recovery.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/analysis/statistics.h>
@@ -28,31 +30,6 @@ using namespace section_helpers;
 namespace {
 
 // ---- 6. Parameter recovery -------------------------------------------------------------------
-
-struct Errors {
-  std::vector<double> sigma, alpha, sigma_error, alpha_error;
-  int within_cell = 0;
-};
-
-Errors errors_of(const std::vector<const EstimateRecord*>& rows) {
-  Errors errors;
-  for (const EstimateRecord* row : rows) {
-    if (!row->sigma || !row->alpha) continue;
-    // A fit whose sigma the data do not identify is no recovery result, good or bad.
-    if (!row->sigma_identified) continue;
-    errors.sigma.push_back(*row->sigma);
-    errors.alpha.push_back(*row->alpha);
-    if (row->true_sigma && row->true_alpha) {
-      const double ds = std::abs(*row->sigma - *row->true_sigma);
-      const double da = std::abs(*row->alpha - *row->true_alpha);
-      errors.sigma_error.push_back(ds);
-      errors.alpha_error.push_back(da);
-      // Within one grid step (0.1) of the truth in both parameters.
-      if (ds <= 0.1 + 1e-9 && da <= 0.1 + 1e-9) ++errors.within_cell;
-    }
-  }
-  return errors;
-}
 
 std::vector<std::string> estimate_subsets(const ExperimentResults& experiment) {
   std::vector<std::string> subsets;
@@ -77,14 +54,10 @@ std::string truth_text(const std::vector<const EstimateRecord*>& rows, bool sigm
 // Truths outside the range of the grid's cell centres (from snapshots.csv), which no grid
 // estimate can reach.
 std::string off_grid_text(const ResultSet& results) {
-  std::set<double> sigmas, alphas;
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const SnapshotRecord& row : experiment.snapshots) {
-      sigmas.insert(row.sigma);
-      alphas.insert(row.alpha);
-    }
-  }
-  if (sigmas.empty() || alphas.empty()) return "";
+  const GridValues grid = grid_values(results);
+  if (grid.sigmas.empty()) return "";
+  const std::vector<double>& sigmas = grid.sigmas;
+  const std::vector<double>& alphas = grid.alphas;
   constexpr double kTolerance = 1e-9;
   std::vector<std::string> outside;
   auto check = [&](const std::string& who, double sigma, double alpha) {
@@ -117,22 +90,11 @@ std::string off_grid_text(const ResultSet& results) {
          ") lie: " + join(outside) + "; no grid cell can match them exactly.";
 }
 
-// The sigma and alpha values of the grid (from snapshots.csv, which stores whole posteriors
-// over the support); empty when no snapshot was written.
-std::pair<std::vector<double>, std::vector<double>> grid_values(const ResultSet& results) {
-  std::set<double> sigmas, alphas;
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const SnapshotRecord& row : experiment.snapshots) {
-      sigmas.insert(row.sigma);
-      alphas.insert(row.alpha);
-    }
-  }
-  return {{sigmas.begin(), sigmas.end()}, {alphas.begin(), alphas.end()}};
-}
-
 std::string recovery_section(const ResultSet& results) {
   std::string text = "## 6. Parameter recovery\n\n";
-  const auto [grid_sigmas, grid_alphas] = grid_values(results);
+  const GridValues cells = grid_values(results);
+  const std::vector<double>& grid_sigmas = cells.sigmas;
+  const std::vector<double>& grid_alphas = cells.alphas;
   const std::vector<std::string> methods = estimate_methods(results);
   text +=
       "Pooled estimates (estimates.csv) against the truth (`true_sigma`, `true_alpha`; for "
@@ -155,7 +117,8 @@ std::string recovery_section(const ResultSet& results) {
                          {"within 0.1", Align::kRight}});
   for (const ExperimentResults& experiment : results.experiments) {
     for (const std::string& method : methods) {
-      const Errors errors = errors_of(estimate_rows(experiment, 0, method, "primary"));
+      const EstimateErrors errors =
+          estimate_errors(estimate_rows(experiment, 0, method, "primary"));
       if (errors.sigma_error.empty()) continue;
       summary.add_row(
           {experiment.name, method, std::to_string(errors.sigma_error.size()),
@@ -205,7 +168,7 @@ std::string recovery_section(const ResultSet& results) {
           const std::vector<const EstimateRecord*> rows =
               estimate_rows(experiment, ai, method, subset);
           if (rows.empty()) return;
-          const Errors errors = errors_of(rows);
+          const EstimateErrors errors = estimate_errors(rows);
           table.add_row({ai_text(ai), method, subset, std::to_string(rows.size()),
                          truth_text(rows, true), truth_text(rows, false),
                          summary_cell(errors.sigma, 3), summary_cell(errors.alpha, 3),

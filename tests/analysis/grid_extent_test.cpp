@@ -27,6 +27,9 @@ TEST(GridExtent, TruthsAboveTheLargestAlphaOnceEach) {
     experiment->runs = {inside, above, above};
   }
   results.experiments = {first, second};
+  const GridValues values = grid_values(results);
+  EXPECT_EQ(values.sigmas, (std::vector<double>{0.5, 0.9}));
+  EXPECT_EQ(values.alphas, (std::vector<double>{0.05, 0.95}));
   const GridExtent extent = grid_extent(results);
   EXPECT_TRUE(extent.known);
   EXPECT_DOUBLE_EQ(extent.max_sigma, 0.9);

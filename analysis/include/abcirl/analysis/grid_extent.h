@@ -7,6 +7,13 @@
 
 namespace abcirl {
 
+/// The sigma and alpha values of the prior grid's cells (docs/model.md 4), each increasing,
+/// from the stored posteriors (snapshots.csv); both empty without any.
+struct GridValues {
+  std::vector<double> sigmas, alphas;
+};
+GridValues grid_values(const ResultSet& results);
+
 /// The largest sigma and alpha of the prior grid (docs/model.md 4), from the stored posteriors
 /// (snapshots.csv); `known` is false without any.
 struct GridExtent {
