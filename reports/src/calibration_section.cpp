@@ -127,42 +127,41 @@ std::string calibration_tables(const fs::path& folder) {
   return text;
 }
 
-std::vector<R2Record> read_r2_rows(const fs::path& path) {
-  const CsvTable table = CsvTable::read(path);
+// The rows of a per-method table of a fine-grid folder: the run, method and subset columns,
+// then what `read_rest` reads.
+template <typename Record, typename ReadRest>
+std::vector<Record> read_method_rows(const CsvTable& table, ReadRest read_rest) {
   const std::size_t ai = table.column("ai"), set = table.column("set"),
-                    method = table.column("method"), subset = table.column("subset"),
-                    predictor = table.column("predictor"), r2 = table.column("r2");
-  std::vector<R2Record> rows;
+                    method = table.column("method"), subset = table.column("subset");
+  std::vector<Record> rows;
   for (const CsvRow& row : table.rows()) {
-    R2Record record;
+    Record record;
     record.ai = static_cast<int>(row.integer(ai));
     record.set = row.integer(set);
     record.method = row.text(method);
     record.subset = row.text(subset);
-    record.predictor = row.text(predictor);
-    if (row.text(r2) != "n/a") record.r2 = row.number(r2);
+    read_rest(row, record);
     rows.push_back(std::move(record));
   }
   return rows;
 }
 
-// The AI, set, method, subset and alpha of an estimates.csv: what the grid comparison uses.
+std::vector<R2Record> read_r2_rows(const fs::path& path) {
+  const CsvTable table = CsvTable::read(path);
+  const std::size_t predictor = table.column("predictor"), r2 = table.column("r2");
+  return read_method_rows<R2Record>(table, [&](const CsvRow& row, R2Record& record) {
+    record.predictor = row.text(predictor);
+    if (row.text(r2) != "n/a") record.r2 = row.number(r2);
+  });
+}
+
+// What the grid comparison reads of an estimates.csv: the alpha estimates.
 std::vector<EstimateRecord> read_estimate_rows(const fs::path& path) {
   const CsvTable table = CsvTable::read(path);
-  const std::size_t ai = table.column("ai"), set = table.column("set"),
-                    method = table.column("method"), subset = table.column("subset"),
-                    alpha = table.column("alpha");
-  std::vector<EstimateRecord> rows;
-  for (const CsvRow& row : table.rows()) {
-    EstimateRecord record;
-    record.ai = static_cast<int>(row.integer(ai));
-    record.set = row.integer(set);
-    record.method = row.text(method);
-    record.subset = row.text(subset);
+  const std::size_t alpha = table.column("alpha");
+  return read_method_rows<EstimateRecord>(table, [&](const CsvRow& row, EstimateRecord& record) {
     if (row.text(alpha) != "n/a") record.alpha = row.number(alpha);
-    rows.push_back(std::move(record));
-  }
-  return rows;
+  });
 }
 
 std::string sensitivity_tables(const ResultSet& results, const fs::path& folder) {
