@@ -1,19 +1,19 @@
-// The claims of the study with their findings and verdicts (claims.cpp computes them).
+// The section of the claims of the study: their findings and verdicts (analysis/ judges them,
+// claims.cpp words them).
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
+#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
-#include <abcirl/report/aggregate.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/report/statistics.h>
 
 namespace abcirl::report {
 using namespace section_helpers;
@@ -23,8 +23,9 @@ using namespace section_helpers;
 std::string claims_section(const std::vector<Claim>& claims) {
   std::string text = "## Claims of the study, checked\n\n";
   text +=
-      "Each verdict is computed from the tables by `reports/src/claims.cpp` (the summary above "
-      "lists them); each finding states its threshold, and comparisons between methods cite "
+      "Each verdict is computed from the tables in `analysis/` (`abcirl/analysis/claims.h`) and "
+      "listed in the summary above; each finding states its threshold, and comparisons between "
+      "methods cite "
       "the bootstrap 95% interval of the median paired difference. A \"possible reasons\" "
       "paragraph appears only where the verdict differs from the study.\n\n";
   for (std::size_t k = 0; k < claims.size(); ++k) {
