@@ -3,6 +3,7 @@
 #include <limits>
 #include <map>
 
+#include <abcirl/analysis/metrics.h>
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/core/csv.h>
@@ -124,15 +125,9 @@ SubsetFit subset_fit(const CsvTable& steps, const std::vector<bool>& labels, boo
   fit.steps = static_cast<int>(y.size());
   if (y.empty()) return fit;
   fit.entropy = entropy_sum / static_cast<double>(y.size());
-  Vec2 mean = Vec2::Zero();
-  for (const Vec2& v : y) mean += v;
-  mean /= static_cast<double>(y.size());
-  double residual = 0.0, spread = 0.0;
-  for (std::size_t k = 0; k < y.size(); ++k) {
-    residual += (yhat[k] - y[k]).squaredNorm();
-    spread += (y[k] - mean).squaredNorm();
-  }
-  if (y.size() >= 2 && spread > 0.0) fit.r2 = 1.0 - residual / spread;
+  // The rule of r2.csv: n/a for fewer than 2 steps or observations without spread.
+  const Measured r2 = r_squared(y, yhat);
+  if (r2.exists()) fit.r2 = r2.value;
   return fit;
 }
 
