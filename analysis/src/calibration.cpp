@@ -303,6 +303,15 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
   return row;
 }
 
+namespace {
+
+// An estimate, "n/a" where there is none (a sigma the likelihood does not identify).
+std::string estimate_cell(double value) {
+  return std::isfinite(value) ? format_double(value) : "n/a";
+}
+
+}  // namespace
+
 void write_calibration_table(std::ostream& out, const RunLabel& label,
                              const std::vector<CalibrationRow>& rows, bool header) {
   if (header) {
@@ -318,7 +327,7 @@ void write_calibration_table(std::ostream& out, const RunLabel& label,
     out << label.experiment << ',' << label.ai << ',' << label.set << ',' << row.method << ','
         << row.posterior << ',' << format_double(row.truth.sigma) << ','
         << format_double(row.truth.alpha) << ',' << format_double(row.grid_distance) << ','
-        << format_double(row.estimate.sigma) << ',' << format_double(row.estimate.alpha) << ','
+        << estimate_cell(row.estimate.sigma) << ',' << estimate_cell(row.estimate.alpha) << ','
         << cell(row.covered50) << ',' << cell(row.covered90) << ',' << cell(row.rank_sigma) << ','
         << cell(row.rank_alpha) << ',' << cell(row.w1_sigma) << ',' << cell(row.w1_alpha) << ','
         << cell(row.kl) << ',' << note << '\n';
@@ -345,7 +354,11 @@ std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::pat
     r.posterior = row.text(4);
     r.truth = {row.number(5), row.number(6)};
     r.grid_distance = row.number(7);
-    r.estimate = {row.number(8), row.number(9)};
+    const auto estimate = [&](std::size_t column) {
+      return row.text(column) == "n/a" ? std::numeric_limits<double>::quiet_NaN()
+                                       : row.number(column);
+    };
+    r.estimate = {estimate(8), estimate(9)};
     r.covered50 = measured(10);
     r.covered90 = measured(11);
     r.rank_sigma = measured(12);
@@ -407,12 +420,19 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   double squared_distance = 0.0;
   int covered50 = 0, total50 = 0, covered90 = 0, total90 = 0;
   for (const CalibrationRow& row : rows) {
-    const double es = row.estimate.sigma - row.truth.sigma;
-    const double ea = row.estimate.alpha - row.truth.alpha;
-    summary.bias_sigma += es / summary.runs;
-    summary.bias_alpha += ea / summary.runs;
-    summary.rmse_sigma += es * es / summary.runs;
-    summary.rmse_alpha += ea * ea / summary.runs;
+    // An estimate that does not exist (n/a) is left out of its errors.
+    if (std::isfinite(row.estimate.sigma)) {
+      const double es = row.estimate.sigma - row.truth.sigma;
+      ++summary.sigma_estimates;
+      summary.bias_sigma += es;
+      summary.rmse_sigma += es * es;
+    }
+    if (std::isfinite(row.estimate.alpha)) {
+      const double ea = row.estimate.alpha - row.truth.alpha;
+      ++summary.alpha_estimates;
+      summary.bias_alpha += ea;
+      summary.rmse_alpha += ea * ea;
+    }
     distances.push_back(row.grid_distance);
     squared_distance += row.grid_distance * row.grid_distance;
     if (row.covered50.exists()) {
@@ -431,8 +451,13 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
     if (row.w1_alpha.exists()) w1_alpha.push_back(row.w1_alpha.value);
     if (row.kl.exists()) kl.push_back(row.kl.value);
   }
-  summary.rmse_sigma = std::sqrt(summary.rmse_sigma);
-  summary.rmse_alpha = std::sqrt(summary.rmse_alpha);
+  const auto mean = [](double sum, int count) {
+    return count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
+  };
+  summary.bias_sigma = mean(summary.bias_sigma, summary.sigma_estimates);
+  summary.bias_alpha = mean(summary.bias_alpha, summary.alpha_estimates);
+  summary.rmse_sigma = std::sqrt(mean(summary.rmse_sigma, summary.sigma_estimates));
+  summary.rmse_alpha = std::sqrt(mean(summary.rmse_alpha, summary.alpha_estimates));
   summary.median_grid_distance = *median_of(distances);
   summary.rms_grid_distance = std::sqrt(squared_distance / summary.runs);
   summary.coverage50 = wilson_interval(covered50, total50);

@@ -1,5 +1,6 @@
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -11,6 +12,8 @@
 
 namespace abcirl {
 namespace {
+
+constexpr double kNotIdentified = std::numeric_limits<double>::quiet_NaN();
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
@@ -80,7 +83,10 @@ std::vector<CalibrationRow> calibration_rows(
   }
   for (const EstimateRow& fit : mle) {
     if (fit.subset != Subset::kAll || !fit.sigma.exists() || !fit.alpha.exists()) continue;
-    const FieldParameters estimate{fit.sigma.value, fit.alpha.value};
+    // A sigma the profile does not identify (docs/model.md 6) is no estimate: it is left out of
+    // the sigma errors, and its Wald set is not scored.
+    const bool identified = fit.sigma_identified != "no";
+    const FieldParameters estimate{identified ? fit.sigma.value : kNotIdentified, fit.alpha.value};
     for (const bool robust : {false, true}) {
       const Measured& se_sigma = robust ? fit.robust_se_sigma : fit.se_sigma;
       const Measured& se_alpha = robust ? fit.robust_se_alpha : fit.se_alpha;
@@ -93,8 +99,8 @@ std::vector<CalibrationRow> calibration_rows(
       }
       const std::string label = robust ? "mle-robust" : "mle";
       CalibrationRow row;
-      if (covariance.allFinite() && covariance(0, 0) > 0.0 && covariance(1, 1) > 0.0 &&
-          covariance.determinant() > 0.0) {
+      if (identified && covariance.allFinite() && covariance(0, 0) > 0.0 &&
+          covariance(1, 1) > 0.0 && covariance.determinant() > 0.0) {
         const Eigen::Vector2d mean(estimate.sigma, estimate.alpha);
         const GridMass mass = mass_of_normal(mean, covariance, fine);
         row = calibration_of(label, "wald", mass, fine, theta, estimate, against);
@@ -109,7 +115,9 @@ std::vector<CalibrationRow> calibration_rows(
         row.posterior = "wald";
         row.truth = theta;
         row.estimate = estimate;
-        const std::string why = se_sigma.exists() ? "no covariance" : se_sigma.note;
+        const std::string why = !identified         ? "sigma not identified"
+                                : se_sigma.exists() ? "no covariance"
+                                                    : se_sigma.note;
         row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = Measured::missing(why);
         row.w1_sigma = row.w1_alpha = row.kl = Measured::missing(why);
       }

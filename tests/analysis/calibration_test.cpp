@@ -1,7 +1,11 @@
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
 
 #include <gtest/gtest.h>
 
+#include "support/test_support.h"
 #include <abcirl/analysis/calibration.h>
 
 namespace abcirl {
@@ -109,6 +113,42 @@ TEST(CalibrationSummary, GridDistancesAndErrorsOverRuns) {
   EXPECT_NEAR(summary.rmse_sigma, std::sqrt(0.05), 1e-15);
   EXPECT_EQ(summary.coverage50.total, 1);  // only the run with a credible set
   EXPECT_EQ(summary.coverage50.count, 1);
+}
+
+// A sigma the likelihood does not identify is n/a: left out of the sigma errors (not counted as
+// a failure), kept in the alpha errors, and written and read back as n/a.
+TEST(CalibrationSummary, AnUnidentifiedSigmaIsLeftOutOfTheSigmaErrorsOnly) {
+  std::vector<CalibrationRow> rows(3);
+  for (CalibrationRow& row : rows) row.truth = {0.5, 0.5};
+  rows[0].estimate = {0.6, 0.4};
+  rows[1].estimate = {0.4, 0.5};
+  rows[2].estimate = {std::numeric_limits<double>::quiet_NaN(), 0.3};
+  const CalibrationSummary summary = summarize_calibration(rows);
+  EXPECT_EQ(summary.runs, 3);
+  EXPECT_EQ(summary.sigma_estimates, 2);
+  EXPECT_EQ(summary.alpha_estimates, 3);
+  EXPECT_NEAR(summary.bias_sigma, 0.0, 1e-15);
+  EXPECT_NEAR(summary.rmse_sigma, 0.1, 1e-15);
+  EXPECT_NEAR(summary.bias_alpha, -0.1, 1e-15);
+
+  abcirl::testing::TemporaryFolder folder;
+  const std::filesystem::path path = folder.path() / "calibration.csv";
+  {
+    std::ofstream out(path);
+    rows[2].method = "mle";
+    rows[2].posterior = "wald";
+    rows[2].covered50 = rows[2].covered90 = Measured::missing("sigma not identified");
+    rows[2].rank_sigma = rows[2].rank_alpha = Measured::missing("sigma not identified");
+    rows[2].w1_sigma = rows[2].w1_alpha = rows[2].kl = Measured::missing("sigma not identified");
+    write_calibration_table(out, RunLabel{"calibration", "lmdp-1", "1"}, {rows[2]}, true);
+  }
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(",n/a,0.3,n/a,"), std::string::npos) << text;
+  const std::vector<CalibrationRecord> back = read_calibration_table(path);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_TRUE(std::isnan(back[0].row.estimate.sigma));
+  EXPECT_EQ(back[0].row.estimate.alpha, 0.3);
 }
 
 }  // namespace

@@ -145,7 +145,9 @@ Proportion wilson_interval(int count, int total);
 /// One method's calibration over many runs (truths drawn from the prior).
 struct CalibrationSummary {
   int runs = 0;
-  double bias_sigma = 0.0, bias_alpha = 0.0;  ///< mean of estimate - truth
+  /// Runs with a sigma (alpha) estimate: a sigma the likelihood does not identify is n/a.
+  int sigma_estimates = 0, alpha_estimates = 0;
+  double bias_sigma = 0.0, bias_alpha = 0.0;  ///< mean of estimate - truth over those runs
   double rmse_sigma = 0.0, rmse_alpha = 0.0;
   double median_grid_distance = 0.0;
   double rms_grid_distance = 0.0;     ///< root mean square distance of the truths to the grid
