@@ -108,18 +108,36 @@ std::string calibration_tables(const fs::path& folder) {
     // the median of the last's.
     double grid_distance = 0.0;
     double rms_distance = 0.0;
+    std::string unidentified;
     for (const std::string& method : group.methods) {
       const CalibrationSummary s = summarize_calibration(group.rows.at(method));
       if (method == group.methods.front()) rms_distance = s.rms_grid_distance;
       grid_distance = s.median_grid_distance;
-      table.add_row({code_span(method), std::to_string(s.runs), format_fixed(s.bias_sigma, 3),
-                     format_fixed(s.bias_alpha, 3), format_fixed(s.rmse_sigma, 3),
-                     format_fixed(s.rmse_alpha, 3), coverage_cell(s.coverage50),
+      // Runs whose sigma is not identified (the likelihood's flat profiles) have no sigma.
+      if (s.sigma_estimates < s.runs) {
+        unidentified += (unidentified.empty() ? "" : ", ") + code_span(method) + ": " +
+                        std::to_string(s.runs - s.sigma_estimates) + " of " +
+                        std::to_string(s.runs);
+      }
+      const std::string runs =
+          std::to_string(s.runs) + (s.sigma_estimates < s.runs
+                                        ? " (" + std::to_string(s.sigma_estimates) + " with sigma)"
+                                        : "");
+      table.add_row({code_span(method), runs, format_fixed_or_na(s.bias_sigma, 3),
+                     format_fixed_or_na(s.bias_alpha, 3), format_fixed_or_na(s.rmse_sigma, 3),
+                     format_fixed_or_na(s.rmse_alpha, 3), coverage_cell(s.coverage50),
                      coverage_cell(s.coverage90), format_fixed(s.chi_square_sigma, 1),
                      format_fixed(s.chi_square_alpha, 1), format_fixed_or_na(s.median_w1_sigma, 3),
                      format_fixed_or_na(s.median_w1_alpha, 3), format_fixed_or_na(s.median_kl, 2)});
     }
     text += "#### " + demonstrator_title(group.demonstrator) + "\n\n" + table.render() + "\n";
+    if (!unidentified.empty()) {
+      text +=
+          "Runs \"with sigma\": the pooled fit flags sigma not identified where its profile "
+          "varies by less than 1.92 nats (docs/model.md 6); such a run has no sigma estimate "
+          "and no Wald set, and counts in the alpha columns only (" +
+          unidentified + ").\n\n";
+    }
     text += "Distance from a truth to its nearest grid cell (in (sigma, alpha)): median " +
             format_fixed(grid_distance, 3) + ", root mean square " + format_fixed(rms_distance, 3) +
             ", the least joint RMSE a cell estimate could reach.\n\n";

@@ -81,6 +81,10 @@ std::string format_fixed_or_na(const std::optional<double>& value, int decimals)
   return value ? format_fixed(*value, decimals) : std::string("n/a");
 }
 
+std::string format_fixed_or_na(double value, int decimals) {
+  return std::isfinite(value) ? format_fixed(value, decimals) : std::string("n/a");
+}
+
 std::string format_summary(const std::optional<Summary>& summary, int decimals) {
   if (!summary) return "n/a";
   return format_fixed(summary->median, decimals) + " [" +

@@ -131,10 +131,6 @@ SubsetFit subset_fit(const CsvTable& steps, const std::vector<bool>& labels, boo
   return fit;
 }
 
-std::string fixed_or_na(double value, int decimals) {
-  return std::isfinite(value) ? format_fixed(value, decimals) : "n/a";
-}
-
 // Per-controller R-squared and entropy of the first method on recorded and on inferred labels,
 // for the runs with per-step tables and switching.csv (set 1 of each AI by default).
 std::string inferred_labels_table(const ResultSet& results) {
@@ -169,11 +165,11 @@ std::string inferred_labels_table(const ResultSet& results) {
       for (const bool secondary : {false, true}) {
         const SubsetFit a = subset_fit(steps, recorded, secondary);
         const SubsetFit b = subset_fit(steps, inferred, secondary);
-        table.add_row({experiment.name, "AI " + std::to_string(ai),
-                       secondary ? "secondary" : "primary",
-                       std::to_string(a.steps) + " / " + std::to_string(b.steps),
-                       fixed_or_na(a.r2, 3) + " / " + fixed_or_na(b.r2, 3),
-                       fixed_or_na(a.entropy, 3) + " / " + fixed_or_na(b.entropy, 3)});
+        table.add_row(
+            {experiment.name, "AI " + std::to_string(ai), secondary ? "secondary" : "primary",
+             std::to_string(a.steps) + " / " + std::to_string(b.steps),
+             format_fixed_or_na(a.r2, 3) + " / " + format_fixed_or_na(b.r2, 3),
+             format_fixed_or_na(a.entropy, 3) + " / " + format_fixed_or_na(b.entropy, 3)});
         ++rows;
       }
     }

@@ -49,6 +49,8 @@ std::string format_fixed(double value, int decimals);
 
 /// `value` with `decimals` digits, or "n/a" when there is none.
 std::string format_fixed_or_na(const std::optional<double>& value, int decimals);
+/// The same for a double: "n/a" when it is not finite.
+std::string format_fixed_or_na(double value, int decimals);
 
 /// "median [Q1, Q3]", each with `decimals` digits, or "n/a" for an empty sample.
 std::string format_summary(const std::optional<Summary>& summary, int decimals);
