@@ -13,21 +13,10 @@ namespace abcirl {
 namespace {
 
 using ::testing::HasSubstr;
-
-// The InputError message of `action`, or a failure when it throws nothing.
-template <typename Action>
-std::string error_of(const Action& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using testing::input_error_of;
 
 std::string parse_error(const std::string& text) {
-  return error_of([&] { CsvTable::parse(text, "data.csv"); });
+  return input_error_of([&] { CsvTable::parse(text, "data.csv"); });
 }
 
 TEST(CsvTable, ReadsCommentsHeaderAndRowsWithTheirLineNumbers) {
@@ -42,7 +31,7 @@ TEST(CsvTable, ReadsCommentsHeaderAndRowsWithTheirLineNumbers) {
 
 TEST(CsvTable, ABadNumberNamesFileLineColumnNameAndText) {
   const CsvTable table = CsvTable::parse("# c\nx,y,z\n1,2,3\n4,five,6\n", "data.csv");
-  const std::string message = error_of([&] { table.rows()[1].number(1); });
+  const std::string message = input_error_of([&] { table.rows()[1].number(1); });
   EXPECT_THAT(message, HasSubstr("data.csv:4:2"));
   EXPECT_THAT(message, HasSubstr("'y' = 'five'"));
   EXPECT_THAT(message, HasSubstr("a finite number"));
@@ -54,7 +43,8 @@ TEST(CsvTable, NumbersMustBeFiniteDecimalText) {
       CsvTable::parse("v\ninf\nnan\n-infinity\n1e400\n0x10\n 1\n1 \n--1\n", "data.csv");
   ASSERT_EQ(table.rows().size(), 8u);
   for (const CsvRow& row : table.rows()) {
-    EXPECT_THAT(error_of([&] { row.number(0); }), HasSubstr("a finite number")) << row.text(0);
+    EXPECT_THAT(input_error_of([&] { row.number(0); }), HasSubstr("a finite number"))
+        << row.text(0);
   }
 }
 
@@ -69,7 +59,7 @@ TEST(CsvTable, AcceptedNumberForms) {
 TEST(CsvTable, IntegersRefuseFractionsExponentsAndOverflow) {
   const CsvTable table = CsvTable::parse("n\n1.0\n1e3\n99999999999999999999\n", "data.csv");
   for (const CsvRow& row : table.rows()) {
-    const std::string message = error_of([&] { row.integer(0); });
+    const std::string message = input_error_of([&] { row.integer(0); });
     EXPECT_THAT(message, HasSubstr("data.csv:" + std::to_string(row.line()) + ":1"));
     EXPECT_THAT(message, HasSubstr("an integer"));
   }
@@ -90,9 +80,9 @@ TEST(CsvTable, AByteOrderMarkTrailingBlankLinesAndAPlusSignAreAccepted) {
   EXPECT_EQ(table.header(), std::vector<std::string>{"heading"});
   ASSERT_EQ(table.rows().size(), 2u);
   EXPECT_EQ(table.rows()[0].integer(0), 180);
-  EXPECT_THAT(error_of([&] { CsvTable::parse("n\n+-1\n", "d.csv").rows()[0].integer(0); }),
+  EXPECT_THAT(input_error_of([&] { CsvTable::parse("n\n+-1\n", "d.csv").rows()[0].integer(0); }),
               HasSubstr("an integer"));
-  EXPECT_THAT(error_of([&] { CsvTable::parse("n\n+\n", "d.csv").rows()[0].integer(0); }),
+  EXPECT_THAT(input_error_of([&] { CsvTable::parse("n\n+\n", "d.csv").rows()[0].integer(0); }),
               HasSubstr("an integer"));
 }
 
@@ -106,17 +96,18 @@ TEST(CsvTable, BlankLinesEmptyFilesAndBinaryDataAreRefused) {
 
 TEST(CsvTable, HeaderAndColumnErrorsNameTheFile) {
   const CsvTable table = CsvTable::parse("# c\nt,x\n0,1\n", "data.csv");
-  EXPECT_THAT(error_of([&] {
+  EXPECT_THAT(input_error_of([&] {
                 table.require_header({"t", "y"});
               }),
               HasSubstr("data.csv:2: header 't,x': expected 't,y'"));
-  EXPECT_THAT(error_of([&] { table.column("y"); }), HasSubstr("data.csv: missing column 'y'"));
+  EXPECT_THAT(input_error_of([&] { table.column("y"); }),
+              HasSubstr("data.csv: missing column 'y'"));
 }
 
 TEST(CsvTable, LongBadTextIsShortenedInTheMessage) {
   const std::string long_text(500, 'q');
   const CsvTable table = CsvTable::parse("v\n" + long_text + "\n", "data.csv");
-  const std::string message = error_of([&] { table.rows()[0].number(0); });
+  const std::string message = input_error_of([&] { table.rows()[0].number(0); });
   EXPECT_THAT(message, HasSubstr(std::string(40, 'q') + "..."));
   EXPECT_LT(message.size(), 200u);
 }
@@ -124,13 +115,13 @@ TEST(CsvTable, LongBadTextIsShortenedInTheMessage) {
 TEST(CsvTable, RowsStillNameTheirFileAfterTheTableIsMoved) {
   CsvTable table = CsvTable::parse("a\nx\n", "moved.csv");
   const CsvTable moved = std::move(table);
-  EXPECT_THAT(error_of([&] { moved.rows()[0].number(0); }), HasSubstr("moved.csv:2:1"));
+  EXPECT_THAT(input_error_of([&] { moved.rows()[0].number(0); }), HasSubstr("moved.csv:2:1"));
 }
 
 TEST(CsvTable, ReadNamesAMissingFileAndReadsAnExistingOne) {
   testing::TemporaryFolder folder;
   const auto path = folder.path() / "t.csv";
-  EXPECT_THAT(error_of([&] { CsvTable::read(path); }), HasSubstr(path.string()));
+  EXPECT_THAT(input_error_of([&] { CsvTable::read(path); }), HasSubstr(path.string()));
   write_file_atomically(path, "a,b\n1,2\n");
   const CsvTable table = CsvTable::read(path);
   EXPECT_EQ(table.source(), path.string());

@@ -17,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using testing::input_error_of;
 
 // One AI, two sets, 40 steps, one method: a few milliseconds a run.
 ExperimentConfig tiny_config(const std::string& name = "tiny") {
@@ -45,17 +46,6 @@ std::map<std::string, std::string> top_files(const fs::path& out) {
   }
   files["experiment.json"] = read_file(out / "experiment.json");
   return files;
-}
-
-template <typename Action>
-std::string input_error_of(const Action& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
 }
 
 // A three-step trajectory (tests/data/fuzz) copied as <folder>/<name>.{transitions,obstacles}.csv.

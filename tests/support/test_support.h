@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <abcirl/core/error.h>
 #include <abcirl/core/temporary_folder.h>
 #include <abcirl/world/geometry.h>
 
@@ -19,6 +20,19 @@ std::filesystem::path data_path(const std::string& relative);
 
 /// Componentwise near() for points.
 ::testing::AssertionResult points_near(const Vec2& actual, const Vec2& expected, double absolute);
+
+/// The message of the InputError that `action` throws; a test failure (and "") when it throws
+/// nothing. Any other exception propagates and fails the test as GoogleTest reports it.
+template <typename Action>
+std::string input_error_of(const Action& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return "";
+}
 
 /// A fresh empty folder under the system temporary folder ("abcirl-test-XXXXXX"), removed by
 /// the destructor: core's TemporaryFolder with the tests' prefix.
