@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/test_support.h"
 #include <abcirl/abc/grid_schemes.h>
 #include <abcirl/abc/kernels.h>
 #include <abcirl/abc/scheme.h>
@@ -63,12 +64,10 @@ TEST(Registry, CanonicalLabelsFillInDefaults) {
 
 void expect_input_error(const std::string& method, const std::vector<std::string>& parts) {
   register_builtin_methods();
-  try {
-    SchemeRegistry::instance().create(method, "--method");
-    FAIL() << method << " was accepted";
-  } catch (const InputError& error) {
-    for (const std::string& part : parts) EXPECT_THAT(error.what(), HasSubstr(part)) << method;
-  }
+  SCOPED_TRACE("method " + method);
+  const std::string message =
+      testing::input_error_of([&] { SchemeRegistry::instance().create(method, "--method"); });
+  for (const std::string& part : parts) EXPECT_THAT(message, HasSubstr(part));
 }
 
 TEST(Registry, BadMethodsAreRefusedWithTheValue) {

@@ -144,12 +144,7 @@ TEST(AtomicFile, PartialNamesTellTheirWriter) {
 TEST(ReadFile, AMissingFileIsAnInputErrorNamingIt) {
   testing::TemporaryFolder folder;
   const fs::path path = folder.path() / "missing.json";
-  try {
-    read_file(path);
-    FAIL() << "read a missing file";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr(path.string()));
-  }
+  EXPECT_THAT(testing::input_error_of([&] { read_file(path); }), HasSubstr(path.string()));
 }
 
 }  // namespace

@@ -32,19 +32,12 @@ TEST(PathName, NamesThatCouldLeaveTheirFolderOrBreakARowAreRefused) {
 }
 
 TEST(PathName, TheMessageNamesTheKeyShowsControlBytesAndCutsLongNames) {
-  try {
-    require_path_name("a\nb", "c.json", "name");
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("c.json: 'name' = 'a\\x0ab': holds a control"));
-  }
-  try {
-    require_path_name(std::string(300, 'y'), "", "name");
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("... (300 bytes)"));
-    EXPECT_THAT(error.what(), HasSubstr("300 bytes: expected a name of 1 to 100"));
-  }
+  EXPECT_THAT(testing::input_error_of([] { require_path_name("a\nb", "c.json", "name"); }),
+              HasSubstr("c.json: 'name' = 'a\\x0ab': holds a control"));
+  const std::string long_name =
+      testing::input_error_of([] { require_path_name(std::string(300, 'y'), "", "name"); });
+  EXPECT_THAT(long_name, HasSubstr("... (300 bytes)"));
+  EXPECT_THAT(long_name, HasSubstr("300 bytes: expected a name of 1 to 100"));
 }
 
 // Files that must change together: when one cannot be written, none changes.

@@ -26,12 +26,10 @@ const char* const kSample = R"({
 })";
 
 void expect_error(const std::string& text, const std::vector<std::string>& parts) {
-  try {
-    parse_experiment_config(text, "cfg.json");
-    FAIL() << "accepted:\n" << text;
-  } catch (const InputError& error) {
-    for (const std::string& part : parts) EXPECT_THAT(error.what(), HasSubstr(part));
-  }
+  SCOPED_TRACE("config:\n" + text);
+  const std::string message =
+      testing::input_error_of([&] { parse_experiment_config(text, "cfg.json"); });
+  for (const std::string& part : parts) EXPECT_THAT(message, HasSubstr(part));
 }
 
 std::string with(const std::string& from, const std::string& to) {

@@ -184,15 +184,11 @@ TEST(LikelihoodPooledMle, RejectsBadOptions) {
   rejects([](LikelihoodOptions& o) { o.profile_sigmas = {0.5, -0.1}; });
   rejects([](LikelihoodOptions& o) { o.max_basins = 0; });
   rejects([](LikelihoodOptions& o) { o.profile_sigmas.clear(); });
-  try {
-    LikelihoodOptions options;
-    options.local_algorithm = "LN_NOPE";
-    options.validate();
-    FAIL() << "no InputError";
-  } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("local_algorithm"), std::string::npos);
-    EXPECT_NE(std::string(error.what()).find("LN_NOPE"), std::string::npos);
-  }
+  LikelihoodOptions unknown;
+  unknown.local_algorithm = "LN_NOPE";
+  const std::string message = testing::input_error_of([&] { unknown.validate(); });
+  EXPECT_NE(message.find("local_algorithm"), std::string::npos);
+  EXPECT_NE(message.find("LN_NOPE"), std::string::npos);
   const std::vector<int> outside = {run.size()};
   EXPECT_THROW(fit_pooled_mle(run, outside), InputError);
 }

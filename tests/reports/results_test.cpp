@@ -25,12 +25,8 @@ TEST(ReportResults, RunFoldersAndNaturalOrder) {
 TEST(ReportResults, MissingFolderIsAnInputErrorNamingIt) {
   const TemporaryFolder folder;
   const fs::path missing = folder.path() / "no-such-results";
-  try {
-    load_results(missing);
-    FAIL() << "expected InputError";
-  } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find(missing.string()), std::string::npos) << error.what();
-  }
+  const std::string message = testing::input_error_of([&] { load_results(missing); });
+  EXPECT_NE(message.find(missing.string()), std::string::npos) << message;
 }
 
 TEST(ReportResults, FolderWithoutExperimentsIsAnInputError) {
@@ -42,12 +38,8 @@ TEST(ReportResults, FolderWithoutExperimentsIsAnInputError) {
 TEST(ReportResults, UnassembledExperimentFolderIsAnInputError) {
   const TemporaryFolder folder;
   write_file_atomically(folder.path() / "experiment1" / "runs.csv", "experiment,ai\n");
-  try {
-    load_results(folder.path());
-    FAIL() << "expected InputError";
-  } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("experiment.json"), std::string::npos) << error.what();
-  }
+  const std::string message = testing::input_error_of([&] { load_results(folder.path()); });
+  EXPECT_NE(message.find("experiment.json"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -59,15 +59,11 @@ TEST(TrajectoryIo, RefusesAnInitialStateWhoseExpansionExceedsTheLimit) {
   checks.max_track_positions = 60;
   EXPECT_EQ(read_trajectory(files, {}, checks).obstacles.size(), 12u);
   checks.max_track_positions = 59;
-  try {
-    read_trajectory(files, {}, checks);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("run.obstacles.csv"));
-    EXPECT_THAT(error.what(), HasSubstr("5 obstacles over 12 steps are 60 positions"));
-    EXPECT_THAT(error.what(), HasSubstr("at most 59"));
-    EXPECT_THAT(error.what(), HasSubstr("--max-track-positions"));
-  }
+  const std::string message = testing::input_error_of([&] { read_trajectory(files, {}, checks); });
+  EXPECT_THAT(message, HasSubstr("run.obstacles.csv"));
+  EXPECT_THAT(message, HasSubstr("5 obstacles over 12 steps are 60 positions"));
+  EXPECT_THAT(message, HasSubstr("at most 59"));
+  EXPECT_THAT(message, HasSubstr("--max-track-positions"));
 }
 
 TEST(TrajectoryIo, RoundTripsExactlyWithPerStepObstacles) {
@@ -89,12 +85,8 @@ void expect_rejected(const std::function<std::string(std::string)>& edit,
   const TrajectoryFiles files{folder.path() / "t.csv", folder.path() / "o.csv"};
   write_trajectory(small_run(), files, "");
   write_file_atomically(files.transitions, edit(read_file(files.transitions)));
-  try {
-    read_trajectory(files);
-    FAIL() << "accepted a bad file";
-  } catch (const InputError& error) {
-    for (const std::string& part : expected) EXPECT_THAT(error.what(), HasSubstr(part));
-  }
+  const std::string message = testing::input_error_of([&] { read_trajectory(files); });
+  for (const std::string& part : expected) EXPECT_THAT(message, HasSubstr(part));
 }
 
 std::string replace_first(std::string text, const std::string& from, const std::string& to) {
@@ -193,13 +185,9 @@ TEST(TrajectoryIo, ControllerColumnIsOptional) {
   ASSERT_NE(first, std::string::npos);
   mixed.replace(first, 9, ",unknown\n");
   write_file_atomically(files.transitions, mixed);
-  try {
-    read_trajectory(files);
-    FAIL() << "expected InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("'unknown'"));
-    EXPECT_THAT(error.what(), HasSubstr("run.transitions.csv:"));
-  }
+  const std::string message = testing::input_error_of([&] { read_trajectory(files); });
+  EXPECT_THAT(message, HasSubstr("'unknown'"));
+  EXPECT_THAT(message, HasSubstr("run.transitions.csv:"));
 }
 
 }  // namespace
