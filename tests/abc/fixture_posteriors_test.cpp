@@ -1,5 +1,3 @@
-#include <map>
-
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
@@ -12,39 +10,10 @@
 namespace abcirl {
 namespace {
 
-// The fixture's transitions 180-199 with the obstacle positions recorded for them.
-Trajectory fixture_trajectory() {
-  const CsvTable transitions =
-      CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-transitions.csv"));
-  const CsvTable obstacles =
-      CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-obstacles-t180-199.csv"));
-  std::map<int, std::vector<Vec2>> by_step;
-  for (const CsvRow& row : obstacles.rows()) {
-    by_step[static_cast<int>(row.integer(0))].emplace_back(row.number(2), row.number(3));
-  }
-  Trajectory trajectory;
-  for (const auto& [t, positions] : by_step) {
-    const CsvRow& row = transitions.rows()[static_cast<std::size_t>(t)];
-    Transition step;
-    step.t = t;
-    step.position = Vec2(row.number(1), row.number(2));
-    step.heading = static_cast<int>(row.integer(3));
-    step.next_position = Vec2(row.number(4), row.number(5));
-    step.goal = Vec2(row.number(6), row.number(7));
-    trajectory.transitions.push_back(step);
-    Points points(2, static_cast<Eigen::Index>(positions.size()));
-    for (std::size_t j = 0; j < positions.size(); ++j) {
-      points.col(static_cast<Eigen::Index>(j)) = positions[j];
-    }
-    trajectory.obstacles.push_back(points);
-  }
-  return trajectory;
-}
-
 // docs/model.md 4: posteriors of transitions 184-188 for the three kernels, reproduced within 1e-12
 // by both field evaluations.
 TEST(FixturePosteriors, AllThreeKernelsReproduceTheFixture) {
-  const Trajectory trajectory = fixture_trajectory();
+  const Trajectory trajectory = testing::fixture_trajectory();
   const GridPrior prior = GridPrior::study_grid();
   const CsvTable fixture =
       CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-abc-t184-188.csv"));

@@ -1,6 +1,6 @@
+#include <algorithm>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -79,14 +79,7 @@ TEST(BoundaryFields, RepulsiveOnlyLeavesTheAttractiveFieldAlone) {
 
 // The RL headings of every grid cell at transitions 184-188 of the fixture run (docs/model.md 4).
 TEST(BoundaryFields, RlHeadingsReproduceTheAbcFixture) {
-  const CsvTable transitions =
-      CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-transitions.csv"));
-  const CsvTable obstacle_rows =
-      CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-obstacles-t180-199.csv"));
-  std::map<int, std::vector<Vec2>> obstacles;
-  for (const CsvRow& row : obstacle_rows.rows()) {
-    obstacles[static_cast<int>(row.integer(0))].emplace_back(row.number(2), row.number(3));
-  }
+  const Trajectory fixture = testing::fixture_trajectory();
   const CsvTable abc =
       CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-abc-t184-188.csv"));
   for (const FieldEvaluation mode : {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
@@ -96,13 +89,12 @@ TEST(BoundaryFields, RlHeadingsReproduceTheAbcFixture) {
     for (const CsvRow& row : abc.rows()) {
       const auto t = static_cast<int>(row.integer(0));
       if (t != last_t) {
-        const CsvRow& step = transitions.rows()[static_cast<std::size_t>(t)];
-        Points positions(2, static_cast<Eigen::Index>(obstacles[t].size()));
-        for (std::size_t j = 0; j < obstacles[t].size(); ++j) {
-          positions.col(static_cast<Eigen::Index>(j)) = obstacles[t][j];
-        }
-        evaluator.evaluate(Vec2(step.number(1), step.number(2)), positions,
-                           Vec2(step.number(6), step.number(7)), fields);
+        const auto step =
+            std::find_if(fixture.transitions.begin(), fixture.transitions.end(),
+                         [t](const Transition& transition) { return transition.t == t; });
+        ASSERT_NE(step, fixture.transitions.end()) << "t " << t;
+        const auto k = static_cast<std::size_t>(step - fixture.transitions.begin());
+        evaluator.evaluate(step->position, fixture.obstacles[k], step->goal, fields);
         last_t = t;
       }
       const auto cell = static_cast<int>(row.integer(1));

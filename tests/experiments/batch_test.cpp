@@ -26,19 +26,9 @@ ExperimentConfig small_config() {
                                  "small.json");
 }
 
-// Every file under `root` but the wall-clock timings, by relative path.
-std::map<std::string, std::string> contents(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file() || entry.path().filename() == "timings.csv") continue;
-    files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
-  }
-  return files;
-}
-
 void expect_same_files(const fs::path& a, const fs::path& b) {
-  const auto left = contents(a);
-  const auto right = contents(b);
+  const auto left = testing::files_under(a, "timings.csv");
+  const auto right = testing::files_under(b, "timings.csv");
   ASSERT_FALSE(left.empty());
   ASSERT_EQ(left.size(), right.size());
   for (const auto& [path, text] : left) {
@@ -86,12 +76,12 @@ TEST(Batch, ARerunReusesFinishedRunsAndChangesNothing) {
   testing::TemporaryFolder folder;
   const ExperimentConfig config = small_config();
   run_experiment(config, folder.path(), {}, {});
-  const auto before = contents(folder.path());
+  const auto before = testing::files_under(folder.path(), "timings.csv");
   fs::remove_all(folder.path() / "small" / "runs" / "ai2-set01");  // as if never finished
   const BatchReport report = run_experiment(config, folder.path(), {}, {});
   EXPECT_EQ(report.reused, 3);
   EXPECT_EQ(report.computed, 1);
-  EXPECT_EQ(contents(folder.path()), before);
+  EXPECT_EQ(testing::files_under(folder.path(), "timings.csv"), before);
 }
 
 // A rerun with another configuration keeps the old experiment-level tables and sidecar until
@@ -120,9 +110,9 @@ TEST(Batch, ARerunWithAnotherConfigKeepsTheOldTablesUntilTheNewAreComplete) {
   // The whole rerun replaces them; the same configuration again keeps its tables.
   run_experiment(changed, folder.path(), {}, {});
   EXPECT_NE(read_file(out / "experiment.json"), old_sidecar);
-  const auto before = contents(out);
+  const auto before = testing::files_under(out, "timings.csv");
   run_experiment(changed, folder.path(), {}, first_half);
-  EXPECT_EQ(contents(out), before);
+  EXPECT_EQ(testing::files_under(out, "timings.csv"), before);
 }
 
 TEST(Batch, MergeRefusesMissingRuns) {

@@ -33,10 +33,7 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
 }
 
 std::string with(const std::string& from, const std::string& to) {
-  std::string text = kSample;
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
+  return testing::replace_first(kSample, from, to);
 }
 
 TEST(CalibrationConfig, TheCommittedConfigDrawsAtLeastAHundredTruthsFromItsPrior) {

@@ -21,10 +21,7 @@ const char* const kValid = R"({
 })";
 
 std::string with(const std::string& from, const std::string& to) {
-  std::string text = kValid;
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
+  return testing::replace_first(kValid, from, to);
 }
 
 void expect_error(const std::string& text, const std::vector<std::string>& parts) {

@@ -128,16 +128,6 @@ int finished_runs(const fs::path& experiment) {
   return count;
 }
 
-// Every regular file under `root` but the wall-clock timings, by relative path.
-std::map<std::string, std::string> results_of(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file() || entry.path().filename() == "timings.csv") continue;
-    files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
-  }
-  return files;
-}
-
 std::vector<std::string> partial_files_under(const fs::path& root) {
   std::vector<std::string> partials;
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
@@ -148,8 +138,8 @@ std::vector<std::string> partial_files_under(const fs::path& root) {
 
 // Exactly equal file sets and bytes; names the first differences.
 ::testing::AssertionResult same_results(const fs::path& actual, const fs::path& expected) {
-  const auto left = results_of(actual);
-  const auto right = results_of(expected);
+  const auto left = testing::files_under(actual, "timings.csv");
+  const auto right = testing::files_under(expected, "timings.csv");
   if (right.empty()) return ::testing::AssertionFailure() << expected << " holds no results";
   for (const auto& [path, text] : right) {
     if (!left.count(path)) return ::testing::AssertionFailure() << path << " missing";

@@ -27,17 +27,6 @@ ExperimentConfig tiny_config(const std::string& name = "tiny") {
                                  name + ".json");
 }
 
-// Every file under `root` (timings.csv too) by relative path.
-std::map<std::string, std::string> contents(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) {
-      files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
-    }
-  }
-  return files;
-}
-
 // The experiment-level tables and sidecar of `out`.
 std::map<std::string, std::string> top_files(const fs::path& out) {
   std::map<std::string, std::string> files;
@@ -101,7 +90,7 @@ TEST(Safety, AnotherBatchIsRefusedInAResultsFolderUnlessReplaceIsAsked) {
   testing::TemporaryFolder folder;
   run_experiment(tiny_config(), folder.path(), {}, {});
   const fs::path experiment = folder.path() / "tiny";
-  const auto before = contents(experiment);
+  const auto before = testing::files_under(experiment);
   const TrajectoryFiles files = trajectory_named(folder.path() / "in", "p7");
   try {
     infer_trajectories({files}, one_method(), experiment, {}, {});
@@ -110,13 +99,13 @@ TEST(Safety, AnotherBatchIsRefusedInAResultsFolderUnlessReplaceIsAsked) {
     EXPECT_THAT(error.what(), HasSubstr("holds the results of experiment 'tiny' with 2 runs"));
     EXPECT_THAT(error.what(), HasSubstr("--replace"));
   }
-  EXPECT_EQ(contents(experiment), before);
+  EXPECT_EQ(testing::files_under(experiment), before);
 
   // Another run list of the same experiment is another batch too (it would orphan runs).
   ExperimentConfig more = tiny_config();
   more.obstacle_sets = {1, 2, 3};
   EXPECT_THROW(run_experiment(more, folder.path(), {}, {}), UsageError);
-  EXPECT_EQ(contents(experiment), before);
+  EXPECT_EQ(testing::files_under(experiment), before);
 
   ExecutionOptions replace;
   replace.replace = true;

@@ -369,17 +369,6 @@ TEST_F(ReportEndToEnd, BrokenTableNamesTheFileAndKeepsThePreviousReport) {
   EXPECT_FALSE(fs::exists(kept / "figures"));
 }
 
-// Every file under `root` by relative path.
-std::map<std::string, std::string> contents(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) {
-      files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
-    }
-  }
-  return files;
-}
-
 // The generator removed every SVG under figures/ that it did not draw, a user's own diagram
 // too, and overwrote any REPORT.md. It now removes only what its manifest says it wrote.
 TEST_F(ReportEndToEnd, OnlyFilesItWroteAreReplacedOrRemoved) {
@@ -439,7 +428,7 @@ TEST_F(ReportEndToEnd, AFailureWhileWritingLeavesThePreviousReportExactlyAsItWas
   const fs::path previous = scratch("previous");
   CommandResult result = run_command(report_command(subset, previous), scratch("previous.log"));
   ASSERT_EQ(result.status, 0) << result.output;
-  const auto before = contents(previous);
+  const auto before = testing::files_under(previous);
 
   // gnuplot itself runs without the limit, and pads the last figure past it.
   const fs::path wrapper = scratch("padding-gnuplot");
@@ -460,7 +449,7 @@ esac
   result = run_command("bash -c " + shell_quote(limited), scratch("limited.log"));
   EXPECT_NE(result.status, 0) << result.output;
   EXPECT_NE(result.output.find("File too large"), std::string::npos) << result.output;
-  EXPECT_EQ(contents(previous), before);
+  EXPECT_EQ(testing::files_under(previous), before);
 }
 
 // Rows that disagree with experiment.json: a duplicated row would count twice, a header-only

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/temporary_folder.h>
 #include <abcirl/world/geometry.h>
+#include <abcirl/world/trajectory.h>
 
 namespace abcirl::testing {
 
@@ -33,6 +35,18 @@ std::string input_error_of(const Action& action) {
   ADD_FAILURE() << "no InputError";
   return "";
 }
+
+/// `text` with its first `from` replaced by `to`; a test failure when `text` holds no `from`.
+std::string replace_first(std::string text, const std::string& from, const std::string& to);
+
+/// Every regular file under `root` by relative path, with its bytes; files named `skipped`
+/// (e.g. the wall-clock "timings.csv") left out.
+std::map<std::string, std::string> files_under(const std::filesystem::path& root,
+                                               const std::string& skipped = "");
+
+/// Transitions 180-199 of the fixture run (AI 1, Experiment 1, obstacle set 1: tests/data/
+/// fixtures/ai1-exp1-set1-*) with the obstacle positions recorded for them.
+Trajectory fixture_trajectory();
 
 /// A fresh empty folder under the system temporary folder ("abcirl-test-XXXXXX"), removed by
 /// the destructor: core's TemporaryFolder with the tests' prefix.

@@ -13,6 +13,7 @@ namespace abcirl {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::replace_first;
 
 class Wander : public Policy {
  public:
@@ -87,12 +88,6 @@ void expect_rejected(const std::function<std::string(std::string)>& edit,
   write_file_atomically(files.transitions, edit(read_file(files.transitions)));
   const std::string message = testing::input_error_of([&] { read_trajectory(files); });
   for (const std::string& part : expected) EXPECT_THAT(message, HasSubstr(part));
-}
-
-std::string replace_first(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
 }
 
 // Replaces field `column` (0-based) of line `line` (1-based) of a CSV text.
