@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-# Shared test utilities: tolerance comparisons and fixture paths.
+# Shared test utilities: tolerance comparisons, fixture paths and the fixture run, InputError
+# messages, text edits and folder snapshots.
 add_library(abcirl_test_support support/test_support.cpp)
 target_include_directories(abcirl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(abcirl_test_support PUBLIC abcirl::world GTest::gtest PRIVATE abcirl_options)
