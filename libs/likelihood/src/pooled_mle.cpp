@@ -65,10 +65,7 @@ class ProfileSearch {
   double evaluate(double sigma, bool fields_ready = false, double tolerance = 0.0) {
     throw_if_interrupted();
     const double wanted = tolerance > 0.0 ? tolerance : options_.weight_solver.tolerance;
-    ProfilePoint* known = nullptr;
-    for (ProfilePoint& point : evaluated_) {
-      if (point.sigma == sigma) known = &point;
-    }
+    ProfilePoint* known = find(sigma);
     if (known && known->tolerance <= wanted) return known->fit.nll;
     if (!fields_ready) field_terms_ += data_.set_sigma(sigma, columns_);
     WeightSolverOptions solver = options_.weight_solver;
@@ -88,10 +85,8 @@ class ProfileSearch {
   }
 
   // The profile value at a sigma evaluated before, at whatever tolerance it was solved to.
-  double known_value(double sigma) const {
-    for (const ProfilePoint& point : evaluated_) {
-      if (point.sigma == sigma) return point.fit.nll;
-    }
+  double known_value(double sigma) {
+    if (const ProfilePoint* point = find(sigma)) return point->fit.nll;
     throw std::logic_error("ProfileSearch::known_value: sigma not evaluated");
   }
 
@@ -151,6 +146,14 @@ class ProfileSearch {
   long long& field_terms() { return field_terms_; }
 
  private:
+  // The point evaluated at sigma, or nullptr.
+  ProfilePoint* find(double sigma) {
+    for (ProfilePoint& point : evaluated_) {
+      if (point.sigma == sigma) return &point;
+    }
+    return nullptr;
+  }
+
   // The weights fitted at the nearest sigma evaluated so far, moved along the line through the
   // two nearest (the profile path w_hat(sigma) is smooth): the convex solve then needs only a
   // few Newton steps. The nearest weights themselves when that line leaves the bounds (a
