@@ -182,16 +182,18 @@ void accumulate_step(const double* __restrict repulsive, const double* __restric
       const int b = first + lane;
       const auto l = static_cast<std::size_t>(lane);
       const double weight = shifted_exp(value[b], top);
-      const double weighted_r = weight * (repulsive[b] - mode_repulsive);
-      const double weighted_g = weight * (attractive[b] - mode_attractive);
+      const double dr = repulsive[b] - mode_repulsive;
+      const double dg = attractive[b] - mode_attractive;
+      const double weighted_r = weight * dr;
+      const double weighted_g = weight * dg;
       s0[l] += weight;
       sr[l] += weighted_r;
       sg[l] += weighted_g;
       // Fused where the target has FMA (as in fast_exp.h): one rounding and one instruction
       // fewer per moment.
-      rr[l] = fast_math::multiply_add(weighted_r, repulsive[b] - mode_repulsive, rr[l]);
-      rg[l] = fast_math::multiply_add(weighted_r, attractive[b] - mode_attractive, rg[l]);
-      gg[l] = fast_math::multiply_add(weighted_g, attractive[b] - mode_attractive, gg[l]);
+      rr[l] = fast_math::multiply_add(weighted_r, dr, rr[l]);
+      rg[l] = fast_math::multiply_add(weighted_r, dg, rg[l]);
+      gg[l] = fast_math::multiply_add(weighted_g, dg, gg[l]);
     }
   }
   const double total = lane_sum(s0);
