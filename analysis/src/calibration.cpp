@@ -335,7 +335,10 @@ void write_calibration_table(std::ostream& out, const RunLabel& label,
 }
 
 std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::path& path) {
-  const CsvTable table = CsvTable::read(path);
+  return read_calibration_table(CsvTable::read(path));
+}
+
+std::vector<CalibrationRecord> read_calibration_table(const CsvTable& table) {
   table.require_header({"experiment", "ai", "set", "method", "posterior", "true_sigma",
                         "true_alpha", "grid_distance", "estimate_sigma", "estimate_alpha",
                         "covered50", "covered90", "rank_sigma", "rank_alpha", "w1_sigma",

@@ -9,9 +9,9 @@
 #include <abcirl/analysis/run_analysis.h>
 #include <abcirl/analysis/scores.h>
 #include <abcirl/analysis/statistics.h>
-#include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
@@ -144,9 +144,9 @@ void score_test_run(std::ostream& out, const fs::path& folder, const RunInfo& ru
 
 }  // namespace
 
-void write_held_out_table(const fs::path& out, const std::vector<std::string>& runs,
-                          FieldEvaluation mode) {
-  const fs::path run_root = out / "runs";
+void write_held_out_table(std::ostream& out, const fs::path& results,
+                          const std::vector<std::string>& runs, FieldEvaluation mode) {
+  const fs::path run_root = results / "runs";
   std::vector<std::string> ais;
   std::map<std::string, std::vector<RunInfo>> by_ai;
   for (const std::string& id : runs) {
@@ -159,9 +159,8 @@ void write_held_out_table(const fs::path& out, const std::vector<std::string>& r
     if (!by_ai.count(info.ai)) ais.push_back(info.ai);
     by_ai[info.ai].push_back(info);
   }
-  AtomicFile file(out / (std::string(kHeldOutTable) + ".csv"));
-  file.stream() << "experiment,ai,set,method,subset,n_steps,train_sets,sigma,alpha,log_score,"
-                   "angular_error,note\n";
+  out << "experiment,ai,set,method,subset,n_steps,train_sets,sigma,alpha,log_score,"
+         "angular_error,note\n";
   for (const std::string& ai : ais) {
     const std::vector<RunInfo>& group = by_ai.at(ai);
     if (group.size() < 2) continue;
@@ -169,10 +168,10 @@ void write_held_out_table(const fs::path& out, const std::vector<std::string>& r
     const std::vector<Fit> fits =
         fit_on(run_root, {group.begin(), group.begin() + static_cast<long>(train)});
     for (std::size_t k = train; k < group.size(); ++k) {
-      score_test_run(file.stream(), run_root / group[k].id, group[k], fits, mode);
+      throw_if_interrupted();  // a test run's every step is simulated
+      score_test_run(out, run_root / group[k].id, group[k], fits, mode);
     }
   }
-  file.commit();
 }
 
 }  // namespace abcirl

@@ -21,6 +21,9 @@ int predicted_heading(const StepRecord& step, Predictor predictor) {
   return 0;
 }
 
+// Headings are 1..360 (0: none), which a 16-bit integer holds.
+std::int16_t compact_heading(int heading) { return static_cast<std::int16_t>(heading); }
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -64,7 +67,10 @@ RunAnalysis::RunAnalysis(const Trajectory& trajectory, std::vector<std::string> 
   for (std::string& method : methods) {
     Accumulator accumulator;
     accumulator.results.method = std::move(method);
-    accumulator.results.steps.reserve(static_cast<std::size_t>(trajectory.size()));
+    if (options_.keep_steps) {
+      accumulator.results.steps.reserve(static_cast<std::size_t>(trajectory.size()));
+    }
+    accumulator.summaries.reserve(static_cast<std::size_t>(trajectory.size()));
     accumulators_.push_back(std::move(accumulator));
   }
   baselines_.push_back({"uniform-prior", {}});
@@ -161,7 +167,16 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
   }
   if (options_.keep_posteriors) accumulator.results.posteriors.push_back(probability);
   accumulator.results.particles = posterior.particles;
-  accumulator.results.steps.push_back(step);
+  StepSummary summary;
+  summary.entropy = step.entropy;
+  summary.controller = step.controller;
+  for (const Predictor predictor : kPredictors) {
+    summary.headings[static_cast<std::size_t>(predictor)] =
+        compact_heading(predicted_heading(step, predictor));
+  }
+  accumulator.summaries.push_back(summary);
+  if (options_.step_sink != nullptr) options_.step_sink->step(method, step, probability);
+  if (options_.keep_steps) accumulator.results.steps.push_back(step);
   accumulator.previous_probability = probability;
   accumulator.previous_particles = posterior.particles;
   accumulator.previous_on_support = posterior.on_support;
@@ -177,10 +192,10 @@ std::vector<MethodResults> RunAnalysis::finish() {
         results.particles ? std::log2(static_cast<double>(results.particles->size())) : 0.0;
     for (const Subset subset : kSubsets) {
       SubsetMetrics& metrics = results.subsets[static_cast<std::size_t>(subset)];
+      const std::vector<StepSummary>& steps = accumulator.summaries;
       std::vector<double> entropies;
-      for (std::size_t k = 0; k < results.steps.size(); ++k) {
-        if (contains(subset, results.steps[k].controller))
-          entropies.push_back(results.steps[k].entropy);
+      for (const StepSummary& step : steps) {
+        if (contains(subset, step.controller)) entropies.push_back(step.entropy);
       }
       metrics.n_steps = static_cast<int>(entropies.size());
       for (const Predictor predictor : kPredictors) {
@@ -188,10 +203,9 @@ std::vector<MethodResults> RunAnalysis::finish() {
         std::vector<Vec2> predicted_steps;
         std::vector<Vec2> observed_positions;
         std::vector<Vec2> predicted_positions;
-        for (std::size_t k = 0; k < results.steps.size(); ++k) {
-          const StepRecord& step = results.steps[k];
-          const int heading = predicted_heading(step, predictor);
-          if (!contains(subset, step.controller) || heading == 0) continue;
+        for (std::size_t k = 0; k < steps.size(); ++k) {
+          const int heading = steps[k].headings[static_cast<std::size_t>(predictor)];
+          if (!contains(subset, steps[k].controller) || heading == 0) continue;
           const Transition& transition = trajectory_.transitions[k];
           observed_steps.push_back(transition.next_position - transition.position);
           predicted_steps.push_back(step_of(heading));
@@ -227,6 +241,7 @@ std::vector<MethodResults> RunAnalysis::finish() {
         normalise_log_weights(metrics.pooled_log_posterior);
       }
     }
+    accumulator.summaries = {};  // a run's per-step data, freed as soon as it is summarised
     all.push_back(std::move(results));
   }
   return all;

@@ -226,39 +226,50 @@ void write_snapshots_table(std::ostream& out, const RunLabel& label,
   }
 }
 
-void write_steps_table(std::ostream& out, const MethodResults& method) {
+void write_steps_header(std::ostream& out) {
   out << "t,controller,observed_heading,map_cell,map_sigma,map_alpha,map_heading,"
          "predictive_mode_heading,one_step_ahead_heading,entropy,p_eps0,p_eps_le2,mean_eps,"
          "p_eps_gt90,predictive_heading,predictive_log_score,in_sample_log_score\n";
-  for (const StepRecord& step : method.steps) {
-    out << step.t << ',' << to_string(step.controller) << ',' << step.observed_heading << ','
-        << step.map_particle << ',' << format_double(step.map.sigma) << ','
-        << format_double(step.map.alpha) << ',' << step.map_heading << ','
-        << step.predictive_mode_heading << ','
-        << (step.one_step_ahead_heading == 0 ? std::string("n/a")
-                                             : std::to_string(step.one_step_ahead_heading))
-        << ',' << compact(step.entropy) << ',' << compact(step.p_eps0) << ','
-        << compact(step.p_eps_le2) << ',' << compact(step.mean_eps) << ','
-        << compact(step.p_eps_gt90) << ','
-        << (step.predictive_heading == 0 ? std::string("n/a")
-                                         : std::to_string(step.predictive_heading))
-        << ','
-        << (step.predictive_heading == 0 ? std::string("n/a") : compact(step.predictive_log_score))
-        << ',' << compact(step.in_sample_log_score) << '\n';
-  }
+}
+
+void write_step_row(std::ostream& out, const StepRecord& step) {
+  out << step.t << ',' << to_string(step.controller) << ',' << step.observed_heading << ','
+      << step.map_particle << ',' << format_double(step.map.sigma) << ','
+      << format_double(step.map.alpha) << ',' << step.map_heading << ','
+      << step.predictive_mode_heading << ','
+      << (step.one_step_ahead_heading == 0 ? std::string("n/a")
+                                           : std::to_string(step.one_step_ahead_heading))
+      << ',' << compact(step.entropy) << ',' << compact(step.p_eps0) << ','
+      << compact(step.p_eps_le2) << ',' << compact(step.mean_eps) << ',' << compact(step.p_eps_gt90)
+      << ','
+      << (step.predictive_heading == 0 ? std::string("n/a")
+                                       : std::to_string(step.predictive_heading))
+      << ','
+      << (step.predictive_heading == 0 ? std::string("n/a") : compact(step.predictive_log_score))
+      << ',' << compact(step.in_sample_log_score) << '\n';
+}
+
+void write_steps_table(std::ostream& out, const MethodResults& method) {
+  write_steps_header(out);
+  for (const StepRecord& step : method.steps) write_step_row(out, step);
+}
+
+void write_posteriors_header(std::ostream& out, Eigen::Index cells) {
+  out << "t";
+  for (Eigen::Index i = 0; i < cells; ++i) out << ",p" << i;
+  out << '\n';
+}
+
+void write_posterior_row(std::ostream& out, int t, const Eigen::VectorXd& probability) {
+  out << t;
+  for (Eigen::Index i = 0; i < probability.size(); ++i) out << ',' << compact(probability(i));
+  out << '\n';
 }
 
 void write_posteriors_table(std::ostream& out, const MethodResults& method) {
-  out << "t";
-  const Eigen::Index cells = method.posteriors.empty() ? 0 : method.posteriors.front().size();
-  for (Eigen::Index i = 0; i < cells; ++i) out << ",p" << i;
-  out << '\n';
+  write_posteriors_header(out, method.posteriors.empty() ? 0 : method.posteriors.front().size());
   for (std::size_t k = 0; k < method.posteriors.size(); ++k) {
-    out << method.steps[k].t;
-    for (Eigen::Index i = 0; i < method.posteriors[k].size(); ++i) {
-      out << ',' << compact(method.posteriors[k](i));
-    }
-    out << '\n';
+    write_posterior_row(out, method.steps[k].t, method.posteriors[k]);
   }
 }
 

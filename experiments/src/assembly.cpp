@@ -4,7 +4,9 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 
+#include "folder_ownership.h"
 #include "run_store.h"
 #include <abcirl/analysis/held_out.h>
 #include <abcirl/core/atomic_file.h>
@@ -78,6 +80,8 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
   Json table_names = batch_tables();
   table_names.push_back(kHeldOutTable);
   sidecar["tables"] = table_names;
+  // What a reader verifies before it trusts a table (the report refuses a table that differs:
+  // a copy cut short, an edit, another batch's).
   Json checksums = Json::object();
   for (const auto& [name, text] : tables) {
     if (name != kWallClockTable) checksums[name] = fingerprint(text);
@@ -89,53 +93,150 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
 
 }  // namespace
 
-void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs) {
-  const std::map<std::string, std::string> tables = assembled_tables(out, runs);
-  // Every table and the sidecar are staged before any replaces its old version, so a failure
-  // (a full disk) leaves the previous tables and sidecar exactly as they were.
-  std::vector<std::unique_ptr<AtomicFile>> files;
-  for (const auto& [name, text] : tables) {
-    files.push_back(std::make_unique<AtomicFile>(out / name));
-    files.back()->stream() << text;
+namespace {
+
+// Every top-level file of `runs` by name: the concatenated tables, held_out.csv (fitted on some
+// runs, scored on the others: it needs every run, so it is computed here from the run folders,
+// unless `held_out` gives its text) and the sidecar, whose checksums cover the other two.
+std::map<std::string, std::string> assembled_files(const fs::path& out, const Json& first_run,
+                                                   const std::vector<std::string>& runs,
+                                                   const std::optional<std::string>& held_out) {
+  std::map<std::string, std::string> files = assembled_tables(out, runs);
+  const std::string held_out_name = std::string(kHeldOutTable) + ".csv";
+  if (held_out) {
+    files[held_out_name] = *held_out;
+  } else {
+    const Json& config = first_run.at("config");
+    std::ostringstream text;
+    write_held_out_table(
+        text, out, runs,
+        parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
+                                   ? config.at("field_evaluation").get<std::string>()
+                                   : std::string("fast")));
+    files[held_out_name] = text.str();
   }
-  AtomicFile sidecar(out / kBatchSidecar);
-  sidecar.stream() << batch_sidecar(out, first_run, runs, tables);
-  sidecar.stage();
+  const std::string sidecar = batch_sidecar(out, first_run, runs, files);
+  files[kBatchSidecar] = sidecar;
+  return files;
+}
+
+// The record of `files` (core/ownership.h).
+OwnershipRecord record_of(const std::map<std::string, std::string>& files) {
+  OwnershipRecord record(
+      "files abcirl wrote in this results folder, with their checksums "
+      "(docs/formats.md); abcirl replaces only these");
+  // Wall-clock times differ between reruns: the record, which must be the same bytes whatever
+  // the thread count, leaves them out (timings.csv is abcirl's by name where a record exists).
+  for (const auto& [name, text] : files) {
+    if (name != kWallClockTable) record.add(name, text);
+  }
+  return record;
+}
+
+}  // namespace
+
+void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs) {
+  const std::map<std::string, std::string> files =
+      assembled_files(out, first_run, runs, std::nullopt);
+  // Every file is staged before any replaces its old version, so a failure (a full disk)
+  // leaves the previous tables and sidecar exactly as they were.
+  std::vector<std::unique_ptr<AtomicFile>> staged;
+  for (const auto& [name, text] : files) {
+    if (name == kBatchSidecar) continue;
+    staged.push_back(std::make_unique<AtomicFile>(out / name));
+    staged.back()->stream() << text;
+  }
+  // The sidecar is committed last: until then, the previous one says the tables are not its
+  // own.
+  staged.push_back(std::make_unique<AtomicFile>(out / kBatchSidecar));
+  staged.back()->stream() << files.at(kBatchSidecar);
   std::vector<AtomicFile*> all;
-  for (const auto& staged : files) all.push_back(staged.get());
-  commit_together(all);
-  // Fit on some runs, score on the others: it needs every run, so it is computed here, from
-  // the run folders (held_out.csv, written atomically by its own writer). The sidecar is
-  // committed last: until then, the previous one says the tables are not its own.
-  const Json& config = first_run.at("config");
-  write_held_out_table(
-      out, runs,
-      parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
-                                 ? config.at("field_evaluation").get<std::string>()
-                                 : std::string("fast")));
-  sidecar.commit();
+  for (const auto& file : staged) all.push_back(file.get());
+  for (AtomicFile* file : all) file->stage();
+  // Written ahead: the record vouches for the old and the new bytes of every file while they
+  // are renamed, so a process killed between two renames leaves every file accounted for.
+  OwnershipRecord record = record_of(files);
+  if (const std::optional<OwnershipRecord> previous = results_record(out)) {
+    for (const std::string& name : top_level_files()) {
+      if (fs::is_regular_file(out / name) && previous->owns(name, read_file(out / name))) {
+        record.add(name, read_file(out / name));
+      }
+    }
+  }
+  record.write(out / kResultsRecord);
+  for (AtomicFile* file : all) file->commit();
+  record_of(files).write(out / kResultsRecord);
 }
 
 bool assembly_is_current(const fs::path& out, const Json& first_run,
                          const std::vector<std::string>& runs) {
   try {
-    const std::map<std::string, std::string> tables = assembled_tables(out, runs);
-    for (const auto& [name, text] : tables) {
+    // held_out.csv is a function of the run folders, which the sidecar's checksums pin: the
+    // one on disk is current when the sidecar that records its checksum is.
+    const std::map<std::string, std::string> files = assembled_files(
+        out, first_run, runs, read_file(out / (std::string(kHeldOutTable) + ".csv")));
+    for (const auto& [name, text] : files) {
       if (!fs::exists(out / name) || read_file(out / name) != text) return false;
     }
-    return fs::exists(out / (std::string(kHeldOutTable) + ".csv")) &&
-           fs::exists(out / kBatchSidecar) &&
-           read_file(out / kBatchSidecar) == batch_sidecar(out, first_run, runs, tables);
+    return fs::exists(out / kResultsRecord) &&
+           read_file(out / kResultsRecord) == record_of(files).text();
   } catch (const std::exception&) {
     return false;  // missing or damaged: assemble again, which names the problem
   }
 }
 
-void merge_results(const std::vector<fs::path>& sources, const fs::path& out) {
-  if (sources.empty()) throw InputError("merge: no results folders given");
+namespace {
+
+// The complete runs that merge found in its sources: the first run's sidecar (which every other
+// must match) and the folder of each run by name.
+struct SourceRuns {
   std::optional<Json> reference;
-  std::vector<std::string> runs;
+  std::vector<std::string> runs;  ///< the batch's runs, in run order
   std::map<std::string, fs::path> found;
+};
+
+// Checks one source run folder's sidecar and adds it to `sources`. The folders come from the
+// user: a damaged or foreign run.json is bad input (exit 3), not an internal error. Every key
+// assemble() reads is checked here, before any output.
+void add_source_run(const fs::path& folder, SourceRuns& sources) {
+  try {
+    const Json run = Json::parse(read_file(folder / kRunSidecar));
+    for (const char* key : {"config", "methods", "output", "seed"}) (void)run.at(key);
+    for (const char* key : {"kind", "experiment", "version", "source_fingerprint", "build",
+                            "batch_fingerprint", "run"}) {
+      (void)run.at(key).get<std::string>();  // a type_error when not a string
+    }
+    // Run names become folder names under <out>/runs: the one check of every such name.
+    const std::string where = (folder / kRunSidecar).string();
+    const std::string id = run.at("run").get<std::string>();
+    require_path_name(id, where, "run");
+    // A run folder copied under another name (a user's backup) is not a run of the batch.
+    if (id != folder.filename().string()) return;
+    const auto batch_runs = run.at("batch_runs").get<std::vector<std::string>>();
+    for (const std::string& name : batch_runs) require_path_name(name, where, "batch_runs");
+    if (!sources.reference) {
+      sources.reference = run;
+      sources.runs = batch_runs;
+    } else if (run.at("batch_fingerprint") != sources.reference->at("batch_fingerprint")) {
+      throw InputError(folder.string() + ": batch fingerprint " +
+                       run.at("batch_fingerprint").get<std::string>() + ": expected " +
+                       sources.reference->at("batch_fingerprint").get<std::string>() +
+                       " (a different configuration, code version or output option)");
+    }
+    sources.found.emplace(id, folder);
+  } catch (const Json::exception& error) {
+    throw InputError((folder / kRunSidecar).string() + ": unreadable run sidecar (" + error.what() +
+                     "): expected the run.json that abcirl writes");
+  }
+  if (const std::optional<std::string> problem = run_folder_problem(folder)) {
+    throw InputError(*problem +
+                     ": expected the files its run.json records; recompute the "
+                     "run (rerun its shard)");
+  }
+}
+
+SourceRuns source_runs(const std::vector<fs::path>& sources) {
+  SourceRuns found;
   for (const fs::path& source : sources) {
     const fs::path run_root = source / "runs";
     if (!fs::is_directory(run_root)) {
@@ -143,66 +244,52 @@ void merge_results(const std::vector<fs::path>& sources, const fs::path& out) {
     }
     std::vector<fs::path> folders;
     for (const auto& entry : fs::directory_iterator(run_root)) {
-      if (entry.is_directory() && !is_partial_file(entry.path())) folders.push_back(entry.path());
+      if (entry.is_directory() && !is_partial_file(entry.path()) &&
+          fs::exists(entry.path() / kRunSidecar)) {  // without it, incomplete: not a result
+        folders.push_back(entry.path());
+      }
     }
     std::sort(folders.begin(), folders.end());
-    for (const fs::path& folder : folders) {
-      if (!fs::exists(folder / kRunSidecar)) continue;  // incomplete: not a result
-      // The folders come from the user: a damaged or foreign run.json is bad input (exit 3),
-      // not an internal error. Every key assemble() reads is checked here, before any output.
-      try {
-        const Json run = Json::parse(read_file(folder / kRunSidecar));
-        for (const char* key : {"config", "methods", "output", "seed"}) (void)run.at(key);
-        for (const char* key : {"kind", "experiment", "version", "source_fingerprint", "build",
-                                "batch_fingerprint", "run"}) {
-          (void)run.at(key).get<std::string>();  // a type_error when not a string
-        }
-        // Run names become folder names under <out>/runs: the one check of every such name.
-        const std::string where = (folder / kRunSidecar).string();
-        require_path_name(run.at("run").get<std::string>(), where, "run");
-        const auto batch_runs = run.at("batch_runs").get<std::vector<std::string>>();
-        for (const std::string& id : batch_runs) require_path_name(id, where, "batch_runs");
-        if (!reference) {
-          reference = run;
-          runs = batch_runs;
-        } else if (run.at("batch_fingerprint") != reference->at("batch_fingerprint")) {
-          throw InputError(folder.string() + ": batch fingerprint " +
-                           run.at("batch_fingerprint").get<std::string>() + ": expected " +
-                           reference->at("batch_fingerprint").get<std::string>() +
-                           " (a different configuration, code version or output option)");
-        }
-        found.emplace(run.at("run").get<std::string>(), folder);
-      } catch (const Json::exception& error) {
-        throw InputError((folder / kRunSidecar).string() + ": unreadable run sidecar (" +
-                         error.what() + "): expected the run.json that abcirl writes");
-      }
-      if (const std::optional<std::string> problem = run_folder_problem(folder)) {
-        throw InputError(*problem +
-                         ": expected the files its run.json records; recompute the "
-                         "run (rerun its shard)");
-      }
-    }
+    for (const fs::path& folder : folders) add_source_run(folder, found);
   }
-  if (!reference) throw InputError("merge: no complete runs in the given folders");
+  if (!found.reference) throw InputError("merge: no complete runs in the given folders");
   std::string missing;
-  for (const std::string& id : runs) {
-    if (!found.count(id)) missing += (missing.empty() ? "" : ", ") + id;
+  for (const std::string& id : found.runs) {
+    if (!found.found.count(id)) missing += (missing.empty() ? "" : ", ") + id;
   }
   if (!missing.empty()) throw InputError("merge: missing runs: " + missing);
-  fs::create_directories(out / "runs");
+  return found;
+}
+
+}  // namespace
+
+std::vector<std::string> merge_results(const std::vector<fs::path>& sources, const fs::path& out,
+                                       bool replace) {
+  if (sources.empty()) throw InputError("merge: no results folders given");
+  require_output_folder(out);
+  const SourceRuns found = source_runs(sources);
+  const Json& reference = *found.reference;
+  // Nothing is created before the lock is held and the folder's owner checked, so a refused
+  // merge leaves nothing behind.
+  if (!fs::is_directory(out)) fs::create_directories(out);
   const FolderLock lock(out, FolderLock::Mode::kExclusive);
   check_folder_owner(out,
-                     {reference->at("kind").get<std::string>(),
-                      reference->at("experiment").get<std::string>(), runs},
-                     false);
-  for (const std::string& id : runs) {
+                     {reference.at("kind").get<std::string>(),
+                      reference.at("experiment").get<std::string>(), found.runs},
+                     replace);
+  fs::create_directories(out / "runs");
+  // The temporaries of a merge or run killed outright.
+  remove_stale_partials(out / "runs");
+  remove_stale_partials(out);
+  for (const std::string& id : found.runs) {
     const fs::path target = out / "runs" / id;
-    if (fs::exists(target) && fs::equivalent(target, found.at(id))) continue;
+    if (fs::exists(target) && fs::equivalent(target, found.found.at(id))) continue;
     StagingFolder staging(target);
-    fs::copy(found.at(id), staging.path(), fs::copy_options::recursive);
+    fs::copy(found.found.at(id), staging.path(), fs::copy_options::recursive);
     staging.commit();
   }
-  assemble(out, *reference, runs);
+  assemble(out, reference, found.runs);
+  return replace ? remove_other_runs(out, found.runs) : std::vector<std::string>{};
 }
 
 }  // namespace abcirl

@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "assembly.h"
+#include "folder_ownership.h"
 #include "run_pipeline.h"
 #include "run_store.h"
 #include <abcirl/core/atomic_file.h>
@@ -79,14 +81,111 @@ PerStepOutput parse_per_step(std::string_view text) {
                                       "none, first or all"));
 }
 
+namespace {
+
+// The run folders of `owned` that will be computed must be abcirl's to replace: checked before
+// any work, so that a folder holding someone's file stops the batch at once, not after hours.
+void check_run_folders(const fs::path& out, const std::vector<RunTask>& tasks,
+                       const std::vector<std::size_t>& owned, const std::string& batch) {
+  for (const std::size_t r : owned) {
+    const fs::path folder = out / "runs" / tasks[r].id;
+    if (!fs::exists(fs::symlink_status(folder)) ||
+        is_reusable_run(folder, run_fingerprint(batch, tasks[r]))) {
+      continue;
+    }
+    if (const std::optional<std::string> problem = run_folder_foreign_problem(folder)) {
+      throw UsageError(*problem +
+                       ": nothing was written: move it away (the run folder is recomputed)");
+    }
+  }
+}
+
+// The runs of a batch computed by a pool of threads. A run whose computation fails numerically
+// is recorded and the others go on; any other failure (an interrupt, a full disk, a bug) stops
+// every thread at its next run.
+class RunPool {
+ public:
+  RunPool(const BatchSpec& spec, const std::vector<RunTask>& tasks, const fs::path& out,
+          std::vector<std::size_t> owned, Progress& progress)
+      : spec_(spec), tasks_(tasks), out_(out), owned_(std::move(owned)), progress_(progress) {
+    batch_ = batch_fingerprint(spec);
+    for (const RunTask& task : tasks) run_ids_.push_back(task.id);
+  }
+
+  void run(int threads) {
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads; ++k) pool.emplace_back([this] { work(); });
+    work();
+    for (std::thread& thread : pool) thread.join();
+    if (failure_) std::rethrow_exception(failure_);
+    if (!numerical_.empty()) {
+      std::string runs;
+      for (const std::string& message : numerical_) runs += "\n  " + message;
+      throw NumericalError(std::to_string(numerical_.size()) + " of " +
+                           std::to_string(owned_.size()) +
+                           " runs failed (the others are complete and kept):" + runs);
+    }
+  }
+
+  int computed() const { return computed_.load(); }
+  int reused() const { return reused_.load(); }
+  std::vector<std::string> warnings() const { return warnings_; }
+
+ private:
+  void work() {
+    while (!failed_.load()) {
+      const std::size_t k = next_.fetch_add(1);
+      if (k >= owned_.size()) return;
+      const RunTask& task = tasks_[owned_[k]];
+      try {
+        const fs::path folder = out_ / "runs" / task.id;
+        if (is_reusable_run(folder, run_fingerprint(batch_, task))) {
+          ++reused_;
+          progress_.advance(true);
+          continue;
+        }
+        throw_if_interrupted();
+        const std::vector<std::string> warnings =
+            compute_run(spec_, task, batch_, run_ids_, folder);
+        ++computed_;
+        progress_.advance(false);
+        const std::lock_guard lock(mutex_);
+        warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+      } catch (const NumericalError& error) {
+        const std::lock_guard lock(mutex_);
+        numerical_.push_back("run " + task.id + ": " + error.what());
+      } catch (...) {
+        const std::lock_guard lock(mutex_);
+        if (!failure_) failure_ = std::current_exception();
+        failed_.store(true);
+      }
+    }
+  }
+
+  const BatchSpec& spec_;
+  const std::vector<RunTask>& tasks_;
+  fs::path out_;
+  std::vector<std::size_t> owned_;
+  Progress& progress_;
+  std::string batch_;
+  std::vector<std::string> run_ids_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<int> computed_{0};
+  std::atomic<int> reused_{0};
+  std::atomic<bool> failed_{false};
+  std::exception_ptr failure_;
+  std::vector<std::string> numerical_;
+  std::vector<std::string> warnings_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
 BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tasks,
                           const fs::path& out, const ExecutionOptions& options) {
-  const std::string batch = batch_fingerprint(spec);
   std::vector<std::string> run_ids;
   for (const RunTask& task : tasks) run_ids.push_back(task.id);
-  if (fs::exists(out) && !fs::is_directory(out)) {
-    throw UsageError(out.string() + ": exists and is not a folder: expected a results folder");
-  }
+  require_output_folder(out);
   if (!fs::is_directory(out)) fs::create_directories(out);
   // One process assembles a folder at a time; the shards of one batch share it.
   const FolderLock folder_lock(
@@ -108,50 +207,22 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
       ++report.other_shards;
     }
   }
+  check_run_folders(out, tasks, owned, batch_fingerprint(spec));
   Progress progress(options.progress, spec.name, owned.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> computed{0};
-  std::atomic<int> reused{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto worker = [&] {
-    while (!failed.load()) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= owned.size()) return;
-      const RunTask& task = tasks[owned[k]];
-      try {
-        const fs::path folder = out / "runs" / task.id;
-        if (is_reusable_run(folder, run_fingerprint(batch, task))) {
-          ++reused;
-          progress.advance(true);
-          continue;
-        }
-        throw_if_interrupted();
-        compute_run(spec, task, batch, run_ids, folder);
-        ++computed;
-        progress.advance(false);
-      } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        failed.store(true);
-      }
-    }
-  };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(owned.size())));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-  report.computed = computed.load();
-  report.reused = reused.load();
+  RunPool pool(spec, tasks, out, owned, progress);
+  pool.run(std::max(1, std::min<int>(options.threads, static_cast<int>(owned.size()))));
+  report.computed = pool.computed();
+  report.reused = pool.reused();
+  report.warnings = pool.warnings();
   if (options.shard.is_whole() && !tasks.empty()) {
     const Json first_run = Json::parse(read_file(out / "runs" / tasks.front().id / kRunSidecar));
     if (report.computed > 0 || !assembly_is_current(out, first_run, run_ids)) {
       assemble(out, first_run, run_ids);
     }
-    if (options.replace) remove_other_runs(out, run_ids);
+    if (options.replace) {
+      const std::vector<std::string> left = remove_other_runs(out, run_ids);
+      report.warnings.insert(report.warnings.end(), left.begin(), left.end());
+    }
     report.assembled = true;
   }
   return report;

@@ -120,16 +120,32 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   return execute_batch(spec, experiment_tasks(config), out / config.name, execution);
 }
 
+namespace {
+
+constexpr std::string_view kTransitionsSuffix = ".transitions.csv";
+
+// The run name of a trajectory file: "<name>" of "<name>.transitions.csv" (else the file's
+// stem), checked as every name that becomes a folder (docs/formats.md, Names).
+std::string trajectory_name(const std::filesystem::path& transitions) {
+  std::string name = transitions.filename().string();
+  if (name.ends_with(kTransitionsSuffix)) {
+    name.resize(name.size() - kTransitionsSuffix.size());
+  } else {
+    name = transitions.stem().string();
+  }
+  // "..transitions.csv" would name runs/. itself, ".transitions.csv" nothing at all.
+  require_path_name(name, transitions.string(), "trajectory name");
+  return name;
+}
+
+}  // namespace
+
 std::filesystem::path obstacles_beside(const std::filesystem::path& transitions) {
-  const std::string name = transitions.filename().string();
-  const std::string suffix = ".transitions.csv";
-  if (name.size() <= suffix.size() ||
-      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
+  if (!transitions.filename().string().ends_with(kTransitionsSuffix)) {
     throw InputError(transitions.string() +
                      ": expected a name ending in '.transitions.csv' (or give --obstacles)");
   }
-  return transitions.parent_path() /
-         (name.substr(0, name.size() - suffix.size()) + ".obstacles.csv");
+  return transitions.parent_path() / (trajectory_name(transitions) + ".obstacles.csv");
 }
 
 BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
@@ -169,15 +185,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
     auto trajectory =
         std::make_shared<const Trajectory>(read_trajectory(files, {}, request.checks));
     RunTask task;
-    std::string stem = files.transitions.filename().string();
-    const std::string suffix = ".transitions.csv";
-    if (stem.size() > suffix.size() && stem.ends_with(suffix)) {
-      stem.resize(stem.size() - suffix.size());
-    } else {
-      stem = files.transitions.stem().string();
-    }
-    // The name becomes the run's folder: "..transitions.csv" would name runs/. itself.
-    require_path_name(stem, files.transitions.string(), "trajectory name");
+    const std::string stem = trajectory_name(files.transitions);
     for (const RunTask& other : tasks) {
       if (other.id == stem)
         throw InputError(files.transitions.string() + ": a second trajectory named '" + stem + "'");

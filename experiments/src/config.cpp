@@ -204,9 +204,8 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
   register_all_methods();
   if (text.size() > kMaxConfigBytes) {
-    throw InputError(source + ": " + std::to_string(text.size()) +
-                     " bytes: expected a config of at most " + std::to_string(kMaxConfigBytes) +
-                     " bytes");
+    throw InputError(source + ": " + std::to_string(text.size()) + " bytes: expected at most " +
+                     std::to_string(kMaxConfigBytes) + " bytes (a config)");
   }
   Json root;
   // The keys seen so far in each object being parsed, innermost last: JSON allows a key twice
@@ -376,9 +375,11 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
   if (const Json* value = top.find("snapshot_steps")) {
     const Json& list = top.array(*value, "snapshot_steps", true);
     for (std::size_t k = 0; k < list.size(); ++k) {
-      config.snapshot_steps.insert(static_cast<int>(
-          top.integer(list[k], "snapshot_steps[" + std::to_string(k) + "]", 0,
-                      std::numeric_limits<int>::max(), "an integer step index >= 0")));
+      // A run has at most max_transitions steps: a later index would silently snapshot nothing.
+      config.snapshot_steps.insert(static_cast<int>(top.integer(
+          list[k], "snapshot_steps[" + std::to_string(k) + "]", 0, config.world.max_transitions - 1,
+          "a step index in [0, max_transitions - 1 = " +
+              std::to_string(config.world.max_transitions - 1) + "]")));
     }
   }
   if (const Json* value = top.find("sweep_of")) {
@@ -390,14 +391,9 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
 }
 
 ExperimentConfig read_experiment_config(const std::filesystem::path& path) {
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (!error && size > kMaxConfigBytes) {  // refused before it is read into memory
-    throw InputError(path.string() + ": " + std::to_string(size) +
-                     " bytes: expected a config of at most " + std::to_string(kMaxConfigBytes) +
-                     " bytes");
-  }
-  return parse_experiment_config(read_file(path), path.string());
+  // The limit holds while reading, so a file that grows, or a link to /dev/zero, costs no more
+  // than the limit; a FIFO or a device is refused without being read.
+  return parse_experiment_config(read_file(path, kMaxConfigBytes), path.string());
 }
 
 std::string ExperimentConfig::canonical_json() const {

@@ -20,6 +20,13 @@
 namespace abcirl {
 namespace {
 
+// An empty --out would name the working directory's "runs/" and tables, or none at all.
+const CLI::Validator kNotEmpty(
+    [](const std::string& path) {
+      return path.empty() ? std::string("an empty path: expected a folder") : std::string();
+    },
+    "PATH");
+
 struct CommonFlags {
   int threads = 1;
   std::string shard = "1/1";
@@ -62,8 +69,13 @@ OutputRequest output_of(const CommonFlags& flags) {
   return {parse_per_step(flags.per_step), flags.posteriors};
 }
 
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings) std::cerr << "abcirl: warning: " << warning << '\n';
+}
+
 void print_report(const std::string& what, const BatchReport& report,
                   const std::filesystem::path& out) {
+  print_warnings(report.warnings);
   std::cerr << what << ": " << report.computed << " runs computed, " << report.reused << " reused";
   if (report.other_shards > 0) std::cerr << ", " << report.other_shards << " left to other shards";
   std::cerr << (report.assembled ? "; tables in " : "; run folders in ") << out.string() << '\n';
@@ -83,6 +95,7 @@ int run_main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   run->add_option("--out,-o", run_out, "Results root; each experiment goes to <out>/<name>/")
+      ->check(kNotEmpty)
       ->capture_default_str();
   add_common_flags(*run, run_flags, "first");
 
@@ -100,7 +113,7 @@ int run_main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   infer->add_option("--obstacles", obstacles,
                     "Obstacles file (default: <name>.obstacles.csv beside each input)");
-  infer->add_option("--out,-o", infer_out, "Results folder")->required();
+  infer->add_option("--out,-o", infer_out, "Results folder")->required()->check(kNotEmpty);
   infer->add_option("--method,-m", request.methods,
                     "Method, e.g. grid/exponential:gamma=10 (repeatable; default: all)");
   infer->add_option("--name", request.name, "Value of the experiment column")
@@ -127,9 +140,13 @@ int run_main(int argc, char** argv) {
 
   std::vector<std::string> sources;
   std::string merge_out;
+  bool merge_replace = false;
   CLI::App* merge = app.add_subcommand("merge", "Combine shard results into one results folder");
   merge->add_option("sources", sources, "Results folders of the shards")->required();
-  merge->add_option("--out,-o", merge_out, "Merged results folder")->required();
+  merge->add_option("--out,-o", merge_out, "Merged results folder")->required()->check(kNotEmpty);
+  merge->add_flag("--replace", merge_replace,
+                  "Write into a results folder that holds another batch's results, replacing "
+                  "them once the merged ones are complete");
 
   CLI::App* methods = app.add_subcommand("methods", "List the registered schemes and kernels");
 
@@ -174,7 +191,7 @@ int run_main(int argc, char** argv) {
     print_report("infer", report, infer_out);
   } else if (*merge) {
     std::vector<std::filesystem::path> paths(sources.begin(), sources.end());
-    merge_results(paths, merge_out);
+    print_warnings(merge_results(paths, merge_out, merge_replace));
     std::cerr << "merged " << sources.size() << " folders into " << merge_out << '\n';
   } else if (*methods) {
     std::cout << "schemes:\n";

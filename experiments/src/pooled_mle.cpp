@@ -30,7 +30,8 @@ EstimateRow row_of(const PooledFit& fit, Subset subset) {
   row.robust_se_log_beta = measured(fit.robust_se_log_beta, se_why);
   row.nll = measured(fit.nll, why);
   row.profile_gap = measured(fit.profile_gap, why);
-  row.sigma_identified = fit.n_steps == 0 ? "n/a" : (fit.sigma_identified ? "yes" : "no");
+  row.sigma_identified =
+      fit.n_steps == 0 || fit.status == "failed" ? "n/a" : (fit.sigma_identified ? "yes" : "no");
   row.status = fit.status;
   row.evaluations = fit.nll_evaluations;
   row.note = fit.note;

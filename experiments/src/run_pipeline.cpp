@@ -1,6 +1,8 @@
 #include "run_pipeline.h"
 
+#include <cerrno>
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/run_analysis.h>
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/version.h>
 #include <abcirl/experiments/attribution.h>
@@ -29,10 +32,165 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Streams a run's per-step tables (steps/<method>.csv, posteriors/<method>.csv) into its
+// staging folder as the steps are computed, so that the run keeps none of their rows in
+// memory (docs/performance.md, "Memory").
+class StepFiles : public StepSink {
+ public:
+  StepFiles(const fs::path& folder, const std::vector<MethodSpec>& methods, bool steps,
+            bool posteriors) {
+    for (const MethodSpec& method : methods) {
+      const std::string slug = method_slug(method.label());
+      Files files;
+      if (steps) files.steps = open(folder / "steps" / (slug + ".csv"));
+      if (posteriors) files.posteriors = open(folder / "posteriors" / (slug + ".csv"));
+      if (files.steps) write_steps_header(files.steps->stream);
+      files_.push_back(std::move(files));
+    }
+  }
+
+  void step(std::size_t method, const StepRecord& record,
+            const Eigen::VectorXd& probability) override {
+    Files& files = files_.at(method);
+    if (files.steps) write_step_row(files.steps->stream, record);
+    if (files.posteriors) {
+      if (record.t == 0) write_posteriors_header(files.posteriors->stream, probability.size());
+      write_posterior_row(files.posteriors->stream, record.t, probability);
+    }
+  }
+
+  /// Flushes every file; throws the system's reason (a full disk) for one that failed.
+  void close() {
+    for (Files& files : files_) {
+      for (File* file : {files.steps.get(), files.posteriors.get()}) {
+        if (file == nullptr) continue;
+        file->stream.flush();
+        if (!file->stream) throw_file_error("cannot write", file->path.string());
+        file->stream.close();
+      }
+    }
+  }
+
+ private:
+  struct File {
+    fs::path path;
+    std::ofstream stream;
+  };
+  struct Files {
+    std::unique_ptr<File> steps;
+    std::unique_ptr<File> posteriors;
+  };
+
+  static std::unique_ptr<File> open(const fs::path& path) {
+    fs::create_directories(path.parent_path());
+    auto file = std::make_unique<File>();
+    file->path = path;
+    errno = 0;
+    file->stream.open(path, std::ios::binary | std::ios::trunc);
+    if (!file->stream) throw_file_error("cannot open for writing", path.string());
+    return file;
+  }
+
+  std::vector<Files> files_;
+};
+
+// The run's sidecar, written last into `folder`: it marks the run complete and records the
+// checksum of every file (docs/formats.md, run.json).
+void write_run_sidecar(const fs::path& folder, const BatchSpec& spec, const RunTask& task,
+                       const std::string& batch, const std::vector<std::string>& batch_runs,
+                       int steps) {
+  Json sidecar;
+  sidecar["kind"] = spec.kind;
+  sidecar["experiment"] = spec.name;
+  sidecar["run"] = task.id;
+  sidecar["seed"] = task.seed ? Json(*task.seed) : Json(nullptr);
+  sidecar["steps"] = steps;
+  sidecar["methods"] = method_labels(spec.methods);
+  sidecar["config"] = Json::parse(spec.config_json);
+  sidecar["output"] = {{"per_step", to_string(spec.per_step)}, {"posteriors", spec.posteriors}};
+  sidecar["version"] = std::string(version());
+  sidecar["source_fingerprint"] = std::string(source_fingerprint());
+  sidecar["build"] = std::string(build_configuration());
+  sidecar["batch_fingerprint"] = batch;
+  sidecar["fingerprint"] = run_fingerprint(batch, task);
+  sidecar["batch_runs"] = batch_runs;
+  // What reuse and merge verify before they trust this run (a truncated or emptied table).
+  sidecar["files"] = folder_checksums(folder);
+  sidecar["timing_rows"] = table_rows(read_file(folder / kWallClockTable));
+  write_text(folder / kRunSidecar, sidecar.dump(2) + "\n");
+}
+
+// "run <id>: ..." for each pooled fit that failed and is written n/a.
+std::vector<std::string> failed_fit_warnings(const RunTask& task,
+                                             const std::vector<EstimateRow>& mle) {
+  std::vector<std::string> warnings;
+  for (const EstimateRow& row : mle) {
+    if (row.status == "failed") {
+      warnings.push_back("run " + task.id + ": the pooled MLE of subset " +
+                         std::string(to_string(row.subset)) + " is written n/a: " + row.note);
+    }
+  }
+  return warnings;
+}
+
+// What a run's tables are written from.
+struct RunTables {
+  const RunTask& task;
+  RunSummary summary;
+  const std::vector<MethodResults>& results;
+  const std::vector<BaselineScores>& baselines;
+  const std::vector<EstimateRow>& mle;
+  const std::vector<TimingRow>& timings;
+  const std::vector<CalibrationRow>& calibration;
+  const Trajectory& trajectory;  ///< with the recorded labels
+  const SwitchingAnalysis& switching;
+  const SwitchingResult& attribution;
+};
+
+// Writes the run's tables (docs/formats.md) into `folder`.
+void write_run_tables(const fs::path& folder, const RunTables& run) {
+  const RunLabel& label = run.task.label;
+  const auto table = [&](const std::string& name, const auto& write) {
+    std::ostringstream text;
+    write(text);
+    write_text(folder / (name + ".csv"), text.str());
+  };
+  table("runs", [&](std::ostream& out) {
+    write_runs_table(out, label, run.task.truth, run.summary, true);
+  });
+  table("r2", [&](std::ostream& out) { write_r2_table(out, label, run.results, true); });
+  table("epsilon", [&](std::ostream& out) { write_epsilon_table(out, label, run.results, true); });
+  table("entropy", [&](std::ostream& out) { write_entropy_table(out, label, run.results, true); });
+  table("estimates", [&](std::ostream& out) {
+    write_estimates_table(out, label, run.task.truth, run.results, run.mle, true);
+  });
+  table("scores", [&](std::ostream& out) {
+    write_scores_table(out, label, run.results, run.baselines, true);
+  });
+  table("snapshots",
+        [&](std::ostream& out) { write_snapshots_table(out, label, run.results, true); });
+  table("timings", [&](std::ostream& out) { write_timings_table(out, label, run.timings, true); });
+  table("calibration",
+        [&](std::ostream& out) { write_calibration_table(out, label, run.calibration, true); });
+  table("attribution", [&](std::ostream& out) {
+    write_attribution_table(out, label, run.task.truth, run.trajectory, run.switching,
+                            run.attribution, run.mle, true);
+  });
+  // Every run keeps its inferred segmentation (P(secondary) and the Viterbi label of each
+  // step), whatever --per-step says: it is the switching fit's result, not a diagnostic.
+  table("switching",
+        [&](std::ostream& out) { write_switching_steps(out, run.trajectory, run.attribution); });
+}
+
 }  // namespace
 
-void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& batch,
-                 const std::vector<std::string>& batch_runs, const fs::path& run_folder) {
+std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
+                                     const std::string& batch,
+                                     const std::vector<std::string>& batch_runs,
+                                     const fs::path& run_folder) {
+  // The run's folder is staged from the start: its per-step tables are streamed into it.
+  StagingFolder staging(run_folder);
+  const fs::path& folder = staging.path();
   std::vector<TimingRow> timings;
   auto start = std::chrono::steady_clock::now();
   const Trajectory trajectory = task.produce();
@@ -52,9 +210,13 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   for (const MethodSpec& method : spec.methods) {
     schemes.push_back(SchemeRegistry::instance().create(method));
   }
+  const bool per_step = spec.per_step == PerStepOutput::kAll ||
+                        (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
+  StepFiles step_files(folder, spec.methods, per_step, spec.posteriors);
   AnalysisOptions analysis_options;
   if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
-  analysis_options.keep_posteriors = spec.posteriors;
+  analysis_options.keep_steps = false;
+  analysis_options.step_sink = &step_files;
   if (task.truth) {
     analysis_options.true_primary = task.truth->primary;
     analysis_options.true_secondary = task.truth->secondary;
@@ -68,12 +230,14 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
       run_inference(analysed, prior, schemes, spec.evaluation, analysis, &box, &switching);
   const SwitchingResult& attribution = switching.finish();
   const std::vector<MethodResults> results = analysis.finish();
+  step_files.close();
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle) mle = pooled_mle_rows(analysed, schemes, spec.evaluation, timings);
+  const std::vector<std::string> warnings = failed_fit_warnings(task, mle);
   const std::vector<CalibrationRow> calibration =
       calibration_rows(analysed, task.truth, prior, box, results, schemes, mle,
                        spec.reference_posterior, spec.evaluation, timings);
@@ -84,52 +248,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
 
-  StagingFolder staging(run_folder);
-  const fs::path& folder = staging.path();
-  const RunSummary summary = summarize(analysed, spec.world);
-  const auto table = [&](const std::string& name, const auto& write) {
-    std::ostringstream text;
-    write(text);
-    write_text(folder / (name + ".csv"), text.str());
-  };
-  table("runs",
-        [&](std::ostream& out) { write_runs_table(out, task.label, task.truth, summary, true); });
-  table("r2", [&](std::ostream& out) { write_r2_table(out, task.label, results, true); });
-  table("epsilon", [&](std::ostream& out) { write_epsilon_table(out, task.label, results, true); });
-  table("entropy", [&](std::ostream& out) { write_entropy_table(out, task.label, results, true); });
-  table("estimates", [&](std::ostream& out) {
-    write_estimates_table(out, task.label, task.truth, results, mle, true);
-  });
-  table("scores", [&](std::ostream& out) {
-    write_scores_table(out, task.label, results, analysis.baselines(), true);
-  });
-  table("snapshots",
-        [&](std::ostream& out) { write_snapshots_table(out, task.label, results, true); });
-  table("timings", [&](std::ostream& out) { write_timings_table(out, task.label, timings, true); });
-  table("calibration",
-        [&](std::ostream& out) { write_calibration_table(out, task.label, calibration, true); });
-  table("attribution", [&](std::ostream& out) {
-    write_attribution_table(out, task.label, task.truth, trajectory, switching, attribution, mle,
-                            true);
-  });
-  const bool per_step = spec.per_step == PerStepOutput::kAll ||
-                        (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
-  // Every run keeps its inferred segmentation (P(secondary) and the Viterbi label of each
-  // step), whatever --per-step says: it is the switching fit's result, not a diagnostic.
-  table("switching",
-        [&](std::ostream& out) { write_switching_steps(out, trajectory, attribution); });
-  for (const MethodResults& method : results) {
-    if (per_step) {
-      std::ostringstream text;
-      write_steps_table(text, method);
-      write_text(folder / "steps" / (method_slug(method.method) + ".csv"), text.str());
-    }
-    if (spec.posteriors) {
-      std::ostringstream text;
-      write_posteriors_table(text, method);
-      write_text(folder / "posteriors" / (method_slug(method.method) + ".csv"), text.str());
-    }
-  }
+  write_run_tables(folder, {task, summarize(analysed, spec.world), results, analysis.baselines(),
+                            mle, timings, calibration, trajectory, switching, attribution});
   if (task.seed) {
     // A simulated run stores its trajectory with the initial obstacle state (docs/model.md 1).
     write_trajectory(trajectory,
@@ -137,26 +257,9 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
                      "abcirl trajectory of run " + task.id + " (" + spec.name + ")\nversion " +
                          std::string(version()));
   }
-  Json sidecar;
-  sidecar["kind"] = spec.kind;
-  sidecar["experiment"] = spec.name;
-  sidecar["run"] = task.id;
-  sidecar["seed"] = task.seed ? Json(*task.seed) : Json(nullptr);
-  sidecar["steps"] = trajectory.size();
-  sidecar["methods"] = method_labels(spec.methods);
-  sidecar["config"] = Json::parse(spec.config_json);
-  sidecar["output"] = {{"per_step", to_string(spec.per_step)}, {"posteriors", spec.posteriors}};
-  sidecar["version"] = std::string(version());
-  sidecar["source_fingerprint"] = std::string(source_fingerprint());
-  sidecar["build"] = std::string(build_configuration());
-  sidecar["batch_fingerprint"] = batch;
-  sidecar["fingerprint"] = run_fingerprint(batch, task);
-  sidecar["batch_runs"] = batch_runs;
-  // What reuse and merge verify before they trust this run (a truncated or emptied table).
-  sidecar["files"] = folder_checksums(folder);
-  sidecar["timing_rows"] = table_rows(read_file(folder / kWallClockTable));
-  write_text(folder / kRunSidecar, sidecar.dump(2) + "\n");  // last: marks the run complete
+  write_run_sidecar(folder, spec, task, batch, batch_runs, trajectory.size());  // last
   staging.commit();
+  return warnings;
 }
 
 }  // namespace abcirl

@@ -13,8 +13,11 @@ namespace abcirl {
 
 /// Produces the task's trajectory, runs every method and the pooled MLE on it, and writes the
 /// run's tables and sidecar into `run_folder` (staged, renamed into place when complete).
-void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& batch,
-                 const std::vector<std::string>& batch_runs,
-                 const std::filesystem::path& run_folder);
+/// Returns warnings naming the run: a pooled fit that failed numerically is written as n/a with
+/// the reason in its note, and said here.
+std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
+                                     const std::string& batch,
+                                     const std::vector<std::string>& batch_runs,
+                                     const std::filesystem::path& run_folder);
 
 }  // namespace abcirl

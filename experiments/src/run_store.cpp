@@ -4,11 +4,11 @@
 #include <cerrno>
 #include <fstream>
 #include <set>
-#include <signal.h>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "folder_ownership.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
@@ -126,89 +126,6 @@ bool is_reusable_run(const fs::path& run_folder, const std::string& fingerprint)
   return recorded_fingerprint(run_folder) == fingerprint && !run_folder_problem(run_folder);
 }
 
-namespace {
-
-std::optional<FolderOwner> owner_of(const fs::path& sidecar, const char* runs_key) {
-  try {
-    const Json json = Json::parse(read_file(sidecar));
-    return FolderOwner{json.at("kind").get<std::string>(), json.at("experiment").get<std::string>(),
-                       json.at(runs_key).get<std::vector<std::string>>()};
-  } catch (const std::exception&) {
-    return std::nullopt;  // damaged: its owner cannot be told, so it does not block
-  }
-}
-
-std::string describe(const FolderOwner& owner) {
-  std::string runs;
-  for (std::size_t k = 0; k < owner.runs.size() && k < 3; ++k) {
-    runs += (k == 0 ? "" : ", ") + owner.runs[k];
-  }
-  if (owner.runs.size() > 3) runs += ", ...";
-  return owner.kind + " '" + owner.name + "' with " + std::to_string(owner.runs.size()) +
-         " runs (" + runs + ")";
-}
-
-}  // namespace
-
-std::optional<FolderOwner> recorded_owner(const fs::path& out) {
-  if (fs::exists(out / kBatchSidecar)) return owner_of(out / kBatchSidecar, "runs");
-  if (!fs::is_directory(out / "runs")) return std::nullopt;
-  std::vector<fs::path> sidecars;
-  for (const fs::directory_entry& entry : fs::directory_iterator(out / "runs")) {
-    if (!is_partial_file(entry.path()) && fs::exists(entry.path() / kRunSidecar)) {
-      sidecars.push_back(entry.path() / kRunSidecar);
-    }
-  }
-  std::sort(sidecars.begin(), sidecars.end());
-  for (const fs::path& sidecar : sidecars) {
-    if (std::optional<FolderOwner> owner = owner_of(sidecar, "batch_runs")) return owner;
-  }
-  return std::nullopt;
-}
-
-void check_folder_owner(const fs::path& out, const FolderOwner& owner, bool replace) {
-  if (replace) return;
-  const std::optional<FolderOwner> recorded = recorded_owner(out);
-  if (recorded && !(*recorded == owner)) {
-    throw UsageError(out.string() + ": holds the results of " + describe(*recorded) + "; writing " +
-                     describe(owner) +
-                     " there would replace them: nothing was written: choose another --out, or "
-                     "pass --replace to replace them");
-  }
-  if (!recorded && !fs::exists(out / kBatchSidecar)) {
-    for (const std::string& table : batch_tables()) {
-      const fs::path path = out / (table + ".csv");
-      if (fs::exists(path)) {
-        throw UsageError(path.string() +
-                         ": exists, but no experiment.json says abcirl wrote it: nothing was "
-                         "written: choose another --out, or pass --replace to overwrite it");
-      }
-    }
-  }
-}
-
-namespace {
-
-// A folder that abcirl may replace: one it wrote, or an empty one.
-bool is_replaceable_run_folder(const fs::path& folder) {
-  return fs::exists(folder / kRunSidecar) || fs::is_empty(folder);
-}
-
-}  // namespace
-
-void remove_other_runs(const fs::path& out, const std::vector<std::string>& keep) {
-  const fs::path root = out / "runs";
-  if (!fs::is_directory(root)) return;
-  const std::set<std::string> kept(keep.begin(), keep.end());
-  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_directory() && !kept.count(name) && !is_partial_file(entry.path()) &&
-        fs::exists(entry.path() / kRunSidecar)) {
-      fs::remove_all(entry.path());
-    }
-  }
-}
-
 StagingFolder::StagingFolder(fs::path final_path)
     : final_(std::move(final_path)), staging_(final_.string() + partial_suffix()) {
   // Defence in depth behind path_name_problem() at every input: this class only ever writes
@@ -229,13 +146,12 @@ StagingFolder::~StagingFolder() {
 }
 
 void StagingFolder::commit() {
-  if (fs::exists(final_)) {
+  if (fs::exists(fs::symlink_status(final_))) {
     // A stale run (another configuration, or damaged). It moves aside under a temporary name
-    // first, so the new run is in place before the old one is removed.
-    if (!fs::is_directory(final_) || !is_replaceable_run_folder(final_)) {
-      throw InputError(final_.string() +
-                       ": exists and is not a run folder that abcirl wrote (no run.json): "
-                       "expected to replace only abcirl's own run folders; move it away");
+    // first, so the new run is in place before the old one is removed; only a folder whose
+    // every file abcirl wrote (folder_ownership.h) is ever replaced.
+    if (const std::optional<std::string> problem = run_folder_foreign_problem(final_)) {
+      throw UsageError(*problem + ": nothing of it was replaced: move it away");
     }
     const fs::path old = final_.string() + ".old" + partial_suffix();
     fs::rename(final_, old);
@@ -248,25 +164,12 @@ void StagingFolder::commit() {
   committed_ = true;
 }
 
-// True for a temporary (AtomicFile's and StagingFolder's, core/atomic_file.h) whose writer no
-// longer runs: killed outright (SIGKILL, power loss), it could not clean up. A live writer's
-// temporaries, such as another shard's computing into the same results folder, are left alone;
-// so are another machine's, whose writer this one cannot see (a shared file system).
-namespace {
-
-bool is_stale_partial(const fs::path& path) {
-  if (!is_partial_file(path)) return false;
-  const std::optional<PartialWriter> writer = partial_writer(path);
-  if (!writer) return true;  // no pid: no writer can own it
-  if (!writer->host.empty() && writer->host != host_name()) return false;
-  return ::kill(static_cast<pid_t>(writer->pid), 0) != 0 && errno == ESRCH;
-}
-
-}  // namespace
-
-void remove_stale_partials(const fs::path& folder) {
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    if (is_stale_partial(entry.path())) fs::remove_all(entry.path());
+void require_output_folder(const fs::path& out) {
+  if (out.empty()) {
+    throw UsageError("--out = '': an empty path: expected a results folder");
+  }
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw UsageError(out.string() + ": exists and is not a folder: expected a results folder");
   }
 }
 

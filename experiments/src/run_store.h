@@ -55,32 +55,9 @@ std::optional<std::string> run_folder_problem(const std::filesystem::path& run_f
 /// True when `run_folder` holds the complete output of `fingerprint`, every file verified.
 bool is_reusable_run(const std::filesystem::path& run_folder, const std::string& fingerprint);
 
-/// Who a results folder belongs to: the batch's kind, name and run list. Reruns of one
-/// experiment (another config value, code version or output option) keep it and may update
-/// the folder; anything else is another batch's folder.
-struct FolderOwner {
-  std::string kind;
-  std::string name;
-  std::vector<std::string> runs;
-  bool operator==(const FolderOwner&) const = default;
-};
-
-/// The owner that `out`'s experiment.json (or else its first complete run.json) records;
-/// nullopt for a folder without abcirl results.
-std::optional<FolderOwner> recorded_owner(const std::filesystem::path& out);
-
-/// Throws UsageError unless `out` may receive the results of `owner`: it holds none, or
-/// holds `owner`'s, or `replace` is set. Also refuses (unless `replace`) a folder whose
-/// experiment-level table names exist without abcirl's sidecar: they are someone else's files.
-void check_folder_owner(const std::filesystem::path& out, const FolderOwner& owner, bool replace);
-
-/// Removes the run folders under out/runs that abcirl wrote (they hold a run.json) and that
-/// `keep` does not list: the runs of the batch that `--replace` replaced.
-void remove_other_runs(const std::filesystem::path& out, const std::vector<std::string>& keep);
-
 /// A run's output folder, built under a temporary name and renamed into place when complete.
 /// Its final path must be <results>/runs/<valid path name>: commit() replaces only a folder
-/// there, and only one that abcirl wrote (it holds a run.json) or an empty one.
+/// there, and only one whose every file abcirl wrote, or an empty one (UsageError otherwise).
 class StagingFolder {
  public:
   explicit StagingFolder(std::filesystem::path final_path);
@@ -96,9 +73,9 @@ class StagingFolder {
   bool committed_ = false;
 };
 
-/// Removes the temporaries (AtomicFile's and StagingFolder's) directly in `folder` whose
-/// writer no longer runs on this machine.
-void remove_stale_partials(const std::filesystem::path& folder);
+/// Throws UsageError naming the problem when `out` cannot be a results folder: an empty path,
+/// or one that exists and is not a folder.
+void require_output_folder(const std::filesystem::path& out);
 
 /// Writes `text` to `path`, creating its parent folders; throws on a write failure.
 void write_text(const std::filesystem::path& path, const std::string& text);

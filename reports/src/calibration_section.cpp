@@ -87,7 +87,8 @@ std::string demonstrator_title(const std::string& who) {
 }
 
 std::string calibration_tables(const fs::path& folder) {
-  const std::vector<CalibrationRecord> records = read_calibration_table(folder / "calibration.csv");
+  const std::vector<CalibrationRecord> records =
+      read_calibration_table(read_verified_table(folder / "calibration.csv"));
   std::string text;
   std::vector<double> distances;
   for (const Group& group : groups_of(records)) {
@@ -165,7 +166,7 @@ std::vector<Record> read_method_rows(const CsvTable& table, ReadRest read_rest) 
 }
 
 std::vector<R2Record> read_r2_rows(const fs::path& path) {
-  const CsvTable table = CsvTable::read(path);
+  const CsvTable table = read_verified_table(path);
   const std::size_t predictor = table.column("predictor"), r2 = table.column("r2");
   return read_method_rows<R2Record>(table, [&](const CsvRow& row, R2Record& record) {
     record.predictor = row.text(predictor);
@@ -175,7 +176,7 @@ std::vector<R2Record> read_r2_rows(const fs::path& path) {
 
 // What the grid comparison reads of an estimates.csv: the alpha estimates.
 std::vector<EstimateRecord> read_estimate_rows(const fs::path& path) {
-  const CsvTable table = CsvTable::read(path);
+  const CsvTable table = read_verified_table(path);
   const std::size_t alpha = table.column("alpha");
   return read_method_rows<EstimateRecord>(table, [&](const CsvRow& row, EstimateRecord& record) {
     if (row.text(alpha) != "n/a") record.alpha = row.number(alpha);
@@ -276,8 +277,8 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
 std::optional<Figure> calibration_figure(const ResultSet& results) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   if (calibration.empty()) return std::nullopt;
-  const std::vector<Group> groups =
-      groups_of(read_calibration_table(calibration.front() / "calibration.csv"));
+  const std::vector<Group> groups = groups_of(
+      read_calibration_table(read_verified_table(calibration.front() / "calibration.csv")));
   if (groups.empty()) return std::nullopt;
   Figure figure;
   figure.name = kRankFigure;

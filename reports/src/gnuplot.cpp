@@ -1,28 +1,43 @@
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
-#include <cstdlib>
+#include <fcntl.h>
 #include <fstream>
+#include <spawn.h>
 #include <stdexcept>
 #include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
 
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/report/gnuplot.h>
+
+extern char** environ;
 
 namespace abcirl::report {
 namespace fs = std::filesystem;
 
-GnuplotRenderer::GnuplotRenderer(std::string gnuplot)
-    : gnuplot_(std::move(gnuplot)), folder_("abcirl-report") {}
+std::string resolved_program(const std::string& program) {
+  if (program.find('/') == std::string::npos) return program;
+  return fs::absolute(program).lexically_normal().string();
+}
+
+GnuplotRenderer::GnuplotRenderer(std::string gnuplot, const fs::path& work_parent)
+    : gnuplot_(resolved_program(gnuplot)),
+      folder_(work_parent / (".abcirl-report-work" + partial_suffix())) {
+  fs::remove_all(folder_);  // this process's own name: only ever its own temporary
+  fs::create_directories(folder_);
+}
+
+GnuplotRenderer::~GnuplotRenderer() {
+  std::error_code ignored;
+  fs::remove_all(folder_, ignored);
+}
 
 namespace {
-
-// Runs a shell command and returns its exit status (-1 when it did not exit normally).
-int run_command(const std::string& command) {
-  const int status = std::system(command.c_str());
-  if (status == -1 || !WIFEXITED(status)) return -1;
-  return WEXITSTATUS(status);
-}
 
 void write_plain(const fs::path& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary);
@@ -36,15 +51,46 @@ std::string read_plain(const fs::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// Runs `argv` in `folder` with stdout and stderr in `log`; returns its exit status, or -n when
+// signal n ended it. Polls the interrupt flag while it runs: on SIGINT or SIGTERM it stops the
+// program (the terminal's Ctrl-C reaches it too) and throws Interrupted.
+int run_program(const std::vector<std::string>& argv, const fs::path& folder, const fs::path& log) {
+  std::vector<std::string> words = argv;
+  std::vector<char*> pointers;
+  for (std::string& word : words) pointers.push_back(word.data());
+  pointers.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  pid_t pid = -1;
+  const int error = ::posix_spawnp(&pid, pointers[0], &actions, nullptr, pointers.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) return 127;  // as a shell reports a program it cannot run
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (interrupt_requested()) {
+      ::kill(pid, SIGTERM);
+      ::waitpid(pid, &status, 0);
+      throw Interrupted();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  throw_if_interrupted();  // a Ctrl-C that ended gnuplot first
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
 }  // namespace
 
 void GnuplotRenderer::check_available() const {
-  const fs::path log = folder_.path() / "version.log";
-  const std::string command =
-      shell_quote(gnuplot_) + " --version > " + shell_quote(log.string()) + " 2>&1";
-  if (run_command(command) != 0) {
+  const fs::path log = folder_ / "version.log";
+  if (run_program({gnuplot_, "--version"}, folder_, log) != 0) {
     std::string output = read_plain(log);
     if (output.size() > 300) output = output.substr(0, 300);
+    if (output.empty()) output = "not found, or not a program";
     throw UsageError("--gnuplot = '" + gnuplot_ + "': cannot run it (" +
                      output.substr(0, output.find_last_not_of(" \n") + 1) +
                      "): expected a gnuplot program (install gnuplot-nox or pass --gnuplot PATH)");
@@ -52,20 +98,20 @@ void GnuplotRenderer::check_available() const {
 }
 
 std::string GnuplotRenderer::render(const Figure& figure) const {
-  const fs::path work = folder_.path() / figure.name;
+  const fs::path work = folder_ / figure.name;
   fs::create_directories(work);
   for (const DataFile& data : figure.data) write_plain(work / data.name, data.content);
   const std::string script = figure.name + ".gp";
   write_plain(work / script, figure.script);
-  const std::string command = "cd " + shell_quote(work.string()) + " && " + shell_quote(gnuplot_) +
-                              " " + shell_quote(script) + " > gnuplot.log 2>&1";
-  const int status = run_command(command);
+  const int status = run_program({gnuplot_, script}, work, work / "gnuplot.log");
   const std::string svg = read_plain(work / (figure.name + ".svg"));
   if (status != 0 || !looks_like_svg(svg)) {
     std::string log = read_plain(work / "gnuplot.log");
     if (log.size() > 2000) log = log.substr(log.size() - 2000);
-    throw std::runtime_error("gnuplot failed on figure " + figure.name + " (exit status " +
-                             std::to_string(status) + "):\n" + log);
+    throw std::runtime_error("gnuplot failed on figure " + figure.name + " (" +
+                             (status < 0 ? "killed by signal " + std::to_string(-status)
+                                         : "exit status " + std::to_string(status)) +
+                             "):\n" + log);
   }
   return svg;
 }

@@ -7,7 +7,9 @@
 
 #include <abcirl/core/command_line.h>
 #include <abcirl/core/error.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/core/version.h>
+#include <abcirl/report/gnuplot.h>
 #include <abcirl/report/report.h>
 
 namespace {
@@ -31,6 +33,11 @@ int run(int argc, char** argv) {
   }
   options.results = results;
   options.out = out;
+  // Resolved now: the figures are rendered from folders of their own (`--gnuplot ./mygnuplot`).
+  options.gnuplot = abcirl::report::resolved_program(options.gnuplot);
+  // Ctrl-C or SIGTERM stops gnuplot and the report with exit 130, nothing written, no temporary
+  // left (core/interrupt.h).
+  abcirl::install_interrupt_handlers();
   const abcirl::report::GeneratedReport generated = abcirl::report::generate_report(options);
   for (const std::string& warning : generated.warnings) {
     std::cerr << "abcirl-report: warning: " << warning << '\n';

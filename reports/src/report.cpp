@@ -13,7 +13,9 @@
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
+#include <abcirl/core/folder_lock.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/core/version.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
@@ -410,109 +412,13 @@ std::string render_costs(const ResultSet& results) {
   return text;
 }
 
-// ---- Output files ----------------------------------------------------------------------------
-
-namespace {
-
-// The files that the previous run wrote into `out`, by relative path (the manifest); empty when
-// there is none.
-std::set<std::string> previous_manifest(const fs::path& out) {
-  std::set<std::string> listed;
-  const fs::path manifest = out / kManifestFile;
-  if (!fs::exists(manifest)) return listed;
-  std::istringstream in(read_file(manifest));
-  for (std::string line; std::getline(in, line);) {
-    // Only plain names under `out`: a damaged or edited manifest must not reach elsewhere.
-    if (!line.empty() && line.front() != '#' && line.find("..") == std::string::npos &&
-        line.front() != '/') {
-      listed.insert(line);
-    }
-  }
-  return listed;
-}
-
-// A report or costs file written before manifests existed: its first line is the one this
-// generator writes, and it names the generator.
-bool looks_generated(const fs::path& path, const std::string& content) {
-  const std::string text = read_file(path);
-  const std::string first_line = content.substr(0, content.find('\n') + 1);
-  return text.rfind(first_line, 0) == 0 && text.find("by `abcirl-report`") != std::string::npos;
-}
-
-}  // namespace
-
-void write_report_files(const fs::path& out,
-                        const std::vector<std::pair<std::string, std::string>>& files,
-                        std::vector<std::string>& warnings) {
-  std::set<std::string> previous = previous_manifest(out);
-  if (!fs::exists(out / kManifestFile)) {
-    // A report written before manifests existed: a REPORT.md and COSTS.md recognisably
-    // generated, and the figures such a REPORT.md links, are this generator's.
-    for (const auto& [name, content] : files) {
-      const fs::path path = out / name;
-      if ((name == kReportFile || name == kCostsFile) && fs::is_regular_file(path) &&
-          looks_generated(path, content)) {
-        previous.insert(name);
-      }
-    }
-    if (previous.count(kReportFile)) {
-      // The appendix is the report's: the same first line as this generator's is enough.
-      for (const auto& [name, content] : files) {
-        const fs::path path = out / name;
-        if (name == kAppendixFile && fs::is_regular_file(path) &&
-            read_file(path).rfind(content.substr(0, content.find('\n') + 1), 0) == 0) {
-          previous.insert(name);
-        }
-      }
-      const std::string report = read_file(out / kReportFile);
-      const std::string link = "](" + std::string(kFiguresFolder) + "/";
-      for (std::size_t at = report.find(link); at != std::string::npos;
-           at = report.find(link, at + 1)) {
-        const std::size_t end = report.find(')', at);
-        const std::string name = report.substr(at + 2, end == std::string::npos ? 0 : end - at - 2);
-        if (name.size() > 4 && name.ends_with(".svg") && name.find("..") == std::string::npos) {
-          previous.insert(name);
-        }
-      }
-    }
-  }
-  // Nothing that another hand wrote is overwritten.
-  for (const auto& [name, content] : files) {
-    const fs::path path = out / name;
-    if (fs::exists(path) && !(previous.count(name) && fs::is_regular_file(path))) {
-      throw UsageError(path.string() +
-                       ": exists and abcirl-report did not write it (it is not in " +
-                       (out / kManifestFile).string() +
-                       "): nothing was written: move it, or choose another --out");
-    }
-  }
-  // Every file is staged before any is replaced: a failure (a full disk) leaves the previous
-  // report, costs, figures and manifest exactly as they were.
-  std::vector<std::unique_ptr<AtomicFile>> staged;
-  std::string manifest =
-      "# Files abcirl-report wrote here; it removes only these when they become stale.\n";
-  for (const auto& [name, content] : files) {
-    staged.push_back(std::make_unique<AtomicFile>(out / name));
-    staged.back()->stream() << content;
-    manifest += name + "\n";
-  }
-  staged.push_back(std::make_unique<AtomicFile>(out / kManifestFile));
-  staged.back()->stream() << manifest;
-  std::vector<AtomicFile*> all;
-  for (const auto& file : staged) all.push_back(file.get());
-  commit_together(all);
-  // Figures this version no longer draws would be stale links; only those it wrote go.
-  std::set<std::string> written;
-  for (const auto& [name, content] : files) written.insert(name);
-  for (const std::string& name : previous) {
-    if (written.count(name) || !fs::is_regular_file(out / name)) continue;
-    fs::remove(out / name);
-    warnings.push_back("removed stale " + (out / name).string());
-  }
-}
-
 GeneratedReport generate_report(const ReportOptions& options) {
-  const ResultSet results = load_results(options.results);
+  if (options.out.empty()) throw UsageError("--out = '': an empty path: expected a folder");
+  // Held while the tables are read: a `run` or `merge` writing one of the folders (an
+  // exclusive lock) makes the report stop at once instead of mixing two batches; the tables'
+  // checksums catch what a shard rewrites meanwhile (docs/formats.md, "The report folder").
+  const std::vector<std::unique_ptr<FolderLock>> locks = lock_result_folders(options.results);
+  ResultSet results = load_results(options.results);
   const std::vector<Claim> claims = evaluate_claims(results);
   std::vector<Figure> figures = build_figures(results);
   if (std::optional<Figure> switching = switching_figure(results)) figures.push_back(*switching);
@@ -520,13 +426,19 @@ GeneratedReport generate_report(const ReportOptions& options) {
   const std::string costs = render_costs(results);
 
   // Every figure is rendered before anything is written, so a failure leaves the previous
-  // report as it was.
-  GnuplotRenderer renderer(options.gnuplot);
+  // report as it was. The renderer works in a temporary of this process inside the output
+  // folder; a killed report's is removed here.
+  const OutputFolder folder(options.out);
+  GnuplotRenderer renderer(options.gnuplot, options.out);
   renderer.check_available();
   std::vector<std::pair<std::string, std::string>> svgs;
-  for (const Figure& figure : figures) svgs.emplace_back(figure.name, renderer.render(figure));
+  for (const Figure& figure : figures) {
+    throw_if_interrupted();
+    svgs.emplace_back(figure.name, renderer.render(figure));
+  }
 
   GeneratedReport generated;
+  generated.warnings = results.warnings;
   std::vector<std::pair<std::string, std::string>> files;  // relative path, content
   for (const auto& [name, svg] : svgs) {
     files.emplace_back(std::string(kFiguresFolder) + "/" + name + ".svg", svg);
@@ -539,6 +451,7 @@ GeneratedReport generate_report(const ReportOptions& options) {
   files.emplace_back(kAppendixFile, appendix);
   generated.report = options.out / kReportFile;
   write_report_files(options.out, files, generated.warnings);
+  folder.keep();
   const std::string source = source_fingerprint_of(results);
   if (source != std::string(source_fingerprint())) {
     generated.warnings.push_back("the tables were produced by source fingerprint " + source +

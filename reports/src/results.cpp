@@ -11,6 +11,7 @@
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/report/results.h>
 #include <abcirl/world/trajectory_io.h>
 
@@ -30,8 +31,13 @@ class InputReader {
  public:
   explicit InputReader(fs::path root) : root_(std::move(root)) {}
 
-  std::string text(const fs::path& path, bool fingerprinted = true) {
+  // The file's text. Unless it is a sidecar, it is verified against the checksums its
+  // sidecars record (verify_checksum()) when verify_pending() is called: after the rows have been
+  // checked, so that a malformed row is named by its line, and a table that is well formed but
+  // not the batch's (cut at a line boundary, edited, another batch's) by its checksum.
+  std::string text(const fs::path& path, bool fingerprinted = true, bool verified = true) {
     std::string content = read_file(path);
+    if (verified) pending_.emplace_back(path, abcirl::fingerprint(content));
     if (fingerprinted) {
       fingerprint_.add(fs::relative(path, root_).generic_string());
       fingerprint_.add(std::string_view("\0", 1));
@@ -47,9 +53,15 @@ class InputReader {
 
   std::string fingerprint() const { return fingerprint_.hex(); }
 
+  void verify_pending() {
+    for (const auto& [path, checksum] : pending_) verify_checksum(path, checksum);
+    pending_.clear();
+  }
+
  private:
   fs::path root_;
   Fingerprint fingerprint_;
+  std::vector<std::pair<fs::path, std::string>> pending_;
 };
 
 // Column indices of a table, looked up by name so that a missing column names the file.
@@ -186,7 +198,7 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
   const fs::path path = experiment.folder / kSidecar;
   Json sidecar;
   try {
-    sidecar = Json::parse(reader.text(path));
+    sidecar = Json::parse(reader.text(path, /*fingerprinted=*/true, /*verified=*/false));
   } catch (const Json::parse_error& error) {
     throw InputError(path.string() + ": invalid JSON: " + error.what());
   }
@@ -310,6 +322,35 @@ void check_rows_against_sidecar(const ExperimentResults& experiment) {
   }
 }
 
+// Every run and method of experiment.json has its row (subset all) in each per-method table: a
+// table that lost some of its rows (one AI's) would otherwise be drawn as if complete, or
+// leave gnuplot an empty series.
+void check_every_run_has_rows(const ExperimentResults& experiment) {
+  const auto check = [&](const std::string& table, const auto& records) {
+    std::set<std::string> found;
+    for (const auto& record : records) {
+      if (record.subset == "all")
+        found.insert(run_folder_name(record.ai, record.set) + " " + record.method);
+    }
+    for (const RunRecord& run : experiment.runs) {
+      for (const std::string& method : experiment.sidecar_methods) {
+        const std::string id = run_folder_name(run.ai, run.set);
+        if (!found.count(id + " " + method)) {
+          throw InputError((experiment.folder / table).string() + ": no row of run " + id +
+                           ", method " + method +
+                           ", subset all: expected one for every run and method of "
+                           "experiment.json (a table cut short or edited)");
+        }
+      }
+    }
+  };
+  check("r2.csv", experiment.r2);
+  check("epsilon.csv", experiment.epsilon);
+  check("entropy.csv", experiment.entropy);
+  check("estimates.csv", experiment.estimates);
+  check("scores.csv", experiment.scores);
+}
+
 void read_runs(const CsvTable& table, ExperimentResults& experiment) {
   const RecordReader reader(table, experiment.name);
   const Columns column(table);
@@ -339,6 +380,11 @@ void read_r2(const CsvTable& table, ExperimentResults& experiment) {
     if (record.predictor.empty()) row.fail(predictor, "a predictor name");
     record.r2 = optional_number(row, r2);
     record.r2_positions = optional_number(row, r2_positions);
+    // 1 - SS_res / SS_tot is at most 1 (docs/model.md 5).
+    if (record.r2 && *record.r2 > 1.0 + 1e-9) row.fail(r2, "an R-squared of at most 1");
+    if (record.r2_positions && *record.r2_positions > 1.0 + 1e-9) {
+      row.fail(r2_positions, "an R-squared of at most 1");
+    }
   });
 }
 
@@ -527,6 +573,56 @@ bool looks_like_results(const fs::path& folder) {
   return false;
 }
 
+// Reads one results folder into `results`: an experiment (or a bandwidth study of one), or
+// the name of a folder of another kind, which the report's sections read themselves.
+void read_experiment_folder(InputReader& reader, const fs::path& folder, ResultSet& results) {
+  ExperimentResults experiment;
+  experiment.folder = folder;
+  const std::string kind = read_sidecar(reader, experiment);
+  if (kind == "experiment" || kind == "calibration" || kind == "sensitivity") {
+    verify_run_folders(folder);  // the tables and the run folders are of one batch
+  }
+  if (kind != "experiment") {
+    results.ignored_folders.push_back(folder.filename().string() + " (kind '" + kind + "')");
+    return;
+  }
+  read_runs(reader.table(folder / "runs.csv"), experiment);
+  read_r2(reader.table(folder / "r2.csv"), experiment);
+  read_epsilon(reader.table(folder / "epsilon.csv"), experiment);
+  read_entropy(reader.table(folder / "entropy.csv"), experiment);
+  read_estimates(reader.table(folder / "estimates.csv"), experiment);
+  read_scores(reader.table(folder / "scores.csv"), experiment);
+  read_held_out(reader.table(folder / "held_out.csv"), experiment);
+  read_snapshots(reader.table(folder / "snapshots.csv"), experiment);
+  read_timings(reader.table(folder / "timings.csv", /*fingerprinted=*/false), experiment);
+  check_rows_against_sidecar(experiment);
+  check_every_run_has_rows(experiment);
+  reader.verify_pending();
+  for (const auto& [table, empty] : {std::pair{"held_out.csv", experiment.held_out.empty()},
+                                     std::pair{"snapshots.csv", experiment.snapshots.empty()}}) {
+    if (empty) {
+      results.warnings.push_back((folder / table).string() +
+                                 ": no rows (as abcirl wrote it): the report's parts that read it "
+                                 "are n/a for " +
+                                 experiment.name);
+    }
+  }
+  collect_methods(experiment);
+  if (!experiment.sweep_of.empty()) {
+    results.sweeps.push_back(std::move(experiment));
+    return;
+  }
+  read_step_series(reader, experiment);
+  const bool first_with_snapshots =
+      std::none_of(results.experiments.begin(), results.experiments.end(),
+                   [](const ExperimentResults& e) { return e.snapshot_run.has_value(); });
+  if (first_with_snapshots) read_snapshot_run(reader, experiment);
+  reader.verify_pending();
+  for (const std::string& method : experiment.methods) add_unique(results.methods, method);
+  for (const int ai : experiment.ais) add_unique(results.ais, ai);
+  results.experiments.push_back(std::move(experiment));
+}
+
 }  // namespace
 
 std::string run_folder_name(int ai, long long set) {
@@ -578,7 +674,7 @@ ResultSet load_results(const fs::path& root) {
     return natural_less(a.filename().string(), b.filename().string());
   });
   for (const fs::path& folder : folders) {
-    const std::string name = folder.filename().string();
+    throw_if_interrupted();
     if (!fs::exists(folder / kSidecar)) {
       if (looks_like_results(folder)) {
         throw InputError((folder / kSidecar).string() +
@@ -586,36 +682,7 @@ ResultSet load_results(const fs::path& root) {
       }
       continue;  // not results at all (e.g. a report written inside the folder)
     }
-    ExperimentResults experiment;
-    experiment.folder = folder;
-    const std::string kind = read_sidecar(reader, experiment);
-    if (kind != "experiment") {
-      results.ignored_folders.push_back(name + " (kind '" + kind + "')");
-      continue;
-    }
-    read_runs(reader.table(folder / "runs.csv"), experiment);
-    read_r2(reader.table(folder / "r2.csv"), experiment);
-    read_epsilon(reader.table(folder / "epsilon.csv"), experiment);
-    read_entropy(reader.table(folder / "entropy.csv"), experiment);
-    read_estimates(reader.table(folder / "estimates.csv"), experiment);
-    read_scores(reader.table(folder / "scores.csv"), experiment);
-    read_held_out(reader.table(folder / "held_out.csv"), experiment);
-    read_snapshots(reader.table(folder / "snapshots.csv"), experiment);
-    read_timings(reader.table(folder / "timings.csv", /*fingerprinted=*/false), experiment);
-    check_rows_against_sidecar(experiment);
-    collect_methods(experiment);
-    if (!experiment.sweep_of.empty()) {
-      results.sweeps.push_back(std::move(experiment));
-      continue;
-    }
-    read_step_series(reader, experiment);
-    const bool first_with_snapshots =
-        std::none_of(results.experiments.begin(), results.experiments.end(),
-                     [](const ExperimentResults& e) { return e.snapshot_run.has_value(); });
-    if (first_with_snapshots) read_snapshot_run(reader, experiment);
-    for (const std::string& method : experiment.methods) add_unique(results.methods, method);
-    for (const int ai : experiment.ais) add_unique(results.ais, ai);
-    results.experiments.push_back(std::move(experiment));
+    read_experiment_folder(reader, folder, results);
   }
   if (results.experiments.empty()) {
     throw InputError(root.string() +

@@ -40,7 +40,11 @@ double number_or_missing(const CsvRow& row, std::size_t column) {
 }
 
 std::vector<AttributionRow> read_attribution(const fs::path& path) {
-  const CsvTable table = CsvTable::read(path);
+  const CsvTable table = read_verified_table(path);
+  // abcirl writes a row for every run: a header alone is a table cut short or emptied.
+  if (table.rows().empty()) {
+    throw InputError(path.string() + ": no rows (a header only): expected one for every run");
+  }
   std::vector<AttributionRow> rows;
   const auto column = [&](const char* name) { return table.column(name); };
   for (const CsvRow& row : table.rows()) {
@@ -150,8 +154,8 @@ std::string inferred_labels_table(const ResultSet& results) {
           experiment.folder / "runs" / run_folder_name(ai, experiment.seeds.front());
       const fs::path steps_path = run / "steps" / (method_slug(method) + ".csv");
       if (!fs::exists(steps_path) || !fs::exists(run / "switching.csv")) continue;
-      const CsvTable steps = CsvTable::read(steps_path);
-      const CsvTable switching = CsvTable::read(run / "switching.csv");
+      const CsvTable steps = read_verified_table(steps_path);
+      const CsvTable switching = read_verified_table(run / "switching.csv");
       if (steps.rows().size() != switching.rows().size()) {
         throw InputError(steps_path.string() + ": " + std::to_string(steps.rows().size()) +
                          " steps: expected " + std::to_string(switching.rows().size()) +
@@ -193,8 +197,8 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
     if (!fs::exists(run / "switching.csv") || !fs::exists(run / "trajectory.transitions.csv")) {
       continue;
     }
-    const CsvTable steps = CsvTable::read(run / "switching.csv");
-    const CsvTable transitions = CsvTable::read(run / "trajectory.transitions.csv");
+    const CsvTable steps = read_verified_table(run / "switching.csv");
+    const CsvTable transitions = read_verified_table(run / "trajectory.transitions.csv");
     if (steps.rows().size() != transitions.rows().size()) {
       throw InputError((run / "switching.csv").string() + ": " +
                        std::to_string(steps.rows().size()) + " steps: expected " +

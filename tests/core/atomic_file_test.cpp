@@ -4,6 +4,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -145,6 +147,44 @@ TEST(ReadFile, AMissingFileIsAnInputErrorNamingIt) {
   testing::TemporaryFolder folder;
   const fs::path path = folder.path() / "missing.json";
   EXPECT_THAT(testing::input_error_of([&] { read_file(path); }), HasSubstr(path.string()));
+}
+
+// Item: a config, trajectory or table that was a link to /dev/zero was read forever, and a FIFO
+// in its place hung the reader.
+TEST(ReadFile, DevicesFifosAndFoldersAreRefusedAtOnceAndSizesBoundedWhileReading) {
+  testing::TemporaryFolder folder;
+  const fs::path zero = folder.path() / "r2.csv";
+  fs::create_symlink("/dev/zero", zero);
+  EXPECT_THAT(testing::input_error_of([&] { read_file(zero); }),
+              HasSubstr(zero.string() + ": a character device: expected a regular file"));
+  const fs::path fifo = folder.path() / "config.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THAT(testing::input_error_of([&] { read_file(fifo); }),
+              HasSubstr("a FIFO (named pipe): expected a regular file"));
+  EXPECT_THAT(testing::input_error_of([&] { read_file(folder.path()); }), HasSubstr("a folder"));
+  const fs::path big = folder.path() / "big.csv";
+  write_plain(big, std::string(5000, 'x'));
+  EXPECT_EQ(read_file(big, 5000).size(), 5000u);
+  EXPECT_THAT(testing::input_error_of([&] { read_file(big, 4999); }),
+              HasSubstr("more than 4999 bytes: expected at most 4999 bytes"));
+}
+
+// A killed writer's temporaries go; a live one's, and a user's files, stay.
+TEST(ReadFile, StaleTemporariesAreThoseOfWritersThatNoLongerRun) {
+  testing::TemporaryFolder folder;
+  const pid_t dead = [] {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return child;
+  }();
+  write_plain(folder.path() / ("a" + partial_suffix(host_name(), dead)), "x");
+  write_plain(folder.path() / ("b" + partial_suffix()), "x");
+  write_plain(folder.path() / "mine.txt", "x");
+  remove_stale_partials(folder.path());
+  EXPECT_EQ(names_in(folder.path()),
+            (std::vector<std::string>{"b" + partial_suffix(), "mine.txt"}));
 }
 
 }  // namespace

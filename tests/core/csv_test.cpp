@@ -86,6 +86,12 @@ TEST(CsvTable, AByteOrderMarkTrailingBlankLinesAndAPlusSignAreAccepted) {
               HasSubstr("an integer"));
 }
 
+// Item: a file saved with a byte order mark twice read as "line 3: 9 fields: expected 1".
+TEST(CsvTable, ASecondByteOrderMarkIsNamed) {
+  EXPECT_THAT(parse_error("\xEF\xBB\xBF\xEF\xBB\xBFt,x\n0,1\n"),
+              HasSubstr("data.csv:1: a second UTF-8 byte order mark"));
+}
+
 TEST(CsvTable, BlankLinesEmptyFilesAndBinaryDataAreRefused) {
   EXPECT_THAT(parse_error("a\n1\n\n2\n"), HasSubstr("data.csv:3: blank line"));
   EXPECT_THAT(parse_error(""), HasSubstr("data.csv: empty file"));

@@ -125,7 +125,8 @@ TEST(FuzzCorpus, AStepOfInfiniteLengthIsAnInputError) {
   const std::vector<Outcome> outcomes = read_trajectory_input(
       testing::data_path("fuzz/trajectory/regression-infinite-step.csv"), scratch.path());
   ASSERT_EQ(outcomes.size(), 2u);
-  EXPECT_THAT(outcomes[0].refusal, HasSubstr(":2:5: step length beyond 1e308"));
+  // Now refused earlier still: no coordinate is that far from the plane's centre.
+  EXPECT_THAT(outcomes[0].refusal, HasSubstr(":2:2: 'x' = '1e308': expected a coordinate within"));
 }
 
 TEST(FuzzCorpus, EveryConfigInputIsReadOrRefusedWithAnInputError) {

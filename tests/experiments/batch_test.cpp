@@ -257,5 +257,38 @@ TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
   EXPECT_TRUE(found);
 }
 
+// Item: AI (1.0, 0.75) and AI (0.55, 0.72) on sets [2, 1], 120 steps, grid/gaussian: the pooled
+// MLE polish of run ai2-set01 stopped "roundoff-limited", and that one fit made the whole batch
+// exit 4 naming no run. NLopt's point is now kept with its status once checked against the
+// scan, and a fit that does fail is written n/a with the run named (a warning), the batch
+// complete.
+TEST(Batch, OneFitDoesNotAbortTheBatch) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = parse_experiment_config(R"({"name": "fits",
+    "ais": [{"sigma": 1.0, "alpha": 0.75}, {"sigma": 0.55, "alpha": 0.72}],
+    "obstacle_sets": [2, 1], "max_transitions": 120, "methods": ["grid/gaussian"]})",
+                                                          "fits.json");
+  const BatchReport report = run_experiment(config, folder.path(), {}, {});
+  EXPECT_EQ(report.computed, 4);
+  const CsvTable estimates = CsvTable::read(folder.path() / "fits" / "estimates.csv");
+  int fits = 0;
+  for (const CsvRow& row : estimates.rows()) {
+    if (row.text(estimates.column("method")) != "mle") continue;
+    ++fits;
+    const std::string status = row.text(estimates.column("status"));
+    if (status == "failed") {
+      EXPECT_EQ(row.text(estimates.column("sigma")), "n/a");
+      EXPECT_FALSE(row.text(estimates.column("note")).empty());
+      continue;
+    }
+    // The optimum beats every scanned sigma, whichever basin won and however it stopped.
+    EXPECT_LE(row.number(estimates.column("profile_gap")), 1e-9) << status;
+  }
+  EXPECT_EQ(fits, 8);  // all and primary of each run
+  const std::string table = read_file(folder.path() / "fits" / "estimates.csv");
+  EXPECT_NE(table.find("roundoff-limited"), std::string::npos)
+      << "the fit the issue names: its note records the roundoff-limited polish";
+}
+
 }  // namespace
 }  // namespace abcirl

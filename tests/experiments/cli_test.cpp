@@ -186,7 +186,8 @@ TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
   for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
     if (entry.is_regular_file()) before[entry.path().filename()] = read_file(entry.path());
   }
-  ASSERT_EQ(before.size(), batch_tables().size() + 2);  // and held_out.csv, experiment.json
+  // and held_out.csv, experiment.json and the record of what abcirl wrote
+  ASSERT_EQ(before.size(), batch_tables().size() + 3);
   const std::string limited = "ulimit -S -f 1; trap '' XFSZ; exec " +
                               std::string(ABCIRL_EXECUTABLE) + " " + run + " --per-step all";
   const std::string command = "bash -c \"" + limited + "\" 2>&1";

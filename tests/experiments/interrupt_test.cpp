@@ -20,19 +20,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/child_process.h"
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/experiments/batch.h>
 
-extern char** environ;
-
 namespace abcirl {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Clock;
 using ::testing::HasSubstr;
-using Clock = std::chrono::steady_clock;
+using testing::kKilledBySignal;
 
 // Twelve runs of a few tenths of a second each (Release): long enough to interrupt part-way,
 // short enough for the sanitizer suite. One method keeps it cheap; the runner's logic does not
@@ -42,80 +42,19 @@ const char* const kConfig = R"({"name": "interrupt", "ais": [{"sigma": 0.55, "al
   "pooled_mle": false, "methods": ["grid/exponential"]})";
 constexpr int kRuns = 12;
 constexpr auto kDeadline = std::chrono::seconds(240);  // the ctest timeout is 300 s
-constexpr int kKilledBySignal = 1000;  // "exit code" of a process that a signal killed
 
 // The real `abcirl` executable as a child process, stdout and stderr captured in `log`.
-class AbcirlProcess {
+class AbcirlProcess : public testing::ChildProcess {
  public:
-  AbcirlProcess(const std::vector<std::string>& arguments, fs::path log) : log_(std::move(log)) {
-    std::vector<std::string> words = {ABCIRL_EXECUTABLE};
-    words.insert(words.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (std::string& word : words) argv.push_back(word.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-    // Whatever the test runner blocks or ignores, the child must receive the signals we send.
-    posix_spawnattr_t attributes;
-    posix_spawnattr_init(&attributes);
-    sigset_t none;
-    sigemptyset(&none);
-    sigset_t interrupts;
-    sigemptyset(&interrupts);
-    sigaddset(&interrupts, SIGINT);
-    sigaddset(&interrupts, SIGTERM);
-    posix_spawnattr_setsigmask(&attributes, &none);
-    posix_spawnattr_setsigdefault(&attributes, &interrupts);
-    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-    const int error = posix_spawn(&pid_, argv[0], &actions, &attributes, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attributes);
-    if (error != 0) {
-      pid_ = -1;
-      ADD_FAILURE() << "cannot start " << ABCIRL_EXECUTABLE << ": error " << error;
-    }
-  }
-  AbcirlProcess(const AbcirlProcess&) = delete;
-  AbcirlProcess& operator=(const AbcirlProcess&) = delete;
-  ~AbcirlProcess() {
-    if (pid_ > 0 && !exit_code_) {
-      ::kill(pid_, SIGKILL);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
-
-  /// True while the process runs; records its exit once it has ended.
-  bool running() {
-    if (pid_ <= 0 || exit_code_) return false;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) != pid_) return true;
-    // Not the shell's 128 + n: a process that did not handle SIGINT would then "exit" with 130.
-    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : kKilledBySignal + WTERMSIG(status);
-    return false;
-  }
-
-  void send(int signal) const { ::kill(pid_, signal); }
-
-  /// The exit code (kKilledBySignal + n when killed by signal n), or -1 when it is still running at
-  /// `deadline` (it is then killed by the destructor).
-  int wait(Clock::time_point deadline) {
-    while (running()) {
-      if (Clock::now() > deadline) return -1;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return exit_code_.value_or(-1);
-  }
-
-  std::string log() const { return fs::exists(log_) ? read_file(log_) : ""; }
+  AbcirlProcess(const std::vector<std::string>& arguments, fs::path log)
+      : ChildProcess(with_program(arguments), std::move(log)) {}
 
  private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  std::optional<int> exit_code_;
+  static std::vector<std::string> with_program(const std::vector<std::string>& arguments) {
+    std::vector<std::string> words = {ABCIRL_EXECUTABLE};
+    words.insert(words.end(), arguments.begin(), arguments.end());
+    return words;
+  }
 };
 
 // Run folders that are complete by the runner's own definition: run.json exists.
@@ -289,6 +228,101 @@ TEST(DamagedResults, ADamagedRunSidecarIsRefusedByMergeAndRecomputedByARerun) {
   ASSERT_EQ(rerun.wait(deadline()), 0) << rerun.log();
   EXPECT_THAT(rerun.log(), HasSubstr("small: 1 runs computed, 1 reused"));
   EXPECT_EQ(read_file(sidecar), text);
+}
+
+// Item: smc with many particles ran for minutes and SIGTERM and SIGINT were caught but not
+// acted on; a long simulation did not stop within 7 s of SIGINT. Every long loop now polls:
+// a stop request ends the command within a second, with exit 130 and no temporary left.
+class StopRequest : public ::testing::Test {
+ protected:
+  // Starts `arguments`, sends `signal` after `delay`, and checks how and how fast it ended.
+  void expect_prompt_stop(const std::vector<std::string>& arguments, int signal,
+                          std::chrono::milliseconds delay) {
+    AbcirlProcess process(arguments, folder_.path() / "stop.log");
+    std::this_thread::sleep_for(delay);
+    ASSERT_TRUE(process.running()) << "finished before it could be stopped:\n" << process.log();
+    const Clock::time_point sent = Clock::now();
+    process.send(signal);
+    const int code = process.wait(sent + std::chrono::seconds(30));
+    const auto took = std::chrono::duration<double>(Clock::now() - sent).count();
+    EXPECT_EQ(code, 130) << process.log();
+    EXPECT_LT(took, 1.0) << "seconds from the signal to the exit\n" << process.log();
+    EXPECT_EQ(partial_files_under(folder_.path()), std::vector<std::string>{});
+  }
+
+  fs::path config(const std::string& name, const std::string& text) {
+    write_file_atomically(folder_.path() / (name + ".json"), text);
+    return folder_.path() / (name + ".json");
+  }
+
+  std::vector<std::string> infer_fixture(const std::string& method) {
+    const fs::path in = folder_.path() / "in";
+    fs::create_directories(in);
+    fs::copy_file(testing::data_path("fuzz/trajectory/valid-transitions.csv"),
+                  in / "p1.transitions.csv", fs::copy_options::overwrite_existing);
+    fs::copy_file(testing::data_path("fuzz/trajectory/valid-initial-obstacles.csv"),
+                  in / "p1.obstacles.csv", fs::copy_options::overwrite_existing);
+    return {"infer", (in / "p1.transitions.csv").string(), "--method", method, "--no-mle",
+            "--out", (folder_.path() / "out").string()};
+  }
+
+  testing::TemporaryFolder folder_;
+};
+
+TEST_F(StopRequest, AnSmcSamplerWithAMillionParticlesStopsAtOnce) {
+  expect_prompt_stop(infer_fixture("smc:particles=1000000/exponential"), SIGTERM,
+                     std::chrono::milliseconds(700));
+  expect_prompt_stop(infer_fixture("smc:particles=1000000/exponential"), SIGINT,
+                     std::chrono::milliseconds(700));
+}
+
+TEST_F(StopRequest, ARunThatNeverReachesAGoalStopsWhileSimulating) {
+  // alpha 1: repulsion only, no goal is ever reached; the run lasts max_transitions steps.
+  const fs::path endless = config("endless", R"({"name": "endless",
+    "ais": [{"sigma": 0.55, "alpha": 1.0}], "obstacle_sets": [1], "max_transitions": 800000,
+    "pooled_mle": false, "methods": ["grid/exponential"]})");
+  expect_prompt_stop({"run", endless.string(), "--out", (folder_.path() / "r").string()}, SIGINT,
+                     std::chrono::milliseconds(500));
+}
+
+TEST_F(StopRequest, AFitStopsBetweenTwoWeightSolves) {
+  // The likelihood scheme fits the run (every subset and the prefixes) before its first step.
+  const fs::path fit = config("fit", R"({"name": "fit",
+    "ais": [{"sigma": 0.55, "alpha": 1.0}], "obstacle_sets": [1], "max_transitions": 20000,
+    "methods": ["likelihood"]})");
+  for (const int delay : {400, 1200}) {
+    expect_prompt_stop({"run", fit.string(), "--out", (folder_.path() / "f").string()}, SIGINT,
+                       std::chrono::milliseconds(delay));
+  }
+}
+
+// Item: a killed merge left runs/<run>.partial-<host>-<pid>, which only `run` removed.
+TEST(DamagedResults, AMergeRemovesTheTemporariesOfAKilledMerge) {
+  testing::TemporaryFolder folder;
+  const fs::path config = folder.path() / "small.json";
+  write_file_atomically(config, R"({"name": "small", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+    "obstacle_sets": [1, 2], "max_transitions": 60, "pooled_mle": false,
+    "methods": ["grid/exponential"]})");
+  AbcirlProcess first({"run", config.string(), "--out", (folder.path() / "results").string()},
+                      folder.path() / "first.log");
+  ASSERT_EQ(first.wait(Clock::now() + kDeadline), 0) << first.log();
+  const pid_t dead = [] {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return child;
+  }();
+  const fs::path merged = folder.path() / "merged";
+  const fs::path left = merged / "runs" / ("ai1-set01" + partial_suffix(host_name(), dead));
+  write_file_atomically(left / "runs.csv", "exp");
+  write_file_atomically(merged / ("r2.csv" + partial_suffix(host_name(), dead)), "exp");
+  AbcirlProcess merge(
+      {"merge", (folder.path() / "results" / "small").string(), "--out", merged.string()},
+      folder.path() / "merge.log");
+  ASSERT_EQ(merge.wait(Clock::now() + kDeadline), 0) << merge.log();
+  EXPECT_EQ(partial_files_under(merged), std::vector<std::string>{});
+  EXPECT_TRUE(fs::exists(merged / "runs" / "ai1-set01" / "run.json"));
 }
 
 }  // namespace

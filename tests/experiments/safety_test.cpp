@@ -11,6 +11,7 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/experiments/commands.h>
+#include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
 namespace {
@@ -188,7 +189,7 @@ TEST(Safety, LimitsAreNamedAndInputSizesBounded) {
   testing::TemporaryFolder folder;
   write_file_atomically(folder.path() / "big.json", std::string(2 << 20, ' '));
   EXPECT_THAT(input_error_of([&] { read_experiment_config(folder.path() / "big.json"); }),
-              HasSubstr("expected a config of at most 1048576 bytes"));
+              HasSubstr("expected at most 1048576 bytes"));
 }
 
 // Item: reuse trusted run.json alone, so a truncated table was reused and spliced into the
@@ -256,6 +257,77 @@ TEST(Safety, ARerunOfACompleteResultWritesNothing) {
   EXPECT_EQ(report.reused, 2);
   EXPECT_EQ(inode(sidecar), before);  // not replaced by a rename
   EXPECT_EQ(inode(folder.path() / "tiny" / "r2.csv"), table);
+}
+
+// Item: messages that named the wrong problem or none, and values accepted silently.
+TEST(Safety, NamesAndValuesAreRefusedWithTheirOwnProblem) {
+  testing::TemporaryFolder folder;
+  // A file named ".transitions.csv" has an empty name, not a wrong suffix.
+  const fs::path bare = folder.path() / ".transitions.csv";
+  EXPECT_THAT(input_error_of([&] { obstacles_beside(bare); }),
+              HasSubstr("'trajectory name' = '': an empty name"));
+  EXPECT_THAT(input_error_of([&] { obstacles_beside(folder.path() / "p1.csv"); }),
+              HasSubstr("expected a name ending in '.transitions.csv'"));
+  // A default given explicitly is the same method, refused as a duplicate.
+  const auto config = [](const std::string& fields) {
+    return input_error_of([&] {
+      parse_experiment_config(R"({"name": "d", "ais": [{"sigma": 0.55, "alpha": 0.72}],
+        "obstacle_sets": [1], "max_transitions": 40, )" +
+                                  fields + "}",
+                              "d.json");
+    });
+  };
+  EXPECT_THAT(config(R"("methods": ["grid/gaussian", "grid/gaussian:bandwidth=1"])"),
+              HasSubstr("'methods[1]' = \"grid/gaussian:bandwidth=1\": expected a method not "
+                        "listed before: it is grid/gaussian"));
+  InferRequest request = one_method();
+  request.methods = {"grid/gaussian-variance", "grid/gaussian-variance:bandwidth=1.0"};
+  EXPECT_THROW(infer_trajectories({trajectory_named(folder.path() / "in", "p7")}, request,
+                                  folder.path() / "out", {}, {}),
+               UsageError);
+  EXPECT_FALSE(fs::exists(folder.path() / "out"));
+  // A snapshot past the last step would silently snapshot nothing.
+  EXPECT_THAT(config(R"("snapshot_steps": [39, 40])"),
+              HasSubstr("'snapshot_steps[1]' = 40: expected a step index in [0, "
+                        "max_transitions - 1 = 39]"));
+  // A goal at 1e300 overflows every field.
+  const TrajectoryFiles far = trajectory_named(folder.path() / "far", "p8");
+  write_file_atomically(far.transitions,
+                        testing::replace_first(read_file(far.transitions), ",0,0,primary\n1,",
+                                               ",1e300,0,primary\n1,"));
+  EXPECT_THAT(input_error_of([&] { read_trajectory(far); }),
+              HasSubstr("'goal_x' = '1e300': expected a coordinate within 1e+06"));
+}
+
+// Item: `--out ''` printed "error:: cannot create directories" without a path, and merge left
+// a runs/ folder in the working directory.
+TEST(Safety, AnEmptyOutputPathIsNamedAndNothingIsCreated) {
+  testing::TemporaryFolder folder;
+  const fs::path here = fs::current_path();
+  fs::current_path(folder.path());
+  const TrajectoryFiles files = trajectory_named(folder.path() / "in", "p7");
+  EXPECT_THAT(input_error_of([&] { infer_trajectories({files}, one_method(), "", {}, {}); }),
+              HasSubstr("--out = '': an empty path"));
+  run_experiment(tiny_config(), folder.path() / "results", {}, {});
+  EXPECT_THAT(input_error_of([&] { merge_results({folder.path() / "results" / "tiny"}, ""); }),
+              HasSubstr("--out = '': an empty path"));
+  fs::current_path(here);
+  EXPECT_FALSE(fs::exists(folder.path() / "runs"));
+}
+
+// Item: a merge refusal said "pass --replace", which merge did not accept.
+TEST(Safety, MergeAcceptsReplaceAsItsRefusalSays) {
+  testing::TemporaryFolder folder;
+  run_experiment(tiny_config(), folder.path() / "a", {}, {});
+  run_experiment(tiny_config("other"), folder.path() / "b", {}, {});
+  const fs::path out = folder.path() / "b" / "other";
+  const std::string message =
+      input_error_of([&] { merge_results({folder.path() / "a" / "tiny"}, out); });
+  EXPECT_THAT(message, HasSubstr("pass --replace"));
+  merge_results({folder.path() / "a" / "tiny"}, out, /*replace=*/true);
+  EXPECT_THAT(read_file(out / "experiment.json"), HasSubstr("\"experiment\": \"tiny\""));
+  EXPECT_THAT(read_file(out / "runs" / "ai1-set01" / "run.json"),
+              HasSubstr("\"experiment\": \"tiny\""));
 }
 
 }  // namespace

@@ -193,19 +193,19 @@ TEST(LikelihoodPooledMle, RejectsBadOptions) {
   EXPECT_THROW(fit_pooled_mle(run, outside), InputError);
 }
 
-// A failure inside the optimisation reaches the caller as NumericalError with its reason, not
-// as a number.
-TEST(LikelihoodPooledMle, SolverFailureThrowsNumericalError) {
+// A failure inside the optimisation is the fit's result, with its reason, not an exception
+// that loses every other set and run, and never a number.
+TEST(LikelihoodPooledMle, SolverFailureIsAFailedFitWithItsReason) {
   const Trajectory& run = testing::ai1_run();
   const std::vector<int> steps = testing::spread_steps(100, run.size());
   LikelihoodOptions options;
   options.weight_solver.max_iterations = 1;
-  try {
-    fit_pooled_mle(run, steps, options);
-    FAIL() << "no NumericalError";
-  } catch (const NumericalError& error) {
-    EXPECT_NE(std::string(error.what()).find("no convergence"), std::string::npos) << error.what();
-  }
+  const PooledFit failed = fit_pooled_mle(run, steps, options);
+  EXPECT_EQ(failed.status, "failed");
+  EXPECT_TRUE(std::isnan(failed.sigma) && std::isnan(failed.alpha) && std::isnan(failed.nll));
+  EXPECT_TRUE(std::isnan(failed.se_sigma));
+  EXPECT_EQ(failed.n_steps, 100);
+  EXPECT_NE(failed.note.find("no convergence"), std::string::npos) << failed.note;
   // The optional NLopt global stage runs when asked, and cannot make the optimum worse.
   options = {};
   options.global_evaluations = 8;

@@ -3,6 +3,7 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/hash.h>
 #include <abcirl/report/calibration_section.h>
 
 namespace abcirl::report {
@@ -27,7 +28,10 @@ ResultSet calibration_results(const std::filesystem::path& root) {
              covered50[k] + ",1," + ranks[k] + "," + ranks[k] + ",0.01,0.02,1.5,\n";
   }
   write_file_atomically(root / "cal" / "calibration.csv", table);
-  write_file_atomically(root / "cal" / "experiment.json", R"({"kind": "calibration"})");
+  // The report reads a table only with the checksum its sidecar records.
+  write_file_atomically(
+      root / "cal" / "experiment.json",
+      R"({"kind": "calibration", "files": {"calibration.csv": ")" + fingerprint(table) + R"("}})");
   ResultSet results;
   results.root = root;
   return results;

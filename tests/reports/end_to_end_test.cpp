@@ -3,16 +3,23 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/child_process.h"
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/folder_lock.h>
+#include <abcirl/core/ownership.h>
 #include <abcirl/core/version.h>
 #include <abcirl/report/gnuplot.h>
 #include <abcirl/report/labels.h>
@@ -206,10 +213,11 @@ TEST_F(ReportEndToEnd, WritesReportCostsAndEveryLinkedFigure) {
                 entry.path().filename() == kManifestFile)
         << entry.path();
   }
-  const std::string manifest = read_file(out() / kManifestFile);
-  EXPECT_NE(manifest.find("\nREPORT.md\n"), std::string::npos) << manifest;
+  const std::optional<OwnershipRecord> manifest = OwnershipRecord::read(out() / kManifestFile);
+  ASSERT_TRUE(manifest.has_value());
+  EXPECT_TRUE(manifest->owns("REPORT.md", read_file(out() / "REPORT.md")));
   for (const std::string& name : present) {
-    EXPECT_NE(manifest.find("\nfigures/" + name + "\n"), std::string::npos) << name;
+    EXPECT_TRUE(manifest->owns("figures/" + name, read_file(out() / "figures" / name))) << name;
   }
 }
 
@@ -370,33 +378,22 @@ TEST_F(ReportEndToEnd, BrokenTableNamesTheFileAndKeepsThePreviousReport) {
 }
 
 // The generator removed every SVG under figures/ that it did not draw, a user's own diagram
-// too, and overwrote any REPORT.md. It now removes only what its manifest says it wrote.
+// too, and overwrote any REPORT.md. It now replaces or removes only what its manifest says it
+// wrote, with the bytes it wrote.
 TEST_F(ReportEndToEnd, OnlyFilesItWroteAreReplacedOrRemoved) {
   const fs::path own = scratch("own");
   fs::copy(out(), own, fs::copy_options::recursive);
   write_file_atomically(own / "figures" / "my-diagram.svg", "<svg>mine</svg>\n");
   write_file_atomically(own / "figures" / "fig99-dropped.svg", "<svg>old figure</svg>\n");
-  write_file_atomically(own / kManifestFile,
-                        read_file(own / kManifestFile) + "figures/fig99-dropped.svg\n");
+  std::optional<OwnershipRecord> manifest = OwnershipRecord::read(own / kManifestFile);
+  ASSERT_TRUE(manifest.has_value());
+  manifest->add("figures/fig99-dropped.svg", "<svg>old figure</svg>\n");
+  manifest->write(own / kManifestFile);
   CommandResult result = run_command(report_command(results(), own), scratch("own.log"));
   ASSERT_EQ(result.status, 0) << result.output;
   EXPECT_EQ(read_file(own / "figures" / "my-diagram.svg"), "<svg>mine</svg>\n");
   EXPECT_FALSE(fs::exists(own / "figures" / "fig99-dropped.svg"));
   EXPECT_EQ(read_file(own / "REPORT.md"), read_file(out() / "REPORT.md"));
-
-  // A report written before manifests existed: the figures its REPORT.md links are its own.
-  const fs::path legacy = scratch("legacy");
-  fs::copy(out(), legacy, fs::copy_options::recursive);
-  fs::remove(legacy / kManifestFile);
-  write_file_atomically(legacy / "figures" / "fig98-linked.svg", "<svg>old</svg>\n");
-  write_file_atomically(legacy / "figures" / "my-diagram.svg", "<svg>mine</svg>\n");
-  write_file_atomically(legacy / "REPORT.md",
-                        read_file(legacy / "REPORT.md") + "\n![old](figures/fig98-linked.svg)\n");
-  result = run_command(report_command(results(), legacy), scratch("legacy.log"));
-  ASSERT_EQ(result.status, 0) << result.output;
-  EXPECT_FALSE(fs::exists(legacy / "figures" / "fig98-linked.svg"));
-  EXPECT_EQ(read_file(legacy / "figures" / "my-diagram.svg"), "<svg>mine</svg>\n");
-  EXPECT_TRUE(fs::exists(legacy / kManifestFile));
 
   // A REPORT.md that someone else wrote is refused, and nothing is written beside it.
   const fs::path notes = scratch("notes");
@@ -415,7 +412,68 @@ TEST_F(ReportEndToEnd, OnlyFilesItWroteAreReplacedOrRemoved) {
                        scratch("no-gnuplot.log"));
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("--gnuplot = '/nonexistent'"), std::string::npos) << result.output;
-  EXPECT_FALSE(fs::exists(scratch("no-gnuplot") / "REPORT.md"));
+  EXPECT_FALSE(fs::exists(scratch("no-gnuplot")));
+}
+
+// Item: adding notes.md to the manifest got it deleted; a folder without a manifest lost the
+// user's figures/fig02-posteriors.svg; an edited REPORT.md was overwritten.
+TEST_F(ReportEndToEnd, TheManifestCannotBeFakedAndItsAbsenceLosesNothing) {
+  const fs::path edited = scratch("edited-manifest");
+  fs::copy(out(), edited, fs::copy_options::recursive);
+  write_file_atomically(edited / "notes.md", "my notes\n");
+  write_file_atomically(edited / kManifestFile,
+                        read_file(edited / kManifestFile) + "0123456789abcdef notes.md\n");
+  CommandResult result = run_command(report_command(results(), edited), scratch("edited.log"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find(kManifestFile), std::string::npos) << result.output;
+  EXPECT_EQ(read_file(edited / "notes.md"), "my notes\n");
+
+  // A manifest abcirl-report wrote names only its own paths: notes.md listed there is ignored.
+  std::optional<OwnershipRecord> manifest = OwnershipRecord::read(out() / kManifestFile);
+  ASSERT_TRUE(manifest.has_value());
+  manifest->add("notes.md", "my notes\n");
+  manifest->write(edited / kManifestFile);
+  result = run_command(report_command(results(), edited), scratch("listed.log"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(read_file(edited / "notes.md"), "my notes\n");
+
+  const fs::path bare = scratch("no-manifest");
+  fs::create_directories(bare / "figures");
+  write_file_atomically(bare / "figures" / "fig02-posteriors.svg", "<svg>my drawing</svg>\n");
+  result = run_command(report_command(results(), bare), scratch("bare.log"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("fig02-posteriors.svg: exists and abcirl-report did not write it"),
+            std::string::npos)
+      << result.output;
+  EXPECT_EQ(read_file(bare / "figures" / "fig02-posteriors.svg"), "<svg>my drawing</svg>\n");
+  EXPECT_FALSE(fs::exists(bare / "REPORT.md"));
+
+  // A manifest of the older form (paths only, as committed reports have): the files it lists
+  // that are written now are replaced; without checksums it gets nothing removed.
+  const fs::path legacy = scratch("legacy");
+  fs::copy(out(), legacy, fs::copy_options::recursive);
+  std::string paths =
+      "# Files abcirl-report wrote here; it removes only these when they become stale.\n";
+  for (const std::string& path : manifest->paths()) {
+    if (path != "notes.md") paths += path + "\n";
+  }
+  write_file_atomically(legacy / kManifestFile, paths + "figures/fig98-old.svg\n");
+  write_file_atomically(legacy / "figures" / "fig98-old.svg", "<svg>old</svg>\n");
+  write_file_atomically(legacy / "REPORT.md", "# an older report\n");
+  result = run_command(report_command(results(), legacy) + " 2>&1", scratch("legacy.log"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(read_file(legacy / "REPORT.md"), read_file(out() / "REPORT.md"));
+  EXPECT_EQ(read_file(legacy / "figures" / "fig98-old.svg"), "<svg>old</svg>\n");
+  EXPECT_NE(result.output.find("fig98-old.svg: an older manifest lists it"), std::string::npos)
+      << result.output;
+
+  const fs::path changed = scratch("changed-report");
+  fs::copy(out(), changed, fs::copy_options::recursive);
+  write_file_atomically(changed / "REPORT.md", read_file(changed / "REPORT.md") + "my edit\n");
+  result = run_command(report_command(results(), changed), scratch("changed.log"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("REPORT.md: changed since abcirl wrote it"), std::string::npos)
+      << result.output;
 }
 
 // A failure while writing (here a file-size limit standing in for a full disk, hit by the
@@ -478,6 +536,233 @@ TEST_F(ReportEndToEnd, RowsMustAgreeWithTheSidecarAndTablesMustHaveRows) {
   result = run_command(report_command(copy, scratch("d3")), scratch("d3.log"));
   EXPECT_EQ(result.status, 3) << result.output;
   EXPECT_NE(result.output.find("1 rows: expected one per run"), std::string::npos) << result.output;
+}
+
+// A copy of the results with `edit` applied to one file, then the report on it: its exit code
+// and output. The copy is fresh each time.
+CommandResult report_on_edited_copy(const fs::path& results, const fs::path& scratch,
+                                    const std::string& name,
+                                    const std::function<void(const fs::path&)>& edit) {
+  const fs::path copy = scratch / ("copy-" + name);
+  fs::remove_all(copy);
+  fs::create_directories(scratch);
+  fs::copy(results, copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "report");
+  edit(copy);
+  return run_command(report_command(copy, scratch / ("out-" + name)), scratch / ("log-" + name));
+}
+
+// Item: a rerun that failed, was interrupted or hit a full disk had replaced some run folders
+// while the old tables stayed, and the report mixed the two batches (runs.csv 300 steps, the
+// per-controller table "190 / 180"). The report now checks every file it reads against the
+// checksums of experiment.json and run.json, and holds the folders' locks.
+TEST_F(ReportEndToEnd, AFolderMixingTwoBatchesIsRefusedNamingTheFile) {
+  // What such a rerun leaves: one run folder computed by another configuration.
+  const fs::path other = scratch("other-batch");
+  write_file_atomically(
+      other / "a.json",
+      testing::replace_first(kExperimentA, "\"max_transitions\": 200", "\"max_transitions\": 150"));
+  ASSERT_EQ(run_command(shell_quote(ABCIRL_EXECUTABLE) + " run " +
+                            shell_quote((other / "a.json").string()) + " --out " +
+                            shell_quote((other / "results").string()) + " --shard 1/4 -q",
+                        scratch("other.log"))
+                .status,
+            0);
+  CommandResult result =
+      report_on_edited_copy(results(), scratch("mixed"), "mixed", [&](const fs::path& copy) {
+        fs::remove_all(copy / "e2e-primary" / "runs" / "ai1-set01");
+        fs::copy(other / "results" / "e2e-primary" / "runs" / "ai1-set01",
+                 copy / "e2e-primary" / "runs" / "ai1-set01", fs::copy_options::recursive);
+      });
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("e2e-primary/runs/ai1-set01/run.json: checksum"), std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find("rerun `abcirl run`"), std::string::npos) << result.output;
+
+  // A report during a run: the writer holds the folder's lock.
+  const fs::path locked = scratch("locked");
+  fs::copy(results(), locked, fs::copy_options::recursive);
+  fs::remove_all(locked / "report");
+  {
+    const FolderLock writer(locked / "e2e-secondary", FolderLock::Mode::kExclusive);
+    result = run_command(report_command(locked, scratch("locked-out")), scratch("locked.log"));
+    EXPECT_EQ(result.status, 2) << result.output;
+    EXPECT_NE(result.output.find("another abcirl process is writing"), std::string::npos)
+        << result.output;
+  }
+  EXPECT_FALSE(fs::exists(scratch("locked-out")));
+}
+
+// Item: with one AI's rows removed from epsilon.csv gnuplot failed ("empty y range"); header-only
+// tables gave exit 0 with every figure n/a; r2 = 1e308 was accepted; an r2.csv cut at a line
+// boundary gave exit 0; a FIFO in place of r2.csv hung the report.
+TEST_F(ReportEndToEnd, PartialOrInconsistentTablesAreRefusedNamingTheFile) {
+  const fs::path work = scratch("partial");
+  const auto lines_without = [](const std::string& text, const std::string& pattern) {
+    std::string kept;
+    for (const std::string& line : lines_of(text)) {
+      if (line.find(pattern) == std::string::npos) kept += line + "\n";
+    }
+    return kept;
+  };
+  const auto edit = [](const std::string& file, const std::function<std::string(std::string)>& f) {
+    return [file, f](const fs::path& copy) {
+      write_file_atomically(copy / file, f(read_file(copy / file)));
+    };
+  };
+  CommandResult result = report_on_edited_copy(
+      results(), work, "epsilon", edit("e2e-primary/epsilon.csv", [&](const std::string& text) {
+        return lines_without(text, "e2e-primary,2,");
+      }));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("epsilon.csv: no row of run ai2-set01"), std::string::npos)
+      << result.output;
+  EXPECT_EQ(result.output.find("gnuplot"), std::string::npos) << result.output;
+
+  for (const std::string table :
+       {"scores.csv", "held_out.csv", "snapshots.csv", "attribution.csv"}) {
+    result = report_on_edited_copy(results(), work, "header-" + table,
+                                   edit("e2e-primary/" + table, [](const std::string& text) {
+                                     return text.substr(0, text.find('\n') + 1);
+                                   }));
+    EXPECT_EQ(result.status, 3) << table << "\n" << result.output;
+    EXPECT_NE(result.output.find(table), std::string::npos) << result.output;
+  }
+
+  result = report_on_edited_copy(results(), work, "huge-r2",
+                                 edit("e2e-primary/r2.csv", [](std::string text) {
+                                   const std::size_t row = text.find('\n') + 1;
+                                   const std::size_t end = text.find('\n', row);
+                                   std::string line = text.substr(row, end - row);
+                                   // Field 7 is r2 (docs/formats.md).
+                                   std::size_t start = 0;
+                                   for (int k = 0; k < 7; ++k) start = line.find(',', start) + 1;
+                                   line.replace(start, line.find(',', start) - start, "1e308");
+                                   return text.substr(0, row) + line + text.substr(end);
+                                 }));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("'r2' = '1e308': expected an R-squared of at most 1"),
+            std::string::npos)
+      << result.output;
+
+  result = report_on_edited_copy(results(), work, "cut-r2",
+                                 edit("e2e-primary/r2.csv", [](const std::string& text) {
+                                   return text.substr(0, text.rfind('\n', text.size() - 2) + 1);
+                                 }));
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("e2e-primary/r2.csv: checksum"), std::string::npos) << result.output;
+
+  result = report_on_edited_copy(results(), work, "fifo", [](const fs::path& copy) {
+    fs::remove(copy / "e2e-primary" / "r2.csv");
+    ASSERT_EQ(::mkfifo((copy / "e2e-primary" / "r2.csv").c_str(), 0600), 0);
+  });
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("r2.csv: a FIFO"), std::string::npos) << result.output;
+}
+
+// An environment variable set while the object lives (the children inherit it).
+class ScopedVariable {
+ public:
+  ScopedVariable(std::string name, const std::string& value) : name_(std::move(name)) {
+    if (const char* old = std::getenv(name_.c_str())) old_ = old;
+    ::setenv(name_.c_str(), value.c_str(), 1);
+  }
+  ~ScopedVariable() {
+    if (old_) {
+      ::setenv(name_.c_str(), old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_.c_str());
+    }
+  }
+  ScopedVariable(const ScopedVariable&) = delete;
+  ScopedVariable& operator=(const ScopedVariable&) = delete;
+
+ private:
+  std::string name_;
+  std::optional<std::string> old_;
+};
+
+// Everything in `folder`, by name.
+std::set<std::string> names_in(const fs::path& folder) {
+  std::set<std::string> names;
+  std::error_code missing;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, missing)) {
+    names.insert(entry.path().filename().string());
+  }
+  return names;
+}
+
+std::vector<std::string> work_folders_in(const fs::path& out) {
+  std::vector<std::string> found;
+  std::error_code missing;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out, missing)) {
+    if (entry.path().filename().string().rfind(".abcirl-report-work", 0) == 0) {
+      found.push_back(entry.path().string());
+    }
+  }
+  return found;
+}
+
+// Item: Ctrl-C on the report gave exit 1 ("exit status -1"), a killed report left its
+// abcirl-report-XXXXXX folder in the system's temporary folder, and `--gnuplot ./mygnuplot`
+// failed once the figures rendered from another folder.
+TEST_F(ReportEndToEnd, InterruptedOrKilledReportsLeaveNothingAndExitAsDocumented) {
+  // A gnuplot that hangs on the first figure.
+  const fs::path slow = scratch("slow-gnuplot");
+  write_file_atomically(slow,
+                        "#!/bin/bash\n[ \"$1\" = --version ] && exec gnuplot --version\n"
+                        "exec sleep 20\n");
+  fs::permissions(slow, fs::perms::owner_all);
+  // The children's system temporary folder is one of the test's own, so that what they leave
+  // there (the report used to leave abcirl-report-XXXXXX) is seen.
+  const fs::path temporary = scratch("tmp");
+  fs::create_directories(temporary);
+  const ScopedVariable tmpdir("TMPDIR", temporary.string());
+  const fs::path target = scratch("interrupted-report");
+  const std::vector<std::string> command = {
+      ABCIRL_REPORT_EXECUTABLE, "--results", results().string(), "--out",
+      target.string(),          "--gnuplot", slow.string()};
+  for (const int signal : {SIGINT, SIGTERM}) {
+    testing::ChildProcess report(command, scratch("interrupted.log"));
+    const auto deadline = testing::Clock::now() + std::chrono::seconds(60);
+    while (report.running() && work_folders_in(target).empty() &&
+           testing::Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // gnuplot is running
+    ASSERT_TRUE(report.running()) << report.log();
+    const auto sent = testing::Clock::now();
+    report.send(signal);
+    EXPECT_EQ(report.wait(sent + std::chrono::seconds(30)), 130) << report.log();
+    EXPECT_LT(std::chrono::duration<double>(testing::Clock::now() - sent).count(), 1.0);
+    EXPECT_EQ(work_folders_in(target), std::vector<std::string>{});
+    EXPECT_FALSE(fs::exists(target)) << "an empty output folder the report created is removed";
+  }
+  {
+    testing::ChildProcess killed(command, scratch("killed.log"));
+    const auto deadline = testing::Clock::now() + std::chrono::seconds(60);
+    while (killed.running() && work_folders_in(target).empty() &&
+           testing::Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    killed.send(SIGKILL);
+    EXPECT_EQ(killed.wait(testing::Clock::now() + std::chrono::seconds(30)),
+              testing::kKilledBySignal + SIGKILL);
+    EXPECT_EQ(work_folders_in(target).size(), 1u) << "SIGKILL leaves its work folder, in out";
+  }
+  EXPECT_EQ(names_in(temporary), std::set<std::string>{}) << "the system's temporary folder";
+
+  // The next report removes the killed one's work folder; a relative --gnuplot works.
+  const fs::path mine = scratch("bin");
+  write_file_atomically(mine / "mygnuplot", "#!/bin/bash\nexec gnuplot \"$@\"\n");
+  fs::permissions(mine / "mygnuplot", fs::perms::owner_all);
+  const CommandResult next =
+      run_command("cd " + shell_quote(mine.string()) + " && " + report_command(results(), target) +
+                      " --gnuplot ./mygnuplot",
+                  scratch("next.log"));
+  ASSERT_EQ(next.status, 0) << next.output;
+  EXPECT_EQ(work_folders_in(target), std::vector<std::string>{});
+  EXPECT_EQ(read_file(target / "REPORT.md"), read_file(out() / "REPORT.md"));
 }
 
 }  // namespace

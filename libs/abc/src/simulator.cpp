@@ -2,6 +2,7 @@
 
 #include <abcirl/abc/simulator.h>
 #include <abcirl/controllers/rl_controller.h>
+#include <abcirl/core/interrupt.h>
 
 namespace abcirl {
 namespace {
@@ -11,6 +12,8 @@ std::vector<double> distinct_sigmas(const std::vector<FieldParameters>& support,
   std::vector<double> sigmas;
   column.clear();
   for (const FieldParameters& cell : support) {
+    // The search is linear: a large population of distinct particles makes this loop long.
+    throw_if_interrupted();
     const auto found = std::find(sigmas.begin(), sigmas.end(), cell.sigma);
     column.push_back(static_cast<int>(found - sigmas.begin()));
     if (found == sigmas.end()) sigmas.push_back(cell.sigma);

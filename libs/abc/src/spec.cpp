@@ -82,9 +82,13 @@ double Spec::number(const std::string& key, double fallback, double low, double 
 
 double Spec::optional_number(const std::string& key, double fallback, double low, double high,
                              bool open_low) const {
-  if (parameters_.count(key)) return number(key, fallback, low, high, open_low);
   known_.insert(key);
-  return fallback;
+  if (!parameters_.count(key)) return fallback;
+  const double value = number(key, fallback, low, high, open_low);
+  // The default given explicitly is the same method, so it gets the same label:
+  // "gaussian:bandwidth=1" is "gaussian" (a method listed twice is refused by label).
+  if (value == fallback) used_.erase(key);
+  return value;
 }
 
 int Spec::integer(const std::string& key, int fallback, int low, int high) const {
@@ -101,7 +105,7 @@ int Spec::integer(const std::string& key, int fallback, int low, int high) const
 
 void Spec::finish() const {
   for (const auto& [key, value] : parameters_) {
-    if (!used_.count(key)) {
+    if (!used_.count(key) && !known_.count(key)) {
       std::set<std::string> keys = known_;
       for (const auto& [used_key, unused] : used_) keys.insert(used_key);
       std::string known;

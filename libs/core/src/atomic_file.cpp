@@ -1,8 +1,12 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <fstream>
+#include <signal.h>
 #include <stdexcept>
+#include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
 
@@ -68,12 +72,58 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   file.commit();
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open file for reading");
-  std::ostringstream content;
-  content << in.rdbuf();
-  return content.str();
+namespace {
+
+std::string file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// Closes a descriptor on every path out of read_file().
+struct Descriptor {
+  int fd;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace
+
+std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer forever. It has no
+  // effect on a regular file, the only kind read below.
+  const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (file.fd < 0) {
+    throw InputError(path.string() + ": cannot open file for reading (" + std::strerror(errno) +
+                     ")");
+  }
+  struct stat info {};
+  if (::fstat(file.fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    throw InputError(path.string() + ": " + file_kind(info.st_mode) + ": expected a regular file");
+  }
+  std::string content;
+  if (static_cast<std::uintmax_t>(info.st_size) <= max_bytes) {
+    content.reserve(static_cast<std::size_t>(info.st_size));
+  }
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t got = ::read(file.fd, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      throw InputError(path.string() + ": read error (" + std::strerror(errno) + ")");
+    }
+    if (got == 0) break;
+    if (content.size() + static_cast<std::size_t>(got) > max_bytes) {
+      throw InputError(path.string() + ": more than " + std::to_string(max_bytes) +
+                       " bytes: expected at most " + std::to_string(max_bytes) + " bytes");
+    }
+    content.append(buffer, static_cast<std::size_t>(got));
+  }
+  return content;
 }
 
 bool is_partial_file(const std::filesystem::path& path) {
@@ -119,6 +169,21 @@ std::optional<PartialWriter> partial_writer(const std::filesystem::path& path) {
     return std::nullopt;
   }
   return writer;
+}
+
+bool is_stale_partial(const std::filesystem::path& path) {
+  if (!is_partial_file(path)) return false;
+  const std::optional<PartialWriter> writer = partial_writer(path);
+  if (!writer) return true;  // no pid: no writer can own it
+  if (!writer->host.empty() && writer->host != host_name()) return false;
+  return ::kill(static_cast<pid_t>(writer->pid), 0) != 0 && errno == ESRCH;
+}
+
+void remove_stale_partials(const std::filesystem::path& folder) {
+  std::error_code missing;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, missing)) {
+    if (is_stale_partial(entry.path())) std::filesystem::remove_all(entry.path());
+  }
 }
 
 }  // namespace abcirl

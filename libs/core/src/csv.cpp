@@ -1,9 +1,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
+#include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 
@@ -75,12 +74,7 @@ long long CsvRow::integer(std::size_t column) const {
 }
 
 CsvTable CsvTable::read(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open file for reading");
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad()) throw InputError(path.string() + ": read error");
-  return parse(content.str(), path.string());
+  return parse(read_file(path), path.string());
 }
 
 CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
@@ -91,6 +85,14 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
   constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
   if (text.substr(0, kByteOrderMark.size()) == kByteOrderMark) {
     text.remove_prefix(kByteOrderMark.size());
+    // A second one (a file saved with a mark by two programs in turn) would become part of the
+    // first header name or comment, and the message would be about field counts.
+    if (text.substr(0, kByteOrderMark.size()) == kByteOrderMark) {
+      throw InputError(source +
+                       ":1: a second UTF-8 byte order mark (EF BB BF) after the first: "
+                       "expected at most one at the start of the file (save it again as "
+                       "plain UTF-8)");
+    }
   }
   std::vector<std::string> header;
   bool have_header = false;

@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include <abcirl/core/error.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/numerics/fast_exp.h>
 #include <abcirl/numerics/lane_sum.h>
@@ -459,6 +460,7 @@ WeightFit fit_weights(const LikelihoodData& data, std::span<const int> columns,
   check(current, weights);
   bool converged = false;
   for (; fit.iterations < options.max_iterations; ++fit.iterations) {
+    throw_if_interrupted();  // each iteration evaluates the NLL on every step
     const QuadraticModel model{current.gradient, current.hessian};
     Eigen::Vector2d step = minimise_model(model, weights, vertices, bounds);
     const double decrement = -model(step);

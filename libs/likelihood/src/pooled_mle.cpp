@@ -125,13 +125,19 @@ class ProfileSearch {
     nlopt::result result = nlopt::FAILURE;
     try {
       result = optimiser.optimize(x, value);
+    } catch (const nlopt::roundoff_limited&) {
+      // The objective's rounding stopped the search; NLopt still returns the best point it
+      // found, which refine() checks against the scan before it keeps it.
+      if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
+      result = nlopt::ROUNDOFF_LIMITED;
     } catch (const std::exception& error) {
       if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
       throw NumericalError("pooled MLE, " + stage + " (" + optimiser.get_algorithm_name() +
                            "): NLopt failed: " + error.what());
     }
+    last_point_ = x[0];
     if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
-    if (result < 0) {
+    if (result < 0 && result != nlopt::ROUNDOFF_LIMITED) {
       throw NumericalError("pooled MLE, " + stage + ": NLopt returned " + result_text(result));
     }
     return result;
@@ -139,6 +145,8 @@ class ProfileSearch {
 
   const ProfilePoint& best() const { return *best_; }
   bool has_best() const { return best_.has_value(); }
+  /// The point the last run() returned.
+  double last_point() const { return last_point_; }
   LikelihoodData& data() { return data_; }
   const std::vector<int>& columns() const { return columns_; }
   int& profile_evaluations() { return profile_evaluations_; }
@@ -190,6 +198,7 @@ class ProfileSearch {
   std::vector<ProfilePoint> evaluated_;
   std::optional<ProfilePoint> best_;
   std::exception_ptr pending_;
+  double last_point_ = 0.0;
   int profile_evaluations_ = 0;
   long long nll_evaluations_ = 0;
   long long field_terms_ = 0;
@@ -444,6 +453,23 @@ std::vector<double> scan_sigmas(const LikelihoodOptions& options) {
   return scan;
 }
 
+// A polish that stopped roundoff-limited: its point is kept (the optimum is the best point
+// evaluated) when it is no worse than the scan's best in the basin's bracket, and the note says
+// which of the two the fit keeps.
+void check_roundoff_point(ProfileSearch& search, const std::vector<std::pair<double, double>>& scan,
+                          double lower, double upper, PooledFit& fit) {
+  double scanned = std::numeric_limits<double>::infinity();
+  for (const auto& [sigma, value] : scan) {
+    if (sigma >= lower && sigma <= upper) scanned = std::min(scanned, value);
+  }
+  const double point = search.last_point();
+  const double value = search.evaluate(point);  // NLopt's point: known, so no new solve
+  const std::string where =
+      "a local polish stopped roundoff-limited (NLopt) at sigma " + format_significant(point, 6);
+  append(fit.note, value <= scanned ? where + ", no worse than the scan there: its point kept"
+                                    : where + ", above the scan's best there: that one kept");
+}
+
 // Polishes the scanned basins of one set and fills its result (see fit_pooled_mle).
 void refine(ProfileSearch& search, const LikelihoodOptions& options,
             const std::vector<std::pair<double, double>>& scan, PooledFit& fit) {
@@ -482,6 +508,7 @@ void refine(ProfileSearch& search, const LikelihoodOptions& options,
       local.set_xtol_abs(options.sigma_tolerance);
       local.set_initial_step(std::min(options.local_initial_step, 0.5 * (upper - lower)));
       result = search.run(local, start, "local polish");
+      if (result == nlopt::ROUNDOFF_LIMITED) check_roundoff_point(search, scan, lower, upper, fit);
     } else {
       search.evaluate(start);
     }
@@ -495,6 +522,66 @@ void refine(ProfileSearch& search, const LikelihoodOptions& options,
     }
   }
   fit.status = winning_status;
+}
+
+// A set's fit after the shared scan (see fit_pooled_mle): the profile, the polish of its
+// basins (when refined), the optimum and its uncertainty. NumericalError when a step fails.
+void finish_fit(ProfileSearch& search, const LikelihoodOptions& options, const FitRequest& request,
+                const std::vector<double>& ascending, PooledFit& fit) {
+  const auto on_profile_grid = [&](double sigma) {
+    return std::find(options.profile_sigmas.begin(), options.profile_sigmas.end(), sigma) !=
+           options.profile_sigmas.end();
+  };
+  for (const double sigma : options.profile_sigmas) {
+    fit.profile.emplace_back(sigma, search.known_value(sigma));
+  }
+  std::vector<std::pair<double, double>> scan;
+  for (const double sigma : ascending) {
+    if (request.refine || on_profile_grid(sigma)) {
+      scan.emplace_back(sigma, search.known_value(sigma));
+    }
+  }
+  // 2. The basins, each polished on every step of the set; the optimum is solved to the
+  // weight solver's tolerance.
+  if (request.refine) {
+    refine(search, options, scan, fit);
+  } else {
+    if (!search.has_best()) search.evaluate(0.5 * (options.sigma_min + options.sigma_max));
+    fit.status = "grid";
+    fit.global_status = "skipped";
+  }
+  search.tighten_best();
+  const auto& [sigma, weights, tolerance] = search.best();
+  fit.sigma = sigma;
+  fit.alpha = weights.alpha;
+  fit.beta = weights.beta;
+  fit.nll = weights.nll;
+  if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
+      !std::isfinite(fit.nll)) {
+    throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
+                         ", alpha " + format_or_na(fit.alpha) + ", beta " + format_or_na(fit.beta) +
+                         ", nll " + format_or_na(fit.nll) + ")");
+  }
+  double least_profile = std::numeric_limits<double>::infinity();
+  for (const auto& point : scan) least_profile = std::min(least_profile, point.second);
+  fit.profile_gap = fit.nll - least_profile;
+  describe_limits(options, scan, fit);
+  // 3. Uncertainty at the optimum.
+  if (request.refine) {
+    standard_errors(search, options, fit);
+  } else {
+    set_no_standard_errors("grid fit", fit);
+  }
+}
+
+// A set whose fit failed numerically: every value n/a, the reason in the note.
+PooledFit failed_fit(const std::string& reason) {
+  PooledFit fit = empty_fit();
+  set_no_standard_errors("the fit failed", fit);
+  fit.status = "failed";
+  fit.global_status = "failed";
+  fit.note = "the pooled fit failed: " + reason;
+  return fit;
 }
 
 }  // namespace
@@ -617,65 +704,38 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
     return std::find(options.profile_sigmas.begin(), options.profile_sigmas.end(), sigma) !=
            options.profile_sigmas.end();
   };
+  // A set whose fit fails numerically (a weight solve, the polish) gets a failed fit with the
+  // reason; the other sets are fitted all the same.
+  std::vector<std::string> failures(requests.size());
   long long shared_terms = 0;
   for (const double sigma : descending) {
     throw_if_interrupted();
     shared_terms += data.set_sigma(sigma);
     for (std::size_t r = 0; r < requests.size(); ++r) {
-      if (searches[r] && (requests[r].refine || on_profile_grid(sigma))) {
-        searches[r]->evaluate(sigma, /*fields_ready=*/true, options.scan_tolerance);
+      if (searches[r] && failures[r].empty() && (requests[r].refine || on_profile_grid(sigma))) {
+        try {
+          searches[r]->evaluate(sigma, /*fields_ready=*/true, options.scan_tolerance);
+        } catch (const NumericalError& error) {
+          failures[r] = error.what();
+        }
       }
     }
   }
-  const double middle = 0.5 * (options.sigma_min + options.sigma_max);
   for (std::size_t r = 0; r < requests.size(); ++r) {
     if (!searches[r]) continue;
-    ProfileSearch& search = *searches[r];
-    PooledFit& fit = fits[r];
-    for (const double sigma : options.profile_sigmas) {
-      fit.profile.emplace_back(sigma, search.known_value(sigma));
+    try {
+      if (!failures[r].empty()) throw NumericalError(failures[r]);
+      finish_fit(*searches[r], options, requests[r], ascending, fits[r]);
+    } catch (const NumericalError& error) {
+      const int steps = fits[r].n_steps;
+      const double uniform = fits[r].uniform_nll;
+      fits[r] = failed_fit(error.what());
+      fits[r].n_steps = steps;
+      fits[r].uniform_nll = uniform;
     }
-    std::vector<std::pair<double, double>> scan;
-    for (const double sigma : ascending) {
-      if (requests[r].refine || on_profile_grid(sigma)) {
-        scan.emplace_back(sigma, search.known_value(sigma));
-      }
-    }
-    // 2. The basins, each polished on every step of the set; the optimum is solved to the
-    // weight solver's tolerance.
-    if (requests[r].refine) {
-      refine(search, options, scan, fit);
-    } else {
-      if (!search.has_best()) search.evaluate(middle);
-      fit.status = "grid";
-      fit.global_status = "skipped";
-    }
-    search.tighten_best();
-    const auto& [sigma, weights, tolerance] = search.best();
-    fit.sigma = sigma;
-    fit.alpha = weights.alpha;
-    fit.beta = weights.beta;
-    fit.nll = weights.nll;
-    if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
-        !std::isfinite(fit.nll)) {
-      throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
-                           ", alpha " + format_or_na(fit.alpha) + ", beta " +
-                           format_or_na(fit.beta) + ", nll " + format_or_na(fit.nll) + ")");
-    }
-    double least_profile = std::numeric_limits<double>::infinity();
-    for (const auto& point : scan) least_profile = std::min(least_profile, point.second);
-    fit.profile_gap = fit.nll - least_profile;
-    describe_limits(options, scan, fit);
-
-    // 3. Uncertainty at the optimum.
-    if (requests[r].refine) {
-      standard_errors(search, options, fit);
-    } else {
-      set_no_standard_errors("grid fit", fit);
-    }
-    fit.profile_evaluations = search.profile_evaluations();
-    fit.nll_evaluations = search.nll_evaluations();
-    fit.field_terms = search.field_terms();
+    fits[r].profile_evaluations = searches[r]->profile_evaluations();
+    fits[r].nll_evaluations = searches[r]->nll_evaluations();
+    fits[r].field_terms = searches[r]->field_terms();
   }
   // The shared scan's field terms are counted once, with the first set.
   for (std::size_t r = 0; r < requests.size(); ++r) {

@@ -42,6 +42,12 @@ RunFits fit_run(const Trajectory& trajectory, const RunFitOptions& options) {
   fits.secondary = results[1];
   fits.primary = primary_is_all ? results[0] : results[2];
   for (std::size_t r = first_prefix; r < results.size(); ++r) {
+    // The per-step posterior cannot do without a prefix's beta: its failure is the run's.
+    if (results[r].status == "failed") {
+      throw NumericalError("the beta fit on the first " +
+                           std::to_string(fits.checkpoints[r - first_prefix]) +
+                           " steps: " + results[r].note);
+    }
     fits.checkpoint_betas.push_back(results[r].beta);
   }
   return fits;

@@ -8,6 +8,7 @@
 
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/switching/switching_fit.h>
 #include <abcirl/switching/weighted_lmdp.h>
 
@@ -196,6 +197,7 @@ KernelRun kernel_em(const KernelStage& stage, const SwitchingFitOptions& options
   LogEmissions emissions(secondary.size(), 2);
   double previous = -std::numeric_limits<double>::infinity();
   for (run.iterations = 1; run.iterations <= options.kernel_iterations; ++run.iterations) {
+    throw_if_interrupted();  // an iteration passes over every step of the run
     if (start != nullptr && run.iterations == 1) {
       std::tie(run.primary, run.secondary) = *start;
     } else {
@@ -440,6 +442,7 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence,
     double previous = -std::numeric_limits<double>::infinity();
     for (result.lmdp_iterations = 1; result.lmdp_iterations <= options.lmdp_iterations;
          ++result.lmdp_iterations) {
+      throw_if_interrupted();
       const Eigen::VectorXd primary_share = Eigen::VectorXd::Ones(steps) - secondary;
       if (options.tie_temperature) {
         const auto fits =

@@ -1,5 +1,6 @@
 #include <cassert>
 
+#include <abcirl/core/interrupt.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl {
@@ -15,6 +16,7 @@ Trajectory simulate(const WorldOptions& options, const ObstacleSet& initial, Pol
   Vec2 position = options.robot_start;
   std::size_t goal_index = 0;
   for (int t = 0; t < options.max_transitions && goal_index < options.goals.size(); ++t) {
+    throw_if_interrupted();  // a run that never reaches a goal lasts max_transitions steps
     advance_obstacles(obstacles, options.obstacles);  // step 1
     const Vec2& goal = options.goals[goal_index];
     const Decision decision = policy.decide({t, position, obstacles.positions, goal});  // 2

@@ -158,6 +158,13 @@ std::vector<Transition> read_transitions(const std::filesystem::path& path,
     step.heading = static_cast<int>(heading);
     step.next_position = Vec2(row.number(4), row.number(5));
     step.goal = Vec2(row.number(6), row.number(7));
+    for (const std::size_t column : {1UL, 2UL, 4UL, 5UL, 6UL, 7UL}) {
+      // Beyond this the fields' squared distances overflow or lose every digit of a step.
+      if (std::abs(row.number(column)) > kMaxCoordinate) {
+        row.fail(column, "a coordinate within " + format_significant(kMaxCoordinate, 3) +
+                             " of the origin (the obstacles move within radius 50 of it)");
+      }
+    }
     if (has_controller) {
       const std::string& controller = row.text(8);
       const bool unknown = controller == "unknown";

@@ -13,6 +13,7 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/metrics.h>
 #include <abcirl/analysis/tables.h>
+#include <abcirl/core/csv.h>
 
 namespace abcirl {
 
@@ -128,6 +129,8 @@ struct CalibrationRecord {
   CalibrationRow row;
 };
 std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::path& path);
+/// The same for a table already read (for a reader that verified its checksum first).
+std::vector<CalibrationRecord> read_calibration_table(const CsvTable& table);
 
 /// Number of bins of the rank histograms.
 inline constexpr int kRankBins = 10;

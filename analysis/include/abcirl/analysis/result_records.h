@@ -175,6 +175,9 @@ struct ResultSet {
   /// fingerprint() of every file read except timings.csv (paths relative to `root`, then the
   /// content), so a reader can tell whether two reports come from the same tables.
   std::string input_fingerprint;
+  /// What the reader noticed but did not refuse (a table abcirl wrote without rows, such as
+  /// held_out.csv of AIs with one run each), for the report to print.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace abcirl

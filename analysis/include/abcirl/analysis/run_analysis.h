@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <set>
@@ -101,10 +102,27 @@ struct MethodResults {
   const std::vector<FieldParameters>* particles = nullptr;  ///< of the last step
 };
 
+/// Receives each method's record and posterior of every step as RunAnalysis computes them:
+/// the per-step tables are streamed to their files this way instead of being kept, so that a
+/// run's memory does not grow with its length by what those tables hold (docs/performance.md,
+/// "Memory").
+class StepSink {
+ public:
+  virtual ~StepSink() = default;
+  /// `probability` is the step's posterior over `particles` (exp of its log probability).
+  virtual void step(std::size_t method, const StepRecord& record,
+                    const Eigen::VectorXd& probability) = 0;
+};
+
 /// Options of RunAnalysis.
 struct AnalysisOptions {
   std::set<int> snapshot_steps;  ///< t of the steps whose full posterior is kept
   bool keep_posteriors = false;  ///< keep every step's full posterior
+  /// Keep every StepRecord in MethodResults::steps (for callers that read them in memory);
+  /// false keeps only the 16 bytes a step that the run's metrics need (its entropy, for the
+  /// median, and the predicted headings, for R-squared).
+  bool keep_steps = true;
+  StepSink* step_sink = nullptr;  ///< receives every step as it is computed
   /// The run's true parameters, when known: enable the `true-theta` baseline. The secondary's
   /// steps are scored with `true_secondary` (or not at all without it).
   std::optional<FieldParameters> true_primary;
@@ -128,8 +146,16 @@ class RunAnalysis : public PosteriorSink {
   const std::vector<BaselineScores>& baselines() const { return baselines_; }
 
  private:
+  // What finish() needs of a step besides the trajectory: the entropy (for the median) and
+  // the heading each predictor chose (for R-squared, docs/model.md 5).
+  struct StepSummary {
+    double entropy = 0.0;
+    std::array<std::int16_t, 3> headings{};  ///< by Predictor; 0: none
+    ControllerRole controller = ControllerRole::kPrimary;
+  };
   struct Accumulator {
     MethodResults results;
+    std::vector<StepSummary> summaries;
     std::array<EpsilonDistribution, 3> epsilon_sum{};
     std::array<Eigen::VectorXd, 3> log_posterior_sum;
     bool all_on_support = true;

@@ -72,6 +72,13 @@ void write_snapshots_table(std::ostream& out, const RunLabel& label,
                            const std::vector<MethodResults>& methods, bool header);
 void write_steps_table(std::ostream& out, const MethodResults& method);
 void write_posteriors_table(std::ostream& out, const MethodResults& method);
+/// The same tables a row at a time, for a writer that streams them as the steps are computed
+/// (StepSink): the header, then one row per step.
+void write_steps_header(std::ostream& out);
+void write_step_row(std::ostream& out, const StepRecord& step);
+/// `cells` columns p0 .. p<cells - 1>.
+void write_posteriors_header(std::ostream& out, Eigen::Index cells);
+void write_posterior_row(std::ostream& out, int t, const Eigen::VectorXd& probability);
 void write_timings_table(std::ostream& out, const RunLabel& label,
                          const std::vector<TimingRow>& rows, bool header);
 

@@ -71,9 +71,10 @@ struct ExecutionOptions {
   int threads = 1;
   Shard shard;
   bool progress = false;  ///< a progress line on stderr
-  /// Write even when the results folder holds another batch (another kind, name or run list):
-  /// its tables and sidecar are replaced and its run folders that the new batch does not have
-  /// are removed, once the new results are complete. Without it, UsageError.
+  /// Write even when the results folder holds another batch (another kind, name or run list)
+  /// or top-level tables that abcirl did not write: they are replaced, and the run folders of
+  /// the other batch that abcirl wrote are removed, once the new results are complete (a folder
+  /// holding any file abcirl did not write is left, with a warning). Without it, UsageError.
   bool replace = false;
 };
 
@@ -82,6 +83,9 @@ struct BatchReport {
   int reused = 0;
   int other_shards = 0;
   bool assembled = false;
+  /// What the command prints as warnings: a pooled fit that failed on a run (written n/a), a
+  /// folder under runs/ that --replace left because abcirl did not write it.
+  std::vector<std::string> warnings;
 };
 
 /// Runs the tasks of `shard` in parallel, each into out/runs/<id>/ (written to a temporary
@@ -94,9 +98,11 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
 
 /// Combines the run folders of `sources` (results folders of shards) into `out` and assembles
 /// its tables: exactly what one unsharded process writes. InputError when sources disagree on
-/// the configuration or a run is missing.
-void merge_results(const std::vector<std::filesystem::path>& sources,
-                   const std::filesystem::path& out);
+/// the configuration or a run is missing; UsageError, with nothing written, when `out` is not
+/// a usable folder or holds another batch's results or files abcirl did not write (unless
+/// `replace`: ExecutionOptions::replace). Returns warnings as BatchReport::warnings.
+std::vector<std::string> merge_results(const std::vector<std::filesystem::path>& sources,
+                                       const std::filesystem::path& out, bool replace = false);
 
 /// Names of the tables assembled at the top of a results folder.
 const std::vector<std::string>& batch_tables();

@@ -6,6 +6,7 @@
 #include <abcirl/abc/simulator.h>
 #include <abcirl/abc/smc_scheme.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/core/random.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
@@ -20,6 +21,10 @@ constexpr int kBisectionSteps = 50;
 // collapsed onto one point still moves.
 constexpr double kProposalScale = 2.38 * 2.38 / 2.0;
 constexpr double kProposalFloor = 1e-10;
+// Particles between two polls of the interrupt flag in the per-particle loops: a poll is an
+// atomic load, a particle a kernel over the support, so the polls cost nothing measurable and a
+// stop request is seen within milliseconds.
+constexpr std::size_t kInterruptInterval = 1024;
 
 double ess_of_increment(const Eigen::VectorXd& log_likelihood, double increment) {
   Eigen::VectorXd log_weights = increment * log_likelihood;
@@ -62,6 +67,7 @@ Eigen::VectorXd SmcAbcScheme::log_likelihoods(const std::vector<FieldParameters>
   Eigen::VectorXd distances;
   Eigen::VectorXd log_weights;
   for (std::size_t k = 0; k < data_steps_.size(); ++k) {
+    throw_if_interrupted();  // each data step simulates every particle
     const auto t = static_cast<std::size_t>(data_steps_[k]);
     const Transition& step = trajectory_->transitions[t];
     const std::vector<int> headings = simulator_->simulate(step, trajectory_->obstacles[t], thetas);
@@ -70,6 +76,7 @@ Eigen::VectorXd SmcAbcScheme::log_likelihoods(const std::vector<FieldParameters>
     distances.resize(last + 1);
     distances.head(last) = reference;
     for (std::size_t i = 0; i < thetas.size(); ++i) {
+      if (i % kInterruptInterval == 0) throw_if_interrupted();
       distances(last) = predicted_distance(step, headings[i]);
       kernel_->log_weights(distances, log_weights);
       total(static_cast<Eigen::Index>(i)) += log_weights(last);
@@ -84,6 +91,7 @@ void SmcAbcScheme::move(std::vector<FieldParameters>& thetas, Eigen::VectorXd& l
                         double lambda, const Prior& prior) {
   const auto n = static_cast<Eigen::Index>(thetas.size());
   for (int sweep = 0; sweep < options_.moves; ++sweep) {
+    throw_if_interrupted();
     Eigen::Matrix<double, Eigen::Dynamic, 2> points(n, 2);
     for (Eigen::Index i = 0; i < n; ++i) {
       points(i, 0) = thetas[static_cast<std::size_t>(i)].sigma;
@@ -170,6 +178,7 @@ void SmcAbcScheme::begin_run(const RunContext& context) {
   const double target = options_.ess_fraction * n;
   double lambda = 0.0;
   while (lambda < 1.0) {
+    throw_if_interrupted();
     double next = 1.0;
     if (stages_ + 1 < kMaxSmcStages && ess_of_increment(log_likelihood, 1.0 - lambda) < target) {
       double low = 0.0;  // increments of the exponent, the ESS falls as they grow

@@ -4,8 +4,6 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/core/temporary_folder.h>
-
 namespace abcirl::report {
 
 /// A data file a gnuplot script reads, by a name relative to the working folder.
@@ -24,12 +22,20 @@ struct Figure {
   std::vector<DataFile> data;
 };
 
-/// Runs gnuplot on figures, each in its own subfolder of a temporary folder, so that scripts
-/// and data never land in reports/.
+/// Runs gnuplot on figures, each in its own subfolder of a work folder, so that scripts and
+/// data never land beside the report. The work folder is a temporary of this process inside
+/// `work_parent` (the report's output folder), named as AtomicFile's temporaries are
+/// (core/atomic_file.h): removed when the renderer goes away, also after SIGINT or SIGTERM, and,
+/// after SIGKILL, by the next report (remove_stale_partials()), never left in the system's
+/// temporary folder.
 class GnuplotRenderer {
  public:
-  /// `gnuplot` is the program to run (a name on PATH or a path).
-  explicit GnuplotRenderer(std::string gnuplot);
+  /// `gnuplot` is the program to run: a name on PATH, or a path, made absolute here so that
+  /// the figures, rendered from their own folders, run the same program.
+  GnuplotRenderer(std::string gnuplot, const std::filesystem::path& work_parent);
+  ~GnuplotRenderer();
+  GnuplotRenderer(const GnuplotRenderer&) = delete;
+  GnuplotRenderer& operator=(const GnuplotRenderer&) = delete;
 
   /// Throws UsageError naming the --gnuplot value when the program cannot be run
   /// (`gnuplot --version` fails).
@@ -37,13 +43,17 @@ class GnuplotRenderer {
 
   /// Writes the figure's script and data, runs gnuplot, and returns the SVG text. Throws
   /// std::runtime_error with gnuplot's messages when it fails or the output is not an SVG
-  /// document.
+  /// document, and Interrupted (gnuplot stopped) on SIGINT or SIGTERM.
   std::string render(const Figure& figure) const;
 
  private:
   std::string gnuplot_;
-  TemporaryFolder folder_;
+  std::filesystem::path folder_;
 };
+
+/// `program` as the report runs it: a path holding '/' made absolute (against the working
+/// folder at start-up), a bare name left to the PATH search.
+std::string resolved_program(const std::string& program);
 
 /// True when `text` starts with an XML declaration or an <svg> tag and ends with </svg>.
 bool looks_like_svg(const std::string& text);

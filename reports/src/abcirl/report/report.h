@@ -1,10 +1,12 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <abcirl/core/folder_lock.h>
 #include <abcirl/report/claims.h>
 #include <abcirl/report/gnuplot.h>
 #include <abcirl/report/results.h>
@@ -57,18 +59,46 @@ struct GeneratedReport {
 
 /// Writes `files` (path relative to `out`, content) and the manifest into `out`, all staged
 /// before any replaces its old version, then removes the files of the previous manifest that
-/// are not written now (a warning each). UsageError, before anything is written, when one of
-/// `files` exists and was not written by abcirl-report (not in the manifest; without one, not
-/// recognisably generated).
+/// are not written now (a warning each). The manifest records each file's checksum
+/// (core/ownership.h) and names only the report's own paths (REPORT.md, COSTS.md, APPENDIX.md,
+/// figures/*.svg). UsageError, before anything is written, when one of `files` exists and the
+/// manifest does not vouch for it: not listed, changed since, or no manifest at all; or when the
+/// manifest is damaged or edited. A manifest of the older form (paths only) vouches for the
+/// files it lists that are written now; it never gets a file removed.
 void write_report_files(const std::filesystem::path& out,
                         const std::vector<std::pair<std::string, std::string>>& files,
                         std::vector<std::string>& warnings);
 
-/// Reads the tables, renders every figure with gnuplot in a temporary folder, and only then
-/// writes the figures, COSTS.md and REPORT.md (write_report_files()). Throws InputError (bad
-/// or missing input: nothing written), UsageError (gnuplot cannot be run, or out holds files
-/// abcirl-report did not write) or std::runtime_error (gnuplot or I/O failure: the previous
-/// files untouched).
+/// The report's output folder while a report is generated: created when missing (and removed
+/// again if the report fails and leaves it empty), with the temporaries of a killed report
+/// (its work folder, staged files) removed. UsageError when the path is a file.
+class OutputFolder {
+ public:
+  explicit OutputFolder(std::filesystem::path out);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  /// The report was written: the folder stays.
+  void keep() const { kept_ = true; }
+
+ private:
+  std::filesystem::path out_;
+  bool created_ = false;
+  mutable bool kept_ = false;
+};
+
+/// A shared lock (core/folder_lock.h) on every results folder under `root` (a subfolder with
+/// an experiment.json), held while the report reads them: UsageError when a `run` or `merge`
+/// is writing one.
+std::vector<std::unique_ptr<FolderLock>> lock_result_folders(const std::filesystem::path& root);
+
+/// Reads the tables (holding lock_result_folders()), renders every figure with gnuplot in a
+/// work folder, and only then writes the figures, COSTS.md and REPORT.md
+/// (write_report_files()). Throws InputError (bad, missing or inconsistent input: nothing
+/// written), UsageError (gnuplot cannot be run, a results folder is being written, or out holds
+/// files abcirl-report did not write), Interrupted (SIGINT or SIGTERM: nothing written, no
+/// temporary left) or std::runtime_error (gnuplot or I/O failure: the previous files
+/// untouched).
 GeneratedReport generate_report(const ReportOptions& options);
 
 }  // namespace abcirl::report

@@ -25,9 +25,10 @@ class Spec {
   /// `low <= value <= high` (strictly above `low` when `open_low`).
   double number(const std::string& key, double fallback, double low, double high,
                 bool open_low = false) const;
-  /// As number(), but a parameter that is absent stays out of canonical(): for a parameter
-  /// added to a method later, so that the labels of the method without it do not change (the
-  /// Gaussian kernels' bandwidth keeps "gaussian" the study's label). finish() still names it.
+  /// As number(), but a parameter that is absent or set to its default stays out of
+  /// canonical(): for a parameter added to a method later, so that the labels of the method
+  /// without it do not change (the Gaussian kernels' bandwidth keeps "gaussian" the study's
+  /// label, and "gaussian:bandwidth=1" is the same method). finish() still names it.
   double optional_number(const std::string& key, double fallback, double low, double high,
                          bool open_low = false) const;
   /// Parameter `key` as an integer in [low, high] (default when absent).
@@ -46,7 +47,7 @@ class Spec {
   std::string name_;
   std::map<std::string, std::string> parameters_;
   mutable std::map<std::string, std::string> used_;
-  mutable std::set<std::string> known_;  ///< asked for by optional_number, absent
+  mutable std::set<std::string> known_;  ///< asked for by optional_number
 };
 
 }  // namespace abcirl

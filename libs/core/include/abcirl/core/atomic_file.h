@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -46,8 +47,17 @@ void commit_together(const std::vector<AtomicFile*>& files);
 /// Writes `content` to `path` through an AtomicFile.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-/// Reads a whole file; throws InputError naming it when it cannot be read.
-std::string read_file(const std::filesystem::path& path);
+/// Largest input that read_file() accepts by default: far above any table or trajectory abcirl
+/// writes (a 2000-step run's largest file is a few MB), and a bound on what a mistaken input
+/// (a huge or growing file) can cost in memory.
+inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 32;
+
+/// Reads a whole regular file of at most `max_bytes` bytes; throws InputError naming it when it
+/// cannot be read, is not a regular file (a device such as /dev/zero, a FIFO, a folder; a
+/// symbolic link is followed), or holds more than `max_bytes` bytes. The limit is checked
+/// while reading, so a file that grows as it is read is refused too, and a FIFO is refused
+/// without waiting for a writer.
+std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxInputBytes);
 
 /// True for the temporaries AtomicFile leaves only when a process is killed outright.
 bool is_partial_file(const std::filesystem::path& path);
@@ -74,5 +84,14 @@ struct PartialWriter {
 /// The writer named in `path`'s suffix; nullopt when `path` is not a temporary or the pid is
 /// not a positive integer.
 std::optional<PartialWriter> partial_writer(const std::filesystem::path& path);
+
+/// True for a temporary whose writer no longer runs on this machine (killed outright: SIGKILL,
+/// power loss, so it could not clean up). A live writer's temporaries, such as another shard's
+/// computing into the same results folder, are not stale; neither are another machine's, whose
+/// writer this one cannot see (a shared file system).
+bool is_stale_partial(const std::filesystem::path& path);
+
+/// Removes the stale temporaries (is_stale_partial()) directly in `folder`.
+void remove_stale_partials(const std::filesystem::path& folder);
 
 }  // namespace abcirl

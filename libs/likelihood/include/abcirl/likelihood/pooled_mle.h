@@ -165,9 +165,12 @@ struct FitRequest {
 ///
 /// An empty `steps` is not an error: the result has NaN estimates, status "no-steps" and a
 /// note, because subsets such as "secondary" are legitimately empty in Experiment 1.
-/// Throws InputError for bad options or step indices, NumericalError when an optimiser
-/// fails (an NLopt failure code or exception, a failed weight solve, a non-finite optimum),
-/// and Interrupted when SIGINT or SIGTERM arrives (polled at every profile evaluation).
+/// A fit that fails numerically (an NLopt failure code or exception, a failed weight solve, a
+/// non-finite optimum) is no exception: the result has NaN estimates, status "failed" and the
+/// reason in its note, so one set's failure loses no other result. A polish that NLopt stops
+/// as roundoff-limited keeps the best point it found (status "ROUNDOFF_LIMITED"), which the note
+/// compares with the scan. Throws InputError for bad options or step indices, and Interrupted
+/// when SIGINT or SIGTERM arrives (polled at every profile evaluation).
 PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> steps,
                          const LikelihoodOptions& options = {});
 

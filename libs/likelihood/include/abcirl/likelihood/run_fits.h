@@ -37,7 +37,9 @@ struct RunFits {
 /// Fits every subset of `trajectory` with fit_pooled_mles(), sharing the scan's fields: all
 /// steps, each controller's, and the prefixes of RunFitOptions::first_checkpoint (grid fits
 /// only: a rough beta is all the per-step posterior needs, and it costs a fraction of a
-/// refined fit). Throws as fit_pooled_mle() does.
+/// refined fit). A subset whose fit fails is a failed fit (fit_pooled_mles()); a prefix whose
+/// fit fails throws NumericalError, since the per-step posterior needs its beta. Otherwise
+/// throws as fit_pooled_mle() does.
 RunFits fit_run(const Trajectory& trajectory, const RunFitOptions& options = {});
 
 }  // namespace abcirl

@@ -28,6 +28,11 @@ struct TrajectoryChecks {
   long long max_track_positions = 100'000'000;
 };
 
+/// Largest |coordinate| of a position or goal that read_transitions() accepts: the study's
+/// plane is a disc of radius 50 (docs/model.md 1), and far beyond it the fields' squared
+/// distances overflow.
+inline constexpr double kMaxCoordinate = 1e6;
+
 /// Header of the transitions table.
 inline const std::vector<std::string> kTransitionColumns = {
     "t", "x", "y", "heading", "next_x", "next_y", "goal_x", "goal_y", "controller"};
