@@ -126,7 +126,8 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
       "exp(-d^2 / (2 (c s)^2))), run as separate batches (configs sweep1-3.json) on the "
       "obstacle sets listed in the header, so the study's three experiments stay as they are. "
       "They share one field evaluation per run: the whole study costs one evidence pass and "
-      "15 grid schemes per run (evaluations in section 7, seconds in COSTS.md). Scores as in "
+      "15 grid schemes per run (evaluations in section 7, seconds in the regenerated `COSTS.md`). "
+      "Scores as in "
       "the out-of-sample section; `vs U` is the median paired difference of the log score to the "
       "uniform "
       "prior with its bootstrap 95% interval.\n\n";

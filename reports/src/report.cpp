@@ -297,7 +297,7 @@ std::string cost_section(const ResultSet& results) {
       "of the field evaluation that every grid method shares, `fit` the NLL evaluations of "
       "the pooled MLE. Phases and methods without evaluations (the ABC schemes work on the "
       "shared evidence) are left out. Wall-clock seconds, which differ between reruns, are "
-      "in [COSTS.md](COSTS.md).\n\n";
+      "in `COSTS.md`, written beside this report when it is regenerated (not committed).\n\n";
   MarkdownTable table({{"experiment"},
                        {"AI"},
                        {"method"},

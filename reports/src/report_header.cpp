@@ -40,8 +40,9 @@ std::string header_section(const ResultSet& results) {
       "**Regenerate** everything (build, simulate, infer, report): `bash scripts/reproduce.sh`. "
       "The report alone, from existing tables: "
       "`./build/reports/abcirl-report --results results --out reports`. Two regenerations from "
-      "the same tables give byte-identical REPORT.md and figures; wall-clock costs, which differ "
-      "between reruns, are in [COSTS.md](COSTS.md).\n\n";
+      "the same tables give byte-identical REPORT.md and figures. Wall-clock costs differ "
+      "between reruns, so they are written to `COSTS.md` beside this report when it is "
+      "regenerated and never committed; docs/performance.md holds measured ones.\n\n";
   const std::string source = source_fingerprint_of(results);
   text += "```text\nsource fingerprint: " + source +
           "\ninput fingerprint: " + results.input_fingerprint +

@@ -221,7 +221,7 @@ TEST_F(ReportEndToEnd, HeaderRecordsFingerprintsAndRegeneration) {
   EXPECT_EQ(match[2].str(), std::string(source_fingerprint()));
   EXPECT_TRUE(std::regex_search(report, std::regex(R"(\ninput fingerprint: [0-9a-f]{16}\n)")));
   EXPECT_NE(report.find("bash scripts/reproduce.sh"), std::string::npos);
-  EXPECT_NE(report.find("(COSTS.md)"), std::string::npos);
+  EXPECT_NE(report.find("`COSTS.md`"), std::string::npos);
   EXPECT_NE(report.find(std::string(version())), std::string::npos);
   EXPECT_EQ(report.find("seconds per run"), std::string::npos)
       << "wall-clock time belongs in COSTS.md";
