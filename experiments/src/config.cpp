@@ -24,6 +24,14 @@ constexpr int kMaxNesting = 64;  // JSON nesting levels accepted in a config
 // run (docs/formats.md, Configs).
 constexpr std::size_t kMaxConfigBytes = 1 << 20;
 constexpr std::size_t kMaxDescriptionBytes = 4096;
+// What a run must keep in memory for each of its steps (docs/performance.md, "Memory"): its
+// obstacles' positions (16 bytes each), the switching fit's distance to every grid cell (8
+// bytes each) and its per-step LMDP tables (360 headings of two controllers, 8 bytes each:
+// 5760 bytes, the largest of the fits' per-step data), 16 bytes per method for the run's
+// metrics, and about 0.5 kB more (measured). A config whose longest run would need more than
+// kMaxRunBytes is refused with the figures, rather than failing hours later for want of memory.
+constexpr double kStepBytes = 5760.0 + 512.0;
+constexpr double kMaxRunBytes = 2.0 * 1024 * 1024 * 1024;
 
 // Reads one JSON object, checking every key against the allowed set and the type and range of
 // each value, so that errors name the key path and the value.
@@ -197,6 +205,26 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
   }
   reader.finish();
   return demonstrator;
+}
+
+// Refuses a config whose longest run (max_transitions steps) would keep more than
+// kMaxRunBytes in memory (kStepBytes).
+void check_run_memory(const ExperimentConfig& config, const std::string& source) {
+  const double per_step =
+      16.0 * config.world.obstacles.count +
+      8.0 * static_cast<double>(config.grid_sigmas.size() * config.grid_alphas.size()) +
+      16.0 * static_cast<double>(config.methods.size()) + kStepBytes;
+  const double steps = config.world.max_transitions;
+  if (steps * per_step <= kMaxRunBytes) return;
+  throw InputError(describe_bad_value(
+      source, "max_transitions", std::to_string(config.world.max_transitions),
+      "at most " + std::to_string(static_cast<long long>(kMaxRunBytes / per_step)) +
+          " steps: a run keeps about " + format_significant(per_step / 1000.0, 2) +
+          " kB a step in memory (its " + std::to_string(config.world.obstacles.count) +
+          " obstacles' positions, the switching fit's data; docs/performance.md, \"Memory\"), " +
+          format_significant(steps * per_step / 1e9, 2) +
+          " GB here, and at most 2 GiB is "
+          "allowed"));
 }
 
 }  // namespace
@@ -387,6 +415,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     if (config.sweep_of.empty()) top.fail("sweep_of", *value, "an experiment name");
   }
   top.finish();
+  check_run_memory(config, source);
   return config;
 }
 

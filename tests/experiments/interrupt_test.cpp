@@ -279,7 +279,7 @@ TEST_F(StopRequest, AnSmcSamplerWithAMillionParticlesStopsAtOnce) {
 TEST_F(StopRequest, ARunThatNeverReachesAGoalStopsWhileSimulating) {
   // alpha 1: repulsion only, no goal is ever reached; the run lasts max_transitions steps.
   const fs::path endless = config("endless", R"({"name": "endless",
-    "ais": [{"sigma": 0.55, "alpha": 1.0}], "obstacle_sets": [1], "max_transitions": 800000,
+    "ais": [{"sigma": 0.55, "alpha": 1.0}], "obstacle_sets": [1], "max_transitions": 200000,
     "pooled_mle": false, "methods": ["grid/exponential"]})");
   expect_prompt_stop({"run", endless.string(), "--out", (folder_.path() / "r").string()}, SIGINT,
                      std::chrono::milliseconds(500));

@@ -178,6 +178,17 @@ TEST(Safety, LimitsAreNamedAndInputSizesBounded) {
                                         "d.json");
               }),
               HasSubstr("an integer N in [1, 10000000]"));
+  // Item: a legal config with max_transitions 10^7 and alpha 1 (no goal ever reached) grew to
+  // 4.9 GB; what a run must keep per step is bounded by a documented limit.
+  EXPECT_THAT(input_error_of([] {
+                parse_experiment_config(R"({"name": "d", "ais": [{"sigma": 0.55, "alpha": 1.0}],
+                  "obstacle_sets": [1], "max_transitions": 10000000})",
+                                        "d.json");
+              }),
+              HasSubstr("'max_transitions' = 10000000: expected at most 2"));
+  EXPECT_NO_THROW(parse_experiment_config(R"({"name": "d", "ais": [{"sigma": 0.55, "alpha": 1.0}],
+                  "obstacle_sets": [1], "max_transitions": 200000})",
+                                          "d.json"));
   const std::string description(5000, 'x');
   EXPECT_THAT(input_error_of([&] {
                 parse_experiment_config(R"({"name": "d", "description": ")" + description +
@@ -187,6 +198,14 @@ TEST(Safety, LimitsAreNamedAndInputSizesBounded) {
               }),
               HasSubstr("'description' = 5000 bytes: expected at most 4096 bytes"));
   testing::TemporaryFolder folder;
+  // Item: the 1 MiB limit was checked on the file's size, not while reading: a link to
+  // /dev/zero was read forever, a FIFO waited for a writer.
+  fs::create_symlink("/dev/zero", folder.path() / "zero.json");
+  EXPECT_THAT(input_error_of([&] { read_experiment_config(folder.path() / "zero.json"); }),
+              HasSubstr("a character device: expected a regular file"));
+  ASSERT_EQ(::mkfifo((folder.path() / "fifo.json").c_str(), 0600), 0);
+  EXPECT_THAT(input_error_of([&] { read_experiment_config(folder.path() / "fifo.json"); }),
+              HasSubstr("a FIFO (named pipe): expected a regular file"));
   write_file_atomically(folder.path() / "big.json", std::string(2 << 20, ' '));
   EXPECT_THAT(input_error_of([&] { read_experiment_config(folder.path() / "big.json"); }),
               HasSubstr("expected at most 1048576 bytes"));
