@@ -12,9 +12,9 @@
 # interruptions). Needs the build (scripts/build.sh); BUILD_DIR overrides build/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build="${BUILD_DIR:-build}"
-abcirl="$(pwd)/$build/experiments/abcirl"
-report="$(pwd)/$build/reports/abcirl-report"
+build="$(realpath -m "${BUILD_DIR:-build}")"
+abcirl="$build/experiments/abcirl"
+report="$build/reports/abcirl-report"
 for program in "$abcirl" "$report"; do
   [ -x "$program" ] || { echo "stress: $program missing: run scripts/build.sh" >&2; exit 2; }
 done
@@ -79,7 +79,7 @@ echo 'my notes' >"$work/own/tiny/runs/ai1-set01/NOTES.txt"
 run "$abcirl" run "$(config tiny 60 ', "snapshot_steps": [3]')" --out "$work/own" -q --replace
 [ "$code" -eq 2 ] || fail "a rerun over a run folder with NOTES.txt exited $code"
 [ -f "$work/own/tiny/runs/ai1-set01/NOTES.txt" ] || fail "NOTES.txt was removed"
-rm "$work/own/tiny/runs/ai1-set01/NOTES.txt"
+rm -f "$work/own/tiny/runs/ai1-set01/NOTES.txt"
 cp -r "$work/own/tiny/runs/ai1-set01" "$work/own/tiny/runs/backup-ai1"
 run "$abcirl" infer "$work/in/p1.transitions.csv" --out "$work/own/tiny" -m grid/gaussian \
   --no-mle -q --replace
@@ -134,7 +134,24 @@ for trial in $(seq 1 "$trials"); do
   [ -z "$(partials "$out")" ] || fail "the rerun after SIG$signal left $(partials "$out")"
   compare_clean "$out" "SIG$signal after $delay s"
 done
-echo "stress: $trials interruptions checked ($((SECONDS - start)) s)"
+# The report: Ctrl-C while gnuplot draws exits 130 and leaves no work folder, in the output
+# folder or in the system's temporary folder.
+printf '#!/bin/bash\n[ "$1" = --version ] && exec gnuplot --version\nexec sleep 20\n' >"$work/slow"
+chmod +x "$work/slow"
+mkdir -p "$work/tmp"
+TMPDIR="$work/tmp" "$report" --results "$work/reportable" --out "$work/stopped-report" \
+  --gnuplot "$work/slow" -q >"$work/trial.log" 2>&1 &
+pid=$!
+sleep 1.5
+kill -s INT "$pid" 2>/dev/null || true
+code=0
+{ wait "$pid"; } 2>/dev/null || code=$?
+[ "$code" -eq 130 ] || fail "SIGINT on the report: exit $code: $(cat "$work/trial.log")"
+[ -z "$(ls -A "$work/tmp")" ] || fail "SIGINT on the report left $(ls -A "$work/tmp")"
+if [ -n "$(find "$work" -name '.abcirl-report-work*' 2>/dev/null)" ]; then
+  fail "SIGINT on the report left its work folder"
+fi
+echo "stress: $trials interruptions and the report's checked ($((SECONDS - start)) s)"
 
 # ---- mixing ------------------------------------------------------------------------------------
 # A rerun with another configuration replaces run folders one by one; stopped part-way (a

@@ -127,10 +127,9 @@ std::optional<FolderOwner> recorded_owner(const fs::path& out, const OwnershipRe
 }
 
 void check_folder_owner(const fs::path& out, const FolderOwner& owner, bool replace) {
-  if (replace) return;
   const std::optional<OwnershipRecord> record = results_record(out);
   const std::optional<FolderOwner> recorded = recorded_owner(out, record ? &*record : nullptr);
-  if (recorded && !(*recorded == owner)) {
+  if (!replace && recorded && !(*recorded == owner)) {
     throw UsageError(out.string() + ": holds the results of " + describe(*recorded) + "; writing " +
                      describe(owner) +
                      " there would replace them: nothing was written: choose another --out, or "
@@ -141,9 +140,8 @@ void check_folder_owner(const fs::path& out, const FolderOwner& owner, bool repl
     if (name == kWallClockTable && record) continue;
     if (const std::optional<std::string> problem =
             foreign_file_problem(out, record ? &*record : nullptr, name)) {
-      throw UsageError(*problem +
-                       ": nothing was written: move it away, choose another --out, or pass "
-                       "--replace to overwrite it");
+      // --replace replaces another batch of abcirl's, never someone's file.
+      throw UsageError(*problem + ": nothing was written: move it away, or choose another --out");
     }
   }
 }

@@ -42,9 +42,10 @@ struct FolderOwner {
 std::optional<FolderOwner> recorded_owner(const std::filesystem::path& out,
                                           const OwnershipRecord* record);
 
-/// Throws UsageError unless `out` may receive the results of `owner`: unless `replace`, it
-/// holds no other batch's results and no top-level file that abcirl did not write or that was
-/// edited since (core foreign_file_problem()).
+/// Throws UsageError unless `out` may receive the results of `owner`: it holds no other
+/// batch's results (unless `replace`), and no top-level file that abcirl did not write or that
+/// was edited since (core foreign_file_problem()), whatever `replace` says: --replace replaces
+/// another batch of abcirl's, never someone's file.
 void check_folder_owner(const std::filesystem::path& out, const FolderOwner& owner, bool replace);
 
 /// Why `folder` (a run folder under <results>/runs/) is not one that abcirl may replace or

@@ -52,8 +52,8 @@ void add_common_flags(CLI::App& command, CommonFlags& flags, const std::string& 
   command.add_flag("--quiet,-q", flags.quiet, "No progress display");
   command.add_flag("--replace", flags.replace,
                    "Write into a results folder that holds another batch's results (another "
-                   "experiment name or kind, or other runs) or tables abcirl did not write, "
-                   "replacing them once the new ones are complete");
+                   "experiment name or kind, or other runs), replacing them once the new ones "
+                   "are complete (never a file abcirl did not write)");
 }
 
 ExecutionOptions execution_of(const CommonFlags& flags) {

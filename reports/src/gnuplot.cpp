@@ -27,7 +27,8 @@ std::string resolved_program(const std::string& program) {
 
 GnuplotRenderer::GnuplotRenderer(std::string gnuplot, const fs::path& work_parent)
     : gnuplot_(resolved_program(gnuplot)),
-      folder_(work_parent / (".abcirl-report-work" + partial_suffix())) {
+      // Absolute: gnuplot runs in a subfolder, and its log is opened from there.
+      folder_(fs::absolute(work_parent / (".abcirl-report-work" + partial_suffix()))) {
   fs::remove_all(folder_);  // this process's own name: only ever its own temporary
   fs::create_directories(folder_);
 }

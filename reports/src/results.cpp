@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <utility>
 
@@ -598,12 +599,20 @@ void read_experiment_folder(InputReader& reader, const fs::path& folder, ResultS
   check_rows_against_sidecar(experiment);
   check_every_run_has_rows(experiment);
   reader.verify_pending();
-  for (const auto& [table, empty] : {std::pair{"held_out.csv", experiment.held_out.empty()},
-                                     std::pair{"snapshots.csv", experiment.snapshots.empty()}}) {
+  // Tables abcirl may write without rows: said when the config asked for rows (snapshot steps,
+  // an AI with two runs to fit on one and score on the other).
+  std::map<int, int> runs_per_ai;
+  for (const RunRecord& run : experiment.runs) ++runs_per_ai[run.ai];
+  const bool held_out_expected = std::any_of(runs_per_ai.begin(), runs_per_ai.end(),
+                                             [](const auto& ai) { return ai.second >= 2; });
+  const bool snapshots_expected =
+      experiment.config_json.find("\"snapshot_steps\": []") == std::string::npos;
+  for (const auto& [table, empty] :
+       {std::pair{"held_out.csv", experiment.held_out.empty() && held_out_expected},
+        std::pair{"snapshots.csv", experiment.snapshots.empty() && snapshots_expected}}) {
     if (empty) {
       results.warnings.push_back((folder / table).string() +
-                                 ": no rows (as abcirl wrote it): the report's parts that read it "
-                                 "are n/a for " +
+                                 ": no rows: the report's parts that read it are n/a for " +
                                  experiment.name);
     }
   }

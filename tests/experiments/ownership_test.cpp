@@ -78,8 +78,11 @@ TEST(Ownership, AnExperimentJsonAloneDoesNotMakeAUsersTablesAbcirls) {
   // The same for `run` and for `merge`.
   write_file_atomically(folder.path() / "runs-root" / "tiny" / "experiment.json", "not json");
   write_file_atomically(folder.path() / "runs-root" / "tiny" / "held_out.csv", "USER DATA\n");
-  EXPECT_THROW(run_experiment(tiny_config(), folder.path() / "runs-root", {}, {}), UsageError);
-  EXPECT_EQ(read_file(folder.path() / "runs-root" / "tiny" / "held_out.csv"), "USER DATA\n");
+  for (const ExecutionOptions& options : {ExecutionOptions{}, replacing()}) {
+    EXPECT_THROW(run_experiment(tiny_config(), folder.path() / "runs-root", {}, options),
+                 UsageError);
+    EXPECT_EQ(read_file(folder.path() / "runs-root" / "tiny" / "held_out.csv"), "USER DATA\n");
+  }
   run_experiment(tiny_config(), folder.path() / "good", {}, {});
   const fs::path merged = folder.path() / "merged";
   write_file_atomically(merged / "experiment.json", "{}");
@@ -101,9 +104,11 @@ TEST(Ownership, ATableEditedSinceAbcirlWroteItIsNotOverwritten) {
               }),
               HasSubstr((out / "r2.csv").string() + ": changed since abcirl wrote it"));
   EXPECT_EQ(read_file(out / "r2.csv"), edited);
-  // With --replace the user asked for it.
-  run_experiment(tiny_config(R"(, "snapshot_steps": [3])"), folder.path(), {}, replacing());
-  EXPECT_NE(read_file(out / "r2.csv"), edited);
+  // --replace replaces another batch of abcirl's, never someone's file.
+  EXPECT_THROW(
+      run_experiment(tiny_config(R"(, "snapshot_steps": [3])"), folder.path(), {}, replacing()),
+      UsageError);
+  EXPECT_EQ(read_file(out / "r2.csv"), edited);
 }
 
 // Item: a user's runs/<run>/NOTES.txt was deleted when the run was recomputed.

@@ -752,14 +752,16 @@ TEST_F(ReportEndToEnd, InterruptedOrKilledReportsLeaveNothingAndExitAsDocumented
   }
   EXPECT_EQ(names_in(temporary), std::set<std::string>{}) << "the system's temporary folder";
 
-  // The next report removes the killed one's work folder; a relative --gnuplot works.
+  // The next report removes the killed one's work folder; a relative --gnuplot and a relative
+  // --out work.
   const fs::path mine = scratch("bin");
   write_file_atomically(mine / "mygnuplot", "#!/bin/bash\nexec gnuplot \"$@\"\n");
   fs::permissions(mine / "mygnuplot", fs::perms::owner_all);
-  const CommandResult next =
-      run_command("cd " + shell_quote(mine.string()) + " && " + report_command(results(), target) +
-                      " --gnuplot ./mygnuplot",
-                  scratch("next.log"));
+  const CommandResult next = run_command(
+      "cd " + shell_quote(scratch("").string()) + " && " + shell_quote(ABCIRL_REPORT_EXECUTABLE) +
+          " --results " + shell_quote(results().string()) + " --out " +
+          shell_quote(target.filename().string()) + " -q --gnuplot ./bin/mygnuplot",
+      scratch("next.log"));
   ASSERT_EQ(next.status, 0) << next.output;
   EXPECT_EQ(work_folders_in(target), std::vector<std::string>{});
   EXPECT_EQ(read_file(target / "REPORT.md"), read_file(out() / "REPORT.md"));

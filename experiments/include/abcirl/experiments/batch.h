@@ -71,10 +71,10 @@ struct ExecutionOptions {
   int threads = 1;
   Shard shard;
   bool progress = false;  ///< a progress line on stderr
-  /// Write even when the results folder holds another batch (another kind, name or run list)
-  /// or top-level tables that abcirl did not write: they are replaced, and the run folders of
-  /// the other batch that abcirl wrote are removed, once the new results are complete (a folder
-  /// holding any file abcirl did not write is left, with a warning). Without it, UsageError.
+  /// Write even when the results folder holds another batch (another kind, name or run list):
+  /// its tables are replaced, and its run folders that abcirl wrote are removed, once the new
+  /// results are complete (a folder holding any file abcirl did not write is left, with a
+  /// warning). Without it, UsageError. A file that abcirl did not write is never overwritten.
   bool replace = false;
 };
 
