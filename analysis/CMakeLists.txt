@@ -1,14 +1,11 @@
-# abcirl::analysis: the study's metrics (docs/model.md 5), the per-run result tables
-# (docs/formats.md), and everything computed from those tables read back: aggregates over
-# runs, comparisons of methods, the bandwidth and grid studies, and the study's claims judged
-# on them. Sits above abc and numerics; experiments/ and reports/ use it.
+# abcirl::analysis: the study's side of the results. Everything computed from the result
+# tables read back (abcirl::results): aggregates over runs, comparisons of methods with
+# bootstrap intervals, the bandwidth and grid studies, and the study's claims judged on them.
+# The report (reports/) words what it returns; nothing in libs/ uses it.
 abcirl_add_library(analysis
-  SOURCES src/bandwidth_sweep.cpp src/calibration.cpp src/claim_rules.cpp
+  SOURCES src/bandwidth_sweep.cpp src/bootstrap.cpp src/claim_rules.cpp
           src/claims_likelihood.cpp src/claims_posteriors.cpp src/claims_primary_share.cpp
           src/claims_r2.cpp src/estimate_errors.cpp src/grid_extent.cpp
-          src/grid_sensitivity.cpp src/held_out.cpp src/method_comparison.cpp
-          src/method_labels.cpp src/metrics.cpp src/pooled_distributions.cpp src/recovery.cpp
-          src/result_groups.cpp src/run_analysis.cpp src/scores.cpp src/statistics.cpp
-          src/tables.cpp
-  PUBLIC abcirl::abc
-  PRIVATE abcirl::numerics)
+          src/grid_sensitivity.cpp src/method_comparison.cpp src/method_labels.cpp
+          src/pooled_distributions.cpp src/recovery.cpp src/result_groups.cpp
+  PUBLIC abcirl::results abcirl::numerics)

@@ -4,7 +4,7 @@ abcirl_add_library(experiments
   SOURCES src/assembly.cpp src/attribution.cpp src/batch.cpp src/calibration_rows.cpp
           src/commands.cpp src/config.cpp src/methods.cpp src/pooled_mle.cpp
           src/run_pipeline.cpp src/run_store.cpp
-  PUBLIC abcirl::analysis abcirl::switching
+  PUBLIC abcirl::evaluation abcirl::results abcirl::switching
   PRIVATE abcirl::likelihood abcirl::likelihood_scheme nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(abcirl src/main.cpp)

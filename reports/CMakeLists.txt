@@ -1,18 +1,17 @@
-# The report generator: result tables in, reports/REPORT.md, COSTS.md and
-# figures/*.svg out. The logic is a library so that tests drive it directly; headers live in
-# src/ because the source fingerprint (third_party/cmake/SourceFingerprint.cmake) covers
-# reports/src.
+# The report generator: result tables in (through abcirl::results), reports/REPORT.md,
+# APPENDIX.md, COSTS.md and figures/*.svg out. The logic is a library so that tests drive it
+# directly.
 add_library(abcirl_report_lib
   src/bandwidth.cpp src/calibration_section.cpp src/claims.cpp src/comparison.cpp
   src/figures.cpp src/figures_entropy.cpp src/figures_epsilon.cpp src/figures_model.cpp
   src/figures_r2.cpp src/gnuplot.cpp src/labels.cpp src/markdown.cpp src/report.cpp src/report_claims.cpp
-  src/report_header.cpp src/results.cpp src/section_entropy.cpp src/section_epsilon.cpp
+  src/report_header.cpp src/section_entropy.cpp src/section_epsilon.cpp
   src/section_ground_truth.cpp src/section_r2.cpp src/summary.cpp
   src/switching_section.cpp)
 add_library(abcirl::report ALIAS abcirl_report_lib)
-target_include_directories(abcirl_report_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(abcirl_report_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(abcirl_report_lib
-  PUBLIC abcirl::analysis abcirl::controllers
+  PUBLIC abcirl::analysis abcirl::results abcirl::evaluation abcirl::controllers
   PRIVATE nlohmann_json::nlohmann_json abcirl_options)
 
 add_executable(abcirl-report src/main.cpp)

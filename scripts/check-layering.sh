@@ -18,9 +18,11 @@ layers=(
   "likelihood   libs/likelihood   controllers numerics"
   "likelihood_scheme libs/likelihood_scheme abc likelihood numerics"
   "switching    libs/switching    abc likelihood numerics"
-  "analysis     analysis          abc numerics"
-  "experiments  experiments       analysis likelihood likelihood_scheme switching"
-  "report       reports           analysis controllers"
+  "results      libs/results      world"
+  "evaluation   libs/evaluation   abc results numerics"
+  "experiments  experiments       evaluation results likelihood likelihood_scheme switching"
+  "analysis     analysis          results numerics"
+  "report       reports           analysis results evaluation controllers"
 )
 declare -A folder_of direct below
 for line in "${layers[@]}"; do

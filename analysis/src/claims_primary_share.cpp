@@ -3,7 +3,7 @@
 
 #include <abcirl/analysis/claims.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 

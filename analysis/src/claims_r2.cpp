@@ -9,7 +9,7 @@
 #include <abcirl/analysis/method_comparison.h>
 #include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 namespace {

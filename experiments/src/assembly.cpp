@@ -6,12 +6,12 @@
 #include <optional>
 
 #include "run_store.h"
-#include <abcirl/analysis/held_out.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/path_name.h>
+#include <abcirl/evaluation/held_out.h>
 #include <abcirl/experiments/batch.h>
 
 namespace abcirl {

@@ -10,10 +10,10 @@
 #include "run_store.h"
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/run_analysis.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/version.h>
+#include <abcirl/evaluation/run_analysis.h>
 #include <abcirl/experiments/attribution.h>
 #include <abcirl/experiments/calibration_rows.h>
 #include <abcirl/experiments/pooled_mle.h>

@@ -5,12 +5,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include <abcirl/analysis/calibration.h>
 #include <abcirl/analysis/grid_sensitivity.h>
+#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
+#include <abcirl/evaluation/calibration.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>

@@ -9,9 +9,9 @@
 #include <set>
 
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>

@@ -10,9 +10,9 @@
 
 #include <abcirl/analysis/pooled_distributions.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>

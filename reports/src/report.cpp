@@ -10,11 +10,11 @@
 #include <abcirl/analysis/grid_extent.h>
 #include <abcirl/analysis/recovery.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/labels.h>

@@ -5,10 +5,10 @@
 #include <set>
 
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include <abcirl/analysis/bootstrap.h>
 #include <abcirl/analysis/grid_extent.h>
 #include <abcirl/analysis/method_comparison.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/analysis/scores.h>
-#include <abcirl/analysis/statistics.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>

@@ -3,16 +3,16 @@
 #include <limits>
 #include <map>
 
-#include <abcirl/analysis/metrics.h>
-#include <abcirl/analysis/statistics.h>
-#include <abcirl/analysis/tables.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
+#include <abcirl/evaluation/metrics.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/switching_section.h>
+#include <abcirl/results/naming.h>
 #include <abcirl/world/geometry.h>
 
 namespace abcirl::report {

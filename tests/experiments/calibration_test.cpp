@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
-#include <abcirl/analysis/calibration.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
+#include <abcirl/evaluation/calibration.h>
 #include <abcirl/experiments/commands.h>
 
 namespace abcirl {

@@ -1,8 +1,8 @@
-# Tests of the report generator (reports/): Markdown tables, table loading, the
+# Tests of the report generator (reports/): Markdown tables, the
 # whole pipeline on a reduced configuration. Whether the committed reports/ is current is a
 # CI check (scripts/check-report.sh), not a test: it needs the whole study.
 abcirl_add_test(reports_tests
-  SOURCES markdown_test.cpp results_test.cpp end_to_end_test.cpp calibration_section_test.cpp
+  SOURCES markdown_test.cpp end_to_end_test.cpp calibration_section_test.cpp
   LIBS abcirl::report nlohmann_json::nlohmann_json)
 # The end-to-end test runs the real commands.
 add_dependencies(reports_tests abcirl abcirl-report)

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include <abcirl/analysis/result_records.h>
+#include <abcirl/results/records.h>
 
 namespace abcirl {
 

@@ -5,10 +5,10 @@
 #include <utility>
 #include <vector>
 
+#include <abcirl/analysis/bootstrap.h>
 #include <abcirl/analysis/grid_extent.h>
 #include <abcirl/analysis/pooled_distributions.h>
-#include <abcirl/analysis/result_records.h>
-#include <abcirl/analysis/scores.h>
+#include <abcirl/results/records.h>
 
 namespace abcirl {
 

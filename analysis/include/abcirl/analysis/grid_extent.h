@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/analysis/result_records.h>
+#include <abcirl/results/records.h>
 
 namespace abcirl {
 

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include <abcirl/analysis/result_records.h>
-#include <abcirl/analysis/scores.h>
+#include <abcirl/analysis/bootstrap.h>
+#include <abcirl/results/records.h>
 
 namespace abcirl {
 

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include <abcirl/analysis/result_records.h>
+#include <abcirl/results/records.h>
 
 namespace abcirl {
 

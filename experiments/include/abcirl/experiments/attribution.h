@@ -7,7 +7,7 @@
 
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/prior.h>
-#include <abcirl/analysis/tables.h>
+#include <abcirl/evaluation/tables.h>
 #include <abcirl/switching/switching_fit.h>
 
 namespace abcirl {

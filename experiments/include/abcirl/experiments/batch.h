@@ -10,8 +10,8 @@
 
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/tables.h>
 #include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/evaluation/tables.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl {

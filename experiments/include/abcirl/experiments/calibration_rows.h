@@ -6,9 +6,9 @@
 
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/calibration.h>
-#include <abcirl/analysis/run_analysis.h>
-#include <abcirl/analysis/tables.h>
+#include <abcirl/evaluation/calibration.h>
+#include <abcirl/evaluation/run_analysis.h>
+#include <abcirl/evaluation/tables.h>
 #include <abcirl/world/trajectory.h>
 
 namespace abcirl {

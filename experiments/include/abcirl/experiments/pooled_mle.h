@@ -4,7 +4,7 @@
 #include <vector>
 
 #include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/tables.h>
+#include <abcirl/evaluation/tables.h>
 #include <abcirl/world/trajectory.h>
 
 namespace abcirl {

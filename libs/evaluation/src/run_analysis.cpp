@@ -1,0 +1,235 @@
+#include <algorithm>
+#include <cmath>
+
+#include <abcirl/evaluation/run_analysis.h>
+#include <abcirl/numerics/log_sum_exp.h>
+
+namespace abcirl {
+namespace {
+
+Vec2 step_of(int heading) { return kStepLength * heading_vector(heading); }
+
+int predicted_heading(const StepRecord& step, Predictor predictor) {
+  switch (predictor) {
+    case Predictor::kMap:
+      return step.map_heading;
+    case Predictor::kPredictiveMode:
+      return step.predictive_mode_heading;
+    case Predictor::kOneStepAhead:
+      return step.one_step_ahead_heading;
+  }
+  return 0;
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+std::string_view to_string(Subset subset) {
+  switch (subset) {
+    case Subset::kAll:
+      return "all";
+    case Subset::kPrimary:
+      return "primary";
+    case Subset::kSecondary:
+      return "secondary";
+  }
+  return "?";
+}
+
+bool contains(Subset subset, ControllerRole role) {
+  return subset == Subset::kAll ||
+         (subset == Subset::kPrimary) == (role == ControllerRole::kPrimary);
+}
+
+std::string_view to_string(Predictor predictor) {
+  switch (predictor) {
+    case Predictor::kMap:
+      return "map";
+    case Predictor::kPredictiveMode:
+      return "predictive-mode";
+    case Predictor::kOneStepAhead:
+      return "one-step-ahead";
+  }
+  return "?";
+}
+
+RunAnalysis::RunAnalysis(const Trajectory& trajectory, std::vector<std::string> methods,
+                         AnalysisOptions options)
+    : trajectory_(trajectory), options_(std::move(options)) {
+  for (std::string& method : methods) {
+    Accumulator accumulator;
+    accumulator.results.method = std::move(method);
+    accumulator.results.steps.reserve(static_cast<std::size_t>(trajectory.size()));
+    accumulators_.push_back(std::move(accumulator));
+  }
+  baselines_.push_back({"uniform-prior", {}});
+  if (options_.true_primary) baselines_.push_back({"true-theta", {}});
+}
+
+void RunAnalysis::begin_step(const StepEvidence& evidence) {
+  // Baselines are scored on the steps the methods are scored on (after the first), so that
+  // every row of scores.csv averages over the same steps.
+  if (evidence.index == 0) return;
+  const Transition& transition = *evidence.transition;
+  const auto score = [&](BaselineScores& baseline, const HeadingPredictive& predictive) {
+    const double log_score = predictive.log_score(transition.heading);
+    const int error = epsilon_degrees(predictive.mode(), transition.heading);
+    for (const Subset subset : kSubsets) {
+      if (contains(subset, transition.controller)) {
+        baseline.subsets[static_cast<std::size_t>(subset)].add(log_score, error);
+      }
+    }
+  };
+  const Eigen::VectorXd flat =
+      Eigen::VectorXd::Constant(static_cast<Eigen::Index>(evidence.headings.size()),
+                                1.0 / static_cast<double>(evidence.headings.size()));
+  score(baselines_[0], HeadingPredictive(flat, evidence.headings));
+  if (!options_.true_primary) return;
+  const std::optional<FieldParameters>& truth = transition.controller == ControllerRole::kPrimary
+                                                    ? options_.true_primary
+                                                    : options_.true_secondary;
+  if (truth)
+    score(baselines_[1], HeadingPredictive::point(evidence.simulate({&*truth, 1}).front()));
+}
+
+void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
+                          const StepPosterior& posterior, int one_step_ahead_heading) {
+  Accumulator& accumulator = accumulators_.at(method);
+  const Transition& transition = *evidence.transition;
+  const Eigen::VectorXd probability = posterior.log_probability.array().exp();
+
+  StepRecord step;
+  step.t = transition.t;
+  step.controller = transition.controller;
+  step.observed_heading = transition.heading;
+  step.map_particle = argmax(posterior.log_probability);
+  step.map = (*posterior.particles)[static_cast<std::size_t>(step.map_particle)];
+  step.map_heading = posterior.headings[static_cast<std::size_t>(step.map_particle)];
+  step.predictive_mode_heading = predictive_mode(probability, posterior.headings);
+  step.one_step_ahead_heading = one_step_ahead_heading;
+  step.entropy = entropy_bits(posterior.log_probability);
+  const EpsilonDistribution epsilon =
+      epsilon_distribution(probability, posterior.headings, transition.heading);
+  step.p_eps0 = epsilon[0];
+  step.p_eps_le2 = epsilon[0] + epsilon[1] + epsilon[2];
+  step.in_sample_log_score =
+      HeadingPredictive(probability, posterior.headings).log_score(transition.heading);
+  const bool scored = accumulator.previous_particles != nullptr;
+  if (scored) {
+    // The previous posterior's particles pushed through this step's RL controller: the
+    // support cells' headings are in the evidence, other particles are simulated.
+    const HeadingPredictive predictive =
+        accumulator.previous_on_support
+            ? HeadingPredictive(accumulator.previous_probability, evidence.headings)
+            : HeadingPredictive(accumulator.previous_probability,
+                                evidence.simulate(accumulator.previous_own_particles));
+    step.predictive_heading = predictive.mode();
+    step.predictive_log_score = predictive.log_score(transition.heading);
+  }
+  for (int e = 0; e < kEpsilonBins; ++e) {
+    step.mean_eps += e * epsilon[static_cast<std::size_t>(e)];
+    if (e > 90) step.p_eps_gt90 += epsilon[static_cast<std::size_t>(e)];
+  }
+
+  for (const Subset subset : kSubsets) {
+    if (!contains(subset, transition.controller)) continue;
+    const auto s = static_cast<std::size_t>(subset);
+    if (scored) {
+      SubsetMetrics& metrics = accumulator.results.subsets[s];
+      metrics.predictive.add(step.predictive_log_score,
+                             epsilon_degrees(step.predictive_heading, transition.heading));
+      metrics.in_sample_log_score += step.in_sample_log_score;
+    }
+    for (int e = 0; e < kEpsilonBins; ++e) {
+      accumulator.epsilon_sum[s][static_cast<std::size_t>(e)] +=
+          epsilon[static_cast<std::size_t>(e)];
+    }
+    if (posterior.on_support) {
+      Eigen::VectorXd& sum = accumulator.log_posterior_sum[s];
+      if (sum.size() == 0) sum = Eigen::VectorXd::Zero(posterior.log_probability.size());
+      sum += posterior.log_probability;
+    }
+  }
+  accumulator.all_on_support = accumulator.all_on_support && posterior.on_support;
+  if (options_.snapshot_steps.count(transition.t)) {
+    accumulator.results.snapshots.emplace_back(transition.t, probability);
+  }
+  if (options_.keep_posteriors) accumulator.results.posteriors.push_back(probability);
+  accumulator.results.particles = posterior.particles;
+  accumulator.results.steps.push_back(step);
+  accumulator.previous_probability = probability;
+  accumulator.previous_particles = posterior.particles;
+  accumulator.previous_on_support = posterior.on_support;
+  // A sampler may overwrite its particles at the next step, before this one is scored.
+  if (!posterior.on_support) accumulator.previous_own_particles = *posterior.particles;
+}
+
+std::vector<MethodResults> RunAnalysis::finish() {
+  std::vector<MethodResults> all;
+  for (Accumulator& accumulator : accumulators_) {
+    MethodResults& results = accumulator.results;
+    const double max_entropy =
+        results.particles ? std::log2(static_cast<double>(results.particles->size())) : 0.0;
+    for (const Subset subset : kSubsets) {
+      SubsetMetrics& metrics = results.subsets[static_cast<std::size_t>(subset)];
+      std::vector<double> entropies;
+      for (std::size_t k = 0; k < results.steps.size(); ++k) {
+        if (contains(subset, results.steps[k].controller))
+          entropies.push_back(results.steps[k].entropy);
+      }
+      metrics.n_steps = static_cast<int>(entropies.size());
+      for (const Predictor predictor : kPredictors) {
+        std::vector<Vec2> observed_steps;
+        std::vector<Vec2> predicted_steps;
+        std::vector<Vec2> observed_positions;
+        std::vector<Vec2> predicted_positions;
+        for (std::size_t k = 0; k < results.steps.size(); ++k) {
+          const StepRecord& step = results.steps[k];
+          const int heading = predicted_heading(step, predictor);
+          if (!contains(subset, step.controller) || heading == 0) continue;
+          const Transition& transition = trajectory_.transitions[k];
+          observed_steps.push_back(transition.next_position - transition.position);
+          predicted_steps.push_back(step_of(heading));
+          observed_positions.push_back(transition.next_position);
+          predicted_positions.push_back(transition.position + step_of(heading));
+        }
+        const auto p = static_cast<std::size_t>(predictor);
+        metrics.predictor_steps[p] = static_cast<int>(observed_steps.size());
+        metrics.r2[p] = r_squared(observed_steps, predicted_steps);
+        metrics.r2_positions[p] = r_squared(observed_positions, predicted_positions);
+      }
+      if (metrics.n_steps == 0) continue;
+      const auto s = static_cast<std::size_t>(subset);
+      for (int e = 0; e < kEpsilonBins; ++e) {
+        metrics.epsilon[static_cast<std::size_t>(e)] =
+            accumulator.epsilon_sum[s][static_cast<std::size_t>(e)] / metrics.n_steps;
+      }
+      double sum = 0.0;
+      int near_max = 0;
+      for (const double h : entropies) {
+        sum += h;
+        if (max_entropy - h <= 0.01) ++near_max;
+        const int bin = std::clamp(static_cast<int>(std::floor(h * 10.0)), 0, kEntropyBins - 1);
+        ++metrics.entropy_histogram[static_cast<std::size_t>(bin)];
+      }
+      metrics.entropy_mean = sum / metrics.n_steps;
+      metrics.entropy_median = median(entropies);
+      metrics.near_max_share = static_cast<double>(near_max) / metrics.n_steps;
+      if (accumulator.all_on_support && accumulator.log_posterior_sum[s].size() > 0) {
+        const int cell = argmax(accumulator.log_posterior_sum[s]);
+        metrics.pooled = PooledCell{cell, (*results.particles)[static_cast<std::size_t>(cell)]};
+        metrics.pooled_log_posterior = accumulator.log_posterior_sum[s];
+        normalise_log_weights(metrics.pooled_log_posterior);
+      }
+    }
+    all.push_back(std::move(results));
+  }
+  return all;
+}
+
+}  // namespace abcirl

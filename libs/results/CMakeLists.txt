@@ -1,0 +1,8 @@
+# abcirl::results: the result tables of docs/formats.md, the one door between the toolkit and
+# whoever reads its results (the study's analysis and report, a user's scripts): each table's
+# rows as records, its columns defined once for its writer and its reader, the names of run
+# folders and per-method files, and the loader of a whole results folder.
+abcirl_add_library(results
+  SOURCES src/load_results.cpp src/naming.cpp
+  PUBLIC abcirl::world
+  PRIVATE nlohmann_json::nlohmann_json)

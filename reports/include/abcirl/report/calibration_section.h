@@ -1,0 +1,24 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <abcirl/report/gnuplot.h>
+#include <abcirl/results/load_results.h>
+
+namespace abcirl::report {
+
+/// Section 8 of REPORT.md, "Calibration and off-grid truths": the calibration experiment's
+/// coverage, bias, RMSE, rank statistics and distances from the reference posterior (the
+/// calibration.csv of every results folder of kind "calibration"), and the grid sensitivity
+/// (folders of kind "sensitivity" against the study's experiment of the same number). Reads
+/// those folders under results.root itself, as load_results() skips them; empty text when there
+/// are none. Throws InputError for a malformed table.
+std::string calibration_section(const ResultSet& results, const std::vector<Figure>& figures);
+
+/// Fig. 10: rank histograms of every method, one panel per demonstrator and parameter;
+/// std::nullopt without calibration results.
+std::optional<Figure> calibration_figure(const ResultSet& results);
+
+}  // namespace abcirl::report

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <abcirl/report/claims.h>
+#include <abcirl/report/gnuplot.h>
+#include <abcirl/results/load_results.h>
+
+namespace abcirl::report {
+
+// Report sections that live in files of their own (report.cpp calls each once).
+
+/// The title and its one-paragraph introduction (report_header.cpp).
+std::string title_block();
+/// Provenance: how to regenerate, fingerprints, the experiments, how to read the tables.
+std::string header_section(const ResultSet& results);
+/// The configurations of every experiment and bandwidth study, for the appendix.
+std::string configurations_appendix(const ResultSet& results);
+/// The one source fingerprint of the tables' sidecars, or "mixed".
+std::string source_fingerprint_of(const ResultSet& results);
+/// Every claim with the study's words, this run's finding and the verdict (report_claims.cpp).
+std::string claims_section(const std::vector<Claim>& claims);
+/// Section 1 (section_ground_truth.cpp).
+std::string ground_truth_section(const ResultSet& results, const std::vector<Figure>& figures);
+/// Sections 2-5 (section_r2.cpp, section_epsilon.cpp, section_entropy.cpp): the text and
+/// figures go to the report, the per-AI tables to `appendix`.
+std::string r2_section(const ResultSet& results, const std::vector<Figure>& figures,
+                       std::string& appendix);
+std::string share_section(const ResultSet& results, const std::vector<Figure>& figures,
+                          std::string& appendix);
+std::string epsilon_section(const ResultSet& results, const std::vector<Figure>& figures,
+                            std::string& appendix);
+std::string entropy_section(const ResultSet& results, const std::vector<Figure>& figures,
+                            std::string& appendix);
+
+/// The first page: a short summary of the findings, the claims table with verdicts, the
+/// deviations from the study, and the methods compared at a glance on the out-of-sample
+/// scores (summary.cpp).
+std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims);
+
+/// Out-of-sample scores per experiment with paired differences (comparison.cpp).
+std::string comparison_section(const ResultSet& results);
+
+/// The kernel-bandwidth study: score against bandwidth per experiment (bandwidth.cpp).
+std::string bandwidth_section(const ResultSet& results, const std::vector<Figure>& figures);
+
+/// Fig. 10: out-of-sample log score against kernel bandwidth, one panel per experiment;
+/// std::nullopt without a bandwidth study in the results (bandwidth.cpp).
+std::optional<Figure> bandwidth_figure(const ResultSet& results);
+
+}  // namespace abcirl::report
