@@ -26,3 +26,6 @@ abcirl_add_benchmark(calibration_benchmark SOURCES calibration_benchmark.cpp
   LIBS abcirl::likelihood)
 # (f) the unlabelled switching fit of one run (docs/switching.md).
 abcirl_add_benchmark(switching_benchmark SOURCES switching_benchmark.cpp LIBS abcirl::switching)
+# (g) the switching fit on runs of a takeover rule unlike the study's (docs/switching.md).
+abcirl_add_benchmark(switching_rules_benchmark SOURCES switching_rules_benchmark.cpp
+  LIBS abcirl::switching)

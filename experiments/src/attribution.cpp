@@ -54,12 +54,12 @@ const SwitchingResult& SwitchingAnalysis::finish() {
 }
 
 Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior& prior,
-                                   FieldEvaluation evaluation) {
+                                   FieldEvaluation evaluation, const SwitchingFitOptions& options) {
   class NoPosteriors : public PosteriorSink {
    public:
     void consume(std::size_t, const StepEvidence&, const StepPosterior&, int) override {}
   };
-  SwitchingAnalysis switching(trajectory, prior.support());
+  SwitchingAnalysis switching(trajectory, prior.support(), options);
   std::vector<std::unique_ptr<Scheme>> no_schemes;
   NoPosteriors sink;
   run_inference(trajectory, prior, no_schemes, evaluation, sink, nullptr, &switching);
@@ -106,7 +106,7 @@ void write_attribution_table(std::ostream& out, const RunLabel& label,
   }
   const bool known = trajectory.controllers_known;
   const SegmentationScore score = known ? score_segmentation(result.segmentation, truth_labels)
-                                        : SegmentationScore{nan, nan, nan, 0, 0, nan, nan};
+                                        : SegmentationScore{nan, nan, nan, 0, 0, nan, nan, nan};
   const SegmentationScore inferred = score_segmentation(result.segmentation, result.segmentation);
   double true_share = nan;
   if (known && steps > 0) {

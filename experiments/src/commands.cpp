@@ -78,8 +78,16 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
             std::mt19937_64 generator(mix);
             policy = std::make_unique<LmdpPolicy>(primary, who.beta, generator());
           } else if (switching) {
+            SwitchingOptions rule = switching->switching;
+            if (rule.rule == TakeoverRule::kHazard) {
+              // Each run its own takeover draws, seeded by (seed, AI, set) through
+              // std::seed_seq, whose mixing the standard specifies (docs/model.md 3).
+              std::seed_seq mix{rule.seed, draw, seed};
+              std::mt19937_64 generator(mix);
+              rule.seed = generator();
+            }
             policy = std::make_unique<SwitchingController>(
-                primary, FieldParameters{primary.sigma, switching->alpha}, switching->switching);
+                primary, FieldParameters{primary.sigma, switching->alpha}, rule);
           } else {
             policy = std::make_unique<ApfController>(primary);
           }
@@ -108,6 +116,7 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   spec.config_json = config.canonical_json();
   spec.methods = config.methods;
   spec.pooled_mle = config.pooled_mle;
+  spec.switching = config.switching;
   spec.evaluation = parse_field_evaluation(config.field_evaluation);
   spec.snapshot_steps = config.snapshot_steps;
   spec.world = config.world;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -115,6 +116,88 @@ std::string line_and_column(const std::string& text, std::size_t offset) {
     }
   }
   return std::to_string(line) + ":" + std::to_string(column);
+}
+
+// The secondary controller (key "secondary", docs/model.md 3): the study's engaged rule, or
+// the stochastic hazard rule with its own keys; a key of the other rule is refused.
+SecondaryConfig read_secondary(const Json& value, const std::string& source) {
+  ObjectReader secondary(value, "secondary", source);
+  SecondaryConfig parsed;
+  parsed.alpha = secondary.number(secondary.require("alpha"), "secondary.alpha", 0.0, 1.0, false,
+                                  "a number in [0, 1]");
+  SwitchingOptions& rule = parsed.switching;
+  if (const Json* r = secondary.find("rule")) {
+    const std::string name = secondary.string(*r, "secondary.rule");
+    if (name != "engaged" && name != "hazard") {
+      secondary.fail("secondary.rule", *r, "\"engaged\" or \"hazard\"");
+    }
+    rule.rule = parse_takeover_rule(name);
+  }
+  if (const Json* d = secondary.find("trigger_distance")) {
+    rule.trigger_distance =
+        secondary.number(*d, "secondary.trigger_distance", 0.0, std::numeric_limits<double>::max(),
+                         true, "a finite number > 0");
+  }
+  const bool hazard = rule.rule == TakeoverRule::kHazard;
+  const auto only = [&](const char* key, bool allowed) {
+    const Json* found = secondary.find(key);
+    if (found && !allowed) {
+      secondary.fail(
+          std::string("secondary.") + key, *found,
+          std::string("no such key with rule \"") + std::string(to_string(rule.rule)) + "\"");
+    }
+    return found;
+  };
+  if (const Json* n = only("engaged_steps", !hazard)) {
+    rule.engaged_steps = static_cast<int>(
+        secondary.integer(*n, "secondary.engaged_steps", 1, 1000000, "an integer in [1, 1000000]"));
+  }
+  if (const Json* h = only("hazard", hazard)) {
+    rule.hazard = secondary.number(*h, "secondary.hazard", 0.0, 1.0, true, "a number in (0, 1]");
+  }
+  if (const Json* d = only("dwell", hazard)) {
+    const Json& bounds = secondary.array(*d, "secondary.dwell", false);
+    const std::string expected = "[min, max] with integers 1 <= min <= max <= 1000";
+    if (bounds.size() != 2) secondary.fail("secondary.dwell", *d, expected);
+    rule.dwell_min =
+        static_cast<int>(secondary.integer(bounds[0], "secondary.dwell", 1, 1000, expected));
+    rule.dwell_max = static_cast<int>(
+        secondary.integer(bounds[1], "secondary.dwell", rule.dwell_min, 1000, expected));
+  }
+  if (const Json* seed = only("seed", hazard)) {
+    rule.seed = static_cast<std::uint64_t>(secondary.integer(
+        *seed, "secondary.seed", 0, std::numeric_limits<long long>::max(), "an integer >= 0"));
+  }
+  secondary.finish();
+  return parsed;
+}
+
+// How the switching fit runs (key "switching", docs/switching.md).
+SwitchingConfig read_switching(const Json& value, const std::string& source) {
+  ObjectReader reader(value, "switching", source);
+  SwitchingConfig parsed;
+  if (const Json* models = reader.find("models")) {
+    parsed.models.clear();
+    const Json& list = reader.array(*models, "switching.models", false);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string key = "switching.models[" + std::to_string(k) + "]";
+      const std::string name = reader.string(list[k], key);
+      if (name != "fixed" && name != "negative-binomial" && name != "nonparametric") {
+        reader.fail(key, list[k], "\"fixed\", \"negative-binomial\" or \"nonparametric\"");
+      }
+      const TakeoverModel model = parse_takeover_model(name);
+      if (std::find(parsed.models.begin(), parsed.models.end(), model) != parsed.models.end()) {
+        reader.fail(key, list[k], "a model not listed before");
+      }
+      parsed.models.push_back(model);
+    }
+  }
+  if (const Json* ablations = reader.find("ablations")) {
+    if (!ablations->is_boolean()) reader.fail("switching.ablations", *ablations, "true or false");
+    parsed.ablations = ablations->get<bool>();
+  }
+  reader.finish();
+  return parsed;
 }
 
 FieldParameters read_parameters(ObjectReader& reader, const std::string& path) {
@@ -321,21 +404,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
         top.integer(*value, "obstacle_count", 1, 100000, "an integer in [1, 100000]"));
   }
   if (const Json* value = top.find("secondary"); value && !value->is_null()) {
-    ObjectReader secondary(*value, "secondary", source);
-    SecondaryConfig parsed;
-    parsed.alpha = secondary.number(secondary.require("alpha"), "secondary.alpha", 0.0, 1.0, false,
-                                    "a number in [0, 1]");
-    if (const Json* d = secondary.find("trigger_distance")) {
-      parsed.switching.trigger_distance =
-          secondary.number(*d, "secondary.trigger_distance", 0.0,
-                           std::numeric_limits<double>::max(), true, "a finite number > 0");
-    }
-    if (const Json* n = secondary.find("engaged_steps")) {
-      parsed.switching.engaged_steps = static_cast<int>(secondary.integer(
-          *n, "secondary.engaged_steps", 1, 1000000, "an integer in [1, 1000000]"));
-    }
-    secondary.finish();
-    config.secondary = parsed;
+    config.secondary = read_secondary(*value, source);
     for (std::size_t k = 0; k < config.demonstrators.size(); ++k) {
       if (config.demonstrators[k].kind != "apf") {
         top.fail("demonstrators[" + std::to_string(k) + "].kind",
@@ -343,6 +412,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
       }
     }
   }
+  if (const Json* value = top.find("switching")) config.switching = read_switching(*value, source);
   std::vector<std::string> methods;
   if (const Json* value = top.find("methods")) {
     const Json& list = top.array(*value, "methods", false);
@@ -416,11 +486,25 @@ std::string ExperimentConfig::canonical_json() const {
   json["max_transitions"] = world.max_transitions;
   json["obstacle_count"] = world.obstacles.count;
   if (secondary) {
-    json["secondary"] = {{"alpha", secondary->alpha},
-                         {"trigger_distance", secondary->switching.trigger_distance},
-                         {"engaged_steps", secondary->switching.engaged_steps}};
+    const SwitchingOptions& rule = secondary->switching;
+    json["secondary"] = {{"alpha", secondary->alpha}, {"trigger_distance", rule.trigger_distance}};
+    // The study's rule is written as before, so its configs keep their fingerprints.
+    if (rule.rule == TakeoverRule::kEngaged) {
+      json["secondary"]["engaged_steps"] = rule.engaged_steps;
+    } else {
+      json["secondary"]["rule"] = std::string(to_string(rule.rule));
+      json["secondary"]["hazard"] = rule.hazard;
+      json["secondary"]["dwell"] = {rule.dwell_min, rule.dwell_max};
+      json["secondary"]["seed"] = rule.seed;
+    }
   } else {
     json["secondary"] = nullptr;
+  }
+  if (!switching.is_default()) {
+    Json models = Json::array();
+    for (const TakeoverModel model : switching.models)
+      models.push_back(std::string(to_string(model)));
+    json["switching"] = {{"models", models}, {"ablations", switching.ablations}};
   }
   json["methods"] = method_labels(methods);
   json["pooled_mle"] = pooled_mle;

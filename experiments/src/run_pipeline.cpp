@@ -39,11 +39,13 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   timings.push_back({"n/a", task.seed ? "simulate" : "read", seconds_since(start), 0});
   // The trajectory the methods' tables see: with inferred controllers, its labels are the
   // switching fit's (one extra evidence pass); attribution.csv scores the recorded ones.
+  SwitchingFitOptions switching_options;
+  switching_options.models = spec.switching.models;
   std::optional<Trajectory> relabelled;
   if (spec.inferred_controllers) {
     start = std::chrono::steady_clock::now();
     relabelled = relabelled_by_switching(trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas),
-                                         spec.evaluation);
+                                         spec.evaluation, switching_options);
     timings.push_back({"switching", "relabel", seconds_since(start), 0});
   }
   const Trajectory& analysed = relabelled ? *relabelled : trajectory;
@@ -63,7 +65,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
   const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
   // Who was in control, inferred without the labels (docs/switching.md).
-  SwitchingAnalysis switching(trajectory, prior.support());
+  SwitchingAnalysis switching(trajectory, prior.support(), switching_options);
   const InferenceCost cost =
       run_inference(analysed, prior, schemes, spec.evaluation, analysis, &box, &switching);
   const SwitchingResult& attribution = switching.finish();

@@ -76,6 +76,15 @@ void print(const char* name, const SwitchingResult& r, const std::vector<bool>& 
       score.predicted_onsets, r.primary.sigma, r.primary.alpha, r.primary.beta, r.secondary.sigma,
       r.secondary.alpha, r.secondary.beta, r.single.sigma, r.single.alpha, r.single.beta,
       r.chain.onset, r.bic, r.single_bic);
+  for (const RuleFit& rule : r.rules) {
+    const DwellSummary d = summarize_dwell(rule.dwell);
+    std::printf(
+        "  rule %s: ll %.1f bic %.1f cells %d/%d gamma %g, dwell mean %.1f sd %.1f [%d, %d], "
+        "hazard %.2f %+.2f d\n",
+        std::string(to_string(rule.model)).c_str(), rule.log_likelihood, rule.bic,
+        rule.primary.cell, rule.secondary.cell, rule.primary.gamma, d.mean, d.sd, d.q10, d.q90,
+        rule.hazard.intercept, rule.hazard.slope);
+  }
 }
 
 // The Bayes bound: forward-backward with the true thetas and chain.
@@ -174,9 +183,13 @@ TEST(FitSwitching, DefaultOptionsFindTheStudysSwitches) {
   EXPECT_TRUE(testing::near(result.secondary.alpha, 1.0, 0.05));
 }
 
-TEST(FitSwitching, DefaultOptionsInventNoSwitchesInASingleControllerRun) {
+// The study's configs fit the fixed rule alone (its rule is part of the design): on a
+// single-controller run it invents no takeover. (A learned rule can: docs/switching.md.)
+TEST(FitSwitching, FixedRuleInventsNoSwitchesInASingleControllerRun) {
   const Trajectory run = study_run(false);
-  const SwitchingResult result = fit_switching(testing::grid_evidence(run), SwitchingFitOptions{});
+  SwitchingFitOptions fixed;
+  fixed.models = {TakeoverModel::kFixed};
+  const SwitchingResult result = fit_switching(testing::grid_evidence(run), fixed);
   print("single-controller study run", result, testing::true_labels(run));
   EXPECT_FALSE(result.prefers_two());
   EXPECT_EQ(std::count(result.segmentation.begin(), result.segmentation.end(), true), 0);

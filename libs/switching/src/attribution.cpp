@@ -8,6 +8,28 @@
 #include <abcirl/switching/attribution.h>
 
 namespace abcirl {
+namespace {
+
+// Share of the runs of true values of `truth` at least half of whose steps are predicted.
+double takeover_recall(const std::vector<bool>& predicted, const std::vector<bool>& truth) {
+  int takeovers = 0, found = 0;
+  for (std::size_t t = 0; t < truth.size();) {
+    if (!truth[t]) {
+      ++t;
+      continue;
+    }
+    std::size_t end = t;
+    int hit = 0;
+    for (; end < truth.size() && truth[end]; ++end) hit += predicted[end] ? 1 : 0;
+    ++takeovers;
+    if (2 * hit >= static_cast<int>(end - t)) ++found;
+    t = end;
+  }
+  return takeovers == 0 ? std::numeric_limits<double>::quiet_NaN()
+                        : static_cast<double>(found) / takeovers;
+}
+
+}  // namespace
 
 double auroc(const Eigen::VectorXd& scores, const std::vector<bool>& labels) {
   if (static_cast<std::size_t>(scores.size()) != labels.size()) {
@@ -50,6 +72,32 @@ std::vector<int> onsets(const std::vector<bool>& labels) {
   return result;
 }
 
+double brier_score(const Eigen::VectorXd& p, const std::vector<bool>& labels) {
+  if (static_cast<std::size_t>(p.size()) != labels.size()) {
+    throw std::invalid_argument("brier_score: one label per probability");
+  }
+  if (labels.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double total = 0.0;
+  for (std::size_t t = 0; t < labels.size(); ++t) {
+    const double miss = p(static_cast<Eigen::Index>(t)) - (labels[t] ? 1.0 : 0.0);
+    total += miss * miss;
+  }
+  return total / static_cast<double>(labels.size());
+}
+
+std::vector<bool> rule_labels(const Eigen::VectorXd& distance, double trigger, int dwell) {
+  std::vector<bool> labels(static_cast<std::size_t>(distance.size()), false);
+  int remaining = 0;
+  for (Eigen::Index t = 0; t < distance.size(); ++t) {
+    if (remaining == 0 && distance(t) < trigger) remaining = dwell;
+    if (remaining > 0) {
+      labels[static_cast<std::size_t>(t)] = true;
+      --remaining;
+    }
+  }
+  return labels;
+}
+
 SegmentationScore score_segmentation(const std::vector<bool>& predicted,
                                      const std::vector<bool>& truth) {
   if (predicted.size() != truth.size()) {
@@ -75,6 +123,7 @@ SegmentationScore score_segmentation(const std::vector<bool>& predicted,
   }
   score.predicted_share =
       truth.empty() ? nan : predicted_positive / static_cast<double>(truth.size());
+  score.takeover_recall = takeover_recall(predicted, truth);
   const std::vector<int> true_onsets = onsets(truth);
   const std::vector<int> predicted_onsets = onsets(predicted);
   score.true_onsets = static_cast<int>(true_onsets.size());

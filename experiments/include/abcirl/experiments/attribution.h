@@ -34,9 +34,9 @@ class SwitchingAnalysis : public EvidenceObserver {
 
 /// A copy of `trajectory` whose controller labels are the switching fit's Viterbi labels
 /// (an evidence-only inference pass on `prior`'s support with `evaluation`, then the fit with
-/// default options).
+/// `options`).
 Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior& prior,
-                                   FieldEvaluation evaluation);
+                                   FieldEvaluation evaluation, const SwitchingFitOptions& options);
 
 /// The model's label in result rows, e.g. "engaged:dwell=10:trigger=1/kernel".
 std::string switching_model_label(const SwitchingFitOptions& options);

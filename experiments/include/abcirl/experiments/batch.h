@@ -12,6 +12,7 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/analysis/tables.h>
 #include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/experiments/config.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl {
@@ -64,6 +65,8 @@ struct BatchSpec {
   /// infers, not the recorded ones (docs/switching.md); attribution.csv still scores against
   /// the recorded labels.
   bool inferred_controllers = false;
+  /// The switching fit's takeover rules and whether to score the ablations (docs/switching.md).
+  SwitchingConfig switching;
 };
 
 /// How a batch is executed; never changes its results.

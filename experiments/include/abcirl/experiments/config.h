@@ -11,14 +11,28 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/controllers/switching_controller.h>
+#include <abcirl/switching/switching_fit.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl {
 
-/// The secondary controller of Experiments 2 and 3 (docs/model.md 3).
+/// The secondary controller of Experiments 2 to 4 (docs/model.md 3).
 struct SecondaryConfig {
   double alpha = 1.0;  ///< the secondary's alpha; its sigma is the primary's
+  /// The takeover rule (key "rule"); with TakeoverRule::kHazard, `switching.seed` is the
+  /// config's "seed", and each run draws from a generator seeded by (seed, AI, set).
   SwitchingOptions switching;
+};
+
+/// How the switching fit runs (key "switching", docs/switching.md).
+struct SwitchingConfig {
+  /// The takeover rules fitted, BIC choosing among them (key "models"): the fixed rule alone
+  /// by default, as the study's rule is part of its design (docs/model.md 3).
+  std::vector<TakeoverModel> models = {TakeoverModel::kFixed};
+  /// Also score the baselines and ablations of the report (key "ablations"): more rows in
+  /// attribution.csv, a few more fits a run.
+  bool ablations = false;
+  bool is_default() const { return models == SwitchingConfig{}.models && !ablations; }
 };
 
 /// Truths drawn from a continuous uniform prior instead of a list of AIs (key "theta_sample"):
@@ -57,6 +71,7 @@ struct ExperimentConfig {
   std::vector<std::uint64_t> obstacle_sets;  ///< seeds of the obstacle sets
   WorldOptions world;                        ///< max_transitions = N
   std::optional<SecondaryConfig> secondary;
+  SwitchingConfig switching;
   std::vector<MethodSpec> methods;  ///< parsed and validated once, in table order
   bool pooled_mle = true;           ///< fit the pooled likelihood MLE per subset
   std::string field_evaluation = "fast";

@@ -23,6 +23,9 @@ struct SegmentationScore {
   /// without true or predicted onsets.
   double onset_error = 0.0;
   double predicted_share = 0.0;  ///< share of steps predicted secondary
+  /// Share of the true takeovers (runs of secondary steps) found: at least half of a
+  /// takeover's steps predicted secondary. NaN without true takeovers.
+  double takeover_recall = 0.0;
 };
 
 /// Scores `predicted` against `truth` (same length, std::invalid_argument otherwise).
@@ -31,5 +34,15 @@ SegmentationScore score_segmentation(const std::vector<bool>& predicted,
 
 /// Steps t where a run of true values starts (t = 0 included).
 std::vector<int> onsets(const std::vector<bool>& labels);
+
+/// The Brier score of the probabilities `p` of the positives `labels`: the mean of
+/// (p_t - label_t)^2 over the steps (0 is perfect, 0.25 a constant one half). NaN without
+/// steps; std::invalid_argument for lengths that differ.
+double brier_score(const Eigen::VectorXd& p, const std::vector<bool>& labels);
+
+/// A takeover rule applied to the trajectory with no controller model (a baseline): at every
+/// free decision whose nearest obstacle (`distance`) is nearer than `trigger`, the next `dwell`
+/// decisions are labelled secondary (docs/model.md 3's rule, read as labels).
+std::vector<bool> rule_labels(const Eigen::VectorXd& distance, double trigger, int dwell);
 
 }  // namespace abcirl

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include <abcirl/abc/simulator.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/switching/chain.h>
+#include <abcirl/switching/takeover_rule.h>
 #include <abcirl/world/trajectory.h>
 
 namespace abcirl {
@@ -19,8 +21,36 @@ enum class SwitchingEmissions {
             ///< default, more robust to the APF controllers not being LMDPs (docs/switching.md)
 };
 
+/// A takeover rule the switching fit can choose (docs/switching.md, "The models").
+enum class TakeoverModel {
+  /// The rule given: `dwell_model`, `dwell` and `trigger_distance` below (the study's rule,
+  /// docs/model.md 3, by default); only its onset probability is fitted.
+  kFixed,
+  /// Learned: a semi-Markov chain with a negative binomial dwell capped at `dwell_cap` and a
+  /// takeover hazard logistic in the distance to the nearest obstacle, all fitted by EM.
+  kNegativeBinomial,
+  /// Learned likewise, with a free (nonparametric) dwell distribution on 1 .. `dwell_cap`.
+  kNonparametric,
+};
+
+/// "fixed", "negative-binomial" or "nonparametric"; InputError for anything else.
+TakeoverModel parse_takeover_model(std::string_view name);
+std::string_view to_string(TakeoverModel model);
+
 /// How fit_switching() works; every field is a documented default (docs/switching.md).
 struct SwitchingFitOptions {
+  /// The takeover rules fitted; the fit keeps the one of lowest BIC (SwitchingResult::rules
+  /// holds them all). Every learned rule starts from the fixed rule's fit, which is always
+  /// computed.
+  std::vector<TakeoverModel> models = {TakeoverModel::kFixed, TakeoverModel::kNegativeBinomial};
+  /// The learned rules' longest takeover, in decisions (4 times the study's 10).
+  int dwell_cap = 40;
+  /// The learned rules' two controllers lie at least this many grid steps apart in alpha or
+  /// in sigma: two controllers on neighbouring cells are within the grid's resolution, and a
+  /// learned hazard would split one controller between them where the grid fits it
+  /// differently near and far from obstacles (docs/switching.md). Nearer secondaries are left
+  /// to the fixed rule.
+  int learned_separation = 2;
   DwellModel dwell_model = DwellModel::kEngaged;
   int dwell = 10;  ///< decisions per takeover (the study's rule, docs/model.md 3)
   /// When not empty (kEngaged): the dwell is fitted, the candidate with the highest
@@ -53,6 +83,9 @@ struct SwitchingFitOptions {
   int kernel_iterations = 60;  ///< EM iterations of the kernel stage, at most
   int lmdp_iterations = 2;     ///< EM iterations of the LMDP stage, at most
   double tolerance = 1e-4;     ///< stop when the log-likelihood gains less than this
+  /// The same for the learned rules' EM, whose dwell and hazard converge slowly; a gain of
+  /// 1e-2 nats changes no label.
+  double learned_tolerance = 1e-2;
   /// The exponential kernel's gamma is fitted per controller on this grid (1/distance units).
   std::vector<double> kernel_gammas = {10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
   FieldEvaluation field_evaluation = FieldEvaluation::kFast;
@@ -69,8 +102,28 @@ struct ControllerFit {
   double gamma = 0.0;  ///< kernel stage: the kernel's fitted gamma
 };
 
+/// One takeover rule as fitted (with the kernel stage's emissions).
+struct RuleFit {
+  TakeoverModel model = TakeoverModel::kFixed;
+  ControllerFit primary;  ///< the kernel stage's cell and gamma (alpha and beta unrefined)
+  ControllerFit secondary;
+  double log_likelihood = 0.0;
+  int parameters = 0;
+  double bic = 0.0;
+  Eigen::VectorXd p_secondary;         ///< P(c_t = secondary | trajectory)
+  std::vector<bool> segmentation;      ///< Viterbi labels
+  ChainParameters chain;               ///< kFixed: the chain fitted
+  LogisticHazard hazard;               ///< learned rules: the hazard
+  NegativeBinomial negative_binomial;  ///< kNegativeBinomial: its parameters
+  Eigen::VectorXd dwell;  ///< P(dwell = d), d = 1.. (kFixed with kEngaged: all at `dwell`)
+};
+
 /// The result of one unlabelled switching fit.
 struct SwitchingResult {
+  /// Every rule fitted, in the order of SwitchingFitOptions::models; `rule` is the chosen one.
+  std::vector<RuleFit> rules;
+  std::size_t rule = 0;
+  const RuleFit& chosen() const { return rules[rule]; }
   ControllerFit primary;
   ControllerFit secondary;
   ControllerFit single;  ///< the one-controller fit of the same emissions (baseline)
