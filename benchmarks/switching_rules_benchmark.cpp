@@ -144,5 +144,20 @@ void unknown_rule_fixed(benchmark::State& state) {
 }
 BENCHMARK(unknown_rule_fixed)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// What the fit is measured against: the shared ABC evidence of one of these runs (the 140
+// cells' distances of every step), which the inference loop computes anyway.
+void unknown_rule_evidence(benchmark::State& state) {
+  static const GridPrior prior = GridPrior::study_grid();
+  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
+  const Trajectory& run = runs_of(0).front().trajectory;
+  StepEvidence step;
+  for (auto _ : state) {
+    for (int t = 0; t < run.size(); ++t) simulator.evaluate(run, t, step);
+    benchmark::DoNotOptimize(step.distances.data());
+  }
+  state.counters["steps"] = run.size();
+}
+BENCHMARK(unknown_rule_evidence)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 }  // namespace abcirl

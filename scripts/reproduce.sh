@@ -12,6 +12,9 @@ threads="${THREADS:-$(nproc)}"
 ./build/experiments/abcirl run experiments/configs/experiment1.json \
   experiments/configs/experiment2.json experiments/configs/experiment3.json \
   --out results --threads "$threads" --replace
+# A takeover rule unlike the study's (report section "Who is in control"): 10 runs, one method.
+./build/experiments/abcirl run experiments/configs/experiment4.json \
+  --out results --threads "$threads" --replace
 # The kernel-bandwidth study (report section 9): the grid scheme at 15 kernel widths.
 # Their report sections read the tables only, so no per-step files (results stay small).
 ./build/experiments/abcirl run experiments/configs/sweep1.json \

@@ -109,9 +109,14 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   const GridPrior study = GridPrior::study_grid();
   const bool study_grid =
       config.grid_sigmas == study.sigmas() && config.grid_alphas == study.alphas();
-  spec.kind = config.theta_sample                      ? "calibration"
-              : config.is_study_layout() && study_grid ? "experiment"
-                                                       : "sensitivity";
+  // A stochastic takeover rule (Experiment 4) is a kind of its own, which the report's
+  // switching section reads.
+  const bool stochastic_takeover =
+      config.secondary && config.secondary->switching.rule == TakeoverRule::kHazard;
+  spec.kind = config.theta_sample ? "calibration"
+              : config.is_study_layout() && study_grid
+                  ? (stochastic_takeover ? "switching" : "experiment")
+                  : "sensitivity";
   spec.name = config.name;
   spec.config_json = config.canonical_json();
   spec.methods = config.methods;

@@ -85,6 +85,16 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
+  std::vector<AttributionEntry> attribution_rows =
+      attribution_entries(attribution, switching.options());
+  Ablations ablations;
+  if (spec.switching.ablations) {
+    start = std::chrono::steady_clock::now();
+    ablations = ablation_entries(switching, attribution);
+    attribution_rows.insert(attribution_rows.end(), ablations.entries.begin(),
+                            ablations.entries.end());
+    timings.push_back({"switching", "switching-ablations", seconds_since(start), 0});
+  }
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
@@ -111,8 +121,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("calibration",
         [&](std::ostream& out) { write_calibration_table(out, task.label, calibration, true); });
   table("attribution", [&](std::ostream& out) {
-    write_attribution_table(out, task.label, task.truth, trajectory, switching, attribution, mle,
-                            true);
+    write_attribution_table(out, task.label, task.truth, trajectory, attribution, attribution_rows,
+                            mle, true);
   });
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);

@@ -1,11 +1,15 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
 
+#include <nlohmann/json.hpp>
+
 #include <abcirl/analysis/metrics.h>
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/analysis/tables.h>
+#include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
@@ -43,7 +47,12 @@ std::vector<AttributionRow> read_attribution(const fs::path& path) {
   const CsvTable table = CsvTable::read(path);
   std::vector<AttributionRow> rows;
   const auto column = [&](const char* name) { return table.column(name); };
+  // One row a run is the run's fit; the others (candidate rules, ablations, baselines) are
+  // the rule study's (rule_study_table).
+  const bool roles =
+      std::find(table.header().begin(), table.header().end(), "role") != table.header().end();
   for (const CsvRow& row : table.rows()) {
+    if (roles && row.text(column("role")) != "fit") continue;
     AttributionRow r;
     r.ai = static_cast<int>(row.integer(column("ai")));
     r.model = row.text(column("model"));
@@ -180,6 +189,168 @@ std::string inferred_labels_table(const ResultSet& results) {
          "1 of each AI, the runs with per-step tables):\n\n" + table.render() + "\n";
 }
 
+// Result folders under `root` of kind "switching" (a takeover rule unlike the study's,
+// experiment4.json), in name order.
+std::vector<fs::path> rule_study_folders(const fs::path& root) {
+  std::vector<fs::path> folders;
+  if (!fs::is_directory(root)) return folders;
+  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+    const fs::path sidecar = entry.path() / "experiment.json";
+    if (!entry.is_directory() || !fs::exists(sidecar) ||
+        !fs::exists(entry.path() / "attribution.csv")) {
+      continue;
+    }
+    try {
+      if (nlohmann::json::parse(read_file(sidecar)).at("kind") == "switching") {
+        folders.push_back(entry.path());
+      }
+    } catch (const nlohmann::json::exception&) {
+      continue;  // not ours to judge: load_results() reports damaged sidecars
+    }
+  }
+  std::sort(folders.begin(), folders.end());
+  return folders;
+}
+
+// Per experiment x AI x row of attribution.csv (the fit, each candidate rule, the ablations
+// and the baselines): the median [quartiles] of each score over the runs, and how often BIC
+// chose each candidate.
+std::string rule_study_table(const fs::path& folder) {
+  const CsvTable table = CsvTable::read(folder / "attribution.csv");
+  const auto column = [&](const char* name) { return table.column(name); };
+  struct Group {
+    std::string experiment, role, model;
+    int ai = 0;
+    std::vector<double> auroc, f1, brier, recall;
+    int chosen = 0, runs = 0;
+  };
+  std::vector<Group> groups;
+  std::map<std::string, std::string> fit_rule;  // "ai,set" -> the rule the fit chose
+  for (const CsvRow& row : table.rows()) {
+    if (row.text(column("role")) == "fit") {
+      fit_rule[row.text(column("ai")) + "," + row.text(column("set"))] = row.text(column("model"));
+    }
+  }
+  for (const CsvRow& row : table.rows()) {
+    const int ai = static_cast<int>(row.integer(column("ai")));
+    const std::string role = row.text(column("role")), model = row.text(column("model"));
+    auto found = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
+      return g.ai == ai && g.role == role && g.model == model;
+    });
+    if (found == groups.end()) {
+      groups.push_back({row.text(column("experiment")), role, model, ai, {}, {}, {}, {}, 0, 0});
+      found = groups.end() - 1;
+    }
+    found->auroc.push_back(number_or_missing(row, column("auroc")));
+    found->f1.push_back(number_or_missing(row, column("f1")));
+    found->brier.push_back(number_or_missing(row, column("brier")));
+    found->recall.push_back(number_or_missing(row, column("takeover_recall")));
+    ++found->runs;
+    if (role == "candidate" &&
+        fit_rule[row.text(column("ai")) + "," + row.text(column("set"))] == model) {
+      ++found->chosen;
+    }
+  }
+  MarkdownTable out({{"experiment"},
+                     {"AI"},
+                     {"row"},
+                     {"model"},
+                     {"AUROC"},
+                     {"F1"},
+                     {"Brier"},
+                     {"takeovers found"},
+                     {"chosen by BIC", Align::kRight}});
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const Group& a, const Group& b) { return a.ai < b.ai; });
+  for (const Group& g : groups) {
+    out.add_row(
+        {g.experiment, "AI " + std::to_string(g.ai), g.role, "`" + g.model + "`",
+         cell_of(g.auroc, 3), cell_of(g.f1, 3), cell_of(g.brier, 4), cell_of(g.recall, 3),
+         g.role == "candidate" ? std::to_string(g.chosen) + "/" + std::to_string(g.runs) : ""});
+  }
+  return out.render() + "\n";
+}
+
+// The learned rules as fitted (the candidate rows): median dwell summary and hazard.
+std::string learned_rule_table(const fs::path& folder) {
+  const CsvTable table = CsvTable::read(folder / "attribution.csv");
+  const auto column = [&](const char* name) { return table.column(name); };
+  std::map<std::pair<int, std::string>, std::vector<const CsvRow*>> rules;
+  for (const CsvRow& row : table.rows()) {
+    if (row.text(column("role")) != "candidate" || row.text(column("rule")) == "fixed") continue;
+    rules[{static_cast<int>(row.integer(column("ai"))), row.text(column("rule"))}].push_back(&row);
+  }
+  if (rules.empty()) return "";
+  MarkdownTable out({{"AI"},
+                     {"dwell model"},
+                     {"dwell mean"},
+                     {"dwell sd"},
+                     {"dwell 10% / 90%"},
+                     {"hazard at distance 0.5 / 1 / 1.5"}});
+  for (const auto& [key, rows] : rules) {
+    std::vector<double> mean, sd, q10, q90, h05, h1, h15;
+    for (const CsvRow* row : rows) {
+      mean.push_back(number_or_missing(*row, column("dwell_mean")));
+      sd.push_back(number_or_missing(*row, column("dwell_sd")));
+      q10.push_back(number_or_missing(*row, column("dwell_q10")));
+      q90.push_back(number_or_missing(*row, column("dwell_q90")));
+      const double a = number_or_missing(*row, column("hazard_intercept"));
+      const double b = number_or_missing(*row, column("hazard_slope"));
+      const auto h = [&](double d) { return 1.0 / (1.0 + std::exp(-(a + b * d))); };
+      h05.push_back(h(0.5));
+      h1.push_back(h(1.0));
+      h15.push_back(h(1.5));
+    }
+    out.add_row({"AI " + std::to_string(key.first), key.second, cell_of(mean, 1), cell_of(sd, 1),
+                 cell_of(q10, 0) + " / " + cell_of(q90, 0),
+                 cell_of(h05, 2) + " / " + cell_of(h1, 2) + " / " + cell_of(h15, 2)});
+  }
+  return out.render() + "\n";
+}
+
+// The rule study's part of the section: every folder of kind "switching".
+std::string rule_study(const fs::path& root) {
+  std::string text;
+  for (const fs::path& folder : rule_study_folders(root)) {
+    const std::string name = folder.filename().string();
+    text += "### A takeover rule unlike the study's: " + name + "\n\n";
+    text +=
+        "The runs of `" + name +
+        "` switch by a stochastic rule (its config's `secondary`, docs/model.md 3) that none of "
+        "the switching fit's models is. Rows: `fit` is the run's fit (the candidate BIC "
+        "chose), `candidate` each rule it compared, `ablation` the fixed rule with a wrong "
+        "trigger (0.8, 1.2) or none, `baseline` the fixed rule's labels read off the "
+        "trajectory with no controller model (`rule-only`) and the single-controller "
+        "surprise (`naive`, a ranking only). Brier is the mean squared error of P(secondary); "
+        "a takeover counts as found when at least half of its steps are labelled secondary. "
+        "AUROC ranks steps and says nothing about the labels: where F1 is 0 it is not the "
+        "headline. Cells: median [quartiles] over the runs.\n\n";
+    try {
+      const nlohmann::json rule =
+          nlohmann::json::parse(read_file(folder / "experiment.json")).at("config").at("secondary");
+      const auto dwell = rule.at("dwell");
+      text += "The true rule: the secondary (alpha " + format_double(rule.at("alpha")) +
+              ") takes over with probability " + format_double(rule.at("hazard")) +
+              " at each free decision with an obstacle within " +
+              format_double(rule.at("trigger_distance")) + ", for a dwell uniform on " +
+              std::to_string(dwell.at(0).get<int>()) + ".." +
+              std::to_string(dwell.at(1).get<int>()) + " decisions.\n\n";
+    } catch (const nlohmann::json::exception&) {
+      // A sidecar without the rule: the tables stand alone.
+    }
+    text += rule_study_table(folder);
+    const std::string learned = learned_rule_table(folder);
+    if (!learned.empty()) {
+      text +=
+          "The learned rules as fitted (candidate rows; medians [quartiles] over the "
+          "runs; the hazard is P(takeover) at a free decision with the nearest obstacle "
+          "at that distance):\n\n" +
+          learned;
+    }
+  }
+  return text;
+}
+
 }  // namespace
 
 std::optional<Figure> switching_figure(const ResultSet& results) {
@@ -314,6 +485,7 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
   }
   text += table.render() + "\n";
   text += inferred_labels_table(results);
+  text += rule_study(results.root);
   const Figure* figure = find_figure(figures, kFigureName);
   if (figure != nullptr) {
     text += "![" + figure->title + "](" + std::string(kFiguresFolder) + "/" + figure->name +

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <abcirl/controllers/rl_controller.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/csv.h>
+#include <abcirl/core/random.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl {
@@ -119,6 +121,47 @@ TEST(Controllers, SwitchingControllerRunsTheSecondaryForTenDecisions) {
   EXPECT_EQ(roles[10], ControllerRole::kPrimary);
   for (int t = 11; t < 21; ++t) EXPECT_EQ(roles[t], ControllerRole::kSecondary) << t;
   EXPECT_EQ(roles[21], ControllerRole::kSecondary);  // still near at 21: re-triggered
+}
+
+// The stochastic rule (docs/model.md 3): with an obstacle always near, the takeovers start only
+// at free decisions, last dwell_min..dwell_max decisions (each length drawn), a share of about
+// hazard of the free decisions start one, and the same seed gives the same sequence, replayed
+// here from the documented draw order.
+TEST(Controllers, HazardRuleDrawsTakeoversAndDwellsAsDocumented) {
+  SwitchingOptions rule;
+  rule.rule = TakeoverRule::kHazard;
+  rule.hazard = 0.3;
+  rule.dwell_min = 4;
+  rule.dwell_max = 9;
+  rule.seed = 5;
+  SwitchingController controller({0.5, 0.7}, {0.5, 1.0}, rule);
+  Points near(2, 1);
+  near << 0.5, 0.0;
+  const Vec2 position(0.0, 0.0), goal(0.0, 10.0);
+  std::mt19937_64 replay(5);
+  int remaining = 0, free = 0, onsets = 0;
+  std::vector<int> lengths(10, 0);
+  for (int t = 0; t < 20000; ++t) {
+    bool expected = false;
+    if (remaining == 0) {
+      ++free;
+      if (portable_uniform(replay) < rule.hazard) {
+        remaining = 4 + static_cast<int>(std::floor(6.0 * portable_uniform(replay)));
+        ++onsets;
+        ++lengths[static_cast<std::size_t>(remaining)];
+      }
+    }
+    if (remaining > 0) {
+      expected = true;
+      --remaining;
+    }
+    const bool secondary =
+        controller.decide({t, position, near, goal}).controller == ControllerRole::kSecondary;
+    ASSERT_EQ(secondary, expected) << t;
+  }
+  EXPECT_TRUE(testing::near(static_cast<double>(onsets) / free, 0.3, 0.02));
+  for (int d = 4; d <= 9; ++d) EXPECT_GT(lengths[static_cast<std::size_t>(d)], onsets / 8) << d;
+  EXPECT_EQ(lengths[3], 0);
 }
 
 }  // namespace

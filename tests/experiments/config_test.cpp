@@ -58,6 +58,41 @@ TEST(Config, DefaultsAreFilledInAndCanonical) {
   EXPECT_EQ(config.canonical_json(), parse_experiment_config(kValid, "x").canonical_json());
 }
 
+// The stochastic takeover rule (docs/model.md 3) and the switching fit's models: parsed, and a
+// key of the other rule, a bad dwell or an unknown model refused with the key and value.
+TEST(Config, HazardRuleAndSwitchingModels) {
+  const ExperimentConfig config = parse_experiment_config(
+      with(R"("secondary": {"alpha": 1.0})",
+           R"("secondary": {"alpha": 0.9, "rule": "hazard", "trigger_distance": 0.8,
+               "hazard": 0.5, "dwell": [6, 25], "seed": 3},
+               "switching": {"models": ["fixed", "negative-binomial"], "ablations": true})"),
+      "cfg.json");
+  const SwitchingOptions& rule = config.secondary->switching;
+  EXPECT_EQ(rule.rule, TakeoverRule::kHazard);
+  EXPECT_EQ(rule.hazard, 0.5);
+  EXPECT_EQ(rule.dwell_min, 6);
+  EXPECT_EQ(rule.dwell_max, 25);
+  EXPECT_EQ(rule.seed, 3u);
+  EXPECT_EQ(config.switching.models,
+            (std::vector<TakeoverModel>{TakeoverModel::kFixed, TakeoverModel::kNegativeBinomial}));
+  EXPECT_TRUE(config.switching.ablations);
+  // The study's rule writes its canonical JSON as before (its configs keep their fingerprints).
+  EXPECT_EQ(parse_experiment_config(kValid, "x").canonical_json().find("rule"), std::string::npos);
+  expect_error(with(R"("alpha": 1.0})", R"("alpha": 1.0, "rule": "hazard", "engaged_steps": 4})"),
+               {"secondary.engaged_steps", "4", "no such key"});
+  expect_error(with(R"("alpha": 1.0})", R"("alpha": 1.0, "hazard": 0.5})"),
+               {"secondary.hazard", "no such key"});
+  expect_error(with(R"("alpha": 1.0})", R"("alpha": 1.0, "rule": "hazard", "dwell": [9, 3]})"),
+               {"secondary.dwell", "3", "min <= max"});
+  expect_error(with(R"("alpha": 1.0})", R"("alpha": 1.0, "rule": "sometimes"})"),
+               {"secondary.rule", "sometimes"});
+  expect_error(with(R"("alpha": 1.0})", R"("alpha": 1.0}, "switching": {"models": ["hmm"]})"),
+               {"switching.models[0]", "hmm"});
+  expect_error(
+      with(R"("alpha": 1.0})", R"("alpha": 1.0}, "switching": {"models": ["fixed", "fixed"]})"),
+      {"switching.models[1]", "not listed before"});
+}
+
 // A config's canonical JSON (what the sidecar records and the fingerprint hashes) reads back
 // as the same config, for every committed config: the truths from "ais" and from
 // "theta_sample" alike.

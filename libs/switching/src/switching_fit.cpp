@@ -508,6 +508,42 @@ void fit_thetas(const Trajectory& trajectory, const SwitchingFitOptions& options
   result.segmentation = semi_markov_viterbi(emissions, onset, chosen.dwell);
 }
 
+// Every rule of options.models on the kernel emissions: its run and its RuleFit (in
+// result.rules, same order).
+std::vector<KernelRun> fit_rules(const KernelStage& stage, const SwitchingFitOptions& options,
+                                 const KernelRun& fixed, const Triggers& triggers,
+                                 const Eigen::VectorXd& distance, const KernelChoice& single,
+                                 const Eigen::VectorXd& single_emission,
+                                 const std::vector<FieldParameters>& support,
+                                 SwitchingResult& result) {
+  const int controller_parameters =
+      (options.tie_sigma ? 1 : 2) + 2 + (options.tie_temperature ? 1 : 2);
+  const KernelRun* learned = nullptr;  // the last learned rule: the next one starts from it
+  std::vector<KernelRun> runs;
+  runs.reserve(options.models.size());
+  for (const TakeoverModel model : options.models) {
+    if (model == TakeoverModel::kFixed) {
+      runs.push_back(fixed);
+    } else {
+      // The first learned rule starts from the fixed rule's fit and from the mixture start;
+      // the next from the previous learned rule's fit.
+      std::vector<KernelRun> starts;
+      if (learned != nullptr) {
+        starts.push_back(*learned);
+      } else {
+        starts.push_back(fixed_rule_start(stage, options, fixed, triggers, distance));
+        starts.push_back(mixture_start(stage, options, single, single_emission, support));
+      }
+      runs.push_back(
+          learned_rule_stage(stage, options, model, distance, starts, result.kernel_iterations));
+      learned = &runs.back();
+    }
+    result.rules.push_back(
+        finish_rule(stage, options, model, runs.back(), triggers, distance, controller_parameters));
+  }
+  return runs;
+}
+
 }  // namespace
 
 SwitchingResult fit_switching(const SwitchingEvidence& evidence,
@@ -541,31 +577,8 @@ SwitchingResult fit_switching(const SwitchingEvidence& evidence,
 
   const KernelRun fixed =
       fixed_rule_stage(stage, options, triggers, single_emission, result.kernel_iterations);
-  const int controller_parameters =
-      (options.tie_sigma ? 1 : 2) + 2 + (options.tie_temperature ? 1 : 2);
-  const KernelRun* learned = nullptr;  // the last learned rule: the next one starts from it
-  std::vector<KernelRun> runs;
-  runs.reserve(options.models.size());
-  for (const TakeoverModel model : options.models) {
-    if (model == TakeoverModel::kFixed) {
-      runs.push_back(fixed);
-    } else {
-      // The first learned rule starts from the fixed rule's fit and from the seeds; the next
-      // from the previous learned rule's.
-      std::vector<KernelRun> starts;
-      if (learned != nullptr) {
-        starts.push_back(*learned);
-      } else {
-        starts.push_back(fixed_rule_start(stage, options, fixed, triggers, distance));
-        starts.push_back(mixture_start(stage, options, single, single_emission, support));
-      }
-      runs.push_back(
-          learned_rule_stage(stage, options, model, distance, starts, result.kernel_iterations));
-      learned = &runs.back();
-    }
-    result.rules.push_back(
-        finish_rule(stage, options, model, runs.back(), triggers, distance, controller_parameters));
-  }
+  std::vector<KernelRun> runs = fit_rules(stage, options, fixed, triggers, distance, single,
+                                          single_emission, support, result);
   for (std::size_t r = 1; r < result.rules.size(); ++r) {
     if (result.rules[r].bic < result.rules[result.rule].bic) result.rule = r;
   }

@@ -19,7 +19,10 @@ std::optional<Figure> switching_figure(const ResultSet& results);
 /// attribution.csv, the scores of the unlabelled switching fit against the recorded labels,
 /// the false-switch rate and model selection, and theta recovery beside the labelled MLE;
 /// the per-controller R-squared and entropy of the first method on recorded and on inferred
-/// labels (runs with per-step tables); then Fig. 10. Empty when no experiment folder has
+/// labels (runs with per-step tables); for every results folder of kind "switching" (a
+/// stochastic takeover rule, experiment4.json) the fit, each candidate rule, the ablations and
+/// the baselines with AUROC, F1, Brier score and takeovers found, and the learned rules' dwell
+/// and hazard; then Fig. 10. Empty when no experiment folder has
 /// attribution.csv. Throws InputError for a malformed table. The tables are read here, so they are
 /// not part of ResultSet::input_fingerprint.
 std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures);
