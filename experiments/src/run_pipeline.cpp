@@ -39,11 +39,13 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   timings.push_back({"n/a", task.seed ? "simulate" : "read", seconds_since(start), 0});
   // The trajectory the methods' tables see: with inferred controllers, its labels are the
   // switching fit's (one extra evidence pass); attribution.csv scores the recorded ones.
+  SwitchingFitOptions switching_options;
+  switching_options.models = spec.switching.models;
   std::optional<Trajectory> relabelled;
   if (spec.inferred_controllers) {
     start = std::chrono::steady_clock::now();
     relabelled = relabelled_by_switching(trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas),
-                                         spec.evaluation);
+                                         spec.evaluation, switching_options);
     timings.push_back({"switching", "relabel", seconds_since(start), 0});
   }
   const Trajectory& analysed = relabelled ? *relabelled : trajectory;
@@ -63,7 +65,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
   const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
   // Who was in control, inferred without the labels (docs/switching.md).
-  SwitchingAnalysis switching(trajectory, prior.support());
+  SwitchingAnalysis switching(trajectory, prior.support(), switching_options);
   const InferenceCost cost =
       run_inference(analysed, prior, schemes, spec.evaluation, analysis, &box, &switching);
   const SwitchingResult& attribution = switching.finish();
@@ -83,6 +85,16 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
+  std::vector<AttributionEntry> attribution_rows =
+      attribution_entries(attribution, switching.options());
+  Ablations ablations;
+  if (spec.switching.ablations) {
+    start = std::chrono::steady_clock::now();
+    ablations = ablation_entries(switching, attribution);
+    attribution_rows.insert(attribution_rows.end(), ablations.entries.begin(),
+                            ablations.entries.end());
+    timings.push_back({"switching", "switching-ablations", seconds_since(start), 0});
+  }
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
@@ -109,8 +121,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("calibration",
         [&](std::ostream& out) { write_calibration_table(out, task.label, calibration, true); });
   table("attribution", [&](std::ostream& out) {
-    write_attribution_table(out, task.label, task.truth, trajectory, switching, attribution, mle,
-                            true);
+    write_attribution_table(out, task.label, task.truth, trajectory, attribution, attribution_rows,
+                            mle, true);
   });
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
