@@ -5,7 +5,7 @@ abcirl_add_library(experiments
           src/commands.cpp src/config.cpp src/folder_ownership.cpp src/methods.cpp
           src/pooled_mle.cpp
           src/run_pipeline.cpp src/run_store.cpp
-  PUBLIC abcirl::analysis abcirl::switching
+  PUBLIC abcirl::evaluation abcirl::results abcirl::switching
   PRIVATE abcirl::likelihood abcirl::likelihood_scheme nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(abcirl src/main.cpp)

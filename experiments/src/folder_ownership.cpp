@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "run_store.h"
-#include <abcirl/analysis/held_out.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
+#include <abcirl/evaluation/held_out.h>
 #include <abcirl/experiments/batch.h>
 
 namespace abcirl {

@@ -12,11 +12,11 @@
 #include "run_store.h"
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
-#include <abcirl/analysis/run_analysis.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/version.h>
+#include <abcirl/evaluation/run_analysis.h>
 #include <abcirl/experiments/attribution.h>
 #include <abcirl/experiments/calibration_rows.h>
 #include <abcirl/experiments/pooled_mle.h>
@@ -143,7 +143,7 @@ struct RunTables {
   const std::vector<TimingRow>& timings;
   const std::vector<CalibrationRow>& calibration;
   const Trajectory& trajectory;  ///< with the recorded labels
-  const SwitchingAnalysis& switching;
+  const std::vector<AttributionEntry>& attribution_rows;
   const SwitchingResult& attribution;
 };
 
@@ -173,13 +173,43 @@ void write_run_tables(const fs::path& folder, const RunTables& run) {
   table("calibration",
         [&](std::ostream& out) { write_calibration_table(out, label, run.calibration, true); });
   table("attribution", [&](std::ostream& out) {
-    write_attribution_table(out, label, run.task.truth, run.trajectory, run.switching,
-                            run.attribution, run.mle, true);
+    write_attribution_table(out, label, run.task.truth, run.trajectory, run.attribution,
+                            run.attribution_rows, run.mle, true);
   });
   // Every run keeps its inferred segmentation (P(secondary) and the Viterbi label of each
   // step), whatever --per-step says: it is the switching fit's result, not a diagnostic.
   table("switching",
         [&](std::ostream& out) { write_switching_steps(out, run.trajectory, run.attribution); });
+}
+
+// The run's metrics, its per-step tables streamed to `step_files`.
+AnalysisOptions analysis_options_of(const BatchSpec& spec, const RunTask& task,
+                                    StepFiles& step_files) {
+  AnalysisOptions options;
+  if (task.first_of_group) options.snapshot_steps = spec.snapshot_steps;
+  options.keep_steps = false;
+  options.step_sink = &step_files;
+  if (task.truth) {
+    options.true_primary = task.truth->primary;
+    options.true_secondary = task.truth->secondary;
+  }
+  return options;
+}
+
+// The run's attribution.csv rows: the switching fit's candidate rules and, when the config asks
+// for them, the ablations (timed in `timings`).
+std::vector<AttributionEntry> attribution_rows_of(const BatchSpec& spec,
+                                                  const SwitchingAnalysis& switching,
+                                                  const SwitchingResult& attribution,
+                                                  std::vector<TimingRow>& timings) {
+  std::vector<AttributionEntry> rows = attribution_entries(attribution, switching.options());
+  if (spec.switching.ablations) {
+    const auto start = std::chrono::steady_clock::now();
+    const Ablations ablations = ablation_entries(switching, attribution);
+    rows.insert(rows.end(), ablations.entries.begin(), ablations.entries.end());
+    timings.push_back({"switching", "switching-ablations", seconds_since(start), 0});
+  }
+  return rows;
 }
 
 }  // namespace
@@ -197,11 +227,13 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   timings.push_back({"n/a", task.seed ? "simulate" : "read", seconds_since(start), 0});
   // The trajectory the methods' tables see: with inferred controllers, its labels are the
   // switching fit's (one extra evidence pass); attribution.csv scores the recorded ones.
+  SwitchingFitOptions switching_options;
+  switching_options.models = spec.switching.models;
   std::optional<Trajectory> relabelled;
   if (spec.inferred_controllers) {
     start = std::chrono::steady_clock::now();
     relabelled = relabelled_by_switching(trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas),
-                                         spec.evaluation);
+                                         spec.evaluation, switching_options);
     timings.push_back({"switching", "relabel", seconds_since(start), 0});
   }
   const Trajectory& analysed = relabelled ? *relabelled : trajectory;
@@ -213,19 +245,12 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
   StepFiles step_files(folder, spec.methods, per_step, spec.posteriors);
-  AnalysisOptions analysis_options;
-  if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
-  analysis_options.keep_steps = false;
-  analysis_options.step_sink = &step_files;
-  if (task.truth) {
-    analysis_options.true_primary = task.truth->primary;
-    analysis_options.true_secondary = task.truth->secondary;
-  }
-  RunAnalysis analysis(analysed, method_labels(spec.methods), analysis_options);
+  RunAnalysis analysis(analysed, method_labels(spec.methods),
+                       analysis_options_of(spec, task, step_files));
   const GridPrior prior(spec.grid_sigmas, spec.grid_alphas);
   const UniformPrior box = spec.continuous_prior ? *spec.continuous_prior : prior.hull();
   // Who was in control, inferred without the labels (docs/switching.md).
-  SwitchingAnalysis switching(trajectory, prior.support());
+  SwitchingAnalysis switching(trajectory, prior.support(), switching_options);
   const InferenceCost cost =
       run_inference(analysed, prior, schemes, spec.evaluation, analysis, &box, &switching);
   const SwitchingResult& attribution = switching.finish();
@@ -247,9 +272,11 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
+  const std::vector<AttributionEntry> attribution_rows =
+      attribution_rows_of(spec, switching, attribution, timings);
 
   write_run_tables(folder, {task, summarize(analysed, spec.world), results, analysis.baselines(),
-                            mle, timings, calibration, trajectory, switching, attribution});
+                            mle, timings, calibration, trajectory, attribution_rows, attribution});
   if (task.seed) {
     // A simulated run stores its trajectory with the initial obstacle state (docs/model.md 1).
     write_trajectory(trajectory,
