@@ -287,7 +287,7 @@ TEST(Batch, OneFitDoesNotAbortTheBatch) {
   EXPECT_EQ(fits, 8);  // all and primary of each run
   const std::string table = read_file(folder.path() / "fits" / "estimates.csv");
   EXPECT_NE(table.find("roundoff-limited"), std::string::npos)
-      << "the fit the issue names: its note records the roundoff-limited polish";
+      << "run ai2-set01: its note records the roundoff-limited polish";
 }
 
 }  // namespace
