@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -13,6 +14,7 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/abc/simulator.h>
 #include <abcirl/abc/smc_scheme.h>
+#include <abcirl/abc/smc_subsample_scheme.h>
 
 namespace abcirl {
 namespace {
@@ -102,39 +104,84 @@ void abc_run(benchmark::State& state) {
 
 BENCHMARK(abc_run)->Unit(benchmark::kMillisecond);
 
-/// The "smc" scheme of the default method list over the whole 2000-step run (begin_run's
-/// sampler plus the per-step output), and its cost alone (`scheme_s`, from InferenceCost;
-/// the shared evidence, which the grid schemes pay for, is the rest). The run length is the
-/// benchmark's argument: 2000 (the study's) and 400 (the calibration experiment's).
-void smc_run(benchmark::State& state) {
-  const Trajectory& full = benchmarks::simulated_run();
-  Trajectory run = full;
-  const auto steps = static_cast<std::size_t>(state.range(0));
+/// The first `steps` steps of the benchmark run.
+Trajectory first_steps(std::size_t steps) {
+  Trajectory run = benchmarks::simulated_run();
   run.transitions.resize(std::min(steps, run.transitions.size()));
   run.obstacles.resize(run.transitions.size());
+  return run;
+}
+
+/// The "smc" scheme of the default method list over a whole run, every step as data, and its
+/// cost alone (`scheme_s`, from InferenceCost; the shared evidence, which the grid schemes pay
+/// for, is the rest). The run length is the benchmark's argument: 2000 (the study's) and 400
+/// (the calibration experiment's). The second argument, when given, is the population size
+/// (smc:particles=N). Counters: resample-move events, lattice field columns evaluated.
+void smc_run(benchmark::State& state) {
+  const Trajectory run = first_steps(static_cast<std::size_t>(state.range(0)));
   const GridPrior prior = GridPrior::study_grid();
   register_builtin_methods();
+  const std::string label = state.range(1) > 0
+                                ? "smc:particles=" + std::to_string(state.range(1)) + "/exponential"
+                                : "smc/exponential";
   double scheme_seconds = 0.0;
-  double stages = 0.0;
-  double simulations = 0.0;
+  double resamplings = 0.0;
+  double columns = 0.0;
+  double pieces = 0.0;
   for (auto _ : state) {
     std::vector<std::unique_ptr<Scheme>> schemes;
-    schemes.push_back(SchemeRegistry::instance().create("smc/exponential", "bench"));
+    schemes.push_back(SchemeRegistry::instance().create(label, "bench"));
     DiscardingSink sink;
     const InferenceCost cost = run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
     scheme_seconds += cost.scheme_seconds.front();
     const auto* smc = dynamic_cast<const SmcAbcScheme*>(schemes.front().get());
-    stages += smc->stages();
-    simulations += static_cast<double>(smc->simulations());
+    resamplings += smc->resamplings();
+    columns += static_cast<double>(smc->field_columns());
+    pieces += static_cast<double>(smc->lattice_pieces());
   }
   using benchmark::Counter;
   state.counters["steps"] = static_cast<double>(run.size());
   state.counters["scheme_s"] = Counter(scheme_seconds, Counter::kAvgIterations);
-  state.counters["stages"] = Counter(stages, Counter::kAvgIterations);
+  state.counters["resamplings"] = Counter(resamplings, Counter::kAvgIterations);
+  state.counters["field_columns"] = Counter(columns, Counter::kAvgIterations);
+  state.counters["pieces"] = Counter(pieces, Counter::kAvgIterations);
+}
+
+BENCHMARK(smc_run)
+    ->Args({2000, 0})
+    ->Args({400, 0})
+    ->Args({2000, 2000})
+    ->Args({2000, 20000})
+    ->Unit(benchmark::kMillisecond);
+
+/// The subsampled sampler ("smc-subsample", 48 steps scaled by T / D) on the same runs, for
+/// comparison; the second argument, when given, is its population size.
+void smc_subsample_run(benchmark::State& state) {
+  const Trajectory run = first_steps(static_cast<std::size_t>(state.range(0)));
+  const GridPrior prior = GridPrior::study_grid();
+  register_builtin_methods();
+  const std::string label =
+      state.range(1) > 0
+          ? "smc-subsample:particles=" + std::to_string(state.range(1)) + "/exponential"
+          : "smc-subsample/exponential";
+  double scheme_seconds = 0.0;
+  double simulations = 0.0;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<Scheme>> schemes;
+    schemes.push_back(SchemeRegistry::instance().create(label, "bench"));
+    DiscardingSink sink;
+    const InferenceCost cost = run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
+    scheme_seconds += cost.scheme_seconds.front();
+    simulations += static_cast<double>(
+        dynamic_cast<const SubsampledSmcScheme*>(schemes.front().get())->simulations());
+  }
+  using benchmark::Counter;
+  state.counters["steps"] = static_cast<double>(run.size());
+  state.counters["scheme_s"] = Counter(scheme_seconds, Counter::kAvgIterations);
   state.counters["simulations"] = Counter(simulations, Counter::kAvgIterations);
 }
 
-BENCHMARK(smc_run)->Arg(2000)->Arg(400)->Unit(benchmark::kMillisecond);
+BENCHMARK(smc_subsample_run)->Args({2000, 0})->Args({2000, 20000})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace abcirl

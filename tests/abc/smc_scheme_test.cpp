@@ -1,95 +1,58 @@
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <thread>
 
 #include <gtest/gtest.h>
 
-#include <abcirl/abc/inference.h>
+#include "particle_test_support.h"
+#include "support/test_support.h"
 #include <abcirl/abc/smc_scheme.h>
-#include <abcirl/controllers/rl_controller.h>
+#include <abcirl/core/error.h>
+#include <abcirl/core/interrupt.h>
 
 namespace abcirl {
 namespace {
 
-// Data from the RL controller itself, the simulator of ABC: the model is right, so the
-// population should sit on the truth.
-Trajectory rl_run(FieldParameters truth, int steps, std::uint64_t seed) {
-  WorldOptions options;
-  options.max_transitions = steps;
-  RlController controller(truth);
-  return simulate(options, generate_obstacle_set(seed), controller);
-}
-
-class NullSink : public PosteriorSink {
- public:
-  void consume(std::size_t, const StepEvidence&, const StepPosterior& posterior, int) override {
-    ++steps;
-    total_probability += posterior.log_probability.array().exp().sum();
-    on_support = on_support || posterior.on_support;
-  }
-  int steps = 0;
-  double total_probability = 0.0;
-  bool on_support = false;
-};
-
-std::unique_ptr<Scheme> smc(const std::string& label) {
-  register_builtin_methods();
-  return SchemeRegistry::instance().create(label, "test");
-}
-
-RunPosterior fit(const Trajectory& run, const std::string& label, NullSink* sink = nullptr) {
-  std::vector<std::unique_ptr<Scheme>> schemes;
-  schemes.push_back(smc(label));
-  NullSink own;
-  run_inference(run, GridPrior::study_grid(), schemes, FieldEvaluation::kFast, sink ? *sink : own);
-  return *schemes.front()->run_posterior();
-}
-
-struct Moments {
-  FieldParameters mean{0.0, 0.0};
-  FieldParameters sd{0.0, 0.0};
-};
-
-Moments moments(const RunPosterior& posterior) {
-  Moments m;
-  const Eigen::VectorXd w = posterior.log_weights.array().exp();
-  for (std::size_t i = 0; i < posterior.particles.size(); ++i) {
-    m.mean.sigma += w(static_cast<Eigen::Index>(i)) * posterior.particles[i].sigma;
-    m.mean.alpha += w(static_cast<Eigen::Index>(i)) * posterior.particles[i].alpha;
-  }
-  for (std::size_t i = 0; i < posterior.particles.size(); ++i) {
-    m.sd.sigma +=
-        w(static_cast<Eigen::Index>(i)) * std::pow(posterior.particles[i].sigma - m.mean.sigma, 2);
-    m.sd.alpha +=
-        w(static_cast<Eigen::Index>(i)) * std::pow(posterior.particles[i].alpha - m.mean.alpha, 2);
-  }
-  m.sd.sigma = std::sqrt(m.sd.sigma);
-  m.sd.alpha = std::sqrt(m.sd.alpha);
-  return m;
-}
+using testing::fit;
+using testing::moments;
+using testing::Moments;
+using testing::NullSink;
+using testing::rl_run;
 
 TEST(SmcScheme, LabelNamesEveryParameterAndTheDefaultListUsesTheStudysKernelOnly) {
   register_builtin_methods();
   EXPECT_EQ(SchemeRegistry::instance().parse("smc/exponential", "test").label(),
-            "smc:ess=0.5:moves=2:particles=160:seed=1:shown=8:steps=48/exponential:gamma=10");
+            "smc:ess=0.5:moves=4:particles=400:seed=1:shown=8:spacing=1/exponential:gamma=10");
   int smc_methods = 0;
   for (const std::string& method : SchemeRegistry::instance().default_methods()) {
-    if (method.rfind("smc", 0) == 0) ++smc_methods;
+    if (method.rfind("smc:", 0) == 0) ++smc_methods;
   }
   EXPECT_EQ(smc_methods, 1);
+}
+
+TEST(SmcScheme, RefusesAPopulationAboveItsLargest) {
+  register_builtin_methods();
+  const std::string too_many = "smc:particles=" + std::to_string(kMaxSmcParticles + 1);
+  EXPECT_NE(testing::input_error_of([&] {
+              SchemeRegistry::instance().parse(too_many + "/exponential", "test");
+            }).find(std::to_string(kMaxSmcParticles + 1)),
+            std::string::npos);
+  EXPECT_NO_THROW(SchemeRegistry::instance().parse(
+      "smc:particles=" + std::to_string(kMaxSmcParticles) + "/exponential", "test"));
 }
 
 TEST(SmcScheme, RecoversAnOffGridThetaFromRlDataWithinItsPosteriorSpread) {
   // Off the grid in both coordinates (the nearest cell is (0.85, 0.65)), on two obstacle sets.
   const FieldParameters truth{0.83, 0.62};
   for (const std::uint64_t set : {1u, 4u}) {
-    const RunPosterior posterior =
-        fit(rl_run(truth, 400, set), "smc:particles=200:steps=40/exponential");
+    const RunPosterior posterior = fit(rl_run(truth, 400, set), "smc/exponential");
     const Moments m = moments(posterior);
     SCOPED_TRACE("set " + std::to_string(set));
-    // Importance weights normalised, ESS at least the stage target.
+    // Importance weights normalised, ESS at least the resampling threshold.
     EXPECT_NEAR(posterior.log_weights.array().exp().sum(), 1.0, 1e-12);
-    EXPECT_GE(posterior.effective_sample_size, 0.5 * 200 - 1e-9);
-    EXPECT_LE(posterior.effective_sample_size, 200.0 + 1e-9);
+    EXPECT_GE(posterior.effective_sample_size, 0.5 * 400 - 1e-9);
+    EXPECT_LE(posterior.effective_sample_size, 400.0 + 1e-9);
     // The truth within 4 posterior standard deviations (plus the prior box's 1% for a spread
     // that the RL argmax's plateaus can make very small), and the population far narrower
     // than the prior (sd of U(0.05, 1.4) is 0.39, of U(0, 1) 0.29).
@@ -100,17 +63,63 @@ TEST(SmcScheme, RecoversAnOffGridThetaFromRlDataWithinItsPosteriorSpread) {
   }
 }
 
-TEST(SmcScheme, PerStepOutputIsNormalisedAndOffTheSupport) {
-  NullSink sink;
-  fit(rl_run({0.55, 0.72}, 120, 2), "smc:particles=50:steps=10:shown=5/gaussian", &sink);
+// Checks every step's output against the RL controller run afresh at its particles.
+class HeadingCheckingSink : public NullSink {
+ public:
+  void consume(std::size_t method, const StepEvidence& evidence, const StepPosterior& posterior,
+               int one_step_ahead) override {
+    NullSink::consume(method, evidence, posterior, one_step_ahead);
+    const std::vector<int> fresh = evidence.simulate(*posterior.particles);
+    for (std::size_t i = 0; i < fresh.size(); ++i) {
+      ++headings;
+      if (fresh[i] != posterior.headings[i]) ++mismatches;
+    }
+    outputs.push_back(posterior.log_probability);
+    particles.push_back(*posterior.particles);
+  }
+  long long headings = 0;
+  long long mismatches = 0;
+  std::vector<Eigen::VectorXd> outputs;
+  std::vector<std::vector<FieldParameters>> particles;
+};
+
+TEST(SmcScheme, PerStepOutputIsNormalisedOffTheSupportWithTheRlHeadingsOfItsParticles) {
+  HeadingCheckingSink sink;
+  fit(rl_run({0.55, 0.72}, 120, 2), "smc:particles=50:shown=5/gaussian", &sink);
   EXPECT_EQ(sink.steps, 120);
   EXPECT_NEAR(sink.total_probability, 120.0, 1e-9);
   EXPECT_FALSE(sink.on_support);
+  // The headings come from the lattice's pieces in alpha, the fresh ones from rl_heading: they
+  // differ only within rounding of a crossing of two boundary states' values.
+  EXPECT_GE(sink.headings, 120);
+  EXPECT_LE(sink.mismatches, sink.headings / 1000) << sink.mismatches << " of " << sink.headings;
+}
+
+TEST(SmcScheme, EachStepsOutputSeesOnlyTheStepsUpToIt) {
+  // Data tempering: the output at step t is the posterior of steps 0..t, so a run cut after
+  // step 59 gives the same outputs for steps 0..59 as the whole run.
+  const Trajectory run = rl_run({0.7, 0.6}, 150, 3);
+  Trajectory cut = run;
+  cut.transitions.resize(60);
+  cut.obstacles.resize(60);
+  HeadingCheckingSink whole;
+  HeadingCheckingSink part;
+  fit(run, "smc:particles=80/exponential", &whole);
+  fit(cut, "smc:particles=80/exponential", &part);
+  ASSERT_EQ(part.outputs.size(), 60u);
+  for (std::size_t t = 0; t < 60; ++t) {
+    EXPECT_EQ(part.outputs[t], whole.outputs[t]) << "step " << t;
+    ASSERT_EQ(part.particles[t].size(), whole.particles[t].size());
+    for (std::size_t i = 0; i < part.particles[t].size(); ++i) {
+      EXPECT_EQ(part.particles[t][i].sigma, whole.particles[t][i].sigma);
+      EXPECT_EQ(part.particles[t][i].alpha, whole.particles[t][i].alpha);
+    }
+  }
 }
 
 TEST(SmcScheme, SameSeedSameBytesWhateverRunsBesideItAndAnotherSeedDiffers) {
   const Trajectory run = rl_run({0.55, 0.72}, 200, 3);
-  const std::string label = "smc:particles=60:steps=16/exponential";
+  const std::string label = "smc:particles=60/exponential";
   const RunPosterior alone = fit(run, label);
   RunPosterior first;
   RunPosterior second;
@@ -126,8 +135,38 @@ TEST(SmcScheme, SameSeedSameBytesWhateverRunsBesideItAndAnotherSeedDiffers) {
     }
     EXPECT_EQ(other->log_weights, alone.log_weights);
   }
-  const RunPosterior reseeded = fit(run, "smc:particles=60:seed=2:steps=16/exponential");
+  const RunPosterior reseeded = fit(run, "smc:particles=60:seed=2/exponential");
   EXPECT_NE(reseeded.particles.front().sigma, alone.particles.front().sigma);
+}
+
+TEST(SmcScheme, ALargePopulationStopsWithinASecondOfAnInterrupt) {
+  // In a child process (the interrupt flag is process-wide and stays set): the largest
+  // population on a 2000-step run, SIGINT after 1 s; the run must end in Interrupted within
+  // 1 s of the signal.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        install_interrupt_handlers();
+        const Trajectory run = rl_run({0.55, 0.72}, 2000, 1);
+        const std::string label =
+            "smc:particles=" + std::to_string(kMaxSmcParticles) + "/exponential";
+        std::chrono::steady_clock::time_point sent;
+        std::thread interrupter([&] {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+          sent = std::chrono::steady_clock::now();
+          std::raise(SIGINT);
+        });
+        int code = 2;  // finished without noticing
+        try {
+          fit(run, label);
+        } catch (const Interrupted&) {
+          const auto late = std::chrono::steady_clock::now() - sent;
+          code = late < std::chrono::seconds(1) ? 0 : 1;
+        }
+        interrupter.join();
+        std::exit(code);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 TEST(SmcScheme, SystematicResamplingKeepsEachParticleWithinOneOfItsExpectedCount) {

@@ -21,7 +21,7 @@ const char* const kSample = R"({
   "demonstrators": [{"kind": "apf"}, {"kind": "lmdp", "beta": 800, "seed": 2}],
   "obstacle_sets": [1, 2],
   "max_transitions": 60,
-  "methods": ["grid/exponential", "smc:particles=30:steps=8/exponential", "likelihood"],
+  "methods": ["grid/exponential", "smc:particles=30/exponential", "likelihood"],
   "reference_posterior": true
 })";
 

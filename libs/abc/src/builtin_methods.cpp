@@ -6,6 +6,7 @@
 #include <abcirl/abc/kernels.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/abc/smc_scheme.h>
+#include <abcirl/abc/smc_subsample_scheme.h>
 
 namespace abcirl {
 
@@ -58,19 +59,39 @@ void register_builtin_methods() {
                   return std::make_unique<FittedExponentialScheme>(
                       spec.integer("first", 50, 1, 1000000), spec.integer("growth", 4, 2, 1000));
                 });
-    // Costly (a population simulated at every stage), so the default list runs it with the
-    // study's kernel only.
+    // The whole run as data (docs/model.md 4); its cost is the sigma lattice's fields, so the
+    // default list runs it with the study's kernel only.
     schemes.add(
-        "smc", "ABC-SMC over continuous (sigma, alpha), the whole run as data", "smc", true,
+        "smc", "ABC-SMC over continuous (sigma, alpha), every step of the run as data", "smc", true,
         [](const Spec& spec, const std::string& kernel) {
           SmcOptions options;
-          options.particles = spec.integer("particles", options.particles, 2, 1000000);
-          options.data_steps = spec.integer("steps", options.data_steps, 1, 1000000);
+          options.particles = spec.integer("particles", options.particles, 2, kMaxSmcParticles);
+          options.spacing = spec.number("spacing", options.spacing, 0.0, 100.0, true);
           options.moves = spec.integer("moves", options.moves, 0, 1000);
           options.shown = spec.integer("shown", options.shown, 1, 100000);
           options.ess_fraction = spec.number("ess", options.ess_fraction, 0.0, 0.99, true);
           options.seed = static_cast<std::uint64_t>(spec.integer("seed", 1, 0, 2147483647));
           return std::make_unique<SmcAbcScheme>(
+              KernelRegistry::instance().create(kernel, spec.what()), options);
+        },
+        "exponential");
+    // The earlier sampler on D evenly spaced steps scaled by T / D: a different posterior from
+    // the whole run's, kept under a label that says so and out of the default list.
+    schemes.add(
+        "smc-subsample",
+        "ABC-SMC over continuous (sigma, alpha) on D evenly spaced steps scaled by T / D "
+        "(not the whole run's posterior)",
+        "", true,
+        [](const Spec& spec, const std::string& kernel) {
+          SubsampledSmcOptions options;
+          options.particles =
+              spec.integer("particles", options.particles, 2, kMaxSubsampledSmcParticles);
+          options.data_steps = spec.integer("steps", options.data_steps, 1, 1000000);
+          options.moves = spec.integer("moves", options.moves, 0, 1000);
+          options.shown = spec.integer("shown", options.shown, 1, 100000);
+          options.ess_fraction = spec.number("ess", options.ess_fraction, 0.0, 0.99, true);
+          options.seed = static_cast<std::uint64_t>(spec.integer("seed", 1, 0, 2147483647));
+          return std::make_unique<SubsampledSmcScheme>(
               KernelRegistry::instance().create(kernel, spec.what()), options);
         },
         "exponential");

@@ -145,6 +145,7 @@ std::unique_ptr<Scheme> SchemeRegistry::create(const std::string& method,
 std::vector<std::string> SchemeRegistry::default_methods() const {
   std::vector<std::string> methods;
   for (const auto& [name, entry] : entries_) {
+    if (entry.default_spec.empty()) continue;  // registered, but not run by default
     if (!entry.uses_kernel) {
       methods.push_back(parse(entry.default_spec, "default methods").label());
       continue;

@@ -51,14 +51,38 @@ void StepSimulator::evaluate(const Trajectory& trajectory, int index,
 
 std::vector<int> StepSimulator::simulate(const Transition& step, const Points& obstacles,
                                          std::span<const FieldParameters> particles) const {
-  const std::vector<FieldParameters> list(particles.begin(), particles.end());
-  std::vector<int> column;
-  const BoundaryFieldEvaluator evaluator(distinct_sigmas(list, column), evaluator_.mode());
+  // Particles in order of sigma, so that equal sigmas share a field column (found in
+  // O(n log n), not by a linear search per particle), evaluated at most kSigmaChunk sigmas at
+  // a time so that the 360 x sigmas field matrix stays small whatever the population. A
+  // column does not depend on the other sigmas evaluated with it (BoundaryFieldEvaluator).
+  constexpr std::size_t kSigmaChunk = 256;
+  std::vector<std::size_t> order(particles.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return particles[a].sigma < particles[b].sigma;
+  });
+  std::vector<int> headings(particles.size());
   BoundaryFields fields;
-  evaluator.evaluate(step.position, obstacles, step.goal, fields);
-  std::vector<int> headings(list.size());
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    headings[i] = rl_heading(fields.repulsive.col(column[i]), fields.attractive, list[i].alpha);
+  std::size_t begin = 0;
+  while (begin < order.size()) {
+    std::vector<double> sigmas;
+    std::vector<int> column(order.size() - begin);
+    std::size_t end = begin;
+    for (; end < order.size(); ++end) {
+      const double sigma = particles[order[end]].sigma;
+      if (sigmas.empty() || sigma != sigmas.back()) {
+        if (sigmas.size() == kSigmaChunk) break;
+        sigmas.push_back(sigma);
+      }
+      column[end - begin] = static_cast<int>(sigmas.size()) - 1;
+    }
+    const BoundaryFieldEvaluator evaluator(std::move(sigmas), evaluator_.mode());
+    evaluator.evaluate(step.position, obstacles, step.goal, fields);
+    for (std::size_t k = begin; k < end; ++k) {
+      headings[order[k]] = rl_heading(fields.repulsive.col(column[k - begin]), fields.attractive,
+                                      particles[order[k]].alpha);
+    }
+    begin = end;
   }
   return headings;
 }

@@ -1,218 +1,209 @@
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 
-#include <abcirl/abc/simulator.h>
 #include <abcirl/abc/smc_scheme.h>
 #include <abcirl/core/format.h>
+#include <abcirl/core/interrupt.h>
 #include <abcirl/core/random.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 namespace {
 
-// Bisection steps for the next tempering exponent: 2^-50 of the remaining interval is far
-// below anything the ESS can resolve.
-constexpr int kBisectionSteps = 50;
-// Scale of the random-walk proposal, (2.38^2 / d) times the population covariance for d = 2
-// parameters (Roberts, Gelman & Gilks 1997), and a floor on its variances so that a population
-// collapsed onto one point still moves.
-constexpr double kProposalScale = 2.38 * 2.38 / 2.0;
-constexpr double kProposalFloor = 1e-10;
-
-double ess_of_increment(const Eigen::VectorXd& log_likelihood, double increment) {
-  Eigen::VectorXd log_weights = increment * log_likelihood;
-  normalise_log_weights(log_weights);
-  return effective_sample_size(log_weights);
-}
+// Particles between polls of the interrupt flag where each costs a pass over the steps so far
+// (at most 2000 lookups, some 20 microseconds): a large population still stops within 1 s.
+constexpr std::size_t kPollInterval = 64;
 
 }  // namespace
 
-double effective_sample_size(const Eigen::VectorXd& log_weights) {
-  if (log_weights.size() == 0) return 0.0;
-  return 1.0 / (2.0 * log_weights.array()).exp().sum();
-}
-
-std::vector<int> systematic_resample(const Eigen::VectorXd& weights, int count,
-                                     std::mt19937_64& generator) {
-  std::vector<int> indices;
-  indices.reserve(static_cast<std::size_t>(count));
-  const double offset = portable_uniform(generator);
-  double cumulative = weights.size() > 0 ? weights(0) : 0.0;
-  Eigen::Index i = 0;
-  for (int k = 0; k < count; ++k) {
-    const double position = (k + offset) / count;
-    while (position > cumulative && i + 1 < weights.size()) cumulative += weights(++i);
-    indices.push_back(static_cast<int>(i));
-  }
-  return indices;
-}
-
 SmcAbcScheme::SmcAbcScheme(std::unique_ptr<Kernel> kernel, SmcOptions options)
     : kernel_(std::move(kernel)), options_(options) {
-  if (options_.particles < 2 || options_.data_steps < 1 || options_.moves < 0 ||
-      options_.shown < 1 || !(options_.ess_fraction > 0.0 && options_.ess_fraction < 1.0)) {
+  if (options_.particles < 2 || options_.particles > kMaxSmcParticles || options_.moves < 0 ||
+      options_.shown < 1 || !(options_.ess_fraction > 0.0 && options_.ess_fraction < 1.0) ||
+      !(options_.spacing > 0.0)) {
     throw std::invalid_argument("smc: bad options");
-  }
-}
-
-Eigen::VectorXd SmcAbcScheme::log_likelihoods(const std::vector<FieldParameters>& thetas) {
-  Eigen::VectorXd total = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(thetas.size()));
-  Eigen::VectorXd distances;
-  Eigen::VectorXd log_weights;
-  for (std::size_t k = 0; k < data_steps_.size(); ++k) {
-    const auto t = static_cast<std::size_t>(data_steps_[k]);
-    const Transition& step = trajectory_->transitions[t];
-    const std::vector<int> headings = simulator_->simulate(step, trajectory_->obstacles[t], thetas);
-    const Eigen::VectorXd& reference = reference_distances_[k];
-    const Eigen::Index last = reference.size();
-    distances.resize(last + 1);
-    distances.head(last) = reference;
-    for (std::size_t i = 0; i < thetas.size(); ++i) {
-      distances(last) = predicted_distance(step, headings[i]);
-      kernel_->log_weights(distances, log_weights);
-      total(static_cast<Eigen::Index>(i)) += log_weights(last);
-    }
-  }
-  total *= data_scale_;
-  simulations_ += static_cast<long long>(thetas.size() * data_steps_.size());
-  return total;
-}
-
-void SmcAbcScheme::move(std::vector<FieldParameters>& thetas, Eigen::VectorXd& log_likelihood,
-                        double lambda, const Prior& prior) {
-  const auto n = static_cast<Eigen::Index>(thetas.size());
-  for (int sweep = 0; sweep < options_.moves; ++sweep) {
-    Eigen::Matrix<double, Eigen::Dynamic, 2> points(n, 2);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      points(i, 0) = thetas[static_cast<std::size_t>(i)].sigma;
-      points(i, 1) = thetas[static_cast<std::size_t>(i)].alpha;
-    }
-    const Eigen::RowVector2d mean = points.colwise().mean();
-    const Eigen::Matrix<double, Eigen::Dynamic, 2> centred = points.rowwise() - mean;
-    Eigen::Matrix2d covariance =
-        kProposalScale * (centred.transpose() * centred) / static_cast<double>(n);
-    covariance.diagonal().array() += kProposalFloor;
-    const Eigen::Matrix2d factor = covariance.llt().matrixL();
-
-    std::vector<FieldParameters> proposals;
-    std::vector<std::size_t> proposed;  // particle of each proposal inside the prior
-    for (std::size_t i = 0; i < thetas.size(); ++i) {
-      const Eigen::Vector2d z(portable_normal(generator_), portable_normal(generator_));
-      const Eigen::Vector2d step = factor * z;
-      const FieldParameters candidate{thetas[i].sigma + step(0), thetas[i].alpha + step(1)};
-      if (std::isfinite(prior.log_density(candidate))) {
-        proposals.push_back(candidate);
-        proposed.push_back(i);
-      }
-    }
-    const Eigen::VectorXd candidate_log_likelihood = log_likelihoods(proposals);
-    for (std::size_t j = 0; j < proposals.size(); ++j) {
-      const std::size_t i = proposed[j];
-      const auto row = static_cast<Eigen::Index>(i);
-      const double log_ratio =
-          lambda * (candidate_log_likelihood(static_cast<Eigen::Index>(j)) - log_likelihood(row)) +
-          prior.log_density(proposals[j]) - prior.log_density(thetas[i]);
-      ++proposals_;
-      if (std::log(1.0 - portable_uniform(generator_)) < log_ratio) {
-        thetas[i] = proposals[j];
-        log_likelihood(row) = candidate_log_likelihood(static_cast<Eigen::Index>(j));
-        ++accepted_;
-      }
-    }
-    proposals_ += static_cast<long long>(thetas.size() - proposals.size());  // outside: rejected
   }
 }
 
 void SmcAbcScheme::begin_run(const RunContext& context) {
   generator_.seed(options_.seed);
-  trajectory_ = &context.trajectory;
-  simulator_ = &context.simulator;
-  stages_ = 0;
-  simulations_ = proposals_ = accepted_ = 0;
-  std::optional<UniformPrior> hull;
-  const Prior* prior = context.continuous_prior;
-  if (!prior) {
+  resamplings_ = 0;
+  proposals_ = accepted_ = screened_ = 0;
+  steps_seen_ = 0;
+  if (context.continuous_prior) {
+    const auto* uniform = dynamic_cast<const UniformPrior*>(context.continuous_prior);
+    if (!uniform) throw std::invalid_argument("smc needs a uniform continuous prior");
+    box_.emplace(*uniform);
+  } else {
     const auto* grid = dynamic_cast<const GridPrior*>(&context.prior);
     if (!grid) throw std::invalid_argument("smc needs a continuous prior or a grid prior");
-    hull.emplace(grid->hull());
-    prior = &*hull;
+    box_.emplace(grid->hull());
   }
-
-  const int n_steps = context.trajectory.size();
-  const int d = std::min(options_.data_steps, n_steps);
-  data_scale_ = d == 0 ? 1.0 : static_cast<double>(n_steps) / d;
-  data_steps_.clear();
-  reference_distances_.clear();
-  const std::vector<FieldParameters>& support = context.prior.support();
-  for (int k = 0; k < d; ++k) {
-    // Midpoints of D equal parts of the run: evenly spaced, neither end favoured.
-    const int t = static_cast<int>((2LL * k + 1) * n_steps / (2LL * d));
-    data_steps_.push_back(t);
-    const auto u = static_cast<std::size_t>(t);
-    const Transition& step = context.trajectory.transitions[u];
-    const std::vector<int> headings =
-        support.empty()
-            ? std::vector<int>{}
-            : context.simulator.simulate(step, context.trajectory.obstacles[u], support);
-    Eigen::VectorXd reference(static_cast<Eigen::Index>(headings.size()));
-    for (std::size_t i = 0; i < headings.size(); ++i) {
-      reference(static_cast<Eigen::Index>(i)) = predicted_distance(step, headings[i]);
-    }
-    reference_distances_.push_back(std::move(reference));
-  }
-
+  lattice_.reset();
+  lattice_.emplace(context.trajectory, *kernel_, *box_, context.simulator.mode());
+  level_ = 0;
   const int n = options_.particles;
-  std::vector<FieldParameters> thetas = prior->sample(static_cast<std::size_t>(n), generator_);
-  Eigen::VectorXd log_likelihood = log_likelihoods(thetas);
-  Eigen::VectorXd log_weights = Eigen::VectorXd::Constant(n, -std::log(static_cast<double>(n)));
-  const double target = options_.ess_fraction * n;
-  double lambda = 0.0;
-  while (lambda < 1.0) {
-    double next = 1.0;
-    if (stages_ + 1 < kMaxSmcStages && ess_of_increment(log_likelihood, 1.0 - lambda) < target) {
-      double low = 0.0;  // increments of the exponent, the ESS falls as they grow
-      double high = 1.0 - lambda;
-      for (int b = 0; b < kBisectionSteps; ++b) {
-        const double middle = 0.5 * (low + high);
-        (ess_of_increment(log_likelihood, middle) >= target ? low : high) = middle;
-      }
-      next = lambda + low;
-    }
-    log_weights = (next - lambda) * log_likelihood;  // weights were equal before this stage
-    normalise_log_weights(log_weights);
-    lambda = next;
-    ++stages_;
-    if (lambda >= 1.0) break;
-    const Eigen::VectorXd weights = log_weights.array().exp();
-    const std::vector<int> offspring = systematic_resample(weights, n, generator_);
-    std::vector<FieldParameters> resampled;
-    Eigen::VectorXd resampled_log_likelihood(n);
-    for (int i = 0; i < n; ++i) {
-      resampled.push_back(thetas[static_cast<std::size_t>(offspring[static_cast<std::size_t>(i)])]);
-      resampled_log_likelihood(i) = log_likelihood(offspring[static_cast<std::size_t>(i)]);
-    }
-    thetas = std::move(resampled);
-    log_likelihood = std::move(resampled_log_likelihood);
-    move(thetas, log_likelihood, lambda, *prior);
-  }
-  population_.particles = thetas;
-  population_.log_weights = log_weights;
-  population_.effective_sample_size = effective_sample_size(log_weights);
+  thetas_ = box_->sample(static_cast<std::size_t>(n), generator_);
+  points_.resize(thetas_.size());
+  for (std::size_t i = 0; i < thetas_.size(); ++i)
+    points_[i] = lattice_->point(thetas_[i].sigma, level_);
+  log_likelihood_ = Eigen::VectorXd::Zero(n);
+  log_weights_ = Eigen::VectorXd::Constant(n, -std::log(static_cast<double>(n)));
+}
 
-  // The per-step output: `shown` systematic draws, equal particles merged.
+void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
+  throw_if_interrupted();
+  const int t = evidence.index;
+  assert(t == steps_seen_);
+  lattice_->set_reference(t, evidence.distances);
+  lattice_->extend(points_, t + 1);
+  for (std::size_t i = 0; i < thetas_.size(); ++i) {
+    const double w = lattice_->step_log_weight(points_[i], thetas_[i].alpha, t);
+    log_likelihood_(static_cast<Eigen::Index>(i)) += w;
+    log_weights_(static_cast<Eigen::Index>(i)) += w;
+  }
+  normalise_log_weights(log_weights_);
+  steps_seen_ = t + 1;
+  refine(steps_seen_);
+  if (effective_sample_size(log_weights_) < options_.ess_fraction * options_.particles) {
+    resample_move(steps_seen_);
+  }
+  draw_shown(t);
+  posterior.particles = &shown_;
+  posterior.on_support = false;
+  posterior.log_probability = shown_log_probability_;
+  posterior.headings = shown_headings_;
+}
+
+void SmcAbcScheme::refine(int steps) {
+  double mean = 0.0;
+  double square = 0.0;
+  for (std::size_t i = 0; i < thetas_.size(); ++i) {
+    const double w = std::exp(log_weights_(static_cast<Eigen::Index>(i)));
+    const double x = std::log(thetas_[i].sigma);
+    mean += w * x;
+    square += w * x * x;
+  }
+  const double sd = std::sqrt(std::max(0.0, square - mean * mean));
+  int level = level_;
+  while (level < kLatticeFinestLevel && lattice_->spacing(level) > options_.spacing * sd) ++level;
+  if (level == level_) return;
+  level_ = level;
+  for (std::size_t i = 0; i < thetas_.size(); ++i)
+    points_[i] = lattice_->point(thetas_[i].sigma, level_);
+  lattice_->extend(points_, steps);
+  for (std::size_t i = 0; i < thetas_.size(); ++i) {
+    if (i % kPollInterval == 0) throw_if_interrupted();
+    const auto row = static_cast<Eigen::Index>(i);
+    const double refined = lattice_->log_likelihood(points_[i], thetas_[i].alpha, steps);
+    log_weights_(row) += refined - log_likelihood_(row);
+    log_likelihood_(row) = refined;
+  }
+  normalise_log_weights(log_weights_);
+}
+
+void SmcAbcScheme::resample_move(int steps) {
+  ++resamplings_;
+  const int n = options_.particles;
+  const std::vector<int> offspring = systematic_resample(log_weights_.array().exp(), n, generator_);
+  std::vector<FieldParameters> thetas;
+  std::vector<int> points;
+  Eigen::VectorXd log_likelihood(n);
+  thetas.reserve(static_cast<std::size_t>(n));
+  points.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const auto parent = static_cast<std::size_t>(offspring[static_cast<std::size_t>(i)]);
+    thetas.push_back(thetas_[parent]);
+    points.push_back(points_[parent]);
+    log_likelihood(i) = log_likelihood_(static_cast<Eigen::Index>(parent));
+  }
+  thetas_ = std::move(thetas);
+  points_ = std::move(points);
+  log_likelihood_ = std::move(log_likelihood);
+  log_weights_.setConstant(-std::log(static_cast<double>(n)));
+  move(steps);
+}
+
+void SmcAbcScheme::move(int steps) {
+  const UniformPrior& prior = *box_;
+  std::vector<FieldParameters> proposals;
+  std::vector<int> proposal_points;
+  std::vector<double> screen_ratios;  // log surrogate ratio of each screened proposal
+  std::vector<std::size_t> proposed;  // particle of each proposal that passed the screen
+  for (int sweep = 0; sweep < options_.moves; ++sweep) {
+    throw_if_interrupted();
+    const PopulationMoments moments = population_moments(thetas_);
+    const Eigen::Matrix2d factor = random_walk_factor(moments);
+    // Delayed acceptance (Christen & Fox 2005): a proposal first passes a screen with the
+    // population's normal as the surrogate target, and only then meets the likelihood, with
+    // the surrogate's ratio divided out, so the chain still targets the posterior exactly. The
+    // screen spares the likelihood lookups, and the fields of a new lattice point, of a
+    // proposal far in the tails.
+    Eigen::Matrix2d precision = moments.covariance;
+    precision.diagonal().array() += 1e-10;
+    precision = precision.inverse().eval();
+    const auto surrogate = [&](const FieldParameters& theta) {
+      const Eigen::Vector2d x = Eigen::Vector2d(theta.sigma, theta.alpha) - moments.mean;
+      return -0.5 * x.dot(precision * x);
+    };
+    proposals.clear();
+    proposal_points.clear();
+    screen_ratios.clear();
+    proposed.clear();
+    for (std::size_t i = 0; i < thetas_.size(); ++i) {
+      const Eigen::Vector2d z(portable_normal(generator_), portable_normal(generator_));
+      const Eigen::Vector2d jump = factor * z;
+      const FieldParameters candidate{thetas_[i].sigma + jump(0), thetas_[i].alpha + jump(1)};
+      ++proposals_;
+      if (!prior.contains(candidate)) continue;  // zero prior density: rejected
+      const double screen = surrogate(candidate) - surrogate(thetas_[i]);
+      if (!(std::log(1.0 - portable_uniform(generator_)) < screen)) continue;
+      proposals.push_back(candidate);
+      proposal_points.push_back(lattice_->point(candidate.sigma, level_));
+      screen_ratios.push_back(screen);
+      proposed.push_back(i);
+    }
+    screened_ += static_cast<long long>(proposals.size());
+    lattice_->extend(proposal_points, steps);
+    // The prior is uniform on its box, so the ratio is the likelihoods' alone.
+    for (std::size_t j = 0; j < proposals.size(); ++j) {
+      if (j % kPollInterval == 0) throw_if_interrupted();
+      const std::size_t i = proposed[j];
+      const double candidate =
+          lattice_->log_likelihood(proposal_points[j], proposals[j].alpha, steps);
+      // alpha_2 = min(1, (pi(y) / pi(x)) / (surrogate(y) / surrogate(x))) for a symmetric
+      // proposal: the screen's acceptances alpha_1(y, x) / alpha_1(x, y) are the inverse of
+      // its ratio whichever way it falls.
+      const double log_ratio =
+          candidate - log_likelihood_(static_cast<Eigen::Index>(i)) - screen_ratios[j];
+      if (std::log(1.0 - portable_uniform(generator_)) < log_ratio) {
+        thetas_[i] = proposals[j];
+        points_[i] = proposal_points[j];
+        log_likelihood_(static_cast<Eigen::Index>(i)) = candidate;
+        ++accepted_;
+      }
+    }
+  }
+}
+
+void SmcAbcScheme::draw_shown(int step) {
   const std::vector<int> picks =
-      systematic_resample(log_weights.array().exp(), options_.shown, generator_);
+      systematic_resample(log_weights_.array().exp(), options_.shown, generator_);
   shown_.clear();
+  shown_headings_.clear();
   std::vector<int> counts;
   for (std::size_t k = 0; k < picks.size(); ++k) {
     if (k > 0 && picks[k] == picks[k - 1]) {
       ++counts.back();
-    } else {
-      shown_.push_back(thetas[static_cast<std::size_t>(picks[k])]);
-      counts.push_back(1);
+      continue;
     }
+    const auto i = static_cast<std::size_t>(picks[k]);
+    shown_.push_back({lattice_->sigma(points_[i]), thetas_[i].alpha});
+    shown_headings_.push_back(lattice_->heading(points_[i], thetas_[i].alpha, step));
+    counts.push_back(1);
   }
   shown_log_probability_.resize(static_cast<Eigen::Index>(counts.size()));
   for (std::size_t k = 0; k < counts.size(); ++k) {
@@ -221,18 +212,22 @@ void SmcAbcScheme::begin_run(const RunContext& context) {
   }
 }
 
-void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
-  posterior.particles = &shown_;
-  posterior.on_support = false;
-  posterior.log_probability = shown_log_probability_;
-  posterior.headings = evidence.simulate(shown_);
+std::optional<RunPosterior> SmcAbcScheme::run_posterior() const {
+  return RunPosterior{thetas_, log_weights_, effective_sample_size(log_weights_)};
 }
 
 std::vector<std::pair<std::string, std::string>> SmcAbcScheme::run_facts() const {
-  return {{"smc_stages", std::to_string(stages_)},
-          {"smc_ess", format_double(population_.effective_sample_size)},
+  long long points = 0;
+  if (lattice_) {
+    for (int p = 0; p < lattice_->points(); ++p) points += lattice_->steps_at(p) > 0 ? 1 : 0;
+  }
+  return {{"smc_resamplings", std::to_string(resamplings_)},
+          {"smc_ess", format_double(effective_sample_size(log_weights_))},
           {"smc_acceptance", format_double(acceptance_rate())},
-          {"smc_simulations", std::to_string(simulations_)}};
+          {"smc_screened", std::to_string(screened_)},
+          {"smc_field_columns", std::to_string(field_columns())},
+          {"smc_lattice_points", std::to_string(points)},
+          {"smc_lattice_level", std::to_string(level_)}};
 }
 
 }  // namespace abcirl

@@ -97,7 +97,8 @@ class SchemeRegistry {
   /// (libs/abc) and register_likelihood_methods() (libs/likelihood_scheme).
   static SchemeRegistry& instance();
 
-  /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5").
+  /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5"); an empty
+  /// one keeps the scheme out of that list (it runs only when a label names it).
   /// `default_kernel`, for a kernel-using scheme: the one kernel the default list pairs it with
   /// (for a costly scheme); empty pairs it with every registered kernel.
   void add(const std::string& name, const std::string& summary, const std::string& default_spec,

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <abcirl/abc/inference.h>
+#include <abcirl/controllers/rl_controller.h>
+
+// What the particle schemes' tests share: runs of the RL controller, a sink that counts, a fit
+// through run_inference and the moments of a run posterior.
+namespace abcirl::testing {
+
+/// Data from the RL controller itself, the simulator of ABC: the model is right.
+inline Trajectory rl_run(FieldParameters truth, int steps, std::uint64_t seed) {
+  WorldOptions options;
+  options.max_transitions = steps;
+  RlController controller(truth);
+  return simulate(options, generate_obstacle_set(seed), controller);
+}
+
+/// Sums each step's probabilities and notes whether any posterior was on the support.
+class NullSink : public PosteriorSink {
+ public:
+  void consume(std::size_t, const StepEvidence&, const StepPosterior& posterior, int) override {
+    ++steps;
+    total_probability += posterior.log_probability.array().exp().sum();
+    on_support = on_support || posterior.on_support;
+  }
+  int steps = 0;
+  double total_probability = 0.0;
+  bool on_support = false;
+};
+
+inline std::unique_ptr<Scheme> scheme(const std::string& label) {
+  register_builtin_methods();
+  return SchemeRegistry::instance().create(label, "test");
+}
+
+/// The run posterior of `label` on `run` under the grid's hull.
+inline RunPosterior fit(const Trajectory& run, const std::string& label,
+                        PosteriorSink* sink = nullptr) {
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  schemes.push_back(scheme(label));
+  NullSink own;
+  run_inference(run, GridPrior::study_grid(), schemes, FieldEvaluation::kFast, sink ? *sink : own);
+  return *schemes.front()->run_posterior();
+}
+
+struct Moments {
+  FieldParameters mean{0.0, 0.0};
+  FieldParameters sd{0.0, 0.0};
+};
+
+/// Weighted means and standard deviations of a run posterior's particles.
+inline Moments moments(const RunPosterior& posterior) {
+  Moments m;
+  const Eigen::VectorXd w = posterior.log_weights.array().exp();
+  for (std::size_t i = 0; i < posterior.particles.size(); ++i) {
+    m.mean.sigma += w(static_cast<Eigen::Index>(i)) * posterior.particles[i].sigma;
+    m.mean.alpha += w(static_cast<Eigen::Index>(i)) * posterior.particles[i].alpha;
+  }
+  for (std::size_t i = 0; i < posterior.particles.size(); ++i) {
+    m.sd.sigma +=
+        w(static_cast<Eigen::Index>(i)) * std::pow(posterior.particles[i].sigma - m.mean.sigma, 2);
+    m.sd.alpha +=
+        w(static_cast<Eigen::Index>(i)) * std::pow(posterior.particles[i].alpha - m.mean.alpha, 2);
+  }
+  m.sd.sigma = std::sqrt(m.sd.sigma);
+  m.sd.alpha = std::sqrt(m.sd.alpha);
+  return m;
+}
+
+}  // namespace abcirl::testing
