@@ -5,6 +5,7 @@
 #include <abcirl/controllers/rl_controller.h>
 #include <abcirl/likelihood/lmdp_policy.h>
 #include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/reference_check.h>
 #include <abcirl/likelihood/reference_posterior.h>
 #include <abcirl/world/obstacles.h>
 
@@ -72,6 +73,18 @@ TEST(ReferencePosterior, LaplaceInTheWeightsAgreesWithDirectQuadrature) {
   const double tv = 0.5 * (reference.probability - direct).cwiseAbs().sum();
   EXPECT_LT(tv, 0.03);  // 0.013 measured; the delta method in alpha gave 0.041
   EXPECT_GT(reference.evaluations, 0);
+
+  // check_reference_posterior's own brute force (each ray's mode, 15 points one sd of log beta
+  // apart) is as good as the fixed 160-point quadrature: it finds Laplace's distance from it.
+  const ReferenceCheck check =
+      check_reference_posterior(run, all_steps(run), sigmas, alphas, reference);
+  EXPECT_NEAR(check.total_variation, tv, 0.003);
+  EXPECT_GE(check.bins, 50);  // nearly every bin is within 25 nats on so short a run
+  EXPECT_GT(check.evaluations, check.bins * 8 * 15);
+  EXPECT_LT(std::abs(check.mean_difference.sigma), 0.01);
+  EXPECT_LT(std::abs(check.mean_difference.alpha), 0.01);
+  EXPECT_LT(std::abs(check.sd_difference.sigma), 0.01);
+  EXPECT_LT(std::abs(check.sd_difference.alpha), 0.01);
 }
 
 TEST(ReferencePosterior, ConcentratesOnTheTruthOfWellSpecifiedData) {

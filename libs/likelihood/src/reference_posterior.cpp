@@ -38,6 +38,31 @@ Eigen::VectorXd normal_bin_masses(const std::vector<double>& centres, double mea
 
 }  // namespace
 
+Eigen::VectorXd sigma_row_masses(const Eigen::VectorXd& log_row_mass,
+                                 const std::vector<double>& sigmas, bool* by_parabola) {
+  // The midpoint rule, or the Gaussian through the best three when it is narrower than a bin
+  // (then the midpoint values would put nearly all mass on the nearest centre).
+  const auto rows = log_row_mass.size();
+  Eigen::Index best = 0;
+  log_row_mass.maxCoeff(&best);
+  Eigen::VectorXd row_mass = (log_row_mass.array() - log_row_mass(best)).exp();
+  if (by_parabola) *by_parabola = false;
+  const double h = sigmas[1] - sigmas[0];
+  if (best > 0 && best + 1 < rows) {
+    const double left = log_row_mass(best - 1);
+    const double middle = log_row_mass(best);
+    const double right = log_row_mass(best + 1);
+    const double curvature = (left - 2.0 * middle + right) / (h * h);
+    if (curvature < 0.0 && std::sqrt(-1.0 / curvature) < h) {
+      const double mean =
+          sigmas[static_cast<std::size_t>(best)] - (right - left) / (2.0 * h * curvature);
+      row_mass = normal_bin_masses(sigmas, mean, std::sqrt(-1.0 / curvature));
+      if (by_parabola) *by_parabola = true;
+    }
+  }
+  return row_mass;
+}
+
 ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<const int> steps,
                                        const std::vector<double>& sigmas,
                                        const std::vector<double>& alphas,
@@ -96,24 +121,8 @@ ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<c
     alpha_mass.row(i) /= alpha_mass.row(i).sum();
   }
 
-  // Over sigma: the midpoint rule, or the Gaussian through the best three when it is narrower
-  // than a bin (then the midpoint values would put nearly all mass on the nearest centre).
-  Eigen::Index best = 0;
-  log_row_mass.maxCoeff(&best);
-  Eigen::VectorXd row_mass = (log_row_mass.array() - log_row_mass(best)).exp();
-  const double h = sigmas[1] - sigmas[0];
-  if (best > 0 && best + 1 < rows) {
-    const double left = log_row_mass(best - 1);
-    const double middle = log_row_mass(best);
-    const double right = log_row_mass(best + 1);
-    const double curvature = (left - 2.0 * middle + right) / (h * h);
-    if (curvature < 0.0 && std::sqrt(-1.0 / curvature) < h) {
-      const double mean =
-          sigmas[static_cast<std::size_t>(best)] - (right - left) / (2.0 * h * curvature);
-      row_mass = normal_bin_masses(sigmas, mean, std::sqrt(-1.0 / curvature));
-      result.sigma_resolved_by_parabola = true;
-    }
-  }
+  const Eigen::VectorXd row_mass =
+      sigma_row_masses(log_row_mass, sigmas, &result.sigma_resolved_by_parabola);
   result.probability = row_mass.asDiagonal() * alpha_mass;
   result.probability /= result.probability.sum();
   return result;

@@ -31,6 +31,13 @@ struct ReferencePosterior {
   long long evaluations = 0;  ///< NLL evaluations, with or without derivatives
 };
 
+/// Unnormalised masses of the sigma rows (bins centred on `sigmas`, equal spacing) from the
+/// logs of their integrals at the centres: the midpoint rule, or, when the Gaussian through the
+/// logs of the best row and its two neighbours is narrower than a bin, that Gaussian's bin
+/// masses (`*by_parabola` says which, when given).
+Eigen::VectorXd sigma_row_masses(const Eigen::VectorXd& log_row_mass,
+                                 const std::vector<double>& sigmas, bool* by_parabola = nullptr);
+
 /// p(sigma, alpha | steps) prop. to the integral over beta of exp(-NLL(sigma, alpha, beta))
 /// under uniform priors on sigma and alpha and the log-uniform prior of beta.
 ///
