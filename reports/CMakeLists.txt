@@ -3,7 +3,7 @@
 # src/ because the source fingerprint (third_party/cmake/SourceFingerprint.cmake) covers
 # reports/src.
 add_library(abcirl_report_lib
-  src/bandwidth.cpp src/calibration_section.cpp src/claims.cpp src/comparison.cpp
+  src/bandwidth.cpp src/calibration_curves.cpp src/calibration_section.cpp src/claims.cpp src/comparison.cpp
   src/figures.cpp src/figures_entropy.cpp src/figures_epsilon.cpp src/figures_model.cpp
   src/figures_r2.cpp src/gnuplot.cpp src/labels.cpp src/markdown.cpp src/report.cpp src/report_claims.cpp
   src/report_header.cpp src/results.cpp src/section_entropy.cpp src/section_epsilon.cpp

@@ -166,6 +166,21 @@ GridMass mass_of_normal(const Eigen::Vector2d& mean, const Eigen::Matrix2d& cova
   return mass;
 }
 
+double highest_posterior_level(const GridMass& mass, const FineGrid& fine,
+                               const FieldParameters& truth) {
+  const double at_truth = mass(fine.sigma_bin(truth.sigma), fine.alpha_bin(truth.alpha));
+  if (!(at_truth > 0.0)) return 1.0;
+  double above = 0.0;
+  for (Eigen::Index k = 0; k < mass.size(); ++k) {
+    if (mass.data()[k] > at_truth) above += mass.data()[k];
+  }
+  return std::min(above, 1.0);
+}
+
+double temperature(int index) { return std::ldexp(1.0, kFirstTemperatureExponent + index); }
+
+double coverage_level(int index) { return (index + 1) / 20.0; }
+
 bool highest_posterior_covers(const GridMass& mass, const FineGrid& fine,
                               const FieldParameters& truth, double level) {
   std::vector<double> values(mass.data(), mass.data() + mass.size());
@@ -284,11 +299,12 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
   row.estimate = estimate;
   if (!mass.allFinite() || !(mass.sum() > 0.0)) {
     row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = row.w1_sigma = row.w1_alpha =
-        row.kl = Measured::missing("posterior not finite");
+        row.kl = row.truth_level = Measured::missing("posterior not finite");
     return row;
   }
   row.covered50 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.5) ? 1.0 : 0.0);
   row.covered90 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.9) ? 1.0 : 0.0);
+  row.truth_level = Measured::of(highest_posterior_level(mass, fine, truth));
   const auto [rank_sigma, rank_alpha] = marginal_ranks(mass, fine, truth);
   row.rank_sigma = Measured::of(rank_sigma);
   row.rank_alpha = Measured::of(rank_alpha);
@@ -297,6 +313,7 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
     row.w1_sigma = Measured::of(w1_sigma);
     row.w1_alpha = Measured::of(w1_alpha);
     row.kl = Measured::of(kl_from_reference(*reference, mass));
+    row.against = "reference";
   } else {
     row.w1_sigma = row.w1_alpha = row.kl = Measured::missing("no reference posterior");
   }
@@ -312,12 +329,33 @@ std::string estimate_cell(double value) {
 
 }  // namespace
 
+namespace {
+
+std::vector<std::string> calibration_header() {
+  std::vector<std::string> names = {
+      "experiment", "ai",         "set",           "method",         "posterior",
+      "true_sigma", "true_alpha", "grid_distance", "estimate_sigma", "estimate_alpha",
+      "covered50",  "covered90",  "rank_sigma",    "rank_alpha",     "w1_sigma",
+      "w1_alpha",   "kl",         "truth_level",   "against"};
+  for (int k = 0; k < kTemperatures; ++k) {
+    names.push_back("tempered_level_2^" + std::to_string(kFirstTemperatureExponent + k));
+  }
+  for (const char* name : {"laplace_tv", "laplace_mean_sigma", "laplace_mean_alpha",
+                           "laplace_sd_sigma", "laplace_sd_alpha"}) {
+    names.push_back(name);
+  }
+  names.push_back("note");
+  return names;
+}
+
+}  // namespace
+
 void write_calibration_table(std::ostream& out, const RunLabel& label,
                              const std::vector<CalibrationRow>& rows, bool header) {
   if (header) {
-    out << "experiment,ai,set,method,posterior,true_sigma,true_alpha,grid_distance,"
-           "estimate_sigma,estimate_alpha,covered50,covered90,rank_sigma,rank_alpha,w1_sigma,"
-           "w1_alpha,kl,note\n";
+    const std::vector<std::string> names = calibration_header();
+    for (std::size_t k = 0; k < names.size(); ++k) out << (k > 0 ? "," : "") << names[k];
+    out << '\n';
   }
   for (const CalibrationRow& row : rows) {
     std::string note;
@@ -330,21 +368,29 @@ void write_calibration_table(std::ostream& out, const RunLabel& label,
         << estimate_cell(row.estimate.sigma) << ',' << estimate_cell(row.estimate.alpha) << ','
         << cell(row.covered50) << ',' << cell(row.covered90) << ',' << cell(row.rank_sigma) << ','
         << cell(row.rank_alpha) << ',' << cell(row.w1_sigma) << ',' << cell(row.w1_alpha) << ','
-        << cell(row.kl) << ',' << note << '\n';
+        << cell(row.kl) << ',' << cell(row.truth_level) << ',' << row.against;
+    for (const Measured& level : row.tempered_level) out << ',' << cell(level);
+    const LaplaceCheckCells& check = row.laplace;
+    for (const Measured* value : {&check.total_variation, &check.mean_sigma, &check.mean_alpha,
+                                  &check.sd_sigma, &check.sd_alpha}) {
+      out << ',' << cell(*value);
+    }
+    out << ',' << note << '\n';
   }
 }
 
 std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::path& path) {
   const CsvTable table = CsvTable::read(path);
-  table.require_header({"experiment", "ai", "set", "method", "posterior", "true_sigma",
-                        "true_alpha", "grid_distance", "estimate_sigma", "estimate_alpha",
-                        "covered50", "covered90", "rank_sigma", "rank_alpha", "w1_sigma",
-                        "w1_alpha", "kl", "note"});
+  const std::vector<std::string> names = calibration_header();
+  table.require_header(names);
+  const std::size_t note = names.size() - 1;
   std::vector<CalibrationRecord> records;
   for (const CsvRow& row : table.rows()) {
+    // An n/a cell reads back as missing with the row's note (or "n/a" when the note is about
+    // another column and empty).
+    const std::string why = row.text(note).empty() ? "n/a" : row.text(note);
     const auto measured = [&](std::size_t column) {
-      return row.text(column) == "n/a" ? Measured::missing(row.text(17))
-                                       : Measured::of(row.number(column));
+      return row.text(column) == "n/a" ? Measured::missing(why) : Measured::of(row.number(column));
     };
     CalibrationRecord record;
     record.ai = row.text(1);
@@ -366,6 +412,14 @@ std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::pat
     r.w1_sigma = measured(14);
     r.w1_alpha = measured(15);
     r.kl = measured(16);
+    r.truth_level = measured(17);
+    r.against = row.text(18);
+    std::size_t column = 19;
+    for (Measured& level : r.tempered_level) level = measured(column++);
+    for (Measured* value : {&r.laplace.total_variation, &r.laplace.mean_sigma,
+                            &r.laplace.mean_alpha, &r.laplace.sd_sigma, &r.laplace.sd_alpha}) {
+      *value = measured(column++);
+    }
     records.push_back(std::move(record));
   }
   return records;
@@ -410,7 +464,70 @@ int rank_bin(double rank) {
   return std::clamp(static_cast<int>(std::floor(rank * kRankBins)), 0, kRankBins - 1);
 }
 
+// Coverage at every coverage_level from truth levels: the set of level l holds the truth
+// when its truth level is below l.
+std::array<Proportion, kCoverageLevels> coverage_curve(const std::vector<double>& levels) {
+  std::array<Proportion, kCoverageLevels> curve{};
+  for (int k = 0; k < kCoverageLevels; ++k) {
+    int covered = 0;
+    for (const double level : levels) covered += level < coverage_level(k) ? 1 : 0;
+    curve[static_cast<std::size_t>(k)] = wilson_interval(covered, static_cast<int>(levels.size()));
+  }
+  return curve;
+}
+
+double gap_of(const std::array<Proportion, kCoverageLevels>& curve) {
+  double gap = 0.0;
+  for (int k = 0; k < kCoverageLevels; ++k) {
+    gap += std::abs(curve[static_cast<std::size_t>(k)].share - coverage_level(k));
+  }
+  return gap / kCoverageLevels;
+}
+
+// The tempered levels at temperature index t of rows that have all of them.
+std::vector<double> tempered_levels(const std::vector<CalibrationRow>& rows, int t) {
+  std::vector<double> levels;
+  for (const CalibrationRow& row : rows) {
+    const bool complete = std::all_of(row.tempered_level.begin(), row.tempered_level.end(),
+                                      [](const Measured& m) { return m.exists(); });
+    if (complete) levels.push_back(row.tempered_level[static_cast<std::size_t>(t)].value);
+  }
+  return levels;
+}
+
 }  // namespace
+
+double coverage_gap(const std::vector<double>& truth_levels) {
+  if (truth_levels.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return gap_of(coverage_curve(truth_levels));
+}
+
+TemperatureFit fit_temperature(const std::vector<CalibrationRow>& training,
+                               const std::vector<CalibrationRow>& test) {
+  TemperatureFit fit;
+  const int unit = -kFirstTemperatureExponent;  // the index of temperature 1
+  fit.training = static_cast<int>(tempered_levels(training, unit).size());
+  fit.test = static_cast<int>(tempered_levels(test, unit).size());
+  if (fit.training == 0 || fit.test == 0) {
+    fit.temperature = std::numeric_limits<double>::quiet_NaN();
+    return fit;
+  }
+  int best = unit;
+  fit.training_gap = coverage_gap(tempered_levels(training, unit));
+  for (int t = 0; t < kTemperatures; ++t) {
+    const double gap = coverage_gap(tempered_levels(training, t));
+    if (gap < fit.training_gap) {  // ties keep the earlier (temperature 1 first)
+      fit.training_gap = gap;
+      best = t;
+    }
+  }
+  fit.temperature = temperature(best);
+  fit.before = coverage_curve(tempered_levels(test, unit));
+  fit.after = coverage_curve(tempered_levels(test, best));
+  fit.gap_before = gap_of(fit.before);
+  fit.gap_after = gap_of(fit.after);
+  return fit;
+}
 
 CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows) {
   CalibrationSummary summary;
@@ -460,6 +577,11 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   summary.rmse_alpha = std::sqrt(mean(summary.rmse_alpha, summary.alpha_estimates));
   summary.median_grid_distance = *median_of(distances);
   summary.rms_grid_distance = std::sqrt(squared_distance / summary.runs);
+  std::vector<double> levels;
+  for (const CalibrationRow& row : rows) {
+    if (row.truth_level.exists()) levels.push_back(row.truth_level.value);
+  }
+  summary.coverage = coverage_curve(levels);
   summary.coverage50 = wilson_interval(covered50, total50);
   summary.coverage90 = wilson_interval(covered90, total90);
   summary.chi_square_sigma = chi_square(summary.ranks_sigma);
@@ -467,6 +589,45 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   summary.median_w1_sigma = median_of(w1_sigma);
   summary.median_w1_alpha = median_of(w1_alpha);
   summary.median_kl = median_of(kl);
+  return summary;
+}
+
+bool is_training_run(const std::string& ai) {
+  const std::size_t dash = ai.rfind('-');
+  if (dash == std::string::npos || dash + 1 >= ai.size()) return false;
+  return (ai.back() - '0') % 2 == 1;
+}
+
+CoverageVerdict verdict_of(const std::array<Proportion, kCoverageLevels>& curve) {
+  CoverageVerdict verdict;
+  verdict.runs = curve.front().total;
+  if (verdict.runs == 0) return verdict;
+  for (int k = 0; k < kCoverageLevels; ++k) {
+    const Proportion& p = curve[static_cast<std::size_t>(k)];
+    verdict.mean_signed_gap += (p.share - coverage_level(k)) / kCoverageLevels;
+    if (coverage_level(k) >= p.low && coverage_level(k) <= p.high) ++verdict.levels_inside;
+  }
+  verdict.calibrated = verdict.levels_inside >= kCalibratedLevels;
+  return verdict;
+}
+
+LaplaceCheckSummary summarize_laplace_checks(const std::vector<CalibrationRow>& rows) {
+  LaplaceCheckSummary summary;
+  std::vector<double> tv;
+  for (const CalibrationRow& row : rows) {
+    const LaplaceCheckCells& c = row.laplace;
+    if (!c.total_variation.exists()) continue;
+    tv.push_back(c.total_variation.value);
+    summary.max_mean_sigma = std::max(summary.max_mean_sigma, std::abs(c.mean_sigma.value));
+    summary.max_mean_alpha = std::max(summary.max_mean_alpha, std::abs(c.mean_alpha.value));
+    summary.max_sd_sigma = std::max(summary.max_sd_sigma, std::abs(c.sd_sigma.value));
+    summary.max_sd_alpha = std::max(summary.max_sd_alpha, std::abs(c.sd_alpha.value));
+  }
+  summary.runs = static_cast<int>(tv.size());
+  if (!tv.empty()) {
+    summary.median_tv = *median_of(tv);
+    summary.max_tv = *std::max_element(tv.begin(), tv.end());
+  }
   return summary;
 }
 

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -11,6 +12,7 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/path_name.h>
+#include <abcirl/core/random.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
 #include <abcirl/likelihood/lmdp_policy.h>
@@ -64,6 +66,11 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
             std::to_string(seed)};
         task.truth = RunTruth{primary, secondary};
         task.seed = seed;
+        if (config.theta_sample) {
+          task.demonstrator = demonstrator.kind;
+          task.draw = static_cast<int>(a + 1);
+          task.beta_prior = demonstrator.beta_prior;
+        }
         task.first_of_group = s == 0 && (!config.theta_sample || a == 0);
         const WorldOptions world = config.world;
         const std::optional<SecondaryConfig> switching = config.secondary;
@@ -76,7 +83,13 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
             // std::seed_seq's mixing is specified by the standard: portable.
             std::seed_seq mix{who.seed, draw, seed};
             std::mt19937_64 generator(mix);
-            policy = std::make_unique<LmdpPolicy>(primary, who.beta, generator());
+            double beta = who.beta;
+            if (who.beta_prior) {  // log-uniform, the reference posterior's prior of beta
+              const double low = std::log(who.beta_prior->first);
+              const double high = std::log(who.beta_prior->second);
+              beta = std::exp(low + (high - low) * portable_uniform(generator));
+            }
+            policy = std::make_unique<LmdpPolicy>(primary, beta, generator());
           } else if (switching) {
             policy = std::make_unique<SwitchingController>(
                 primary, FieldParameters{primary.sigma, switching->alpha}, switching->switching);

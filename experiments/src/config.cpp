@@ -188,6 +188,12 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
       demonstrator.beta =
           reader.number(*beta, path + ".beta", 0.0, 1e12, true, "a finite number > 0");
     }
+    if (const Json* prior = reader.find("beta_prior")) {
+      if (reader.find("beta"))
+        reader.fail(path + ".beta_prior", *prior, "either beta or beta_prior");
+      demonstrator.beta_prior =
+          read_range(reader, *prior, path + ".beta_prior", 0.0, 1e12, true, "finite numbers > 0");
+    }
     if (const Json* seed = reader.find("seed")) {
       demonstrator.seed = static_cast<std::uint64_t>(reader.integer(
           *seed, path + ".seed", 0, std::numeric_limits<long long>::max(), "an integer seed >= 0"));
@@ -437,7 +443,11 @@ std::string ExperimentConfig::canonical_json() const {
   for (const Demonstrator& demonstrator : demonstrators) {
     Json entry = {{"kind", demonstrator.kind}};
     if (demonstrator.kind == "lmdp") {
-      entry["beta"] = demonstrator.beta;
+      if (demonstrator.beta_prior) {
+        entry["beta_prior"] = {demonstrator.beta_prior->first, demonstrator.beta_prior->second};
+      } else {
+        entry["beta"] = demonstrator.beta;
+      }
       entry["seed"] = demonstrator.seed;
     }
     demonstrator_list.push_back(entry);

@@ -74,9 +74,20 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle) mle = pooled_mle_rows(analysed, schemes, spec.evaluation, timings);
-  const std::vector<CalibrationRow> calibration =
-      calibration_rows(analysed, task.truth, prior, box, results, schemes, mle,
-                       spec.reference_posterior, spec.evaluation, timings);
+  CalibrationOptions calibration_options;
+  calibration_options.reference = spec.reference_posterior;
+  // The APF demonstrator's data have an exact posterior of their own; the reference's Laplace
+  // integral is checked on the first kLaplaceCheckedDraws LMDP draws (docs/formats.md).
+  calibration_options.apf_exact = spec.reference_posterior && task.demonstrator == "apf";
+  calibration_options.laplace_check = spec.reference_posterior && task.demonstrator == "lmdp" &&
+                                      task.draw >= 1 && task.draw <= kLaplaceCheckedDraws;
+  if (task.beta_prior) {
+    calibration_options.beta_min = task.beta_prior->first;
+    calibration_options.beta_max = task.beta_prior->second;
+  }
+  calibration_options.evaluation = spec.evaluation;
+  const std::vector<CalibrationRow> calibration = calibration_rows(
+      analysed, task.truth, prior, box, results, schemes, mle, calibration_options, timings);
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     if (const std::optional<RunPosterior> own = schemes[m]->run_posterior()) {
       mle.push_back(estimate_of(results[m].method, *own, analysed.size()));

@@ -7,10 +7,12 @@
 
 #include <abcirl/analysis/calibration.h>
 #include <abcirl/analysis/grid_sensitivity.h>
+#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
+#include <abcirl/report/calibration_curves.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
@@ -43,54 +45,15 @@ std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& k
   return folders;
 }
 
-// A legend's label: the smc scheme's long parameter list shortened to its name.
-std::string short_label(const std::string& method) {
-  if (method.rfind("smc:", 0) == 0) return "smc/" + kernel_of(method);
-  return method;
-}
-
-// "apf-17" -> "apf".
-std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
-
-struct Group {
-  std::string demonstrator;
-  std::vector<std::string> methods;  // in table order
-  std::map<std::string, std::vector<CalibrationRow>> rows;
-};
-
-std::vector<Group> groups_of(const std::vector<CalibrationRecord>& records) {
-  std::vector<Group> groups;
-  for (const CalibrationRecord& record : records) {
-    const std::string who = demonstrator_of(record.ai);
-    auto group = std::find_if(groups.begin(), groups.end(),
-                              [&](const Group& g) { return g.demonstrator == who; });
-    if (group == groups.end()) {
-      groups.push_back({who, {}, {}});
-      group = groups.end() - 1;
-    }
-    if (!group->rows.count(record.row.method)) group->methods.push_back(record.row.method);
-    group->rows[record.row.method].push_back(record.row);
-  }
-  return groups;
-}
-
 std::string coverage_cell(const Proportion& p) {
   if (p.total == 0) return "n/a";
   return format_percent(p.share, 0) + " [" + format_percent(p.low, 0) + ", " +
          format_percent(p.high, 0) + "]";
 }
 
-std::string demonstrator_title(const std::string& who) {
-  if (who == "apf") return "APF controller (misspecified for the LMDP and for RL-based ABC)";
-  if (who == "lmdp") return "LMDP policy (well specified for the likelihood)";
-  return who;
-}
-
-std::string calibration_tables(const fs::path& folder) {
-  const std::vector<CalibrationRecord> records = read_calibration_table(folder / "calibration.csv");
+std::string calibration_tables(const std::vector<CalibrationRecord>& records) {
   std::string text;
-  std::vector<double> distances;
-  for (const Group& group : groups_of(records)) {
+  for (const CalibrationGroup& group : calibration_groups(records)) {
     MarkdownTable table({{"method"},
                          {"runs", Align::kRight},
                          {"bias sigma", Align::kRight},
@@ -234,14 +197,17 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
     text +=
         "Truths (sigma, alpha) drawn from a continuous uniform prior (experiments/configs/"
         "calibration.json: the box the grid's cells cover), demonstrated by the APF controller "
-        "and by the LMDP policy at a fixed beta, so that almost no truth sits on a cell. For "
+        "and by the LMDP policy with beta drawn from a log-uniform prior, so that almost no "
+        "truth sits on a cell. For "
         "each method its *run-level* posterior is compared with the truth: for the grid "
         "methods and `likelihood` the product of their per-step posteriors over all steps "
         "(the pooling whose argmax is the pooled estimate of section 6); for `smc` its "
         "weighted particles (a kernel density estimate of them on the fine grid); for `mle` the "
         "Wald normal of the pooled fit; `reference` is the "
-        "LMDP likelihood's posterior with beta integrated out (Laplace in the weights, "
-        "libs/likelihood/reference_posterior.h). All are binned on one fine grid (0.025 in "
+        "LMDP likelihood's posterior with beta integrated out over the demonstrator's prior "
+        "(Laplace in the weights, libs/likelihood/reference_posterior.h); `apf-exact` (APF runs) "
+        "is the uniform posterior on the parameters whose APF controller reproduces every "
+        "heading. All are binned on one fine grid (0.025 in "
         "sigma and alpha). Point estimates are those of estimates.csv (the pooled cell, the "
         "particle mean, the MLE; the reference's mean). A credible set is the highest-"
         "posterior bins up to the level (whole cells for grid methods; the Wald ellipse for "
@@ -251,9 +217,18 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
         "calibration, Talts et al. 2018, in the limit of many posterior draws), binned in "
         "10; chi2 is Pearson's statistic against uniform ranks (16.9 is its 95% point). W1 "
         "and KL(reference || method) are medians over runs, on the fine grid (the method's "
-        "mass mixed with 1e-6 of the uniform so KL stays finite).\n\n";
+        "mass mixed with 1e-6 of the uniform so KL stays finite), measured from `apf-exact` on "
+        "the APF runs where its set is not empty and from `reference` elsewhere.\n\n";
     for (const fs::path& folder : calibration) {
-      text += "### " + code_span(folder.filename().string()) + "\n\n" + calibration_tables(folder);
+      const std::vector<CalibrationRecord> records =
+          read_calibration_table(folder / "calibration.csv");
+      text += "### " + code_span(folder.filename().string()) + "\n\n" +
+              calibration_opening(records) + calibration_tables(records) + coverage_text(records);
+      if (const Figure* curves = find_figure(figures, kCoverageFigure);
+          curves && folder == calibration.front()) {
+        text += "![" + curves->title + "](figures/" + curves->name + ".svg)\n\n*" +
+                curves->caption + "*\n\n";
+      }
     }
     const Figure* figure = find_figure(figures, kRankFigure);
     if (figure) {
@@ -273,11 +248,17 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
   return text;
 }
 
+std::optional<Figure> calibration_coverage_figure(const ResultSet& results) {
+  const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
+  if (calibration.empty()) return std::nullopt;
+  return coverage_figure(read_calibration_table(calibration.front() / "calibration.csv"));
+}
+
 std::optional<Figure> calibration_figure(const ResultSet& results) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   if (calibration.empty()) return std::nullopt;
-  const std::vector<Group> groups =
-      groups_of(read_calibration_table(calibration.front() / "calibration.csv"));
+  const std::vector<CalibrationGroup> groups =
+      calibration_groups(read_calibration_table(calibration.front() / "calibration.csv"));
   if (groups.empty()) return std::nullopt;
   Figure figure;
   figure.name = kRankFigure;
@@ -287,7 +268,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
                   gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
   const PanelGrid grid(rows, 2, Box{0.07, 0.7, 0.08, 0.93}, 0.07, 0.16);
   std::vector<std::string> methods;
-  for (const Group& group : groups) {
+  for (const CalibrationGroup& group : groups) {
     for (const std::string& method : group.methods) {
       if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
         methods.push_back(method);
@@ -296,7 +277,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   }
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < 2; ++c) {
-      const Group& group = groups[static_cast<std::size_t>(r)];
+      const CalibrationGroup& group = groups[static_cast<std::size_t>(r)];
       figure.script += place_panel(grid.panel(r, c));
       figure.script +=
           "set title " +
@@ -330,7 +311,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   std::vector<std::string> keys;
   for (std::size_t k = 0; k < methods.size(); ++k) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + " title " +
-                   gnuplot_quote(short_label(methods[k])));
+                   gnuplot_quote(short_method_label(methods[k])));
   }
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =

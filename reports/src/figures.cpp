@@ -34,6 +34,9 @@ std::vector<Figure> build_figures(const ResultSet& results) {
   figures.push_back(entropy_histogram_figure(results));
   if (std::optional<Figure> figure = entropy_series_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = calibration_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = calibration_coverage_figure(results)) {
+    figures.push_back(*figure);
+  }
   if (std::optional<Figure> figure = bandwidth_figure(results)) figures.push_back(*figure);
   return figures;
 }

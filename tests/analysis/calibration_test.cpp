@@ -2,11 +2,13 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
 #include <abcirl/analysis/calibration.h>
+#include <abcirl/core/random.h>
 
 namespace abcirl {
 namespace {
@@ -149,6 +151,71 @@ TEST(CalibrationSummary, AnUnidentifiedSigmaIsLeftOutOfTheSigmaErrorsOnly) {
   ASSERT_EQ(back.size(), 1u);
   EXPECT_TRUE(std::isnan(back[0].row.estimate.sigma));
   EXPECT_EQ(back[0].row.estimate.alpha, 0.3);
+}
+
+TEST(Calibration, OneTruthLevelGivesTheCoverageOfTheHighestPosteriorSetAtEveryLevel) {
+  const FineGrid fine = unit_grid();
+  std::mt19937_64 generator(11);
+  GridMass mass(fine.sigma_bins, fine.alpha_bins);
+  for (int trial = 0; trial < 20; ++trial) {
+    for (Eigen::Index k = 0; k < mass.size(); ++k) {
+      mass.data()[k] = std::pow(portable_uniform(generator), 8.0);  // a few heavy bins
+    }
+    mass /= mass.sum();
+    const FieldParameters truth{0.05 + 1.35 * portable_uniform(generator),
+                                portable_uniform(generator)};
+    const double level = highest_posterior_level(mass, fine, truth);
+    EXPECT_GE(level, 0.0);
+    EXPECT_LE(level, 1.0);
+    for (int k = 0; k < kCoverageLevels; ++k) {
+      EXPECT_EQ(highest_posterior_covers(mass, fine, truth, coverage_level(k)),
+                level < coverage_level(k))
+          << "trial " << trial << " level " << coverage_level(k);
+    }
+  }
+}
+
+// Rows whose truth level at temperature index `calibrated` is uniform (u) and at index k is
+// u^(2^(k - calibrated)): tempering shrinks or widens the sets as p^tau does.
+std::vector<CalibrationRow> tempered_rows(int count, int calibrated, std::uint64_t seed) {
+  std::mt19937_64 generator(seed);
+  std::vector<CalibrationRow> rows(static_cast<std::size_t>(count));
+  for (CalibrationRow& row : rows) {
+    const double u = portable_uniform(generator);
+    for (int k = 0; k < kTemperatures; ++k) {
+      row.tempered_level[static_cast<std::size_t>(k)] =
+          Measured::of(std::pow(u, std::ldexp(1.0, k - calibrated)));
+    }
+    row.truth_level = row.tempered_level[static_cast<std::size_t>(-kFirstTemperatureExponent)];
+  }
+  return rows;
+}
+
+TEST(TemperatureFit, FindsTheTemperatureAtWhichTheTrainingRunsAreCalibrated) {
+  const int calibrated = 4;  // temperature 2^-6
+  const TemperatureFit fit =
+      fit_temperature(tempered_rows(200, calibrated, 1), tempered_rows(200, calibrated, 2));
+  EXPECT_EQ(fit.training, 200);
+  EXPECT_EQ(fit.test, 200);
+  EXPECT_DOUBLE_EQ(fit.temperature, temperature(calibrated));
+  EXPECT_DOUBLE_EQ(temperature(calibrated), std::ldexp(1.0, -6));
+  // At temperature 1 the levels are u^64, near 0: the sets cover almost always (under-
+  // confident); at the fitted one the test coverage is within sampling error of the level.
+  EXPECT_GT(fit.gap_before, 0.3);
+  EXPECT_LT(fit.gap_after, 0.05);
+  EXPECT_TRUE(verdict_of(fit.after).calibrated);
+  const CoverageVerdict before = verdict_of(fit.before);
+  EXPECT_FALSE(before.calibrated);
+  EXPECT_GT(before.mean_signed_gap, 0.3);
+  // Without complete tempered levels there is nothing to fit.
+  EXPECT_TRUE(std::isnan(fit_temperature({}, tempered_rows(5, 0, 3)).temperature));
+}
+
+TEST(TemperatureFit, TrainingRunsAreTheOddDraws) {
+  EXPECT_TRUE(is_training_run("apf-17"));
+  EXPECT_FALSE(is_training_run("lmdp-4"));
+  EXPECT_TRUE(is_training_run("lmdp-1"));
+  EXPECT_FALSE(is_training_run("apf-100"));
 }
 
 }  // namespace

@@ -85,6 +85,11 @@ TEST(CalibrationConfig, BadSamplesDemonstratorsAndGridsAreRefusedWithTheKey) {
       {"'demonstrators[1].kind'", "secondary"});
   expect_error(with("\"reference_posterior\": true", "\"reference_posterior\": 1"),
                {"'reference_posterior' = 1"});
+  // An LMDP demonstrator's beta is fixed or drawn from a prior, not both.
+  expect_error(with("\"beta\": 800", "\"beta\": 800, \"beta_prior\": [10, 100]"),
+               {"beta_prior", "either beta or beta_prior"});
+  expect_error(with("\"beta\": 800", "\"beta_prior\": [100, 10]"), {"beta_prior"});
+  expect_error(with("\"beta\": 800", "\"beta_prior\": [0, 10]"), {"beta_prior"});
 }
 
 TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) {
@@ -101,11 +106,44 @@ TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) 
             read_file(folder.path() / "two" / "cal" / "estimates.csv"));
   EXPECT_TRUE(fs::exists(folder.path() / "one/cal/runs/lmdp-draw004-set02/run.json"));
   const std::vector<CalibrationRecord> records = read_calibration_table(table);
-  // 8 runs x (grid, smc, likelihood, mle, mle-robust, reference).
-  ASSERT_EQ(records.size(), 48u);
+  // 8 runs x (grid, smc, likelihood, mle, mle-robust, reference), and apf-exact on the 4 APF
+  // runs.
+  ASSERT_EQ(records.size(), 52u);
   std::map<std::string, int> per_method;
+  int laplace_checks = 0;
   for (const CalibrationRecord& record : records) {
     ++per_method[record.row.posterior];
+    const CalibrationRow& row = record.row;
+    SCOPED_TRACE(record.ai + " " + row.method);
+    // One truth level gives the coverage at every level, the 50% and 90% columns included.
+    if (row.truth_level.exists()) {
+      EXPECT_GE(row.truth_level.value, 0.0);
+      EXPECT_LE(row.truth_level.value, 1.0);
+      EXPECT_EQ(row.covered50.value, row.truth_level.value < 0.5 ? 1.0 : 0.0);
+      EXPECT_EQ(row.covered90.value, row.truth_level.value < 0.9 ? 1.0 : 0.0);
+    }
+    // Product posteriors carry their tempered levels; at temperature 1 the untempered one.
+    if (row.posterior == "product") {
+      for (const Measured& level : row.tempered_level) EXPECT_TRUE(level.exists());
+      EXPECT_NEAR(row.tempered_level[static_cast<std::size_t>(-kFirstTemperatureExponent)].value,
+                  row.truth_level.value, 1e-9);
+    } else {
+      EXPECT_FALSE(row.tempered_level.front().exists());
+    }
+    // Distances from apf-exact on APF runs whose set is not empty, else from the reference.
+    if (row.w1_sigma.exists()) {
+      EXPECT_TRUE(row.against == "reference" || row.against == "apf-exact") << row.against;
+      if (record.ai.rfind("lmdp", 0) == 0) {
+        EXPECT_EQ(row.against, "reference");
+      }
+    }
+    if (row.laplace.total_variation.exists()) {
+      ++laplace_checks;
+      EXPECT_EQ(row.method, "reference");
+      EXPECT_EQ(record.ai.rfind("lmdp", 0), 0u);
+      EXPECT_GE(row.laplace.total_variation.value, 0.0);
+      EXPECT_LT(row.laplace.total_variation.value, 0.2);
+    }
     EXPECT_GE(record.row.truth.sigma, 0.3);
     EXPECT_LE(record.row.truth.alpha, 0.9);
     if (record.row.covered50.exists() && record.row.covered90.exists()) {
@@ -115,6 +153,8 @@ TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) 
       EXPECT_GE(record.row.kl.value, 0.0);
     }
   }
+  EXPECT_EQ(laplace_checks, 4);  // the LMDP draws 1-4, all within the first ten
+  EXPECT_EQ(per_method["exact-apf"], 4);
   EXPECT_EQ(per_method["particles"], 8);
   EXPECT_EQ(per_method["exact"], 8);
   EXPECT_EQ(per_method["product"], 16);

@@ -29,11 +29,10 @@ std::vector<double> centres(double low, double high, int bins) {
 // each bin (8 midpoints) and log beta in [log 1e-2, log 1e6] (the trapezoid rule, 160 points),
 // every point an exact NLL.
 Eigen::MatrixXd direct_posterior(const Trajectory& run, const std::vector<double>& sigmas,
-                                 const std::vector<double>& alphas) {
+                                 const std::vector<double>& alphas, int alpha_points = 8) {
   const std::vector<int> steps = all_steps(run);
   LikelihoodData data(run, steps);
   const double h = alphas[1] - alphas[0];
-  constexpr int kAlphaPoints = 8;
   constexpr int kBetaPoints = 160;
   const double low = std::log(1e-2);
   const double high = std::log(1e6);
@@ -42,8 +41,8 @@ Eigen::MatrixXd direct_posterior(const Trajectory& run, const std::vector<double
     data.set_sigma(sigmas[i]);
     for (std::size_t j = 0; j < alphas.size(); ++j) {
       std::vector<double> terms;
-      for (int a = 0; a < kAlphaPoints; ++a) {
-        const double alpha = alphas[j] - 0.5 * h + (a + 0.5) * h / kAlphaPoints;
+      for (int a = 0; a < alpha_points; ++a) {
+        const double alpha = alphas[j] - 0.5 * h + (a + 0.5) * h / alpha_points;
         for (int b = 0; b < kBetaPoints; ++b) {
           const double l = low + b * (high - low) / (kBetaPoints - 1);
           const double end = (b == 0 || b == kBetaPoints - 1) ? std::log(0.5) : 0.0;
@@ -74,13 +73,17 @@ TEST(ReferencePosterior, LaplaceInTheWeightsAgreesWithDirectQuadrature) {
   EXPECT_LT(tv, 0.03);  // 0.013 measured; the delta method in alpha gave 0.041
   EXPECT_GT(reference.evaluations, 0);
 
-  // check_reference_posterior's own brute force (each ray's mode, 15 points one sd of log beta
-  // apart) is as good as the fixed 160-point quadrature: it finds Laplace's distance from it.
+  // check_reference_posterior's brute force along the bins' central rays (each ray's mode, 11
+  // points 1.2 sd of log beta apart) agrees with the fixed 160-point quadrature on those rays,
+  // and finds Laplace about as far from it as the 8-ray comparison above.
   const ReferenceCheck check =
       check_reference_posterior(run, all_steps(run), sigmas, alphas, reference);
-  EXPECT_NEAR(check.total_variation, tv, 0.003);
-  EXPECT_GE(check.bins, 50);  // nearly every bin is within 25 nats on so short a run
-  EXPECT_GT(check.evaluations, check.bins * 8 * 15);
+  const Eigen::MatrixXd central = direct_posterior(run, sigmas, alphas, 1);
+  EXPECT_LT(0.5 * (check.brute_force - central).cwiseAbs().sum(), 0.002);
+  EXPECT_LT(check.total_variation, 0.03);
+  EXPECT_GT(check.total_variation, 0.0);
+  EXPECT_GE(check.bins, 30);
+  EXPECT_GT(check.evaluations, check.bins * 11);
   EXPECT_LT(std::abs(check.mean_difference.sigma), 0.01);
   EXPECT_LT(std::abs(check.mean_difference.alpha), 0.01);
   EXPECT_LT(std::abs(check.sd_difference.sigma), 0.01);

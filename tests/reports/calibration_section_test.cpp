@@ -1,3 +1,7 @@
+#include <algorithm>
+#include <sstream>
+#include <string>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,22 +14,34 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr const char* kHeader =
-    "experiment,ai,set,method,posterior,true_sigma,true_alpha,grid_distance,estimate_sigma,"
-    "estimate_alpha,covered50,covered90,rank_sigma,rank_alpha,w1_sigma,w1_alpha,kl,note\n";
+std::string header() {
+  std::ostringstream text;
+  text << "experiment,ai,set,method,posterior,true_sigma,true_alpha,grid_distance,estimate_sigma,"
+          "estimate_alpha,covered50,covered90,rank_sigma,rank_alpha,w1_sigma,w1_alpha,kl,"
+          "truth_level,against";
+  for (int k = -10; k <= 2; ++k) text << ",tempered_level_2^" << k;
+  text << ",laplace_tv,laplace_mean_sigma,laplace_mean_alpha,laplace_sd_sigma,laplace_sd_alpha,"
+          "note\n";
+  return text.str();
+}
 
 // A calibration folder with four APF runs of one method: estimates 0.1 above the truth in
-// sigma, the 50% set covering three of them, the 90% set all four.
+// sigma, the 50% set covering three of them, the 90% set all four; tempered levels that grow
+// with the temperature (index 10 is temperature 1).
 ResultSet calibration_results(const std::filesystem::path& root) {
-  std::string table = kHeader;
+  std::string table = header();
   const char* covered50[] = {"1", "0", "1", "1"};
+  const double levels[] = {0.2, 0.6, 0.3, 0.1};
   const char* ranks[] = {"0.05", "0.35", "0.55", "0.95"};
+  std::ostringstream rows;
   for (int k = 0; k < 4; ++k) {
-    table += "cal,apf-" + std::to_string(k + 1) +
-             ",1,grid/exponential:gamma=10,product,0.5,0.5,"
-             "0.05,0.6,0.5," +
-             covered50[k] + ",1," + ranks[k] + "," + ranks[k] + ",0.01,0.02,1.5,\n";
+    rows << "cal,apf-" << k + 1 << ",1,grid/exponential:gamma=10,product,0.5,0.5,0.05,0.6,0.5,"
+         << covered50[k] << ",1," << ranks[k] << "," << ranks[k] << ",0.01,0.02,1.5," << levels[k]
+         << ",reference";
+    for (int t = 0; t < 13; ++t) rows << "," << std::min(1.0, levels[k] * (t + 1) / 11.0);
+    rows << ",n/a,n/a,n/a,n/a,n/a,not checked\n";
   }
+  table += rows.str();
   write_file_atomically(root / "cal" / "calibration.csv", table);
   write_file_atomically(root / "cal" / "experiment.json", R"({"kind": "calibration"})");
   ResultSet results;
@@ -49,6 +65,20 @@ TEST(CalibrationSection, SummarisesCoverageBiasAndRanksPerDemonstrator) {
   ASSERT_TRUE(figure.has_value());
   EXPECT_EQ(figure->name, "fig12-calibration-ranks");
   EXPECT_FALSE(figure->data.empty());
+  // The opening reads the coverage curve: truth levels 0.1, 0.2, 0.3, 0.6 cover 0% at 5% and
+  // 100% from 65% up, inside the Wilson intervals of 4 runs at every level.
+  EXPECT_THAT(text, HasSubstr("Calibrated (the nominal level inside the Wilson 95% interval"));
+  EXPECT_THAT(text, HasSubstr("under the apf demonstrator `grid/exponential:gamma=10`"));
+  EXPECT_THAT(text, HasSubstr("#### Coverage at every level: APF controller"));
+  // A set of level l covers the truths whose level is below l.
+  EXPECT_THAT(text,
+              HasSubstr("| `grid/exponential:gamma=10` | 4 | 0 | 0 | 25 | 25 | 50 | 50 | 75 |"));
+  EXPECT_THAT(text, HasSubstr("Temperature calibration of the product posteriors"));
+  EXPECT_THAT(text, HasSubstr("| `grid/exponential:gamma=10` | 2 / 2 |"));
+  const std::optional<Figure> curves = calibration_coverage_figure(results);
+  ASSERT_TRUE(curves.has_value());
+  EXPECT_EQ(curves->name, "fig13-calibration-coverage");
+  EXPECT_EQ(curves->data.size(), 2u);  // the band and one method
 }
 
 TEST(CalibrationSection, NothingWithoutCalibrationOrSensitivityFolders) {

@@ -1,7 +1,11 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <utility>
+#include <vector>
 
+#include <abcirl/controllers/boundary_fields.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/interrupt.h>
 #include <abcirl/likelihood/apf_reference_posterior.h>
@@ -28,6 +32,22 @@ void keep_non_negative(double c0, double c1, double& low, double& high) {
   }
 }
 
+// grad r_sigma at `point` (docs/model.md 3) over the obstacles within the fast field
+// evaluation's reach (a term below 2^-60 of its peak is skipped, docs/model.md 2): the APF
+// controller's gradient up to terms that cannot turn a heading.
+Vec2 near_repulsive_gradient(const Vec2& point, const Points& obstacles, double sigma) {
+  const double variance = sigma * sigma;
+  const double reach = 2.0 * variance * kDefaultCutoffExponent;
+  Vec2 gradient = Vec2::Zero();
+  for (Eigen::Index j = 0; j < obstacles.cols(); ++j) {
+    const Vec2 offset = point - obstacles.col(j);
+    const double squared = offset.squaredNorm();
+    if (squared > reach) continue;
+    gradient -= offset / variance * gaussian_density(squared, sigma);
+  }
+  return gradient;
+}
+
 }  // namespace
 
 int ApfConsistentSet::consistent_sigmas() const {
@@ -43,14 +63,30 @@ ApfConsistentSet apf_consistent_set(const Trajectory& trajectory, std::span<cons
   set.sigmas = sigmas;
   set.alpha_low.assign(sigmas.size(), alpha_low);
   set.alpha_high.assign(sigmas.size(), alpha_high);
+  // The steps nearest an obstacle first: they constrain most, so most sigmas are ruled out
+  // after a few of them (the intersection does not depend on the order).
+  std::vector<std::pair<double, int>> order;
+  for (const int t : steps) {
+    const auto u = static_cast<std::size_t>(t);
+    const Points& obstacles = trajectory.obstacles[u];
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < obstacles.cols(); ++j) {
+      nearest =
+          std::min(nearest, (trajectory.transitions[u].position - obstacles.col(j)).squaredNorm());
+    }
+    order.emplace_back(nearest, t);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   for (std::size_t k = 0; k < sigmas.size(); ++k) {
     throw_if_interrupted();
     double& low = set.alpha_low[k];
     double& high = set.alpha_high[k];
-    for (const int t : steps) {
+    for (const auto& [nearest, t] : order) {
       const auto u = static_cast<std::size_t>(t);
       const Transition& step = trajectory.transitions[u];
-      const Vec2 grad_r = repulsive_gradient(step.position, trajectory.obstacles[u], sigmas[k]);
+      const Vec2 grad_r =
+          near_repulsive_gradient(step.position, trajectory.obstacles[u], sigmas[k]);
       const Vec2 grad_g = attractive_gradient(step.position, step.goal);
       ++set.gradient_evaluations;
       // d(alpha) = a + alpha b; the heading h is kept when d lies in the cone of directions

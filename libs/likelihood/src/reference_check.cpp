@@ -9,9 +9,10 @@
 namespace abcirl {
 namespace {
 
-constexpr int kAlphaPoints = 8;  // midpoints a bin, as reference_posterior's
-constexpr int kBetaPoints = 15;  // trapezoid points along log beta
-constexpr double kSkipNats = 25.0;
+constexpr int kBetaPoints = 11;          // trapezoid points along log beta,
+constexpr double kBetaSpacing = 1.2;     // this many sds apart (+-6 sds)
+constexpr double kNeglectedMass = 1e-4;  // of the Laplace posterior, in the bins not checked
+constexpr int kMostBins = 200;           // bins checked at most (the heaviest)
 constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
 
 struct Moments {
@@ -39,7 +40,8 @@ Moments moments_of(const Eigen::MatrixXd& p, const std::vector<double>& sigmas,
 }
 
 // log of the integral over log beta of exp(-NLL(beta a)) along the ray a = (alpha, 1 - alpha):
-// the mode by Newton steps in log beta from `start`, then the trapezoid rule.
+// the mode by Newton steps in log beta from `start` (the Laplace mode, so a few steps), then the
+// trapezoid rule on kBetaPoints points kBetaSpacing standard deviations apart.
 double ray_log_integral(const LikelihoodData& data, double alpha, double start,
                         long long& evaluations) {
   const Eigen::Vector2d a(alpha, 1.0 - alpha);
@@ -55,9 +57,9 @@ double ray_log_integral(const LikelihoodData& data, double alpha, double start,
     if (!(curvature > 0.0)) curvature = std::abs(first) + 1.0;
     const double step = std::clamp(-first / curvature, -2.0, 2.0);
     log_beta += step;
-    if (std::abs(step) < 1e-6) break;
+    if (std::abs(step) < 1e-4) break;
   }
-  const double spacing = 1.0 / std::sqrt(curvature);
+  const double spacing = kBetaSpacing / std::sqrt(curvature);
   Eigen::VectorXd terms(kBetaPoints);
   for (int b = 0; b < kBetaPoints; ++b) {
     const double l = log_beta + (b - kBetaPoints / 2) * spacing;
@@ -66,6 +68,33 @@ double ray_log_integral(const LikelihoodData& data, double alpha, double start,
     ++evaluations;
   }
   return log_sum_exp(terms);
+}
+
+// The bins holding all but kNeglectedMass of `p`, largest first, at most kMostBins of them,
+// and the largest bin of each row next to the best (the sigma rule reads them).
+Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> bins_to_check(const Eigen::MatrixXd& p) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(p.size()));
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<Eigen::Index>(k);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Eigen::Index x, Eigen::Index y) { return p.data()[x] > p.data()[y]; });
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> chosen =
+      Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(p.rows(), p.cols(), false);
+  double total = 0.0;
+  int count = 0;
+  for (const Eigen::Index k : order) {
+    if (total >= 1.0 - kNeglectedMass || !(p.data()[k] > 0.0) || ++count > kMostBins) break;
+    chosen.data()[k] = true;
+    total += p.data()[k];
+  }
+  Eigen::Index best = 0;
+  p.rowwise().sum().maxCoeff(&best);
+  for (Eigen::Index i = std::max<Eigen::Index>(0, best - 1);
+       i <= std::min<Eigen::Index>(p.rows() - 1, best + 1); ++i) {
+    Eigen::Index j = 0;
+    p.row(i).maxCoeff(&j);
+    chosen(i, j) = true;
+  }
+  return chosen;
 }
 
 // The bin distribution of integrals (logs, -infinity where not integrated) under
@@ -99,46 +128,43 @@ ReferenceCheck check_reference_posterior(const Trajectory& trajectory, std::span
                                          const ReferenceOptions& options) {
   ReferenceCheck check;
   const Eigen::MatrixXd& p = laplace.probability;
-  const double floor = std::log(p.maxCoeff()) - kSkipNats;
+  const auto chosen = bins_to_check(p);
   LikelihoodData data(trajectory, steps, options.field_evaluation);
   WeightBounds bounds;
   bounds.beta_min = options.beta_min;
   bounds.beta_max = options.beta_max;
-  const double h = alphas[1] - alphas[0];
-  Eigen::MatrixXd log_mass = Eigen::MatrixXd::Constant(p.rows(), p.cols(), kMinusInfinity);
-  // The rows next to Laplace's best are always integrated (the sigma rule reads them), each on
-  // the bins within kSkipNats of its own best.
-  Eigen::Index best_row = 0;
-  p.rowwise().sum().maxCoeff(&best_row);
+  // Laplace's and the brute-force integral along the same ray, the bin's centre, so that only
+  // the integral over beta differs.
+  Eigen::MatrixXd log_laplace = Eigen::MatrixXd::Constant(p.rows(), p.cols(), kMinusInfinity);
+  Eigen::MatrixXd log_brute = log_laplace;
   LmdpWeights start = lmdp_weights(0.5, 1000.0);
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    const double row_top = p.row(i).maxCoeff();
-    if (!(row_top > 0.0)) continue;
-    const bool near_best = std::abs(i - best_row) <= 1;
-    const double row_floor = near_best ? std::log(row_top) - kSkipNats : floor;
-    if (std::log(row_top) < row_floor) continue;
+    if (!chosen.row(i).any()) continue;
     throw_if_interrupted();
     data.set_sigma(sigmas[static_cast<std::size_t>(i)]);
     const WeightFit fit = fit_weights(data, bounds, start);
     start = fit.weights;
-    check.evaluations += fit.evaluations;
-    const double beta_star = std::max(fit.weights.sum(), options.beta_min);
+    const NllEvaluation at = data.evaluate(fit.weights);
+    check.evaluations += fit.evaluations + 1;
+    Eigen::Matrix2d hessian = at.hessian;  // the reference's ridge
+    hessian.diagonal().array() += 1e-12 * (1.0 + hessian.diagonal().array().abs());
     for (Eigen::Index j = 0; j < p.cols(); ++j) {
-      if (!(p(i, j) > 0.0) || std::log(p(i, j)) < row_floor) continue;
-      Eigen::VectorXd rays(kAlphaPoints);
-      for (int k = 0; k < kAlphaPoints; ++k) {
-        const double alpha =
-            alphas[static_cast<std::size_t>(j)] - 0.5 * h + (k + 0.5) * h / kAlphaPoints;
-        rays(k) = ray_log_integral(data, alpha, beta_star, check.evaluations) +
-                  std::log(h / kAlphaPoints);
-      }
-      log_mass(i, j) = log_sum_exp(rays);
+      if (!chosen(i, j)) continue;
+      const double alpha = alphas[static_cast<std::size_t>(j)];
+      log_laplace(i, j) =
+          laplace_ray_log_integral(hessian, fit.weights, fit.nll, alpha, options.beta_min);
+      const Eigen::Vector2d a(alpha, 1.0 - alpha);
+      const double mode = std::max(
+          a.dot(hessian * fit.weights) / std::max(a.dot(hessian * a), 1e-300), options.beta_min);
+      log_brute(i, j) = ray_log_integral(data, alpha, mode, check.evaluations);
       ++check.bins;
     }
   }
-  const Eigen::MatrixXd brute = bin_distribution(log_mass, sigmas);
-  check.total_variation = 0.5 * (p - brute).cwiseAbs().sum();
-  const Moments a = moments_of(p, sigmas, alphas);
+  const Eigen::MatrixXd q = bin_distribution(log_laplace, sigmas);
+  const Eigen::MatrixXd brute = bin_distribution(log_brute, sigmas);
+  check.total_variation = 0.5 * (q - brute).cwiseAbs().sum();
+  check.brute_force = brute;
+  const Moments a = moments_of(q, sigmas, alphas);
   const Moments b = moments_of(brute, sigmas, alphas);
   check.mean_difference = {a.mean.sigma - b.mean.sigma, a.mean.alpha - b.mean.alpha};
   check.sd_difference = {a.sd.sigma - b.sd.sigma, a.sd.alpha - b.sd.alpha};

@@ -38,6 +38,18 @@ Eigen::VectorXd normal_bin_masses(const std::vector<double>& centres, double mea
 
 }  // namespace
 
+double laplace_ray_log_integral(const Eigen::Matrix2d& hessian, const Eigen::Vector2d& optimum,
+                                double nll, double alpha, double beta_min) {
+  const Eigen::Vector2d a(alpha, 1.0 - alpha);
+  // Rounding can leave the Hessian a hair indefinite along a flat direction.
+  const double curvature = std::max(a.dot(hessian * a), 1e-300);
+  const double cross = a.dot(hessian * optimum);
+  const double beta = std::max(cross / curvature, beta_min);
+  const double residual = std::max(0.0, optimum.dot(hessian * optimum) - cross * cross / curvature);
+  return -nll - 0.5 * residual + 0.5 * std::log(2.0 * std::numbers::pi / curvature) -
+         std::log(beta);
+}
+
 Eigen::VectorXd sigma_row_masses(const Eigen::VectorXd& log_row_mass,
                                  const std::vector<double>& sigmas, bool* by_parabola) {
   // The midpoint rule, or the Gaussian through the best three when it is narrower than a bin
@@ -98,21 +110,14 @@ ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<c
     // exp(-NLL* - r(alpha) / 2) sqrt(2 pi / a'Ha) / beta_a, r = w*'Hw* - (a'Hw*)^2 / a'Ha at
     // its mode beta_a = a'Hw* / a'Ha. Summed over kAlphaPoints midpoints of each alpha bin.
     const double h_alpha = alphas[1] - alphas[0];
-    const double quadratic = fit.weights.dot(hessian * fit.weights);
     Eigen::VectorXd log_bins(columns);
     for (Eigen::Index j = 0; j < columns; ++j) {
       Eigen::VectorXd terms(kAlphaPoints);
       for (int k = 0; k < kAlphaPoints; ++k) {
         const double alpha = alphas[static_cast<std::size_t>(j)] - 0.5 * h_alpha +
                              (k + 0.5) * h_alpha / kAlphaPoints;
-        const Eigen::Vector2d a(alpha, 1.0 - alpha);
-        // Rounding can leave the Hessian a hair indefinite along a flat direction.
-        const double curvature = std::max(a.dot(hessian * a), 1e-300);
-        const double cross = a.dot(hessian * fit.weights);
-        const double beta = std::max(cross / curvature, options.beta_min);
-        const double residual = std::max(0.0, quadratic - cross * cross / curvature);
-        terms(k) = -0.5 * residual + 0.5 * std::log(2.0 * std::numbers::pi / curvature) -
-                   std::log(beta) + std::log(h_alpha / kAlphaPoints);
+        terms(k) = laplace_ray_log_integral(hessian, fit.weights, 0.0, alpha, options.beta_min) +
+                   std::log(h_alpha / kAlphaPoints);
       }
       log_bins(j) = log_sum_exp(terms);
     }

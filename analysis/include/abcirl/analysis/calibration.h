@@ -58,6 +58,13 @@ GridMass mass_of_particles(const RunPosterior& posterior, const FineGrid& fine);
 GridMass mass_of_normal(const Eigen::Vector2d& mean, const Eigen::Matrix2d& covariance,
                         const FineGrid& fine);
 
+/// The smallest level whose highest-posterior set holds `truth`'s bin: the mass of the bins more
+/// probable than it (1 when its bin has no mass). The set of level l holds the truth exactly
+/// when this is below l (highest_posterior_covers), so one number gives the coverage at every
+/// level; over truths drawn from the prior it is uniform on [0, 1] for a calibrated posterior.
+double highest_posterior_level(const GridMass& mass, const FineGrid& fine,
+                               const FieldParameters& truth);
+
 /// True when the bin holding `truth` is in the highest-posterior set of level `level`: the bins
 /// taken in decreasing mass until their total reaches `level`, and every bin tied with the last
 /// one (so a grid posterior's set is whole cells).
@@ -98,6 +105,36 @@ bool wald_covers(const Eigen::Vector2d& mean, const Eigen::Matrix2d& covariance,
 /// weighted standard deviations as se_sigma and se_alpha, status "posterior-mean".
 EstimateRow estimate_of(const std::string& method, const RunPosterior& posterior, int n_steps);
 
+/// The temperatures tau = 2^k, k = kFirstTemperatureExponent .. kLastTemperatureExponent, at which
+/// a product posterior p is tempered to p^tau (normalised) for the temperature calibration:
+/// for the exponential kernel tau scales gamma, for the Gaussian kernels it divides the scale
+/// multiple.
+inline constexpr int kFirstTemperatureExponent = -10;
+inline constexpr int kLastTemperatureExponent = 2;
+inline constexpr int kTemperatures = kLastTemperatureExponent - kFirstTemperatureExponent + 1;
+double temperature(int index);  ///< 2^(kFirstTemperatureExponent + index)
+
+/// The coverage levels of the coverage curves: 5%, 10%, ..., 95%.
+inline constexpr int kCoverageLevels = 19;
+double coverage_level(int index);  ///< (index + 1) / 20
+
+/// The reference posterior's Laplace integral against a brute-force one over log beta
+/// (check_reference_posterior in libs/likelihood), on the runs where it was checked.
+struct LaplaceCheckCells {
+  Measured total_variation = Measured::missing("not checked");
+  Measured mean_sigma = Measured::missing("not checked");  ///< Laplace minus brute force
+  Measured mean_alpha = Measured::missing("not checked");
+  Measured sd_sigma = Measured::missing("not checked");
+  Measured sd_alpha = Measured::missing("not checked");
+};
+
+/// Every tempered level n/a, as for a row that is not a product posterior.
+inline std::array<Measured, kTemperatures> no_tempered_levels() {
+  std::array<Measured, kTemperatures> levels;
+  levels.fill(Measured::missing("not a product posterior"));
+  return levels;
+}
+
 /// One method's calibration on one run (docs/formats.md, calibration.csv).
 struct CalibrationRow {
   std::string method;
@@ -107,7 +144,13 @@ struct CalibrationRow {
   FieldParameters estimate{};       ///< the method's point estimate (estimates.csv)
   Measured covered50, covered90;    ///< 1 or 0: the truth in the 50% / 90% credible set
   Measured rank_sigma, rank_alpha;  ///< marginal_ranks
-  Measured w1_sigma, w1_alpha, kl;  ///< against the reference posterior
+  Measured w1_sigma, w1_alpha, kl;  ///< against the reference posterior named by `against`
+  /// highest_posterior_level (for mle the Wald ellipse's, 1 - exp(-D^2 / 2)).
+  Measured truth_level = Measured::missing("no credible set");
+  std::string against;  ///< "reference", "apf-exact" or "" (no distances)
+  /// A product posterior's truth_level tempered at each temperature(k); n/a for other rows.
+  std::array<Measured, kTemperatures> tempered_level = no_tempered_levels();
+  LaplaceCheckCells laplace;  ///< on the reference row of a checked run; n/a elsewhere
 };
 
 /// The coverage, ranks and distances of one run-level posterior given as a grid mass (the
@@ -152,6 +195,8 @@ struct CalibrationSummary {
   double median_grid_distance = 0.0;
   double rms_grid_distance = 0.0;     ///< root mean square distance of the truths to the grid
   Proportion coverage50, coverage90;  ///< over the runs where the set exists
+  /// Coverage at coverage_level(k), from truth_level, over the runs where it exists.
+  std::array<Proportion, kCoverageLevels> coverage{};
   std::array<int, kRankBins> ranks_sigma{}, ranks_alpha{};  ///< rank histograms
   /// Pearson's chi-square of each rank histogram against the uniform one (kRankBins - 1
   /// degrees of freedom; 16.9 is its 95% point).
@@ -161,5 +206,52 @@ struct CalibrationSummary {
 
 /// Summary of `rows` (one method's); n/a values are left out of the quantity they belong to.
 CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows);
+
+/// Mean absolute gap between coverage and level over the kCoverageLevels levels of a set of
+/// truth levels (NaN for none).
+double coverage_gap(const std::vector<double>& truth_levels);
+
+/// The temperature calibration of one product method (docs/formats.md): the temperature that
+/// minimises the coverage gap over the training rows, and the test rows' coverage at
+/// temperature 1 and at that one.
+struct TemperatureFit {
+  int training = 0, test = 0;
+  double temperature = 1.0;  ///< the fitted tau (one of temperature(k))
+  double training_gap = 0.0;
+  std::array<Proportion, kCoverageLevels> before{}, after{};  ///< test rows
+  double gap_before = 0.0, gap_after = 0.0;                   ///< test rows
+};
+/// NaN temperature when a side has no rows with every tempered level.
+TemperatureFit fit_temperature(const std::vector<CalibrationRow>& training,
+                               const std::vector<CalibrationRow>& test);
+
+/// Whether a calibration run is a training run of the temperature calibration: its draw (the
+/// number of its `ai` label, "apf-17") is odd; the even draws are the test runs.
+bool is_training_run(const std::string& ai);
+
+/// Levels (of kCoverageLevels) whose Wilson interval must hold the nominal level for a
+/// calibrated verdict: 15 of 19, as the binning of the posteriors on the fine grid shifts the
+/// coverage of the lowest levels even for an exact posterior.
+inline constexpr int kCalibratedLevels = 15;
+
+/// A coverage curve read as a verdict: calibrated when the nominal level lies inside the
+/// Wilson 95% interval at kCalibratedLevels levels or more; otherwise over-confident when the
+/// coverage falls short of the level on average, under-confident when it exceeds it.
+struct CoverageVerdict {
+  bool calibrated = false;
+  int levels_inside = 0;         ///< levels whose Wilson interval holds the nominal level
+  double mean_signed_gap = 0.0;  ///< mean of coverage - level over the levels
+  int runs = 0;
+};
+CoverageVerdict verdict_of(const std::array<Proportion, kCoverageLevels>& curve);
+
+/// The Laplace checks among `rows` (reference rows with laplace cells).
+struct LaplaceCheckSummary {
+  int runs = 0;
+  double median_tv = 0.0, max_tv = 0.0;
+  double max_mean_sigma = 0.0, max_mean_alpha = 0.0;  ///< largest |Laplace - brute force|
+  double max_sd_sigma = 0.0, max_sd_alpha = 0.0;
+};
+LaplaceCheckSummary summarize_laplace_checks(const std::vector<CalibrationRow>& rows);
 
 }  // namespace abcirl

@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <abcirl/abc/prior.h>
@@ -40,6 +41,11 @@ struct RunTask {
   bool first_of_group = false;        ///< set 1 of its AI: gets per-step files and snapshots
   std::function<Trajectory()> produce;
   std::string input_fingerprint;  ///< hash of the inputs that are not in the config
+  /// Of a theta sample's run: who demonstrated it ("apf", "lmdp"), which draw (from 1), and
+  /// the prior of beta that an LMDP demonstrator drew its beta from (calibration_rows).
+  std::string demonstrator;
+  int draw = 0;
+  std::optional<std::pair<double, double>> beta_prior;
 };
 
 /// Everything that determines a batch's results, apart from its tasks.

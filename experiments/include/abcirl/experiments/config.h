@@ -5,6 +5,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <abcirl/abc/prior.h>
@@ -37,6 +38,9 @@ struct Demonstrator {
   std::string kind = "apf";  ///< "apf" (the study's controller) or "lmdp" (docs/model.md 6)
   double beta = 1000.0;      ///< the LMDP policy's inverse temperature (lmdp only)
   std::uint64_t seed = 1;    ///< the LMDP policy's draws: seeded by (seed, draw, set) (lmdp only)
+  /// Instead of `beta`: each run's beta drawn log-uniformly from [low, high], the prior the
+  /// reference posterior then integrates over (lmdp only).
+  std::optional<std::pair<double, double>> beta_prior;
 };
 
 /// An experiment as its config file describes it (experiments/configs/*.json; every key is

@@ -21,4 +21,8 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
 /// std::nullopt without calibration results.
 std::optional<Figure> calibration_figure(const ResultSet& results);
 
+/// Fig. 13: coverage against level (calibration_curves.h); std::nullopt without calibration
+/// results.
+std::optional<Figure> calibration_coverage_figure(const ResultSet& results);
+
 }  // namespace abcirl::report

@@ -27,8 +27,8 @@ struct ApfConsistentSet {
 };
 
 /// The consistent set of `steps` of `trajectory` at each of `sigmas` (positive), alphas within
-/// [alpha_low, alpha_high]. A sigma stops being examined at the first step that empties its
-/// interval.
+/// [alpha_low, alpha_high]. The steps are taken nearest obstacle first, and a sigma stops being
+/// examined at the first step that empties its interval.
 ApfConsistentSet apf_consistent_set(const Trajectory& trajectory, std::span<const int> steps,
                                     const std::vector<double>& sigmas, double alpha_low,
                                     double alpha_high);

@@ -31,6 +31,14 @@ struct ReferencePosterior {
   long long evaluations = 0;  ///< NLL evaluations, with or without derivatives
 };
 
+/// Laplace's integral over log beta along the ray w = beta (alpha, 1 - alpha) at one sigma, as a
+/// log, given the weight fit there (its NLL and optimum w*, the NLL's Hessian H at w*): with
+/// NLL(w) ~ NLL* + (w - w*)' H (w - w*) / 2 it is a Gaussian integral in beta,
+/// -NLL* - r / 2 + log sqrt(2 pi / a'Ha) - log beta_a, r = w*'Hw* - (a'Hw*)^2 / a'Ha, at its mode
+/// beta_a = a'Hw* / a'Ha (at least beta_min).
+double laplace_ray_log_integral(const Eigen::Matrix2d& hessian, const Eigen::Vector2d& optimum,
+                                double nll, double alpha, double beta_min);
+
 /// Unnormalised masses of the sigma rows (bins centred on `sigmas`, equal spacing) from the
 /// logs of their integrals at the centres: the midpoint rule, or, when the Gaussian through the
 /// logs of the best row and its two neighbours is narrower than a bin, that Gaussian's bin

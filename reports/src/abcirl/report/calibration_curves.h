@@ -1,0 +1,40 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <abcirl/analysis/calibration.h>
+#include <abcirl/report/gnuplot.h>
+
+namespace abcirl::report {
+
+/// One demonstrator's rows of a calibration.csv, by method in table order.
+struct CalibrationGroup {
+  std::string demonstrator;          ///< "apf", "lmdp"
+  std::vector<std::string> methods;  ///< in table order
+  std::map<std::string, std::vector<CalibrationRow>> rows;
+  std::map<std::string, std::vector<std::string>> ais;  ///< each row's run label ("apf-17")
+};
+std::vector<CalibrationGroup> calibration_groups(const std::vector<CalibrationRecord>& records);
+
+/// A legend's label: the smc scheme's long parameter list shortened to its name.
+std::string short_method_label(const std::string& method);
+/// "APF controller (...)" for "apf", and so on.
+std::string demonstrator_title(const std::string& demonstrator);
+
+/// The section's two opening sentences, read from the coverage curves: which methods are
+/// calibrated under which demonstrator, and why the others are not.
+std::string calibration_opening(const std::vector<CalibrationRecord>& records);
+/// The coverage at every level, per demonstrator and method; the APF runs whose consistent set
+/// is empty; the temperature calibration of the product posteriors; the Laplace check.
+std::string coverage_text(const std::vector<CalibrationRecord>& records);
+
+/// Fig. 13: coverage against level, one panel per demonstrator, with the diagonal and the
+/// Wilson 95% band of a calibrated method; std::nullopt without records.
+std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& records);
+inline constexpr const char* kCoverageFigure = "fig13-calibration-coverage";
+
+}  // namespace abcirl::report
