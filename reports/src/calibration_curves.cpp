@@ -29,6 +29,9 @@ std::pair<std::vector<CalibrationRow>, std::vector<CalibrationRow>> split(
   return sides;
 }
 
+// The palette repeats after 10 colours: later methods are dashed.
+std::string dash_of(std::size_t colour) { return colour >= 10 ? " dt 2" : ""; }
+
 bool is_product(const std::vector<CalibrationRow>& rows) {
   return !rows.empty() && rows.front().posterior == "product";
 }
@@ -190,7 +193,8 @@ std::string coverage_text(const std::vector<CalibrationRecord>& records) {
   if (check.runs > 0) {
     text +=
         "The reference's Laplace integral over beta against a brute-force one (exact NLLs "
-        "on 15 points along log beta for each of the reference's rays, "
+        "on 11 points along log beta, 1.2 sds apart around each ray's mode, on the central "
+        "rays of the heaviest bins holding all but 1e-4 of the reference's mass, at most 200; "
         "libs/likelihood/reference_check.h) on " +
         std::to_string(check.runs) + " LMDP runs: total variation distance median " +
         format_fixed(check.median_tv, 4) + ", largest " + format_fixed(check.max_tv, 4) +
@@ -209,9 +213,9 @@ std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& reco
   figure.name = kCoverageFigure;
   figure.title = "Fig. 13: coverage against level in the calibration experiment";
   const int columns = static_cast<int>(groups.size());
-  figure.script = svg_terminal(520 * columns + 260, 480) + "set output " +
+  figure.script = svg_terminal(520 * columns + 420, 480) + "set output " +
                   gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
-  const PanelGrid grid(1, columns, Box{0.07, 0.74, 0.11, 0.9}, 0.07, 0.0);
+  const PanelGrid grid(1, columns, Box{0.06, 0.68, 0.11, 0.9}, 0.06, 0.0);
   std::vector<std::string> methods;
   for (const CalibrationGroup& group : groups) {
     for (const std::string& method : group.methods) {
@@ -256,17 +260,17 @@ std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& reco
       figure.data.push_back({file, data});
       plots.push_back(gnuplot_quote(file) +
                       " using 1:2 with linespoints pt 7 ps 0.4 lw 1.5 lc rgb " +
-                      gnuplot_quote(method_color(colour)));
+                      gnuplot_quote(method_color(colour)) + dash_of(colour));
     }
     figure.script += "plot " + join(plots, ", ") + "\n";
   }
   figure.script += "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\n";
-  figure.script += place_panel(Box{0.76, 0.99, 0.11, 0.9});
+  figure.script += place_panel(Box{0.7, 0.99, 0.11, 0.9});
   figure.script += "set xrange [0:1]\nset yrange [0:1]\nset key left top reverse Left\n";
   std::vector<std::string> keys;
   for (std::size_t k = 0; k < methods.size(); ++k) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + " title " +
-                   gnuplot_quote(short_method_label(methods[k])));
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + dash_of(k) +
+                   " title " + gnuplot_quote(short_method_label(methods[k])));
   }
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =
