@@ -38,6 +38,43 @@ Eigen::VectorXd normal_bin_masses(const std::vector<double>& centres, double mea
 
 }  // namespace
 
+double laplace_ray_log_integral(const Eigen::Matrix2d& hessian, const Eigen::Vector2d& optimum,
+                                double nll, double alpha, double beta_min) {
+  const Eigen::Vector2d a(alpha, 1.0 - alpha);
+  // Rounding can leave the Hessian a hair indefinite along a flat direction.
+  const double curvature = std::max(a.dot(hessian * a), 1e-300);
+  const double cross = a.dot(hessian * optimum);
+  const double beta = std::max(cross / curvature, beta_min);
+  const double residual = std::max(0.0, optimum.dot(hessian * optimum) - cross * cross / curvature);
+  return -nll - 0.5 * residual + 0.5 * std::log(2.0 * std::numbers::pi / curvature) -
+         std::log(beta);
+}
+
+Eigen::VectorXd sigma_row_masses(const Eigen::VectorXd& log_row_mass,
+                                 const std::vector<double>& sigmas, bool* by_parabola) {
+  // The midpoint rule, or the Gaussian through the best three when it is narrower than a bin
+  // (then the midpoint values would put nearly all mass on the nearest centre).
+  const auto rows = log_row_mass.size();
+  Eigen::Index best = 0;
+  log_row_mass.maxCoeff(&best);
+  Eigen::VectorXd row_mass = (log_row_mass.array() - log_row_mass(best)).exp();
+  if (by_parabola) *by_parabola = false;
+  const double h = sigmas[1] - sigmas[0];
+  if (best > 0 && best + 1 < rows) {
+    const double left = log_row_mass(best - 1);
+    const double middle = log_row_mass(best);
+    const double right = log_row_mass(best + 1);
+    const double curvature = (left - 2.0 * middle + right) / (h * h);
+    if (curvature < 0.0 && std::sqrt(-1.0 / curvature) < h) {
+      const double mean =
+          sigmas[static_cast<std::size_t>(best)] - (right - left) / (2.0 * h * curvature);
+      row_mass = normal_bin_masses(sigmas, mean, std::sqrt(-1.0 / curvature));
+      if (by_parabola) *by_parabola = true;
+    }
+  }
+  return row_mass;
+}
+
 ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<const int> steps,
                                        const std::vector<double>& sigmas,
                                        const std::vector<double>& alphas,
@@ -73,21 +110,14 @@ ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<c
     // exp(-NLL* - r(alpha) / 2) sqrt(2 pi / a'Ha) / beta_a, r = w*'Hw* - (a'Hw*)^2 / a'Ha at
     // its mode beta_a = a'Hw* / a'Ha. Summed over kAlphaPoints midpoints of each alpha bin.
     const double h_alpha = alphas[1] - alphas[0];
-    const double quadratic = fit.weights.dot(hessian * fit.weights);
     Eigen::VectorXd log_bins(columns);
     for (Eigen::Index j = 0; j < columns; ++j) {
       Eigen::VectorXd terms(kAlphaPoints);
       for (int k = 0; k < kAlphaPoints; ++k) {
         const double alpha = alphas[static_cast<std::size_t>(j)] - 0.5 * h_alpha +
                              (k + 0.5) * h_alpha / kAlphaPoints;
-        const Eigen::Vector2d a(alpha, 1.0 - alpha);
-        // Rounding can leave the Hessian a hair indefinite along a flat direction.
-        const double curvature = std::max(a.dot(hessian * a), 1e-300);
-        const double cross = a.dot(hessian * fit.weights);
-        const double beta = std::max(cross / curvature, options.beta_min);
-        const double residual = std::max(0.0, quadratic - cross * cross / curvature);
-        terms(k) = -0.5 * residual + 0.5 * std::log(2.0 * std::numbers::pi / curvature) -
-                   std::log(beta) + std::log(h_alpha / kAlphaPoints);
+        terms(k) = laplace_ray_log_integral(hessian, fit.weights, 0.0, alpha, options.beta_min) +
+                   std::log(h_alpha / kAlphaPoints);
       }
       log_bins(j) = log_sum_exp(terms);
     }
@@ -96,24 +126,8 @@ ReferencePosterior reference_posterior(const Trajectory& trajectory, std::span<c
     alpha_mass.row(i) /= alpha_mass.row(i).sum();
   }
 
-  // Over sigma: the midpoint rule, or the Gaussian through the best three when it is narrower
-  // than a bin (then the midpoint values would put nearly all mass on the nearest centre).
-  Eigen::Index best = 0;
-  log_row_mass.maxCoeff(&best);
-  Eigen::VectorXd row_mass = (log_row_mass.array() - log_row_mass(best)).exp();
-  const double h = sigmas[1] - sigmas[0];
-  if (best > 0 && best + 1 < rows) {
-    const double left = log_row_mass(best - 1);
-    const double middle = log_row_mass(best);
-    const double right = log_row_mass(best + 1);
-    const double curvature = (left - 2.0 * middle + right) / (h * h);
-    if (curvature < 0.0 && std::sqrt(-1.0 / curvature) < h) {
-      const double mean =
-          sigmas[static_cast<std::size_t>(best)] - (right - left) / (2.0 * h * curvature);
-      row_mass = normal_bin_masses(sigmas, mean, std::sqrt(-1.0 / curvature));
-      result.sigma_resolved_by_parabola = true;
-    }
-  }
+  const Eigen::VectorXd row_mass =
+      sigma_row_masses(log_row_mass, sigmas, &result.sigma_resolved_by_parabola);
   result.probability = row_mass.asDiagonal() * alpha_mass;
   result.probability /= result.probability.sum();
   return result;
