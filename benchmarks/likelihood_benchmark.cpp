@@ -1,11 +1,13 @@
 // One pooled maximum-likelihood fit (docs/model.md 6) over every step of the simulated run of
 // benchmark_support.h, with the default LikelihoodOptions.
 
+#include <memory>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "benchmark_support.h"
+#include <abcirl/abc/inference.h>
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/simulator.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
@@ -95,14 +97,23 @@ void likelihood_evaluate(benchmark::State& state) {
 BENCHMARK(likelihood_evaluate)->Unit(benchmark::kMillisecond);
 
 /// One step of the "likelihood" scheme: the 140 cells' log-likelihoods at the pooled beta
-/// from the shared evidence (evaluated beforehand for a sample of states, so only the
-/// scheme's own work is timed).
+/// from the shared evidence (evaluated beforehand for a sample of states, with the per-cell
+/// values the scheme reads, so only the scheme's own work is timed). The scheme has seen the
+/// whole run first (its fits), as in run_inference.
+class NoSink : public PosteriorSink {
+ public:
+  void consume(std::size_t, const StepEvidence&, const StepPosterior&, int) override {}
+};
+
 void likelihood_scheme_step(benchmark::State& state) {
   const Trajectory& run = benchmarks::simulated_run();
   const GridPrior prior = GridPrior::study_grid();
-  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
-  LikelihoodScheme scheme;
-  scheme.begin_run(RunContext{run, prior, simulator, nullptr});
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  schemes.push_back(std::make_unique<LikelihoodScheme>());
+  NoSink sink;
+  run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
+  auto& scheme = static_cast<LikelihoodScheme&>(*schemes.front());
+  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast, scheme.uses_cell_values());
   std::vector<StepEvidence> sample(64);
   for (std::size_t k = 0; k < sample.size(); ++k) {
     // Steps past the first checkpoints, which all have a fitted beta.

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -15,6 +16,7 @@
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/scan_data.h>
 #include <abcirl/world/simulation.h>
 
 namespace abcirl {
@@ -69,9 +71,10 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
   EXPECT_TRUE(fit.robust_covariance.allFinite());
   EXPECT_TRUE(fit.sigma_identified);
 
-  // The profile: reported on its grid over every step, there at most the scan tolerance above
-  // the exact weight fit and never below it; the optimum is no worse than any grid point, and
-  // the best grid sigma is next to it.
+  // The profile: reported on its grid over every step, from the single-precision scan, there
+  // within the scan tolerance plus the certificate's margin for single precision (1e-3 + 1e-5
+  // nats a step, pooled_mle.cpp) of the exact weight fit; the optimum is no worse than any grid
+  // point, and the best grid sigma is next to it.
   const std::vector<double> grid = default_profile_sigmas();
   ASSERT_EQ(fit.profile.size(), grid.size());
   std::size_t best_grid = 0;
@@ -87,8 +90,9 @@ TEST(LikelihoodPooledMle, FitsTheAiOneRun) {
     LikelihoodData everything(run, steps);
     everything.set_sigma(0.55);
     const WeightFit at_truth = fit_weights(everything, {}, lmdp_weights(0.5, 1.0));
-    EXPECT_GE(fit.profile[5].second, at_truth.nll - 1e-9);
-    EXPECT_LE(fit.profile[5].second, at_truth.nll + LikelihoodOptions{}.scan_tolerance);
+    const double margin = 1e-3 + 1e-5 * 2000;
+    EXPECT_GE(fit.profile[5].second, at_truth.nll - margin);
+    EXPECT_LE(fit.profile[5].second, at_truth.nll + LikelihoodOptions{}.scan_tolerance + margin);
   }
   LikelihoodData data(run, steps);
   // A local minimum of the profile in sigma.
@@ -340,19 +344,22 @@ TEST(LikelihoodConsistency, RecoversTheParametersOfItsOwnPolicy) {
   }
 }
 
-// Over 100 fixed-seed samples of the LMDP's own policy (the model well specified), the 95%
-// Wald intervals estimate +- 1.96 se cover the truth in 90-98% of them, for the
-// observed-information and for the robust standard errors, and for each parameter. (95% of
-// 100 is 95 with a binomial sd of 2.2.) The measured rates are printed and recorded in
-// docs/performance.md.
+// Over 100 fixed-seed samples of the LMDP's own policy (the model well specified, the headings
+// drawn independently given the states), the 95% intervals cover the truth in 90-98% of them
+// for every kind: Wald intervals estimate +- 1.96 se with the observed-information, robust,
+// HAC and block-bootstrap standard errors, for each parameter, and the profile-likelihood
+// interval of sigma. (95% of 100 is 95 with a binomial sd of 2.2.) The measured rates are
+// printed and recorded in docs/performance.md.
 TEST(LikelihoodConsistency, StandardErrorsCoverTheTruth) {
   const Trajectory& run = testing::ai1_run();
   const TrueParameters truth{0.55, 0.72, 3000.0, 0, 0, 0};
   constexpr int kReplicates = 100;
   constexpr int kSteps = 300;
+  constexpr int kKinds = 4;
   const std::vector<int> states = testing::spread_steps(kSteps, run.size());
-  int covered[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  double squared[2][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  int covered[kKinds][3] = {};
+  double squared[kKinds][3] = {};
+  int profile_covered = 0;
   for (int r = 0; r < kReplicates; ++r) {
     const Trajectory sample = testing::resample_headings(
         run, states, {truth.sigma, truth.alpha}, truth.beta, 5000 + static_cast<unsigned>(r));
@@ -360,19 +367,26 @@ TEST(LikelihoodConsistency, StandardErrorsCoverTheTruth) {
     ASSERT_TRUE(fit.se_note.empty()) << "replicate " << r << ": " << fit.se_note;
     const double error[3] = {fit.sigma - truth.sigma, fit.alpha - truth.alpha,
                              std::log(fit.beta) - std::log(truth.beta)};
-    const double se[2][3] = {{fit.se_sigma, fit.se_alpha, fit.se_log_beta},
-                             {fit.robust_se_sigma, fit.robust_se_alpha, fit.robust_se_log_beta}};
-    for (int kind = 0; kind < 2; ++kind) {
+    const double se[kKinds][3] = {
+        {fit.se_sigma, fit.se_alpha, fit.se_log_beta},
+        {fit.robust_se_sigma, fit.robust_se_alpha, fit.robust_se_log_beta},
+        {fit.hac_se_sigma, fit.hac_se_alpha, fit.hac_se_log_beta},
+        {fit.bootstrap_se_sigma, fit.bootstrap_se_alpha, fit.bootstrap_se_log_beta}};
+    for (int kind = 0; kind < kKinds; ++kind) {
       for (int i = 0; i < 3; ++i) {
         const double z = error[i] / se[kind][i];
         covered[kind][i] += std::abs(z) <= 1.959964 ? 1 : 0;
         squared[kind][i] += z * z;
       }
     }
+    ASSERT_LT(fit.profile_lower_sigma, fit.sigma) << "replicate " << r;
+    ASSERT_GT(fit.profile_upper_sigma, fit.sigma) << "replicate " << r;
+    profile_covered +=
+        fit.profile_lower_sigma <= truth.sigma && truth.sigma <= fit.profile_upper_sigma ? 1 : 0;
   }
   const char* names[3] = {"sigma", "alpha", "log beta"};
-  const char* kinds[2] = {"observed-information", "robust"};
-  for (int kind = 0; kind < 2; ++kind) {
+  const char* kinds[kKinds] = {"observed-information", "robust", "HAC", "block-bootstrap"};
+  for (int kind = 0; kind < kKinds; ++kind) {
     for (int i = 0; i < 3; ++i) {
       const double rms = std::sqrt(squared[kind][i] / kReplicates);
       std::cout << "[ measured ] " << kinds[kind] << " " << names[i] << ": " << covered[kind][i]
@@ -381,6 +395,41 @@ TEST(LikelihoodConsistency, StandardErrorsCoverTheTruth) {
       EXPECT_LE(covered[kind][i], 98) << kinds[kind] << " " << names[i];
     }
   }
+  std::cout << "[ measured ] profile-likelihood sigma: " << profile_covered << "/" << kReplicates
+            << " 95% intervals cover the truth\n";
+  EXPECT_GE(profile_covered, 90);
+  EXPECT_LE(profile_covered, 98);
+}
+
+// The profile-likelihood interval of sigma cuts the exact profile at 1.92 nats above the
+// optimum (within the 0.02 nats its ends are found to), is close to the Wald interval where the
+// profile is about quadratic, and reaches the search bound where the profile stays within the
+// cut up to it.
+TEST(LikelihoodPooledMle, ProfileIntervalCutsTheProfileAtTheChiSquareQuantile) {
+  const Trajectory sample = testing::resample_headings(
+      testing::ai1_run(), testing::spread_steps(2000, 2000), {0.55, 0.72}, 3000.0, 31);
+  const std::vector<int> steps = all_steps(sample);
+  const PooledFit fit = fit_pooled_mle(sample, steps);
+  LikelihoodData data(sample, steps);
+  for (const double end : {fit.profile_lower_sigma, fit.profile_upper_sigma}) {
+    data.set_sigma(end);
+    const double rise = fit_weights(data, {}, lmdp_weights(fit.alpha, fit.beta)).nll - fit.nll;
+    EXPECT_NEAR(rise, 1.92, 0.021) << "end " << end;
+  }
+  const double half_width = 0.5 * (fit.profile_upper_sigma - fit.profile_lower_sigma);
+  EXPECT_NEAR(half_width / (1.959964 * fit.se_sigma), 1.0, 0.15);
+  std::cout << "[ measured ] profile interval [" << fit.profile_lower_sigma << ", "
+            << fit.profile_upper_sigma << "] around " << fit.sigma << ", Wald +- "
+            << 1.959964 * fit.se_sigma << "; " << fit.profile_evaluations << " sigmas\n";
+
+  LikelihoodOptions options;
+  options.profile_sigmas = {0.7, 1.0, 1.3};
+  options.sigma_min = 0.7;  // the truth, 0.55, lies below
+  const PooledFit on_bound = fit_pooled_mle(sample, steps, options);
+  EXPECT_TRUE(on_bound.sigma_at_bound);
+  EXPECT_EQ(on_bound.profile_lower_sigma, 0.7);
+  EXPECT_GT(on_bound.profile_upper_sigma, 0.7);
+  EXPECT_LT(on_bound.profile_upper_sigma, 1.0);
 }
 
 // The fit is the global maximum on all the data: at 12 parameter points drawn with a fixed
@@ -429,6 +478,83 @@ TEST(LikelihoodConsistency, FitIsTheGlobalOptimumOfADenseProfile) {
       EXPECT_LE(fit.profile_gap, 0.0) << label;
     }
   }
+}
+
+// The scan runs in single precision (ScanData) and only has to rank basins: on the cases of the
+// dense-profile test above, the single-precision scan and the same scan in double precision
+// (LikelihoodData, same sigmas, same warm starts, same tolerance) have the same local minima in
+// the same order, so the polish starts from the same basins; their values differ by far less
+// than the certificate's margin (1e-3 + 1e-5 nats a step).
+TEST(LikelihoodConsistency, SinglePrecisionScanFindsTheBasinsOfTheDoubleScan) {
+  const Trajectory& run = testing::ai1_run();
+  std::mt19937_64 generator(20261216);
+  const LikelihoodOptions options;
+  const std::vector<double> sigmas = scan_sigmas(options);
+  double largest_difference = 0.0;
+  int case_index = 0;
+  for (int draw = 0; draw < 12; ++draw) {
+    const double sigma = 0.1 + 1.4 * testing::portable_uniform(generator);
+    const double alpha = 0.05 + 0.9 * testing::portable_uniform(generator);
+    const double beta = std::pow(10.0, 1.0 + 3.0 * testing::portable_uniform(generator));
+    for (const int n : {300, 2000}) {
+      const Trajectory sample =
+          testing::resample_headings(run, testing::spread_steps(n, run.size()), {sigma, alpha},
+                                     beta, 900 + static_cast<unsigned>(case_index++));
+      const std::vector<int> steps = all_steps(sample);
+      LikelihoodData exact(sample, steps);
+      ScanData single(sample, steps, nullptr, FieldEvaluation::kFast);
+      WeightSolverOptions solver;
+      solver.tolerance = options.scan_tolerance;
+      std::vector<double> values[2];
+      LmdpWeights start[2] = {lmdp_weights(0.5, 1.0), lmdp_weights(0.5, 1.0)};
+      for (auto s = sigmas.rbegin(); s != sigmas.rend(); ++s) {
+        exact.set_sigma(*s);
+        single.set_sigma(*s);
+        const WeightFit fits[2] = {
+            fit_weights(exact, exact.all_columns(), options.weights, start[0], solver),
+            fit_weights(single, exact.all_columns(), options.weights, start[1], solver)};
+        for (int k = 0; k < 2; ++k) {
+          values[k].insert(values[k].begin(), fits[k].nll);
+          start[k] = fits[k].weights;
+        }
+      }
+      std::vector<std::size_t> minima[2];
+      for (int k = 0; k < 2; ++k) {
+        std::vector<std::pair<double, std::size_t>> found;
+        for (std::size_t i = 0; i < sigmas.size(); ++i) {
+          const bool left = i == 0 || values[k][i] < values[k][i - 1];
+          const bool right = i + 1 == sigmas.size() || values[k][i] <= values[k][i + 1];
+          if (left && right) found.emplace_back(values[k][i], i);
+        }
+        std::stable_sort(found.begin(), found.end());
+        for (const auto& [value, index] : found) minima[k].push_back(index);
+      }
+      double difference = 0.0;
+      for (std::size_t i = 0; i < sigmas.size(); ++i) {
+        difference = std::max(difference, std::abs(values[0][i] - values[1][i]));
+      }
+      largest_difference = std::max(largest_difference, difference);
+      const std::string label = "truth (" + std::to_string(sigma) + ", " + std::to_string(alpha) +
+                                ", " + std::to_string(beta) + "), n = " + std::to_string(n);
+      EXPECT_EQ(minima[0], minima[1]) << label;
+      EXPECT_LT(difference, 1e-3 + 1e-5 * n) << label;
+    }
+  }
+  std::cout << "[ measured ] single against double scan: largest profile difference "
+            << largest_difference << " nats\n";
+}
+
+// A fit takes at most kMaxFitSteps steps (its memory grows with them): more is an InputError
+// that names the limit, before anything is allocated.
+TEST(LikelihoodPooledMle, RefusesMoreStepsThanTheLimit) {
+  const Trajectory& run = testing::ai1_run();
+  const std::vector<int> too_many(static_cast<std::size_t>(kMaxFitSteps) + 1, 0);
+  const std::string message = testing::input_error_of([&] {
+    fit_pooled_mles(run, {{too_many, true}});
+  });
+  EXPECT_NE(message.find(std::to_string(kMaxFitSteps)), std::string::npos) << message;
+  EXPECT_THROW(LikelihoodData(run, too_many), InputError);
+  EXPECT_THROW(ScanData(run, too_many, nullptr, FieldEvaluation::kFast), InputError);
 }
 
 }  // namespace

@@ -178,25 +178,38 @@ TEST(LikelihoodScheme, AnEmptyRunHasNoPooledBeta) {
   EXPECT_TRUE((posterior.log_probability.array() == -std::log(140.0)).all());
 }
 
+// Each cell's log-likelihood is the LMDP policy of its own sigma column and alpha
+// (lmdp_log_probability), from the RL choice's values kept in the evidence or, without them,
+// from the fields. The two forms round their exponents differently (beta (alpha r +
+// (1 - alpha) g) against beta alpha r + beta (1 - alpha) g): at beta 2500 and values up to about
+// 40 that is a few 1e-11 nats.
 TEST(LikelihoodScheme, CellLogLikelihoodsUseEachCellsSigmaColumn) {
   const Trajectory& run = testing::ai1_run();
   const GridPrior prior = GridPrior::study_grid();
-  const StepSimulator simulator(prior.support(), FieldEvaluation::kReference);
-  StepEvidence evidence;
-  simulator.evaluate(run, 1234, evidence);
-  Eigen::VectorXd log_likelihood;
   const int heading = run.transitions[1234].heading;
-  cell_log_likelihoods(evidence.fields, evidence.sigma_column, prior.support(), 2500.0, heading,
-                       log_likelihood);
-  ASSERT_EQ(log_likelihood.size(), 140);
-  EXPECT_TRUE((log_likelihood.array() <= 0.0).all());
-  const int cell = prior.cell(5, 7);  // sigma 0.55, alpha 0.75
-  EXPECT_DOUBLE_EQ(log_likelihood(cell), lmdp_log_probability(evidence.fields.repulsive.col(5),
-                                                              evidence.fields.attractive,
-                                                              lmdp_weights(0.75, 2500.0), heading));
-  EXPECT_THROW(
-      cell_log_likelihoods(evidence.fields, {0, 1}, prior.support(), 1.0, heading, log_likelihood),
-      std::invalid_argument);
+  Eigen::VectorXd from[2];
+  for (const bool keep : {true, false}) {
+    const StepSimulator simulator(prior.support(), FieldEvaluation::kReference, keep);
+    StepEvidence evidence;
+    simulator.evaluate(run, 1234, evidence);
+    EXPECT_EQ(evidence.cell_values.cols(), keep ? 140 : 0);
+    Eigen::VectorXd& log_likelihood = from[keep ? 0 : 1];
+    cell_log_likelihoods(evidence, 2500.0, log_likelihood);
+    ASSERT_EQ(log_likelihood.size(), 140);
+    EXPECT_TRUE((log_likelihood.array() <= 0.0).all());
+    for (std::size_t i = 0; i < prior.support().size(); ++i) {
+      const FieldParameters& cell = prior.support()[i];
+      const double direct = lmdp_log_probability(
+          evidence.fields.repulsive.col(evidence.sigma_column[i]), evidence.fields.attractive,
+          lmdp_weights(cell.alpha, 2500.0), heading);
+      EXPECT_TRUE(testing::near(log_likelihood(static_cast<Eigen::Index>(i)), direct, 1e-10))
+          << "cell " << i;
+    }
+    const int cell = prior.cell(5, 7);  // sigma 0.55, alpha 0.75: column 5
+    EXPECT_EQ(evidence.sigma_column[static_cast<std::size_t>(cell)], 5);
+  }
+  // The kept values are the ones the fields give, rounded alike.
+  EXPECT_EQ(from[0], from[1]);
 }
 
 }  // namespace

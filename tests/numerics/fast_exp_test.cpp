@@ -61,5 +61,27 @@ TEST(FastExp2, ExactAtIntegersAndNormalAtTheFloor) {
   EXPECT_TRUE(std::isnormal(fast_math::fast_exp2(fast_math::kFastExp2Floor)));
 }
 
+std::int32_t ulps_apart(float a, float b) {
+  return std::abs(std::bit_cast<std::int32_t>(a) - std::bit_cast<std::int32_t>(b));
+}
+
+// fast_expf within 2 ulp of the correctly rounded single-precision exp on [kFastExpfFloor, 0]:
+// double's exp rounded to float stands in for it.
+TEST(FastExpf, WithinTwoUlpOfTheRoundedExpOnItsDomain) {
+  std::int32_t worst = 0;
+  sweep(fast_math::kFastExpfFloor, 0.0, 1'000'003, [&](double x) {
+    const auto argument = static_cast<float>(x);
+    const float fast = fast_math::fast_expf(argument);
+    const auto exact = static_cast<float>(std::exp(static_cast<double>(argument)));
+    worst = std::max(worst, ulps_apart(fast, exact));
+    ASSERT_LE(ulps_apart(fast, exact), 2)
+        << "x = " << argument << ": " << fast << " against " << exact;
+  });
+  RecordProperty("worst_ulps", static_cast<int>(worst));
+  EXPECT_EQ(fast_math::fast_expf(0.0f), 1.0f);
+  EXPECT_EQ(fast_math::fast_expf(-0.0f), 1.0f);
+  EXPECT_TRUE(std::isnormal(fast_math::fast_expf(fast_math::kFastExpfFloor)));
+}
+
 }  // namespace
 }  // namespace abcirl

@@ -80,7 +80,9 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
                             FieldEvaluation evaluation, PosteriorSink& sink,
                             const Prior* continuous_prior, EvidenceObserver* observer) {
-  const StepSimulator simulator(prior.support(), evaluation);
+  bool cell_values = false;
+  for (const auto& scheme : schemes) cell_values |= scheme->uses_cell_values();
+  const StepSimulator simulator(prior.support(), evaluation, cell_values);
   InferenceCost cost;
   cost.scheme_seconds.assign(schemes.size(), 0.0);
   const RunContext context{trajectory, prior, simulator, continuous_prior};
@@ -128,6 +130,11 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
       cost.scheme_seconds[m] += seconds_since(start);
       sink.consume(m, evidence, posterior, one_step_ahead);
     }
+  }
+  for (std::size_t m = 0; m < schemes.size(); ++m) {
+    const auto start = std::chrono::steady_clock::now();
+    schemes[m]->end_run();
+    cost.scheme_seconds[m] += seconds_since(start);
   }
   return cost;
 }

@@ -24,8 +24,11 @@ double predicted_distance(const Transition& step, int heading) {
   return (step.position + kStepLength * heading_vector(heading) - step.next_position).norm();
 }
 
-StepSimulator::StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode)
-    : support_(&support), evaluator_(distinct_sigmas(support, sigma_column_), mode) {}
+StepSimulator::StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode,
+                             bool keep_cell_values)
+    : support_(&support),
+      keep_cell_values_(keep_cell_values),
+      evaluator_(distinct_sigmas(support, sigma_column_), mode) {}
 
 void StepSimulator::evaluate(const Trajectory& trajectory, int index,
                              StepEvidence& evidence) const {
@@ -41,9 +44,18 @@ void StepSimulator::evaluate(const Trajectory& trajectory, int index,
   const std::size_t cells = support.size();
   evidence.headings.resize(cells);
   evidence.distances.resize(static_cast<Eigen::Index>(cells));
+  if (keep_cell_values_) {
+    evidence.cell_values.resize(kHeadingCount, static_cast<Eigen::Index>(cells));
+  } else {
+    evidence.cell_values.resize(0, 0);
+  }
   for (std::size_t i = 0; i < cells; ++i) {
-    const int heading = rl_heading(evidence.fields.repulsive.col(sigma_column_[i]),
-                                   evidence.fields.attractive, support[i].alpha);
+    const auto column = evidence.fields.repulsive.col(sigma_column_[i]);
+    const int heading =
+        keep_cell_values_
+            ? rl_heading(column, evidence.fields.attractive, support[i].alpha,
+                         evidence.cell_values.col(static_cast<Eigen::Index>(i)).data())
+            : rl_heading(column, evidence.fields.attractive, support[i].alpha);
     evidence.headings[i] = heading;
     evidence.distances(static_cast<Eigen::Index>(i)) = predicted_distance(step, heading);
   }

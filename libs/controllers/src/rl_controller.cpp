@@ -7,6 +7,12 @@ namespace abcirl {
 
 int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                const Eigen::VectorXd& attractive, double alpha) {
+  alignas(64) std::array<double, kHeadingCount> values;
+  return rl_heading(repulsive, attractive, alpha, values.data());
+}
+
+int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+               const Eigen::VectorXd& attractive, double alpha, double* __restrict values) {
   // Instead of a scalar running argmin, which serialises on its comparison and was the larger
   // part of an ABC step (docs/performance.md): one vectorised pass forms the values
   // alpha r + (1 - alpha) g (rounded as everywhere else, docs/model.md 3) and their minimum in 8
@@ -15,7 +21,6 @@ int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   // heading that attains it (ties go to the smallest h, as a running argmin's would).
   constexpr int kLanes = 8;
   static_assert(kHeadingCount % kLanes == 0);
-  alignas(64) std::array<double, kHeadingCount> values;
   const double* __restrict r = repulsive.data();
   const double* __restrict g = attractive.data();
   const double beta = 1.0 - alpha;

@@ -10,6 +10,7 @@
 
 #include <Eigen/LU>
 
+#include "weight_solver.h"
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/numerics/fast_exp.h>
@@ -216,74 +217,6 @@ void check_fields(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   }
 }
 
-void check_bounds(const WeightBounds& bounds) {
-  if (!(0.0 <= bounds.alpha_min && bounds.alpha_min <= bounds.alpha_max &&
-        bounds.alpha_max <= 1.0)) {
-    throw std::invalid_argument("weight bounds: need 0 <= alpha_min <= alpha_max <= 1");
-  }
-  if (!(0.0 < bounds.beta_min && bounds.beta_min <= bounds.beta_max &&
-        std::isfinite(bounds.beta_max))) {
-    throw std::invalid_argument("weight bounds: need 0 < beta_min <= beta_max < infinity");
-  }
-}
-
-// The quadratic model q(d) = g.d + d'Hd / 2 of the NLL around the current weights.
-struct QuadraticModel {
-  Eigen::Vector2d gradient;
-  Eigen::Matrix2d hessian;
-  double operator()(const Eigen::Vector2d& step) const {
-    return gradient.dot(step) + 0.5 * step.dot(hessian * step);
-  }
-};
-
-bool feasible(const LmdpWeights& weights, const WeightBounds& bounds) {
-  const double beta = weights.sum();
-  if (!(beta >= bounds.beta_min && beta <= bounds.beta_max)) return false;
-  const double alpha = weights(0) / beta;
-  return alpha >= bounds.alpha_min && alpha <= bounds.alpha_max;
-}
-
-// Minimises the model exactly over the feasible quadrilateral shifted to `weights` (a convex
-// QP in two variables): the unconstrained Newton point when it is feasible and the model is
-// strictly convex, otherwise the best point on the four edges (the minimum of a convex
-// quadratic over a polygon lies on its boundary unless it is the interior Newton point).
-// Returns the step.
-Eigen::Vector2d minimise_model(const QuadraticModel& model, const LmdpWeights& weights,
-                               const std::array<LmdpWeights, 4>& vertices,
-                               const WeightBounds& bounds) {
-  const Eigen::Matrix2d& h = model.hessian;
-  const double determinant = h(0, 0) * h(1, 1) - h(0, 1) * h(1, 0);
-  if (h(0, 0) > 0.0 && determinant > 1e-14 * h(0, 0) * h(1, 1)) {
-    const Eigen::Vector2d newton = -h.inverse() * model.gradient;
-    if (feasible(weights + newton, bounds)) return newton;
-  }
-  Eigen::Vector2d best = Eigen::Vector2d::Zero();
-  double best_value = 0.0;
-  for (std::size_t k = 0; k < vertices.size(); ++k) {
-    const Eigen::Vector2d start = vertices[k] - weights;
-    const Eigen::Vector2d edge = vertices[(k + 1) % vertices.size()] - vertices[k];
-    const double curvature = edge.dot(h * edge);
-    const double slope = model.gradient.dot(edge) + start.dot(h * edge);
-    double s = 0.0;
-    if (curvature > 0.0) {
-      s = std::clamp(-slope / curvature, 0.0, 1.0);
-    } else {
-      s = model(start + edge) < model(start) ? 1.0 : 0.0;
-    }
-    const Eigen::Vector2d candidate = start + s * edge;
-    const double candidate_value = model(candidate);
-    if (candidate_value < best_value) {
-      best_value = candidate_value;
-      best = candidate;
-    }
-  }
-  return best;
-}
-
-std::string describe(const LmdpWeights& weights) {
-  return "(w_r, w_g) = (" + std::to_string(weights(0)) + ", " + std::to_string(weights(1)) + ")";
-}
-
 }  // namespace
 
 void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -311,6 +244,40 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   return observed - std::log(sum_exponentials(exponents));
 }
 
+void check_fit_steps(std::size_t steps, const char* what) {
+  if (steps > static_cast<std::size_t>(kMaxFitSteps)) {
+    throw InputError(describe_bad_value(
+        what, "steps", std::to_string(steps),
+        "at most " + std::to_string(kMaxFitSteps) +
+            " (the likelihood fit's limit, which bounds its memory; docs/performance.md)"));
+  }
+}
+
+double lmdp_log_probability_of_values(const double* __restrict values, double lowest, double beta,
+                                      int heading) {
+  // A state is kept with its block when beta (u - lowest) <= 60 ln 2; the bound needs no
+  // exactness (a state just beyond it weighs 2^-60 of the least one's), so it is one compare.
+  const double reach = lowest + kNegligibleExponent / beta;
+  alignas(64) std::array<unsigned char, kHeadingCount> near;
+#pragma omp simd
+  for (int b = 0; b < kHeadingCount; ++b) {
+    near[static_cast<std::size_t>(b)] = values[b] <= reach ? 1 : 0;
+  }
+  alignas(64) std::array<double, kBlockSize> partial{};
+  for (int k = 0; k < kBlockCount; ++k) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, near.data() + k * kBlockSize, sizeof word);
+    if (word == 0) continue;
+    const double* __restrict block = values + k * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      partial[static_cast<std::size_t>(lane)] +=
+          fast_math::fast_exp(std::max(-beta * (block[lane] - lowest), fast_math::kFastExpFloor));
+    }
+  }
+  return -beta * (values[heading - 1] - lowest) - std::log(lane_sum(partial));
+}
+
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
                                FieldEvaluation mode, double cutoff_exponent)
     : trajectory_(&trajectory),
@@ -318,6 +285,7 @@ LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int
       mode_(mode),
       cutoff_exponent_(cutoff_exponent),
       sigma_(std::numeric_limits<double>::quiet_NaN()) {
+  check_fit_steps(steps_.size(), "likelihood data");
   if (trajectory.obstacles.size() != trajectory.transitions.size()) {
     throw InputError(describe_bad_value(
         "likelihood data", "trajectory.obstacles",
@@ -439,96 +407,7 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
 WeightFit fit_weights(const LikelihoodData& data, std::span<const int> columns,
                       const WeightBounds& bounds, const LmdpWeights& start,
                       const WeightSolverOptions& options) {
-  check_bounds(bounds);
-  // The feasible quadrilateral {beta (alpha, 1 - alpha)}, counter-clockwise.
-  const std::array<LmdpWeights, 4> vertices = {lmdp_weights(bounds.alpha_min, bounds.beta_min),
-                                               lmdp_weights(bounds.alpha_max, bounds.beta_min),
-                                               lmdp_weights(bounds.alpha_max, bounds.beta_max),
-                                               lmdp_weights(bounds.alpha_min, bounds.beta_max)};
-  const std::string where = "weight fit at sigma " + std::to_string(data.sigma()) + ": ";
-  const auto check = [&](const NllEvaluation& evaluation, const LmdpWeights& weights) {
-    if (!std::isfinite(evaluation.nll) || !evaluation.gradient.allFinite() ||
-        !evaluation.hessian.allFinite()) {
-      throw NumericalError(where + "NLL or its derivatives not finite at " + describe(weights));
-    }
-  };
-  WeightFit fit;
-  LmdpWeights weights = project_weights(start, bounds);
-  NllEvaluation current = data.evaluate(weights, columns);
-  ++fit.evaluations;
-  check(current, weights);
-  bool converged = false;
-  for (; fit.iterations < options.max_iterations; ++fit.iterations) {
-    const QuadraticModel model{current.gradient, current.hessian};
-    Eigen::Vector2d step = minimise_model(model, weights, vertices, bounds);
-    const double decrement = -model(step);
-    // Above the optimum in beta the policy is nearly deterministic, the curvature
-    // exponentially small and the Newton step lands far below the optimum (then climbs back
-    // in several steps): a step that would more than halve beta is shortened to halve it.
-    // The shortened step is still feasible (the feasible set is convex) and a descent step.
-    const double beta = weights.sum();
-    const double new_beta = beta + step.sum();
-    if (new_beta < 0.5 * beta) step *= 0.5 * beta / (beta - new_beta);
-    const double slope = current.gradient.dot(step);
-    // Below the tolerance, or at the rounding level of the sum itself: nothing left to gain.
-    const double rounding = 1e-13 * (std::abs(current.nll) + static_cast<double>(columns.size()));
-    if (decrement <= std::max(options.tolerance, rounding) || !(slope < 0.0)) {
-      converged = true;
-      break;
-    }
-    // Backtracking along the step (Armijo, c = 1e-4). The NLL is convex along the line, so a
-    // safeguarded quadratic interpolation finds an acceptable step in a few evaluations even
-    // when the model's minimiser lies on a far vertex.
-    double fraction = 1.0;
-    bool accepted = false;
-    LmdpWeights trial;
-    NllEvaluation trial_evaluation;
-    for (int backtrack = 0; backtrack < 80; ++backtrack) {
-      trial = project_weights(weights + fraction * step, bounds);
-      // The full step is usually accepted, so it is evaluated with its derivatives at once.
-      if (backtrack == 0) {
-        trial_evaluation = data.evaluate(trial, columns);
-      } else {
-        trial_evaluation.nll = data.nll(trial, columns);
-      }
-      ++fit.evaluations;
-      const double trial_nll = trial_evaluation.nll;
-      if (std::isfinite(trial_nll) && trial_nll <= current.nll + 1e-4 * fraction * slope) {
-        accepted = true;
-        if (backtrack > 0) {
-          trial_evaluation = data.evaluate(trial, columns);
-          ++fit.evaluations;
-        }
-        break;
-      }
-      double next = 0.5 * fraction;
-      if (std::isfinite(trial_nll)) {
-        const double excess = trial_nll - current.nll - slope * fraction;
-        if (excess > 0.0) next = -slope * fraction * fraction / (2.0 * excess);
-      }
-      fraction = std::clamp(next, 0.1 * fraction, 0.5 * fraction);
-    }
-    if (!accepted) {
-      if (decrement <= 1e3 * rounding) {
-        converged = true;  // rounding-limited at the optimum
-        break;
-      }
-      throw NumericalError(where + "line search failed at " + describe(weights) +
-                           " (Newton decrement " + std::to_string(decrement) + ")");
-    }
-    weights = trial;
-    current = trial_evaluation;
-    check(current, weights);
-  }
-  if (!converged) {
-    throw NumericalError(where + "no convergence in " + std::to_string(options.max_iterations) +
-                         " Newton iterations at " + describe(weights));
-  }
-  fit.weights = weights;
-  fit.beta = weights.sum();
-  fit.alpha = weights(0) / fit.beta;
-  fit.nll = current.nll;
-  return fit;
+  return solve_weights(data, columns, bounds, start, options);
 }
 
 }  // namespace abcirl

@@ -13,7 +13,9 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/interrupt.h>
+#include <abcirl/likelihood/long_run_covariance.h>
 #include <abcirl/likelihood/pooled_mle.h>
+#include <abcirl/likelihood/scan_data.h>
 
 namespace abcirl {
 namespace {
@@ -42,58 +44,72 @@ void append(std::string& note, const std::string& text) {
   note += (note.empty() ? "" : "; ") + text;
 }
 
-// One point of a profile: the weights solved at sigma, to `tolerance` (Newton decrement).
+// One point of a profile: the weights solved at sigma, to `tolerance` (Newton decrement), on
+// the double-precision data (`exact`) or on the scan's single-precision data.
 struct ProfilePoint {
   double sigma;
   WeightFit fit;
   double tolerance;
+  bool exact;
 };
 
-// The profile NLL(sigma) = min_w NLL(sigma, w) of one set of steps (`columns` of a shared
-// LikelihoodData), evaluated on demand and remembered, with the best point inside the search
-// interval.
+// The profile NLL(sigma) = min_w NLL(sigma, w) of one set of steps (`columns` of the shared data
+// sets), evaluated on demand and remembered, with the best exact point inside the search
+// interval. The scan records its single-precision points (record_scan); evaluate() solves on the
+// double-precision LikelihoodData attached after the scan.
 class ProfileSearch {
  public:
-  ProfileSearch(LikelihoodData& data, std::vector<int> columns, const LikelihoodOptions& options)
-      : options_(options), data_(data), columns_(std::move(columns)) {}
+  ProfileSearch(std::vector<int> columns, const LikelihoodOptions& options)
+      : options_(options), columns_(std::move(columns)) {}
 
-  // min_w NLL(sigma, w). The fields of the columns are evaluated at sigma unless
-  // `fields_ready` says the caller already did. A sigma outside [sigma_min, sigma_max] is
-  // reported but never becomes the optimum. The weights are solved to `tolerance`
-  // (WeightSolverOptions::tolerance by default); a sigma solved before to a looser one is
-  // solved again from its weights.
-  double evaluate(double sigma, bool fields_ready = false, double tolerance = 0.0) {
+  void attach(LikelihoodData& data) { data_ = &data; }
+
+  // A point of the single-precision scan. It serves as a warm start and as the profile's value
+  // there until evaluate() solves it exactly.
+  void record_scan(double sigma, const WeightFit& fit, double tolerance) {
+    ++profile_evaluations_;
+    nll_evaluations_ += fit.evaluations;
+    evaluated_.push_back({sigma, fit, tolerance, false});
+    const bool inside = sigma >= options_.sigma_min && sigma <= options_.sigma_max;
+    if (inside && (!scan_best_ || fit.nll < scan_best_->fit.nll)) {
+      scan_best_ = evaluated_.back();
+    }
+  }
+
+  // min_w NLL(sigma, w) on the double-precision data, its fields evaluated at sigma on the
+  // columns. A sigma outside [sigma_min, sigma_max] is reported but never becomes the optimum.
+  // The weights are solved to WeightSolverOptions::tolerance; a sigma solved before by the
+  // scan, or to a looser tolerance, is solved again from its weights.
+  double evaluate(double sigma) {
     throw_if_interrupted();
-    const double wanted = tolerance > 0.0 ? tolerance : options_.weight_solver.tolerance;
+    const double wanted = options_.weight_solver.tolerance;
     ProfilePoint* known = find(sigma);
-    if (known && known->tolerance <= wanted) return known->fit.nll;
-    if (!fields_ready) field_terms_ += data_.set_sigma(sigma, columns_);
-    WeightSolverOptions solver = options_.weight_solver;
-    solver.tolerance = wanted;
+    if (known && known->exact && known->tolerance <= wanted) return known->fit.nll;
+    field_terms_ += data_->set_sigma(sigma, columns_);
     const LmdpWeights start = known ? known->fit.weights : warm_start(sigma);
-    const WeightFit fit = fit_weights(data_, columns_, options_.weights, start, solver);
+    const WeightFit fit =
+        fit_weights(*data_, columns_, options_.weights, start, options_.weight_solver);
     ++profile_evaluations_;
     nll_evaluations_ += fit.evaluations;
     if (known) {
-      *known = {sigma, fit, wanted};
+      *known = {sigma, fit, wanted, true};
     } else {
-      evaluated_.push_back({sigma, fit, wanted});
+      evaluated_.push_back({sigma, fit, wanted, true});
     }
     const bool inside = sigma >= options_.sigma_min && sigma <= options_.sigma_max;
-    if (inside && (!best_ || fit.nll < best_->fit.nll)) best_ = ProfilePoint{sigma, fit, wanted};
+    if (inside && (!best_ || fit.nll < best_->fit.nll)) {
+      best_ = ProfilePoint{sigma, fit, wanted, true};
+    }
     return fit.nll;
   }
+
+  // The scan's weights at `sigma`, from the two nearest points solved before (see warm_start).
+  LmdpWeights start_at(double sigma) const { return warm_start(sigma); }
 
   // The profile value at a sigma evaluated before, at whatever tolerance it was solved to.
   double known_value(double sigma) {
     if (const ProfilePoint* point = find(sigma)) return point->fit.nll;
     throw std::logic_error("ProfileSearch::known_value: sigma not evaluated");
-  }
-
-  // Solves the best point again to the weight solver's tolerance when the scan solved it to a
-  // looser one, so that every reported optimum is solved alike.
-  void tighten_best() {
-    if (best_ && best_->tolerance > options_.weight_solver.tolerance) evaluate(best_->sigma);
   }
 
   // The objective for NLopt. Exceptions cannot cross NLopt's C code intact, so the first one
@@ -139,7 +155,19 @@ class ProfileSearch {
 
   const ProfilePoint& best() const { return *best_; }
   bool has_best() const { return best_.has_value(); }
-  LikelihoodData& data() { return data_; }
+  // The best point of the scan inside the search interval (single precision).
+  const std::optional<ProfilePoint>& scan_best() const { return scan_best_; }
+  // Every point evaluated so far.
+  const std::vector<ProfilePoint>& points() const { return evaluated_; }
+  // The points of the scan not yet solved exactly.
+  std::vector<ProfilePoint> scan_points() const {
+    std::vector<ProfilePoint> points;
+    for (const ProfilePoint& point : evaluated_) {
+      if (!point.exact) points.push_back(point);
+    }
+    return points;
+  }
+  LikelihoodData& data() { return *data_; }
   const std::vector<int>& columns() const { return columns_; }
   int& profile_evaluations() { return profile_evaluations_; }
   long long& nll_evaluations() { return nll_evaluations_; }
@@ -185,10 +213,11 @@ class ProfileSearch {
   }
 
   const LikelihoodOptions& options_;
-  LikelihoodData& data_;
+  LikelihoodData* data_ = nullptr;
   std::vector<int> columns_;
   std::vector<ProfilePoint> evaluated_;
   std::optional<ProfilePoint> best_;
+  std::optional<ProfilePoint> scan_best_;
   std::exception_ptr pending_;
   int profile_evaluations_ = 0;
   long long nll_evaluations_ = 0;
@@ -260,9 +289,47 @@ bool usable(const Eigen::Matrix3d& covariance) {
 void set_no_standard_errors(const std::string& reason, PooledFit& fit) {
   fit.se_sigma = fit.se_alpha = fit.se_log_beta = kNaN;
   fit.robust_se_sigma = fit.robust_se_alpha = fit.robust_se_log_beta = kNaN;
+  fit.hac_se_sigma = fit.hac_se_alpha = fit.hac_se_log_beta = kNaN;
+  fit.bootstrap_se_sigma = fit.bootstrap_se_alpha = fit.bootstrap_se_log_beta = kNaN;
   fit.covariance.setConstant(kNaN);
   fit.robust_covariance.setConstant(kNaN);
+  fit.hac_covariance.setConstant(kNaN);
+  fit.bootstrap_covariance.setConstant(kNaN);
   fit.se_note = "standard errors n/a: " + reason;
+}
+
+// The covariances whose meat allows for serial dependence of the scores (time order of the
+// set's steps): Newey-West with Andrews' bandwidth, and the moving-block bootstrap of the scores
+// with blocks of that bandwidth (rounded up), both between two inverse informations.
+void dependence_robust_covariances(const Eigen::Matrix3Xd& scores,
+                                   const Eigen::Matrix3d& inverse_information,
+                                   const LmdpWeights& weights, const LikelihoodOptions& options,
+                                   PooledFit& fit) {
+  const Eigen::MatrixXd dynamic_scores = scores;
+  fit.hac_bandwidth = bartlett_bandwidth(dynamic_scores);
+  fit.bootstrap_block = std::max(1, static_cast<int>(std::ceil(fit.hac_bandwidth)));
+  const Eigen::Matrix3d hac = newey_west_covariance(dynamic_scores, fit.hac_bandwidth);
+  const Eigen::Matrix3d bootstrap = block_bootstrap_covariance(
+      dynamic_scores, fit.bootstrap_block, options.bootstrap_replicates, options.bootstrap_seed);
+  fit.hac_covariance =
+      to_natural_parameters(inverse_information * hac * inverse_information, weights);
+  fit.bootstrap_covariance =
+      to_natural_parameters(inverse_information * bootstrap * inverse_information, weights);
+}
+
+// Every kind's standard errors, the square roots of its covariance's diagonal.
+void set_standard_errors(PooledFit& fit) {
+  const auto set = [](const Eigen::Matrix3d& covariance, double& sigma, double& alpha,
+                      double& log_beta) {
+    sigma = std::sqrt(covariance(0, 0));
+    alpha = std::sqrt(covariance(1, 1));
+    log_beta = std::sqrt(covariance(2, 2));
+  };
+  set(fit.covariance, fit.se_sigma, fit.se_alpha, fit.se_log_beta);
+  set(fit.robust_covariance, fit.robust_se_sigma, fit.robust_se_alpha, fit.robust_se_log_beta);
+  set(fit.hac_covariance, fit.hac_se_sigma, fit.hac_se_alpha, fit.hac_se_log_beta);
+  set(fit.bootstrap_covariance, fit.bootstrap_se_sigma, fit.bootstrap_se_alpha,
+      fit.bootstrap_se_log_beta);
 }
 
 // Standard errors of (sigma, alpha, log beta) at the optimum (see fit_pooled_mle).
@@ -338,15 +405,12 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
       fit.covariance = to_natural_parameters(inverse_information, weights);
       fit.robust_covariance =
           to_natural_parameters(inverse_information * meat * inverse_information, weights);
-      if (!usable(fit.covariance) || !usable(fit.robust_covariance)) {
+      dependence_robust_covariances(scores, inverse_information, weights, options, fit);
+      if (!usable(fit.covariance) || !usable(fit.robust_covariance) ||
+          !usable(fit.hac_covariance) || !usable(fit.bootstrap_covariance)) {
         reason = "observed information not positive definite";
       } else {
-        fit.se_sigma = std::sqrt(fit.covariance(0, 0));
-        fit.se_alpha = std::sqrt(fit.covariance(1, 1));
-        fit.se_log_beta = std::sqrt(fit.covariance(2, 2));
-        fit.robust_se_sigma = std::sqrt(fit.robust_covariance(0, 0));
-        fit.robust_se_alpha = std::sqrt(fit.robust_covariance(1, 1));
-        fit.robust_se_log_beta = std::sqrt(fit.robust_covariance(2, 2));
+        set_standard_errors(fit);
       }
     }
   }
@@ -418,32 +482,6 @@ void describe_limits(const LikelihoodOptions& options,
   }
 }
 
-// The sigmas of the global scan, ascending: the profile grid with both search bounds, and
-// between two neighbours inside the search interval whose ratio exceeds max_scan_ratio,
-// geometrically spaced points that bring every ratio below it (LikelihoodOptions).
-std::vector<double> scan_sigmas(const LikelihoodOptions& options) {
-  std::vector<double> grid = options.profile_sigmas;
-  grid.push_back(options.sigma_min);
-  grid.push_back(options.sigma_max);
-  std::sort(grid.begin(), grid.end());
-  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
-  if (options.max_scan_ratio <= 1.0) return grid;
-  std::vector<double> scan;
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    scan.push_back(grid[k]);
-    if (k + 1 == grid.size() || grid[k] < options.sigma_min || grid[k + 1] > options.sigma_max) {
-      continue;
-    }
-    const double ratio = grid[k + 1] / grid[k];
-    const int pieces =
-        static_cast<int>(std::ceil(std::log(ratio) / std::log(options.max_scan_ratio) - 1e-9));
-    for (int piece = 1; piece < pieces; ++piece) {
-      scan.push_back(grid[k] * std::pow(ratio, static_cast<double>(piece) / pieces));
-    }
-  }
-  return scan;
-}
-
 // Polishes the scanned basins of one set and fills its result (see fit_pooled_mle).
 void refine(ProfileSearch& search, const LikelihoodOptions& options,
             const std::vector<std::pair<double, double>>& scan, PooledFit& fit) {
@@ -497,6 +535,159 @@ void refine(ProfileSearch& search, const LikelihoodOptions& options,
   fit.status = winning_status;
 }
 
+// The global scan: the profile of every set on its scan sigmas, on every step, in single
+// precision (ScanData), one field evaluation per sigma for all of them (none where the bank
+// holds the sigma), each solved to the scan tolerance. From the largest sigma down, where the
+// fitted weights change least from one sigma to the next, so the warm starts save Newton steps.
+// Returns the Gaussian terms evaluated.
+template <typename Scanned>
+long long scan_profiles(const Trajectory& trajectory, const std::vector<int>& union_steps,
+                        const FieldBank* bank, const LikelihoodOptions& options,
+                        const std::vector<double>& ascending,
+                        const std::vector<FitRequest>& requests, const Scanned& scanned,
+                        std::vector<std::optional<ProfileSearch>>& searches) {
+  ScanData data(trajectory, union_steps, bank, options.field_evaluation,
+                options.field_cutoff_exponent);
+  WeightSolverOptions solver = options.weight_solver;
+  solver.tolerance = options.scan_tolerance;
+  long long terms = 0;
+  for (auto sigma = ascending.rbegin(); sigma != ascending.rend(); ++sigma) {
+    throw_if_interrupted();
+    bool needed = false;
+    for (std::size_t r = 0; r < requests.size(); ++r) needed |= searches[r] && scanned(r, *sigma);
+    if (!needed) continue;
+    terms += data.set_sigma(*sigma);
+    for (std::size_t r = 0; r < requests.size(); ++r) {
+      if (!searches[r] || !scanned(r, *sigma)) continue;
+      ProfileSearch& search = *searches[r];
+      search.record_scan(
+          *sigma,
+          fit_weights(data, search.columns(), options.weights, search.start_at(*sigma), solver),
+          solver.tolerance);
+    }
+  }
+  return terms;
+}
+
+// The scan's values are single precision, within a few 1e-4 nats of the exact profile on 2000
+// steps (docs/performance.md); every scanned sigma whose value comes within this margin of the
+// optimum is solved exactly, so that the certificate profile_gap <= 0 compares exact values
+// wherever single precision could decide it. On the 24 brute-force cases of the tests (300
+// and 2000 steps) the two precisions differ by at most 1.3e-3 nats; the margin is 3 to 16
+// times that.
+constexpr double kScanMarginPerStep = 1e-5;
+
+void certify(ProfileSearch& search, const LikelihoodOptions& options, int steps) {
+  const double margin = 1e-3 + kScanMarginPerStep * steps;
+  for (const ProfilePoint& point : search.scan_points()) {
+    if (point.sigma < options.sigma_min || point.sigma > options.sigma_max) continue;
+    if (point.fit.nll <= search.best().fit.nll + margin) search.evaluate(point.sigma);
+  }
+}
+
+// One end of the 95% profile-likelihood interval of sigma on the side `direction` (-1 below the
+// optimum, +1 above): the farthest evaluated sigma whose profile is within the cut, then the
+// crossing between it and the next evaluated sigma outward; the search bound when nothing
+// outward leaves the cut. So the interval is the hull of the cut's region along the scan, also
+// for a bimodal profile. The crossing is found on exact evaluations by regula falsi on
+// sqrt(profile - optimum), which is about linear in the distance from the optimum (the profile
+// about quadratic), first tried at the distance sqrt(2 cut / curvature) of the observed
+// information when there is one: usually one or two evaluations, at most 6, each end to within
+// 0.02 nats of the cut or sigma_tolerance.
+double profile_interval_end(ProfileSearch& search, const LikelihoodOptions& options,
+                            const PooledFit& fit, double cut, int direction) {
+  std::vector<std::pair<double, double>> side;  // (distance from the optimum, profile - optimum)
+  for (const ProfilePoint& point : search.points()) {
+    const double distance = direction * (point.sigma - fit.sigma);
+    const bool inside = point.sigma >= options.sigma_min && point.sigma <= options.sigma_max;
+    if (distance > 0.0 && inside) side.emplace_back(distance, point.fit.nll - fit.nll);
+  }
+  std::sort(side.begin(), side.end());
+  const double target = std::sqrt(cut);
+  const auto root = [](double value) { return std::sqrt(std::max(0.0, value)); };
+  double a = 0.0;
+  double ha = 0.0;
+  for (const auto& [distance, value] : side) {
+    if (value <= cut) {
+      a = distance;
+      ha = root(value);
+    }
+  }
+  double b = std::numeric_limits<double>::quiet_NaN();
+  double hb = 0.0;
+  for (const auto& [distance, value] : side) {
+    if (distance > a) {
+      b = distance;
+      hb = root(value);
+      break;
+    }
+  }
+  if (std::isnan(b)) return direction < 0 ? options.sigma_min : options.sigma_max;
+  // The first try: the Wald distance of the observed information (se_sigma^2 = 1 / curvature).
+  double c = std::isfinite(fit.se_sigma) ? std::sqrt(2.0 * cut) * fit.se_sigma : -1.0;
+  for (int iteration = 0; iteration < 6 && b - a > options.sigma_tolerance; ++iteration) {
+    if (!(c > a && c < b)) c = a + (target - ha) * (b - a) / (hb - ha);
+    c = std::clamp(c, a + 0.02 * (b - a), b - 0.02 * (b - a));
+    const double value = search.evaluate(fit.sigma + direction * c) - fit.nll;
+    if (std::abs(value - cut) <= 0.02) return fit.sigma + direction * c;
+    if (value <= cut) {
+      a = c;
+      ha = root(value);
+    } else {
+      b = c;
+      hb = root(value);
+    }
+    c = -1.0;
+  }
+  return fit.sigma + direction * (a + (target - ha) * (b - a) / (hb - ha));
+}
+
+// Fills a set's result from its search: the optimum (the best exact point, or the scan's best
+// point for a grid fit), the profile on its scan sigmas, the certificate, the limits and the
+// standard errors.
+template <typename Scanned>
+void finish_fit(ProfileSearch& search, const LikelihoodOptions& options,
+                const std::vector<double>& ascending, const Scanned& scanned, std::size_t r,
+                PooledFit& fit) {
+  const bool refined = search.has_best();
+  if (!refined && !search.scan_best()) {
+    throw NumericalError("pooled MLE: no scanned sigma inside the search interval");
+  }
+  const ProfilePoint& optimum = refined ? search.best() : *search.scan_best();
+  fit.sigma = optimum.sigma;
+  fit.alpha = optimum.fit.alpha;
+  fit.beta = optimum.fit.beta;
+  fit.nll = optimum.fit.nll;
+  if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
+      !std::isfinite(fit.nll)) {
+    throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
+                         ", alpha " + format_or_na(fit.alpha) + ", beta " + format_or_na(fit.beta) +
+                         ", nll " + format_or_na(fit.nll) + ")");
+  }
+  for (const double sigma : options.profile_sigmas) {
+    if (scanned(r, sigma)) fit.profile.emplace_back(sigma, search.known_value(sigma));
+  }
+  std::vector<std::pair<double, double>> scan;
+  for (const double sigma : ascending) {
+    if (scanned(r, sigma)) scan.emplace_back(sigma, search.known_value(sigma));
+  }
+  double least_profile = std::numeric_limits<double>::infinity();
+  for (const auto& point : scan) least_profile = std::min(least_profile, point.second);
+  fit.profile_gap = fit.nll - least_profile;
+  describe_limits(options, scan, fit);
+  if (refined) {
+    standard_errors(search, options, fit);
+    const double cut = options.identification_nats;
+    fit.profile_lower_sigma = profile_interval_end(search, options, fit, cut, -1);
+    fit.profile_upper_sigma = profile_interval_end(search, options, fit, cut, +1);
+  } else {
+    set_no_standard_errors("grid fit", fit);
+  }
+  fit.profile_evaluations = search.profile_evaluations();
+  fit.nll_evaluations = search.nll_evaluations();
+  fit.field_terms = search.field_terms();
+}
+
 }  // namespace
 
 std::vector<double> default_profile_sigmas() {
@@ -546,6 +737,7 @@ void LikelihoodOptions::validate() const {
     bad("weight_solver.max_iterations", weight_solver.max_iterations, ">= 1");
   }
   if (max_basins < 1) bad("max_basins", max_basins, ">= 1");
+  if (bootstrap_replicates < 2) bad("bootstrap_replicates", bootstrap_replicates, ">= 2");
   if (!(max_scan_ratio == 0.0 || (max_scan_ratio > 1.0 && std::isfinite(max_scan_ratio)))) {
     bad("max_scan_ratio", max_scan_ratio, "0 (no extra scan points) or > 1");
   }
@@ -558,6 +750,9 @@ void LikelihoodOptions::validate() const {
   }
   for (const double sigma : profile_sigmas) {
     if (!(sigma > 0.0 && std::isfinite(sigma))) bad("profile_sigmas", sigma, "> 0 and finite");
+  }
+  for (const double sigma : grid_fit_sigmas) {
+    if (!(sigma > 0.0 && std::isfinite(sigma))) bad("grid_fit_sigmas", sigma, "> 0 and finite");
   }
   if (profile_sigmas.empty()) {
     throw InputError(describe_bad_value(where, "profile_sigmas", "[]",
@@ -573,13 +768,14 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
 
 std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
                                        const std::vector<FitRequest>& requests,
-                                       const LikelihoodOptions& options) {
+                                       const LikelihoodOptions& options, const FieldBank* bank) {
   options.validate();
   std::vector<PooledFit> fits(requests.size());
   // One data set over the union of the requested steps; each request is a list of its
   // columns (a step requested twice in one set is two columns of the same step).
   std::vector<int> union_steps;
   for (const FitRequest& request : requests) {
+    check_fit_steps(request.steps.size(), "pooled MLE");
     union_steps.insert(union_steps.end(), request.steps.begin(), request.steps.end());
   }
   std::sort(union_steps.begin(), union_steps.end());
@@ -588,8 +784,6 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
     if (requests[r].steps.empty()) fits[r] = empty_fit();
   }
   if (union_steps.empty()) return fits;
-  LikelihoodData data(trajectory, union_steps, options.field_evaluation,
-                      options.field_cutoff_exponent);
   std::vector<std::optional<ProfileSearch>> searches(requests.size());
   for (std::size_t r = 0; r < requests.size(); ++r) {
     const FitRequest& request = requests[r];
@@ -600,82 +794,50 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
       columns.push_back(static_cast<int>(
           std::lower_bound(union_steps.begin(), union_steps.end(), step) - union_steps.begin()));
     }
-    searches[r].emplace(data, std::move(columns), options);
+    searches[r].emplace(std::move(columns), options);
     fits[r].n_steps = static_cast<int>(request.steps.size());
     fits[r].uniform_nll =
         static_cast<double>(request.steps.size()) * std::log(double{kHeadingCount});
   }
-
-  // 1. The global scan: the profile of every set on the grid, on every step, one field
-  // evaluation per sigma for all of them, each solved to the scan tolerance. From the largest
-  // sigma down, where the fitted weights change least from one grid sigma to the next, so the
-  // warm starts save Newton steps; reported in grid order. A grid fit (no polish) visits the
-  // profile sigmas only.
   const std::vector<double> ascending = scan_sigmas(options);
-  const std::vector<double> descending(ascending.rbegin(), ascending.rend());
-  const auto on_profile_grid = [&](double sigma) {
-    return std::find(options.profile_sigmas.begin(), options.profile_sigmas.end(), sigma) !=
-           options.profile_sigmas.end();
+  // A grid fit scans the scan sigmas among grid_fit_sigmas (all profile sigmas when none is).
+  const auto in = [](const std::vector<double>& list, double sigma) {
+    return std::find(list.begin(), list.end(), sigma) != list.end();
   };
-  long long shared_terms = 0;
-  for (const double sigma : descending) {
-    throw_if_interrupted();
-    shared_terms += data.set_sigma(sigma);
-    for (std::size_t r = 0; r < requests.size(); ++r) {
-      if (searches[r] && (requests[r].refine || on_profile_grid(sigma))) {
-        searches[r]->evaluate(sigma, /*fields_ready=*/true, options.scan_tolerance);
-      }
-    }
+  const bool grid_overlaps = std::any_of(ascending.begin(), ascending.end(), [&](double sigma) {
+    return in(options.grid_fit_sigmas, sigma);
+  });
+  const std::vector<double>& grid =
+      grid_overlaps ? options.grid_fit_sigmas : options.profile_sigmas;
+  const auto scanned = [&](std::size_t r, double sigma) {
+    return requests[r].refine || in(grid, sigma);
+  };
+  const long long shared_terms =
+      scan_profiles(trajectory, union_steps, bank, options, ascending, requests, scanned, searches);
+
+  // The polish and the standard errors solve on double-precision data; fields are evaluated
+  // there on each set's own steps.
+  const bool any_refined =
+      std::any_of(requests.begin(), requests.end(), [](const FitRequest& r) { return r.refine; });
+  std::optional<LikelihoodData> data;
+  if (any_refined) {
+    data.emplace(trajectory, union_steps, options.field_evaluation, options.field_cutoff_exponent);
   }
-  const double middle = 0.5 * (options.sigma_min + options.sigma_max);
   for (std::size_t r = 0; r < requests.size(); ++r) {
     if (!searches[r]) continue;
     ProfileSearch& search = *searches[r];
     PooledFit& fit = fits[r];
-    for (const double sigma : options.profile_sigmas) {
-      fit.profile.emplace_back(sigma, search.known_value(sigma));
-    }
-    std::vector<std::pair<double, double>> scan;
-    for (const double sigma : ascending) {
-      if (requests[r].refine || on_profile_grid(sigma)) {
-        scan.emplace_back(sigma, search.known_value(sigma));
-      }
-    }
-    // 2. The basins, each polished on every step of the set; the optimum is solved to the
-    // weight solver's tolerance.
     if (requests[r].refine) {
+      search.attach(*data);
+      std::vector<std::pair<double, double>> scan;
+      for (const double sigma : ascending) scan.emplace_back(sigma, search.known_value(sigma));
       refine(search, options, scan, fit);
+      certify(search, options, fit.n_steps);
     } else {
-      if (!search.has_best()) search.evaluate(middle);
       fit.status = "grid";
       fit.global_status = "skipped";
     }
-    search.tighten_best();
-    const auto& [sigma, weights, tolerance] = search.best();
-    fit.sigma = sigma;
-    fit.alpha = weights.alpha;
-    fit.beta = weights.beta;
-    fit.nll = weights.nll;
-    if (!std::isfinite(fit.sigma) || !std::isfinite(fit.alpha) || !std::isfinite(fit.beta) ||
-        !std::isfinite(fit.nll)) {
-      throw NumericalError("pooled MLE: non-finite optimum (sigma " + format_or_na(fit.sigma) +
-                           ", alpha " + format_or_na(fit.alpha) + ", beta " +
-                           format_or_na(fit.beta) + ", nll " + format_or_na(fit.nll) + ")");
-    }
-    double least_profile = std::numeric_limits<double>::infinity();
-    for (const auto& point : scan) least_profile = std::min(least_profile, point.second);
-    fit.profile_gap = fit.nll - least_profile;
-    describe_limits(options, scan, fit);
-
-    // 3. Uncertainty at the optimum.
-    if (requests[r].refine) {
-      standard_errors(search, options, fit);
-    } else {
-      set_no_standard_errors("grid fit", fit);
-    }
-    fit.profile_evaluations = search.profile_evaluations();
-    fit.nll_evaluations = search.nll_evaluations();
-    fit.field_terms = search.field_terms();
+    finish_fit(search, options, ascending, scanned, r, fit);
   }
   // The shared scan's field terms are counted once, with the first set.
   for (std::size_t r = 0; r < requests.size(); ++r) {
@@ -685,6 +847,29 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
     }
   }
   return fits;
+}
+
+std::vector<double> scan_sigmas(const LikelihoodOptions& options) {
+  std::vector<double> grid = options.profile_sigmas;
+  grid.push_back(options.sigma_min);
+  grid.push_back(options.sigma_max);
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  if (options.max_scan_ratio <= 1.0) return grid;
+  std::vector<double> scan;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    scan.push_back(grid[k]);
+    if (k + 1 == grid.size() || grid[k] < options.sigma_min || grid[k + 1] > options.sigma_max) {
+      continue;
+    }
+    const double ratio = grid[k + 1] / grid[k];
+    const int pieces =
+        static_cast<int>(std::ceil(std::log(ratio) / std::log(options.max_scan_ratio) - 1e-9));
+    for (int piece = 1; piece < pieces; ++piece) {
+      scan.push_back(grid[k] * std::pow(ratio, static_cast<double>(piece) / pieces));
+    }
+  }
+  return scan;
 }
 
 std::vector<int> all_steps(const Trajectory& trajectory) {

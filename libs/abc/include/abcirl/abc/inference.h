@@ -35,7 +35,7 @@ class EvidenceObserver {
 struct InferenceCost {
   long long field_terms = 0;  ///< Gaussian terms evaluated for the shared evidence
   double evidence_seconds = 0.0;
-  std::vector<double> scheme_seconds;  ///< per method: begin_run plus every step
+  std::vector<double> scheme_seconds;  ///< per method: begin_run, every step and end_run
   double observer_seconds = 0.0;       ///< the EvidenceObserver's observe() calls
 };
 
@@ -53,7 +53,8 @@ void check_step_posterior(const Scheme& scheme, const StepPosterior& posterior, 
                           int step);
 
 /// Runs every scheme over `trajectory` in one pass: each step's evidence (the fields and the RL
-/// choice of every support cell) is computed once and shared by all schemes. Each method has
+/// choice of every support cell) is computed once and shared by all schemes, which get
+/// begin_run before the first step and end_run after the last. Each method has
 /// its own StepPosterior, checked after every step (check_step_posterior()). Polls for an
 /// interrupt between steps (core/interrupt.h). `continuous_prior` is passed to the schemes
 /// (RunContext::continuous_prior); nullptr lets samplers use the grid's hull. `observer`, when

@@ -53,6 +53,11 @@ class Scheme {
   virtual ~Scheme() = default;
   virtual void begin_run(const RunContext& context) { (void)context; }
   virtual void step(const StepEvidence& evidence, StepPosterior& posterior) = 0;
+  /// After the last step: for run-level work that needs every step's evidence (a pooled fit
+  /// that reuses the fields the steps carried). Does nothing by default.
+  virtual void end_run() {}
+  /// Whether step() reads StepEvidence::cell_values (the simulator then keeps them).
+  virtual bool uses_cell_values() const { return false; }
   /// Per-run facts worth recording (key, value), written beside the results; empty by default.
   virtual std::vector<std::pair<std::string, std::string>> run_facts() const { return {}; }
   /// The scheme's own run-level posterior, after the last step; nullopt (the default) when its

@@ -25,7 +25,10 @@ struct StepEvidence {
   std::vector<int> sigma_column;  ///< support cell -> column of fields.repulsive
   std::vector<int> headings;      ///< support cell -> RL heading h*_i
   Eigen::VectorXd distances;      ///< support cell -> d_i
-  long long field_terms = 0;      ///< Gaussian terms evaluated (cost accounting)
+  /// 360 x cells: alpha_i r(b_h) + (1 - alpha_i) g(b_h), the values the RL choice minimised
+  /// (column i's minimum is row headings[i] - 1); empty unless the simulator keeps them.
+  Eigen::MatrixXd cell_values;
+  long long field_terms = 0;  ///< Gaussian terms evaluated (cost accounting)
   const StepSimulator* simulator = nullptr;
 
   /// RL headings of arbitrary parameters at this step (for schemes whose particles leave the
@@ -38,7 +41,10 @@ struct StepEvidence {
 class StepSimulator {
  public:
   /// `support` must outlive the simulator (it is the prior's, which posteriors point into).
-  StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode);
+  /// `keep_cell_values`: fill StepEvidence::cell_values (140 x 360 doubles a step, written
+  /// while the RL choices are made).
+  StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode,
+                bool keep_cell_values = false);
 
   /// Fills `evidence` for step `index` of `trajectory`.
   void evaluate(const Trajectory& trajectory, int index, StepEvidence& evidence) const;
@@ -51,6 +57,7 @@ class StepSimulator {
 
  private:
   const std::vector<FieldParameters>* support_;
+  bool keep_cell_values_;
   std::vector<int> sigma_column_;
   BoundaryFieldEvaluator evaluator_;
 };

@@ -12,6 +12,12 @@ namespace abcirl {
 int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                const Eigen::VectorXd& attractive, double alpha);
 
+/// The same, also leaving the 360 values alpha r(b_h) + (1 - alpha) g(b_h) in `values` (row h - 1;
+/// the minimum is values[h* - 1] exactly): for callers that score the same values further, such
+/// as the per-step likelihood posterior (docs/model.md 6).
+int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+               const Eigen::VectorXd& attractive, double alpha, double* values);
+
 /// The RL controller as a Policy, so it can also drive the world.
 class RlController : public Policy {
  public:

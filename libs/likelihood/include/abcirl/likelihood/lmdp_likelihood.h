@@ -14,6 +14,15 @@ namespace abcirl {
 /// state b is v_w(b) = w_r r_sigma(b) + w_g g(b).
 using LmdpWeights = Eigen::Vector2d;
 
+/// The most steps one likelihood fit accepts (fit_pooled_mles, fit_run, LikelihoodData). Its data
+/// take about 8.6 KB a step while it runs (the scan's single-precision offsets, 2.9 KB, and the
+/// polish's double ones, 5.8 KB; docs/performance.md), so this bounds a fit's memory near
+/// 350 MB; longer runs are refused with an InputError naming the limit.
+inline constexpr int kMaxFitSteps = 40000;
+
+/// Throws InputError when `steps` exceeds kMaxFitSteps; `what` names the fit for the message.
+void check_fit_steps(std::size_t steps, const char* what);
+
 /// (w_r, w_g) for `alpha` and inverse temperature `beta` (docs/model.md 6).
 inline LmdpWeights lmdp_weights(double alpha, double beta) {
   return LmdpWeights(beta * alpha, beta * (1.0 - alpha));
@@ -30,6 +39,15 @@ void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
 double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                             const Eigen::Ref<const Eigen::VectorXd>& attractive,
                             const LmdpWeights& weights, int heading);
+
+/// log pi(b_heading | x) from the values u(b) = alpha r(b) + (1 - alpha) g(b) at the 360 boundary
+/// states (the RL choice's, rl_heading) and their least value `lowest`, at inverse temperature
+/// `beta`: -beta (u(b_heading) - lowest) - log sum_b exp(-beta (u(b) - lowest)), the same
+/// quantity as lmdp_log_probability() at lmdp_weights(alpha, beta), rounded differently (about
+/// 1e-15 relative to beta u). Blocks of 8 states whose values lie more than 60 ln 2 / beta above
+/// the least are skipped, as in the NLL.
+double lmdp_log_probability_of_values(const double* values, double lowest, double beta,
+                                      int heading);
 
 /// The NLL of a set of steps at one sigma, with its derivatives in (w_r, w_g).
 struct NllEvaluation {
@@ -105,6 +123,9 @@ class LikelihoodData {
                   Eigen::Matrix2Xd* gradient) const;
   /// 0 .. size() - 1.
   std::vector<int> all_columns() const;
+
+  /// The rounding level of nll() relative to |NLL| + steps: the weight solve stops there.
+  static constexpr double kRelativeRounding = 1e-13;
 
  private:
   const Trajectory* trajectory_;

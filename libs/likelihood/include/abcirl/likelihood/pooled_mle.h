@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <span>
 #include <string>
 #include <utility>
@@ -7,9 +8,12 @@
 
 #include <Eigen/Core>
 
+#include <abcirl/controllers/study_grid.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 
 namespace abcirl {
+
+class FieldBank;
 
 /// The default search interval of sigma (docs/model.md 6).
 inline constexpr double kDefaultSigmaMin = 0.05;
@@ -37,10 +41,14 @@ struct LikelihoodOptions {
   /// log sigma: the study's 0.1-spaced grid resolves it at large sigma but can step over one
   /// at small sigma (0.05 -> 0.15 is a factor 3). The default adds 6 sigmas below 0.35.
   double max_scan_ratio = 1.3;
-  /// The scan solves the weights at each of its sigmas to this Newton decrement (in nats), so
-  /// each scanned profile value lies at most about this far above the exact one: ample to rank
-  /// basins that are polished anyway, and it saves the last Newton step at every scanned
-  /// sigma. The polish and the reported optimum are solved to weight_solver's tolerance.
+  /// The sigmas a grid fit (FitRequest::refine false) scans: the study grid's 14
+  /// (docs/model.md 4), whose fields the ABC evidence already holds (FieldBank).
+  std::vector<double> grid_fit_sigmas = study_grid_sigmas();
+  /// The scan solves the weights at each of its sigmas to this Newton decrement (in nats), in
+  /// single precision (ScanData), so each scanned profile value lies within about this of the
+  /// exact one: ample to rank basins that are polished anyway, and it saves the last Newton
+  /// step at every scanned sigma. The polish and the reported optimum are solved in double to
+  /// weight_solver's tolerance.
   double scan_tolerance = 1e-3;
   /// At most this many basins (the lowest minima of the scan first) are polished; each polish
   /// stays between the scan neighbours of its minimum.
@@ -69,6 +77,10 @@ struct LikelihoodOptions {
   /// Standard errors: the step h of the profile's finite differences in sigma, relative to
   /// sigma (kept inside the search interval).
   double hessian_relative_step = 1e-3;
+  /// The moving-block bootstrap of the scores (PooledFit::bootstrap_covariance): replicates
+  /// and the seed of its std::mt19937_64 (the same for every fit, so results are reproducible).
+  int bootstrap_replicates = 200;
+  unsigned long bootstrap_seed = 1;
 
   /// Sigma counts as not identified when the profile NLL varies by less than this over the
   /// whole scan grid: half the 95% point of chi-square with 1 degree of freedom, so the 95%
@@ -106,6 +118,30 @@ struct PooledFit {
   double robust_se_alpha = 0.0;
   double robust_se_log_beta = 0.0;
   Eigen::Matrix3d robust_covariance = Eigen::Matrix3d::Zero();
+  /// Dependence-robust standard errors (long_run_covariance.h): the same sandwich with the
+  /// Newey-West (Bartlett) long-run covariance of the per-step scores in time order, at the
+  /// Andrews (1991) bandwidth hac_bandwidth (in steps), for the meat; and with the
+  /// moving-block bootstrap of the scores (blocks of bootstrap_block steps, the bandwidth
+  /// rounded up). The steps of a run are serially dependent (slowly moving obstacles, 10-step
+  /// takeovers), which the independence sandwich ignores. NaN exactly when the others are.
+  double hac_se_sigma = 0.0;
+  double hac_se_alpha = 0.0;
+  double hac_se_log_beta = 0.0;
+  Eigen::Matrix3d hac_covariance = Eigen::Matrix3d::Zero();
+  double hac_bandwidth = 0.0;
+  double bootstrap_se_sigma = 0.0;
+  double bootstrap_se_alpha = 0.0;
+  double bootstrap_se_log_beta = 0.0;
+  Eigen::Matrix3d bootstrap_covariance = Eigen::Matrix3d::Zero();
+  int bootstrap_block = 0;
+  /// The 95% profile-likelihood interval of sigma: the sigmas whose profile lies within
+  /// identification_nats (1.92, the chi-square(1) cut) of the optimum, from the full-data
+  /// profile the scan evaluated (its hull, for a bimodal profile), each end refined on exact
+  /// evaluations; an end is the search bound when the profile stays within the cut up to it.
+  /// Unlike the Wald intervals it exists on a bound and follows a flat or skewed profile. NaN
+  /// for a grid fit or no steps.
+  double profile_lower_sigma = std::numeric_limits<double>::quiet_NaN();
+  double profile_upper_sigma = std::numeric_limits<double>::quiet_NaN();
   /// NLopt result of the winning basin's polish, e.g. "XTOL_REACHED", followed by the
   /// parameters at a limit in words, e.g. "XTOL_REACHED (sigma at its lower bound 0.05)".
   std::string status;
@@ -119,8 +155,10 @@ struct PooledFit {
   int profile_evaluations = 0;    ///< sigmas at which the weights were fitted
   long long nll_evaluations = 0;  ///< NLL evaluations, with or without derivatives
   long long field_terms = 0;      ///< Gaussian terms of the field evaluations
-  /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas, in that order, over
-  /// every step of the set, solved to LikelihoodOptions::scan_tolerance.
+  /// (sigma, min_w NLL(sigma, w)) at LikelihoodOptions::profile_sigmas (a grid fit: those of
+  /// them among grid_fit_sigmas), in that order, over every step of the set: the scan's single
+  /// precision values solved to LikelihoodOptions::scan_tolerance, except near the optimum,
+  /// where they are solved exactly (in double, to the weight solver's tolerance).
   std::vector<std::pair<double, double>> profile;
   /// nll minus the least value of the scan (the profile grid and the extra scan sigmas): <= 0
   /// when the optimum is at least as good as every scanned sigma (the certificate that no
@@ -134,8 +172,9 @@ struct PooledFit {
 };
 
 /// One set of steps to fit with fit_pooled_mles(). `refine` false gives the best point of the
-/// profile sigmas only (no extra scan sigmas, no polish, no standard errors), a cheap fit where
-/// a rough beta is enough.
+/// single-precision scan of LikelihoodOptions::grid_fit_sigmas only (no other sigmas, no polish,
+/// no standard errors): a cheap fit where a rough beta is enough, as for the per-step posterior,
+/// which lives on the grid.
 struct FitRequest {
   std::vector<int> steps;
   bool refine = true;
@@ -145,12 +184,15 @@ struct FitRequest {
 /// (indices into trajectory.transitions: all steps, one controller's, a window).
 ///
 /// Search: for fixed sigma the NLL is convex in (w_r, w_g), solved by fit_weights(). The
-/// profile over sigma is scanned on options.profile_sigmas over every step (global stage);
+/// profile over sigma is scanned in single precision on the scan sigmas (options.profile_sigmas
+/// and the extra sigmas of max_scan_ratio) over every step (global stage);
 /// each local minimum of the scanned profile (up to max_basins, lowest first) is polished by
 /// the NLopt local algorithm between its grid neighbours, also on every step; the optimum is
-/// the best sigma evaluated. A profile with several basins (noisy, weakly informative data)
-/// thus has each of them confirmed on all the data, and PooledFit::profile_gap records that
-/// the optimum beats every scanned sigma.
+/// the best sigma evaluated in double precision. Every scanned sigma whose single-precision
+/// value comes within a margin of the optimum (1e-3 + 1e-5 nats a step) is solved exactly too.
+/// A profile with several basins (noisy, weakly informative data) thus has each of them
+/// confirmed on all the data, and PooledFit::profile_gap records that the optimum beats every
+/// scanned sigma.
 ///
 /// Standard errors: from the observed information (the Hessian of the NLL) in (sigma, w_r, w_g)
 /// at the optimum, inverted blockwise in terms of smooth quantities: the analytic Hessian in w
@@ -177,9 +219,17 @@ PooledFit fit_pooled_mle(const Trajectory& trajectory, std::span<const int> step
 /// union of their steps, and each set's polish evaluates fields on its own steps only: the
 /// subsets of a run (all, primary, secondary, the prefixes of a look-ahead-free beta) cost
 /// little more than the largest of them.
+/// `bank`, when given and holding every requested step, provides the scan's fields at its
+/// sigmas (the ABC evidence's, docs/model.md 4), which are then not evaluated again; the
+/// results are the same bits as without it.
 std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
                                        const std::vector<FitRequest>& requests,
-                                       const LikelihoodOptions& options = {});
+                                       const LikelihoodOptions& options = {},
+                                       const FieldBank* bank = nullptr);
+
+/// The sigmas of the global scan, ascending: options.profile_sigmas with both search bounds, and
+/// the extra sigmas of LikelihoodOptions::max_scan_ratio.
+std::vector<double> scan_sigmas(const LikelihoodOptions& options);
 
 /// Indices 0 .. trajectory.size() - 1.
 std::vector<int> all_steps(const Trajectory& trajectory);

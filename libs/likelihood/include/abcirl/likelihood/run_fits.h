@@ -40,4 +40,16 @@ struct RunFits {
 /// refined fit). Throws as fit_pooled_mle() does.
 RunFits fit_run(const Trajectory& trajectory, const RunFitOptions& options = {});
 
+/// The same fits in two parts, for a caller that sees the steps one by one with their fields
+/// (the per-step likelihood scheme, which fills `bank` from the ABC evidence): the
+/// checkpoints of a run of `steps` steps; the grid fit of the steps before one checkpoint
+/// (its beta), from `bank` when it holds them; and the subsets' fits. Each result is the same
+/// bits as fit_run()'s.
+std::vector<int> run_checkpoints(int steps, const RunFitOptions& options);
+double checkpoint_beta(const Trajectory& trajectory, int checkpoint, const RunFitOptions& options,
+                       const FieldBank* bank);
+/// Fills fits.all, .primary and .secondary (leaves the checkpoints as they are).
+void fit_subsets(const Trajectory& trajectory, const RunFitOptions& options, const FieldBank* bank,
+                 RunFits& fits);
+
 }  // namespace abcirl

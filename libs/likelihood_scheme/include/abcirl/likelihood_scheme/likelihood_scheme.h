@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -7,12 +8,18 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/likelihood/pooled_mle.h>
 #include <abcirl/likelihood/run_fits.h>
+#include <abcirl/likelihood/scan_data.h>
 
 namespace abcirl {
 
-/// The per-step likelihood posterior of docs/model.md 6 as a scheme ("likelihood"). begin_run fits
-/// the run once (fit_run(): every step, each controller's steps, and the prefixes of the
-/// look-ahead-free beta); then at step t, on the prior's support (uniform prior),
+/// The per-step likelihood posterior of docs/model.md 6 as a scheme ("likelihood"). It fits the
+/// run once (the fits of fit_run(): every step, each controller's steps, and the prefixes of
+/// the look-ahead-free beta), reusing the shared evidence's fields: each step's fields at the
+/// scan sigmas the evidence holds go into a single-precision FieldBank, the prefix before
+/// checkpoint T_k is fitted when step T_k arrives, and the subsets' fits run in end_run. A run
+/// longer than kMaxBankedSteps is fitted in begin_run on fields of its own (the bank would take
+/// about 21.6 KB a step); the results are the same bits either way. Then at step t, on the
+/// prior's support (uniform prior),
 ///
 ///   log p_t(i) = log pi_{theta_i}(b_t | x_t) + const
 ///              = -beta v_i(b_t) - logsumexp_b(-beta v_i(b)) + const,
@@ -21,33 +28,46 @@ namespace abcirl {
 /// the beta fitted on the steps before the last checkpoint T_k <= t (RunFits::beta_before), so
 /// the temperature has not seen the step it scores, nor any later one. Before the first
 /// checkpoint no beta has been fitted and the posterior is the uniform prior. It uses the
-/// shared evidence's fields, so it costs no field evaluation per step; the fits evaluate their
-/// own. Needs a discrete prior.
+/// shared evidence's fields and per-cell values, so it costs no field evaluation per step; the
+/// fits evaluate fields only at sigmas the evidence lacks. Needs a discrete prior and steps in
+/// order (as run_inference gives them).
+inline constexpr int kMaxBankedSteps = 4000;
+
 class LikelihoodScheme : public Scheme {
  public:
   explicit LikelihoodScheme(RunFitOptions options = {});
-  /// Fits the run (with the simulator's field evaluation mode). Throws std::invalid_argument
-  /// without a discrete prior and NumericalError when a fit fails.
+  /// Prepares the run's fits (with the simulator's field evaluation mode); fits a run longer
+  /// than kMaxBankedSteps at once. Throws std::invalid_argument without a discrete prior and
+  /// NumericalError when a fit fails.
   void begin_run(const RunContext& context) override;
+  /// Banks the step's fields and fits the prefix of a checkpoint that this step reaches, then
+  /// forms the posterior. std::logic_error for a step out of order while banking.
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  /// Fits the subsets from the bank and releases it.
+  void end_run() override;
+  bool uses_cell_values() const override { return true; }
   /// pooled_sigma, pooled_alpha, pooled_beta, pooled_nll ("n/a" when not finite) and
   /// pooled_status of the all-steps fit, and the checkpoints' betas.
   std::vector<std::pair<std::string, std::string>> run_facts() const override;
 
-  /// The fits of the current run (after begin_run), so callers need not refit.
+  /// The fits of the current run (after end_run), so callers need not refit.
   const RunFits& fits() const { return fits_; }
 
  private:
   RunFitOptions options_;
+  RunFitOptions run_options_;  ///< options_ with the run's field evaluation
   RunFits fits_;
   const std::vector<FieldParameters>* support_ = nullptr;
+  const Trajectory* trajectory_ = nullptr;
+  std::optional<FieldBank> bank_;  ///< while the run's steps arrive
+  std::vector<int> bank_columns_;  ///< evidence column of each bank sigma
 };
 
-/// log pi_theta(b_h | x) at inverse temperature `beta` for every cell of `support`, given one
-/// step's fields (`sigma_column` maps a cell to its column of fields.repulsive): the
-/// unnormalised log posterior of LikelihoodScheme. `log_likelihood` is resized.
-void cell_log_likelihoods(const BoundaryFields& fields, const std::vector<int>& sigma_column,
-                          const std::vector<FieldParameters>& support, double beta, int heading,
+/// log pi_theta(b_h | x) at inverse temperature `beta` for every cell of the evidence's support
+/// at its observed heading: the unnormalised log posterior of LikelihoodScheme, from the
+/// evidence's per-cell values and RL headings (lmdp_log_probability_of_values), or from its
+/// fields when it kept no values. `log_likelihood` is resized.
+void cell_log_likelihoods(const StepEvidence& evidence, double beta,
                           Eigen::VectorXd& log_likelihood);
 
 /// Registers the "likelihood" scheme with SchemeRegistry (after the built-in methods of

@@ -89,4 +89,45 @@ inline double fast_exp(double x) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(p) + exponent);
 }
 
+/// Single-precision a * b + c, fused when the target has FMA (as multiply_add above).
+inline float multiply_add(float a, float b, float c) {
+#ifdef __FMA__
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
+/// Lowest argument of fast_expf: exp(-87) = 1.6e-38 is still a normal float.
+inline constexpr float kFastExpfFloor = -87.0f;
+
+/// exp(x) in single precision for x in [kFastExpfFloor, 0], branch-free so that loops calling
+/// it vectorise in 8 lanes with AVX2 (twice fast_exp's): the profile scan of the likelihood,
+/// which only ranks basins (docs/model.md 6). Range reduction by the shifter 1.5 * 2^23 with
+/// the split ln 2 of Cephes (its high part has 9 significant bits, so n ln2_high is exact for
+/// |n| <= 128), then Cephes expf's degree-7 polynomial e^r = 1 + r + r^2 p(r) on
+/// [-ln 2 / 2, ln 2 / 2], and 2^n added to the exponent bits. Within 2 ulp of the correctly
+/// rounded exp (tests/numerics/fast_exp_test.cpp); exp(0) = 1 exactly.
+inline float fast_expf(float x) {
+  constexpr float kShifter = 0x1.8p23f;
+  constexpr float kLog2E = 0x1.715476p0f;
+  constexpr float kLn2High = 0x1.62e400p-1f;
+  constexpr float kLn2Low = 0x1.7f7d1cp-20f;
+  const float shifted = multiply_add(x, kLog2E, kShifter);
+  const float n = shifted - kShifter;
+  float r = multiply_add(n, -kLn2High, x);
+  r = multiply_add(n, -kLn2Low, r);
+  float p = 1.9875691500e-4f;
+  p = multiply_add(p, r, 1.3981999507e-3f);
+  p = multiply_add(p, r, 8.3334519073e-3f);
+  p = multiply_add(p, r, 4.1665795894e-2f);
+  p = multiply_add(p, r, 1.6666665459e-1f);
+  p = multiply_add(p, r, 5.0000001201e-1f);
+  p = multiply_add(p, r * r, r);
+  p += 1.0f;
+  // The low 23 bits of `shifted` hold n (two's complement), as in fast_exp.
+  const std::uint32_t exponent = std::bit_cast<std::uint32_t>(shifted) << 23;
+  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(p) + exponent);
+}
+
 }  // namespace abcirl::fast_math
