@@ -19,7 +19,8 @@ layers=(
   "likelihood_scheme libs/likelihood_scheme abc likelihood numerics"
   "switching    libs/switching    abc likelihood numerics"
   "analysis     analysis          abc numerics"
-  "experiments  experiments       analysis likelihood likelihood_scheme switching"
+  "closed_loop  libs/closed_loop  likelihood world"
+  "experiments  experiments       analysis likelihood likelihood_scheme switching closed_loop"
   "report       reports           analysis controllers"
 )
 declare -A folder_of direct below

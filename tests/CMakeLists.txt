@@ -18,6 +18,6 @@ function(abcirl_add_test name)
 endfunction()
 
 # One folder per library, mirroring libs/.
-foreach(folder core numerics world controllers abc likelihood likelihood_scheme switching analysis experiments reports)
+foreach(folder core numerics world controllers abc likelihood likelihood_scheme switching closed_loop analysis experiments reports)
   add_subdirectory(${folder})
 endforeach()

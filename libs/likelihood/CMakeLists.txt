@@ -5,7 +5,7 @@
 # scheme is libs/likelihood_scheme. NLopt stays PRIVATE: no public header includes it.
 abcirl_add_library(likelihood
   SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/run_fits.cpp src/lmdp_policy.cpp
-          src/reference_posterior.cpp
+          src/reference_posterior.cpp src/profile_grid.cpp
   PUBLIC abcirl::controllers
   PRIVATE abcirl::numerics NLopt::nlopt)
 # The NLL's per-step loops use `omp simd` reductions (src/lmdp_likelihood.cpp): -fopenmp-simd

@@ -1,4 +1,4 @@
 abcirl_add_test(likelihood_tests
   SOURCES lmdp_samples.cpp lmdp_likelihood_test.cpp pooled_mle_test.cpp
-          reference_posterior_test.cpp
+          reference_posterior_test.cpp profile_grid_test.cpp
   LIBS abcirl::likelihood)
