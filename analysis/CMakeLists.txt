@@ -9,6 +9,6 @@ abcirl_add_library(analysis
           src/grid_sensitivity.cpp src/held_out.cpp src/method_comparison.cpp
           src/method_labels.cpp src/metrics.cpp src/pooled_distributions.cpp src/recovery.cpp
           src/result_groups.cpp src/run_analysis.cpp src/scores.cpp src/statistics.cpp
-          src/tables.cpp
+          src/tables.cpp src/closed_loop_summary.cpp src/identifiability.cpp src/run_length.cpp
   PUBLIC abcirl::abc
   PRIVATE abcirl::numerics)

@@ -3,9 +3,9 @@
 abcirl_add_library(experiments
   SOURCES src/assembly.cpp src/attribution.cpp src/batch.cpp src/calibration_rows.cpp
           src/commands.cpp src/config.cpp src/methods.cpp src/pooled_mle.cpp
-          src/run_pipeline.cpp src/run_store.cpp
+          src/run_pipeline.cpp src/run_store.cpp src/closed_loop_table.cpp src/identifiability.cpp
   PUBLIC abcirl::analysis abcirl::switching
-  PRIVATE abcirl::likelihood abcirl::likelihood_scheme nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE abcirl::likelihood abcirl::likelihood_scheme abcirl::closed_loop nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(abcirl src/main.cpp)
 target_link_libraries(abcirl PRIVATE abcirl::experiments CLI11::CLI11 abcirl_options)

@@ -8,7 +8,8 @@ add_library(abcirl_report_lib
   src/figures_r2.cpp src/gnuplot.cpp src/labels.cpp src/markdown.cpp src/report.cpp src/report_claims.cpp
   src/report_header.cpp src/results.cpp src/section_entropy.cpp src/section_epsilon.cpp
   src/section_ground_truth.cpp src/section_r2.cpp src/summary.cpp
-  src/switching_section.cpp)
+  src/switching_section.cpp src/closed_loop_section.cpp src/identifiability_section.cpp
+  src/run_length_section.cpp)
 add_library(abcirl::report ALIAS abcirl_report_lib)
 target_include_directories(abcirl_report_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(abcirl_report_lib

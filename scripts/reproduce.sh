@@ -18,9 +18,10 @@ threads="${THREADS:-$(nproc)}"
   experiments/configs/sweep2.json experiments/configs/sweep3.json \
   --out results --threads "$threads" --replace --per-step none
 # Off-grid truths (report section 8): the calibration experiment, and the grid methods on a
-# finer grid for the study's runs.
+# finer grid for the study's runs; Experiment 1's runs cut at N = 100 and 400 (report section 13).
 ./build/experiments/abcirl run experiments/configs/calibration.json \
   experiments/configs/fine-grid-experiment1.json experiments/configs/fine-grid-experiment2.json \
+  experiments/configs/prefix100-experiment1.json experiments/configs/prefix400-experiment1.json \
   --out results --threads "$threads" --replace --per-step none
 ./build/reports/abcirl-report --results results --out reports
 echo "reproduce: reports/REPORT.md regenerated"

@@ -38,6 +38,21 @@ double cdf_at(const Eigen::VectorXd& marginal, double low, double width, double 
   return marginal.head(whole).sum() + (position - static_cast<double>(whole)) * marginal(whole);
 }
 
+// The p-quantile of a binned marginal with its density uniform within each bin (the inverse of
+// cdf_at).
+double quantile_at(const Eigen::VectorXd& marginal, double low, double width, double p) {
+  const double total = marginal.sum();
+  double below = 0.0;
+  for (Eigen::Index k = 0; k < marginal.size(); ++k) {
+    const double mass = marginal(k) / total;
+    if (below + mass >= p && mass > 0.0) {
+      return low + width * (static_cast<double>(k) + (p - below) / mass);
+    }
+    below += mass;
+  }
+  return low + width * static_cast<double>(marginal.size());
+}
+
 double marginal_w1(const Eigen::VectorXd& p, const Eigen::VectorXd& q, double width) {
   double distance = 0.0;
   double gap = 0.0;
@@ -189,6 +204,17 @@ std::pair<double, double> marginal_ranks(const GridMass& mass, const FineGrid& f
           cdf_at(alpha_marginal, fine.alpha_low, fine.alpha_width, truth.alpha)};
 }
 
+std::pair<double, double> marginal_interval_widths(const GridMass& mass, const FineGrid& fine,
+                                                   double level) {
+  const Eigen::VectorXd sigma_marginal = mass.rowwise().sum();
+  const Eigen::VectorXd alpha_marginal = mass.colwise().sum().transpose();
+  const double low = 0.5 * (1.0 - level), high = 0.5 * (1.0 + level);
+  return {quantile_at(sigma_marginal, fine.sigma_low, fine.sigma_width, high) -
+              quantile_at(sigma_marginal, fine.sigma_low, fine.sigma_width, low),
+          quantile_at(alpha_marginal, fine.alpha_low, fine.alpha_width, high) -
+              quantile_at(alpha_marginal, fine.alpha_low, fine.alpha_width, low)};
+}
+
 std::pair<double, double> marginal_ranks(const RunPosterior& posterior,
                                          const FieldParameters& truth) {
   double below_sigma = 0.0;
@@ -284,9 +310,12 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
   row.estimate = estimate;
   if (!mass.allFinite() || !(mass.sum() > 0.0)) {
     row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = row.w1_sigma = row.w1_alpha =
-        row.kl = Measured::missing("posterior not finite");
+        row.kl = row.width90_sigma = row.width90_alpha = Measured::missing("posterior not finite");
     return row;
   }
+  const auto [width_sigma, width_alpha] = marginal_interval_widths(mass, fine, 0.9);
+  row.width90_sigma = Measured::of(width_sigma);
+  row.width90_alpha = Measured::of(width_alpha);
   row.covered50 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.5) ? 1.0 : 0.0);
   row.covered90 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.9) ? 1.0 : 0.0);
   const auto [rank_sigma, rank_alpha] = marginal_ranks(mass, fine, truth);
@@ -317,7 +346,7 @@ void write_calibration_table(std::ostream& out, const RunLabel& label,
   if (header) {
     out << "experiment,ai,set,method,posterior,true_sigma,true_alpha,grid_distance,"
            "estimate_sigma,estimate_alpha,covered50,covered90,rank_sigma,rank_alpha,w1_sigma,"
-           "w1_alpha,kl,note\n";
+           "w1_alpha,kl,width90_sigma,width90_alpha,note\n";
   }
   for (const CalibrationRow& row : rows) {
     std::string note;
@@ -330,20 +359,22 @@ void write_calibration_table(std::ostream& out, const RunLabel& label,
         << estimate_cell(row.estimate.sigma) << ',' << estimate_cell(row.estimate.alpha) << ','
         << cell(row.covered50) << ',' << cell(row.covered90) << ',' << cell(row.rank_sigma) << ','
         << cell(row.rank_alpha) << ',' << cell(row.w1_sigma) << ',' << cell(row.w1_alpha) << ','
-        << cell(row.kl) << ',' << note << '\n';
+        << cell(row.kl) << ',' << cell(row.width90_sigma) << ',' << cell(row.width90_alpha) << ','
+        << note << '\n';
   }
 }
 
 std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::path& path) {
   const CsvTable table = CsvTable::read(path);
-  table.require_header({"experiment", "ai", "set", "method", "posterior", "true_sigma",
-                        "true_alpha", "grid_distance", "estimate_sigma", "estimate_alpha",
-                        "covered50", "covered90", "rank_sigma", "rank_alpha", "w1_sigma",
-                        "w1_alpha", "kl", "note"});
+  table.require_header(
+      {"experiment", "ai",         "set",           "method",         "posterior",
+       "true_sigma", "true_alpha", "grid_distance", "estimate_sigma", "estimate_alpha",
+       "covered50",  "covered90",  "rank_sigma",    "rank_alpha",     "w1_sigma",
+       "w1_alpha",   "kl",         "width90_sigma", "width90_alpha",  "note"});
   std::vector<CalibrationRecord> records;
   for (const CsvRow& row : table.rows()) {
     const auto measured = [&](std::size_t column) {
-      return row.text(column) == "n/a" ? Measured::missing(row.text(17))
+      return row.text(column) == "n/a" ? Measured::missing(row.text(19))
                                        : Measured::of(row.number(column));
     };
     CalibrationRecord record;
@@ -366,6 +397,8 @@ std::vector<CalibrationRecord> read_calibration_table(const std::filesystem::pat
     r.w1_sigma = measured(14);
     r.w1_alpha = measured(15);
     r.kl = measured(16);
+    r.width90_sigma = measured(17);
+    r.width90_alpha = measured(18);
     records.push_back(std::move(record));
   }
   return records;

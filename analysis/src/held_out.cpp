@@ -19,20 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunInfo {
-  std::string id;
-  std::string experiment;
-  std::string ai;
-  std::string set;
-};
-
-struct Fit {
-  std::string method;
-  Subset subset = Subset::kAll;
-  std::optional<FieldParameters> theta;
-  std::string train_sets;
-  std::string note;
-};
+using RunInfo = HeldOutRun;
+using Fit = HeldOutFit;
 
 std::optional<double> optional_number(const CsvRow& row, std::size_t column) {
   if (row.text(column) == "n/a") return std::nullopt;
@@ -50,22 +38,27 @@ Subset subset_of(const CsvRow& row, std::size_t column) {
 std::vector<Fit> fit_on(const fs::path& run_root, const std::vector<RunInfo>& train) {
   std::vector<Fit> fits;
   std::map<std::pair<std::string, int>, std::pair<std::vector<double>, std::vector<double>>> values;
+  std::map<std::pair<std::string, int>, std::pair<std::vector<double>, int>> betas;
   std::string sets;
   for (const RunInfo& run : train) {
     sets += (sets.empty() ? "" : ";") + run.set;
     const CsvTable table = CsvTable::read(run_root / run.id / "estimates.csv");
     const std::size_t method = table.column("method"), subset = table.column("subset"),
-                      sigma = table.column("sigma"), alpha = table.column("alpha");
+                      sigma = table.column("sigma"), alpha = table.column("alpha"),
+                      beta = table.column("beta");
     for (const CsvRow& row : table.rows()) {
       const auto key = std::make_pair(row.text(method), static_cast<int>(subset_of(row, subset)));
       if (!values.count(key)) {
-        fits.push_back({key.first, subset_of(row, subset), std::nullopt, "", ""});
+        fits.push_back({key.first, subset_of(row, subset), std::nullopt, std::nullopt, "", ""});
         values[key];
       }
       const std::optional<double> s = optional_number(row, sigma), a = optional_number(row, alpha);
       if (s && a) {
         values[key].first.push_back(*s);
         values[key].second.push_back(*a);
+        const std::optional<double> b = optional_number(row, beta);
+        if (b) betas[key].first.push_back(*b);
+        ++betas[key].second;
       }
     }
   }
@@ -76,6 +69,10 @@ std::vector<Fit> fit_on(const fs::path& run_root, const std::vector<RunInfo>& tr
       fit.note = "no estimate on the training runs";
     } else {
       fit.theta = FieldParameters{median(sigmas), median(alphas)};
+      const auto& [fitted_betas, estimates] = betas.at({fit.method, static_cast<int>(fit.subset)});
+      if (!fitted_betas.empty() && static_cast<int>(fitted_betas.size()) == estimates) {
+        fit.beta = median(fitted_betas);
+      }
     }
   }
   return fits;
@@ -144,8 +141,8 @@ void score_test_run(std::ostream& out, const fs::path& folder, const RunInfo& ru
 
 }  // namespace
 
-void write_held_out_table(const fs::path& out, const std::vector<std::string>& runs,
-                          FieldEvaluation mode) {
+std::vector<HeldOutSplit> held_out_splits(const fs::path& out,
+                                          const std::vector<std::string>& runs) {
   const fs::path run_root = out / "runs";
   std::vector<std::string> ais;
   std::map<std::string, std::vector<RunInfo>> by_ai;
@@ -159,17 +156,28 @@ void write_held_out_table(const fs::path& out, const std::vector<std::string>& r
     if (!by_ai.count(info.ai)) ais.push_back(info.ai);
     by_ai[info.ai].push_back(info);
   }
-  AtomicFile file(out / (std::string(kHeldOutTable) + ".csv"));
-  file.stream() << "experiment,ai,set,method,subset,n_steps,train_sets,sigma,alpha,log_score,"
-                   "angular_error,note\n";
+  std::vector<HeldOutSplit> splits;
   for (const std::string& ai : ais) {
     const std::vector<RunInfo>& group = by_ai.at(ai);
     if (group.size() < 2) continue;
-    const std::size_t train = group.size() / 2;
-    const std::vector<Fit> fits =
-        fit_on(run_root, {group.begin(), group.begin() + static_cast<long>(train)});
-    for (std::size_t k = train; k < group.size(); ++k) {
-      score_test_run(file.stream(), run_root / group[k].id, group[k], fits, mode);
+    const auto train = static_cast<long>(group.size() / 2);
+    HeldOutSplit split{
+        ai, {group.begin(), group.begin() + train}, {group.begin() + train, group.end()}, {}};
+    split.fits = fit_on(run_root, split.train);
+    splits.push_back(std::move(split));
+  }
+  return splits;
+}
+
+void write_held_out_table(const fs::path& out, const std::vector<std::string>& runs,
+                          FieldEvaluation mode) {
+  const fs::path run_root = out / "runs";
+  AtomicFile file(out / (std::string(kHeldOutTable) + ".csv"));
+  file.stream() << "experiment,ai,set,method,subset,n_steps,train_sets,sigma,alpha,log_score,"
+                   "angular_error,note\n";
+  for (const HeldOutSplit& split : held_out_splits(out, runs)) {
+    for (const RunInfo& run : split.test) {
+      score_test_run(file.stream(), run_root / run.id, run, split.fits, mode);
     }
   }
   file.commit();

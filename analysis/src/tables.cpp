@@ -120,8 +120,8 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
                            const std::vector<EstimateRow>& extra, bool header) {
   if (header) {
     out << "experiment,ai,set,method,subset,n_steps,true_sigma,true_alpha,sigma,alpha,beta,"
-           "se_sigma,se_alpha,se_log_beta,robust_se_sigma,robust_se_alpha,robust_se_log_beta,nll,"
-           "profile_gap,sigma_identified,status,evaluations,note\n";
+           "se_sigma,se_alpha,se_log_beta,robust_se_sigma,robust_se_alpha,robust_se_log_beta,"
+           "corr_sigma_alpha,nll,profile_gap,sigma_identified,status,evaluations,note\n";
   }
   const auto truth_cells = [&](Subset subset) -> std::string {
     if (!truth) return "n/a,n/a";
@@ -145,9 +145,9 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
       if (metrics.pooled) {
         out << format_double(metrics.pooled->theta.sigma) << ','
             << format_double(metrics.pooled->theta.alpha)
-            << ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,pooled-grid-cell,0,\n";
+            << ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,pooled-grid-cell,0,\n";
       } else {
-        out << "n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,none,0,"
+        out << "n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,none,0,"
                "particles are not on a fixed support\n";
       }
     }
@@ -157,9 +157,10 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
         << ',' << truth_cells(row.subset) << ',' << cell(row.sigma) << ',' << cell(row.alpha) << ','
         << cell(row.beta) << ',' << cell(row.se_sigma) << ',' << cell(row.se_alpha) << ','
         << cell(row.se_log_beta) << ',' << cell(row.robust_se_sigma) << ','
-        << cell(row.robust_se_alpha) << ',' << cell(row.robust_se_log_beta) << ',' << cell(row.nll)
-        << ',' << cell(row.profile_gap) << ',' << row.sigma_identified << ','
-        << note_cell(row.status) << ',' << row.evaluations << ',' << note_cell(row.note) << '\n';
+        << cell(row.robust_se_alpha) << ',' << cell(row.robust_se_log_beta) << ','
+        << cell(row.corr_sigma_alpha) << ',' << cell(row.nll) << ',' << cell(row.profile_gap) << ','
+        << row.sigma_identified << ',' << note_cell(row.status) << ',' << row.evaluations << ','
+        << note_cell(row.note) << '\n';
   }
 }
 

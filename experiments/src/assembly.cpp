@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 
+#include "closed_loop_table.h"
 #include "run_store.h"
 #include <abcirl/analysis/held_out.h>
 #include <abcirl/core/atomic_file.h>
@@ -20,6 +21,17 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 namespace {
+
+// The seeds of the held-out closed-loop check when the experiment's config asks for it (key
+// "closed_loop"; `abcirl infer` has its own in-sample check per run instead).
+std::optional<int> held_out_closed_loop_seeds(const Json& first_run) {
+  const Json& config = first_run.at("config");
+  if (first_run.at("kind") == "infer" || !config.is_object() || !config.contains("closed_loop") ||
+      !config.at("closed_loop").is_object()) {
+    return std::nullopt;
+  }
+  return config.at("closed_loop").at("seeds").get<int>();
+}
 
 // The experiment-level tables of `runs`, by file name: each run's table under the first run's
 // header.
@@ -77,6 +89,10 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
   sidecar["seeds"] = seeds;
   Json table_names = batch_tables();
   table_names.push_back(kHeldOutTable);
+  if (held_out_closed_loop_seeds(first_run)) {
+    table_names.push_back(kHeldOutClosedLoopTable);
+    table_names.push_back(kClosedLoopPathsTable);
+  }
   sidecar["tables"] = table_names;
   Json checksums = Json::object();
   for (const auto& [name, text] : tables) {
@@ -89,7 +105,8 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
 
 }  // namespace
 
-void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs) {
+void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs,
+              int threads) {
   const std::map<std::string, std::string> tables = assembled_tables(out, runs);
   // Every table and the sidecar are staged before any replaces its old version, so a failure
   // (a full disk) leaves the previous tables and sidecar exactly as they were.
@@ -108,11 +125,15 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
   // the run folders (held_out.csv, written atomically by its own writer). The sidecar is
   // committed last: until then, the previous one says the tables are not its own.
   const Json& config = first_run.at("config");
-  write_held_out_table(
-      out, runs,
+  const FieldEvaluation mode =
       parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
                                  ? config.at("field_evaluation").get<std::string>()
-                                 : std::string("fast")));
+                                 : std::string("fast"));
+  write_held_out_table(out, runs, mode);
+  // The fitted controllers run forward on the test runs (held_out_closed_loop.csv).
+  if (const std::optional<int> seeds = held_out_closed_loop_seeds(first_run)) {
+    write_held_out_closed_loop(out, runs, config, *seeds, mode, threads);
+  }
   sidecar.commit();
 }
 
@@ -122,6 +143,10 @@ bool assembly_is_current(const fs::path& out, const Json& first_run,
     const std::map<std::string, std::string> tables = assembled_tables(out, runs);
     for (const auto& [name, text] : tables) {
       if (!fs::exists(out / name) || read_file(out / name) != text) return false;
+    }
+    if (held_out_closed_loop_seeds(first_run) &&
+        !fs::exists(out / (std::string(kHeldOutClosedLoopTable) + ".csv"))) {
+      return false;
     }
     return fs::exists(out / (std::string(kHeldOutTable) + ".csv")) &&
            fs::exists(out / kBatchSidecar) &&

@@ -50,8 +50,9 @@ class Progress {
 
 const std::vector<std::string>& batch_tables() {
   static const std::vector<std::string> tables = {
-      "runs",   "r2",        "epsilon", "entropy",     "estimates",
-      "scores", "snapshots", "timings", "calibration", "attribution"};
+      "runs",        "r2",        "epsilon",       "entropy",     "estimates",
+      "scores",      "snapshots", "timings",       "calibration", "attribution",
+      "closed_loop", "profile",   "run_posteriors"};
   return tables;
 }
 
@@ -149,7 +150,7 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
   if (options.shard.is_whole() && !tasks.empty()) {
     const Json first_run = Json::parse(read_file(out / "runs" / tasks.front().id / kRunSidecar));
     if (report.computed > 0 || !assembly_is_current(out, first_run, run_ids)) {
-      assemble(out, first_run, run_ids);
+      assemble(out, first_run, run_ids, options.threads);
     }
     if (options.replace) remove_other_runs(out, run_ids);
     report.assembled = true;

@@ -14,6 +14,8 @@ namespace abcirl {
 namespace {
 
 constexpr double kNotIdentified = std::numeric_limits<double>::quiet_NaN();
+// The standard normal's 95% quantile: a central 90% interval is mean +- this many sd.
+constexpr double kNormal95 = 1.6448536269514722;
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
@@ -110,6 +112,9 @@ std::vector<CalibrationRow> calibration_rows(
             Measured::of(normal_cdf((theta.sigma - mean(0)) / std::sqrt(covariance(0, 0))));
         row.rank_alpha =
             Measured::of(normal_cdf((theta.alpha - mean(1)) / std::sqrt(covariance(1, 1))));
+        // The normal's own central 90% intervals: narrower than a fine bin at N = 2000.
+        row.width90_sigma = Measured::of(2.0 * kNormal95 * std::sqrt(covariance(0, 0)));
+        row.width90_alpha = Measured::of(2.0 * kNormal95 * std::sqrt(covariance(1, 1)));
       } else {
         row.method = label;
         row.posterior = "wald";
@@ -120,6 +125,7 @@ std::vector<CalibrationRow> calibration_rows(
                                                     : se_sigma.note;
         row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = Measured::missing(why);
         row.w1_sigma = row.w1_alpha = row.kl = Measured::missing(why);
+        row.width90_sigma = row.width90_alpha = Measured::missing(why);
       }
       row.grid_distance = grid_distance;
       rows.push_back(row);

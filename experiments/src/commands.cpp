@@ -6,6 +6,7 @@
 
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/apf_controller.h>
+#include <abcirl/controllers/rl_controller.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
@@ -41,7 +42,9 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
   const std::vector<FieldParameters> truths = config.truths();
   const bool study = config.is_study_layout();
   for (const Demonstrator& demonstrator : config.demonstrators) {
-    for (std::size_t a = 0; a < truths.size(); ++a) {
+    const std::size_t count =
+        demonstrator.count ? static_cast<std::size_t>(*demonstrator.count) : truths.size();
+    for (std::size_t a = 0; a < count; ++a) {
       const FieldParameters primary = truths[a];
       std::optional<FieldParameters> secondary;
       if (config.secondary) secondary = FieldParameters{primary.sigma, config.secondary->alpha};
@@ -77,6 +80,8 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
             std::seed_seq mix{who.seed, draw, seed};
             std::mt19937_64 generator(mix);
             policy = std::make_unique<LmdpPolicy>(primary, who.beta, generator());
+          } else if (who.kind == "rl") {
+            policy = std::make_unique<RlController>(primary);
           } else if (switching) {
             policy = std::make_unique<SwitchingController>(
                 primary, FieldParameters{primary.sigma, switching->alpha}, switching->switching);
@@ -115,6 +120,7 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   spec.grid_alphas = config.grid_alphas;
   spec.continuous_prior = config.continuous_prior();
   spec.reference_posterior = config.reference_posterior;
+  spec.identifiability = config.identifiability;
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
   return execute_batch(spec, experiment_tasks(config), out / config.name, execution);
@@ -162,6 +168,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
   spec.inferred_controllers = request.inferred_controllers;
+  if (request.closed_loop) spec.closed_loop_seeds = request.closed_loop_seeds;
 
   std::vector<RunTask> tasks;
   nlohmann::json inputs_json = nlohmann::json::array();
@@ -197,6 +204,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   config["field_evaluation"] = request.evaluation == FieldEvaluation::kFast ? "fast" : "reference";
   config["inputs"] = inputs_json;
   config["controllers"] = request.inferred_controllers ? "inferred" : "recorded";
+  config["closed_loop"] =
+      request.closed_loop ? nlohmann::json{{"seeds", request.closed_loop_seeds}} : nlohmann::json();
   spec.config_json = config.dump(2);
   return execute_batch(spec, tasks, out, execution);
 }

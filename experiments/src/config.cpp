@@ -183,6 +183,10 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
   ObjectReader reader(value, path, source);
   Demonstrator demonstrator;
   demonstrator.kind = reader.string(reader.require("kind"), path + ".kind");
+  if (const Json* count = reader.find("count")) {
+    demonstrator.count =
+        static_cast<int>(reader.integer(*count, path + ".count", 1, 1000000, "an integer > 0"));
+  }
   if (demonstrator.kind == "lmdp") {
     if (const Json* beta = reader.find("beta")) {
       demonstrator.beta =
@@ -192,8 +196,8 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
       demonstrator.seed = static_cast<std::uint64_t>(reader.integer(
           *seed, path + ".seed", 0, std::numeric_limits<long long>::max(), "an integer seed >= 0"));
     }
-  } else if (demonstrator.kind != "apf") {
-    reader.fail(path + ".kind", *reader.find("kind"), "\"apf\" or \"lmdp\"");
+  } else if (demonstrator.kind != "apf" && demonstrator.kind != "rl") {
+    reader.fail(path + ".kind", *reader.find("kind"), "\"apf\", \"lmdp\" or \"rl\"");
   }
   reader.finish();
   return demonstrator;
@@ -385,6 +389,30 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     config.sweep_of = top.string(*value, "sweep_of");
     if (config.sweep_of.empty()) top.fail("sweep_of", *value, "an experiment name");
   }
+  if (const Json* value = top.find("prefix_of")) {
+    config.prefix_of = top.string(*value, "prefix_of");
+    if (config.prefix_of.empty()) top.fail("prefix_of", *value, "an experiment name");
+  }
+  if (const Json* value = top.find("closed_loop")) {
+    ObjectReader closed_loop(*value, "closed_loop", source);
+    config.closed_loop_seeds = static_cast<int>(closed_loop.integer(
+        closed_loop.require("seeds"), "closed_loop.seeds", 0, 100000, "an integer in [0, 100000]"));
+    closed_loop.finish();
+  }
+  if (const Json* value = top.find("identifiability")) {
+    if (!value->is_boolean()) top.fail("identifiability", *value, "true or false");
+    config.identifiability = value->get<bool>();
+  }
+  for (std::size_t k = 0; k < config.demonstrators.size(); ++k) {
+    const std::optional<int> count = config.demonstrators[k].count;
+    const std::size_t truths = config.theta_sample
+                                   ? static_cast<std::size_t>(config.theta_sample->count)
+                                   : config.ais.size();
+    if (count && static_cast<std::size_t>(*count) > truths) {
+      top.fail("demonstrators[" + std::to_string(k) + "].count", Json(*count),
+               "at most the number of truths (" + std::to_string(truths) + ")");
+    }
+  }
   top.finish();
   return config;
 }
@@ -440,12 +468,17 @@ std::string ExperimentConfig::canonical_json() const {
       entry["beta"] = demonstrator.beta;
       entry["seed"] = demonstrator.seed;
     }
+    if (demonstrator.count) entry["count"] = *demonstrator.count;
     demonstrator_list.push_back(entry);
   }
   json["demonstrators"] = demonstrator_list;
   json["grid"] = {{"sigmas", grid_sigmas}, {"alphas", grid_alphas}};
   json["reference_posterior"] = reference_posterior;
   if (!sweep_of.empty()) json["sweep_of"] = sweep_of;  // only bandwidth studies have one
+  // Keys of the studies that use them only, so that other configs read back the same.
+  if (!prefix_of.empty()) json["prefix_of"] = prefix_of;
+  if (closed_loop_seeds) json["closed_loop"] = {{"seeds", *closed_loop_seeds}};
+  if (identifiability) json["identifiability"] = true;
   return json.dump(2);
 }
 

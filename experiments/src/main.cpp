@@ -92,6 +92,7 @@ int run_main(int argc, char** argv) {
   std::string infer_out;
   InferRequest request;
   bool no_mle = false;
+  bool no_closed_loop = false;
   std::string evaluation = "fast";
   CLI::App* infer = app.add_subcommand(
       "infer", "Run methods on recorded trajectories (docs/formats.md, Trajectories)");
@@ -112,6 +113,14 @@ int run_main(int argc, char** argv) {
           "NAME"))
       ->capture_default_str();
   infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
+  infer
+      ->add_option("--closed-loop-seeds", request.closed_loop_seeds,
+                   "Seeds of each LMDP policy in the closed-loop check (closed_loop.csv; 0: the "
+                   "RL controllers only)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  infer->add_flag("--no-closed-loop", no_closed_loop,
+                  "Skip the closed-loop check (fitted controllers run forward, closed_loop.csv)");
   infer->add_flag("--inferred-controllers", request.inferred_controllers,
                   "Per-controller tables on the labels the switching fit infers "
                   "(docs/switching.md)");
@@ -168,6 +177,7 @@ int run_main(int argc, char** argv) {
           {path, obstacles.empty() ? obstacles_beside(path) : std::filesystem::path(obstacles)});
     }
     request.pooled_mle = !no_mle;
+    request.closed_loop = !no_closed_loop;
     request.evaluation = parse_field_evaluation(evaluation);
     const BatchReport report = infer_trajectories(
         inputs, request, infer_out, output_of(infer_flags), execution_of(infer_flags));

@@ -28,6 +28,9 @@ EstimateRow row_of(const PooledFit& fit, Subset subset) {
   row.robust_se_sigma = measured(fit.robust_se_sigma, se_why);
   row.robust_se_alpha = measured(fit.robust_se_alpha, se_why);
   row.robust_se_log_beta = measured(fit.robust_se_log_beta, se_why);
+  const double variance = fit.covariance(0, 0) * fit.covariance(1, 1);
+  row.corr_sigma_alpha =
+      measured(variance > 0.0 ? fit.covariance(0, 1) / std::sqrt(variance) : std::nan(""), se_why);
   row.nll = measured(fit.nll, why);
   row.profile_gap = measured(fit.profile_gap, why);
   row.sigma_identified = fit.n_steps == 0 ? "n/a" : (fit.sigma_identified ? "yes" : "no");

@@ -1,5 +1,6 @@
 #include "run_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -7,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "closed_loop_table.h"
+#include "identifiability.h"
 #include "run_store.h"
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
@@ -25,8 +28,64 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
+// Newton decrement (nats) to which profile.csv's cells are solved (docs/formats.md).
+constexpr double kProfileTolerance = 0.1;
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Each method's pooled estimate of the run as a model to run forward (the in-sample closed-loop
+// check of `abcirl infer`): the estimate over all steps, or, when the run's labels name a
+// secondary controller, the primary's and the secondary's; the `mle` rows carry their betas.
+std::vector<ClosedLoopModel> own_models(const Trajectory& trajectory,
+                                        const std::vector<MethodResults>& results,
+                                        const std::vector<EstimateRow>& estimates) {
+  const bool two = trajectory.controllers_known &&
+                   std::any_of(trajectory.transitions.begin(), trajectory.transitions.end(),
+                               [](const Transition& step) {
+                                 return step.controller == ControllerRole::kSecondary;
+                               });
+  const Subset first = two ? Subset::kPrimary : Subset::kAll;
+  std::vector<ClosedLoopModel> models;
+  for (const MethodResults& method : results) {
+    const auto& primary = method.subsets[static_cast<std::size_t>(first)].pooled;
+    const auto& secondary = method.subsets[static_cast<std::size_t>(Subset::kSecondary)].pooled;
+    ClosedLoopModel entry{method.method, "own", std::nullopt, ""};
+    if (!primary || (two && !secondary)) {
+      entry.note = "no pooled grid estimate";
+    } else {
+      entry.model = FittedModel{{primary->theta, std::nullopt}, std::nullopt, {}};
+      if (two) entry.model->secondary = FittedController{secondary->theta, std::nullopt};
+    }
+    models.push_back(std::move(entry));
+  }
+  const auto find = [&](Subset subset) -> const EstimateRow* {
+    for (const EstimateRow& row : estimates) {
+      if (row.method == "mle" && row.subset == subset && row.sigma.exists() && row.alpha.exists() &&
+          row.beta.exists()) {
+        return &row;
+      }
+    }
+    return nullptr;
+  };
+  const EstimateRow* primary = find(first);
+  const EstimateRow* secondary = two ? find(Subset::kSecondary) : nullptr;
+  ClosedLoopModel mle{"mle", "own", std::nullopt, ""};
+  if (!primary || (two && !secondary)) {
+    mle.note = "no pooled MLE";
+  } else {
+    mle.model = FittedModel{
+        {{primary->sigma.value, primary->alpha.value}, primary->beta.value}, std::nullopt, {}};
+    if (two) {
+      mle.model->secondary =
+          FittedController{{secondary->sigma.value, secondary->alpha.value}, secondary->beta.value};
+    }
+  }
+  const bool fitted = std::any_of(estimates.begin(), estimates.end(),
+                                  [](const EstimateRow& row) { return row.method == "mle"; });
+  if (fitted) models.push_back(std::move(mle));
+  return models;
 }
 
 }  // namespace
@@ -83,6 +142,28 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
+  // What the data pin down (set 1 of each AI): the profile NLL over the grid.
+  const bool identify = spec.identifiability && task.first_of_group;
+  std::optional<ProfileGrid> profile;
+  if (identify) {
+    start = std::chrono::steady_clock::now();
+    LikelihoodOptions options;
+    options.field_evaluation = spec.evaluation;
+    // To 0.1 nats: the report's contours start at 3 nats, and each looser Newton solve saves
+    // an evaluation of every step at most cells.
+    profile = profile_over_grid(analysed, all_steps(analysed), spec.grid_sigmas, spec.grid_alphas,
+                                options, kProfileTolerance);
+    timings.push_back({"n/a", "profile", seconds_since(start), profile->nll_evaluations});
+  }
+  std::string closed_loop_rows;
+  if (spec.closed_loop_seeds) {
+    start = std::chrono::steady_clock::now();
+    std::ostringstream rows;
+    write_closed_loop_rows(rows, task.label, analysed, own_models(analysed, results, mle),
+                           spec.world, *spec.closed_loop_seeds, spec.evaluation);
+    closed_loop_rows = rows.str();
+    timings.push_back({"n/a", "closed-loop", seconds_since(start), 0});
+  }
 
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
@@ -106,6 +187,11 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("snapshots",
         [&](std::ostream& out) { write_snapshots_table(out, task.label, results, true); });
   table("timings", [&](std::ostream& out) { write_timings_table(out, task.label, timings, true); });
+  table("closed_loop", [&](std::ostream& out) { out << closed_loop_header() << closed_loop_rows; });
+  table("profile", [&](std::ostream& out) { write_profile_table(out, task.label, profile, true); });
+  table("run_posteriors", [&](std::ostream& out) {
+    write_run_posteriors_table(out, task.label, prior, results, identify, true);
+  });
   table("calibration",
         [&](std::ostream& out) { write_calibration_table(out, task.label, calibration, true); });
   table("attribution", [&](std::ostream& out) {

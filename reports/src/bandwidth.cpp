@@ -1,6 +1,7 @@
 // The kernel-bandwidth study (configs sweep1-3.json): the grid scheme with each kernel at five
 // widths, scored out of sample, per experiment.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -30,87 +31,98 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
   Figure figure;
   figure.name = "fig10-bandwidth";
   figure.title = "Fig. 10: out-of-sample log score against kernel bandwidth";
-  const int columns = static_cast<int>(results.sweeps.size());
-  const int width = 330 * columns + 90;
-  const int height = 400;
-  const PanelGrid grid(1, columns, {0.08, 0.98, 0.30, 0.86}, 0.06, 0.0);
+  // Rows: the experiments; columns: the exponential kernel against its gamma, and the two
+  // Gaussian kernels against their multiple c of s (a different unit, so its own axis).
+  const int rows = static_cast<int>(results.sweeps.size());
+  const int width = 1000;
+  const int height = 90 + 230 * rows + 40 * (rows - 1) + 70;
+  const double bottom = 100.0 / height;
+  const PanelGrid grid(rows, 2, {0.08, 0.98, bottom, 1.0 - 60.0 / height}, 0.07, 40.0 / height);
   std::string script = svg_terminal(width, height) + "set output '" + figure.name + ".svg'\n";
   script +=
       "set multiplot\nset label 1 'Fig. 10  Out-of-sample log score against kernel "
-      "bandwidth (grid scheme, all steps; median and interquartile range over runs)' at "
-      "screen 0.5, screen 0.96 center\n";
-  // One y range for every panel, so panels compare.
-  double low = std::numeric_limits<double>::infinity();
-  double high = -std::numeric_limits<double>::infinity();
-  std::vector<std::vector<std::string>> panels;
+      "bandwidth, paired with the uniform prior on the same runs' at screen 0.5, screen " +
+      num(1.0 - 25.0 / height) + " center\n";
+  // Every point: the median paired difference to the uniform prior, with its 95% interval.
+  double low = 0.0;
+  double high = 0.0;
+  std::vector<std::array<std::vector<std::string>, 2>> panels;
   for (const ExperimentResults& sweep : results.sweeps) {
     const std::vector<const ExperimentResults*> one = {&sweep};
-    std::vector<std::string> plots;
+    std::array<std::vector<std::string>, 2> plots;
     const auto families = sweep_methods(sweep);
     for (std::size_t f = 0; f < kFamilies.size(); ++f) {
       const auto found = families.find(kFamilies[f]);
       if (found == families.end()) continue;
+      const bool exponential = kFamilies[f] == "exponential";
       std::string data;
       for (const auto& [bandwidth, method] : found->second) {
-        const auto summary = summarize(metric_values(one, 0, method, "all", Metric::kLogScore));
-        if (!summary) continue;
-        low = std::min(low, summary->lower_quartile);
-        high = std::max(high, summary->upper_quartile);
-        data += num(bandwidth) + " " + num(summary->median) + " " + num(summary->lower_quartile) +
-                " " + num(summary->upper_quartile) + "\n";
+        const auto d = compare_methods(one, 0, method, kUniformBaseline, "all", Metric::kLogScore);
+        if (!d) continue;
+        low = std::min(low, d->low);
+        high = std::max(high, d->high);
+        // The exponential kernel's own parameter: gamma = 10 / (relative width).
+        const double x = exponential ? 10.0 / bandwidth : bandwidth;
+        data += num(x) + " " + num(d->median_difference) + " " + num(d->low) + " " + num(d->high) +
+                "\n";
       }
       const std::string file = figure.name + "-" + sweep.name + "-" + kFamilies[f] + ".dat";
       figure.data.push_back({file, data});
-      plots.push_back("'" + file + "' using 1:2:3:4 with yerrorlines lw 1.5 pt 7 ps 0.6 lc rgb '" +
-                      method_color(f) + "' notitle");
-    }
-    // The uniform prior: a horizontal reference line.
-    const auto uniform =
-        summarize(metric_values(one, 0, kUniformBaseline, "all", Metric::kLogScore));
-    if (uniform) {
-      low = std::min(low, uniform->median);
-      high = std::max(high, uniform->median);
-      plots.push_back(num(uniform->median) + " with lines dt 2 lc rgb '#555555' notitle");
+      plots[exponential ? 0 : 1].push_back(
+          "'" + file + "' using 1:2:3:4 with yerrorlines lw 1.5 pt 7 ps 0.6 lc rgb '" +
+          method_color("grid/" + kFamilies[f]) + "' notitle");
     }
     panels.push_back(plots);
   }
-  if (!std::isfinite(low)) low = -6.0, high = 0.0;
   const double pad = 0.05 * std::max(high - low, 1e-3);
-  for (int c = 0; c < columns; ++c) {
-    const ExperimentResults& sweep = results.sweeps[static_cast<std::size_t>(c)];
-    script += place_panel(grid.panel(0, c));
-    script += "set logscale x 2\nset xrange [0.07:14]\nset xtics (0.1, 0.25, 0.5, 1, 2, 4, 10)\n";
-    script += "set yrange [" + num(low - pad) + ":" + num(high + pad) + "]\n";
-    script += "set title " + gnuplot_quote(sweep.sweep_of.empty() ? sweep.name : sweep.sweep_of) +
-              "\nset xlabel 'bandwidth relative to the study''s kernel'\n";
-    script += c == 0 ? "set ylabel 'log score (nats a step)'\n" : "unset ylabel\n";
-    script += "set grid\nplot " + join(panels[static_cast<std::size_t>(c)], ", \\\n  ") + "\n";
+  for (int r = 0; r < rows; ++r) {
+    const ExperimentResults& sweep = results.sweeps[static_cast<std::size_t>(r)];
+    for (int c = 0; c < 2; ++c) {
+      script += "unset label 2\nunset arrow\n" + place_panel(grid.panel(r, c));
+      script += c == 0
+                    ? "set logscale x 10\nset xrange [0.7:140]\nset xtics (1, 3, 10, 30, 100)\n"
+                    : "set logscale x 2\nset xrange [0.18:5.5]\nset xtics (0.25, 0.5, 1, 2, 4)\n";
+      script += "set yrange [" + num(low - pad) + ":" + num(high + pad) + "]\n";
+      script +=
+          "set arrow 5 from graph 0, first 0 to graph 1, first 0 nohead dt 2 lc rgb "
+          "'#555555' back\n";
+      script += "set title " +
+                gnuplot_quote((sweep.sweep_of.empty() ? sweep.name : sweep.sweep_of) +
+                              (c == 0 ? ": exponential kernel" : ": Gaussian kernels")) +
+                "\n";
+      script += r == rows - 1 ? (c == 0 ? "set xlabel 'gamma (the study: 10)'\n"
+                                        : "set xlabel 'c, multiple of s (the study: 1)'\n")
+                              : "unset xlabel\n";
+      script +=
+          c == 0 ? "set ylabel 'log score - uniform prior''s (nats a step)'\n" : "unset ylabel\n";
+      const auto& plots = panels[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
+      script += "set grid\nplot " +
+                (plots.empty() ? std::string("NaN notitle") : join(plots, ", \\\n  ")) + "\n";
+    }
   }
-  // The legend below the panels, drawn as labelled samples off every axis.
-  script += "unset title\nunset xlabel\nunset ylabel\nunset logscale\nunset grid\n";
-  script +=
-      "set lmargin at screen 0.08\nset rmargin at screen 0.98\n"
-      "set bmargin at screen 0.02\nset tmargin at screen 0.12\n";
+  // The legend inside the canvas, below the panels, drawn as labelled samples off every axis.
+  script += "unset title\nunset xlabel\nunset ylabel\nunset logscale\nunset grid\nunset arrow\n";
+  script += place_panel({0.05, 0.95, 0.0, 45.0 / height});
   script += "set xrange [0:1]\nset yrange [0:1]\nunset border\nunset xtics\nunset ytics\n";
   script += "set key horizontal center center\n";
   std::vector<std::string> keys;
-  const std::vector<std::string> labels = {"exponential (bandwidth 10 / gamma)",
-                                           "gaussian (literal, bandwidth c)",
-                                           "gaussian-variance (bandwidth c)"};
+  const std::vector<std::string> labels = {"exponential, exp(-gamma d)",
+                                           "gaussian (literal), exp(-d^2 / (c s))",
+                                           "gaussian-variance, exp(-d^2 / (2 (c s)^2))"};
   for (std::size_t f = 0; f < kFamilies.size(); ++f) {
-    keys.push_back("NaN with linespoints lw 1.5 pt 7 lc rgb '" + method_color(f) + "' title " +
-                   gnuplot_quote(labels[f]));
+    keys.push_back("NaN with linespoints lw 1.5 pt 7 lc rgb '" +
+                   method_color("grid/" + kFamilies[f]) + "' title " + gnuplot_quote(labels[f]));
   }
-  keys.push_back("NaN with lines dt 2 lc rgb '#555555' title 'uniform prior'");
   script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.script = script;
   figure.caption =
       "Fig. 10. The out-of-sample log score (scores.csv, all steps) of the grid scheme with "
-      "each kernel at five widths (configs sweep1-3.json), against the width relative to the "
-      "study's kernel: 10 / gamma for the exponential kernel (gamma = 100 ... 1), the "
-      "multiple c of s for the Gaussian kernels; points are medians over runs, bars the "
-      "interquartile range, the dashed line the uniform prior's median; one y range for all "
-      "panels.";
+      "each kernel at five widths (configs sweep1-3.json), as the median over runs of its "
+      "paired difference to the uniform prior's score on the same run, with its bootstrap "
+      "95% interval (as the `vs U` column); above the dashed zero line a kernel forecasts "
+      "better than no information. Left, the exponential kernel against its gamma; right, "
+      "the Gaussian kernels against the multiple c of the step's spread s (the study's kernels "
+      "at gamma = 10 and c = 1); rows are experiments, one y range for all panels.";
   return figure;
 }
 

@@ -1,7 +1,10 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +14,7 @@
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
+#include <abcirl/core/format.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
@@ -83,7 +87,87 @@ std::string coverage_cell(const Proportion& p) {
 std::string demonstrator_title(const std::string& who) {
   if (who == "apf") return "APF controller (misspecified for the LMDP and for RL-based ABC)";
   if (who == "lmdp") return "LMDP policy (well specified for the likelihood)";
+  if (who == "rl") return "RL controller at the truth (the model every method fits, without noise)";
   return who;
+}
+
+// "apf-17" -> 17.
+int draw_of(const std::string& ai) { return std::stoi(ai.substr(ai.find('-') + 1)); }
+
+// Recovery on the truths that every demonstrator ran, side by side: what changes when the data
+// come from the model itself (rl) rather than from the APF controller.
+std::string demonstrator_comparison(const std::vector<CalibrationRecord>& records) {
+  const std::vector<Group> groups = groups_of(records);
+  if (groups.size() < 2) return "";
+  std::vector<std::set<int>> draws(groups.size());
+  for (const CalibrationRecord& record : records) {
+    const std::string who = demonstrator_of(record.ai);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      if (groups[g].demonstrator == who) draws[g].insert(draw_of(record.ai));
+    }
+  }
+  std::set<int> common = draws.front();
+  for (const std::set<int>& d : draws) {
+    std::set<int> both;
+    std::set_intersection(common.begin(), common.end(), d.begin(), d.end(),
+                          std::inserter(both, both.begin()));
+    common = both;
+  }
+  std::vector<MarkdownTable::Column> columns = {{"method"}};
+  for (const char* parameter : {"sigma", "alpha"}) {
+    for (const Group& group : groups) {
+      columns.push_back(
+          {"RMSE " + std::string(parameter) + ", " + group.demonstrator, Align::kRight});
+    }
+  }
+  MarkdownTable table(columns);
+  std::string finding;
+  for (const std::string& method : groups.front().methods) {
+    std::vector<std::string> sigma_cells, alpha_cells;
+    std::vector<double> sigma_rmse;
+    for (const Group& group : groups) {
+      std::vector<CalibrationRow> rows;
+      for (const CalibrationRecord& record : records) {
+        if (record.row.method == method && demonstrator_of(record.ai) == group.demonstrator &&
+            common.count(draw_of(record.ai))) {
+          rows.push_back(record.row);
+        }
+      }
+      if (rows.empty()) {
+        sigma_cells.push_back("n/a");
+        alpha_cells.push_back("n/a");
+        sigma_rmse.push_back(std::nan(""));
+        continue;
+      }
+      const CalibrationSummary s = summarize_calibration(rows);
+      sigma_cells.push_back(format_fixed_or_na(s.rmse_sigma, 3));
+      alpha_cells.push_back(format_fixed_or_na(s.rmse_alpha, 3));
+      sigma_rmse.push_back(s.rmse_sigma);
+    }
+    std::vector<std::string> cells = {code_span(short_label(method))};
+    cells.insert(cells.end(), sigma_cells.begin(), sigma_cells.end());
+    cells.insert(cells.end(), alpha_cells.begin(), alpha_cells.end());
+    table.add_row(cells);
+    const bool apf_and_rl =
+        groups.front().demonstrator == "apf" && groups.back().demonstrator == "rl";
+    if ((method == groups.front().methods.front() || method == "mle") && apf_and_rl &&
+        std::isfinite(sigma_rmse.front()) && std::isfinite(sigma_rmse.back()) &&
+        sigma_rmse.front() > 0.0) {
+      finding += std::string(finding.empty() ? "The RMSE of sigma " : "; ") + "of " +
+                 code_span(method) + " is " + format_fixed(sigma_rmse.front(), 3) +
+                 " on the APF's data and " + format_fixed(sigma_rmse.back(), 3) +
+                 " on the RL controller's own, so " +
+                 format_percent(std::max(0.0, 1.0 - sigma_rmse.back() / sigma_rmse.front()), 0) +
+                 " of its APF error is the APF being another controller";
+    }
+  }
+  if (!finding.empty()) {
+    finding += "; the rest is inference error (the grid, the kernel, the data).";
+  }
+  return "#### Recovery under each demonstrator\n\nRMSE over the " + std::to_string(common.size()) +
+         " truths that every demonstrator ran (the first draws of the sample), so the columns "
+         "differ only in who made the data. " +
+         finding + "\n\n" + table.render() + "\n";
 }
 
 std::string calibration_tables(const fs::path& folder) {
@@ -142,7 +226,7 @@ std::string calibration_tables(const fs::path& folder) {
             format_fixed(grid_distance, 3) + ", root mean square " + format_fixed(rms_distance, 3) +
             ", the least joint RMSE a cell estimate could reach.\n\n";
   }
-  return text;
+  return text + demonstrator_comparison(records);
 }
 
 // The rows of a per-method table of a fine-grid folder: the run, method and subset columns,
@@ -273,6 +357,29 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
   return text;
 }
 
+namespace {
+
+std::string num(double value) { return format_significant(value, 8); }
+
+// Points at which Fig. 12 evaluates each empirical CDF of the ranks.
+constexpr int kEcdfPoints = 100;
+
+// F_n(u) - u of the ranks at u = k / kEcdfPoints: the ECDF-difference plot of simulation-based
+// calibration (Saeilynoja et al. 2022), zero for perfectly uniform ranks.
+std::vector<double> ecdf_difference(std::vector<double> ranks) {
+  std::sort(ranks.begin(), ranks.end());
+  std::vector<double> difference;
+  std::size_t below = 0;
+  for (int k = 0; k <= kEcdfPoints; ++k) {
+    const double u = static_cast<double>(k) / kEcdfPoints;
+    while (below < ranks.size() && ranks[below] <= u) ++below;
+    difference.push_back(static_cast<double>(below) / static_cast<double>(ranks.size()) - u);
+  }
+  return difference;
+}
+
+}  // namespace
+
 std::optional<Figure> calibration_figure(const ResultSet& results) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   if (calibration.empty()) return std::nullopt;
@@ -281,11 +388,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   if (groups.empty()) return std::nullopt;
   Figure figure;
   figure.name = kRankFigure;
-  figure.title = "Fig. 12: rank histograms of the calibration experiment";
-  const int rows = static_cast<int>(groups.size());
-  figure.script = svg_terminal(1000, 300 * rows + 60) + "set output " +
-                  gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
-  const PanelGrid grid(rows, 2, Box{0.07, 0.7, 0.08, 0.93}, 0.07, 0.16);
+  figure.title = "Fig. 12: calibration of the ranks (ECDF difference) per demonstrator";
   std::vector<std::string> methods;
   for (const Group& group : groups) {
     for (const std::string& method : group.methods) {
@@ -294,50 +397,97 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
       }
     }
   }
+  const int rows = static_cast<int>(groups.size());
+  const int legend_rows = (static_cast<int>(methods.size()) + 4) / 4;
+  const int height = 60 + 230 * rows + 50 * (rows - 1) + 60 + 20 * legend_rows;
+  const double legend_top = (20.0 * legend_rows + 20.0) / height;
+  figure.script = svg_terminal(1000, height) + "set output " + gnuplot_quote(figure.name + ".svg") +
+                  "\nset multiplot\n";
+  const PanelGrid grid(rows, 2, Box{0.08, 0.98, legend_top + 50.0 / height, 1.0 - 50.0 / height},
+                       0.07, 50.0 / height);
+  // One y range for every panel: the largest deviation or band.
+  double extent = 0.05;
+  std::vector<std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2>> curves;
+  std::vector<int> runs_of;
+  for (const Group& group : groups) {
+    std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2> panel;
+    int runs = 0;
+    for (const std::string& method : group.methods) {
+      for (int c = 0; c < 2; ++c) {
+        std::vector<double> ranks;
+        for (const CalibrationRow& row : group.rows.at(method)) {
+          const Measured& rank = c == 0 ? row.rank_sigma : row.rank_alpha;
+          if (rank.exists()) ranks.push_back(rank.value);
+        }
+        if (ranks.empty()) continue;
+        runs = std::max(runs, static_cast<int>(ranks.size()));
+        const std::vector<double> difference = ecdf_difference(ranks);
+        for (const double d : difference) extent = std::max(extent, std::abs(d));
+        panel[static_cast<std::size_t>(c)].push_back({method, difference});
+      }
+    }
+    extent = std::max(extent, 1.358 / std::sqrt(std::max(runs, 1)));
+    curves.push_back(panel);
+    runs_of.push_back(runs);
+  }
+  extent *= 1.08;
   for (int r = 0; r < rows; ++r) {
+    const Group& group = groups[static_cast<std::size_t>(r)];
+    // The band within which a uniform sample's ECDF stays with 95% probability (the
+    // Kolmogorov-Smirnov bound 1.358 / sqrt(n)).
+    const double band = 1.358 / std::sqrt(std::max(runs_of[static_cast<std::size_t>(r)], 1));
     for (int c = 0; c < 2; ++c) {
-      const Group& group = groups[static_cast<std::size_t>(r)];
-      figure.script += place_panel(grid.panel(r, c));
+      figure.script += "unset object\n" + place_panel(grid.panel(r, c));
+      figure.script += "set object 1 rect from graph 0, first " + num(-band) +
+                       " to graph 1, first " + num(band) +
+                       " fc rgb '#dddddd' fs solid 1.0 noborder behind\n";
       figure.script +=
           "set title " +
-          gnuplot_quote(group.demonstrator + ": rank of " + (c == 0 ? "sigma" : "alpha")) +
-          "\nset xrange [0:1]\nset yrange [0:*]\nset xlabel 'posterior CDF at the "
-          "truth'\nset ylabel 'runs'\nunset key\n";
+          gnuplot_quote(demonstrator_title(group.demonstrator) + ": rank of " +
+                        (c == 0 ? "sigma" : "alpha")) +
+          " font ',10'\nset xrange [0:1]\nset yrange [" + num(-extent) + ":" + num(extent) +
+          "]\nset xlabel 'u (posterior CDF at the truth)'\nset ylabel 'ECDF(u) - u'\nunset key\n";
       std::vector<std::string> plots;
-      for (const std::string& method : group.methods) {
-        const CalibrationSummary s = summarize_calibration(group.rows.at(method));
-        const auto& counts = c == 0 ? s.ranks_sigma : s.ranks_alpha;
+      for (const auto& [method, difference] :
+           curves[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]) {
         std::string data;
-        for (int b = 0; b < kRankBins; ++b) {
-          data += format_fixed((b + 0.5) / kRankBins, 2) + " " +
-                  std::to_string(counts[static_cast<std::size_t>(b)]) + "\n";
+        for (int k = 0; k <= kEcdfPoints; ++k) {
+          data += format_fixed(static_cast<double>(k) / kEcdfPoints, 2) + " " +
+                  num(difference[static_cast<std::size_t>(k)]) + "\n";
         }
-        const std::size_t colour = static_cast<std::size_t>(
-            std::find(methods.begin(), methods.end(), method) - methods.begin());
-        const std::string file = "ranks-" + std::to_string(r) + "-" + std::to_string(c) + "-" +
-                                 std::to_string(colour) + ".dat";
+        const std::string file = "ecdf-" + std::to_string(r) + "-" + std::to_string(c) + "-" +
+                                 std::to_string(plots.size()) + ".dat";
         figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2 with histeps lw 1.5 lc rgb " +
-                        gnuplot_quote(method_color(colour)));
+        plots.push_back(gnuplot_quote(file) + " using 1:2 with lines lw 1.4 lc rgb " +
+                        gnuplot_quote(method_color(method)));
       }
+      plots.push_back("0 with lines dt 2 lc rgb '#555555'");
       figure.script += "plot " + join(plots, ", ") + "\n";
     }
   }
-  // The legend: one line per method, right of the panels.
-  figure.script += "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\n";
-  figure.script += place_panel(Box{0.72, 0.99, 0.08, 0.93});
-  figure.script += "set xrange [0:1]\nset yrange [0:1]\nset key left top reverse Left\n";
+  // The legend inside the canvas, below the panels.
+  figure.script +=
+      "unset object\nunset title\nunset xlabel\nunset ylabel\nunset border\n"
+      "unset tics\n";
+  figure.script += place_panel(Box{0.02, 0.98, 0.0, legend_top});
+  figure.script +=
+      "set xrange [0:1]\nset yrange [0:1]\nset key center center horizontal "
+      "maxcols 4 samplen 2.5 width 2\n";
   std::vector<std::string> keys;
-  for (std::size_t k = 0; k < methods.size(); ++k) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + " title " +
-                   gnuplot_quote(short_label(methods[k])));
+  for (const std::string& method : methods) {
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
+                   gnuplot_quote(short_label(method)));
   }
+  keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =
-      "Fig. 12. Histograms of the normalised ranks (posterior CDF at the truth) of sigma "
-      "(left) and alpha (right) over the calibration runs, one line per method and one row "
-      "per demonstrator. Calibrated posteriors give flat histograms at runs/10; a U shape is "
-      "over-confidence, a hump under-confidence, a slope bias.";
+      "Fig. 12. Calibration of the run-level posteriors: for each demonstrator (rows) and "
+      "parameter (columns), the empirical CDF of the normalised ranks (the posterior CDF at the "
+      "truth) over the calibration runs minus the uniform CDF, one line per method. Calibrated "
+      "posteriors stay inside the grey band (where a uniform sample of that many ranks stays "
+      "with 95% probability, Kolmogorov-Smirnov); a line above the band at small u and below "
+      "it at large u is over-confidence, the reverse under-confidence, one sign throughout a "
+      "bias. One y range for all panels.";
   return figure;
 }
 

@@ -12,6 +12,7 @@
 #include <abcirl/analysis/statistics.h>
 #include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
+#include <abcirl/report/behaviour_sections.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/figures.h>
@@ -35,6 +36,9 @@ std::vector<Figure> build_figures(const ResultSet& results) {
   if (std::optional<Figure> figure = entropy_series_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = calibration_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = bandwidth_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = closed_loop_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = identifiability_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = run_length_figure(results)) figures.push_back(*figure);
   return figures;
 }
 

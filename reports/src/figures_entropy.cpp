@@ -30,6 +30,24 @@ Figure entropy_histogram_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
   int file_index = 0;
+  // One x range for every panel: from the half bit below the lowest bin that holds 1% of some
+  // method's steps in any panel, where the mass is.
+  std::size_t lowest_bin = 71;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const int ai : results.ais) {
+      for (const std::string& method : methods) {
+        const std::vector<double> histogram =
+            pooled_entropy_histogram(entropy_rows(experiment, ai, method, "all"));
+        for (std::size_t k = 0; k < histogram.size(); ++k) {
+          if (histogram[k] >= kEntropyZoomShare) {
+            lowest_bin = std::min(lowest_bin, k);
+            break;
+          }
+        }
+      }
+    }
+  }
+  const double from = std::min(6.5, 0.5 * std::floor(0.2 * static_cast<double>(lowest_bin)));
   facets.draw_panels(
       "Fig. 8  Entropy of every posterior (0.1-bit bins), all steps", "entropy (bits)",
       "share of steps", [&](std::size_t r, std::size_t c) {
@@ -37,7 +55,6 @@ Figure entropy_histogram_figure(const ResultSet& results) {
         facets.script += "set arrow 12 from first " + num(kMaxEntropyBits) + ", graph 0 to first " +
                          num(kMaxEntropyBits) + ", graph 1 nohead dt 2 lc rgb '#999999' back\n";
         std::vector<std::string> plots;
-        std::size_t lowest_bin = 71;
         for (const std::string& method : methods) {
           const std::vector<double> histogram = pooled_entropy_histogram(
               entropy_rows(results.experiments[r], results.ais[c], method, "all"));
@@ -45,22 +62,12 @@ Figure entropy_histogram_figure(const ResultSet& results) {
           std::string data;
           for (std::size_t k = 0; k < histogram.size(); ++k) {
             data += num(0.1 * static_cast<double>(k) + 0.05) + " " +
-                    (histogram[k] > 0.0 ? num(histogram[k]) : "NaN") + "\n";
+                    (histogram[k] >= 1e-4 ? num(histogram[k]) : "NaN") + "\n";
           }
           plots.push_back(add_data_file(figure, "entropy", file_index, data) +
                           " using 1:2 notitle with histeps lw 1.1 lc rgb " +
-                          gnuplot_quote(method_color(index_of(results.methods, method))));
-          // Zoom where the mass is: from the lowest bin holding 1% of any method's steps.
-          for (std::size_t k = 0; k < histogram.size(); ++k) {
-            if (histogram[k] >= kEntropyZoomShare) {
-              lowest_bin = std::min(lowest_bin, k);
-              break;
-            }
-          }
+                          gnuplot_quote(method_color(method)));
         }
-        const double from = std::min(
-            6.5,
-            0.5 * std::floor(0.2 * static_cast<double>(std::min<std::size_t>(lowest_bin, 71))));
         facets.plot(plots, "set xrange [" + num(from) + ":7.3]\nset xtics " +
                                (from >= 5.0 ? "0.5" : "1") + "\nset yrange [1e-4:1]\n");
       });
@@ -68,13 +75,13 @@ Figure entropy_histogram_figure(const ResultSet& results) {
   figure.caption =
       "Fig. 8. Histograms of the posterior entropy of every step (entropy.csv, h0..h71, "
       "0.1-bit bins) pooled over the runs, as a share of the steps on a log scale; the dashed "
-      "line marks the maximum log2 140 = 7.129 bits of a uniform posterior. Each panel starts "
-      "at the half bit below the lowest bin that holds 1% of some method's steps, where the "
-      "mass is; shares below 1e-4 are off the chart.";
+      "line marks the maximum log2 140 = 7.129 bits of a uniform posterior. Every panel starts "
+      "at the same entropy, the half bit below the lowest bin that holds 1% of some method's "
+      "steps in any panel, where the mass is; shares below 1e-4 are off the chart.";
   return figure;
 }
 
-int entropy_series_block(int steps) { return std::max(1, (steps + 199) / 200); }
+int entropy_series_block(int steps) { return std::max(20, (steps + 99) / 100); }
 
 std::optional<Figure> entropy_series_figure(const ResultSet& results) {
   int longest = 0;
@@ -118,19 +125,12 @@ std::optional<Figure> entropy_series_figure(const ResultSet& results) {
               experiment.step_series.begin(), experiment.step_series.end(),
               [&](const StepSeries& s) { return s.ai == results.ais[c] && s.method == method; });
           if (series == experiment.step_series.end() || series->steps.empty()) continue;
-          // Primary stretches are averaged over blocks (the SVG stays small); a block never
-          // crosses a change of controller, and secondary steps are drawn one by one, so the
-          // 10-step engagements keep their shape.
+          // Every step is averaged over the same fixed blocks of `block` steps, whoever
+          // decided: one resolution for the whole line (the grey bands say who was in control).
           std::string data;
           const std::vector<StepEntropy>& steps = series->steps;
           for (std::size_t start = 0; start < steps.size();) {
-            std::size_t end = start + 1;
-            if (!steps[start].secondary) {
-              while (end < steps.size() && end - start < static_cast<std::size_t>(block) &&
-                     !steps[end].secondary) {
-                ++end;
-              }
-            }
+            const std::size_t end = std::min(steps.size(), start + static_cast<std::size_t>(block));
             double sum = 0.0;
             for (std::size_t k = start; k < end; ++k) sum += steps[k].entropy;
             const double t = 0.5 * (steps[start].t + steps[end - 1].t);
@@ -151,8 +151,7 @@ std::optional<Figure> entropy_series_figure(const ResultSet& results) {
             if (shading.empty()) shading = "# no secondary steps\n";
           }
           plots.push_back(add_data_file(figure, "series", file_index, data) +
-                          " using 1:2 notitle " +
-                          style_of(SeriesStyle::kLines, index_of(results.methods, method)));
+                          " using 1:2 notitle " + style_of(SeriesStyle::kLines, method));
         }
         facets.plot(plots, shading +
                                "set yrange [0:7.4]\nset xrange [0:" + std::to_string(longest) +
@@ -161,14 +160,11 @@ std::optional<Figure> entropy_series_figure(const ResultSet& results) {
   figure.script = facets.finish(methods, SeriesStyle::kLines);
   figure.caption =
       "Fig. 9. Posterior entropy at every step of the first run (obstacle set) of "
-      "each AI (runs/<run>/steps/<method>.csv, column entropy)" +
-      std::string(block > 1 ? "; the primary controller's stretches are averaged over blocks of "
-                              "at most " +
-                                  std::to_string(block) +
-                                  " consecutive steps to keep the figure small, the secondary "
-                                  "controller's steps (grey bands) are drawn one by one"
-                            : "; grey bands mark the secondary controller's steps") +
-      ". The maximum is 7.129 bits.";
+      "each AI (runs/<run>/steps/<method>.csv, column entropy); every line is the mean over "
+      "consecutive blocks of " +
+      std::to_string(block) +
+      " steps, whichever controller made them, and grey bands mark the secondary controller's "
+      "steps. The maximum is 7.129 bits.";
   return figure;
 }
 

@@ -23,6 +23,21 @@ using namespace figure_layout;
 
 // ---- Figures 6-7 -------------------------------------------------------------------------
 
+namespace {
+
+// Fig. 6 sums the whole-degree distribution into bins this wide: single degrees alternate
+// between empty and full bins (a heading is a whole degree), which drew as a comb.
+constexpr int kEpsilonBinDegrees = 5;
+
+std::vector<double> binned_epsilon(const std::vector<double>& pooled) {
+  std::vector<double> bins((pooled.size() + kEpsilonBinDegrees - 1) / kEpsilonBinDegrees, 0.0);
+  for (std::size_t eps = 0; eps < pooled.size(); ++eps)
+    bins[eps / kEpsilonBinDegrees] += pooled[eps];
+  return bins;
+}
+
+}  // namespace
+
 Figure epsilon_log_figure(const ResultSet& results) {
   Figure figure;
   figure.name = "fig06-epsilon-log";
@@ -30,29 +45,37 @@ Figure epsilon_log_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
   int file_index = 0;
+  // One floor for every panel: the decade below the smallest bin anywhere, but not below
+  // kEpsilonFloor (the likelihood posterior reaches 1e-300); bins below it are gaps, not drops.
+  double smallest = 1.0;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const int ai : results.ais) {
+      for (const std::string& method : methods) {
+        for (const double p :
+             binned_epsilon(pooled_epsilon(epsilon_rows(experiment, ai, method, "all")))) {
+          if (p > 0.0) smallest = std::min(smallest, p);
+        }
+      }
+    }
+  }
+  const double floor = std::pow(10.0, std::floor(std::log10(std::max(smallest, kEpsilonFloor))));
   facets.draw_panels(
       "Fig. 6  Posterior predictive distribution over epsilon, all steps", "epsilon (degrees)",
       "probability", [&](std::size_t r, std::size_t c) {
         facets.script += "set logscale y\nset format y '1e%L'\nset xtics 30\n";
         std::vector<std::string> plots;
-        // The axis ends where the data end, but not below kEpsilonFloor: the likelihood
-        // posterior reaches 1e-300, which would squash every other method into the top row.
-        double smallest = 1.0;
         for (const std::string& method : methods) {
-          const std::vector<double> pooled =
-              pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], method, "all"));
-          if (pooled.empty()) continue;
+          const std::vector<double> bins = binned_epsilon(
+              pooled_epsilon(epsilon_rows(results.experiments[r], results.ais[c], method, "all")));
+          if (bins.empty()) continue;
           std::string data;
-          for (std::size_t eps = 0; eps < pooled.size(); ++eps) {
-            if (pooled[eps] > 0.0) smallest = std::min(smallest, pooled[eps]);
-            data +=
-                std::to_string(eps) + " " + (pooled[eps] > 0.0 ? num(pooled[eps]) : "NaN") + "\n";
+          for (std::size_t b = 0; b < bins.size(); ++b) {
+            const double centre = kEpsilonBinDegrees * (static_cast<double>(b) + 0.5);
+            data += num(centre) + " " + (bins[b] >= floor ? num(bins[b]) : "NaN") + "\n";
           }
           plots.push_back(add_data_file(figure, "eps", file_index, data) + " using 1:2 notitle " +
-                          style_of(SeriesStyle::kLines, index_of(results.methods, method)));
+                          style_of(SeriesStyle::kLines, method));
         }
-        const double floor =
-            std::pow(10.0, std::floor(std::log10(std::max(smallest, kEpsilonFloor))));
         facets.plot(plots, "set xrange [0:180]\nset yrange [" + num(floor) + ":1]\n");
       });
   figure.script = facets.finish(methods, SeriesStyle::kLines);
@@ -60,9 +83,11 @@ Figure epsilon_log_figure(const ResultSet& results) {
       "Fig. 6. The posterior predictive distribution over epsilon, the angle between the "
       "observed step and the step a posterior draw predicts (epsilon.csv, docs/model.md 5), "
       "averaged "
-      "over every step of every run (runs weighted by their steps); log scale, so bins with "
-      "zero probability are gaps; each axis ends at the decade below its smallest value, but "
-      "not below 1e-12 (the likelihood posterior's tails reach 1e-300 and are cut there).";
+      "over every step of every run (runs weighted by their steps), summed over " +
+      std::to_string(kEpsilonBinDegrees) +
+      "-degree bins (plotted at their centres; Fig. 7 shows the first degrees); log scale "
+      "with one floor for every panel, the decade below the smallest bin but not below 1e-12 "
+      "(the likelihood posterior's tails reach 1e-300): bins below it are gaps.";
   return figure;
 }
 
@@ -90,8 +115,7 @@ Figure epsilon_bins_figure(const ResultSet& results) {
                     num(slot * 0.9) + "\n";
           }
           plots.push_back(add_data_file(figure, "bins", file_index, data) +
-                          " using 1:2:3 notitle " +
-                          style_of(SeriesStyle::kBoxes, index_of(results.methods, methods[m])));
+                          " using 1:2:3 notitle " + style_of(SeriesStyle::kBoxes, methods[m]));
         }
         facets.plot(plots, "set xrange [-0.5:4.5]\nset yrange [0:*]\n");
       });

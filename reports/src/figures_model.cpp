@@ -118,6 +118,8 @@ namespace {
 // with a far smaller file than one polygon per cell.
 constexpr int kCellPixels = 8;
 constexpr double kCellWidth = 0.1;  // the grid spacing of docs/model.md 4
+// The lowest probability Fig. 2 tells apart.
+constexpr double kPosteriorFloor = 1e-4;
 
 std::string upsampled_cells(const std::map<std::pair<double, double>, double>& cells) {
   std::set<double> sigmas, alphas;
@@ -196,21 +198,15 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
   std::string script = header(figure.name, canvas);
   script += viridis_palette();
 
+  // One colour scale for every panel, logarithmic from kPosteriorFloor to 1: a flat posterior
+  // (1/140 per cell) and a peaked one compare on the same colours.
   for (int r = 0; r < rows; ++r) {
-    // One colour scale per method (row), so the five steps compare directly.
-    double top = 0.0;
-    for (const SnapshotRecord& row : experiment->snapshots) {
-      if (row.ai == run.ai && row.set == run.set && row.method == methods[r] &&
-          std::find(steps.begin(), steps.end(), row.t) != steps.end()) {
-        top = std::max(top, row.probability);
-      }
-    }
     for (int c = 0; c < columns; ++c) {
       std::map<std::pair<double, double>, double> cells;
       for (const SnapshotRecord& row : experiment->snapshots) {
         if (row.ai == run.ai && row.set == run.set && row.method == methods[r] &&
             row.t == steps[c]) {
-          cells[{row.sigma, row.alpha}] = row.probability;
+          cells[{row.sigma, row.alpha}] = std::max(row.probability, kPosteriorFloor);
         }
       }
       figure.data.push_back(
@@ -231,9 +227,8 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
                                ", " + ai_label(run.ai) + ", set " + std::to_string(run.set));
       }
       script += place_panel(box);
-      script +=
-          "set xrange [0:1.4]\nset yrange [0:1]\nset cbrange [0:" + num(top > 0.0 ? top : 1.0) +
-          "]\nset tics scale 0.5 font ',9'\n";
+      script += "set xrange [0:1.4]\nset yrange [0:1]\nset logscale cb\nset cbrange [" +
+                num(kPosteriorFloor) + ":1]\nset tics scale 0.5 font ',9'\n";
       script += "set xtics 0.2\nset ytics 0.2\n";
       if (r != rows - 1) script += "set format x ''\n";
       if (c != 0) script += "set format y ''\n";
@@ -244,10 +239,14 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
       }
       if (r == 0) script += "set title 't = " + std::to_string(steps[c]) + "' offset 0,-0.6\n";
       if (r == rows - 1) script += "set xlabel 'sigma' offset 0,0.8\n";
-      if (c == columns - 1) {
+      if (c == columns - 1 && r == 0) {
+        // The one colour bar, beside the whole block of heat maps.
+        const double block_bottom = heat.panel(rows - 1, c).bottom;
         script += "set colorbox user origin screen " + screen(box.right + 0.008) + ", screen " +
-                  screen(box.bottom) + " size screen 0.01, screen " + screen(box.top - box.bottom) +
-                  "\nset cbtics font ',8'\n";
+                  screen(block_bottom) + " size screen 0.012, screen " +
+                  screen(box.top - block_bottom) +
+                  "\nset cbtics font ',8'\nset format cb '1e%L'\nset cblabel 'probability' "
+                  "font ',9'\n";
       }
       script += "plot " + gnuplot_quote(file) + " using 1:2:3 with image notitle, '+' using (" +
                 num(true_sigma) + "):(" + num(true_alpha) +
@@ -280,9 +279,12 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
   if (!steps.empty()) {
     const int from = std::max(0, steps.front() - 40);
     const int to = std::min(trajectory.size() - 1, steps.back() + 40);
+    // Only the part inside the window: points outside it would lie off the axes.
     for (int t = from; t <= to; ++t) {
-      path += num(trajectory.transitions[t].position.x()) + " " +
-              num(trajectory.transitions[t].position.y()) + "\n";
+      const Vec2& p = trajectory.transitions[t].position;
+      const bool inside =
+          std::abs(p.x() - centre.x()) <= half_width && std::abs(p.y() - centre.y()) <= half_height;
+      path += inside ? num(p.x()) + " " + num(p.y()) + "\n" : std::string("NaN NaN\n");
     }
   }
   figure.data.push_back({"path.dat", path});
@@ -304,8 +306,13 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
     std::string obstacles;
     const Points& positions = trajectory.obstacles[t];
     for (Eigen::Index j = 0; j < positions.cols(); ++j) {
+      if (std::abs(positions(0, j) - centre.x()) > half_width ||
+          std::abs(positions(1, j) - centre.y()) > half_height) {
+        continue;  // off the window
+      }
       obstacles += num(positions(0, j)) + " " + num(positions(1, j)) + "\n";
     }
+    if (obstacles.empty()) obstacles = "NaN NaN\n";
     const std::string file = "obstacles-" + std::to_string(c) + ".dat";
     figure.data.push_back({file, obstacles});
     // The step itself (0.13) is 4% of the panel: drawn kStepArrowScale times longer so that
@@ -358,7 +365,8 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
       "Fig. 2. Top: the posterior over the 14 x 10 grid (snapshots.csv) of every method at " +
       std::to_string(steps.size()) + " consecutive steps of " + experiment->name + ", " +
       ai_label(run.ai) + ", obstacle set " + std::to_string(run.set) + ", with " + truth_text +
-      "; one colour scale per row. Bottom: the task space at the same steps "
+      "; one logarithmic colour scale for every panel (probabilities below 1e-4 drawn at "
+      "1e-4). Bottom: the task space at the same steps "
       "(trajectory.transitions.csv and trajectory.obstacles.csv): obstacles (grey, the circle "
       "is the 0.5 collision distance), the robot R with the direction of its observed step "
       "(red arrow, drawn 5 times the step's length), its "

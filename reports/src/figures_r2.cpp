@@ -79,15 +79,21 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
         }
       }
     }
-    for (int c = 0; c < 2; ++c) {
+    // An experiment without a secondary controller has one panel across the row.
+    const bool single = !experiment.has_secondary();
+    for (int c = 0; c < (single ? 1 : 2); ++c) {
       script += kPanelReset;
       if (r == 0 && c == 0) {
         script += figure_title(std::string(positive_only ? "Fig. 4" : "Fig. 3") + "  R-squared (" +
                                predictor + ", step vectors) per run" +
                                (positive_only ? ", range [0, 1]" : ""));
       }
-      script += place_panel(grid.panel(r, c));
-      script += "set title " + gnuplot_quote(experiment.name + ", " + subsets[c] + " controller") +
+      Box box = grid.panel(r, c);
+      if (single) box.right = grid.panel(r, 1).right;
+      script += place_panel(box);
+      script += "set title " +
+                gnuplot_quote(experiment.name + ", " + subsets[c] + " controller" +
+                              (single ? " (no secondary controller in this experiment)" : "")) +
                 " offset 0,-0.4\n";
       std::string xtics = "set xtics (";
       for (int k = 0; k < ai_count; ++k) {
@@ -113,6 +119,7 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
       script += range.command() + range.references();
       std::vector<std::string> plots;
       std::string medians;
+      std::string clipped_medians;
       for (std::size_t m = 0; m < methods.size(); ++m) {
         std::string data;
         std::string below;
@@ -126,6 +133,7 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
                     ? static_cast<double>(i) / static_cast<double>(values.size() - 1) - 0.5
                     : 0.0;
             const std::string x = num(centre + 0.6 * slot * spread);
+            if (positive_only && values[i] < 0.0) continue;  // off the chart by design
             if (values[i] < floor) {
               below += x + " " + num(floor) + "\n";
               ++clipped;
@@ -133,12 +141,18 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
               data += x + " " + num(values[i]) + "\n";
             }
           }
-          if (!values.empty()) {
-            medians += num(centre - 0.45 * slot) + " " + num(std::max(median(values), floor)) +
-                       " " + num(0.9 * slot) + " 0\n";
+          if (!values.empty() && !(positive_only && median(values) < 0.0)) {
+            const double middle = median(values);
+            medians += num(centre - 0.45 * slot) + " " + num(std::max(middle, floor)) + " " +
+                       num(0.9 * slot) + " 0\n";
+            // A median below the floor is marked there with its value.
+            if (middle < floor) {
+              clipped_medians += num(centre) + " " + num(floor) + " " +
+                                 gnuplot_quote(format_fixed(middle, 1)) + "\n";
+            }
           }
         }
-        const std::size_t colour = index_of(results.methods, methods[m]);
+        const std::string& colour = methods[m];
         if (!data.empty()) {
           plots.push_back(add_data_file(figure, name, file_index, data) + " using 1:2 notitle " +
                           style_of(SeriesStyle::kPoints, colour));
@@ -151,6 +165,12 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
       }
       plots.push_back(add_data_file(figure, name, file_index, medians) +
                       " using 1:2:3:4 with vectors nohead lw 1.5 lc rgb 'black' notitle");
+      if (!clipped_medians.empty()) {
+        const std::string file = add_data_file(figure, name, file_index, clipped_medians);
+        plots.push_back(file + " using 1:2 with points pt 11 ps 1.2 lc rgb 'black' notitle");
+        plots.push_back(file +
+                        " using 1:2:3 with labels offset 0,0.9 font ',8' tc rgb 'black' notitle");
+      }
       script += "plot " + join(plots) + "\n";
     }
   }
@@ -166,9 +186,10 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
                       : "Fig. " + std::string(predictor == kMainPredictor ? "3" : "3 (variant)") +
                             ". R-squared") +
       (positive_only ? "" : " of the " + predictor + " predictor on step vectors (r2.csv)") +
-      ": one point per run, grouped by AI and coloured by method, black bars at the medians; "
-      "rows are experiments (one y range per row), columns the controller whose steps are "
-      "scored; dashed lines at 0 "
+      ": one point per run, grouped by AI and coloured by method, black bars at the medians "
+      "(a median below the panel's floor is a black triangle at the floor labelled with its "
+      "value); rows are experiments (one y range per row), columns the controller whose steps "
+      "are scored (one panel for an experiment without a secondary); dashed lines at 0 "
       "and 0.5." +
       (positive_only ? std::string(" Runs below 0 are off the chart.")
        : clipped > 0
@@ -187,6 +208,19 @@ Figure share_figure(const ResultSet& results) {
   const std::vector<std::string> methods = posterior_methods(results);
   FacetFigure facets(results, figure.name, 190, static_cast<int>(methods.size()));
   int file_index = 0;
+  // One y range for every panel (and one x range per row of the same experiment), so that
+  // panels compare.
+  std::vector<double> all_values;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const int ai : results.ais) {
+      for (const std::string& method : methods) {
+        const SharePoints points = r2_against_share(experiment, ai, method, "all", kMainPredictor);
+        all_values.insert(all_values.end(), points.r2.begin(), points.r2.end());
+      }
+    }
+  }
+  const YRange range = r2_range(all_values, false);
+  const double floor = std::max(range.low, kR2Floor);
   facets.draw_panels(
       "Fig. 5  R-squared (" + std::string(kMainPredictor) +
           ", all steps) against the share of primary control",
@@ -198,14 +232,6 @@ Figure share_figure(const ResultSet& results) {
         }
         const double from = std::floor((lowest - 0.5) / 5.0) * 5.0;
         const std::string ranges = "set xrange [" + num(std::min(from, 95.0)) + ":100.5]\n";
-        std::vector<double> panel_values;
-        for (const std::string& method : methods) {
-          const SharePoints points =
-              r2_against_share(experiment, results.ais[c], method, "all", kMainPredictor);
-          panel_values.insert(panel_values.end(), points.r2.begin(), points.r2.end());
-        }
-        const YRange range = r2_range(panel_values, false);
-        const double floor = std::max(range.low, kR2Floor);
         facets.script += range.references();
         std::vector<std::string> plots;
         for (const std::string& method : methods) {
@@ -217,7 +243,7 @@ Figure share_figure(const ResultSet& results) {
           }
           if (data.empty()) continue;
           plots.push_back(add_data_file(figure, "share", file_index, data) + " using 1:2 notitle " +
-                          style_of(SeriesStyle::kPoints, index_of(results.methods, method)));
+                          style_of(SeriesStyle::kPoints, method));
         }
         facets.plot(plots, ranges + range.command());
       });
@@ -226,7 +252,7 @@ Figure share_figure(const ResultSet& results) {
       "Fig. 5. R-squared of the " + std::string(kMainPredictor) +
       " predictor over all steps of a run against the share of the run's steps made by the "
       "primary controller (runs.csv), one point per run and method; rows are experiments, "
-      "columns AIs (values below " +
+      "columns AIs, one y range for every panel (values below " +
       format_fixed(kR2Floor, 0) + " drawn at " + format_fixed(kR2Floor, 0) +
       "). Without a secondary controller every run sits at 100%.";
   return figure;

@@ -105,12 +105,70 @@ std::string svg_terminal(int width, int height, int font_size) {
          "' linewidth 1 background rgb 'white'\n";
 }
 
-std::string method_color(std::size_t index) {
-  // Seven clearly distinct hues first (the seven methods of the study's tables), then extras.
-  static const std::array<const char*, 10> palette = {"#1F77B4", "#FF7F0E", "#2CA02C", "#D62728",
-                                                      "#9467BD", "#8C564B", "#000000", "#E377C2",
-                                                      "#7F7F7F", "#BCBD22"};
-  return palette[index % palette.size()];
+namespace {
+
+struct NamedColor {
+  const char* method;
+  const char* color;
+};
+
+// Okabe-Ito (2008) first, then Tol's muted scheme (2021): both readable with the common colour
+// vision deficiencies. The study's three grid kernels get the three most distinct hues.
+constexpr std::array<NamedColor, 17> kNamedColors = {{
+    {"grid/exponential:gamma=10", "#0072B2"},
+    {"grid/gaussian", "#E69F00"},
+    {"grid/gaussian-variance", "#009E73"},
+    {"windowed:w=5/exponential:gamma=10", "#56B4E9"},
+    {"windowed:w=5/gaussian", "#CC79A7"},
+    {"windowed:w=5/gaussian-variance", "#117733"},
+    {"fitted-exponential:first=50:growth=4", "#D55E00"},
+    {"likelihood", "#882255"},
+    {"mle", "#332288"},
+    {"mle-robust", "#88CCEE"},
+    {"mle/lmdp", "#44AA99"},
+    {"smc", "#999933"},
+    {"reference", "#AA4499"},
+    {"switching", "#DDCC77"},
+    {"demonstrator", "#000000"},
+    {"true-theta", "#555555"},
+    {"uniform-prior", "#AAAAAA"},
+}};
+
+constexpr std::array<const char*, 4> kSpareColors = {"#661100", "#6699CC", "#AA7744", "#117777"};
+
+// "grid/exponential:gamma=30" -> "grid/exponential:gamma=10", "smc:...": the family's label.
+std::string family_of(const std::string& method) {
+  if (method.rfind("smc", 0) == 0) return "smc";
+  const std::size_t slash = method.find('/');
+  if (slash == std::string::npos) return method;
+  const std::string scheme = method.substr(0, slash);
+  std::string kernel = method.substr(slash + 1);
+  kernel = kernel.substr(0, kernel.find(':'));
+  if (kernel == "exponential") kernel += ":gamma=10";
+  return scheme + "/" + kernel;
+}
+
+}  // namespace
+
+std::string method_color(const std::string& method) {
+  for (const std::string& label : {method, family_of(method)}) {
+    for (const NamedColor& named : kNamedColors) {
+      if (label == named.method) return named.color;
+    }
+  }
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of the label: the same on every run
+  for (const char c : method) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return kSpareColors[hash % kSpareColors.size()];
+}
+
+const std::vector<std::string>& method_palette() {
+  static const std::vector<std::string> palette = [] {
+    std::vector<std::string> colors;
+    for (const NamedColor& named : kNamedColors) colors.push_back(named.color);
+    for (const char* color : kSpareColors) colors.push_back(color);
+    return colors;
+  }();
+  return palette;
 }
 
 PanelGrid::PanelGrid(int rows, int columns, Box area, double horizontal_gap, double vertical_gap)

@@ -15,6 +15,7 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/version.h>
+#include <abcirl/report/behaviour_sections.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/labels.h>
@@ -344,6 +345,9 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += calibration_section(results, figures);
   text += bandwidth_section(results, figures);
   text += switching_section(results, figures);
+  text += closed_loop_section(results, figures);
+  text += identifiability_section(results, figures);
+  text += run_length_section(results, figures);
   appendix += configurations_appendix(results);
   return {text, appendix};
 }

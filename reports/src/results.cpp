@@ -211,6 +211,9 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
   if (config.contains("sweep_of") && config["sweep_of"].is_string()) {
     experiment.sweep_of = config["sweep_of"].get<std::string>();
   }
+  if (config.contains("prefix_of") && config["prefix_of"].is_string()) {
+    experiment.prefix_of = config["prefix_of"].get<std::string>();
+  }
   if (config.contains("secondary") && config["secondary"].is_object()) {
     const Json& alpha = require_key(config["secondary"], "alpha", path);
     if (!alpha.is_number()) {
@@ -385,7 +388,7 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
                     robust_se_sigma = column("robust_se_sigma"),
                     robust_se_alpha = column("robust_se_alpha"),
                     robust_se_log_beta = column("robust_se_log_beta"), nll = column("nll"),
-                    profile_gap = column("profile_gap"),
+                    corr = column("corr_sigma_alpha"), profile_gap = column("profile_gap"),
                     sigma_identified = column("sigma_identified"), status = column("status"),
                     evaluations = column("evaluations");
   reader.read_into(experiment.estimates, [&](const CsvRow& row, EstimateRecord& record) {
@@ -400,6 +403,7 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
     record.robust_se_sigma = optional_number(row, robust_se_sigma);
     record.robust_se_alpha = optional_number(row, robust_se_alpha);
     record.robust_se_log_beta = optional_number(row, robust_se_log_beta);
+    record.corr_sigma_alpha = optional_number(row, corr);
     record.nll = optional_number(row, nll);
     record.profile_gap = optional_number(row, profile_gap);
     record.sigma_identified = row.text(sigma_identified) != "no";
@@ -430,6 +434,72 @@ void read_held_out(const CsvTable& table, ExperimentResults& experiment) {
     record.alpha = optional_number(row, alpha);
     record.log_score = optional_number(row, log_score);
     record.angular_error = optional_number(row, angular_error);
+  });
+}
+
+void read_closed_loop(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
+  const Columns column(table);
+  const std::size_t method = column("method"), policy = column("policy"), seeds = column("seeds"),
+                    steps = column("steps"), goals = column("goals_collected"),
+                    first = column("first_goal_steps"), first_seeds = column("first_goal_seeds"),
+                    collisions = column("collisions"), near = column("distance_100"),
+                    far = column("distance_500");
+  reader.read_into(experiment.closed_loop, [&](const CsvRow& row, ClosedLoopRecord& record) {
+    record.method = method_of(row, method);
+    record.policy = row.text(policy);
+    if (record.policy != "observed" && record.policy != "rl" && record.policy != "lmdp") {
+      row.fail(policy, "observed, rl or lmdp");
+    }
+    record.seeds = count_int(row, seeds);
+    record.steps = count_int(row, steps);
+    record.goals_collected = optional_number(row, goals);
+    record.first_goal_steps = optional_number(row, first);
+    record.first_goal_seeds = count_int(row, first_seeds);
+    record.collisions = optional_number(row, collisions);
+    record.distance_100 = optional_number(row, near);
+    record.distance_500 = optional_number(row, far);
+  });
+}
+
+void read_paths(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
+  const Columns column(table);
+  const std::size_t selection = column("selection"), method = column("method"),
+                    policy = column("policy"), t = column("t"), x = column("x"), y = column("y");
+  reader.read_into(experiment.closed_loop_paths, [&](const CsvRow& row, PathRecord& record) {
+    record.selection = row.text(selection);
+    record.method = method_of(row, method);
+    record.policy = row.text(policy);
+    record.t = count_int(row, t);
+    record.x = row.number(x);
+    record.y = row.number(y);
+  });
+}
+
+void read_profiles(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
+  const Columns column(table);
+  const std::size_t sigma = column("sigma"), alpha = column("alpha"), beta = column("beta"),
+                    nll = column("nll");
+  reader.read_into(experiment.profiles, [&](const CsvRow& row, ProfileRecord& record) {
+    record.sigma = row.number(sigma);
+    record.alpha = row.number(alpha);
+    record.beta = row.number(beta);
+    record.nll = row.number(nll);
+  });
+}
+
+void read_run_posteriors(const CsvTable& table, ExperimentResults& experiment) {
+  const RecordReader reader(table, experiment.name);
+  const Columns column(table);
+  const std::size_t method = column("method"), sigma = column("sigma"), alpha = column("alpha"),
+                    log_posterior = column("log_posterior");
+  reader.read_into(experiment.run_posteriors, [&](const CsvRow& row, RunPosteriorRecord& record) {
+    record.method = method_of(row, method);
+    record.sigma = row.number(sigma);
+    record.alpha = row.number(alpha);
+    record.log_posterior = row.number(log_posterior);
   });
 }
 
@@ -602,10 +672,23 @@ ResultSet load_results(const fs::path& root) {
     read_held_out(reader.table(folder / "held_out.csv"), experiment);
     read_snapshots(reader.table(folder / "snapshots.csv"), experiment);
     read_timings(reader.table(folder / "timings.csv", /*fingerprinted=*/false), experiment);
+    // Tables that older results and other layouts do not have.
+    if (fs::exists(folder / "held_out_closed_loop.csv")) {
+      read_closed_loop(reader.table(folder / "held_out_closed_loop.csv"), experiment);
+      read_paths(reader.table(folder / "closed_loop_paths.csv"), experiment);
+    }
+    if (fs::exists(folder / "profile.csv")) {
+      read_profiles(reader.table(folder / "profile.csv"), experiment);
+      read_run_posteriors(reader.table(folder / "run_posteriors.csv"), experiment);
+    }
     check_rows_against_sidecar(experiment);
     collect_methods(experiment);
     if (!experiment.sweep_of.empty()) {
       results.sweeps.push_back(std::move(experiment));
+      continue;
+    }
+    if (!experiment.prefix_of.empty()) {
+      results.prefixes.push_back(std::move(experiment));
       continue;
     }
     read_step_series(reader, experiment);

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -25,6 +27,7 @@ constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 // One row of attribution.csv, the columns the section uses; NaN for "n/a".
 struct AttributionRow {
   int ai = 0;
+  long long set = 0;
   double true_share = kMissing, inferred_share = kMissing, auroc = kMissing, naive_auroc = kMissing,
          f1 = kMissing, onset_error = kMissing, sigma = kMissing, primary_alpha = kMissing,
          secondary_alpha = kMissing, true_primary_alpha = kMissing, true_secondary_alpha = kMissing,
@@ -46,6 +49,7 @@ std::vector<AttributionRow> read_attribution(const fs::path& path) {
   for (const CsvRow& row : table.rows()) {
     AttributionRow r;
     r.ai = static_cast<int>(row.integer(column("ai")));
+    r.set = row.integer(column("set"));
     r.model = row.text(column("model"));
     r.true_share = number_or_missing(row, column("true_share"));
     r.inferred_share = number_or_missing(row, column("inferred_share"));
@@ -182,65 +186,126 @@ std::string inferred_labels_table(const ResultSet& results) {
 
 }  // namespace
 
-std::optional<Figure> switching_figure(const ResultSet& results) {
-  for (const ExperimentResults& experiment : results.experiments) {
-    if (!experiment.has_secondary() || experiment.seeds.empty() || experiment.ais.empty()) {
-      continue;
-    }
-    const int ai = experiment.ais.front();
-    const long long set = experiment.seeds.front();
-    const fs::path run = experiment.folder / "runs" / run_folder_name(ai, set);
-    if (!fs::exists(run / "switching.csv") || !fs::exists(run / "trajectory.transitions.csv")) {
-      continue;
-    }
-    const CsvTable steps = CsvTable::read(run / "switching.csv");
-    const CsvTable transitions = CsvTable::read(run / "trajectory.transitions.csv");
-    if (steps.rows().size() != transitions.rows().size()) {
-      throw InputError((run / "switching.csv").string() + ": " +
-                       std::to_string(steps.rows().size()) + " steps: expected " +
-                       std::to_string(transitions.rows().size()) +
-                       ", one per row of trajectory.transitions.csv");
-    }
-    const std::size_t x = transitions.column("x"), y = transitions.column("y");
-    const std::size_t p = steps.column("p_secondary"), recorded = steps.column("controller");
-    std::string path, onsets;
-    bool previous_secondary = false;
-    for (std::size_t k = 0; k < steps.rows().size(); ++k) {
-      const CsvRow& step = transitions.rows()[k];
-      const CsvRow& fit = steps.rows()[k];
-      path += format_significant(step.number(x), 8) + " " + format_significant(step.number(y), 8) +
-              " " + format_significant(fit.number(p), 6) + "\n";
-      const bool secondary = fit.text(recorded) == "secondary";
-      if (secondary && !previous_secondary) {
-        onsets += format_significant(step.number(x), 8) + " " +
-                  format_significant(step.number(y), 8) + "\n";
-      }
-      previous_secondary = secondary;
-    }
-    Figure figure;
-    figure.name = kFigureName;
-    figure.title = "Fig. 11: P(secondary) along one run";
-    figure.caption = "Fig. 11. " + experiment.name + ", AI " + std::to_string(ai) +
-                     ", obstacle set " + std::to_string(set) +
-                     ": the robot's path coloured by the switching fit's P(secondary | "
-                     "trajectory), inferred without the labels; circles mark the recorded "
-                     "takeovers (docs/switching.md).";
-    figure.data = {{"path.dat", path}, {"onsets.dat", onsets.empty() ? "NaN NaN\n" : onsets}};
-    figure.script = svg_terminal(760, 680) + "set output " + gnuplot_quote(figure.name + ".svg") +
-                    "\nset datafile missing 'NaN'\n"
-                    "set title " +
-                    gnuplot_quote(experiment.name + ", AI " + std::to_string(ai) + ", set " +
-                                  std::to_string(set) + ": P(secondary) inferred without labels") +
-                    "\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
-                    "set cbrange [0:1]\nset cblabel 'P(secondary)'\n"
-                    "set palette defined (0 '#0072B2', 0.5 '#CC79A7', 1 '#D55E00')\n"
-                    "set key top left box opaque\n"
-                    "plot 'path.dat' using 1:2:3 with lines lc palette lw 1.6 title 'path', \\\n"
-                    "     'onsets.dat' using 1:2 with points pt 6 ps 1.4 lc rgb 'black' "
-                    "title 'recorded takeover'\n";
-    return figure;
+namespace {
+
+// One run of Fig. 11: its experiment, AI and set, and the F1 of its inferred labels.
+struct SwitchingExample {
+  const ExperimentResults* experiment = nullptr;
+  int ai = 0;
+  long long set = 0;
+  double f1 = 0.0;
+  double auroc = 0.0;
+};
+
+// The path coloured by P(secondary) and the recorded takeovers of one run, as data files.
+bool example_data(const SwitchingExample& example, Figure& figure, int panel) {
+  const fs::path run =
+      example.experiment->folder / "runs" / run_folder_name(example.ai, example.set);
+  if (!fs::exists(run / "switching.csv") || !fs::exists(run / "trajectory.transitions.csv")) {
+    return false;
   }
-  return std::nullopt;
+  const CsvTable steps = CsvTable::read(run / "switching.csv");
+  const CsvTable transitions = CsvTable::read(run / "trajectory.transitions.csv");
+  if (steps.rows().size() != transitions.rows().size()) {
+    throw InputError((run / "switching.csv").string() + ": " + std::to_string(steps.rows().size()) +
+                     " steps: expected " + std::to_string(transitions.rows().size()) +
+                     ", one per row of trajectory.transitions.csv");
+  }
+  const std::size_t x = transitions.column("x"), y = transitions.column("y");
+  const std::size_t p = steps.column("p_secondary"), recorded = steps.column("controller");
+  std::string path, onsets;
+  bool previous_secondary = false;
+  for (std::size_t k = 0; k < steps.rows().size(); ++k) {
+    const CsvRow& step = transitions.rows()[k];
+    const CsvRow& fit = steps.rows()[k];
+    path += format_significant(step.number(x), 8) + " " + format_significant(step.number(y), 8) +
+            " " + format_significant(fit.number(p), 6) + "\n";
+    const bool secondary = fit.text(recorded) == "secondary";
+    if (secondary && !previous_secondary) {
+      onsets += format_significant(step.number(x), 8) + " " +
+                format_significant(step.number(y), 8) + "\n";
+    }
+    previous_secondary = secondary;
+  }
+  figure.data.push_back({"path-" + std::to_string(panel) + ".dat", path});
+  figure.data.push_back(
+      {"onsets-" + std::to_string(panel) + ".dat", onsets.empty() ? "NaN NaN\n" : onsets});
+  return true;
+}
+
+}  // namespace
+
+std::optional<Figure> switching_figure(const ResultSet& results) {
+  // Every run with recorded takeovers, ranked by how well its labels were inferred (F1, then
+  // AUROC): the typical one is the median, the hardest the lowest.
+  std::vector<SwitchingExample> examples;
+  for (const ExperimentResults& experiment : results.experiments) {
+    const fs::path path = experiment.folder / "attribution.csv";
+    if (!experiment.has_secondary() || !fs::exists(path)) continue;
+    for (const AttributionRow& row : read_attribution(path)) {
+      if (!(row.true_share > 0.0) || !std::isfinite(row.f1)) continue;
+      examples.push_back(
+          {&experiment, row.ai, row.set, row.f1, std::isfinite(row.auroc) ? row.auroc : 0.0});
+    }
+  }
+  if (examples.empty()) return std::nullopt;
+  std::stable_sort(examples.begin(), examples.end(),
+                   [](const SwitchingExample& a, const SwitchingExample& b) {
+                     return a.f1 != b.f1 ? a.f1 < b.f1 : a.auroc < b.auroc;
+                   });
+  const std::array<std::pair<const char*, SwitchingExample>, 2> shown = {
+      std::pair{"typical", examples[examples.size() / 2]}, std::pair{"hardest", examples.front()}};
+  Figure figure;
+  figure.name = kFigureName;
+  figure.title = "Fig. 11: P(secondary) along a typical and the hardest run";
+  std::string script = svg_terminal(1100, 620) + "set output " +
+                       gnuplot_quote(figure.name + ".svg") +
+                       "\nset datafile missing 'NaN'\nset multiplot\n"
+                       "set cbrange [0:1]\nset palette defined (0 '#0072B2', 0.5 '#CC79A7', 1 "
+                       "'#D55E00')\nset size ratio -1\nset xrange [-32:32]\nset yrange [-32:32]\n"
+                       "set xlabel 'x'\n";
+  const PanelGrid grid(1, 2, {0.06, 0.86, 0.16, 0.9}, 0.06, 0.0);
+  std::string caption;
+  for (int c = 0; c < 2; ++c) {
+    const auto& [which, example] = shown[static_cast<std::size_t>(c)];
+    if (!example_data(example, figure, c)) return std::nullopt;
+    script += place_panel(grid.panel(0, c));
+    script += "set title " +
+              gnuplot_quote(std::string(which) + ": " + example.experiment->name + ", AI " +
+                            std::to_string(example.ai) + ", set " + std::to_string(example.set) +
+                            ", F1 " + format_significant(example.f1, 3)) +
+              "\n" + (c == 0 ? "set ylabel 'y'\nunset colorbox\n" : "unset ylabel\n");
+    if (c == 1) {
+      script +=
+          "set colorbox user origin screen 0.88, screen 0.16 size screen 0.015, screen "
+          "0.74\nset cblabel 'P(secondary)'\n";
+    }
+    const std::string n = std::to_string(c);
+    script += "plot 'path-" + n +
+              ".dat' using 1:2:3 with lines lc palette lw 1.6 notitle, 'onsets-" + n +
+              ".dat' using 1:2 with points pt 6 ps 1.4 lc rgb 'black' notitle\n";
+    caption += std::string(c ? "; the hardest, " : "the typical run, ") + example.experiment->name +
+               ", AI " + std::to_string(example.ai) + ", obstacle set " +
+               std::to_string(example.set) + " (F1 " + format_significant(example.f1, 3) + ")";
+  }
+  // The legend inside the canvas, under the panels.
+  script +=
+      "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\nunset colorbox\n"
+      "set size noratio\n" +
+      place_panel({0.06, 0.86, 0.01, 0.08}) +
+      "set xrange [0:1]\nset yrange [0:1]\nset key center center horizontal\n"
+      "plot NaN with lines lw 2 lc rgb '#CC79A7' title 'path, coloured by P(secondary)', "
+      "NaN with points pt 6 ps 1.4 lc rgb 'black' title 'recorded takeover'\n"
+      "unset multiplot\n";
+  figure.script = script;
+  figure.caption =
+      "Fig. 11. The robot's path coloured by the switching fit's P(secondary | "
+      "trajectory), inferred without the labels, on " +
+      caption + ": of " + std::to_string(examples.size()) +
+      " runs with recorded takeovers, ranked by the F1 of the inferred labels, the "
+      "median and the lowest. Circles mark the recorded takeovers "
+      "(docs/switching.md); one scale on both panels.";
+  return figure;
 }
 
 std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures) {

@@ -44,9 +44,13 @@ TEST(CalibrationConfig, TheCommittedConfigDrawsAtLeastAHundredTruthsFromItsPrior
   EXPECT_GE(truths.size(), 100u);
   const UniformPrior prior = config.continuous_prior();
   for (const FieldParameters& theta : truths) EXPECT_TRUE(prior.contains(theta));
-  ASSERT_EQ(config.demonstrators.size(), 2u);
+  ASSERT_EQ(config.demonstrators.size(), 3u);
   EXPECT_EQ(config.demonstrators[1].kind, "lmdp");
-  EXPECT_EQ(experiment_tasks(config).size(), 2 * truths.size());   // one set per draw
+  EXPECT_EQ(config.demonstrators[2].kind, "rl");
+  ASSERT_TRUE(config.demonstrators[2].count.has_value());
+  // One set per draw; the RL demonstrator runs the first `count` draws only.
+  EXPECT_EQ(experiment_tasks(config).size(),
+            2 * truths.size() + static_cast<std::size_t>(*config.demonstrators[2].count));
   EXPECT_EQ(config.truths().front().sigma, truths.front().sigma);  // seeded
 }
 
@@ -69,7 +73,11 @@ TEST(CalibrationConfig, BadSamplesDemonstratorsAndGridsAreRefusedWithTheKey) {
   expect_error(with("[0.3, 1.2]", "[1.2, 0.3]"), {"'theta_sample.prior.sigma'", "low < high"});
   expect_error(with("[0.2, 0.9]", "[0.2, 1.9]"), {"'theta_sample.prior.alpha[1]' = 1.9"});
   expect_error(with("\"kind\": \"lmdp\"", "\"kind\": \"human\""),
-               {"'demonstrators[1].kind' = \"human\"", "\"apf\" or \"lmdp\""});
+               {"'demonstrators[1].kind' = \"human\"", "\"apf\", \"lmdp\" or \"rl\""});
+  expect_error(with("{\"kind\": \"apf\"}", "{\"kind\": \"rl\", \"count\": 5}"),
+               {"'demonstrators[0].count' = 5", "at most the number of truths (4)"});
+  expect_error(with("{\"kind\": \"apf\"}", "{\"kind\": \"rl\", \"count\": 0}"),
+               {"'demonstrators[0].count' = 0"});
   expect_error(with("\"beta\": 800", "\"beta\": -1"), {"'demonstrators[1].beta' = -1"});
   expect_error(with("{\"kind\": \"apf\"}", "{\"kind\": \"apf\", \"beta\": 3}"),
                {"unknown key 'demonstrators[0].beta'"});

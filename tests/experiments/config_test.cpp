@@ -75,6 +75,36 @@ TEST(Config, CanonicalJsonReadsBackAsTheSameConfig) {
   EXPECT_GE(checked, 6);
 }
 
+TEST(Config, TheStudysRunLengthAndBehaviourKeysParseAndReadBack) {
+  const std::filesystem::path folder =
+      std::filesystem::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs";
+  const ExperimentConfig study = read_experiment_config(folder / "experiment1.json");
+  EXPECT_TRUE(study.identifiability);
+  EXPECT_EQ(study.closed_loop_seeds, 20);
+  for (const int n : {100, 400}) {
+    const ExperimentConfig prefix =
+        read_experiment_config(folder / ("prefix" + std::to_string(n) + "-experiment1.json"));
+    EXPECT_EQ(prefix.prefix_of, "experiment1");
+    EXPECT_EQ(prefix.world.max_transitions, n);
+    // The same runs as the study's, cut at N: the same AIs, sets and methods.
+    EXPECT_EQ(prefix.obstacle_sets, study.obstacle_sets);
+    EXPECT_EQ(method_labels(prefix.methods), method_labels(study.methods));
+    EXPECT_FALSE(prefix.closed_loop_seeds.has_value());
+  }
+  const ExperimentConfig plain = parse_experiment_config(kValid, "cfg.json");
+  EXPECT_FALSE(plain.identifiability);
+  EXPECT_THAT(plain.canonical_json(), ::testing::Not(HasSubstr("closed_loop")));
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"closed_loop\": {}"),
+               {"missing key", "seeds"});
+  expect_error(
+      with("\"max_transitions\": 50", "\"max_transitions\": 50, \"closed_loop\": {\"seeds\": -1}"),
+      {"'closed_loop.seeds' = -1"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"identifiability\": 1"),
+               {"'identifiability' = 1", "true or false"});
+  expect_error(with("\"max_transitions\": 50", "\"max_transitions\": 50, \"prefix_of\": \"\""),
+               {"'prefix_of'", "an experiment name"});
+}
+
 TEST(Config, OutOfRangeValuesNameTheKeyAndValue) {
   expect_error(with("\"alpha\": 0.72", "\"alpha\": 1.5"),
                {"cfg.json", "'ais[0].alpha' = 1.5", "[0, 1]"});

@@ -2,7 +2,7 @@
 # whole pipeline on a reduced configuration, and the committed reports/REPORT.md.
 abcirl_add_test(reports_tests
   SOURCES markdown_test.cpp results_test.cpp end_to_end_test.cpp
-          committed_report_test.cpp calibration_section_test.cpp
+          committed_report_test.cpp calibration_section_test.cpp figure_checks.cpp
   LIBS abcirl::report nlohmann_json::nlohmann_json)
 # The end-to-end test runs the real commands.
 add_dependencies(reports_tests abcirl abcirl-report)

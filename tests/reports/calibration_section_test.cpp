@@ -12,7 +12,8 @@ using ::testing::HasSubstr;
 
 constexpr const char* kHeader =
     "experiment,ai,set,method,posterior,true_sigma,true_alpha,grid_distance,estimate_sigma,"
-    "estimate_alpha,covered50,covered90,rank_sigma,rank_alpha,w1_sigma,w1_alpha,kl,note\n";
+    "estimate_alpha,covered50,covered90,rank_sigma,rank_alpha,w1_sigma,w1_alpha,kl,width90_sigma,"
+    "width90_alpha,note\n";
 
 // A calibration folder with four APF runs of one method: estimates 0.1 above the truth in
 // sigma, the 50% set covering three of them, the 90% set all four.
@@ -24,7 +25,7 @@ ResultSet calibration_results(const std::filesystem::path& root) {
     table += "cal,apf-" + std::to_string(k + 1) +
              ",1,grid/exponential:gamma=10,product,0.5,0.5,"
              "0.05,0.6,0.5," +
-             covered50[k] + ",1," + ranks[k] + "," + ranks[k] + ",0.01,0.02,1.5,\n";
+             covered50[k] + ",1," + ranks[k] + "," + ranks[k] + ",0.01,0.02,1.5,0.2,0.1,\n";
   }
   write_file_atomically(root / "cal" / "calibration.csv", table);
   write_file_atomically(root / "cal" / "experiment.json", R"({"kind": "calibration"})");

@@ -11,12 +11,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "figure_checks.h"
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/version.h>
+#include <abcirl/report/figures.h>
 #include <abcirl/report/gnuplot.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/report.h>
+#include <abcirl/report/results.h>
 
 namespace abcirl::report {
 namespace {
@@ -30,7 +33,30 @@ constexpr const char* kExperimentA = R"({
   "ais": [ { "sigma": 0.55, "alpha": 0.72 }, { "sigma": 0.62, "alpha": 0.98 } ],
   "obstacle_sets": [1, 2],
   "max_transitions": 200,
-  "snapshot_steps": [60, 61, 62, 63, 64]
+  "snapshot_steps": [60, 61, 62, 63, 64],
+  "closed_loop": { "seeds": 2 },
+  "identifiability": true
+})";
+
+// e2e-primary's runs cut at N = 100 (the run-length section).
+constexpr const char* kPrefix = R"({
+  "name": "e2e-primary-short",
+  "description": "end-to-end test: e2e-primary cut at N = 100",
+  "prefix_of": "e2e-primary",
+  "ais": [ { "sigma": 0.55, "alpha": 0.72 }, { "sigma": 0.62, "alpha": 0.98 } ],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 100
+})";
+
+// Truths from a prior, three demonstrators (the calibration section and Fig. 12).
+constexpr const char* kCalibration = R"({
+  "name": "e2e-calibration",
+  "description": "end-to-end test: calibration",
+  "theta_sample": { "prior": { "sigma": [0.3, 1.2], "alpha": [0.2, 0.9] }, "count": 4, "seed": 3 },
+  "demonstrators": [ { "kind": "apf" }, { "kind": "lmdp", "beta": 800 }, { "kind": "rl", "count": 2 } ],
+  "obstacle_sets": [1, 2],
+  "max_transitions": 60,
+  "methods": [ "grid/exponential", "grid/gaussian" ]
 })";
 
 constexpr const char* kExperimentB = R"({
@@ -121,10 +147,14 @@ class ReportEndToEnd : public ::testing::Test {
     write_file_atomically(root / "configs" / "a.json", kExperimentA);
     write_file_atomically(root / "configs" / "b.json", kExperimentB);
     write_file_atomically(root / "configs" / "sweep.json", kSweep);
+    write_file_atomically(root / "configs" / "prefix.json", kPrefix);
+    write_file_atomically(root / "configs" / "calibration.json", kCalibration);
     const CommandResult simulate = run_command(
         shell_quote(ABCIRL_EXECUTABLE) + " run " + shell_quote((root / "configs/a.json").string()) +
             " " + shell_quote((root / "configs/b.json").string()) + " " +
-            shell_quote((root / "configs/sweep.json").string()) + " --out " +
+            shell_quote((root / "configs/sweep.json").string()) + " " +
+            shell_quote((root / "configs/prefix.json").string()) + " " +
+            shell_quote((root / "configs/calibration.json").string()) + " --out " +
             shell_quote(results().string()) + " -j 2 -q",
         root / "run.log");
     run_status_ = simulate.status;
@@ -174,6 +204,76 @@ int ReportEndToEnd::run_status_ = -1;
 int ReportEndToEnd::report_status_ = -1;
 std::string* ReportEndToEnd::run_output_ = nullptr;
 std::string* ReportEndToEnd::report_output_ = nullptr;
+
+// Every figure, rendered through the report's own figure writer: well-formed SVG, every plotted
+// value inside its panel's axes, and no two legend entries of one colour.
+TEST_F(ReportEndToEnd, EveryFigureParsesCoversItsDataAndGivesEachSeriesItsOwnColour) {
+  const std::vector<Figure> figures = build_figures(load_results(results()));
+  std::set<std::string> names;
+  for (const Figure& figure : figures) names.insert(figure.name);
+  for (const char* expected : {"fig02-posteriors", "fig03-r2", "fig05-r2-vs-primary-share",
+                               "fig06-epsilon-log", "fig08-entropy-histograms",
+                               "fig09-entropy-series", "fig10-bandwidth", "fig12-calibration-ranks",
+                               "fig13-closed-loop", "fig14-identifiability", "fig15-run-length"}) {
+    EXPECT_TRUE(names.count(expected)) << expected;
+  }
+  const GnuplotRenderer renderer("gnuplot");
+  for (const Figure& figure : figures) {
+    SCOPED_TRACE(figure.name);
+    EXPECT_EQ(testing::xml_problem(renderer.render(figure)), "");
+    for (const std::string& problem : testing::values_outside_axes(figure))
+      ADD_FAILURE() << problem;
+    for (const std::string& problem : testing::shared_legend_colours(figure)) {
+      ADD_FAILURE() << problem;
+    }
+  }
+}
+
+// The checks themselves can fail: a value beyond the axis, two titles of one colour, an
+// element left open.
+TEST(FigureChecks, FindAValueOffTheAxesASharedColourAndBrokenXml) {
+  Figure figure;
+  figure.name = "check";
+  figure.data = {{"a.dat", "0.5 0.5\n2 0.5\n"}};
+  figure.script =
+      "set xrange [0:1]\nset yrange [0:1]\nplot 'a.dat' using 1:2 title 'one' with lines lc rgb "
+      "'#000000', NaN title 'two' with lines lc rgb '#000000'\n";
+  EXPECT_EQ(testing::values_outside_axes(figure).size(), 1u);
+  EXPECT_EQ(testing::shared_legend_colours(figure).size(), 1u);
+  figure.script = "set autoscale\nplot 'a.dat' using 1:2 notitle\n";
+  EXPECT_TRUE(testing::values_outside_axes(figure).empty());
+  EXPECT_EQ(testing::xml_problem("<svg><g></svg>"), "</svg> closes nothing open");
+  EXPECT_EQ(testing::xml_problem("<?xml version='1.0'?><svg a='>'><g/></svg>"), "");
+}
+
+// One colour per method in every figure: the palette has no repeated colour, and every method
+// of the study's configs and of the calibration gets a colour of its own.
+TEST(FigurePalette, EveryMethodHasItsOwnColour) {
+  const std::vector<std::string>& palette = method_palette();
+  EXPECT_EQ(std::set<std::string>(palette.begin(), palette.end()).size(), palette.size());
+  const std::vector<std::string> methods = {
+      "grid/exponential:gamma=10",
+      "grid/gaussian",
+      "grid/gaussian-variance",
+      "windowed:w=5/exponential:gamma=10",
+      "windowed:w=5/gaussian",
+      "windowed:w=5/gaussian-variance",
+      "fitted-exponential:first=50:growth=4",
+      "likelihood",
+      "mle",
+      "mle-robust",
+      "smc:ess=0.5:moves=2:particles=160:seed=1:shown=8:steps=48/exponential:gamma=10",
+      "reference",
+      "true-theta",
+      "uniform-prior",
+      "demonstrator",
+      "mle/lmdp"};
+  std::set<std::string> colours;
+  for (const std::string& method : methods) colours.insert(method_color(method));
+  EXPECT_EQ(colours.size(), methods.size());
+  // A bandwidth variant keeps its family's colour.
+  EXPECT_EQ(method_color("grid/exponential:gamma=30"), method_color("grid/exponential:gamma=10"));
+}
 
 TEST_F(ReportEndToEnd, WritesReportCostsAndEveryLinkedFigure) {
   ASSERT_TRUE(fs::exists(out() / "REPORT.md"));

@@ -70,6 +70,10 @@ bool highest_posterior_covers(const GridMass& mass, const FineGrid& fine,
 /// over truths drawn from the prior when the posteriors are calibrated.
 std::pair<double, double> marginal_ranks(const GridMass& mass, const FineGrid& fine,
                                          const FieldParameters& truth);
+/// Widths of the central `level` intervals of the sigma and the alpha marginals (their
+/// (1 - level)/2 and (1 + level)/2 quantiles, the density uniform within each bin).
+std::pair<double, double> marginal_interval_widths(const GridMass& mass, const FineGrid& fine,
+                                                   double level);
 /// The same from weighted particles directly (no binning).
 std::pair<double, double> marginal_ranks(const RunPosterior& posterior,
                                          const FieldParameters& truth);
@@ -108,6 +112,9 @@ struct CalibrationRow {
   Measured covered50, covered90;    ///< 1 or 0: the truth in the 50% / 90% credible set
   Measured rank_sigma, rank_alpha;  ///< marginal_ranks
   Measured w1_sigma, w1_alpha, kl;  ///< against the reference posterior
+  /// Widths of the central 90% interval of each marginal (5% to 95% quantiles).
+  Measured width90_sigma = Measured::missing("no interval");
+  Measured width90_alpha = Measured::missing("no interval");
 };
 
 /// The coverage, ranks and distances of one run-level posterior given as a grid mass (the

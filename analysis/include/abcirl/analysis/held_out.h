@@ -1,10 +1,13 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <abcirl/analysis/run_analysis.h>
 #include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/controllers/fields.h>
 
 namespace abcirl {
 
@@ -22,6 +25,43 @@ inline constexpr const char* kHeldOutTable = "held_out";
 /// `mode` is the field evaluation of the experiment. An AI with fewer than two runs, or runs
 /// without a stored trajectory (no truth: `abcirl infer`), get no rows. Throws InputError for
 /// a malformed run table.
+/// A run of a held-out split, as its runs.csv names it.
+struct HeldOutRun {
+  std::string id;  ///< folder name under runs/
+  std::string experiment;
+  std::string ai;
+  std::string set;
+};
+
+/// A method's fit on one subset of steps of an AI's training runs.
+struct HeldOutFit {
+  std::string method;
+  Subset subset = Subset::kAll;
+  /// The componentwise median of the pooled estimates over the training runs; empty when no
+  /// training run has one (`note` says so).
+  std::optional<FieldParameters> theta;
+  /// The median of their inverse temperatures, when every one has one (the `mle` fit).
+  std::optional<double> beta;
+  std::string train_sets;  ///< the training runs' obstacle sets, separated by ';'
+  std::string note;
+};
+
+/// One AI's runs, split in run order into a training half (the first half, rounded down) and
+/// the test runs, with every (method, subset) of estimates.csv fitted on the training half, in
+/// table order.
+struct HeldOutSplit {
+  std::string ai;
+  std::vector<HeldOutRun> train;
+  std::vector<HeldOutRun> test;
+  std::vector<HeldOutFit> fits;
+};
+
+/// The splits of every AI of `runs` (run folders `<out>/runs/<id>/`, in run order) with at
+/// least two runs with a stored trajectory, in the order the AIs first appear. Throws
+/// InputError for a malformed run table.
+std::vector<HeldOutSplit> held_out_splits(const std::filesystem::path& out,
+                                          const std::vector<std::string>& runs);
+
 void write_held_out_table(const std::filesystem::path& out, const std::vector<std::string>& runs,
                           FieldEvaluation mode);
 

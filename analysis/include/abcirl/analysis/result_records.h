@@ -62,6 +62,7 @@ struct EstimateRecord : MethodRow {
   std::optional<double> true_sigma, true_alpha;
   std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
   std::optional<double> robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  std::optional<double> corr_sigma_alpha;  ///< of the observed information (the `mle` fit)
   std::optional<double> nll, profile_gap;
   bool sigma_identified = true;  ///< false where the table says "no"
   std::string status;
@@ -105,6 +106,54 @@ struct TimingRecord {
   long long evaluations = 0;
 };
 
+/// A row of held_out_closed_loop.csv (or closed_loop.csv): a fitted controller run forward on
+/// the run's obstacles, its behaviour averaged over its seeds (docs/formats.md).
+struct ClosedLoopRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;  ///< "demonstrator" for the observed run itself, "true-theta", a method
+  std::string policy;  ///< observed, rl or lmdp
+  int seeds = 0;
+  int steps = 0;
+  std::optional<double> goals_collected;
+  std::optional<double> first_goal_steps;  ///< over the seeds that collected a goal
+  int first_goal_seeds = 0;
+  std::optional<double> collisions;
+  std::optional<double> distance_100, distance_500;
+};
+
+/// A row of closed_loop_paths.csv: one point of a stored path.
+struct PathRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string selection;  ///< typical or worst
+  std::string method;
+  std::string policy;
+  int t = 0;
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// A row of profile.csv: the profile NLL at one cell (beta profiled out).
+struct ProfileRecord {
+  int ai = 0;
+  long long set = 0;
+  double sigma = 0.0;
+  double alpha = 0.0;
+  double beta = 0.0;
+  double nll = 0.0;
+};
+
+/// A row of run_posteriors.csv: a method's run-level log posterior at one cell.
+struct RunPosteriorRecord {
+  int ai = 0;
+  long long set = 0;
+  std::string method;
+  double sigma = 0.0;
+  double alpha = 0.0;
+  double log_posterior = 0.0;
+};
+
 /// One step of a per-step table (runs/<run>/steps/<method>.csv): what Fig. 9 needs.
 struct StepEntropy {
   int t = 0;
@@ -143,6 +192,8 @@ struct ExperimentResults {
   std::string per_step;  ///< which runs have steps/<method>.csv: none, first or all
   std::optional<double> secondary_alpha;  ///< from the config; none without a secondary
   std::string sweep_of;  ///< config key: the experiment whose bandwidth study this is, or ""
+  /// Config key: the experiment whose runs these are the first max_transitions steps of.
+  std::string prefix_of;
   std::vector<std::string> sidecar_runs;     ///< the run folders experiment.json lists
   std::vector<std::string> sidecar_methods;  ///< the methods experiment.json lists
 
@@ -157,6 +208,10 @@ struct ExperimentResults {
   std::vector<HeldOutRecord> held_out;
   std::vector<SnapshotRecord> snapshots;
   std::vector<TimingRecord> timings;
+  std::vector<ClosedLoopRecord> closed_loop;       ///< held_out_closed_loop.csv, when written
+  std::vector<PathRecord> closed_loop_paths;       ///< closed_loop_paths.csv, when written
+  std::vector<ProfileRecord> profiles;             ///< profile.csv (set 1 of each AI)
+  std::vector<RunPosteriorRecord> run_posteriors;  ///< run_posteriors.csv (set 1 of each AI)
   std::vector<StepSeries> step_series;      ///< first run of each AI, every method with steps
   std::optional<SnapshotRun> snapshot_run;  ///< only for the first experiment with snapshots
 
@@ -169,6 +224,8 @@ struct ResultSet {
   std::vector<ExperimentResults> experiments;  ///< in natural order of folder names
   /// Kernel-bandwidth studies (configs with `sweep_of`), shown only in their own section.
   std::vector<ExperimentResults> sweeps;
+  /// Experiments cut at a shorter N (configs with `prefix_of`), shown only in their section.
+  std::vector<ExperimentResults> prefixes;
   std::vector<std::string> methods;          ///< union, in order of first appearance
   std::vector<int> ais;                      ///< union, in order of first appearance
   std::vector<std::string> ignored_folders;  ///< results folders of another kind (infer)

@@ -31,6 +31,8 @@ struct EstimateRow {
   Measured sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
   /// Robust (sandwich) standard errors, beside the observed-information ones above.
   Measured robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  /// Correlation of sigma and alpha from the observed information (the Wald posterior's).
+  Measured corr_sigma_alpha = Measured::missing("no observed information");
   Measured nll;
   /// nll minus the least value of the fit's full-data profile scan (<= 0: no scanned sigma
   /// beats the optimum).

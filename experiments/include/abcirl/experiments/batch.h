@@ -64,6 +64,12 @@ struct BatchSpec {
   /// infers, not the recorded ones (docs/switching.md); attribution.csv still scores against
   /// the recorded labels.
   bool inferred_controllers = false;
+  /// The in-sample closed-loop check of every run (closed_loop.csv) with this many seeds for
+  /// each LMDP policy; empty: none (docs/formats.md).
+  std::optional<int> closed_loop_seeds;
+  /// The profile NLL over the grid and each method's run-level posterior, for set 1 of each
+  /// AI (profile.csv, run_posteriors.csv).
+  bool identifiability = false;
 };
 
 /// How a batch is executed; never changes its results.

@@ -33,6 +33,11 @@ struct InferRequest {
   /// Per-controller tables on the switching fit's labels instead of the recorded ones
   /// (--inferred-controllers; docs/switching.md).
   bool inferred_controllers = false;
+  /// The closed-loop check of closed_loop.csv (--no-closed-loop skips it): every method's
+  /// estimate run forward on the trajectory's obstacles, the LMDP policy with
+  /// `closed_loop_seeds` seeds.
+  bool closed_loop = true;
+  int closed_loop_seeds = 20;
 };
 
 /// `abcirl infer`: reads and validates every trajectory first (nothing is written if any is

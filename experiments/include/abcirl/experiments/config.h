@@ -34,9 +34,12 @@ struct ThetaSample {
 
 /// Who produces an experiment's runs (key "demonstrators").
 struct Demonstrator {
-  std::string kind = "apf";  ///< "apf" (the study's controller) or "lmdp" (docs/model.md 6)
+  /// "apf" (the study's controller), "lmdp" (the LMDP policy, docs/model.md 6) or "rl" (the
+  /// deterministic RL controller of docs/model.md 3 at the truth: the model every method fits).
+  std::string kind = "apf";
   double beta = 1000.0;      ///< the LMDP policy's inverse temperature (lmdp only)
   std::uint64_t seed = 1;    ///< the LMDP policy's draws: seeded by (seed, draw, set) (lmdp only)
+  std::optional<int> count;  ///< runs only the first `count` truths (all when empty)
 };
 
 /// An experiment as its config file describes it (experiments/configs/*.json; every key is
@@ -64,6 +67,16 @@ struct ExperimentConfig {
   /// Name of the experiment whose kernel-bandwidth study this is (configs/sweep*.json), or
   /// empty: the report shows such a batch only in its bandwidth section.
   std::string sweep_of;
+  /// Name of the experiment whose runs this one's are the first max_transitions steps of
+  /// (configs/prefix*.json, key "prefix_of"), or empty: the report shows such a batch only in
+  /// its section on the run length N.
+  std::string prefix_of;
+  /// Key "closed_loop": {"seeds": K}: the held-out closed-loop check of held_out_closed_loop.csv,
+  /// with K seeds for each LMDP policy (0: the RL controllers only); empty: no check.
+  std::optional<int> closed_loop_seeds;
+  /// Key "identifiability": the profile NLL over (sigma, alpha) and every method's run-level
+  /// posterior of set 1 of each AI (profile.csv, run_posteriors.csv).
+  bool identifiability = false;
 
   /// Canonical JSON text of the whole configuration (defaults filled in): what result
   /// sidecars record and what the cache fingerprint hashes.

@@ -70,8 +70,8 @@ inline std::string figure_title(const std::string& title) {
 // How a method's series looks in a figure and in its legend.
 enum class SeriesStyle { kPoints, kLines, kBoxes };
 
-inline std::string style_of(SeriesStyle style, std::size_t method_index) {
-  const std::string color = " lc rgb " + gnuplot_quote(method_color(method_index));
+inline std::string style_of(SeriesStyle style, const std::string& method) {
+  const std::string color = " lc rgb " + gnuplot_quote(method_color(method));
   switch (style) {
     case SeriesStyle::kPoints:
       return "with points pt 7 ps 0.45" + color;
@@ -110,11 +110,10 @@ inline std::string legend(const std::vector<std::string>& methods,
             " center center horizontal maxcols 4 samplen 2.5 spacing 1.1 width 2\n";
   script += "plot ";
   bool first = true;
+  (void)all;
   for (const std::string& method : methods) {
-    const auto index =
-        static_cast<std::size_t>(std::find(all.begin(), all.end(), method) - all.begin());
     script += std::string(first ? "" : ", ") + "NaN title " + gnuplot_quote(method) + " " +
-              style_of(style, index);
+              style_of(style, method);
     first = false;
   }
   script += extra + "\n";

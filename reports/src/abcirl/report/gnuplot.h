@@ -58,8 +58,17 @@ std::string shell_quote(const std::string& text);
 /// output depends on nothing but the data.
 std::string svg_terminal(int width, int height, int font_size = 11);
 
-/// Colour of the k-th method (0-based), from a fixed palette that repeats after 10.
-std::string method_color(std::size_t index);
+/// The colour of a method in every figure, fixed by its label: a colour-blind-safe palette
+/// (Okabe and Ito's eight, then Paul Tol's muted scheme), one colour for each method the study's
+/// configs and the calibration run, and for the series that are not methods: "demonstrator"
+/// (black), "true-theta", "uniform-prior" (greys), "mle/lmdp" (the LMDP policy at the pooled
+/// MLE). A kernel-bandwidth variant takes its family's colour ("grid/exponential:gamma=30" that
+/// of "grid/exponential:gamma=10"); other labels get the spare colours in a fixed order of their
+/// text, so that two figures always agree.
+std::string method_color(const std::string& method);
+
+/// Every colour method_color() can return, known labels first (for the tests).
+const std::vector<std::string>& method_palette();
 
 /// A rectangle in screen coordinates (0..1 across the canvas; y upwards, as gnuplot has it).
 struct Box {
