@@ -87,6 +87,7 @@ std::vector<Identifiability> identifiability_of(const ExperimentResults& experim
                  std::hypot(b->sigma - finding.true_sigma, b->alpha - finding.true_alpha);
         });
     finding.truth_cell_gap = nearest->nll - best->nll;
+    finding.ridge_nats = std::max(1.0, static_cast<double>(finding.n_steps));
     std::vector<const ProfileRecord*> region, ridge;
     std::map<double, const ProfileRecord*> best_alpha_of_sigma;
     for (const ProfileRecord* cell : cells) {

@@ -5,6 +5,7 @@
 #include <abcirl/report/behaviour_sections.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/section_helpers.h>
+#include <abcirl/world/geometry.h>
 
 namespace abcirl::report {
 namespace {
@@ -38,10 +39,25 @@ int max_seeds(const ClosedLoopSummary& summary) {
   return seeds;
 }
 
-// Whether an interval holds 0: the model and the demonstrator do not differ at 95%.
-std::string differs(const std::optional<ClusterMean>& value) {
-  if (!value) return "n/a";
-  return value->low <= 0.0 && value->high >= 0.0 ? "no different" : "different";
+// True when an interval holds 0: the model and the demonstrator do not differ at 95%.
+bool holds_zero(const std::optional<ClusterMean>& value) {
+  return value && value->low <= 0.0 && value->high >= 0.0;
+}
+
+// "Neither its goals by step N (...) nor its collisions (...) differ", or which of them do.
+std::string comparison(const ClosedLoopRow& row, const ClosedLoopRow& observed) {
+  const std::string goals = "its goals by step N (" + interval(row.goals, 2, true) +
+                            " against the demonstrator's " +
+                            (observed.goals ? format_fixed(observed.goals->mean, 2) : "n/a") + ")";
+  const std::string collisions =
+      "its collisions (" + interval(row.collisions, 1, true) + " against " +
+      (observed.collisions ? format_fixed(observed.collisions->mean, 1) : "n/a") + ")";
+  const bool same_goals = holds_zero(row.goals), same_collisions = holds_zero(row.collisions);
+  if (same_goals && same_collisions) return "Neither " + goals + " nor " + collisions + " differ";
+  if (!same_goals && !same_collisions) return "Both " + goals + " and " + collisions + " differ";
+  const std::string& differing = same_goals ? collisions : goals;
+  const std::string& same = same_goals ? goals : collisions;
+  return "Of " + same + " and " + differing + " only the latter differs";
 }
 
 // The finding: the fitted model nearest the observed path over 500 steps against the truth's
@@ -66,13 +82,9 @@ std::string finding(const ClosedLoopSummary& summary) {
       (truth ? ", against " + interval(truth->distance_500, 2, false) +
                    " for the RL controller at the true parameters"
              : std::string()) +
-      ". Its goals by step N (" + interval(best->goals, 2, true) + " against the demonstrator's " +
-      (summary.observed.goals ? format_fixed(summary.observed.goals->mean, 2) : "n/a") +
-      ") and collisions (" + interval(best->collisions, 1, true) + " against " +
-      (summary.observed.collisions ? format_fixed(summary.observed.collisions->mean, 1) : "n/a") +
-      ") are " + differs(best->goals) + " and " + differs(best->collisions) +
+      ". " + comparison(*best, summary.observed) +
       " from the demonstrator's at 95%, while its path drifts from the observed one by about " +
-      format_fixed(best->distance_500->mean / 0.13, 0) + " steps' length.";
+      format_fixed(best->distance_500->mean / kStepLength, 0) + " steps' length.";
   return text;
 }
 

@@ -70,7 +70,9 @@ Figure epsilon_log_figure(const ResultSet& results) {
           if (bins.empty()) continue;
           std::string data;
           for (std::size_t b = 0; b < bins.size(); ++b) {
-            const double centre = kEpsilonBinDegrees * (static_cast<double>(b) + 0.5);
+            // The bin's middle degree (the last bin holds 180 alone).
+            const double first = kEpsilonBinDegrees * static_cast<double>(b);
+            const double centre = 0.5 * (first + std::min(first + kEpsilonBinDegrees - 1, 180.0));
             data += num(centre) + " " + (bins[b] >= floor ? num(bins[b]) : "NaN") + "\n";
           }
           plots.push_back(add_data_file(figure, "eps", file_index, data) + " using 1:2 notitle " +
@@ -85,7 +87,7 @@ Figure epsilon_log_figure(const ResultSet& results) {
       "averaged "
       "over every step of every run (runs weighted by their steps), summed over " +
       std::to_string(kEpsilonBinDegrees) +
-      "-degree bins (plotted at their centres; Fig. 7 shows the first degrees); log scale "
+      "-degree bins (plotted at their middle degree; Fig. 7 shows the first degrees); log scale "
       "with one floor for every panel, the decade below the smallest bin but not below 1e-12 "
       "(the likelihood posterior's tails reach 1e-300): bins below it are gaps.";
   return figure;

@@ -81,6 +81,10 @@ TEST(Config, TheStudysRunLengthAndBehaviourKeysParseAndReadBack) {
   const ExperimentConfig study = read_experiment_config(folder / "experiment1.json");
   EXPECT_TRUE(study.identifiability);
   EXPECT_EQ(study.closed_loop_seeds, 20);
+  // Experiments 2 and 3 check the RL controllers only (the fitted secondary takes over).
+  for (const char* name : {"experiment2.json", "experiment3.json"}) {
+    EXPECT_EQ(read_experiment_config(folder / name).closed_loop_seeds, 0) << name;
+  }
   for (const int n : {100, 400}) {
     const ExperimentConfig prefix =
         read_experiment_config(folder / ("prefix" + std::to_string(n) + "-experiment1.json"));

@@ -66,7 +66,8 @@ constexpr const char* kExperimentB = R"({
   "obstacle_sets": [1, 2],
   "max_transitions": 200,
   "secondary": { "alpha": 1.0, "trigger_distance": 1.0, "engaged_steps": 10 },
-  "snapshot_steps": [60, 61, 62, 63, 64]
+  "snapshot_steps": [60, 61, 62, 63, 64],
+  "closed_loop": { "seeds": 0 }
 })";
 
 // A bandwidth study of e2e-primary: three kernels at two widths each.
@@ -220,10 +221,10 @@ TEST_F(ReportEndToEnd, EveryFigureParsesCoversItsDataAndGivesEachSeriesItsOwnCol
   const GnuplotRenderer renderer("gnuplot");
   for (const Figure& figure : figures) {
     SCOPED_TRACE(figure.name);
-    EXPECT_EQ(testing::xml_problem(renderer.render(figure)), "");
-    for (const std::string& problem : testing::values_outside_axes(figure))
+    EXPECT_EQ(figure_checks::xml_problem(renderer.render(figure)), "");
+    for (const std::string& problem : figure_checks::values_outside_axes(figure))
       ADD_FAILURE() << problem;
-    for (const std::string& problem : testing::shared_legend_colours(figure)) {
+    for (const std::string& problem : figure_checks::shared_legend_colours(figure)) {
       ADD_FAILURE() << problem;
     }
   }
@@ -238,12 +239,12 @@ TEST(FigureChecks, FindAValueOffTheAxesASharedColourAndBrokenXml) {
   figure.script =
       "set xrange [0:1]\nset yrange [0:1]\nplot 'a.dat' using 1:2 title 'one' with lines lc rgb "
       "'#000000', NaN title 'two' with lines lc rgb '#000000'\n";
-  EXPECT_EQ(testing::values_outside_axes(figure).size(), 1u);
-  EXPECT_EQ(testing::shared_legend_colours(figure).size(), 1u);
+  EXPECT_EQ(figure_checks::values_outside_axes(figure).size(), 1u);
+  EXPECT_EQ(figure_checks::shared_legend_colours(figure).size(), 1u);
   figure.script = "set autoscale\nplot 'a.dat' using 1:2 notitle\n";
-  EXPECT_TRUE(testing::values_outside_axes(figure).empty());
-  EXPECT_EQ(testing::xml_problem("<svg><g></svg>"), "</svg> closes nothing open");
-  EXPECT_EQ(testing::xml_problem("<?xml version='1.0'?><svg a='>'><g/></svg>"), "");
+  EXPECT_TRUE(figure_checks::values_outside_axes(figure).empty());
+  EXPECT_EQ(figure_checks::xml_problem("<svg><g></svg>"), "</svg> closes nothing open");
+  EXPECT_EQ(figure_checks::xml_problem("<?xml version='1.0'?><svg a='>'><g/></svg>"), "");
 }
 
 // One colour per method in every figure: the palette has no repeated colour, and every method

@@ -6,7 +6,7 @@
 #include <optional>
 #include <sstream>
 
-namespace abcirl::report::testing {
+namespace abcirl::report::figure_checks {
 namespace {
 
 // The name of the element starting at text[k] (just after '<').
@@ -228,4 +228,4 @@ std::vector<std::string> shared_legend_colours(const Figure& figure) {
   return problems;
 }
 
-}  // namespace abcirl::report::testing
+}  // namespace abcirl::report::figure_checks

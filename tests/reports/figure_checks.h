@@ -9,7 +9,7 @@
 
 #include <abcirl/report/gnuplot.h>
 
-namespace abcirl::report::testing {
+namespace abcirl::report::figure_checks {
 
 /// Empty when `svg` is well-formed XML with one root element; else what is wrong.
 std::string xml_problem(const std::string& svg);
@@ -22,4 +22,4 @@ std::vector<std::string> values_outside_axes(const Figure& figure);
 /// Pairs of legend entries (plot elements with a title) of different titles with one colour.
 std::vector<std::string> shared_legend_colours(const Figure& figure);
 
-}  // namespace abcirl::report::testing
+}  // namespace abcirl::report::figure_checks

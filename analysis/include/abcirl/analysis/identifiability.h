@@ -41,7 +41,10 @@ struct Identifiability {
   double truth_cell_gap = 0.0;
   CellExtent region;  ///< cells within kJointRegionNats of the lowest
   CellExtent ridge;   ///< cells within `ridge_nats` of the lowest
-  double ridge_nats = 100.0;
+  /// One nat per step of the run: the cells whose mean NLL per step is within one nat of the
+  /// best cell's (the profile's differences grow with the run, so a fixed level would hold one
+  /// cell of a long run and the whole grid of a short one).
+  double ridge_nats = 0.0;
   /// Along the ridge: each sigma's best alpha, over the sigmas whose best cell is within
   /// ridge_nats; the alphas at the smallest and the largest of those sigmas, and the
   /// correlation of sigma and that best alpha (empty with fewer than 3 sigmas or no spread).
