@@ -35,9 +35,9 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
   // Gaussian kernels against their multiple c of s (a different unit, so its own axis).
   const int rows = static_cast<int>(results.sweeps.size());
   const int width = 1000;
-  const int height = 90 + 230 * rows + 40 * (rows - 1) + 70;
+  const int height = 90 + 220 * rows + 45 * (rows - 1) + 70;
   const double bottom = 100.0 / height;
-  const PanelGrid grid(rows, 2, {0.08, 0.98, bottom, 1.0 - 60.0 / height}, 0.07, 40.0 / height);
+  const PanelGrid grid(rows, 2, {0.08, 0.98, bottom, 1.0 - 60.0 / height}, 0.07, 45.0 / height);
   std::string script = svg_terminal(width, height) + "set output '" + figure.name + ".svg'\n";
   script +=
       "set multiplot\nset label 1 'Fig. 10  Out-of-sample log score against kernel "
@@ -78,7 +78,11 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
   for (int r = 0; r < rows; ++r) {
     const ExperimentResults& sweep = results.sweeps[static_cast<std::size_t>(r)];
     for (int c = 0; c < 2; ++c) {
-      script += "unset label 2\nunset arrow\n" + place_panel(grid.panel(r, c));
+      // The figure's title with the first panel only; x tick labels under the bottom row only
+      // (a column shares its x axis).
+      script += std::string(r == 0 && c == 0 ? "" : "unset label 1\n") + "unset arrow\n" +
+                place_panel(grid.panel(r, c));
+      script += r == rows - 1 ? "set format x '% h'\n" : "set format x ''\n";
       script += c == 0
                     ? "set logscale x 10\nset xrange [0.7:140]\nset xtics (1, 3, 10, 30, 100)\n"
                     : "set logscale x 2\nset xrange [0.18:5.5]\nset xtics (0.25, 0.5, 1, 2, 4)\n";

@@ -17,6 +17,7 @@
 #include <abcirl/core/format.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
+#include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 
 namespace abcirl::report {
@@ -399,12 +400,12 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   }
   const int rows = static_cast<int>(groups.size());
   const int legend_rows = (static_cast<int>(methods.size()) + 4) / 4;
-  const int height = 60 + 230 * rows + 50 * (rows - 1) + 60 + 20 * legend_rows;
-  const double legend_top = (20.0 * legend_rows + 20.0) / height;
+  const int height = 60 + 220 * rows + 60 * (rows - 1) + 60 + 22 * legend_rows;
+  const double legend_top = (22.0 * legend_rows + 16.0) / height;
   figure.script = svg_terminal(1000, height) + "set output " + gnuplot_quote(figure.name + ".svg") +
                   "\nset multiplot\n";
   const PanelGrid grid(rows, 2, Box{0.08, 0.98, legend_top + 50.0 / height, 1.0 - 50.0 / height},
-                       0.07, 50.0 / height);
+                       0.07, 60.0 / height);
   // One y range for every panel: the largest deviation or band.
   double extent = 0.05;
   std::vector<std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2>> curves;
@@ -443,10 +444,12 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
                        " fc rgb '#dddddd' fs solid 1.0 noborder behind\n";
       figure.script +=
           "set title " +
-          gnuplot_quote(demonstrator_title(group.demonstrator) + ": rank of " +
+          gnuplot_quote(group.demonstrator + " demonstrator: rank of " +
                         (c == 0 ? "sigma" : "alpha")) +
-          " font ',10'\nset xrange [0:1]\nset yrange [" + num(-extent) + ":" + num(extent) +
-          "]\nset xlabel 'u (posterior CDF at the truth)'\nset ylabel 'ECDF(u) - u'\nunset key\n";
+          " offset 0,-0.4\nset xrange [0:1]\nset yrange [" + num(-extent) + ":" + num(extent) +
+          "]\n" +
+          (r == rows - 1 ? "set xlabel 'u (posterior CDF at the truth)'\n" : "unset xlabel\n") +
+          (c == 0 ? "set ylabel 'ECDF(u) - u'\n" : "unset ylabel\n") + "unset key\n";
       std::vector<std::string> plots;
       for (const auto& [method, difference] :
            curves[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]) {
@@ -476,12 +479,13 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   std::vector<std::string> keys;
   for (const std::string& method : methods) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
-                   gnuplot_quote(short_label(method)));
+                   gnuplot_quote(method_alias(short_label(method))));
   }
   keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =
-      "Fig. 12. Calibration of the run-level posteriors: for each demonstrator (rows) and "
+      "Fig. 12. Calibration of the run-level posteriors: for each demonstrator (rows, named in "
+      "the panel titles as in the tables above) and "
       "parameter (columns), the empirical CDF of the normalised ranks (the posterior CDF at the "
       "truth) over the calibration runs minus the uniform CDF, one line per method. Calibrated "
       "posteriors stay inside the grey band (where a uniform sample of that many ranks stays "

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include <abcirl/analysis/closed_loop_summary.h>
 #include <abcirl/analysis/method_comparison.h>
@@ -190,6 +191,12 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
   const PanelGrid grid = canvas.grid(1, 2);
   int file_index = 0;
   std::string captions;
+  // One square range for both panels that holds every path (the goals lie within 25).
+  double extent = 32.0;
+  for (const PathRecord& point : experiment->closed_loop_paths) {
+    extent = std::max({extent, std::abs(point.x) + 2.0, std::abs(point.y) + 2.0});
+  }
+  const std::string range = "[" + num(-std::ceil(extent)) + ":" + num(std::ceil(extent)) + "]";
   for (int c = 0; c < 2; ++c) {
     const std::string selection = c == 0 ? "typical" : "worst";
     int ai = 0;
@@ -207,7 +214,8 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
     script += "set title " +
               gnuplot_quote(selection + " held-out run: " + ai_label(ai) + ", obstacle set " +
                             std::to_string(set)) +
-              "\nset size ratio -1\nset xrange [-32:32]\nset yrange [-32:32]\nset xlabel 'x'\n";
+              "\nset size ratio -1\nset xrange " + range + "\nset yrange " + range +
+              "\nset xlabel 'x'\n";
     if (c == 0) script += "set ylabel 'y'\n";
     captions += (captions.empty() ? "" : "; ") + selection + ": " + ai_label(ai) + ", set " +
                 std::to_string(set);

@@ -29,10 +29,16 @@ namespace {
 // between empty and full bins (a heading is a whole degree), which drew as a comb.
 constexpr int kEpsilonBinDegrees = 5;
 
+// The mean probability per degree over each bin (the last bin holds 180 alone, so a sum would
+// drop there).
 std::vector<double> binned_epsilon(const std::vector<double>& pooled) {
   std::vector<double> bins((pooled.size() + kEpsilonBinDegrees - 1) / kEpsilonBinDegrees, 0.0);
-  for (std::size_t eps = 0; eps < pooled.size(); ++eps)
+  std::vector<int> degrees(bins.size(), 0);
+  for (std::size_t eps = 0; eps < pooled.size(); ++eps) {
     bins[eps / kEpsilonBinDegrees] += pooled[eps];
+    ++degrees[eps / kEpsilonBinDegrees];
+  }
+  for (std::size_t b = 0; b < bins.size(); ++b) bins[b] /= degrees[b];
   return bins;
 }
 
@@ -61,7 +67,7 @@ Figure epsilon_log_figure(const ResultSet& results) {
   const double floor = std::pow(10.0, std::floor(std::log10(std::max(smallest, kEpsilonFloor))));
   facets.draw_panels(
       "Fig. 6  Posterior predictive distribution over epsilon, all steps", "epsilon (degrees)",
-      "probability", [&](std::size_t r, std::size_t c) {
+      "probability per degree", [&](std::size_t r, std::size_t c) {
         facets.script += "set logscale y\nset format y '1e%L'\nset xtics 30\n";
         std::vector<std::string> plots;
         for (const std::string& method : methods) {
@@ -85,7 +91,8 @@ Figure epsilon_log_figure(const ResultSet& results) {
       "Fig. 6. The posterior predictive distribution over epsilon, the angle between the "
       "observed step and the step a posterior draw predicts (epsilon.csv, docs/model.md 5), "
       "averaged "
-      "over every step of every run (runs weighted by their steps), summed over " +
+      "over every step of every run (runs weighted by their steps), as the mean probability per "
+      "degree over " +
       std::to_string(kEpsilonBinDegrees) +
       "-degree bins (plotted at their middle degree; Fig. 7 shows the first degrees); log scale "
       "with one floor for every panel, the decade below the smallest bin but not below 1e-12 "

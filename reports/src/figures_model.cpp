@@ -187,7 +187,7 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
   const int columns = static_cast<int>(steps.size());
   Canvas canvas;
   canvas.width = 1250;
-  canvas.left = 250;
+  canvas.left = 150;
   canvas.right = 95;
   canvas.top = 60;
   canvas.bottom = 330;  // the task-space row sits below the heat maps
@@ -234,8 +234,9 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
       if (c != 0) script += "set format y ''\n";
       if (c == 0) {
         script += "set ylabel 'alpha' offset 1.5,0\n";
-        script += "set label 902 " + gnuplot_quote(methods[r]) + " at screen 0.008, screen " +
-                  screen(0.5 * (box.top + box.bottom)) + " left font ',9'\n";
+        script += "set label 902 " + gnuplot_quote(method_alias(methods[r])) +
+                  " at screen 0.008, screen " + screen(0.5 * (box.top + box.bottom)) +
+                  " left font ',9'\n";
       }
       if (r == 0) script += "set title 't = " + std::to_string(steps[c]) + "' offset 0,-0.6\n";
       if (r == rows - 1) script += "set xlabel 'sigma' offset 0,0.8\n";
@@ -362,7 +363,8 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
     }
   }
   figure.caption =
-      "Fig. 2. Top: the posterior over the 14 x 10 grid (snapshots.csv) of every method at " +
+      "Fig. 2. Top: the posterior over the 14 x 10 grid (snapshots.csv) of every method (rows, by "
+      "the aliases of the tables) at " +
       std::to_string(steps.size()) + " consecutive steps of " + experiment->name + ", " +
       ai_label(run.ai) + ", obstacle set " + std::to_string(run.set) + ", with " + truth_text +
       "; one logarithmic colour scale for every panel (probabilities below 1e-4 drawn at "

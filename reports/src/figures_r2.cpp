@@ -145,10 +145,12 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
             const double middle = median(values);
             medians += num(centre - 0.45 * slot) + " " + num(std::max(middle, floor)) + " " +
                        num(0.9 * slot) + " 0\n";
-            // A median below the floor is marked there with its value.
+            // A median below the floor is marked there with its value (neighbouring methods'
+            // labels at two heights, so that they do not overlap).
             if (middle < floor) {
-              clipped_medians += num(centre) + " " + num(floor) + " " +
-                                 gnuplot_quote(format_fixed(middle, 1)) + "\n";
+              const double lift = (m % 2 == 0 ? 0.07 : 0.15) * (range.high - range.low);
+              clipped_medians += num(centre) + " " + num(floor) + " " + num(floor + lift) + " \"" +
+                                 format_fixed(middle, 1) + "\"\n";
             }
           }
         }
@@ -168,8 +170,7 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
       if (!clipped_medians.empty()) {
         const std::string file = add_data_file(figure, name, file_index, clipped_medians);
         plots.push_back(file + " using 1:2 with points pt 11 ps 1.2 lc rgb 'black' notitle");
-        plots.push_back(file +
-                        " using 1:2:3 with labels offset 0,0.9 font ',8' tc rgb 'black' notitle");
+        plots.push_back(file + " using 1:3:4 with labels font ',8' tc rgb 'black' notitle");
       }
       script += "plot " + join(plots) + "\n";
     }

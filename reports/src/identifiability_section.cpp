@@ -155,12 +155,15 @@ int posterior_level(double log_probability) {
   return level;
 }
 
+// Six flat bands: level k is drawn at k + 0.5 on [0, 6], each band one colour.
 std::string palette_script(const std::string& tics) {
-  std::string script = "set palette maxcolors 6\nset palette defined (";
+  std::string script = "set palette defined (";
   for (std::size_t k = 0; k < kLevelColors.size(); ++k) {
-    script += std::string(k ? ", " : "") + std::to_string(k) + " '" + kLevelColors[k] + "'";
+    const std::string colour = std::string(" '") + kLevelColors[k] + "'";
+    script += std::string(k ? ", " : "") + std::to_string(k) + colour + ", " +
+              std::to_string(k + 1) + colour;
   }
-  return script + ")\nset cbrange [-0.5:5.5]\nset cbtics (" + tics + ")\n";
+  return script + ")\nset cbrange [0:6]\nset cbtics (" + tics + ") font ',9'\n";
 }
 
 }  // namespace
@@ -177,6 +180,7 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
   canvas.width = 1000;
   const int rows = static_cast<int>(findings.size());
   canvas.right = 130;
+  canvas.horizontal_gap = 190;  // room for the left column's colour bar and its labels
   canvas.height = canvas.top + canvas.bottom + rows * 190 + (rows - 1) * canvas.vertical_gap;
   std::string script = header(figure.name, canvas);
   const PanelGrid grid = canvas.grid(rows, 2);
@@ -199,7 +203,7 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
           if (last_sigma >= 0.0 && p.sigma != last_sigma) data += "\n";
           last_sigma = p.sigma;
           data += num(p.sigma) + " " + num(p.alpha) + " " +
-                  std::to_string(profile_level(p.nll - lowest)) + "\n";
+                  num(profile_level(p.nll - lowest) + 0.5) + "\n";
         }
       } else {
         for (const RunPosteriorRecord& p : experiment->run_posteriors) {
@@ -207,10 +211,10 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
           if (last_sigma >= 0.0 && p.sigma != last_sigma) data += "\n";
           last_sigma = p.sigma;
           data += num(p.sigma) + " " + num(p.alpha) + " " +
-                  std::to_string(posterior_level(p.log_posterior)) + "\n";
+                  num(posterior_level(p.log_posterior) + 0.5) + "\n";
         }
       }
-      script += "set xrange [0:1.5]\nset yrange [0:1]\n";
+      script += "set xrange [0:1.4]\nset yrange [0:1]\n";
       script += "set title " +
                 gnuplot_quote(ai_label(f.ai) +
                               (c == 0 ? ": profile NLL above its minimum"
@@ -218,10 +222,11 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
                 " offset 0,-0.4\n";
       if (r == rows - 1) script += "set xlabel 'sigma'\n";
       script += "set ylabel 'alpha'\n";
-      script += palette_script(c == 0 ? "'<= 3 nats' 0, '3-100' 1, '100-500' 2, '500-1000' 3, "
-                                        "'1000-2000' 4, '> 2000' 5"
-                                      : "'p >= 0.1' 0, '1e-3' 1, '1e-10' 2, '1e-30' 3, "
-                                        "'1e-100' 4, '< 1e-100' 5");
+      script +=
+          palette_script(c == 0 ? "'<= 3 nats' 0.5, '3-100' 1.5, '100-500' 2.5, "
+                                  "'500-1000' 3.5, '1000-2000' 4.5, '> 2000' 5.5"
+                                : "'p >= 0.1' 0.5, '1e-3 - 0.1' 1.5, '1e-10 - 1e-3' 2.5, "
+                                  "'1e-30 - 1e-10' 3.5, '1e-100 - 1e-30' 4.5, '< 1e-100' 5.5");
       const Box panel = grid.panel(r, c);
       script += "set colorbox user origin screen " + screen(panel.right + 0.01) + ", screen " +
                 screen(panel.bottom) + " size screen 0.012, screen " +

@@ -197,8 +197,9 @@ struct SwitchingExample {
   double auroc = 0.0;
 };
 
-// The path coloured by P(secondary) and the recorded takeovers of one run, as data files.
-bool example_data(const SwitchingExample& example, Figure& figure, int panel) {
+// The path coloured by P(secondary) and the recorded takeovers of one run, as data files; the
+// largest |x| or |y| of the path into `extent`.
+bool example_data(const SwitchingExample& example, Figure& figure, int panel, double& extent) {
   const fs::path run =
       example.experiment->folder / "runs" / run_folder_name(example.ai, example.set);
   if (!fs::exists(run / "switching.csv") || !fs::exists(run / "trajectory.transitions.csv")) {
@@ -218,6 +219,7 @@ bool example_data(const SwitchingExample& example, Figure& figure, int panel) {
   for (std::size_t k = 0; k < steps.rows().size(); ++k) {
     const CsvRow& step = transitions.rows()[k];
     const CsvRow& fit = steps.rows()[k];
+    extent = std::max({extent, std::abs(step.number(x)), std::abs(step.number(y))});
     path += format_significant(step.number(x), 8) + " " + format_significant(step.number(y), 8) +
             " " + format_significant(fit.number(p), 6) + "\n";
     const bool secondary = fit.text(recorded) == "secondary";
@@ -258,17 +260,25 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
   Figure figure;
   figure.name = kFigureName;
   figure.title = "Fig. 11: P(secondary) along a typical and the hardest run";
+  // One square range for both panels that holds both paths.
+  double extent = 30.0;
+  for (int c = 0; c < 2; ++c) {
+    if (!example_data(shown[static_cast<std::size_t>(c)].second, figure, c, extent)) {
+      return std::nullopt;
+    }
+  }
+  const std::string range = "[" + format_significant(-std::ceil(extent + 2.0), 6) + ":" +
+                            format_significant(std::ceil(extent + 2.0), 6) + "]";
   std::string script = svg_terminal(1100, 620) + "set output " +
                        gnuplot_quote(figure.name + ".svg") +
                        "\nset datafile missing 'NaN'\nset multiplot\n"
                        "set cbrange [0:1]\nset palette defined (0 '#0072B2', 0.5 '#CC79A7', 1 "
-                       "'#D55E00')\nset size ratio -1\nset xrange [-32:32]\nset yrange [-32:32]\n"
-                       "set xlabel 'x'\n";
+                       "'#D55E00')\nset size ratio -1\nset xrange " +
+                       range + "\nset yrange " + range + "\nset xlabel 'x'\n";
   const PanelGrid grid(1, 2, {0.06, 0.86, 0.16, 0.9}, 0.06, 0.0);
   std::string caption;
   for (int c = 0; c < 2; ++c) {
     const auto& [which, example] = shown[static_cast<std::size_t>(c)];
-    if (!example_data(example, figure, c)) return std::nullopt;
     script += place_panel(grid.panel(0, c));
     script += "set title " +
               gnuplot_quote(std::string(which) + ": " + example.experiment->name + ", AI " +
