@@ -84,7 +84,8 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
   }
   text += "; " +
           (falling.empty() ? std::string("no method keeps falling at half that rate or faster")
-                           : join(falling) + (falling.size() == 1 ? " keeps" : " keep") + " falling at least at half that rate") +
+                           : join(falling) + (falling.size() == 1 ? " keeps" : " keep") +
+                                 " falling at least at half that rate") +
           ", and the curve flattens (slope above -0.25 to the longest N) for " +
           (flat.empty() ? std::string("no method") : join(flat)) +
           ". A flat curve is a floor: the grid's spacing for a cell estimate, and for every "
