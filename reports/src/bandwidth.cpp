@@ -24,28 +24,12 @@ std::string num(double value) {
   return std::isfinite(value) ? format_significant(value, 8) : std::string("NaN");
 }
 
-}  // namespace
-
-std::optional<Figure> bandwidth_figure(const ResultSet& results) {
-  if (results.sweeps.empty()) return std::nullopt;
-  Figure figure;
-  figure.name = "fig10-bandwidth";
-  figure.title = "Fig. 10: out-of-sample log score against kernel bandwidth";
-  // Rows: the experiments; columns: the exponential kernel against its gamma, and the two
-  // Gaussian kernels against their multiple c of s (a different unit, so its own axis).
-  const int rows = static_cast<int>(results.sweeps.size());
-  const int width = 1000;
-  const int height = 90 + 220 * rows + 45 * (rows - 1) + 70;
-  const double bottom = 100.0 / height;
-  const PanelGrid grid(rows, 2, {0.08, 0.98, bottom, 1.0 - 60.0 / height}, 0.07, 45.0 / height);
-  std::string script = svg_terminal(width, height) + "set output '" + figure.name + ".svg'\n";
-  script +=
-      "set multiplot\nset label 1 'Fig. 10  Out-of-sample log score against kernel "
-      "bandwidth, paired with the uniform prior on the same runs' at screen 0.5, screen " +
-      num(1.0 - 25.0 / height) + " center\n";
-  // Every point: the median paired difference to the uniform prior, with its 95% interval.
-  double low = 0.0;
-  double high = 0.0;
+// The plot elements of every panel of Fig. 10 (a row per sweep; the exponential kernel, then
+// the Gaussian ones): each point the median paired difference of the log score to the uniform
+// prior, with its 95% interval; `low` and `high` widened to every interval.
+std::vector<std::array<std::vector<std::string>, 2>> paired_panels(const ResultSet& results,
+                                                                   Figure& figure, double& low,
+                                                                   double& high) {
   std::vector<std::array<std::vector<std::string>, 2>> panels;
   for (const ExperimentResults& sweep : results.sweeps) {
     const std::vector<const ExperimentResults*> one = {&sweep};
@@ -74,6 +58,32 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
     }
     panels.push_back(plots);
   }
+  return panels;
+}
+
+}  // namespace
+
+std::optional<Figure> bandwidth_figure(const ResultSet& results) {
+  if (results.sweeps.empty()) return std::nullopt;
+  Figure figure;
+  figure.name = "fig10-bandwidth";
+  figure.title = "Fig. 10: out-of-sample log score against kernel bandwidth";
+  // Rows: the experiments; columns: the exponential kernel against its gamma, and the two
+  // Gaussian kernels against their multiple c of s (a different unit, so its own axis).
+  const int rows = static_cast<int>(results.sweeps.size());
+  const int width = 1000;
+  const int height = 90 + 220 * rows + 45 * (rows - 1) + 70;
+  const double bottom = 100.0 / height;
+  const PanelGrid grid(rows, 2, {0.08, 0.98, bottom, 1.0 - 60.0 / height}, 0.07, 45.0 / height);
+  std::string script = svg_terminal(width, height) + "set output '" + figure.name + ".svg'\n";
+  script +=
+      "set multiplot\nset label 1 'Fig. 10  Out-of-sample log score against kernel "
+      "bandwidth, paired with the uniform prior on the same runs' at screen 0.5, screen " +
+      num(1.0 - 25.0 / height) + " center\n";
+  double low = 0.0;
+  double high = 0.0;
+  const std::vector<std::array<std::vector<std::string>, 2>> panels =
+      paired_panels(results, figure, low, high);
   const double pad = 0.05 * std::max(high - low, 1e-3);
   for (int r = 0; r < rows; ++r) {
     const ExperimentResults& sweep = results.sweeps[static_cast<std::size_t>(r)];

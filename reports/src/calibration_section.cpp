@@ -379,6 +379,40 @@ std::vector<double> ecdf_difference(std::vector<double> ranks) {
   return difference;
 }
 
+// Every demonstrator's ECDF differences of the ranks of sigma and alpha, per method; the runs
+// of each demonstrator; and the largest |difference| or 95% band, for one y range.
+struct EcdfCurves {
+  std::vector<std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2>> curves;
+  std::vector<int> runs;
+  double extent = 0.05;
+};
+
+EcdfCurves ecdf_curves(const std::vector<Group>& groups) {
+  EcdfCurves ecdf;
+  for (const Group& group : groups) {
+    std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2> panel;
+    int runs = 0;
+    for (const std::string& method : group.methods) {
+      for (int c = 0; c < 2; ++c) {
+        std::vector<double> ranks;
+        for (const CalibrationRow& row : group.rows.at(method)) {
+          const Measured& rank = c == 0 ? row.rank_sigma : row.rank_alpha;
+          if (rank.exists()) ranks.push_back(rank.value);
+        }
+        if (ranks.empty()) continue;
+        runs = std::max(runs, static_cast<int>(ranks.size()));
+        const std::vector<double> difference = ecdf_difference(ranks);
+        for (const double d : difference) ecdf.extent = std::max(ecdf.extent, std::abs(d));
+        panel[static_cast<std::size_t>(c)].push_back({method, difference});
+      }
+    }
+    ecdf.extent = std::max(ecdf.extent, 1.358 / std::sqrt(std::max(runs, 1)));
+    ecdf.curves.push_back(panel);
+    ecdf.runs.push_back(runs);
+  }
+  return ecdf;
+}
+
 }  // namespace
 
 std::optional<Figure> calibration_figure(const ResultSet& results) {
@@ -406,32 +440,10 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
                   "\nset multiplot\n";
   const PanelGrid grid(rows, 2, Box{0.08, 0.98, legend_top + 50.0 / height, 1.0 - 50.0 / height},
                        0.07, 60.0 / height);
-  // One y range for every panel: the largest deviation or band.
-  double extent = 0.05;
-  std::vector<std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2>> curves;
-  std::vector<int> runs_of;
-  for (const Group& group : groups) {
-    std::array<std::vector<std::pair<std::string, std::vector<double>>>, 2> panel;
-    int runs = 0;
-    for (const std::string& method : group.methods) {
-      for (int c = 0; c < 2; ++c) {
-        std::vector<double> ranks;
-        for (const CalibrationRow& row : group.rows.at(method)) {
-          const Measured& rank = c == 0 ? row.rank_sigma : row.rank_alpha;
-          if (rank.exists()) ranks.push_back(rank.value);
-        }
-        if (ranks.empty()) continue;
-        runs = std::max(runs, static_cast<int>(ranks.size()));
-        const std::vector<double> difference = ecdf_difference(ranks);
-        for (const double d : difference) extent = std::max(extent, std::abs(d));
-        panel[static_cast<std::size_t>(c)].push_back({method, difference});
-      }
-    }
-    extent = std::max(extent, 1.358 / std::sqrt(std::max(runs, 1)));
-    curves.push_back(panel);
-    runs_of.push_back(runs);
-  }
-  extent *= 1.08;
+  const EcdfCurves ecdf = ecdf_curves(groups);
+  const auto& curves = ecdf.curves;
+  const std::vector<int>& runs_of = ecdf.runs;
+  const double extent = 1.08 * ecdf.extent;
   for (int r = 0; r < rows; ++r) {
     const Group& group = groups[static_cast<std::size_t>(r)];
     // The band within which a uniform sample's ECDF stays with 95% probability (the

@@ -161,24 +161,57 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
   return text;
 }
 
+namespace {
+
+// A drawn path: the method and its policy (rl, lmdp, or observed for the demonstrator).
+using PathSeries = std::pair<std::string, std::string>;
+
+std::string path_color(const PathSeries& s) {
+  return method_color(s.second == "lmdp" ? s.first + "/lmdp" : s.first);
+}
+
+// The plot elements of one panel of Fig. 13: the goals of docs/model.md 1 and every series'
+// path on the `selection` run.
+std::vector<std::string> path_plots(const ExperimentResults& experiment,
+                                    const std::string& selection,
+                                    const std::vector<PathSeries>& series, Figure& figure,
+                                    int& file_index) {
+  std::vector<std::string> plots;
+  plots.push_back(
+      add_data_file(figure, figure.name, file_index, "0 0\n25 25\n-25 -25\n25 -25\n-25 25\n") +
+      " using 1:2 with points pt 6 ps 2 lc rgb '#777777' notitle");
+  for (const PathSeries& s : series) {
+    std::string data;
+    for (const PathRecord& point : experiment.closed_loop_paths) {
+      if (point.selection == selection && point.method == s.first && point.policy == s.second) {
+        data += num(point.x) + " " + num(point.y) + "\n";
+      }
+    }
+    if (data.empty()) continue;
+    const bool observed = s.first == "demonstrator";
+    plots.push_back(add_data_file(figure, figure.name, file_index, data) +
+                    " using 1:2 with lines lw " + (observed ? "2.2" : "1.3") + " lc rgb " +
+                    gnuplot_quote(path_color(s)) + " notitle");
+  }
+  return plots;
+}
+
+}  // namespace
+
 std::optional<Figure> closed_loop_figure(const ResultSet& results) {
   const ExperimentResults* experiment = first_with_closed_loop(results);
   if (!experiment || experiment->closed_loop_paths.empty()) return std::nullopt;
   // The series drawn: the observed path, the truth's and the MLE's RL paths, the MLE's LMDP
   // path (first seed) and the study's method; the others are in the table.
-  const std::vector<std::pair<std::string, std::string>> series = {
-      {"demonstrator", "observed"},
-      {kTruthBaseline, "rl"},
-      {"grid/exponential:gamma=10", "rl"},
-      {"mle", "rl"},
-      {"mle", "lmdp"}};
-  const auto label_of = [](const std::pair<std::string, std::string>& s) {
+  const std::vector<PathSeries> series = {{"demonstrator", "observed"},
+                                          {kTruthBaseline, "rl"},
+                                          {"grid/exponential:gamma=10", "rl"},
+                                          {"mle", "rl"},
+                                          {"mle", "lmdp"}};
+  const auto label_of = [](const PathSeries& s) {
     if (s.first == "demonstrator") return std::string("demonstrator (observed)");
     return method_alias(s.first) +
            (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
-  };
-  const auto color_of = [](const std::pair<std::string, std::string>& s) {
-    return method_color(s.second == "lmdp" ? s.first + "/lmdp" : s.first);
   };
   Canvas canvas;
   canvas.width = 1100;
@@ -219,30 +252,12 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
     if (c == 0) script += "set ylabel 'y'\n";
     captions += (captions.empty() ? "" : "; ") + selection + ": " + ai_label(ai) + ", set " +
                 std::to_string(set);
-    std::vector<std::string> plots;
-    // The six goals of docs/model.md 1.
-    plots.push_back(
-        add_data_file(figure, figure.name, file_index, "0 0\n25 25\n-25 -25\n25 -25\n-25 25\n") +
-        " using 1:2 with points pt 6 ps 2 lc rgb '#777777' notitle");
-    for (const auto& s : series) {
-      std::string data;
-      for (const PathRecord& point : experiment->closed_loop_paths) {
-        if (point.selection == selection && point.method == s.first && point.policy == s.second) {
-          data += num(point.x) + " " + num(point.y) + "\n";
-        }
-      }
-      if (data.empty()) continue;
-      const bool observed = s.first == "demonstrator";
-      plots.push_back(add_data_file(figure, figure.name, file_index, data) +
-                      " using 1:2 with lines lw " + (observed ? "2.2" : "1.3") + " lc rgb " +
-                      gnuplot_quote(color_of(s)) + " notitle");
-    }
-    script += "plot " + join(plots) + "\n";
+    script += "plot " + join(path_plots(*experiment, selection, series, figure, file_index)) + "\n";
   }
   // The legend inside the canvas, below the panels.
   std::vector<std::string> keys;
   for (const auto& s : series) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(color_of(s)) + " title " +
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(path_color(s)) + " title " +
                    gnuplot_quote(label_of(s)));
   }
   keys.push_back("NaN with points pt 6 ps 2 lc rgb '#777777' title 'goals'");

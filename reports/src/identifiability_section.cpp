@@ -166,6 +166,34 @@ std::string palette_script(const std::string& tics) {
   return script + ")\nset cbrange [0:6]\nset cbtics (" + tics + ") font ',9'\n";
 }
 
+// The cells of one panel of Fig. 14 as "sigma alpha level + 0.5" rows, a blank line between
+// sigmas (gnuplot's image rows): the profile's level (`profile`) or the shown posterior's.
+std::string level_data(const ExperimentResults& experiment, int ai, bool profile) {
+  std::string data;
+  double last_sigma = -1.0;
+  const auto add = [&](double sigma, double alpha, int level) {
+    if (last_sigma >= 0.0 && sigma != last_sigma) data += "\n";
+    last_sigma = sigma;
+    data += num(sigma) + " " + num(alpha) + " " + num(level + 0.5) + "\n";
+  };
+  if (profile) {
+    double lowest = INFINITY;
+    for (const ProfileRecord& p : experiment.profiles) {
+      if (p.ai == ai) lowest = std::min(lowest, p.nll);
+    }
+    for (const ProfileRecord& p : experiment.profiles) {
+      if (p.ai == ai) add(p.sigma, p.alpha, profile_level(p.nll - lowest));
+    }
+  } else {
+    for (const RunPosteriorRecord& p : experiment.run_posteriors) {
+      if (p.ai == ai && p.method == kShownMethod) {
+        add(p.sigma, p.alpha, posterior_level(p.log_posterior));
+      }
+    }
+  }
+  return data;
+}
+
 }  // namespace
 
 std::optional<Figure> identifiability_figure(const ResultSet& results) {
@@ -191,29 +219,7 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
       script += kPanelReset;
       if (r == 0 && c == 0) script += figure_title(figure.title.substr(9));
       script += place_panel(grid.panel(r, c));
-      std::string data;
-      double last_sigma = -1.0;
-      if (c == 0) {
-        double lowest = INFINITY;
-        for (const ProfileRecord& p : experiment->profiles) {
-          if (p.ai == f.ai) lowest = std::min(lowest, p.nll);
-        }
-        for (const ProfileRecord& p : experiment->profiles) {
-          if (p.ai != f.ai) continue;
-          if (last_sigma >= 0.0 && p.sigma != last_sigma) data += "\n";
-          last_sigma = p.sigma;
-          data += num(p.sigma) + " " + num(p.alpha) + " " +
-                  num(profile_level(p.nll - lowest) + 0.5) + "\n";
-        }
-      } else {
-        for (const RunPosteriorRecord& p : experiment->run_posteriors) {
-          if (p.ai != f.ai || p.method != kShownMethod) continue;
-          if (last_sigma >= 0.0 && p.sigma != last_sigma) data += "\n";
-          last_sigma = p.sigma;
-          data += num(p.sigma) + " " + num(p.alpha) + " " +
-                  num(posterior_level(p.log_posterior) + 0.5) + "\n";
-        }
-      }
+      const std::string data = level_data(*experiment, f.ai, c == 0);
       script += "set xrange [0:1.4]\nset yrange [0:1]\n";
       script += "set title " +
                 gnuplot_quote(ai_label(f.ai) +

@@ -44,16 +44,11 @@ std::string slope_text(const std::optional<double>& slope) {
   return slope ? format_fixed(*slope, 2) : std::string("n/a");
 }
 
-}  // namespace
-
-std::string run_length_section(const ResultSet& results, const std::vector<Figure>& figures) {
-  const RunLengthData data = data_of(results);
-  if (!data.full || data.inputs.size() < 2) return "";
-  const std::vector<RunLengthCurve> curves = run_length_curves(data.inputs);
-  std::vector<int> ns;
-  for (const RunLengthPoint& point : curves.front().points) ns.push_back(point.n);
-  std::string text =
-      "## 13. Sensitivity to the run length N\n\n" + figure_block(figures, kRunLengthFigure);
+// The finding: how the MLE's error falls against N^-1/2, which methods keep falling at half
+// that rate and where the others flatten.
+std::string run_length_finding(const std::vector<RunLengthCurve>& curves,
+                               const std::vector<int>& ns, const std::string& name) {
+  std::string text;
   // The finding: which methods keep falling at N^-1/2 and where the others flatten.
   std::vector<std::string> falling, flat;
   const RunLengthCurve* mle = nullptr;
@@ -66,8 +61,7 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
       falling.push_back(code_span(method_alias(curve.method)));
     }
   }
-  text += "Cut to its first N steps, every run of " + data.full->name +
-          " gives estimates whose median error ";
+  text += "Cut to its first N steps, every run of " + name + " gives estimates whose median error ";
   if (mle && mle->points.front().error && mle->points.back().error) {
     text += "for `MLE` falls from " + format_fixed(*mle->points.front().error, 3) +
             " at N = " + std::to_string(ns.front()) + " to " +
@@ -91,6 +85,20 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
           ". A flat curve is a floor: the grid's spacing for a cell estimate, and for every "
           "method the misfit between the APF controller that made the data and the LMDP model "
           "it fits, which more data cannot remove.\n\n";
+  return text;
+}
+
+}  // namespace
+
+std::string run_length_section(const ResultSet& results, const std::vector<Figure>& figures) {
+  const RunLengthData data = data_of(results);
+  if (!data.full || data.inputs.size() < 2) return "";
+  const std::vector<RunLengthCurve> curves = run_length_curves(data.inputs);
+  std::vector<int> ns;
+  for (const RunLengthPoint& point : curves.front().points) ns.push_back(point.n);
+  std::string text =
+      "## 13. Sensitivity to the run length N\n\n" + figure_block(figures, kRunLengthFigure);
+  text += run_length_finding(curves, ns, data.full->name);
   text += "The runs of " + data.full->name + " cut at N = " + join([&] {
             std::vector<std::string> parts;
             for (const int n : ns) parts.push_back(std::to_string(n));
@@ -128,6 +136,26 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
   return text;
 }
 
+namespace {
+
+// The smallest and the largest positive error or width of the curves, for one log y range.
+std::pair<double, double> positive_range(const std::vector<RunLengthCurve>& curves) {
+  double low = INFINITY, high = 0.0;
+  for (const RunLengthCurve& curve : curves) {
+    for (const RunLengthPoint& p : curve.points) {
+      for (const std::optional<double>& v : {p.error, p.width_sigma}) {
+        if (v && *v > 0.0) {
+          low = std::min(low, *v);
+          high = std::max(high, *v);
+        }
+      }
+    }
+  }
+  return {low, high};
+}
+
+}  // namespace
+
 std::optional<Figure> run_length_figure(const ResultSet& results) {
   const RunLengthData data = data_of(results);
   if (!data.full || data.inputs.size() < 2) return std::nullopt;
@@ -143,17 +171,7 @@ std::optional<Figure> run_length_figure(const ResultSet& results) {
   std::string script = header(figure.name, canvas);
   const PanelGrid grid = canvas.grid(1, 2);
   int file_index = 0;
-  double low = INFINITY, high = 0.0;
-  for (const RunLengthCurve& curve : curves) {
-    for (const RunLengthPoint& p : curve.points) {
-      for (const std::optional<double>& v : {p.error, p.width_sigma}) {
-        if (v && *v > 0.0) {
-          low = std::min(low, *v);
-          high = std::max(high, *v);
-        }
-      }
-    }
-  }
+  auto [low, high] = positive_range(curves);
   if (!std::isfinite(low)) low = 1e-3, high = 1.0;
   const int n_low = curves.front().points.front().n, n_high = curves.front().points.back().n;
   for (int c = 0; c < 2; ++c) {
