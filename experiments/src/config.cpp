@@ -203,6 +203,35 @@ Demonstrator read_demonstrator(const Json& value, const std::string& path,
   return demonstrator;
 }
 
+// The keys of the behaviour studies: prefix_of, closed_loop, identifiability, and the
+// demonstrators' counts checked against the truths.
+void read_behaviour_keys(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
+  if (const Json* value = top.find("prefix_of")) {
+    config.prefix_of = top.string(*value, "prefix_of");
+    if (config.prefix_of.empty()) top.fail("prefix_of", *value, "an experiment name");
+  }
+  if (const Json* value = top.find("closed_loop")) {
+    ObjectReader closed_loop(*value, "closed_loop", source);
+    config.closed_loop_seeds = static_cast<int>(closed_loop.integer(
+        closed_loop.require("seeds"), "closed_loop.seeds", 0, 100000, "an integer in [0, 100000]"));
+    closed_loop.finish();
+  }
+  if (const Json* value = top.find("identifiability")) {
+    if (!value->is_boolean()) top.fail("identifiability", *value, "true or false");
+    config.identifiability = value->get<bool>();
+  }
+  for (std::size_t k = 0; k < config.demonstrators.size(); ++k) {
+    const std::optional<int> count = config.demonstrators[k].count;
+    const std::size_t truths = config.theta_sample
+                                   ? static_cast<std::size_t>(config.theta_sample->count)
+                                   : config.ais.size();
+    if (count && static_cast<std::size_t>(*count) > truths) {
+      top.fail("demonstrators[" + std::to_string(k) + "].count", Json(*count),
+               "at most the number of truths (" + std::to_string(truths) + ")");
+    }
+  }
+}
+
 }  // namespace
 
 ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
@@ -389,30 +418,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     config.sweep_of = top.string(*value, "sweep_of");
     if (config.sweep_of.empty()) top.fail("sweep_of", *value, "an experiment name");
   }
-  if (const Json* value = top.find("prefix_of")) {
-    config.prefix_of = top.string(*value, "prefix_of");
-    if (config.prefix_of.empty()) top.fail("prefix_of", *value, "an experiment name");
-  }
-  if (const Json* value = top.find("closed_loop")) {
-    ObjectReader closed_loop(*value, "closed_loop", source);
-    config.closed_loop_seeds = static_cast<int>(closed_loop.integer(
-        closed_loop.require("seeds"), "closed_loop.seeds", 0, 100000, "an integer in [0, 100000]"));
-    closed_loop.finish();
-  }
-  if (const Json* value = top.find("identifiability")) {
-    if (!value->is_boolean()) top.fail("identifiability", *value, "true or false");
-    config.identifiability = value->get<bool>();
-  }
-  for (std::size_t k = 0; k < config.demonstrators.size(); ++k) {
-    const std::optional<int> count = config.demonstrators[k].count;
-    const std::size_t truths = config.theta_sample
-                                   ? static_cast<std::size_t>(config.theta_sample->count)
-                                   : config.ais.size();
-    if (count && static_cast<std::size_t>(*count) > truths) {
-      top.fail("demonstrators[" + std::to_string(k) + "].count", Json(*count),
-               "at most the number of truths (" + std::to_string(truths) + ")");
-    }
-  }
+  read_behaviour_keys(top, source, config);
   top.finish();
   return config;
 }

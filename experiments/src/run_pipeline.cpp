@@ -88,6 +88,39 @@ std::vector<ClosedLoopModel> own_models(const Trajectory& trajectory,
   return models;
 }
 
+// What the data pin down and the in-sample closed-loop check of a run, when the spec asks for
+// them: the profile NLL over the grid (set 1 of each AI) and closed_loop.csv's rows.
+struct BehaviourTables {
+  std::optional<ProfileGrid> profile;
+  std::string closed_loop_rows;
+};
+
+BehaviourTables behaviour_tables(const BatchSpec& spec, const RunTask& task,
+                                 const Trajectory& analysed,
+                                 const std::vector<MethodResults>& results,
+                                 const std::vector<EstimateRow>& mle,
+                                 std::vector<TimingRow>& timings) {
+  BehaviourTables tables;
+  if (spec.identifiability && task.first_of_group) {
+    const auto start = std::chrono::steady_clock::now();
+    LikelihoodOptions options;
+    options.field_evaluation = spec.evaluation;
+    // To 0.1 nats: the report's contours start at 3 nats.
+    tables.profile = profile_over_grid(analysed, all_steps(analysed), spec.grid_sigmas,
+                                       spec.grid_alphas, options, kProfileTolerance);
+    timings.push_back({"n/a", "profile", seconds_since(start), tables.profile->nll_evaluations});
+  }
+  if (spec.closed_loop_seeds) {
+    const auto start = std::chrono::steady_clock::now();
+    std::ostringstream rows;
+    write_closed_loop_rows(rows, task.label, analysed, own_models(analysed, results, mle),
+                           spec.world, *spec.closed_loop_seeds, spec.evaluation);
+    tables.closed_loop_rows = rows.str();
+    timings.push_back({"n/a", "closed-loop", seconds_since(start), 0});
+  }
+  return tables;
+}
+
 }  // namespace
 
 void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& batch,
@@ -142,29 +175,8 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
-  // What the data pin down (set 1 of each AI): the profile NLL over the grid.
-  const bool identify = spec.identifiability && task.first_of_group;
-  std::optional<ProfileGrid> profile;
-  if (identify) {
-    start = std::chrono::steady_clock::now();
-    LikelihoodOptions options;
-    options.field_evaluation = spec.evaluation;
-    // To 0.1 nats: the report's contours start at 3 nats, and each looser Newton solve saves
-    // an evaluation of every step at most cells.
-    profile = profile_over_grid(analysed, all_steps(analysed), spec.grid_sigmas, spec.grid_alphas,
-                                options, kProfileTolerance);
-    timings.push_back({"n/a", "profile", seconds_since(start), profile->nll_evaluations});
-  }
-  std::string closed_loop_rows;
-  if (spec.closed_loop_seeds) {
-    start = std::chrono::steady_clock::now();
-    std::ostringstream rows;
-    write_closed_loop_rows(rows, task.label, analysed, own_models(analysed, results, mle),
-                           spec.world, *spec.closed_loop_seeds, spec.evaluation);
-    closed_loop_rows = rows.str();
-    timings.push_back({"n/a", "closed-loop", seconds_since(start), 0});
-  }
-
+  const BehaviourTables behaviour = behaviour_tables(spec, task, analysed, results, mle, timings);
+  const bool identify = behaviour.profile.has_value();
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
   const RunSummary summary = summarize(analysed, spec.world);
@@ -187,8 +199,10 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   table("snapshots",
         [&](std::ostream& out) { write_snapshots_table(out, task.label, results, true); });
   table("timings", [&](std::ostream& out) { write_timings_table(out, task.label, timings, true); });
-  table("closed_loop", [&](std::ostream& out) { out << closed_loop_header() << closed_loop_rows; });
-  table("profile", [&](std::ostream& out) { write_profile_table(out, task.label, profile, true); });
+  table("closed_loop",
+        [&](std::ostream& out) { out << closed_loop_header() << behaviour.closed_loop_rows; });
+  table("profile",
+        [&](std::ostream& out) { write_profile_table(out, task.label, behaviour.profile, true); });
   table("run_posteriors", [&](std::ostream& out) {
     write_run_posteriors_table(out, task.label, prior, results, identify, true);
   });
