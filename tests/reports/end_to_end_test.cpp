@@ -20,6 +20,7 @@
 #include <abcirl/report/labels.h>
 #include <abcirl/report/report.h>
 #include <abcirl/report/results.h>
+#include <abcirl/report/switching_section.h>
 
 namespace abcirl::report {
 namespace {
@@ -209,13 +210,16 @@ std::string* ReportEndToEnd::report_output_ = nullptr;
 // Every figure, rendered through the report's own figure writer: well-formed SVG, every plotted
 // value inside its panel's axes, and no two legend entries of one colour.
 TEST_F(ReportEndToEnd, EveryFigureParsesCoversItsDataAndGivesEachSeriesItsOwnColour) {
-  const std::vector<Figure> figures = build_figures(load_results(results()));
+  const ResultSet loaded = load_results(results());
+  std::vector<Figure> figures = build_figures(loaded);
+  if (std::optional<Figure> switching = switching_figure(loaded)) figures.push_back(*switching);
   std::set<std::string> names;
   for (const Figure& figure : figures) names.insert(figure.name);
-  for (const char* expected : {"fig02-posteriors", "fig03-r2", "fig05-r2-vs-primary-share",
-                               "fig06-epsilon-log", "fig08-entropy-histograms",
-                               "fig09-entropy-series", "fig10-bandwidth", "fig12-calibration-ranks",
-                               "fig13-closed-loop", "fig14-identifiability", "fig15-run-length"}) {
+  for (const char* expected :
+       {"fig02-posteriors", "fig03-r2", "fig05-r2-vs-primary-share", "fig06-epsilon-log",
+        "fig08-entropy-histograms", "fig09-entropy-series", "fig10-bandwidth", "fig11-switching",
+        "fig12-calibration-ranks", "fig13-closed-loop", "fig14-identifiability",
+        "fig15-run-length"}) {
     EXPECT_TRUE(names.count(expected)) << expected;
   }
   const GnuplotRenderer renderer("gnuplot");
