@@ -18,10 +18,12 @@ layers=(
   "likelihood   libs/likelihood   controllers numerics"
   "likelihood_scheme libs/likelihood_scheme abc likelihood numerics"
   "switching    libs/switching    abc likelihood numerics"
-  "analysis     analysis          abc numerics"
+  "results      libs/results      world"
+  "evaluation   libs/evaluation   abc results numerics"
   "closed_loop  libs/closed_loop  likelihood world"
-  "experiments  experiments       analysis likelihood likelihood_scheme switching closed_loop"
-  "report       reports           analysis controllers"
+  "experiments  experiments       evaluation results likelihood likelihood_scheme switching closed_loop"
+  "analysis     analysis          results numerics"
+  "report       reports           analysis results evaluation controllers"
 )
 declare -A folder_of direct below
 for line in "${layers[@]}"; do

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include <abcirl/analysis/closed_loop_summary.h>
-#include <abcirl/analysis/statistics.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 

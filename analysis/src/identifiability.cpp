@@ -4,7 +4,7 @@
 #include <map>
 
 #include <abcirl/analysis/identifiability.h>
-#include <abcirl/analysis/statistics.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 namespace {

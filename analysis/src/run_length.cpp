@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include <abcirl/analysis/run_length.h>
-#include <abcirl/analysis/statistics.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 namespace {
@@ -22,10 +22,10 @@ RunLengthPoint point_of(const RunLengthInput& input, const std::string& method) 
     errors.push_back(
         std::hypot(*estimate.sigma - *estimate.true_sigma, *estimate.alpha - *estimate.true_alpha));
   }
-  for (const CalibrationRecord& record : input.calibration) {
-    if (record.row.method != method) continue;
-    if (record.row.width90_sigma.exists()) widths_sigma.push_back(record.row.width90_sigma.value);
-    if (record.row.width90_alpha.exists()) widths_alpha.push_back(record.row.width90_alpha.value);
+  for (const IntervalWidths& widths : input.widths) {
+    if (widths.method != method) continue;
+    if (widths.sigma) widths_sigma.push_back(*widths.sigma);
+    if (widths.alpha) widths_alpha.push_back(*widths.alpha);
   }
   for (const ScoreRecord& score : experiment.scores) {
     if (score.method == method && score.subset == "all" && score.log_score) {

@@ -8,11 +8,11 @@
 #include <sstream>
 #include <thread>
 
-#include <abcirl/analysis/held_out.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/interrupt.h>
+#include <abcirl/evaluation/held_out.h>
 #include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {

@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <abcirl/analysis/tables.h>
 #include <abcirl/closed_loop/closed_loop.h>
+#include <abcirl/evaluation/tables.h>
 
 namespace abcirl {
 

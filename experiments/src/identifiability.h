@@ -9,8 +9,8 @@
 #include <vector>
 
 #include <abcirl/abc/prior.h>
-#include <abcirl/analysis/run_analysis.h>
-#include <abcirl/analysis/tables.h>
+#include <abcirl/evaluation/run_analysis.h>
+#include <abcirl/evaluation/tables.h>
 #include <abcirl/likelihood/profile_grid.h>
 
 namespace abcirl {

@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <abcirl/analysis/run_length.h>
+#include <abcirl/evaluation/calibration.h>
 #include <abcirl/report/behaviour_sections.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/section_helpers.h>
@@ -29,7 +31,14 @@ RunLengthData data_of(const ResultSet& results) {
   const auto input = [](const ExperimentResults& experiment) {
     RunLengthInput in{experiment.max_transitions, &experiment, {}};
     if (std::filesystem::exists(experiment.folder / "calibration.csv")) {
-      in.calibration = read_calibration_table(experiment.folder / "calibration.csv");
+      for (const CalibrationRecord& record :
+           read_calibration_table(experiment.folder / "calibration.csv")) {
+        const auto value = [](const Measured& width) {
+          return width.exists() ? std::optional<double>(width.value) : std::nullopt;
+        };
+        in.widths.push_back(
+            {record.row.method, value(record.row.width90_sigma), value(record.row.width90_alpha)});
+      }
     }
     return in;
   };

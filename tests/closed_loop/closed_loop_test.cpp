@@ -87,7 +87,8 @@ TEST(ClosedLoop, FirstGoalAndDistanceFollowTheirDefinitions) {
 // decision, as the study's switching controller on the same positions.
 TEST(ClosedLoop, TheFittedSecondaryEngagesByTheStudysRule) {
   const FieldParameters primary{1.0, 0.75}, secondary{1.0, 1.0};
-  const SwitchingOptions options{1.0, 10};
+  const SwitchingOptions options{
+      .rule = TakeoverRule::kEngaged, .trigger_distance = 1.0, .engaged_steps = 10};
   const Trajectory observed = apf_run(primary, 800, 3);
   const Trajectory forward = run_forward(
       observed, {{primary, std::nullopt}, FittedController{secondary, std::nullopt}, options},

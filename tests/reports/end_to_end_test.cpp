@@ -19,8 +19,8 @@
 #include <abcirl/report/gnuplot.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/report.h>
-#include <abcirl/report/results.h>
 #include <abcirl/report/switching_section.h>
+#include <abcirl/results/load_results.h>
 
 namespace abcirl::report {
 namespace {

@@ -4,16 +4,22 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/analysis/calibration.h>
-#include <abcirl/analysis/result_records.h>
+#include <abcirl/results/records.h>
 
 namespace abcirl {
 
-/// One experiment's results at one run length N: its tables and its calibration.csv rows.
+/// The central 90% interval widths of one run-level posterior's marginals (one row of
+/// calibration.csv: width90_sigma, width90_alpha), empty where the row has none.
+struct IntervalWidths {
+  std::string method;
+  std::optional<double> sigma, alpha;
+};
+
+/// One experiment's results at one run length N: its tables and its calibration.csv widths.
 struct RunLengthInput {
   int n = 0;
   const ExperimentResults* experiment = nullptr;
-  std::vector<CalibrationRecord> calibration;
+  std::vector<IntervalWidths> widths;
 };
 
 /// One method at one N, over the runs (subset all; medians over runs).
