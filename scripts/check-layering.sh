@@ -20,7 +20,8 @@ layers=(
   "switching    libs/switching    abc likelihood numerics"
   "results      libs/results      world"
   "evaluation   libs/evaluation   abc results numerics"
-  "experiments  experiments       evaluation results likelihood likelihood_scheme switching"
+  "closed_loop  libs/closed_loop  likelihood world"
+  "experiments  experiments       evaluation results likelihood likelihood_scheme switching closed_loop"
   "analysis     analysis          results numerics"
   "report       reports           analysis results evaluation controllers"
 )

@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "closed_loop_table.h"
 #include "folder_ownership.h"
 #include "run_store.h"
 #include <abcirl/core/atomic_file.h>
@@ -22,6 +23,17 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 namespace {
+
+// The seeds of the held-out closed-loop check when the experiment's config asks for it (key
+// "closed_loop"; `abcirl infer` has its own in-sample check per run instead).
+std::optional<int> held_out_closed_loop_seeds(const Json& first_run) {
+  const Json& config = first_run.at("config");
+  if (first_run.at("kind") == "infer" || !config.is_object() || !config.contains("closed_loop") ||
+      !config.at("closed_loop").is_object()) {
+    return std::nullopt;
+  }
+  return config.at("closed_loop").at("seeds").get<int>();
+}
 
 // The experiment-level tables of `runs`, by file name: each run's table under the first run's
 // header.
@@ -79,6 +91,10 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
   sidecar["seeds"] = seeds;
   Json table_names = batch_tables();
   table_names.push_back(kHeldOutTable);
+  if (held_out_closed_loop_seeds(first_run)) {
+    table_names.push_back(kHeldOutClosedLoopTable);
+    table_names.push_back(kClosedLoopPathsTable);
+  }
   sidecar["tables"] = table_names;
   // What a reader verifies before it trusts a table (the report refuses a table that differs:
   // a copy cut short, an edit, another batch's).
@@ -95,26 +111,50 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
 
 namespace {
 
-// Every top-level file of `runs` by name: the concatenated tables, held_out.csv (fitted on some
-// runs, scored on the others: it needs every run, so it is computed here from the run folders,
-// unless `held_out` gives its text) and the sidecar, whose checksums cover the other two.
-std::map<std::string, std::string> assembled_files(const fs::path& out, const Json& first_run,
-                                                   const std::vector<std::string>& runs,
-                                                   const std::optional<std::string>& held_out) {
-  std::map<std::string, std::string> files = assembled_tables(out, runs);
-  const std::string held_out_name = std::string(kHeldOutTable) + ".csv";
-  if (held_out) {
-    files[held_out_name] = *held_out;
-  } else {
-    const Json& config = first_run.at("config");
-    std::ostringstream text;
-    write_held_out_table(
-        text, out, runs,
-        parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
-                                   ? config.at("field_evaluation").get<std::string>()
-                                   : std::string("fast")));
-    files[held_out_name] = text.str();
+// The field evaluation the batch's runs used (their config's "field_evaluation").
+FieldEvaluation mode_of(const Json& first_run) {
+  const Json& config = first_run.at("config");
+  return parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
+                                    ? config.at("field_evaluation").get<std::string>()
+                                    : std::string("fast"));
+}
+
+// The names of the files fitted on some runs and scored on the others: held_out.csv and, when
+// the config asks for the closed-loop check, its two tables.
+std::vector<std::string> fitted_file_names(const Json& first_run) {
+  std::vector<std::string> names = {std::string(kHeldOutTable) + ".csv"};
+  if (held_out_closed_loop_seeds(first_run)) {
+    names.push_back(std::string(kHeldOutClosedLoopTable) + ".csv");
+    names.push_back(std::string(kClosedLoopPathsTable) + ".csv");
   }
+  return names;
+}
+
+// Those files' text, computed from the run folders (they need every run). The closed-loop
+// check runs on `threads` threads; its bytes do not depend on it.
+std::map<std::string, std::string> fitted_files(const fs::path& out, const Json& first_run,
+                                                const std::vector<std::string>& runs, int threads) {
+  std::map<std::string, std::string> files;
+  const FieldEvaluation mode = mode_of(first_run);
+  std::ostringstream held_out;
+  write_held_out_table(held_out, out, runs, mode);
+  files[std::string(kHeldOutTable) + ".csv"] = held_out.str();
+  if (const std::optional<int> seeds = held_out_closed_loop_seeds(first_run)) {
+    const ClosedLoopTables tables =
+        held_out_closed_loop_tables(out, runs, first_run.at("config"), *seeds, mode, threads);
+    files[std::string(kHeldOutClosedLoopTable) + ".csv"] = tables.checks;
+    files[std::string(kClosedLoopPathsTable) + ".csv"] = tables.paths;
+  }
+  return files;
+}
+
+// Every top-level file of `runs` by name: the concatenated tables, the fitted files (`fitted`)
+// and the sidecar, whose checksums cover the others.
+std::map<std::string, std::string> assembled_files(
+    const fs::path& out, const Json& first_run, const std::vector<std::string>& runs,
+    const std::map<std::string, std::string>& fitted) {
+  std::map<std::string, std::string> files = assembled_tables(out, runs);
+  files.insert(fitted.begin(), fitted.end());
   const std::string sidecar = batch_sidecar(out, first_run, runs, files);
   files[kBatchSidecar] = sidecar;
   return files;
@@ -135,9 +175,10 @@ OwnershipRecord record_of(const std::map<std::string, std::string>& files) {
 
 }  // namespace
 
-void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs) {
+void assemble(const fs::path& out, const Json& first_run, const std::vector<std::string>& runs,
+              int threads) {
   const std::map<std::string, std::string> files =
-      assembled_files(out, first_run, runs, std::nullopt);
+      assembled_files(out, first_run, runs, fitted_files(out, first_run, runs, threads));
   // Every file is staged before any replaces its old version, so a failure (a full disk)
   // leaves the previous tables and sidecar exactly as they were.
   std::vector<std::unique_ptr<AtomicFile>> staged;
@@ -171,10 +212,13 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
 bool assembly_is_current(const fs::path& out, const Json& first_run,
                          const std::vector<std::string>& runs) {
   try {
-    // held_out.csv is a function of the run folders, which the sidecar's checksums pin: the
-    // one on disk is current when the sidecar that records its checksum is.
-    const std::map<std::string, std::string> files = assembled_files(
-        out, first_run, runs, read_file(out / (std::string(kHeldOutTable) + ".csv")));
+    // The fitted files are a function of the run folders, which the sidecar's checksums pin:
+    // those on disk are current when the sidecar that records their checksums is.
+    std::map<std::string, std::string> fitted;
+    for (const std::string& name : fitted_file_names(first_run)) {
+      fitted[name] = read_file(out / name);
+    }
+    const std::map<std::string, std::string> files = assembled_files(out, first_run, runs, fitted);
     for (const auto& [name, text] : files) {
       if (!fs::exists(out / name) || read_file(out / name) != text) return false;
     }

@@ -52,8 +52,9 @@ class Progress {
 
 const std::vector<std::string>& batch_tables() {
   static const std::vector<std::string> tables = {
-      "runs",   "r2",        "epsilon", "entropy",     "estimates",
-      "scores", "snapshots", "timings", "calibration", "attribution"};
+      "runs",        "r2",        "epsilon",       "entropy",     "estimates",
+      "scores",      "snapshots", "timings",       "calibration", "attribution",
+      "closed_loop", "profile",   "run_posteriors"};
   return tables;
 }
 
@@ -217,7 +218,7 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
   if (options.shard.is_whole() && !tasks.empty()) {
     const Json first_run = Json::parse(read_file(out / "runs" / tasks.front().id / kRunSidecar));
     if (report.computed > 0 || !assembly_is_current(out, first_run, run_ids)) {
-      assemble(out, first_run, run_ids);
+      assemble(out, first_run, run_ids, options.threads);
     }
     if (options.replace) {
       const std::vector<std::string> left = remove_other_runs(out, run_ids);

@@ -7,6 +7,7 @@
 
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/apf_controller.h>
+#include <abcirl/controllers/rl_controller.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
@@ -43,7 +44,9 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
   const std::vector<FieldParameters> truths = config.truths();
   const bool study = config.is_study_layout();
   for (const Demonstrator& demonstrator : config.demonstrators) {
-    for (std::size_t a = 0; a < truths.size(); ++a) {
+    const std::size_t count =
+        demonstrator.count ? static_cast<std::size_t>(*demonstrator.count) : truths.size();
+    for (std::size_t a = 0; a < count; ++a) {
       const FieldParameters primary = truths[a];
       std::optional<FieldParameters> secondary;
       if (config.secondary) secondary = FieldParameters{primary.sigma, config.secondary->alpha};
@@ -90,6 +93,8 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
               beta = std::exp(low + (high - low) * portable_uniform(generator));
             }
             policy = std::make_unique<LmdpPolicy>(primary, beta, generator());
+          } else if (who.kind == "rl") {
+            policy = std::make_unique<RlController>(primary);
           } else if (switching) {
             SwitchingOptions rule = switching->switching;
             if (rule.rule == TakeoverRule::kHazard) {
@@ -142,6 +147,7 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   spec.grid_alphas = config.grid_alphas;
   spec.continuous_prior = config.continuous_prior();
   spec.reference_posterior = config.reference_posterior;
+  spec.identifiability = config.identifiability;
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
   return execute_batch(spec, experiment_tasks(config), out / config.name, execution);
@@ -205,6 +211,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
   spec.inferred_controllers = request.inferred_controllers;
+  if (request.closed_loop) spec.closed_loop_seeds = request.closed_loop_seeds;
 
   std::vector<RunTask> tasks;
   nlohmann::json inputs_json = nlohmann::json::array();
@@ -232,6 +239,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   config["field_evaluation"] = request.evaluation == FieldEvaluation::kFast ? "fast" : "reference";
   config["inputs"] = inputs_json;
   config["controllers"] = request.inferred_controllers ? "inferred" : "recorded";
+  config["closed_loop"] =
+      request.closed_loop ? nlohmann::json{{"seeds", request.closed_loop_seeds}} : nlohmann::json();
   spec.config_json = config.dump(2);
   return execute_batch(spec, tasks, out, execution);
 }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "closed_loop_table.h"
 #include "run_store.h"
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
@@ -21,6 +22,8 @@ std::vector<std::string> top_level_files() {
   std::vector<std::string> files;
   for (const std::string& table : batch_tables()) files.push_back(table + ".csv");
   files.push_back(std::string(kHeldOutTable) + ".csv");
+  files.push_back(std::string(kHeldOutClosedLoopTable) + ".csv");
+  files.push_back(std::string(kClosedLoopPathsTable) + ".csv");
   files.push_back(kBatchSidecar);
   return files;
 }

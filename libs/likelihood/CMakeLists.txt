@@ -6,7 +6,7 @@
 abcirl_add_library(likelihood
   SOURCES src/lmdp_likelihood.cpp src/scan_data.cpp src/long_run_covariance.cpp src/pooled_mle.cpp
           src/run_fits.cpp src/lmdp_policy.cpp src/reference_posterior.cpp
-          src/apf_reference_posterior.cpp src/reference_check.cpp
+          src/apf_reference_posterior.cpp src/reference_check.cpp src/profile_grid.cpp
   PUBLIC abcirl::controllers
   PRIVATE abcirl::numerics NLopt::nlopt)
 # The NLL's per-step loops use `omp simd` reductions (src/lmdp_likelihood.cpp): -fopenmp-simd

@@ -8,9 +8,6 @@
 namespace abcirl::report {
 namespace {
 
-// "apf-17" -> "apf".
-std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
-
 std::string percent(double share) { return format_percent(share, 0); }
 
 std::string list_or_none(const std::vector<std::string>& items) {
@@ -102,6 +99,9 @@ std::vector<CalibrationGroup> calibration_groups(const std::vector<CalibrationRe
   return groups;
 }
 
+// "apf-17" -> "apf".
+std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
+
 std::string short_method_label(const std::string& method) {
   if (method.rfind("smc:", 0) == 0) return "smc/" + kernel_of(method);
   if (method.rfind("smc-subsample:", 0) == 0) return "smc-subsample/" + kernel_of(method);
@@ -111,6 +111,7 @@ std::string short_method_label(const std::string& method) {
 std::string demonstrator_title(const std::string& who) {
   if (who == "apf") return "APF controller (misspecified for the LMDP and for RL-based ABC)";
   if (who == "lmdp") return "LMDP policy (well specified for the likelihood)";
+  if (who == "rl") return "RL controller at the truth (the model every method fits, without noise)";
   return who;
 }
 
@@ -211,7 +212,7 @@ std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& reco
   if (groups.empty()) return std::nullopt;
   Figure figure;
   figure.name = kCoverageFigure;
-  figure.title = "Fig. 13: coverage against level in the calibration experiment";
+  figure.title = "Fig. 16: coverage against level in the calibration experiment";
   const int columns = static_cast<int>(groups.size());
   figure.script = svg_terminal(520 * columns + 420, 480) + "set output " +
                   gnuplot_quote(figure.name + ".svg") + "\nset multiplot\n";
@@ -260,7 +261,7 @@ std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& reco
       figure.data.push_back({file, data});
       plots.push_back(gnuplot_quote(file) +
                       " using 1:2 with linespoints pt 7 ps 0.4 lw 1.5 lc rgb " +
-                      gnuplot_quote(method_color(colour)) + dash_of(colour));
+                      gnuplot_quote(method_color(methods[colour])) + dash_of(colour));
     }
     figure.script += "plot " + join(plots, ", ") + "\n";
   }
@@ -269,12 +270,12 @@ std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& reco
   figure.script += "set xrange [0:1]\nset yrange [0:1]\nset key left top reverse Left\n";
   std::vector<std::string> keys;
   for (std::size_t k = 0; k < methods.size(); ++k) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(k)) + dash_of(k) +
-                   " title " + gnuplot_quote(short_method_label(methods[k])));
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(methods[k])) +
+                   dash_of(k) + " title " + gnuplot_quote(short_method_label(methods[k])));
   }
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =
-      "Fig. 13. Coverage of the highest-posterior sets against their level (5% to 95%) over "
+      "Fig. 16. Coverage of the highest-posterior sets against their level (5% to 95%) over "
       "the calibration runs, one panel per demonstrator: the dashed diagonal is calibration, "
       "the grey band where a calibrated method's coverage falls with 95% probability (Wilson "
       "intervals for that many runs). Below the diagonal is over-confidence.";

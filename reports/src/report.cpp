@@ -17,6 +17,7 @@
 #include <abcirl/core/interrupt.h>
 #include <abcirl/core/version.h>
 #include <abcirl/numerics/statistics.h>
+#include <abcirl/report/behaviour_sections.h>
 #include <abcirl/report/calibration_section.h>
 #include <abcirl/report/figures.h>
 #include <abcirl/report/labels.h>
@@ -346,6 +347,9 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += calibration_section(results, figures);
   text += bandwidth_section(results, figures);
   text += switching_section(results, figures);
+  text += closed_loop_section(results, figures);
+  text += identifiability_section(results, figures);
+  text += run_length_section(results, figures);
   appendix += configurations_appendix(results);
   return {text, appendix};
 }

@@ -22,7 +22,7 @@ std::string header() {
           "truth_level,against";
   for (int k = -10; k <= 2; ++k) text << ",tempered_level_2^" << k;
   text << ",laplace_tv,laplace_mean_sigma,laplace_mean_alpha,laplace_sd_sigma,laplace_sd_alpha,"
-          "note\n";
+          "width90_sigma,width90_alpha,note\n";
   return text.str();
 }
 
@@ -40,7 +40,7 @@ ResultSet calibration_results(const std::filesystem::path& root) {
          << covered50[k] << ",1," << ranks[k] << "," << ranks[k] << ",0.01,0.02,1.5," << levels[k]
          << ",reference";
     for (int t = 0; t < 13; ++t) rows << "," << std::min(1.0, levels[k] * (t + 1) / 11.0);
-    rows << ",n/a,n/a,n/a,n/a,n/a,not checked\n";
+    rows << ",n/a,n/a,n/a,n/a,n/a,0.2,0.1,not checked\n";
   }
   table += rows.str();
   write_file_atomically(root / "cal" / "calibration.csv", table);
@@ -81,7 +81,7 @@ TEST(CalibrationSection, SummarisesCoverageBiasAndRanksPerDemonstrator) {
   EXPECT_THAT(text, HasSubstr("| `grid/exponential:gamma=10` | 2 / 2 |"));
   const std::optional<Figure> curves = calibration_coverage_figure(results);
   ASSERT_TRUE(curves.has_value());
-  EXPECT_EQ(curves->name, "fig13-calibration-coverage");
+  EXPECT_EQ(curves->name, "fig16-calibration-coverage");
   EXPECT_EQ(curves->data.size(), 2u);  // the band and one method
 }
 

@@ -38,6 +38,21 @@ double cdf_at(const Eigen::VectorXd& marginal, double low, double width, double 
   return marginal.head(whole).sum() + (position - static_cast<double>(whole)) * marginal(whole);
 }
 
+// The p-quantile of a binned marginal with its density uniform within each bin (the inverse of
+// cdf_at).
+double quantile_at(const Eigen::VectorXd& marginal, double low, double width, double p) {
+  const double total = marginal.sum();
+  double below = 0.0;
+  for (Eigen::Index k = 0; k < marginal.size(); ++k) {
+    const double mass = marginal(k) / total;
+    if (below + mass >= p && mass > 0.0) {
+      return low + width * (static_cast<double>(k) + (p - below) / mass);
+    }
+    below += mass;
+  }
+  return low + width * static_cast<double>(marginal.size());
+}
+
 double marginal_w1(const Eigen::VectorXd& p, const Eigen::VectorXd& q, double width) {
   double distance = 0.0;
   double gap = 0.0;
@@ -204,6 +219,17 @@ std::pair<double, double> marginal_ranks(const GridMass& mass, const FineGrid& f
           cdf_at(alpha_marginal, fine.alpha_low, fine.alpha_width, truth.alpha)};
 }
 
+std::pair<double, double> marginal_interval_widths(const GridMass& mass, const FineGrid& fine,
+                                                   double level) {
+  const Eigen::VectorXd sigma_marginal = mass.rowwise().sum();
+  const Eigen::VectorXd alpha_marginal = mass.colwise().sum().transpose();
+  const double low = 0.5 * (1.0 - level), high = 0.5 * (1.0 + level);
+  return {quantile_at(sigma_marginal, fine.sigma_low, fine.sigma_width, high) -
+              quantile_at(sigma_marginal, fine.sigma_low, fine.sigma_width, low),
+          quantile_at(alpha_marginal, fine.alpha_low, fine.alpha_width, high) -
+              quantile_at(alpha_marginal, fine.alpha_low, fine.alpha_width, low)};
+}
+
 std::pair<double, double> marginal_ranks(const RunPosterior& posterior,
                                          const FieldParameters& truth) {
   double below_sigma = 0.0;
@@ -299,9 +325,13 @@ CalibrationRow calibration_of(const std::string& method, const std::string& post
   row.estimate = estimate;
   if (!mass.allFinite() || !(mass.sum() > 0.0)) {
     row.covered50 = row.covered90 = row.rank_sigma = row.rank_alpha = row.w1_sigma = row.w1_alpha =
-        row.kl = row.truth_level = Measured::missing("posterior not finite");
+        row.kl = row.truth_level = row.width90_sigma = row.width90_alpha =
+            Measured::missing("posterior not finite");
     return row;
   }
+  const auto [width_sigma, width_alpha] = marginal_interval_widths(mass, fine, 0.9);
+  row.width90_sigma = Measured::of(width_sigma);
+  row.width90_alpha = Measured::of(width_alpha);
   row.covered50 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.5) ? 1.0 : 0.0);
   row.covered90 = Measured::of(highest_posterior_covers(mass, fine, truth, 0.9) ? 1.0 : 0.0);
   row.truth_level = Measured::of(highest_posterior_level(mass, fine, truth));
@@ -344,6 +374,8 @@ std::vector<std::string> calibration_header() {
                            "laplace_sd_sigma", "laplace_sd_alpha"}) {
     names.push_back(name);
   }
+  names.push_back("width90_sigma");
+  names.push_back("width90_alpha");
   names.push_back("note");
   return names;
 }
@@ -375,7 +407,7 @@ void write_calibration_table(std::ostream& out, const RunLabel& label,
                                   &check.sd_sigma, &check.sd_alpha}) {
       out << ',' << cell(*value);
     }
-    out << ',' << note << '\n';
+    out << ',' << cell(row.width90_sigma) << ',' << cell(row.width90_alpha) << ',' << note << '\n';
   }
 }
 
@@ -423,6 +455,8 @@ std::vector<CalibrationRecord> read_calibration_table(const CsvTable& table) {
                             &r.laplace.mean_alpha, &r.laplace.sd_sigma, &r.laplace.sd_alpha}) {
       *value = measured(column++);
     }
+    r.width90_sigma = measured(column++);
+    r.width90_alpha = measured(column++);
     records.push_back(std::move(record));
   }
   return records;

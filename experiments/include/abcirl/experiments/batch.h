@@ -73,6 +73,12 @@ struct BatchSpec {
   bool inferred_controllers = false;
   /// The switching fit's takeover rules and whether to score the ablations (docs/switching.md).
   SwitchingConfig switching;
+  /// The in-sample closed-loop check of every run (closed_loop.csv) with this many seeds for
+  /// each LMDP policy; empty: none (docs/formats.md).
+  std::optional<int> closed_loop_seeds;
+  /// The profile NLL over the grid and each method's run-level posterior, for set 1 of each
+  /// AI (profile.csv, run_posteriors.csv).
+  bool identifiability = false;
 };
 
 /// How a batch is executed; never changes its results.

@@ -13,13 +13,15 @@ namespace abcirl::report {
 
 /// One demonstrator's rows of a calibration.csv, by method in table order.
 struct CalibrationGroup {
-  std::string demonstrator;          ///< "apf", "lmdp"
+  std::string demonstrator;          ///< "apf", "lmdp", "rl"
   std::vector<std::string> methods;  ///< in table order
   std::map<std::string, std::vector<CalibrationRow>> rows;
   std::map<std::string, std::vector<std::string>> ais;  ///< each row's run label ("apf-17")
 };
 std::vector<CalibrationGroup> calibration_groups(const std::vector<CalibrationRecord>& records);
 
+/// The demonstrator of a calibration run label: "apf" for "apf-17".
+std::string demonstrator_of(const std::string& ai);
 /// A legend's label: the smc scheme's long parameter list shortened to its name.
 std::string short_method_label(const std::string& method);
 /// "APF controller (...)" for "apf", and so on.
@@ -32,9 +34,9 @@ std::string calibration_opening(const std::vector<CalibrationRecord>& records);
 /// is empty; the temperature calibration of the product posteriors; the Laplace check.
 std::string coverage_text(const std::vector<CalibrationRecord>& records);
 
-/// Fig. 13: coverage against level, one panel per demonstrator, with the diagonal and the
+/// Fig. 16: coverage against level, one panel per demonstrator, with the diagonal and the
 /// Wilson 95% band of a calibrated method; std::nullopt without records.
 std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& records);
-inline constexpr const char* kCoverageFigure = "fig13-calibration-coverage";
+inline constexpr const char* kCoverageFigure = "fig16-calibration-coverage";
 
 }  // namespace abcirl::report
