@@ -4,7 +4,8 @@
 # reference posterior. It knows nothing of ABC: the per-step likelihood posterior as an ABC
 # scheme is libs/likelihood_scheme. NLopt stays PRIVATE: no public header includes it.
 abcirl_add_library(likelihood
-  SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/run_fits.cpp src/lmdp_policy.cpp
+  SOURCES src/lmdp_likelihood.cpp src/pooled_mle.cpp src/ray_beta.cpp src/run_fits.cpp
+          src/lmdp_policy.cpp
           src/reference_posterior.cpp
   PUBLIC abcirl::controllers
   PRIVATE abcirl::numerics NLopt::nlopt)

@@ -231,6 +231,7 @@ class FaultyScheme : public Scheme {
     posterior.particles = support_;
     posterior.headings = evidence.headings;
   }
+  void forecast(const ForecastEvidence&, HeadingForecast& out) const override { out.set_uniform(); }
 
  private:
   Mode mode_;

@@ -158,6 +158,110 @@ TEST(LikelihoodScheme, LaterStepsDoNotChangeEarlierPosteriors) {
             fit_pooled_mle(changed, all_steps(changed)).nll);
 }
 
+// Compares each forecast with the posterior mixture of the cells' policies summed directly in
+// log space over every cell and heading, and each posterior with cell_log_likelihoods().
+class ForecastChecker : public PosteriorSink {
+ public:
+  ForecastChecker(const LikelihoodScheme& scheme, const GridPrior& prior)
+      : scheme_(scheme), prior_(prior) {}
+  void consume(std::size_t, const StepEvidence& evidence, const StepPosterior& posterior,
+               int) override {
+    const double beta = scheme_.fits().beta_before(evidence.index);
+    if (!std::isnan(beta)) {
+      Eigen::VectorXd expected;
+      cell_log_likelihoods(evidence.fields, evidence.sigma_column, prior_.support(), beta,
+                           evidence.transition->heading, expected);
+      normalise_log_weights(expected);
+      EXPECT_EQ(posterior.log_probability, expected) << "step " << evidence.index;
+    }
+    previous_ = posterior.log_probability;
+  }
+  void consume_forecast(std::size_t, const ForecastEvidence& evidence,
+                        const HeadingForecast& forecast) override {
+    const double beta = scheme_.fits().beta_before(evidence.index);
+    std::vector<double> logs(kHeadingCount);
+    for (int h = 1; h <= kHeadingCount; ++h)
+      logs[static_cast<std::size_t>(h - 1)] = forecast.log_probability(h);
+    if (std::isnan(beta)) {
+      for (const double l : logs) EXPECT_EQ(l, -std::log(360.0));
+      return;
+    }
+    ++checked;
+    const std::vector<FieldParameters>& cells = prior_.support();
+    Eigen::MatrixXd terms(static_cast<Eigen::Index>(cells.size()), kHeadingCount);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      Eigen::VectorXd log_policy;
+      lmdp_log_policy(evidence.fields->repulsive.col((*evidence.sigma_column)[i]),
+                      evidence.fields->attractive, lmdp_weights(cells[i].alpha, beta), log_policy);
+      terms.row(static_cast<Eigen::Index>(i)) =
+          (log_policy.array() + previous_(static_cast<Eigen::Index>(i))).transpose();
+    }
+    for (int h = 1; h <= kHeadingCount; ++h) {
+      const double expected = log_sum_exp(Eigen::VectorXd(terms.col(h - 1)));
+      smallest = std::min(smallest, expected);
+      EXPECT_TRUE(testing::near(logs[static_cast<std::size_t>(h - 1)], expected, 1e-9, 1e-12))
+          << "step " << evidence.index << " heading " << h;
+      EXPECT_TRUE(testing::near(forecast.probability(h), std::exp(expected), 1e-15, 1e-9));
+    }
+  }
+  int checked = 0;
+  double smallest = 0.0;  ///< the least log probability forecast
+
+ private:
+  const LikelihoodScheme& scheme_;
+  const GridPrior& prior_;
+  Eigen::VectorXd previous_;
+};
+
+// The forecast is the posterior mixture of the policies at the step's beta, exact in the tails
+// (log probabilities far below the smallest double), and the posteriors are those of
+// cell_log_likelihoods() bit for bit although the step reuses the forecast's normalisers.
+TEST(LikelihoodScheme, ForecastIsThePosteriorMixtureOfTheCellsPolicies) {
+  const Trajectory part = first_steps(70);
+  const GridPrior prior = GridPrior::study_grid();
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  schemes.push_back(std::make_unique<LikelihoodScheme>());
+  ForecastChecker checker(*static_cast<const LikelihoodScheme*>(schemes.front().get()), prior);
+  run_inference(part, prior, schemes, FieldEvaluation::kFast, checker);
+  EXPECT_EQ(checker.checked, 20);
+  EXPECT_LT(checker.smallest, -745.0);  // exp() of it is 0 in double precision
+}
+
+// Changing the observation of step t changes no forecast up to step t.
+TEST(LikelihoodScheme, AForecastDoesNotSeeTheStepItForecasts) {
+  const Trajectory part = first_steps(70);
+  Trajectory changed = part;
+  const int t = 60;
+  Transition& step = changed.transitions[static_cast<std::size_t>(t)];
+  step.heading = step.heading > 270 ? step.heading - 270 : step.heading + 90;
+  step.next_position = step.position + kStepLength * heading_vector(step.heading);
+  const GridPrior prior = GridPrior::study_grid();
+  class Recorder : public PosteriorSink {
+   public:
+    void consume(std::size_t, const StepEvidence&, const StepPosterior&, int) override {}
+    void consume_forecast(std::size_t, const ForecastEvidence&,
+                          const HeadingForecast& forecast) override {
+      std::vector<double> logs;
+      for (int h = 1; h <= kHeadingCount; ++h) logs.push_back(forecast.log_probability(h));
+      forecasts.push_back(logs);
+    }
+    std::vector<std::vector<double>> forecasts;
+  };
+  Recorder recorded[2];
+  for (int version = 0; version < 2; ++version) {
+    std::vector<std::unique_ptr<Scheme>> schemes;
+    schemes.push_back(std::make_unique<LikelihoodScheme>());
+    run_inference(version == 0 ? part : changed, prior, schemes, FieldEvaluation::kFast,
+                  recorded[version]);
+  }
+  for (int k = 0; k <= t; ++k) {
+    EXPECT_EQ(recorded[0].forecasts[static_cast<std::size_t>(k)],
+              recorded[1].forecasts[static_cast<std::size_t>(k)])
+        << "step " << k;
+  }
+  EXPECT_NE(recorded[0].forecasts[t + 1], recorded[1].forecasts[t + 1]);
+}
+
 TEST(LikelihoodScheme, AnEmptyRunHasNoPooledBeta) {
   const Trajectory empty;
   const GridPrior prior = GridPrior::study_grid();

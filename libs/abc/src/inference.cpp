@@ -76,6 +76,21 @@ void check_step_posterior(const Scheme& scheme, const StepPosterior& posterior, 
   }
 }
 
+void check_forecast(const Scheme& scheme, const HeadingForecast& forecast, int step) {
+  double total = 0.0;
+  bool in_range = true;
+  for (const double q : forecast.probabilities()) {
+    total += q;
+    in_range = in_range && q >= 0.0 && q <= 1.0;
+  }
+  if (!in_range || !(std::abs(total - 1.0) <= 1e-9)) {
+    throw SchemeContractError("scheme " + scheme_name(scheme) + " at step " + std::to_string(step) +
+                              ": a forecast whose probabilities sum to " + std::to_string(total) +
+                              " or leave [0, 1] (Scheme::forecast, "
+                              "libs/abc/include/abcirl/abc/scheme.h)");
+  }
+}
+
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
                             FieldEvaluation evaluation, PosteriorSink& sink,
@@ -83,6 +98,7 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
   const StepSimulator simulator(prior.support(), evaluation);
   InferenceCost cost;
   cost.scheme_seconds.assign(schemes.size(), 0.0);
+  cost.forecast_seconds.assign(schemes.size(), 0.0);
   const RunContext context{trajectory, prior, simulator, continuous_prior};
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     const auto start = std::chrono::steady_clock::now();
@@ -96,6 +112,7 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
   // Each method its own posterior: a scheme that left a field unset would otherwise inherit
   // the previous method's.
   std::vector<StepPosterior> posteriors(schemes.size());
+  HeadingForecast forecast;
   for (int k = 0; k < trajectory.size(); ++k) {
     throw_if_interrupted();
     const auto evidence_start = std::chrono::steady_clock::now();
@@ -108,7 +125,13 @@ InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
       observer->observe(evidence);
       cost.observer_seconds += seconds_since(observer_start);
     }
+    const ForecastEvidence before_observation = forecast_evidence(evidence);
     for (std::size_t m = 0; m < schemes.size(); ++m) {
+      const auto forecast_start = std::chrono::steady_clock::now();
+      schemes[m]->forecast(before_observation, forecast);
+      cost.forecast_seconds[m] += seconds_since(forecast_start);
+      if (k % kNormalisationCheckInterval == 0) check_forecast(*schemes[m], forecast, k);
+      sink.consume_forecast(m, before_observation, forecast);
       const auto start = std::chrono::steady_clock::now();
       StepPosterior& posterior = posteriors[m];
       // Cleared, not freed: a scheme must set them every step, and the check below sees it.

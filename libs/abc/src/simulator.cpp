@@ -51,11 +51,17 @@ void StepSimulator::evaluate(const Trajectory& trajectory, int index,
 
 std::vector<int> StepSimulator::simulate(const Transition& step, const Points& obstacles,
                                          std::span<const FieldParameters> particles) const {
+  return simulate(step.position, step.goal, obstacles, particles);
+}
+
+std::vector<int> StepSimulator::simulate(const Vec2& position, const Vec2& goal,
+                                         const Points& obstacles,
+                                         std::span<const FieldParameters> particles) const {
   const std::vector<FieldParameters> list(particles.begin(), particles.end());
   std::vector<int> column;
   const BoundaryFieldEvaluator evaluator(distinct_sigmas(list, column), evaluator_.mode());
   BoundaryFields fields;
-  evaluator.evaluate(step.position, obstacles, step.goal, fields);
+  evaluator.evaluate(position, obstacles, goal, fields);
   std::vector<int> headings(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
     headings[i] = rl_heading(fields.repulsive.col(column[i]), fields.attractive, list[i].alpha);

@@ -55,8 +55,9 @@ inline void form_exponents(const double* __restrict repulsive, const double* __r
   const double w_r = weights(0);
   const double w_g = weights(1);
   double* __restrict value = exponents.value.data();
-  // The exponents and their maximum in one pass, the maximum kept per lane (vertical, a plain
-  // select so that it vectorises) and reduced once at the end: a maximum is exact in any order.
+  // The exponents as lmdp_exponent() forms them, and their maximum in one pass, the maximum kept
+  // per lane (vertical, a plain select so that it vectorises) and reduced once at the end: a
+  // maximum is exact in any order.
   alignas(64) std::array<double, kBlockSize> lane_top;
 #pragma omp simd
   for (int lane = 0; lane < kBlockSize; ++lane) {
@@ -297,6 +298,33 @@ void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   log_policy.array() -= std::log(exponentiate(exponents));
 }
 
+LmdpNormaliser lmdp_normaliser(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                               const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                               const LmdpWeights& weights) {
+  check_fields(repulsive, attractive);
+  StepExponents exponents;
+  form_exponents(repulsive.data(), attractive.data(), weights, exponents);
+  return {exponents.top, std::log(sum_exponentials(exponents))};
+}
+
+LmdpNormaliser lmdp_add_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                               const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                               const LmdpWeights& weights, double scale, double* accumulator) {
+  check_fields(repulsive, attractive);
+  StepExponents exponents;
+  form_exponents(repulsive.data(), attractive.data(), weights, exponents);
+  const double sum = exponentiate(exponents);  // the kept blocks now hold their weights
+  const double factor = scale / sum;
+  for (int n = 0; n < exponents.kept_count; ++n) {
+    const int first = exponents.kept[static_cast<std::size_t>(n)] * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      accumulator[first + lane] += factor * exponents.value[static_cast<std::size_t>(first + lane)];
+    }
+  }
+  return {exponents.top, std::log(sum)};
+}
+
 double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                             const Eigen::Ref<const Eigen::VectorXd>& attractive,
                             const LmdpWeights& weights, int heading) {
@@ -304,11 +332,10 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
     throw std::invalid_argument("LMDP policy: heading " + std::to_string(heading) +
                                 " outside 1..360");
   }
-  check_fields(repulsive, attractive);
-  StepExponents exponents;
-  form_exponents(repulsive.data(), attractive.data(), weights, exponents);
-  const double observed = exponents.value[heading - 1] - exponents.top;
-  return observed - std::log(sum_exponentials(exponents));
+  const LmdpNormaliser normaliser = lmdp_normaliser(repulsive, attractive, weights);
+  const auto b = static_cast<Eigen::Index>(heading - 1);
+  return (lmdp_exponent(repulsive(b), attractive(b), weights) - normaliser.top) -
+         normaliser.log_sum;
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,

@@ -9,6 +9,65 @@
 #include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
+namespace {
+
+// The forecast's linear mixture leaves out cells below 2^-64 of the most probable one (all of
+// them together under 140 * 2^-64 < 2^-56 of the mass) and each policy's states below 2^-60 of
+// its largest (under 2^-60 of the mass a cell carries); a heading whose probability is below
+// 2^-20 therefore takes its log from the exact sum (relative error otherwise under 2^-35).
+constexpr double kNegligibleCell = 64.0 * 0.69314718055994531;
+constexpr double kMixtureExactBelow = 0x1p-20;
+
+}  // namespace
+
+void LikelihoodScheme::PolicyMixture::reset(int index, double beta, const BoundaryFields& fields,
+                                            const std::vector<int>& sigma_column,
+                                            const std::vector<FieldParameters>& support,
+                                            const Eigen::VectorXd& log_probability) {
+  index_ = index;
+  beta_ = beta;
+  fields_ = &fields;
+  sigma_column_ = &sigma_column;
+  support_ = &support;
+  log_probability_ = log_probability;
+  normalisers_.resize(support.size());
+  known_.assign(support.size(), 0);
+}
+
+const LmdpNormaliser& LikelihoodScheme::PolicyMixture::normaliser(std::size_t cell) const {
+  if (!known_[cell]) {
+    normalisers_[cell] =
+        lmdp_normaliser(fields_->repulsive.col((*sigma_column_)[cell]), fields_->attractive,
+                        lmdp_weights((*support_)[cell].alpha, beta_));
+    known_[cell] = 1;
+  }
+  return normalisers_[cell];
+}
+
+double LikelihoodScheme::PolicyMixture::log_policy(std::size_t cell, int heading) const {
+  const LmdpNormaliser& n = normaliser(cell);
+  const auto b = static_cast<Eigen::Index>(heading - 1);
+  const double exponent =
+      lmdp_exponent(fields_->repulsive((b), (*sigma_column_)[cell]), fields_->attractive(b),
+                    lmdp_weights((*support_)[cell].alpha, beta_));
+  return (exponent - n.top) - n.log_sum;  // as lmdp_log_probability forms it
+}
+
+void LikelihoodScheme::PolicyMixture::add_cell(std::size_t cell, double probability,
+                                               std::array<double, kHeadingCount>& masses) {
+  normalisers_[cell] =
+      lmdp_add_policy(fields_->repulsive.col((*sigma_column_)[cell]), fields_->attractive,
+                      lmdp_weights((*support_)[cell].alpha, beta_), probability, masses.data());
+  known_[cell] = 1;
+}
+
+double LikelihoodScheme::PolicyMixture::log_mass(int heading) const {
+  Eigen::VectorXd terms(log_probability_.size());
+  for (Eigen::Index i = 0; i < terms.size(); ++i) {
+    terms(i) = log_probability_(i) + log_policy(static_cast<std::size_t>(i), heading);
+  }
+  return log_sum_exp(terms);
+}
 
 void cell_log_likelihoods(const BoundaryFields& fields, const std::vector<int>& sigma_column,
                           const std::vector<FieldParameters>& support, double beta, int heading,
@@ -36,6 +95,32 @@ void LikelihoodScheme::begin_run(const RunContext& context) {
   RunFitOptions options = options_;
   options.likelihood.field_evaluation = context.simulator.mode();
   fits_ = fit_run(context.trajectory, options);
+  last_log_probability_ =
+      Eigen::VectorXd::Constant(static_cast<Eigen::Index>(support_->size()),
+                                -std::log(static_cast<double>(support_->size())));
+  mixture_ = PolicyMixture();
+}
+
+void LikelihoodScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+  const double beta = fits_.beta_before(evidence.index);
+  if (std::isnan(beta)) {  // no beta before the first checkpoint: nothing to forecast with
+    out.set_uniform();
+    return;
+  }
+  if (!std::isfinite(beta)) {
+    throw NumericalError("likelihood scheme: no finite beta for step " +
+                         std::to_string(evidence.index));
+  }
+  mixture_.reset(evidence.index, beta, *evidence.fields, *evidence.sigma_column, *support_,
+                 last_log_probability_);
+  std::array<double, kHeadingCount> masses{};
+  const double kept = last_log_probability_.maxCoeff() - kNegligibleCell;
+  for (std::size_t i = 0; i < support_->size(); ++i) {
+    const double log_p = last_log_probability_(static_cast<Eigen::Index>(i));
+    if (log_p >= kept) mixture_.add_cell(i, std::exp(log_p), masses);
+  }
+  out.set_masses(masses, &mixture_, kMixtureExactBelow);
+  out.set_temperature({"beta", beta});
 }
 
 void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
@@ -47,15 +132,26 @@ void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posteri
     // Nothing seen yet: the uniform prior.
     posterior.log_probability.setConstant(static_cast<Eigen::Index>(support_->size()),
                                           -std::log(static_cast<double>(support_->size())));
+    last_log_probability_ = posterior.log_probability;
     return;
   }
   if (!std::isfinite(beta)) {
     throw NumericalError("likelihood scheme: no finite beta for step " +
                          std::to_string(evidence.index));
   }
-  cell_log_likelihoods(evidence.fields, evidence.sigma_column, *support_, beta,
-                       evidence.transition->heading, posterior.log_probability);
+  if (mixture_.holds(evidence.index, beta)) {
+    // The forecast of this step holds the cells' policies at this beta already.
+    posterior.log_probability.resize(static_cast<Eigen::Index>(support_->size()));
+    for (std::size_t i = 0; i < support_->size(); ++i) {
+      posterior.log_probability(static_cast<Eigen::Index>(i)) =
+          mixture_.log_policy(i, evidence.transition->heading);
+    }
+  } else {
+    cell_log_likelihoods(evidence.fields, evidence.sigma_column, *support_, beta,
+                         evidence.transition->heading, posterior.log_probability);
+  }
   normalise_log_weights(posterior.log_probability);  // uniform prior: posterior = likelihood
+  last_log_probability_ = posterior.log_probability;
 }
 
 std::vector<std::pair<std::string, std::string>> LikelihoodScheme::run_facts() const {

@@ -6,6 +6,7 @@
 #include <string>
 #include <tuple>
 
+#include <abcirl/abc/forecast.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
 #include <abcirl/switching/switching_fit.h>
@@ -18,16 +19,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The exponential kernel as an emission: p(b_h | theta) = exp(-gamma d_h) / Z(gamma), d_h the
 // distance between the boundary state of the observed heading and that of the RL heading of
-// theta. With integer headings d_h = |0.13 u(h) - 0.13 u(h*)| depends only on h - h*, so
-// Z(gamma) = sum_h exp(-gamma |0.13 u(h) - 0.13 u(360)|) is the same for every cell and step.
-double log_kernel_normaliser(double gamma) {
-  double total = 0.0;
-  for (int h = 1; h <= kHeadingCount; ++h) {
-    const double d = kStepLength * (heading_vector(h) - heading_vector(kHeadingCount)).norm();
-    total += std::exp(-gamma * d);
-  }
-  return std::log(total);
-}
+// theta; Z(gamma) is the same for every cell and step (log_exponential_normaliser,
+// abc/forecast.h).
 
 struct KernelChoice {
   int cell = 0;
@@ -41,7 +34,7 @@ class KernelStage {
   KernelStage(const SwitchingEvidence& evidence, const SwitchingFitOptions& options)
       : distances_(evidence.distances()), options_(options) {
     for (const double gamma : options.kernel_gammas) {
-      log_normaliser_.push_back(log_kernel_normaliser(gamma));
+      log_normaliser_.push_back(log_exponential_normaliser(gamma));
     }
     const std::vector<FieldParameters>& support = evidence.support();
     for (const FieldParameters& cell : support) {

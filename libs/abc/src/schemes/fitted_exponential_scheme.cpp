@@ -1,40 +1,15 @@
-#include <array>
 #include <cmath>
 #include <stdexcept>
 
 #include <boost/math/tools/minima.hpp>
 
 #include <abcirl/abc/fitted_exponential_scheme.h>
+#include <abcirl/abc/forecast.h>
 #include <abcirl/abc/kernel.h>
 #include <abcirl/core/format.h>
 #include <abcirl/numerics/log_sum_exp.h>
-#include <abcirl/world/geometry.h>
 
 namespace abcirl {
-namespace {
-
-// |b_h - b_360| for h = 1..360: the distances from one boundary state to every boundary state,
-// computed as predicted_distance() does (positions x + 0.13 u(h)), here at x = 0.
-const std::array<double, kHeadingCount>& boundary_distances() {
-  static const std::array<double, kHeadingCount> distances = [] {
-    std::array<double, kHeadingCount> d{};
-    const Vec2 reference = kStepLength * heading_vector(kHeadingCount);
-    for (int h = 1; h <= kHeadingCount; ++h) {
-      d[static_cast<std::size_t>(h - 1)] = (kStepLength * heading_vector(h) - reference).norm();
-    }
-    return d;
-  }();
-  return distances;
-}
-
-// log Z(gamma) = log sum_h exp(-gamma |b_h - b_360|); the term h = 360 is 1, so no underflow.
-double log_normaliser(double gamma) {
-  double sum = 0.0;
-  for (const double d : boundary_distances()) sum += std::exp(-gamma * d);
-  return std::log(sum);
-}
-
-}  // namespace
 
 FittedExponentialScheme::FittedExponentialScheme(int first, int growth)
     : first_(first), growth_(growth) {
@@ -46,7 +21,7 @@ double FittedExponentialScheme::fit_gamma(double mean_distance) {
   if (!(mean_distance > 0.0)) return kGammaMax;
   const auto negative_log_likelihood = [&](double log_gamma) {
     const double gamma = std::exp(log_gamma);
-    return gamma * mean_distance + log_normaliser(gamma);
+    return gamma * mean_distance + log_exponential_normaliser(gamma);
   };
   // Concave in gamma, so one minimum; searched in log gamma, to 40 bits.
   const auto [log_gamma, value] = boost::math::tools::brent_find_minima(
@@ -63,12 +38,26 @@ void FittedExponentialScheme::begin_run(const RunContext& context) {
   next_checkpoint_ = first_;
   gamma_ = 0.0;
   fitted_.clear();
+  last_log_probability_ = Eigen::VectorXd::Constant(
+      distance_sums_.size(), -std::log(static_cast<double>(support_->size())));
+  profile_ready_ = false;
+  pending_checkpoint_ = -1;
+}
+
+double FittedExponentialScheme::gamma_for_next_step() const {
+  if (seen_ != next_checkpoint_) return gamma_;
+  // A checkpoint reached: gamma from the steps before this one only (computed once, by the
+  // forecast or the step, whichever comes first).
+  if (pending_checkpoint_ != seen_) {
+    pending_gamma_ = fit_gamma(distance_sums_.minCoeff() / static_cast<double>(seen_));
+    pending_checkpoint_ = seen_;
+  }
+  return pending_gamma_;
 }
 
 void FittedExponentialScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
-  // A checkpoint reached: gamma from the steps before this one only.
   if (seen_ == next_checkpoint_) {
-    gamma_ = fit_gamma(distance_sums_.minCoeff() / static_cast<double>(seen_));
+    gamma_ = gamma_for_next_step();
     fitted_.emplace_back(seen_, gamma_);
     next_checkpoint_ = next_checkpoint_ > (1 << 29) / growth_ ? -1 : next_checkpoint_ * growth_;
   }
@@ -77,8 +66,23 @@ void FittedExponentialScheme::step(const StepEvidence& evidence, StepPosterior& 
   posterior.headings = evidence.headings;
   posterior.log_probability = -gamma_ * evidence.distances;  // gamma 0: the uniform prior
   normalise_log_weights(posterior.log_probability);
+  last_log_probability_ = posterior.log_probability;
   distance_sums_ += evidence.distances;
   ++seen_;
+}
+
+void FittedExponentialScheme::forecast(const ForecastEvidence& evidence,
+                                       HeadingForecast& out) const {
+  // The kernel of the forecast step: gamma of the last checkpoint at or before it (fitted on
+  // the steps before it), flat before the first.
+  const double gamma = gamma_for_next_step();
+  if (gamma != last_gamma_ || !profile_ready_) {
+    profile_ = KernelProfile::exponential(gamma);
+    last_gamma_ = gamma;
+    profile_ready_ = true;
+  }
+  forecaster_.forecast(last_log_probability_, *evidence.headings, profile_, out);
+  if (gamma > 0.0) out.set_temperature({"gamma", gamma});
 }
 
 std::vector<std::pair<std::string, std::string>> FittedExponentialScheme::run_facts() const {

@@ -219,13 +219,25 @@ void SmcAbcScheme::begin_run(const RunContext& context) {
     shown_log_probability_(static_cast<Eigen::Index>(k)) =
         std::log(static_cast<double>(counts[k]) / options_.shown);
   }
+  forecasts_.reset(shown_.size());
+  forecasts_.record(shown_log_probability_, 0.0);
+  headings_step_ = -1;
 }
 
 void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
   posterior.particles = &shown_;
   posterior.on_support = false;
   posterior.log_probability = shown_log_probability_;
-  posterior.headings = evidence.simulate(shown_);
+  // The forecast of this step has simulated the shown particles already.
+  posterior.headings =
+      headings_step_ == evidence.index ? shown_headings_ : evidence.simulate(shown_);
+  forecasts_.record(shown_log_probability_, kernel_->step_scale(evidence.distances));
+}
+
+void SmcAbcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+  shown_headings_ = evidence.simulate(shown_);
+  headings_step_ = evidence.index;
+  forecasts_.forecast(*kernel_, shown_headings_, out);
 }
 
 std::vector<std::pair<std::string, std::string>> SmcAbcScheme::run_facts() const {

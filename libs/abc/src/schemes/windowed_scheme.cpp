@@ -15,11 +15,13 @@ void WindowedAbcScheme::begin_run(const RunContext& context) {
   if (support_->empty()) throw std::invalid_argument("windowed ABC needs a discrete prior");
   recent_.clear();
   sum_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(support_->size()));
+  forecasts_.reset(support_->size());
 }
 
 void WindowedAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
   Eigen::VectorXd log_weights;
-  kernel_->log_weights(evidence.distances, log_weights);
+  const double scale = kernel_->step_scale(evidence.distances);
+  kernel_->log_weights_at_scale(evidence.distances, scale, log_weights);
   // Each step's weights are normalised before they are combined, so the Gaussian kernels'
   // per-step scale s does not let one step dominate the window by its units.
   normalise_log_weights(log_weights);
@@ -38,6 +40,11 @@ void WindowedAbcScheme::step(const StepEvidence& evidence, StepPosterior& poster
   posterior.particles = support_;
   posterior.on_support = true;
   posterior.headings = evidence.headings;
+  forecasts_.record(posterior.log_probability, scale);
+}
+
+void WindowedAbcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+  forecasts_.forecast(*kernel_, *evidence.headings, out);
 }
 
 }  // namespace abcirl

@@ -15,10 +15,12 @@ class GridAbcScheme : public Scheme {
   explicit GridAbcScheme(std::unique_ptr<Kernel> kernel);
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
 
  private:
   std::unique_ptr<Kernel> kernel_;
   const std::vector<FieldParameters>* support_ = nullptr;
+  KernelForecastState forecasts_;
 };
 
 /// Windowed grid ABC: the posterior at step t combines the kernel log weights of steps
@@ -30,6 +32,7 @@ class WindowedAbcScheme : public Scheme {
   WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window);
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
 
  private:
   std::unique_ptr<Kernel> kernel_;
@@ -37,6 +40,7 @@ class WindowedAbcScheme : public Scheme {
   const std::vector<FieldParameters>* support_ = nullptr;
   std::deque<Eigen::VectorXd> recent_;  ///< normalised per-step log weights, newest last
   Eigen::VectorXd sum_;                 ///< sum of recent_
+  KernelForecastState forecasts_;
 };
 
 }  // namespace abcirl

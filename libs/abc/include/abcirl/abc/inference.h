@@ -21,6 +21,15 @@ class PosteriorSink {
   /// this step (docs/model.md 5, one-step-ahead), or 0 at the first step.
   virtual void consume(std::size_t method, const StepEvidence& evidence,
                        const StepPosterior& posterior, int one_step_ahead_heading) = 0;
+  /// Called for every method at every step before its posterior of that step, with its
+  /// forecast of the step (Scheme::forecast), valid during the call only. Does nothing by
+  /// default.
+  virtual void consume_forecast(std::size_t method, const ForecastEvidence& evidence,
+                                const HeadingForecast& forecast) {
+    (void)method;
+    (void)evidence;
+    (void)forecast;
+  }
 };
 
 /// Sees every step's shared evidence once, in step order, before the schemes do: for per-run
@@ -35,8 +44,9 @@ class EvidenceObserver {
 struct InferenceCost {
   long long field_terms = 0;  ///< Gaussian terms evaluated for the shared evidence
   double evidence_seconds = 0.0;
-  std::vector<double> scheme_seconds;  ///< per method: begin_run plus every step
-  double observer_seconds = 0.0;       ///< the EvidenceObserver's observe() calls
+  std::vector<double> scheme_seconds;    ///< per method: begin_run plus every step
+  std::vector<double> forecast_seconds;  ///< per method: every forecast
+  double observer_seconds = 0.0;         ///< the EvidenceObserver's observe() calls
 };
 
 /// A scheme broke the contract of Scheme::step (a bug in the scheme, exit 1).
@@ -52,9 +62,16 @@ class SchemeContractError : public std::logic_error {
 void check_step_posterior(const Scheme& scheme, const StepPosterior& posterior, const Prior& prior,
                           int step);
 
+/// Throws SchemeContractError unless `forecast` is a distribution: probabilities in [0, 1]
+/// summing to 1 (to 1e-9).
+void check_forecast(const Scheme& scheme, const HeadingForecast& forecast, int step);
+
 /// Runs every scheme over `trajectory` in one pass: each step's evidence (the fields and the RL
-/// choice of every support cell) is computed once and shared by all schemes. Each method has
-/// its own StepPosterior, checked after every step (check_step_posterior()). Polls for an
+/// choice of every support cell) is computed once and shared by all schemes. At each step every
+/// scheme first forecasts the step from its pre-observation part (Scheme::forecast, passed to
+/// PosteriorSink::consume_forecast), then takes the whole evidence (Scheme::step). Each method
+/// has its own StepPosterior, checked after every step (check_step_posterior()); forecasts are
+/// checked as often as the posterior's normalisation (check_forecast()). Polls for an
 /// interrupt between steps (core/interrupt.h). `continuous_prior` is passed to the schemes
 /// (RunContext::continuous_prior); nullptr lets samplers use the grid's hull. `observer`, when
 /// given, sees every step's evidence too.

@@ -9,6 +9,7 @@ class ExponentialKernel : public Kernel {
  public:
   explicit ExponentialKernel(double gamma = 10.0) : gamma_(gamma) {}
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+  ForecastTemperature temperature(double) const override { return {"gamma", gamma_}; }
 
  private:
   double gamma_;
@@ -22,6 +23,14 @@ class GaussianKernel : public Kernel {
  public:
   explicit GaussianKernel(double bandwidth = 1.0) : bandwidth_(bandwidth) {}
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+  /// s, the population standard deviation of the distances.
+  double step_scale(const Eigen::VectorXd& distances) const override;
+  /// s = 0: every weight 0 (no information).
+  void log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
+                            Eigen::VectorXd& out) const override;
+  ForecastTemperature temperature(double scale) const override {
+    return scale == 0.0 ? ForecastTemperature{} : ForecastTemperature{"s", scale};
+  }
 
  private:
   double bandwidth_;
@@ -33,6 +42,14 @@ class GaussianVarianceKernel : public Kernel {
  public:
   explicit GaussianVarianceKernel(double bandwidth = 1.0) : bandwidth_(bandwidth) {}
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
+  /// s, the population standard deviation of the distances.
+  double step_scale(const Eigen::VectorXd& distances) const override;
+  /// s = 0: every weight 0 (no information).
+  void log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
+                            Eigen::VectorXd& out) const override;
+  ForecastTemperature temperature(double scale) const override {
+    return scale == 0.0 ? ForecastTemperature{} : ForecastTemperature{"s", scale};
+  }
 
  private:
   double bandwidth_;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <abcirl/abc/forecast.h>
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/simulator.h>
 #include <abcirl/abc/spec.h>
@@ -45,7 +46,9 @@ struct RunPosterior {
 
 /// How simulated outcomes become posteriors. Steps arrive in order, so a scheme may keep state
 /// across them (a window, a particle population); begin_run may look at the whole trajectory
-/// (a pooled fit). The interface assumes neither a grid prior nor a single step.
+/// (a pooled fit). The interface assumes neither a grid prior nor a single step. Before each
+/// step a scheme forecasts that step's heading (forecast()), so that every method is scored
+/// by its own predictive distribution (docs/model.md 5).
 /// A scheme has no label of its own: results are labelled with MethodSpec::label(), derived from
 /// the specs it was built from.
 class Scheme {
@@ -53,6 +56,13 @@ class Scheme {
   virtual ~Scheme() = default;
   virtual void begin_run(const RunContext& context) { (void)context; }
   virtual void step(const StepEvidence& evidence, StepPosterior& posterior) = 0;
+  /// The scheme's forecast of the heading of step evidence.index, made before the step is seen
+  /// (docs/model.md 5): from the step's evidence without its observation and the scheme's
+  /// posterior after the previous step (the prior at the first). run_inference calls it before
+  /// step() at every step. `out` may refer to the scheme's state until its next forecast() or
+  /// step(). A scheme that fits something in begin_run must say whether that fit sees later
+  /// steps.
+  virtual void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const = 0;
   /// Per-run facts worth recording (key, value), written beside the results; empty by default.
   virtual std::vector<std::pair<std::string, std::string>> run_facts() const { return {}; }
   /// The scheme's own run-level posterior, after the last step; nullopt (the default) when its

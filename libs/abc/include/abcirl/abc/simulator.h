@@ -45,6 +45,9 @@ class StepSimulator {
   /// RL headings of `particles` for one decision.
   std::vector<int> simulate(const Transition& step, const Points& obstacles,
                             std::span<const FieldParameters> particles) const;
+  /// The same from the decision's position and goal alone (what a forecast may know).
+  std::vector<int> simulate(const Vec2& position, const Vec2& goal, const Points& obstacles,
+                            std::span<const FieldParameters> particles) const;
 
   FieldEvaluation mode() const { return evaluator_.mode(); }
   const std::vector<FieldParameters>& support() const { return *support_; }

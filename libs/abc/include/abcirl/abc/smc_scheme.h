@@ -52,6 +52,11 @@ inline constexpr int kMaxSmcStages = 60;
 /// for this scheme, and the per-step entropy is that of the shown particles (at most
 /// log2(shown) bits), not comparable with a grid posterior's.
 ///
+/// Its forecast of step t (docs/model.md 5) is the shown particles through the kernel read as a
+/// distribution over the boundary states (a Gaussian kernel at the spread of the grid cells'
+/// distances of step t - 1; flat at the first step). Like the per-step posteriors it is not
+/// out of sample: the population has seen the whole run.
+///
 /// Single-threaded and seeded: the same run gives the same bytes whatever else runs in
 /// parallel.
 class SmcAbcScheme : public Scheme {
@@ -60,6 +65,7 @@ class SmcAbcScheme : public Scheme {
   /// Throws std::invalid_argument when neither a continuous prior nor a grid prior is given.
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
   /// stages, final ESS, mean acceptance rate of the moves, particle simulations.
   std::vector<std::pair<std::string, std::string>> run_facts() const override;
   std::optional<RunPosterior> run_posterior() const override { return population_; }
@@ -91,6 +97,9 @@ class SmcAbcScheme : public Scheme {
   long long simulations_ = 0;
   long long proposals_ = 0;
   long long accepted_ = 0;
+  KernelForecastState forecasts_;
+  mutable int headings_step_ = -1;           ///< step whose shown headings headings_ holds
+  mutable std::vector<int> shown_headings_;  ///< RL headings of shown_ at that step
 };
 
 /// Systematic resampling (one portable uniform): `count` indices into `weights` (normalised,

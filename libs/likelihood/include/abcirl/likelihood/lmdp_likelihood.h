@@ -26,6 +26,32 @@ void lmdp_log_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                      const Eigen::Ref<const Eigen::VectorXd>& attractive,
                      const LmdpWeights& weights, Eigen::VectorXd& log_policy);
 
+/// The exponent -v_w(b) = -(w_r r + w_g g) of one boundary state (docs/model.md 6), with the
+/// rounding every policy evaluation here uses.
+inline double lmdp_exponent(double repulsive, double attractive, const LmdpWeights& weights) {
+  return -(weights(0) * repulsive + weights(1) * attractive);
+}
+
+/// The normaliser of the policy at one decision, in the two parts lmdp_log_probability forms:
+/// log pi(b_h | x) = (lmdp_exponent(h) - top) - log_sum.
+struct LmdpNormaliser {
+  double top = 0.0;      ///< the largest exponent
+  double log_sum = 0.0;  ///< log sum_b exp(exponent(b) - top)
+};
+
+/// The normaliser of the policy at one decision.
+LmdpNormaliser lmdp_normaliser(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                               const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                               const LmdpWeights& weights);
+
+/// Adds `scale` pi(b_h | x) to accumulator[h - 1] (360 entries) and returns the normaliser,
+/// for mixtures of policies held in linear form (a forecast, docs/model.md 5). Only the states
+/// in blocks of 8 neighbours that hold one within 60 ln 2 of the largest exponent are added;
+/// each state left out weighs less than 2^-60 of the most probable one.
+LmdpNormaliser lmdp_add_policy(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
+                               const Eigen::Ref<const Eigen::VectorXd>& attractive,
+                               const LmdpWeights& weights, double scale, double* accumulator);
+
 /// log pi(b_h | x) of the single heading `heading` (1..360); cheaper than lmdp_log_policy.
 double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
                             const Eigen::Ref<const Eigen::VectorXd>& attractive,
@@ -160,6 +186,22 @@ WeightFit fit_weights(const LikelihoodData& data, const WeightBounds& bounds,
 WeightFit fit_weights(const LikelihoodData& data, std::span<const int> columns,
                       const WeightBounds& bounds, const LmdpWeights& start,
                       const WeightSolverOptions& options = {});
+
+/// Columns of a LikelihoodData whose weights lie on one ray w = beta (alpha, 1 - alpha).
+struct RayColumns {
+  double alpha = 0.0;
+  std::vector<int> columns;  ///< indices into LikelihoodData::steps()
+};
+
+/// The beta in [beta_min, beta_max] minimising sum_k NLL(beta (alpha_k, 1 - alpha_k)) over each
+/// ray's columns at the data's current sigma: the inverse temperature of a policy whose sigma
+/// and alpha are given (a plug-in of known parameters, docs/model.md 5). Each term is convex in
+/// w and w is linear in beta, so the sum is convex in beta: Newton steps on its derivative
+/// inside a bracket that shrinks at every step, a bisection in log beta where a step leaves
+/// the bracket. Converged when a step moves beta by at most 1e-9 of it. `beta_min` for an
+/// empty set.
+double fit_beta_along_rays(const LikelihoodData& data, const std::vector<RayColumns>& rays,
+                           double beta_min = 1e-2, double beta_max = 1e6);
 
 /// `weights` moved into `bounds` (alpha and beta clamped); alpha = 1/2 when w = 0.
 LmdpWeights project_weights(const LmdpWeights& weights, const WeightBounds& bounds);

@@ -1,10 +1,12 @@
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <abcirl/abc/scheme.h>
+#include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/likelihood/pooled_mle.h>
 #include <abcirl/likelihood/run_fits.h>
 
@@ -23,6 +25,15 @@ namespace abcirl {
 /// checkpoint no beta has been fitted and the posterior is the uniform prior. It uses the
 /// shared evidence's fields, so it costs no field evaluation per step; the fits evaluate their
 /// own. Needs a discrete prior.
+///
+/// Its forecast of step t (docs/model.md 5) is the posterior mixture of the cells' policies,
+/// q_t(h) = sum_i p_{t-1,i} pi_{theta_i, beta}(b_h | x_t), at the beta of step t; before the first
+/// checkpoint, where no beta exists, the uniform heading distribution. Cells below 2^-64 of the
+/// most probable one, and states below 2^-60 of a policy's largest, are left out of the linear
+/// mixture (together under 2^-55 of the mass); a heading whose forecast probability is below
+/// 2^-20 takes its log from the exact sum over every cell in log space, so the log score is
+/// exact in the tails too. The per-cell normalisers computed for the forecast serve the step's
+/// posterior as well.
 class LikelihoodScheme : public Scheme {
  public:
   explicit LikelihoodScheme(RunFitOptions options = {});
@@ -30,6 +41,7 @@ class LikelihoodScheme : public Scheme {
   /// without a discrete prior and NumericalError when a fit fails.
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
   /// pooled_sigma, pooled_alpha, pooled_beta, pooled_nll ("n/a" when not finite) and
   /// pooled_status of the all-steps fit, and the checkpoints' betas.
   std::vector<std::pair<std::string, std::string>> run_facts() const override;
@@ -38,9 +50,37 @@ class LikelihoodScheme : public Scheme {
   const RunFits& fits() const { return fits_; }
 
  private:
+  /// The cells' policies at one step and beta: their normalisers, computed as they are needed,
+  /// and the exact log mass of the forecast's mixture at one heading (its tail).
+  class PolicyMixture : public ForecastTail {
+   public:
+    void reset(int index, double beta, const BoundaryFields& fields,
+               const std::vector<int>& sigma_column, const std::vector<FieldParameters>& support,
+               const Eigen::VectorXd& log_probability);
+    bool holds(int index, double beta) const { return index_ == index && beta_ == beta; }
+    /// log pi_i(b_h | x) of cell i.
+    double log_policy(std::size_t cell, int heading) const;
+    /// Adds p_i pi_i to `masses` and records cell i's normaliser.
+    void add_cell(std::size_t cell, double probability, std::array<double, kHeadingCount>& masses);
+    double log_mass(int heading) const override;
+
+   private:
+    const LmdpNormaliser& normaliser(std::size_t cell) const;
+    int index_ = -1;
+    double beta_ = 0.0;
+    const BoundaryFields* fields_ = nullptr;
+    const std::vector<int>* sigma_column_ = nullptr;
+    const std::vector<FieldParameters>* support_ = nullptr;
+    Eigen::VectorXd log_probability_;  ///< the mixture's weights: the previous posterior
+    mutable std::vector<LmdpNormaliser> normalisers_;
+    mutable std::vector<char> known_;
+  };
+
   RunFitOptions options_;
   RunFits fits_;
   const std::vector<FieldParameters>* support_ = nullptr;
+  Eigen::VectorXd last_log_probability_;  ///< the posterior of the last step
+  mutable PolicyMixture mixture_;
 };
 
 /// log pi_theta(b_h | x) at inverse temperature `beta` for every cell of `support`, given one
