@@ -19,7 +19,7 @@ layers=(
   "likelihood_scheme libs/likelihood_scheme abc likelihood numerics"
   "switching    libs/switching    abc likelihood numerics"
   "results      libs/results      world"
-  "evaluation   libs/evaluation   abc results numerics"
+  "evaluation   libs/evaluation   abc likelihood results numerics"
   "experiments  experiments       evaluation results likelihood likelihood_scheme switching"
   "analysis     analysis          results numerics"
   "report       reports           analysis results evaluation controllers"

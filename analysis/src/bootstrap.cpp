@@ -50,4 +50,52 @@ PairedDifference paired_median_difference(std::span<const double> a, std::span<c
   return result;
 }
 
+PairedDifference clustered_median_difference(std::span<const double> a, std::span<const double> b,
+                                             std::span<const long long> clusters,
+                                             std::uint64_t seed, int resamples) {
+  if (a.size() != b.size() || a.size() != clusters.size()) {
+    throw std::invalid_argument("clustered difference: sizes differ");
+  }
+  if (a.empty()) throw std::invalid_argument("clustered difference: no pairs");
+  if (resamples < 1) throw std::invalid_argument("clustered difference: resamples < 1");
+  // The pairs' differences grouped by cluster, clusters in order of first appearance.
+  std::vector<long long> ids;
+  std::vector<std::vector<double>> members;
+  std::vector<double> difference(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    difference[k] = a[k] - b[k];
+    const auto found = std::find(ids.begin(), ids.end(), clusters[k]);
+    if (found == ids.end()) {
+      ids.push_back(clusters[k]);
+      members.push_back({difference[k]});
+    } else {
+      members[static_cast<std::size_t>(found - ids.begin())].push_back(difference[k]);
+    }
+  }
+  PairedDifference result;
+  result.pairs = static_cast<int>(a.size());
+  result.median_a = median(a);
+  result.median_b = median(b);
+  result.median_difference = median(difference);
+  const std::size_t n = members.size();
+  std::mt19937_64 generator(seed);
+  std::vector<double> medians(static_cast<std::size_t>(resamples));
+  std::vector<double> sample;
+  for (double& resample_median : medians) {
+    sample.clear();
+    for (std::size_t draw = 0; draw < n; ++draw) {
+      const double u = static_cast<double>(generator() >> 11) * 0x1.0p-53;
+      const auto& cluster =
+          members[std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)))];
+      sample.insert(sample.end(), cluster.begin(), cluster.end());
+    }
+    std::sort(sample.begin(), sample.end());
+    resample_median = sorted_quantile(sample, 0.5);
+  }
+  std::sort(medians.begin(), medians.end());
+  result.low = sorted_quantile(medians, 0.025);
+  result.high = sorted_quantile(medians, 0.975);
+  return result;
+}
+
 }  // namespace abcirl

@@ -69,11 +69,15 @@ GaussianOppositeEvidence judge_gaussian_opposite(const ResultSet& results) {
   GaussianOppositeEvidence evidence;
   // P(epsilon > 90) of each run of one method (all steps), keyed by experiment, AI and set.
   using RunKey = std::tuple<std::string, int, long long>;
+  // Runs that repeat another experiment's trajectory count once (docs/model.md 5).
+  const std::vector<const ExperimentResults*> list = experiment_list(results);
+  const auto repeated = repeated_runs(list);
   const auto opposite_by_run = [&](const std::string& method) {
     std::map<RunKey, double> values;
-    for (const ExperimentResults& experiment : results.experiments) {
-      for (const EpsilonRecord* row : epsilon_rows(experiment, 0, method, "all")) {
-        values[{experiment.name, row->ai, row->set}] = summarize_epsilon(row->probability).p_gt90;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      for (const EpsilonRecord* row : epsilon_rows(*list[k], 0, method, "all")) {
+        if (repeated.count({k, row->ai, row->set})) continue;
+        values[{list[k]->name, row->ai, row->set}] = summarize_epsilon(row->probability).p_gt90;
       }
     }
     return values;
@@ -96,7 +100,8 @@ GaussianOppositeEvidence judge_gaussian_opposite(const ResultSet& results) {
         if (summarize_epsilon(g).p_gt90 > summarize_epsilon(e).p_gt90) ++evidence.higher;
       }
     }
-    scheme.paired = paired_by_key(opposite_by_run(gaussian), opposite_by_run(exponential));
+    scheme.paired = paired_by_key(opposite_by_run(gaussian), opposite_by_run(exponential),
+                                  [](const RunKey& key) { return std::get<2>(key); });
     // Threshold: higher when the 95% interval of the per-run paired difference lies above 0,
     // in every scheme (reproduced) or some (partly).
     if (scheme.paired && scheme.paired->low > 0.0) ++evidence.schemes_higher;

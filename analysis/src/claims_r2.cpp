@@ -44,11 +44,15 @@ template <typename KeyOf>
 auto r2_by_key(const std::vector<const ExperimentResults*>& experiments, int ai,
                const std::vector<std::string>& methods, const std::string& subset, KeyOf key_of) {
   using Key = decltype(key_of(*experiments.front(), std::pair<int, long long>{}, methods.front()));
+  // Runs that repeat another experiment's trajectory count once (docs/model.md 5).
+  const auto repeated = repeated_runs(experiments);
   std::map<Key, double> values;
-  for (const ExperimentResults* experiment : experiments) {
+  for (std::size_t k = 0; k < experiments.size(); ++k) {
     for (const std::string& method : methods) {
-      for (const auto& [run, value] : metric_by_run(*experiment, ai, method, subset, Metric::kR2)) {
-        values[key_of(*experiment, run, method)] = value;
+      for (const auto& [run, value] :
+           metric_by_run(*experiments[k], ai, method, subset, Metric::kR2)) {
+        if (repeated.count({k, run.first, run.second})) continue;
+        values[key_of(*experiments[k], run, method)] = value;
       }
     }
   }
@@ -65,6 +69,9 @@ std::optional<double> true_alpha_of(const ResultSet& results, int ai) {
 }
 
 bool is_alpha_one(double alpha) { return std::abs(alpha - 1.0) <= kClaimTie; }
+
+// The obstacle set of a run key (experiment or AI, set, method): the bootstrap's cluster.
+constexpr auto set_of_key = [](const auto& key) -> long long { return std::get<1>(key); };
 
 }  // namespace
 
@@ -123,7 +130,7 @@ Ai2HardestEvidence judge_ai2_hardest(const ResultSet& results) {
   int below_every = 0;
   for (const int ai : results.ais) {
     if (ai == kTarget) continue;
-    const auto difference = paired_by_key(target_keyed, keyed(ai));
+    const auto difference = paired_by_key(target_keyed, keyed(ai), set_of_key);
     if (!difference) continue;
     if (difference->high < 0.0) ++below_every;
     evidence.versus.emplace_back(ai, *difference);
@@ -234,10 +241,18 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
           r2_over_methods(*experiment, ai, methods, "primary", "map");
       map_values.insert(map_values.end(), map_part.begin(), map_part.end());
       if (!ai_values.empty() && median(ai_values) <= 0.5) {
-        // The bootstrap interval of the median: that of the paired difference to 0.5, shifted.
-        const std::vector<double> half(ai_values.size(), 0.5);
-        const PairedDifference interval = paired_median_difference(ai_values, half);
-        target.weak.push_back({ai, median(ai_values), interval.low + 0.5, interval.high + 0.5});
+        // The bootstrap interval of the median: that of the paired difference to 0.5, shifted,
+        // resampling obstacle sets.
+        const auto keyed = r2_by_key(
+            {experiment}, ai, methods, "primary",
+            [](const ExperimentResults&, const std::pair<int, long long>& run,
+               const std::string& method) { return std::tuple(run.first, run.second, method); });
+        auto half = keyed;
+        for (auto& [key, value] : half) value = 0.5;
+        const std::optional<PairedDifference> interval = paired_by_key(keyed, half, set_of_key);
+        if (interval) {
+          target.weak.push_back({ai, median(ai_values), interval->low + 0.5, interval->high + 0.5});
+        }
         if (std::find(evidence.weak_ais.begin(), evidence.weak_ais.end(), ai) ==
             evidence.weak_ais.end()) {
           evidence.weak_ais.push_back(ai);
@@ -324,7 +339,7 @@ AvoidanceSecondaryEvidence judge_avoidance_secondary(const ResultSet& results) {
         [](const ExperimentResults&, const std::pair<int, long long>& run,
            const std::string& method) { return std::tuple(run.first, run.second, method); });
   };
-  evidence.paired = paired_by_key(keyed(evidence.alpha_one), keyed(evidence.others));
+  evidence.paired = paired_by_key(keyed(evidence.alpha_one), keyed(evidence.others), set_of_key);
   const int compared = static_cast<int>(evidence.medians.size());
   const bool lowest =
       evidence.paired ? evidence.paired->high < 0.0 : compared > 0 && 2 * evidence.lower > compared;

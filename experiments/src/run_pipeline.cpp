@@ -55,6 +55,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   AnalysisOptions analysis_options;
   if (task.first_of_group) analysis_options.snapshot_steps = spec.snapshot_steps;
   analysis_options.keep_posteriors = spec.posteriors;
+  analysis_options.evaluation = spec.evaluation;
   if (task.truth) {
     analysis_options.true_primary = task.truth->primary;
     analysis_options.true_secondary = task.truth->secondary;
@@ -71,6 +72,7 @@ void compute_run(const BatchSpec& spec, const RunTask& task, const std::string& 
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
+    timings.push_back({spec.methods[m].label(), "forecast", cost.forecast_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle) mle = pooled_mle_rows(analysed, schemes, spec.evaluation, timings);

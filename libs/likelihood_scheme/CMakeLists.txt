@@ -3,6 +3,6 @@
 # (register_likelihood_methods). The only library that depends on both abc and likelihood for
 # the scheme interface; experiments/ links it.
 abcirl_add_library(likelihood_scheme
-  SOURCES src/likelihood_scheme.cpp src/oracle_plug_in.cpp
+  SOURCES src/likelihood_scheme.cpp
   PUBLIC abcirl::abc abcirl::likelihood
   PRIVATE abcirl::numerics)

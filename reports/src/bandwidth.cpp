@@ -139,7 +139,7 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
                          {"runs", Align::kRight},
                          {"log score", Align::kRight},
                          {"vs U", Align::kRight},
-                         {"angular error", Align::kRight},
+                         {"CRPS", Align::kRight},
                          {"held-out log score", Align::kRight}});
     for (const auto& [family, list] : sweep_methods(sweep)) {
       for (const auto& [bandwidth, method] : list) {
@@ -152,8 +152,7 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
         table.add_row(
             {family, format_significant(bandwidth, 3), code_span(method_alias(method)),
              std::to_string(scores.size()), format_summary(summarize(scores), 3), versus,
-             format_summary(summarize(metric_values(one, 0, method, "all", Metric::kAngularError)),
-                            2),
+             format_summary(summarize(metric_values(one, 0, method, "all", Metric::kCrps)), 2),
              format_summary(
                  summarize(metric_values(one, 0, method, "all", Metric::kHeldOutLogScore)), 3)});
       }

@@ -6,50 +6,87 @@
 #include <abcirl/analysis/bootstrap.h>
 #include <abcirl/analysis/method_comparison.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/evaluation/scores.h>
+#include <abcirl/core/format.h>
+#include <abcirl/numerics/statistics.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/sections.h>
 
 namespace abcirl::report {
 
+namespace {
+
+// The median over runs of a method's forecast temperature (scores.csv or held_out.csv), with
+// its name, e.g. "gamma 10"; "n/a" without one.
+std::string temperature_cell(const ExperimentResults& experiment, const std::string& method,
+                             const std::string& subset, bool held) {
+  std::vector<double> values;
+  std::string name;
+  const auto add = [&](const ForecastScoreRecord& row) {
+    if (row.method != method || row.subset != subset || !row.temperature) return;
+    values.push_back(*row.temperature);
+    name = row.temperature_name;
+  };
+  if (held) {
+    for (const HeldOutRecord& row : experiment.held_out) add(row);
+  } else {
+    for (const ScoreRecord& row : experiment.scores) add(row);
+  }
+  if (values.empty()) return "n/a";
+  return name + " " + format_significant(median(values), 3);
+}
+
+// "= alias" when every held-out row of `method` copies another method's forecast.
+std::string identical_note(const ExperimentResults& experiment, const std::string& method) {
+  std::string origin;
+  for (const HeldOutRecord& row : experiment.held_out) {
+    if (row.method != method) continue;
+    if (row.identical_to.empty()) return "";
+    origin = row.identical_to;
+  }
+  return origin.empty() ? "" : " (= " + method_alias(origin) + ")";
+}
+
+}  // namespace
+
 std::string comparison_section(const ResultSet& results) {
   std::string text = "## Out-of-sample comparison of the methods\n\n";
   const std::vector<std::string> study = study_methods(results);
   const std::string reference = study.empty() ? std::string() : study.front();
   text +=
-      "Every method forecasts the heading of step t from what it knew before t, and is scored "
-      "on the heading observed (scores.csv, held_out.csv; docs/formats.md):\n\n"
-      "- **log score**: the mean over a run's steps (t >= 1) of log q_t(h_t), in nats, where "
-      "q_t(h) = sum_i p_{t-1,i} [h*_{t,i} = h] is the posterior of step t - 1 pushed through "
-      "step t's RL headings (a windowed scheme: its window ending at t - 1), mixed with a "
-      "uniform distribution of weight " +
-      format_fixed(kPredictiveFloor, 2) + " over the 360 headings so that a miss costs log(" +
-      format_fixed(kPredictiveFloor, 2) +
-      "/360) = " + format_fixed(std::log(kPredictiveFloor / 360.0), 2) +
-      " rather than minus infinity; the uniform distribution itself scores log(1/360) = " +
-      format_fixed(-std::log(360.0), 2) +
-      ";\n"
-      "- **angular error**: the mean angle in degrees between the forecast's most probable "
-      "heading and the observed one;\n"
-      "- **in-sample log score**: the same score under the posterior of step t itself, for "
-      "contrast (what the study's measures reward);\n"
-      "- **held-out**: fitted on the first half of an AI's obstacle sets (the pooled estimate "
-      "of estimates.csv, median over those runs: a grid cell, or the `mle` fit) and scored "
-      "as a point forecast, smoothed the same way, on every step of the other half;\n"
-      "- baselines: `U` (uniform-prior), the flat posterior's forecast, and `T` (true-theta), "
-      "the RL controller at the run's true parameters, whose angular error measures the misfit "
-      "between the APF controller that made the data and the one-step LMDP controller every "
-      "method fits (a fitted theta can come closer). A point forecast scores "
-      "-0.01 on a hit and -10.5 on a miss, so `T` and the held-out fits can have a worse log "
-      "score than a spread-out forecast with fewer exact hits.\n\n";
+      "Every method forecasts the heading of step t as a distribution over the 360 headings "
+      "before it sees the step, from its posterior after step t - 1 and its own observation "
+      "model (docs/model.md 5, \"Forecasts\"), and is scored on the heading observed, on "
+      "every step (scores.csv, held_out.csv; docs/formats.md):\n\n"
+      "- **log score**: the mean of log q_t(h_t) in nats (higher is better; the uniform "
+      "distribution scores log(1/360) = " +
+      format_fixed(-std::log(360.0), 3) +
+      "); no floor is mixed in;\n"
+      "- **CRPS**: the circular continuous ranked probability score in degrees, E d(H, h_t) - "
+      "E d(H, H') / 2 with d the angle between headings (lower is better; 45 for the uniform "
+      "distribution); **spread** is its second term E d(H, H'), the forecast's sharpness;\n"
+      "- **temperature**: what sets the forecast's sharpness, the median over runs of the "
+      "kernel's gamma, a Gaussian kernel's scale s (of the previous step) or the policy's beta;\n"
+      "- **mode error**, a point forecast's score: the angle between the forecast's most "
+      "probable heading and the observed one;\n"
+      "- **held-out**: fitted on the first half of an AI's obstacle sets (theta: the median "
+      "pooled estimate; the temperature: the median of the training runs'), then forecast on "
+      "every step of the other half; methods that forecast identically by construction are "
+      "marked `(= ...)`;\n"
+      "- baselines: `U` 1/360 for every heading; `PP` the uniform grid prior through the "
+      "study's kernel (what grid ABC forecasts before it has seen a step); `OR` the LMDP policy "
+      "at the true theta with beta fitted on earlier steps (what the methods' model does with "
+      "the truth plugged in, not a ceiling); `TC` the APF controller that made the data with an "
+      "exponential noise model fitted on earlier steps, an upper reference (the data are "
+      "deterministic given it).\n\n";
   if (!reference.empty()) {
     text += "`vs " + method_alias(reference) +
             "`: the median paired difference of the log score (runs paired by AI and obstacle "
             "set) to the study's " +
             code_span(reference) +
-            " with its bootstrap 95% interval (2000 resamples, fixed seed); an interval that "
-            "excludes 0 is a difference.\n\n";
+            " with its 95% interval from a cluster bootstrap over obstacle sets (2000 "
+            "resamples, fixed seed; docs/model.md 5, \"Intervals\"); an interval that excludes "
+            "0 is a difference.\n\n";
   }
   std::vector<std::string> legend;
   for (const ExperimentResults& experiment : results.experiments) {
@@ -57,19 +94,21 @@ std::string comparison_section(const ResultSet& results) {
     for (const std::string& subset : controller_subsets(experiment)) {
       MarkdownTable table({{"method"},
                            {"runs", Align::kRight},
+                           {"temperature", Align::kRight},
                            {"log score", Align::kRight},
                            {"vs " + method_alias(reference), Align::kRight},
-                           {"angular error", Align::kRight},
-                           {"in-sample log score", Align::kRight},
+                           {"CRPS", Align::kRight},
+                           {"spread", Align::kRight},
+                           {"mode error", Align::kRight},
+                           {"held-out temperature", Align::kRight},
                            {"held-out log score", Align::kRight},
-                           {"held-out angular error", Align::kRight}});
+                           {"held-out CRPS", Align::kRight}});
       std::vector<std::string> methods = scored_methods(experiment, Metric::kLogScore);
       for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
         if (std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
         // Held-out-only methods (the pooled MLE) go before the baselines.
-        const auto baseline = std::find_if(methods.begin(), methods.end(), [](const auto& m) {
-          return m == kUniformBaseline || m == kTruthBaseline;
-        });
+        const auto baseline = std::find_if(methods.begin(), methods.end(),
+                                           [](const auto& m) { return is_baseline(m); });
         methods.insert(baseline, method);
       }
       for (const std::string& method : methods) {
@@ -88,13 +127,22 @@ std::string comparison_section(const ResultSet& results) {
             versus = format_difference(*d, 4);
           }
         }
+        std::vector<double> spread;
+        for (const ScoreRecord& row : experiment.scores) {
+          if (row.method == method && row.subset == subset && row.spread) {
+            spread.push_back(*row.spread);
+          }
+        }
         table.add_row({code_span(method_alias(method)),
                        std::to_string(std::max(scores.size(), held.size())),
+                       temperature_cell(experiment, method, subset, false),
                        format_summary(summarize(scores), 3), versus,
-                       format_summary(summarize(values(Metric::kAngularError)), 2),
-                       format_summary(summarize(values(Metric::kInSampleLogScore)), 3),
-                       format_summary(summarize(held), 3),
-                       format_summary(summarize(values(Metric::kHeldOutAngularError)), 2)});
+                       format_summary(summarize(values(Metric::kCrps)), 2),
+                       format_summary(summarize(spread), 1),
+                       format_summary(summarize(values(Metric::kModeError)), 2),
+                       temperature_cell(experiment, method, subset, true),
+                       format_summary(summarize(held), 3) + identical_note(experiment, method),
+                       format_summary(summarize(values(Metric::kHeldOutCrps)), 2)});
       }
       text += "### " + experiment_title(experiment) + ", " + subset + " controller\n\n" +
               table.render() + "\n";

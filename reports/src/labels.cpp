@@ -18,7 +18,9 @@ std::string format_difference(const PairedDifference& difference, int decimals) 
 
 std::string method_alias(const std::string& method) {
   if (method == kUniformBaseline) return "U";
-  if (method == kTruthBaseline) return "T";
+  if (method == kPriorPredictiveBaseline) return "PP";
+  if (method == kOracleBaseline) return "OR";
+  if (method == kTrueControllerBaseline) return "TC";
   if (method == "mle") return "MLE";
   if (method == "likelihood") return "LIK";
   if (method.rfind("fitted-exponential", 0) == 0) return "FE";
@@ -53,8 +55,17 @@ std::string method_legend(const std::vector<std::string>& methods) {
   for (const std::string& method : methods) {
     const std::string alias = method_alias(method);
     std::string meaning = code_span(method);
-    if (method == kUniformBaseline) meaning += " (baseline: the flat posterior)";
-    if (method == kTruthBaseline) meaning += " (ceiling: the RL controller at the true theta)";
+    if (method == kUniformBaseline) meaning += " (baseline: 1/360 for every heading)";
+    if (method == kPriorPredictiveBaseline) {
+      meaning += " (baseline: the uniform grid prior through the exponential kernel, gamma 10)";
+    }
+    if (method == kOracleBaseline) {
+      meaning += " (baseline: the LMDP policy at the true theta, beta fitted on earlier steps)";
+    }
+    if (method == kTrueControllerBaseline) {
+      meaning +=
+          " (upper reference: the APF controller that made the data, exponential noise fitted)";
+    }
     if (method == "mle") meaning += " (pooled likelihood fit)";
     parts.push_back(alias == method ? meaning : code_span(alias) + " = " + meaning);
   }

@@ -17,12 +17,70 @@ namespace {
 
 using Column = MarkdownTable::Column;
 
+// "X [low, high]" of `method` minus `reference` on `metric`, or "n/a".
+std::string gain(const std::vector<const ExperimentResults*>& experiments,
+                 const std::string& method, const std::string& reference, Metric metric,
+                 int decimals) {
+  const auto d = compare_methods(experiments, 0, method, reference, "all", metric);
+  return d ? format_difference(*d, decimals) : std::string("n/a");
+}
+
+// Methods of `methods` whose paired difference to `reference` on `metric` lies wholly on the
+// worse side of 0.
+std::vector<std::string> losing_to(const std::vector<const ExperimentResults*>& experiments,
+                                   const std::vector<std::string>& methods,
+                                   const std::string& reference, Metric metric) {
+  std::vector<std::string> losers;
+  for (const std::string& method : methods) {
+    const auto d = compare_methods(experiments, 0, method, reference, "all", metric);
+    if (!d) continue;
+    const bool worse = higher_is_better(metric) ? d->high < 0.0 : d->low > 0.0;
+    if (worse) losers.push_back(code_span(method_alias(method)));
+  }
+  return losers;
+}
+
+std::string scores_line(const std::vector<const ExperimentResults*>& experiments,
+                        const std::vector<std::string>& methods, const std::string& label,
+                        Metric log_metric, Metric crps_metric) {
+  const std::string best = best_method(experiments, methods, "all", log_metric);
+  if (best.empty()) return "";
+  std::string line = label + ", the best log score is " + code_span(method_alias(best)) +
+                     "'s: " + gain(experiments, best, kUniformBaseline, log_metric, 3) +
+                     " nats a step above `U` and " +
+                     gain(experiments, best, kPriorPredictiveBaseline, log_metric, 3) +
+                     " above `PP`; its CRPS differs from theirs by " +
+                     gain(experiments, best, kUniformBaseline, crps_metric, 2) + " and " +
+                     gain(experiments, best, kPriorPredictiveBaseline, crps_metric, 2) +
+                     " degrees (negative is better)";
+  const std::vector<std::string> below_u =
+      losing_to(experiments, methods, kUniformBaseline, log_metric);
+  const std::vector<std::string> below_pp =
+      losing_to(experiments, methods, kPriorPredictiveBaseline, log_metric);
+  line += ". On the log score " + (below_u.empty() ? std::string("no method") : join(below_u)) +
+          " loses to `U` and " + (below_pp.empty() ? std::string("no method") : join(below_pp)) +
+          " to `PP`";
+  const std::vector<std::string> below_crps =
+      losing_to(experiments, methods, kUniformBaseline, crps_metric);
+  line += "; on the CRPS " + (below_crps.empty() ? std::string("no method") : join(below_crps)) +
+          " loses to `U`";
+  const std::vector<std::string> below_oracle =
+      losing_to(experiments, methods, kOracleBaseline, log_metric);
+  if (!below_oracle.empty()) {
+    line += "; " + std::to_string(below_oracle.size()) + " of " + std::to_string(methods.size()) +
+            " score below `OR`";
+  }
+  return line + ".";
+}
+
 std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& claims) {
   const std::vector<const ExperimentResults*> experiments = experiment_list(results);
   const std::vector<std::string> methods = posterior_methods(results);
   const std::vector<std::string> study = study_methods(results);
   std::string text;
-  const auto bullet = [&](const std::string& line) { text += "- " + line + "\n"; };
+  const auto bullet = [&](const std::string& line) {
+    if (!line.empty()) text += "- " + line + "\n";
+  };
 
   int reproduced = 0, partly = 0, not_reproduced = 0;
   for (const Claim& claim : claims) {
@@ -33,89 +91,49 @@ std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& 
   bullet("Of the study's " + std::to_string(claims.size()) + " claims checked here, " +
          std::to_string(reproduced) + " are reproduced, " + std::to_string(partly) +
          " partly and " + std::to_string(not_reproduced) + " not (table below).");
-
-  // Every method against the flat posterior, out of sample.
-  const DirectionCounts versus_uniform =
-      count_directions(experiments, methods, kUniformBaseline, "all", Metric::kLogScore);
-  const std::string best = best_method(experiments, methods, "all", Metric::kLogScore);
-  if (!best.empty()) {
-    const auto vs_uniform =
-        compare_methods(experiments, 0, best, kUniformBaseline, "all", Metric::kLogScore);
-    std::string line =
-        "Out of sample (the log score of the observed heading under the forecast "
-        "from the steps before it, all experiments and steps), " +
-        std::to_string(versus_uniform.higher) + " of " + std::to_string(methods.size()) +
-        " methods beat the uniform prior, " + std::to_string(versus_uniform.no_difference) +
-        " tie with it and " + std::to_string(versus_uniform.lower) +
-        " do worse (95% bootstrap interval of the median paired difference). "
-        "The best is " +
-        code_span(best);
-    if (vs_uniform) line += ", " + format_difference(*vs_uniform, 4) + " nats a step above it";
-    if (!study.empty() && study.front() != best) {
-      const auto vs_study =
-          compare_methods(experiments, 0, best, study.front(), "all", Metric::kLogScore);
-      if (vs_study) {
-        line += " and " + format_difference(*vs_study, 4) + " above the study's " +
-                code_span(study.front());
-      }
-    }
-    bullet(line + ".");
-  }
-  // In-sample inflation: the same score with the posterior of the scored step itself.
-  if (!study.empty()) {
-    std::vector<double> in_sample =
-        metric_values(experiments, 0, study.front(), "all", Metric::kInSampleLogScore);
-    std::vector<double> out_of_sample =
-        metric_values(experiments, 0, study.front(), "all", Metric::kLogScore);
-    if (!in_sample.empty() && in_sample.size() == out_of_sample.size()) {
-      const PairedDifference gap = paired_median_difference(in_sample, out_of_sample);
-      bullet("In-sample scores flatter: for " + code_span(study.front()) +
-             " the log score of a step under its own posterior exceeds the out-of-sample "
-             "score by " +
-             format_difference(gap, 4) +
-             " nats; the study's R-squared, epsilon and entropy are all in-sample measures "
-             "of this kind.");
-    }
-  }
-  // Held out, a point forecast's log score mostly counts exact hits (section "Out-of-sample
-  // comparison"), so the methods are ranked by their angular error there.
+  bullet(
+      "Every method is scored by its own forecast of each heading, a distribution over the 360 "
+      "headings made before the step (log score in nats, circular CRPS in degrees; all "
+      "experiments, all steps; median paired differences with 95% cluster-bootstrap intervals "
+      "over obstacle sets). The baselines: `U` 1/360 for every heading; `PP` the uniform grid "
+      "prior through the study's kernel; `OR` the LMDP policy at the true theta with a fitted "
+      "beta, which a fitted theta can beat; `TC` the APF controller that made the data with a "
+      "fitted noise model, an upper reference.");
+  bullet(scores_line(experiments, methods, "Forecasting along each run (sequential)",
+                     Metric::kLogScore, Metric::kCrps));
   std::vector<std::string> held_methods;
   for (const std::string& method :
-       scored_methods(results.experiments.front(), Metric::kHeldOutAngularError)) {
-    if (method != kUniformBaseline && method != kTruthBaseline) held_methods.push_back(method);
+       scored_methods(results.experiments.front(), Metric::kHeldOutLogScore)) {
+    if (!is_baseline(method)) held_methods.push_back(method);
   }
-  const std::string held_best =
-      best_method(experiments, held_methods, "primary", Metric::kHeldOutAngularError);
-  if (!held_best.empty()) {
-    const auto held_error = median_or_none(
-        metric_values(experiments, 0, held_best, "primary", Metric::kHeldOutAngularError));
-    const auto uniform_error = median_or_none(
-        metric_values(experiments, 0, kUniformBaseline, "primary", Metric::kHeldOutAngularError));
-    std::string line =
-        "Fitted on the first half of the obstacle sets and scored on the rest (primary "
-        "controller), the smallest angular error is " +
-        code_span(held_best) + "'s, " + (held_error ? format_fixed(*held_error, 2) : "n/a") +
-        " degrees a step (median over runs; the uniform prior's forecast: " +
-        (uniform_error ? format_fixed(*uniform_error, 2) : "n/a") + ")";
-    if (!study.empty() && held_best != study.front()) {
-      if (const auto d = compare_methods(experiments, 0, held_best, study.front(), "primary",
-                                         Metric::kHeldOutAngularError)) {
-        line += "; against the study's " + code_span(study.front()) + " " +
-                format_difference(*d, 2) + " degrees";
-      }
+  bullet(scores_line(experiments, held_methods,
+                     "Fitted on the first half of the obstacle sets and forecast on the rest "
+                     "(held out)",
+                     Metric::kHeldOutLogScore, Metric::kHeldOutCrps));
+  // Sharpness against theta: the study's grid methods share one pooled cell, so their
+  // held-out differences come from their kernels' temperatures alone; the mle and the oracle
+  // share the policy family and a fitted beta, so theirs come from theta.
+  if (study.size() >= 2) {
+    const auto d =
+        compare_methods(experiments, 0, study[0], study[1], "all", Metric::kHeldOutLogScore);
+    if (identical_by_construction(experiments, study[0], study[1])) {
+      bullet("Held out, " + code_span(method_alias(study[0])) + " and " +
+             code_span(method_alias(study[1])) + " forecast identically by construction.");
+    } else if (d) {
+      bullet("Sharpness: held out, " + code_span(method_alias(study[0])) + " and " +
+             code_span(method_alias(study[1])) +
+             " differ only in their kernels' temperature (one grid cell), by " +
+             format_difference(*d, 3) + " nats a step.");
     }
-    bullet(line + ".");
   }
-  const auto truth_error = median_or_none(
-      metric_values(experiments, 0, kTruthBaseline, "primary", Metric::kAngularError));
-  if (truth_error) {
+  if (const auto d = compare_methods(experiments, 0, "mle", kOracleBaseline, "all",
+                                     Metric::kHeldOutLogScore)) {
     bullet(
-        "Even the RL controller at the true parameters misses the APF controller's heading "
-        "by " +
-        format_fixed(*truth_error, 2) +
-        " degrees a step (median over runs, primary controller): the one-step LMDP model "
-        "that every method fits is not the controller that made the data (a fitted theta "
-        "can come closer than the true one).");
+        "Theta: held out, the pooled likelihood fit (`MLE`, its own theta and beta) against "
+        "the LMDP at the true theta with a fitted beta (`OR`): " +
+        format_difference(*d, 3) + " nats a step; " +
+        gain(experiments, kTrueControllerBaseline, "mle", Metric::kHeldOutLogScore, 3) +
+        " is what the true controller (`TC`) adds over `MLE`.");
   }
   return text + "\n";
 }
@@ -174,9 +192,9 @@ std::string deviations(const ResultSet& results) {
 std::string at_a_glance(const ResultSet& results) {
   std::string text =
       "**The methods at a glance** (all steps; median [Q1, Q3] over runs; `vs U` is the median "
-      "paired difference of the log score to the uniform prior with its bootstrap 95% "
-      "interval; higher log scores and lower angular errors are better; the out-of-sample "
-      "section defines the scores):\n\n";
+      "paired difference of the log score to the uniform heading distribution with its "
+      "cluster-bootstrap 95% interval; higher log scores and lower CRPS are better; the "
+      "forecasts section defines the scores):\n\n";
   std::vector<std::string> legend_methods;
   for (const ExperimentResults& experiment : results.experiments) {
     const std::vector<const ExperimentResults*> one = {&experiment};
@@ -189,9 +207,9 @@ std::string at_a_glance(const ResultSet& results) {
     MarkdownTable table({{"method"},
                          {"log score", Align::kRight},
                          {"vs U", Align::kRight},
-                         {"angular error", Align::kRight},
+                         {"CRPS", Align::kRight},
                          {"held-out log score", Align::kRight},
-                         {"held-out angular error", Align::kRight}});
+                         {"held-out CRPS", Align::kRight}});
     for (const std::string& method : methods) {
       if (std::find(legend_methods.begin(), legend_methods.end(), method) == legend_methods.end()) {
         legend_methods.push_back(method);
@@ -207,8 +225,8 @@ std::string at_a_glance(const ResultSet& results) {
         }
       }
       table.add_row({code_span(method_alias(method)), cell(Metric::kLogScore, 3), versus,
-                     cell(Metric::kAngularError, 2), cell(Metric::kHeldOutLogScore, 3),
-                     cell(Metric::kHeldOutAngularError, 2)});
+                     cell(Metric::kCrps, 2), cell(Metric::kHeldOutLogScore, 3),
+                     cell(Metric::kHeldOutCrps, 2)});
     }
     text += std::string("*") + experiment_title(experiment) + "*\n\n";
     text += table.render() + "\n";

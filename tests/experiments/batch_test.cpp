@@ -149,9 +149,11 @@ TEST(Batch, InferOnASimulatedTrajectoryMatchesTheExperimentsOwnResults) {
   }
 }
 
-// held_out.csv: a method fitted on the first half of an AI's runs (set 1 of sets 1-2) is the
-// componentwise median of its training estimates, scored on the other half (set 2) with the
-// smoothed point forecast; the baselines copy the test run's scores.csv.
+// held_out.csv: a method fitted on the first half of an AI's runs (set 1 of sets 1-2): theta is
+// the componentwise median of its training estimates, its kernel keeps its gamma; its forecasts
+// are scored on every step of the other half. The oracle and the true controller take their
+// temperature from the training runs; the uniform and prior-predictive baselines copy the test
+// run's scores.csv.
 TEST(Batch, HeldOutFitsOnTheFirstHalfAndScoresTheRest) {
   testing::TemporaryFolder folder;
   const ExperimentConfig config = parse_experiment_config(R"({
@@ -167,29 +169,38 @@ TEST(Batch, HeldOutFitsOnTheFirstHalfAndScoresTheRest) {
   const fs::path root = folder.path() / "held";
   const CsvTable held = CsvTable::read(root / "held_out.csv");
   const CsvTable estimates = CsvTable::read(root / "runs" / "ai1-set01" / "estimates.csv");
+  const CsvTable training = CsvTable::read(root / "runs" / "ai1-set01" / "scores.csv");
   const CsvTable scores = CsvTable::read(root / "runs" / "ai1-set02" / "scores.csv");
   ASSERT_FALSE(held.rows().empty());
-  int method_rows = 0, baseline_rows = 0;
+  int method_rows = 0, fitted_baselines = 0, copied_baselines = 0;
   for (const CsvRow& row : held.rows()) {
     EXPECT_EQ(row.text(held.column("set")), "2") << "only the test half is scored";
     const std::string& method = row.text(held.column("method"));
     const std::string& subset = row.text(held.column("subset"));
+    EXPECT_EQ(row.integer(held.column("n_steps")), 60);
+    const double log_score = row.number(held.column("log_score"));
+    EXPECT_LT(log_score, 0.0);
+    EXPECT_GT(log_score, -std::log(360.0) - 10.0);
     if (method == "grid/exponential:gamma=10") {
       ++method_rows;
       EXPECT_EQ(row.text(held.column("train_sets")), "1");
+      EXPECT_EQ(row.text(held.column("temperature")), "10");
       for (const CsvRow& estimate : estimates.rows()) {
         if (estimate.text(estimates.column("subset")) != subset) continue;
         EXPECT_EQ(row.text(held.column("sigma")), estimate.text(estimates.column("sigma")));
         EXPECT_EQ(row.text(held.column("alpha")), estimate.text(estimates.column("alpha")));
       }
-      // A point forecast scores log(0.99 + 0.01/360) on a hit and log(0.01/360) on a miss,
-      // so the mean lies between them; an angular error of 0 means every step was a hit.
-      const double log_score = row.number(held.column("log_score"));
-      EXPECT_GE(log_score, std::log(0.01 / 360.0) - 1e-12);
-      EXPECT_LE(log_score, std::log(0.99 + 0.01 / 360.0) + 1e-12);
-      EXPECT_EQ(row.integer(held.column("n_steps")), 59);
+    } else if (method == "oracle-plug-in" || method == "true-controller") {
+      ++fitted_baselines;
+      for (const CsvRow& score : training.rows()) {
+        if (score.text(training.column("method")) == method &&
+            score.text(training.column("subset")) == subset) {
+          EXPECT_EQ(row.text(held.column("temperature")),
+                    score.text(training.column("temperature")));
+        }
+      }
     } else {
-      ++baseline_rows;
+      ++copied_baselines;
       EXPECT_EQ(row.text(held.column("train_sets")), "none");
       bool copied = false;
       for (const CsvRow& score : scores.rows()) {
@@ -201,8 +212,9 @@ TEST(Batch, HeldOutFitsOnTheFirstHalfAndScoresTheRest) {
       EXPECT_TRUE(copied) << method << " " << subset;
     }
   }
-  EXPECT_EQ(method_rows, 2);    // all and primary (no secondary controller)
-  EXPECT_EQ(baseline_rows, 4);  // uniform-prior and true-theta, all and primary
+  EXPECT_EQ(method_rows, 2);       // all and primary (no secondary controller)
+  EXPECT_EQ(fitted_baselines, 4);  // oracle-plug-in and true-controller, all and primary
+  EXPECT_EQ(copied_baselines, 4);  // uniform-heading and prior-predictive
 }
 
 // Recorded data without labels (docs/formats.md): the switching fit is the same as on the

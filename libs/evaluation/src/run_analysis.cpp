@@ -1,6 +1,9 @@
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include <abcirl/evaluation/baselines.h>
+#include <abcirl/evaluation/oracle_plug_in.h>
 #include <abcirl/evaluation/run_analysis.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
@@ -29,23 +32,6 @@ double median(std::vector<double> values) {
 
 }  // namespace
 
-std::string_view to_string(Subset subset) {
-  switch (subset) {
-    case Subset::kAll:
-      return "all";
-    case Subset::kPrimary:
-      return "primary";
-    case Subset::kSecondary:
-      return "secondary";
-  }
-  return "?";
-}
-
-bool contains(Subset subset, ControllerRole role) {
-  return subset == Subset::kAll ||
-         (subset == Subset::kPrimary) == (role == ControllerRole::kPrimary);
-}
-
 std::string_view to_string(Predictor predictor) {
   switch (predictor) {
     case Predictor::kMap:
@@ -58,43 +44,55 @@ std::string_view to_string(Predictor predictor) {
   return "?";
 }
 
+struct RunAnalysis::Baseline {
+  std::unique_ptr<BaselineForecaster> forecaster;
+  ForecastScorer scorer;
+};
+
 RunAnalysis::RunAnalysis(const Trajectory& trajectory, std::vector<std::string> methods,
                          AnalysisOptions options)
     : trajectory_(trajectory), options_(std::move(options)) {
   for (std::string& method : methods) {
-    Accumulator accumulator;
+    Accumulator accumulator{MethodResults{}, {}, {}, true, ForecastScorer(method), {}};
     accumulator.results.method = std::move(method);
     accumulator.results.steps.reserve(static_cast<std::size_t>(trajectory.size()));
     accumulators_.push_back(std::move(accumulator));
   }
-  baselines_.push_back({"uniform-prior", {}});
-  if (options_.true_primary) baselines_.push_back({"true-theta", {}});
+  std::vector<std::unique_ptr<BaselineForecaster>> baselines;
+  baselines.push_back(std::make_unique<UniformHeadingForecaster>());
+  baselines.push_back(std::make_unique<PriorPredictiveForecaster>());
+  if (options_.true_primary) {
+    baselines.push_back(std::make_unique<OraclePlugInForecaster>(
+        *options_.true_primary, options_.true_secondary, options_.evaluation));
+    baselines.push_back(std::make_unique<TrueControllerForecaster>(*options_.true_primary,
+                                                                   options_.true_secondary));
+  }
+  for (std::unique_ptr<BaselineForecaster>& baseline : baselines) {
+    baseline->begin_run(trajectory_);
+    ForecastScorer scorer(baseline->name());
+    baselines_.push_back({std::move(baseline), std::move(scorer)});
+  }
 }
 
+RunAnalysis::~RunAnalysis() = default;
+
 void RunAnalysis::begin_step(const StepEvidence& evidence) {
-  // Baselines are scored on the steps the methods are scored on (after the first), so that
-  // every row of scores.csv averages over the same steps.
-  if (evidence.index == 0) return;
-  const Transition& transition = *evidence.transition;
-  const auto score = [&](BaselineScores& baseline, const HeadingPredictive& predictive) {
-    const double log_score = predictive.log_score(transition.heading);
-    const int error = epsilon_degrees(predictive.mode(), transition.heading);
-    for (const Subset subset : kSubsets) {
-      if (contains(subset, transition.controller)) {
-        baseline.subsets[static_cast<std::size_t>(subset)].add(log_score, error);
-      }
-    }
-  };
-  const Eigen::VectorXd flat =
-      Eigen::VectorXd::Constant(static_cast<Eigen::Index>(evidence.headings.size()),
-                                1.0 / static_cast<double>(evidence.headings.size()));
-  score(baselines_[0], HeadingPredictive(flat, evidence.headings));
-  if (!options_.true_primary) return;
-  const std::optional<FieldParameters>& truth = transition.controller == ControllerRole::kPrimary
-                                                    ? options_.true_primary
-                                                    : options_.true_secondary;
-  if (truth)
-    score(baselines_[1], HeadingPredictive::point(evidence.simulate({&*truth, 1}).front()));
+  // The baselines forecast the step before it is seen, as the methods do; the controller that
+  // acts is the one the switching rule picks from the steps before (docs/model.md 3).
+  const ForecastEvidence before_observation = forecast_evidence(evidence);
+  HeadingForecast forecast;
+  for (Baseline& baseline : baselines_) {
+    baseline.forecaster->forecast(before_observation, evidence.transition->controller, forecast);
+    baseline.scorer.add(forecast, *evidence.transition);
+    baseline.forecaster->observe(evidence);
+  }
+}
+
+void RunAnalysis::consume_forecast(std::size_t method, const ForecastEvidence& evidence,
+                                   const HeadingForecast& forecast) {
+  Accumulator& accumulator = accumulators_.at(method);
+  accumulator.forecast = accumulator.scorer.add(
+      forecast, trajectory_.transitions[static_cast<std::size_t>(evidence.index)]);
 }
 
 void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
@@ -117,20 +115,7 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
       epsilon_distribution(probability, posterior.headings, transition.heading);
   step.p_eps0 = epsilon[0];
   step.p_eps_le2 = epsilon[0] + epsilon[1] + epsilon[2];
-  step.in_sample_log_score =
-      HeadingPredictive(probability, posterior.headings).log_score(transition.heading);
-  const bool scored = accumulator.previous_particles != nullptr;
-  if (scored) {
-    // The previous posterior's particles pushed through this step's RL controller: the
-    // support cells' headings are in the evidence, other particles are simulated.
-    const HeadingPredictive predictive =
-        accumulator.previous_on_support
-            ? HeadingPredictive(accumulator.previous_probability, evidence.headings)
-            : HeadingPredictive(accumulator.previous_probability,
-                                evidence.simulate(accumulator.previous_own_particles));
-    step.predictive_heading = predictive.mode();
-    step.predictive_log_score = predictive.log_score(transition.heading);
-  }
+  step.forecast = accumulator.forecast;
   for (int e = 0; e < kEpsilonBins; ++e) {
     step.mean_eps += e * epsilon[static_cast<std::size_t>(e)];
     if (e > 90) step.p_eps_gt90 += epsilon[static_cast<std::size_t>(e)];
@@ -139,12 +124,6 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
   for (const Subset subset : kSubsets) {
     if (!contains(subset, transition.controller)) continue;
     const auto s = static_cast<std::size_t>(subset);
-    if (scored) {
-      SubsetMetrics& metrics = accumulator.results.subsets[s];
-      metrics.predictive.add(step.predictive_log_score,
-                             epsilon_degrees(step.predictive_heading, transition.heading));
-      metrics.in_sample_log_score += step.in_sample_log_score;
-    }
     for (int e = 0; e < kEpsilonBins; ++e) {
       accumulator.epsilon_sum[s][static_cast<std::size_t>(e)] +=
           epsilon[static_cast<std::size_t>(e)];
@@ -162,17 +141,15 @@ void RunAnalysis::consume(std::size_t method, const StepEvidence& evidence,
   if (options_.keep_posteriors) accumulator.results.posteriors.push_back(probability);
   accumulator.results.particles = posterior.particles;
   accumulator.results.steps.push_back(step);
-  accumulator.previous_probability = probability;
-  accumulator.previous_particles = posterior.particles;
-  accumulator.previous_on_support = posterior.on_support;
-  // A sampler may overwrite its particles at the next step, before this one is scored.
-  if (!posterior.on_support) accumulator.previous_own_particles = *posterior.particles;
 }
 
 std::vector<MethodResults> RunAnalysis::finish() {
+  baseline_scores_.clear();
+  for (const Baseline& baseline : baselines_) baseline_scores_.push_back(baseline.scorer.finish());
   std::vector<MethodResults> all;
   for (Accumulator& accumulator : accumulators_) {
     MethodResults& results = accumulator.results;
+    results.forecasts = accumulator.scorer.finish();
     const double max_entropy =
         results.particles ? std::log2(static_cast<double>(results.particles->size())) : 0.0;
     for (const Subset subset : kSubsets) {

@@ -1,35 +1,65 @@
 #include <algorithm>
-#include <cmath>
 
-#include <abcirl/evaluation/metrics.h>
+#include <abcirl/core/random.h>
 #include <abcirl/evaluation/scores.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 
-HeadingPredictive::HeadingPredictive(const Eigen::VectorXd& probability,
-                                     std::span<const int> headings) {
-  for (std::size_t i = 0; i < headings.size(); ++i) {
-    mass_[static_cast<std::size_t>(headings[i])] += probability(static_cast<Eigen::Index>(i));
+std::string_view to_string(Subset subset) {
+  switch (subset) {
+    case Subset::kAll:
+      return "all";
+    case Subset::kPrimary:
+      return "primary";
+    case Subset::kSecondary:
+      return "secondary";
   }
+  return "?";
 }
 
-HeadingPredictive HeadingPredictive::point(int heading) {
-  HeadingPredictive predictive;
-  predictive.mass_[static_cast<std::size_t>(heading)] = 1.0;
-  return predictive;
+bool contains(Subset subset, ControllerRole role) {
+  return subset == Subset::kAll ||
+         (subset == Subset::kPrimary) == (role == ControllerRole::kPrimary);
 }
 
-int HeadingPredictive::mode() const {
-  int best = 1;
-  for (int h = 2; h <= kHeadingCount; ++h) {
-    if (mass_[static_cast<std::size_t>(h)] > mass_[static_cast<std::size_t>(best)]) best = h;
+std::uint64_t name_seed(std::string_view text) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  for (const char c : text) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 1099511628211ULL;
   }
-  return best;
+  return hash;
 }
 
-double HeadingPredictive::log_score(int observed) const {
-  const double q = mass_[static_cast<std::size_t>(observed)];
-  return std::log((1.0 - kPredictiveFloor) * q + kPredictiveFloor / kHeadingCount);
+ForecastScorer::ForecastScorer(std::string name) : generator_(name_seed(name)) {
+  scores_.name = std::move(name);
+}
+
+StepScore ForecastScorer::add(const HeadingForecast& forecast, const Transition& transition) {
+  ForecastScoreSums step;
+  step.add(forecast, transition.heading, portable_uniform(generator_));
+  StepScore score{forecast.mode(), step.log_score, step.crps, std::nullopt};
+  const ForecastTemperature& temperature = forecast.temperature();
+  if (temperature.known()) {
+    score.temperature = temperature.value;
+    if (scores_.temperature_name.empty()) scores_.temperature_name = temperature.name;
+  }
+  for (const Subset subset : kSubsets) {
+    if (!contains(subset, transition.controller)) continue;
+    const auto s = static_cast<std::size_t>(subset);
+    scores_.subsets[s].add(step);
+    if (score.temperature) temperatures_[s].push_back(*score.temperature);
+  }
+  return score;
+}
+
+ForecastScores ForecastScorer::finish() const {
+  ForecastScores result = scores_;
+  for (std::size_t s = 0; s < temperatures_.size(); ++s) {
+    if (!temperatures_[s].empty()) result.temperature[s] = median(temperatures_[s]);
+  }
+  return result;
 }
 
 }  // namespace abcirl

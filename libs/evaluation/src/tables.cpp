@@ -154,52 +154,40 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
   }
 }
 
-namespace {
-
-void write_score_row(std::ostream& out, const RunLabel& label, const std::string& method,
-                     Subset subset, int subset_steps, const ScoreSums& sums,
-                     const std::string& in_sample) {
-  out << prefix(label) << ',' << method << ',' << to_string(subset) << ',' << sums.n << ',';
-  if (sums.n == 0) {
-    out << "n/a,n/a,n/a," << (subset_steps == 0 ? "no steps" : "no step after the first of the run")
-        << '\n';
-    return;
-  }
-  out << format_double(sums.log_score / sums.n) << ',' << format_double(sums.angular_error / sums.n)
-      << ',' << in_sample << ",\n";
+std::string forecast_score_header() {
+  std::string header = "log_score,crps,spread,mode_error";
+  for (int b = 0; b < kPitBins; ++b) header += ",pit" + std::to_string(b);
+  return header;
 }
 
-}  // namespace
+void write_forecast_score_cells(std::ostream& out, const ForecastScoreSums& sums) {
+  const double n = sums.n;
+  out << format_double(sums.log_score / n) << ',' << format_double(sums.crps / n) << ','
+      << format_double(sums.spread / n) << ',' << format_double(sums.mode_error / n);
+  for (const int count : sums.pit.counts) out << ',' << count;
+}
 
 void write_scores_table(std::ostream& out, const RunLabel& label,
                         const std::vector<MethodResults>& methods,
-                        const std::vector<BaselineScores>& baselines, bool header) {
+                        const std::vector<ForecastScores>& baselines, bool header) {
   if (header) {
-    out << "experiment,ai,set,method,subset,n_steps,log_score,angular_error,"
-           "in_sample_log_score,note\n";
+    out << "experiment,ai,set,method,subset,n_steps,temperature_name,temperature,"
+        << forecast_score_header() << ",note\n";
   }
-  std::array<int, 3> subset_steps{};
-  for (const MethodResults& method : methods) {
+  const auto write = [&](const ForecastScores& scores) {
     for (const Subset subset : kSubsets) {
-      const SubsetMetrics& metrics = method.subsets[static_cast<std::size_t>(subset)];
-      subset_steps[static_cast<std::size_t>(subset)] = metrics.n_steps;
-      if (metrics.n_steps == 0) continue;
-      write_score_row(out, label, method.method, subset, metrics.n_steps, metrics.predictive,
-                      metrics.predictive.n > 0
-                          ? format_double(metrics.in_sample_log_score / metrics.predictive.n)
-                          : std::string("n/a"));
+      const auto s = static_cast<std::size_t>(subset);
+      const ForecastScoreSums& sums = scores.subsets[s];
+      if (sums.n == 0) continue;  // no steps: no row
+      out << prefix(label) << ',' << scores.name << ',' << to_string(subset) << ',' << sums.n << ','
+          << (scores.temperature[s] ? scores.temperature_name : "n/a") << ','
+          << (scores.temperature[s] ? format_double(*scores.temperature[s]) : "n/a") << ',';
+      write_forecast_score_cells(out, sums);
+      out << ",\n";
     }
-  }
-  for (const BaselineScores& baseline : baselines) {
-    for (const Subset subset : kSubsets) {
-      const ScoreSums& sums = baseline.subsets[static_cast<std::size_t>(subset)];
-      const int steps = methods.empty() ? sums.n : subset_steps[static_cast<std::size_t>(subset)];
-      if (steps == 0) continue;
-      // A baseline predicts from no data: its in-sample score is its out-of-sample score.
-      write_score_row(out, label, baseline.name, subset, steps, sums,
-                      sums.n > 0 ? format_double(sums.log_score / sums.n) : std::string("n/a"));
-    }
-  }
+  };
+  for (const MethodResults& method : methods) write(method.forecasts);
+  for (const ForecastScores& baseline : baselines) write(baseline);
 }
 
 void write_snapshots_table(std::ostream& out, const RunLabel& label,
@@ -220,7 +208,7 @@ void write_snapshots_table(std::ostream& out, const RunLabel& label,
 void write_steps_table(std::ostream& out, const MethodResults& method) {
   out << "t,controller,observed_heading,map_cell,map_sigma,map_alpha,map_heading,"
          "predictive_mode_heading,one_step_ahead_heading,entropy,p_eps0,p_eps_le2,mean_eps,"
-         "p_eps_gt90,predictive_heading,predictive_log_score,in_sample_log_score\n";
+         "p_eps_gt90,forecast_mode,forecast_log_score,forecast_crps\n";
   for (const StepRecord& step : method.steps) {
     out << step.t << ',' << to_string(step.controller) << ',' << step.observed_heading << ','
         << step.map_particle << ',' << format_double(step.map.sigma) << ','
@@ -230,12 +218,8 @@ void write_steps_table(std::ostream& out, const MethodResults& method) {
                                              : std::to_string(step.one_step_ahead_heading))
         << ',' << compact(step.entropy) << ',' << compact(step.p_eps0) << ','
         << compact(step.p_eps_le2) << ',' << compact(step.mean_eps) << ','
-        << compact(step.p_eps_gt90) << ','
-        << (step.predictive_heading == 0 ? std::string("n/a")
-                                         : std::to_string(step.predictive_heading))
-        << ','
-        << (step.predictive_heading == 0 ? std::string("n/a") : compact(step.predictive_log_score))
-        << ',' << compact(step.in_sample_log_score) << '\n';
+        << compact(step.p_eps_gt90) << ',' << step.forecast.mode << ','
+        << compact(step.forecast.log_score) << ',' << compact(step.forecast.crps) << '\n';
   }
 }
 

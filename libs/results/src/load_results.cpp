@@ -329,6 +329,22 @@ void read_runs(const CsvTable& table, ExperimentResults& experiment) {
   if (experiment.runs.empty()) throw InputError(table.source() + ": no runs (no rows)");
 }
 
+// Each run's trajectory checksum, from the files its run.json records.
+void read_trajectory_checksums(InputReader& reader, ExperimentResults& experiment) {
+  for (RunRecord& run : experiment.runs) {
+    const fs::path sidecar =
+        experiment.folder / "runs" / run_folder_name(run.ai, run.set) / "run.json";
+    if (!fs::exists(sidecar)) continue;
+    const Json json = Json::parse(reader.text(sidecar), nullptr, false);
+    if (json.is_object() && json.contains("files") && json.at("files").is_object() &&
+        json.at("files").contains("trajectory.transitions.csv") &&
+        json.at("files").at("trajectory.transitions.csv").is_string()) {
+      run.trajectory_checksum =
+          json.at("files").at("trajectory.transitions.csv").get<std::string>();
+    }
+  }
+}
+
 void read_r2(const CsvTable& table, ExperimentResults& experiment) {
   const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
@@ -408,29 +424,76 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
   });
 }
 
+// The forecast score columns scores.csv and held_out.csv share.
+class ForecastScoreColumns {
+ public:
+  explicit ForecastScoreColumns(const CsvTable& table)
+      : temperature_name_(table.column("temperature_name")),
+        temperature_(table.column("temperature")),
+        log_score_(table.column("log_score")),
+        crps_(table.column("crps")),
+        spread_(table.column("spread")),
+        mode_error_(table.column("mode_error")) {
+    for (int b = 0; b < kPitBinCount; ++b) pit_.push_back(table.column("pit" + std::to_string(b)));
+  }
+
+  void read(const CsvRow& row, ForecastScoreRecord& record) const {
+    const std::string& name = row.text(temperature_name_);
+    record.temperature_name = name == "n/a" ? "" : name;
+    record.temperature = optional_number(row, temperature_);
+    record.log_score = optional_number(row, log_score_);
+    record.crps = optional_number(row, crps_);
+    record.spread = optional_number(row, spread_);
+    record.mode_error = optional_number(row, mode_error_);
+    record.pit.clear();
+    if (row.text(pit_.front()) == "n/a") return;
+    for (const std::size_t column : pit_) {
+      record.pit.push_back(static_cast<int>(row.integer(column)));
+    }
+  }
+
+ private:
+  static constexpr int kPitBinCount = 20;
+  std::size_t temperature_name_, temperature_, log_score_, crps_, spread_, mode_error_;
+  std::vector<std::size_t> pit_;
+};
+
 void read_scores(const CsvTable& table, ExperimentResults& experiment) {
   const MethodRowReader reader(table, experiment.name);
-  const Columns column(table);
-  const std::size_t log_score = column("log_score"), angular_error = column("angular_error"),
-                    in_sample = column("in_sample_log_score");
-  reader.read_into(experiment.scores, [&](const CsvRow& row, ScoreRecord& record) {
-    record.log_score = optional_number(row, log_score);
-    record.angular_error = optional_number(row, angular_error);
-    record.in_sample_log_score = optional_number(row, in_sample);
-  });
+  const ForecastScoreColumns scores(table);
+  reader.read_into(experiment.scores,
+                   [&](const CsvRow& row, ScoreRecord& record) { scores.read(row, record); });
 }
 
 void read_held_out(const CsvTable& table, ExperimentResults& experiment) {
   const MethodRowReader reader(table, experiment.name);
   const Columns column(table);
+  const ForecastScoreColumns scores(table);
   const std::size_t sigma = column("sigma"), alpha = column("alpha"),
-                    log_score = column("log_score"), angular_error = column("angular_error");
-  reader.read_into(experiment.held_out, [&](const CsvRow& row, HeldOutRecord& record) {
+                    identical = column("identical_methods");
+  std::vector<HeldOutRecord> rows;
+  std::vector<std::string> identical_methods;
+  reader.read_into(rows, [&](const CsvRow& row, HeldOutRecord& record) {
     record.sigma = optional_number(row, sigma);
     record.alpha = optional_number(row, alpha);
-    record.log_score = optional_number(row, log_score);
-    record.angular_error = optional_number(row, angular_error);
+    scores.read(row, record);
+    identical_methods.push_back(row.text(identical));
   });
+  // A row that stands for several methods is read once for each, the copies marked.
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    experiment.held_out.push_back(rows[k]);
+    if (identical_methods[k] == "none") continue;
+    std::size_t start = 0;
+    while (start <= identical_methods[k].size()) {
+      const std::size_t end =
+          std::min(identical_methods[k].find(';', start), identical_methods[k].size());
+      HeldOutRecord copy = rows[k];
+      copy.method = identical_methods[k].substr(start, end - start);
+      copy.identical_to = rows[k].method;
+      experiment.held_out.push_back(std::move(copy));
+      start = end + 1;
+    }
+  }
 }
 
 void read_snapshots(const CsvTable& table, ExperimentResults& experiment) {
@@ -560,6 +623,7 @@ ResultSet load_results(const fs::path& root) {
       continue;
     }
     read_runs(reader.table(folder / "runs.csv"), experiment);
+    read_trajectory_checksums(reader, experiment);
     read_r2(reader.table(folder / "r2.csv"), experiment);
     read_epsilon(reader.table(folder / "epsilon.csv"), experiment);
     read_entropy(reader.table(folder / "entropy.csv"), experiment);

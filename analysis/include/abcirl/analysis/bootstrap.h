@@ -24,4 +24,15 @@ struct PairedDifference {
 PairedDifference paired_median_difference(std::span<const double> a, std::span<const double> b,
                                           std::uint64_t seed = 20100601, int resamples = 2000);
 
+/// The same with a cluster bootstrap (docs/model.md 5, "Intervals"): pair k belongs to cluster
+/// clusters[k] (the obstacle set of its run), and each resample draws clusters with
+/// replacement, every pair of a drawn cluster entering together, so that runs that share
+/// obstacles (the AIs and experiments of one set) are not taken for independent evidence.
+/// Cluster draws as above (portable, seeded). With one pair per cluster it is
+/// paired_median_difference(). Throws std::invalid_argument when the sizes differ or there
+/// are no pairs.
+PairedDifference clustered_median_difference(std::span<const double> a, std::span<const double> b,
+                                             std::span<const long long> clusters,
+                                             std::uint64_t seed = 20100601, int resamples = 2000);
+
 }  // namespace abcirl

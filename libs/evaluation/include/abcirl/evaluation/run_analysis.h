@@ -14,13 +14,6 @@
 
 namespace abcirl {
 
-/// Which steps a metric covers (docs/model.md 5): all, or those of one controller.
-enum class Subset : int { kAll = 0, kPrimary = 1, kSecondary = 2 };
-inline constexpr std::array<Subset, 3> kSubsets = {Subset::kAll, Subset::kPrimary,
-                                                   Subset::kSecondary};
-std::string_view to_string(Subset subset);
-bool contains(Subset subset, ControllerRole role);
-
 /// The three predictors of docs/model.md 5.
 enum class Predictor : int { kMap = 0, kPredictiveMode = 1, kOneStepAhead = 2 };
 inline constexpr std::array<Predictor, 3> kPredictors = {
@@ -45,13 +38,9 @@ struct StepRecord {
   double p_eps_le2 = 0.0;
   double mean_eps = 0.0;
   double p_eps_gt90 = 0.0;
-  /// Out of sample (docs/formats.md, scores.csv): the mode of the predictive over step t's
-  /// headings from step t - 1's posterior, and the smoothed log score of the observed heading
-  /// under it; 0 and NaN at the first step.
-  int predictive_heading = 0;
-  double predictive_log_score = std::numeric_limits<double>::quiet_NaN();
-  /// In sample, for contrast: the same score under step t's own posterior.
-  double in_sample_log_score = 0.0;
+  /// The method's forecast of step t, made before the step (docs/model.md 5, scores.csv): its
+  /// mode, and its log score and circular CRPS at the observed heading.
+  StepScore forecast;
 };
 
 /// A pooled point estimate from per-step posteriors: the support cell maximising the sum of
@@ -76,17 +65,6 @@ struct SubsetMetrics {
   /// The product pooling of the per-step posteriors over the subset, normalised: log p(i) =
   /// sum_t log p_t(i) - const (its argmax is `pooled`); empty when not on a fixed support.
   Eigen::VectorXd pooled_log_posterior;
-  ScoreSums predictive;              ///< out of sample, steps after the first (scores.csv)
-  double in_sample_log_score = 0.0;  ///< sum over the same steps
-};
-
-/// Scores of a reference predictor that needs no posterior (scores.csv): `uniform-prior`, the
-/// flat posterior's predictive, and `true-theta`, the RL controller at the run's true
-/// parameters (it measures how far the APF controller that made the data is from the one-step
-/// LMDP controller every method fits; a fitted theta can come closer).
-struct BaselineScores {
-  std::string name;
-  std::array<ScoreSums, 3> subsets;  ///< by Subset, steps after the first
 };
 
 /// A method's complete results for one run.
@@ -99,33 +77,42 @@ struct MethodResults {
   /// Every step's full posterior, only when requested (they are large).
   std::vector<Eigen::VectorXd> posteriors;
   const std::vector<FieldParameters>* particles = nullptr;  ///< of the last step
+  ForecastScores forecasts;                                 ///< its forecasts' scores (scores.csv)
 };
 
 /// Options of RunAnalysis.
 struct AnalysisOptions {
   std::set<int> snapshot_steps;  ///< t of the steps whose full posterior is kept
   bool keep_posteriors = false;  ///< keep every step's full posterior
-  /// The run's true parameters, when known: enable the `true-theta` baseline. The secondary's
-  /// steps are scored with `true_secondary` (or not at all without it).
+  /// The run's true parameters, when known: enable the `oracle-plug-in` and `true-controller`
+  /// baselines (docs/model.md 5); the secondary's steps use `true_secondary` (the primary's
+  /// without it).
   std::optional<FieldParameters> true_primary;
   std::optional<FieldParameters> true_secondary;
+  /// How the oracle's fields are evaluated (the experiment's field evaluation).
+  FieldEvaluation evaluation = FieldEvaluation::kFast;
 };
 
-/// A PosteriorSink that computes the study's metrics (docs/model.md 5) for every method of a run.
+/// A PosteriorSink that computes the study's metrics (docs/model.md 5) for every method of a run,
+/// scores every method's forecasts and those of the baselines (`uniform-heading`,
+/// `prior-predictive`, and with a known truth `oracle-plug-in` and `true-controller`).
 class RunAnalysis : public PosteriorSink {
  public:
   RunAnalysis(const Trajectory& trajectory, std::vector<std::string> methods,
               AnalysisOptions options = {});
+  ~RunAnalysis() override;
 
-  /// Scores the baselines of the step (from the second step on).
+  /// Scores the baselines' forecasts of the step, then shows them the step.
   void begin_step(const StepEvidence& evidence) override;
+  void consume_forecast(std::size_t method, const ForecastEvidence& evidence,
+                        const HeadingForecast& forecast) override;
   void consume(std::size_t method, const StepEvidence& evidence, const StepPosterior& posterior,
                int one_step_ahead_heading) override;
 
   /// Computes the per-subset metrics once every step has been consumed.
   std::vector<MethodResults> finish();
-  /// The baselines' scores (complete after the last step).
-  const std::vector<BaselineScores>& baselines() const { return baselines_; }
+  /// The baselines' scores (after finish()).
+  const std::vector<ForecastScores>& baselines() const { return baseline_scores_; }
 
  private:
   struct Accumulator {
@@ -133,18 +120,16 @@ class RunAnalysis : public PosteriorSink {
     std::array<EpsilonDistribution, 3> epsilon_sum{};
     std::array<Eigen::VectorXd, 3> log_posterior_sum;
     bool all_on_support = true;
-    // The previous step's posterior: its predictive over this step's headings is the method's
-    // out-of-sample forecast.
-    Eigen::VectorXd previous_probability;
-    const std::vector<FieldParameters>* previous_particles = nullptr;
-    bool previous_on_support = true;
-    std::vector<FieldParameters> previous_own_particles;  ///< copied when off the support
+    ForecastScorer scorer;
+    StepScore forecast;  ///< this step's, until its posterior arrives
   };
+  struct Baseline;
 
   const Trajectory& trajectory_;
   AnalysisOptions options_;
   std::vector<Accumulator> accumulators_;
-  std::vector<BaselineScores> baselines_;
+  std::vector<Baseline> baselines_;
+  std::vector<ForecastScores> baseline_scores_;
 };
 
 }  // namespace abcirl

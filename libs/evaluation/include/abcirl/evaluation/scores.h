@@ -1,52 +1,60 @@
 #pragma once
 
 #include <array>
-#include <span>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <string_view>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include <abcirl/world/geometry.h>
+#include <abcirl/abc/forecast_scores.h>
+#include <abcirl/world/trajectory.h>
 
 namespace abcirl {
 
-/// Weight lambda of the uniform heading distribution mixed into every predictive before it is
-/// scored (docs/formats.md, scores.csv): q~(h) = (1 - lambda) q(h) + lambda / 360. A grid
-/// posterior's predictive puts all its mass on the few headings its cells choose, and a
-/// point-mass predictive (a plug-in estimate, the true-theta ceiling) on one, so an unsmoothed
-/// log score would be -infinity at the first miss. With lambda = 0.01 a miss costs
-/// log(0.01 / 360) = -10.5 nats, a certain hit log(0.99 + 0.01 / 360) = -0.01.
-inline constexpr double kPredictiveFloor = 0.01;
+/// Which steps a metric covers (docs/model.md 5): all, or those of one controller.
+enum class Subset : int { kAll = 0, kPrimary = 1, kSecondary = 2 };
+inline constexpr std::array<Subset, 3> kSubsets = {Subset::kAll, Subset::kPrimary,
+                                                   Subset::kSecondary};
+std::string_view to_string(Subset subset);
+bool contains(Subset subset, ControllerRole role);
 
-/// A predictive distribution over the 360 integer headings (docs/model.md 5): the posterior
-/// mass of the cells whose RL heading is h, sum_i p_i [h*_i = h].
-class HeadingPredictive {
+/// One step's scores of a forecast (docs/formats.md, steps/<method>.csv).
+struct StepScore {
+  int mode = 0;            ///< the forecast's most probable heading
+  double log_score = 0.0;  ///< log q_t(h_t), nats
+  double crps = 0.0;       ///< circular CRPS, degrees
+  std::optional<double> temperature;
+};
+
+/// One forecaster's scores over a run (scores.csv): per subset the sums of the step scores and
+/// the median of the temperature its forecasts used (docs/model.md 5).
+struct ForecastScores {
+  std::string name;                          ///< method label or baseline name
+  std::array<ForecastScoreSums, 3> subsets;  ///< by Subset
+  std::string temperature_name;              ///< gamma, s or beta; empty when none was given
+  std::array<std::optional<double>, 3> temperature;  ///< by Subset
+};
+
+/// Scores the forecasts of one method or baseline along a run. The PIT's uniform draws come
+/// from a std::mt19937_64 of its own, seeded with the FNV-1a hash of `name` (portable draws,
+/// docs/model.md 1), so they do not depend on the other forecasters or the thread count.
+class ForecastScorer {
  public:
-  /// The predictive of particles with probabilities `probability` and RL headings `headings`.
-  HeadingPredictive(const Eigen::VectorXd& probability, std::span<const int> headings);
-  /// All mass on one heading (a plug-in estimate).
-  static HeadingPredictive point(int heading);
-
-  /// The most probable heading; ties go to the smallest (as predictive_mode() in metrics.h).
-  int mode() const;
-  /// Natural log of the smoothed predictive (kPredictiveFloor) at `observed` (1..360).
-  double log_score(int observed) const;
+  explicit ForecastScorer(std::string name);
+  /// Scores `forecast` against the observed `transition`.
+  StepScore add(const HeadingForecast& forecast, const Transition& transition);
+  ForecastScores finish() const;
+  const std::string& name() const { return scores_.name; }
 
  private:
-  HeadingPredictive() = default;
-  std::array<double, kHeadingCount + 1> mass_{};  // index = heading; 0 unused
+  ForecastScores scores_;
+  std::array<std::vector<double>, 3> temperatures_;
+  std::mt19937_64 generator_;
 };
 
-/// Sums of per-step scores over a set of steps.
-struct ScoreSums {
-  int n = 0;
-  double log_score = 0.0;      ///< sum of log_score(observed), nats
-  double angular_error = 0.0;  ///< sum of epsilon(mode, observed), degrees
-  void add(double log_score_value, int angular_error_degrees) {
-    ++n;
-    log_score += log_score_value;
-    angular_error += angular_error_degrees;
-  }
-};
+/// The 64-bit FNV-1a hash of `text` (the PIT generators' seeds).
+std::uint64_t name_seed(std::string_view text);
 
 }  // namespace abcirl

@@ -65,10 +65,14 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
                            const std::optional<RunTruth>& truth,
                            const std::vector<MethodResults>& methods,
                            const std::vector<EstimateRow>& extra, bool header);
-/// Out-of-sample scores (scores.csv): every method's, then the baselines'.
+/// The forecasts' scores (scores.csv): every method's, then the baselines'.
 void write_scores_table(std::ostream& out, const RunLabel& label,
                         const std::vector<MethodResults>& methods,
-                        const std::vector<BaselineScores>& baselines, bool header);
+                        const std::vector<ForecastScores>& baselines, bool header);
+/// The score columns shared by scores.csv and held_out.csv, and their cells (means over the
+/// steps; the PIT histogram's counts).
+std::string forecast_score_header();
+void write_forecast_score_cells(std::ostream& out, const ForecastScoreSums& sums);
 void write_snapshots_table(std::ostream& out, const RunLabel& label,
                            const std::vector<MethodResults>& methods, bool header);
 void write_steps_table(std::ostream& out, const MethodResults& method);

@@ -25,6 +25,9 @@ struct RunRecord {
   int goals_collected = 0;
   int collisions = 0;
   double primary_share = 0.0;
+  /// The checksum of the run's trajectory file (its run.json; "" when absent): runs with equal
+  /// checksums in several experiments are one trajectory (docs/model.md 5, "Intervals").
+  std::string trajectory_checksum;
 };
 
 /// The columns every per-method table (r2, epsilon, entropy, estimates, scores, held_out) has:
@@ -68,19 +71,27 @@ struct EstimateRecord : MethodRow {
   std::optional<long long> evaluations;
 };
 
-/// A row of scores.csv: a method's (or baseline's) out-of-sample scores over one subset of a
-/// run's steps (docs/formats.md).
-struct ScoreRecord : MethodRow {
-  std::optional<double> log_score;      ///< mean smoothed log predictive score, nats
-  std::optional<double> angular_error;  ///< mean degrees between predictive mode and observed
-  std::optional<double> in_sample_log_score;
+/// The scores of a method's (or baseline's) forecasts over one subset of a run's steps: means
+/// over the steps (docs/model.md 5, docs/formats.md).
+struct ForecastScoreRecord : MethodRow {
+  std::string temperature_name;       ///< gamma, s or beta; empty where the table says n/a
+  std::optional<double> temperature;  ///< median over the steps (scores.csv) or the fit's
+  std::optional<double> log_score;    ///< log q_t(h_t), nats
+  std::optional<double> crps;         ///< circular CRPS, degrees
+  std::optional<double> spread;       ///< E d(H, H'), degrees
+  std::optional<double> mode_error;   ///< angle of the forecast's mode to h_t, degrees
+  std::vector<int> pit;               ///< PIT histogram counts (20 bins); empty where n/a
 };
 
-/// A row of held_out.csv: a method fitted on other obstacle sets, scored on this run.
-struct HeldOutRecord : MethodRow {
-  std::optional<double> sigma, alpha;  ///< the training fit (n/a for baselines)
-  std::optional<double> log_score;
-  std::optional<double> angular_error;
+/// A row of scores.csv: forecasts made along the run itself.
+struct ScoreRecord : ForecastScoreRecord {};
+
+/// A row of held_out.csv: a method fitted on other obstacle sets, its forecasts scored on this
+/// run. A row that held_out.csv lists under another method's `identical_methods` is read as a
+/// copy of that method's row, with `identical_to` naming it.
+struct HeldOutRecord : ForecastScoreRecord {
+  std::optional<double> sigma, alpha;  ///< the training fit (n/a for baselines and the truth)
+  std::string identical_to;            ///< the method that forecasts identically; "" if none
 };
 
 /// A row of snapshots.csv: one cell of a stored posterior.

@@ -1,9 +1,9 @@
 #include <cmath>
 
-#include <abcirl/abc/baselines.h>
 #include <abcirl/abc/fitted_exponential_scheme.h>
 #include <abcirl/abc/forecast_scores.h>
 #include <abcirl/controllers/apf_controller.h>
+#include <abcirl/evaluation/baselines.h>
 
 namespace abcirl {
 
@@ -32,7 +32,7 @@ TrueControllerForecaster::TrueControllerForecaster(FieldParameters primary,
                                                    CheckpointSchedule schedule)
     : primary_(primary), secondary_(secondary), schedule_(schedule) {}
 
-void TrueControllerForecaster::begin_run(const RunContext&) {
+void TrueControllerForecaster::begin_run(const Trajectory&) {
   distance_sum_ = 0.0;
   seen_ = 0;
   gamma_ = 0.0;

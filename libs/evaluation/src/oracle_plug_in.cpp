@@ -1,7 +1,7 @@
 #include <cmath>
 #include <limits>
 
-#include <abcirl/likelihood_scheme/oracle_plug_in.h>
+#include <abcirl/evaluation/oracle_plug_in.h>
 
 namespace abcirl {
 namespace {
@@ -28,8 +28,8 @@ const FieldParameters& OraclePlugInForecaster::theta_of(ControllerRole role) con
   return role == ControllerRole::kSecondary && secondary_ ? *secondary_ : primary_;
 }
 
-void OraclePlugInForecaster::begin_run(const RunContext& context) {
-  trajectory_ = &context.trajectory;
+void OraclePlugInForecaster::begin_run(const Trajectory& trajectory) {
+  trajectory_ = &trajectory;
   seen_ = 0;
   beta_ = std::numeric_limits<double>::quiet_NaN();
   // The steps a checkpoint fit can use: those before the last checkpoint of the run.

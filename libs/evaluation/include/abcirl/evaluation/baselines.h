@@ -4,7 +4,7 @@
 #include <string>
 
 #include <abcirl/abc/forecast.h>
-#include <abcirl/abc/scheme.h>
+#include <abcirl/abc/simulator.h>
 
 namespace abcirl {
 
@@ -27,7 +27,7 @@ class BaselineForecaster {
  public:
   virtual ~BaselineForecaster() = default;
   virtual std::string name() const = 0;
-  virtual void begin_run(const RunContext& context) { (void)context; }
+  virtual void begin_run(const Trajectory& trajectory) { (void)trajectory; }
   /// `out` may refer to the baseline's state until its next call.
   virtual void forecast(const ForecastEvidence& evidence, ControllerRole acting,
                         HeadingForecast& out) = 0;
@@ -70,7 +70,7 @@ class TrueControllerForecaster : public BaselineForecaster {
   TrueControllerForecaster(FieldParameters primary, std::optional<FieldParameters> secondary,
                            CheckpointSchedule schedule = {});
   std::string name() const override { return "true-controller"; }
-  void begin_run(const RunContext& context) override;
+  void begin_run(const Trajectory& trajectory) override;
   void forecast(const ForecastEvidence& evidence, ControllerRole acting,
                 HeadingForecast& out) override;
   void observe(const StepEvidence& evidence) override;

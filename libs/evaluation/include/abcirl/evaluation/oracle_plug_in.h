@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <abcirl/abc/baselines.h>
+#include <abcirl/evaluation/baselines.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 
 namespace abcirl {
@@ -20,7 +20,7 @@ class OraclePlugInForecaster : public BaselineForecaster {
   OraclePlugInForecaster(FieldParameters primary, std::optional<FieldParameters> secondary,
                          FieldEvaluation mode, CheckpointSchedule schedule = {});
   std::string name() const override { return "oracle-plug-in"; }
-  void begin_run(const RunContext& context) override;
+  void begin_run(const Trajectory& trajectory) override;
   void forecast(const ForecastEvidence& evidence, ControllerRole acting,
                 HeadingForecast& out) override;
   void observe(const StepEvidence& evidence) override;

@@ -6,12 +6,12 @@
 
 #include "likelihood/lmdp_samples.h"
 #include "support/test_support.h"
-#include <abcirl/abc/baselines.h>
+#include <abcirl/evaluation/baselines.h>
 #include <abcirl/abc/forecast_scores.h>
 #include <abcirl/abc/inference.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/likelihood/pooled_mle.h>
-#include <abcirl/likelihood_scheme/oracle_plug_in.h>
+#include <abcirl/evaluation/oracle_plug_in.h>
 
 namespace abcirl {
 namespace {
@@ -85,8 +85,7 @@ std::unique_ptr<BaselineSink> run_baseline(const Trajectory& run, BaselineForeca
   const GridPrior prior = GridPrior::study_grid();
   std::vector<std::unique_ptr<Scheme>> none;
   auto sink = std::make_unique<BaselineSink>(baseline);
-  const StepSimulator simulator(prior.support(), FieldEvaluation::kFast);
-  baseline.begin_run({run, prior, simulator});
+  baseline.begin_run(run);
   run_inference(run, prior, none, FieldEvaluation::kFast, *sink);
   return sink;
 }
