@@ -6,12 +6,12 @@
 
 #include "likelihood/lmdp_samples.h"
 #include "support/test_support.h"
-#include <abcirl/evaluation/baselines.h>
 #include <abcirl/abc/forecast_scores.h>
 #include <abcirl/abc/inference.h>
+#include <abcirl/evaluation/baselines.h>
+#include <abcirl/evaluation/oracle_plug_in.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/likelihood/pooled_mle.h>
-#include <abcirl/evaluation/oracle_plug_in.h>
 
 namespace abcirl {
 namespace {
