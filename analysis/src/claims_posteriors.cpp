@@ -53,11 +53,14 @@ EpsilonZeroEvidence judge_epsilon_zero(const ResultSet& results) {
         const double runner_up = *std::max_element(pooled.begin() + 1, pooled.end());
         if (pooled[0] > runner_up) ++evidence.mode_zero;
         if (runner_up > 0.0) ratios.push_back(pooled[0] / runner_up);
+        if (runner_up > 0.0 && pooled[0] >= kFarMore * runner_up) ++evidence.far_more;
       }
     }
   }
   if (evidence.groups == 0) return evidence;
-  evidence.verdict = verdict_all_or_most(evidence.mode_zero, evidence.groups);
+  // Threshold for "far more": P(0) at least kFarMore times the next most probable angle's, in
+  // every group (reproduced) or most (partly); the mode at 0 alone is not enough.
+  evidence.verdict = verdict_all_or_most(evidence.far_more, evidence.groups);
   if (!ratios.empty()) {
     evidence.median_ratio = median(ratios);
     evidence.lowest_ratio = *std::min_element(ratios.begin(), ratios.end());

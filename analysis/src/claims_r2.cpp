@@ -182,6 +182,10 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
     } else {
       evidence.tied.push_back(scheme_of(exponential));
     }
+    if (scheme_of(exponential) == "grid") {
+      evidence.study_scheme_won = r2_better && score_better;
+      evidence.study_scheme_lost = worse;
+    }
     evidence.schemes.push_back(std::move(scheme));
   }
   // The study's example: AI 1's secondary controller in the alpha = 1 experiment, mostly
@@ -204,15 +208,19 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
         2 * evidence.example_exponential_positive > evidence.example_exponential_runs;
     break;
   }
-  Verdict verdict = verdict_all_or_some(evidence.won, static_cast<int>(pairs.size()));
-  if (evidence.example_checked && !evidence.example_reproduced && verdict == Verdict::kReproduced) {
-    verdict = Verdict::kPartly;
+  // The verdict rests on the study's own scheme (grid) and its example; the windowed scheme,
+  // which the study never ran, is reported beside it as an extension.
+  const bool has_grid = std::any_of(
+      pairs.begin(), pairs.end(), [](const auto& pair) { return scheme_of(pair.first) == "grid"; });
+  if (!has_grid) {
+    evidence.verdict = Verdict::kNotAssessable;
+    return evidence;
   }
-  if (evidence.example_checked && evidence.example_reproduced &&
-      verdict == Verdict::kNotReproduced) {
-    verdict = Verdict::kPartly;
-  }
-  evidence.verdict = verdict;
+  // Without the example the scheme's comparison alone decides.
+  evidence.verdict =
+      evidence.example_checked
+          ? verdict_of_two(evidence.study_scheme_won, evidence.example_reproduced)
+          : (evidence.study_scheme_won ? Verdict::kReproduced : Verdict::kNotReproduced);
   return evidence;
 }
 
@@ -227,7 +235,6 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
   if (targets.empty()) return evidence;
   evidence.methods = study_methods(results);
   const std::vector<std::string>& methods = evidence.methods;
-  int mostly = 0;
   int every_ai_above = 0;
   for (const ExperimentResults* experiment : targets) {
     HalfVarianceExperiment target;
@@ -264,7 +271,6 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
     target.runs = static_cast<int>(values.size());
     target.map_above = count_above(map_values, 0.5);
     target.map_runs = static_cast<int>(map_values.size());
-    if (target.runs > 0 && 2 * target.above > target.runs) ++mostly;
     if (target.runs > 0 && target.weak.empty()) ++every_ai_above;
     evidence.targets.push_back(std::move(target));
   }
@@ -278,11 +284,10 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
     evidence.others.push_back(std::move(other));
   }
   // Threshold for "consistently": every AI's median R-squared above 0.5 in every target
-  // experiment (reproduced); most runs above 0.5 but some AI's median at or below it (partly).
+  // experiment; no fallback to a share of runs.
   const int target_count = static_cast<int>(targets.size());
-  evidence.verdict = every_ai_above == target_count ? Verdict::kReproduced
-                     : mostly > 0                   ? Verdict::kPartly
-                                                    : Verdict::kNotReproduced;
+  evidence.verdict =
+      every_ai_above == target_count ? Verdict::kReproduced : Verdict::kNotReproduced;
   return evidence;
 }
 

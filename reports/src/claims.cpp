@@ -155,22 +155,21 @@ Claim claim_exponential_best(const ResultSet& results) {
   claim.finding =
       "Threshold: the exponential kernel does better when the 95% bootstrap interval of the "
       "median paired difference (exponential minus literal Gaussian, runs paired by "
-      "experiment, AI and obstacle set) excludes 0 on both the study's measure and the "
-      "out-of-sample log score. " +
-      join(parts, "; ") + "." + example + " Better in " +
-      out_of(evidence.won, static_cast<int>(evidence.schemes.size())) + " schemes.";
+      "experiment, AI and obstacle set) lies above 0 on both the study's measure and the "
+      "out-of-sample log score. The verdict rests on the study's own scheme, " +
+      code_span("grid") + ", and its example; any other scheme is an extension, shown beside it. " +
+      join(parts, "; ") + "." + example + " On " + code_span("grid") +
+      (evidence.study_scheme_won    ? ": better"
+       : evidence.study_scheme_lost ? ": worse"
+                                    : ": neither better nor worse") +
+      "; over all schemes better in " +
+      out_of(evidence.won, static_cast<int>(evidence.schemes.size())) + ".";
   std::string reasons;
-  if (!evidence.tied.empty()) {
+  if (example_fails && evidence.example_gaussian_positive == 0 &&
+      evidence.example_exponential_positive == 0) {
     reasons +=
-        "Where the kernels tie, both posteriors are nearly flat (section 5: the exponential "
-        "kernel's weights differ by at most exp(0.26 gamma) between cells), so their "
-        "predictive modes coincide on most steps and the paired differences are near 0. ";
-  }
-  if (example_fails) {
-    reasons +=
-        "AI 1's secondary controller in the alpha = 1 experiment has alpha = 1 above the "
-        "grid's largest alpha, so no cell reproduces it and neither kernel gets a positive "
-        "R-squared. ";
+        "In the study's example neither kernel gives a single positive R-squared, so the "
+        "example cannot show the contrast either way. ";
   }
   reasons +=
       "The study's Gaussian kernel is read literally (docs/model.md 4: exp(-d^2/s), s the standard "
@@ -215,20 +214,28 @@ Claim claim_half_variance(const ResultSet& results) {
   std::vector<std::string> weak_names;
   for (const int ai : evidence.weak_ais) weak_names.push_back(ai_name(ai));
   claim.verdict = evidence.verdict;
-  if (claim.verdict == Verdict::kPartly) claim.qualifier = join(weak_names, ", ") + " below";
+  if (!weak_names.empty()) claim.qualifier = join(weak_names, ", ") + " at or below 0.5";
   claim.finding =
-      "Threshold: \"consistently\" means every AI's median above 0.5 in each experiment (the "
-      "bracket is the bootstrap 95% interval of that median). Experiments without a "
+      "Threshold: \"consistently\" means every AI's median above 0.5 in each experiment, "
+      "with no fallback to a share of runs (the bracket is the cluster-bootstrap 95% interval "
+      "of that median). Experiments without a "
       "secondary controller or with a goal-seeking one (secondary alpha < 0.5): " +
       join(names_of(targets)) + ". " + code_span(kMainPredictor) +
       " R-squared with the study's methods: " + join(parts, "; ") + "." + contrast;
-  claim.explanation =
-      weak_names.empty()
-          ? std::string()
-          : join(weak_names, ", ") +
-                " fall short: for AI 2 alpha = 0.98 lies above the grid's largest alpha, and "
-                "with alpha near 1 its heading is set by small differences of the repulsive "
-                "field that the flat per-step posteriors (section 5) do not resolve.";
+  // The reasons paragraph states only the report's own numbers: the same runs under the
+  // `map` predictor, which the finding lists per experiment.
+  int map_above = 0, map_runs = 0, above = 0, runs = 0;
+  for (const HalfVarianceExperiment& target : evidence.targets) {
+    map_above += target.map_above;
+    map_runs += target.map_runs;
+    above += target.above;
+    runs += target.runs;
+  }
+  if (!weak_names.empty() && map_runs > 0) {
+    claim.explanation = "The verdict depends on the predictor: " + out_of(above, runs) +
+                        " runs above 0.5 with " + code_span(kMainPredictor) + ", " +
+                        out_of(map_above, map_runs) + " with " + code_span("map") + ".";
+  }
   return claim;
 }
 
@@ -387,9 +394,13 @@ Claim claim_eps_zero(const ResultSet& results) {
     return claim;
   }
   claim.verdict = evidence.verdict;
-  claim.finding = "In " + out_of(evidence.mode_zero, evidence.groups) +
-                  " experiment x AI x method groups (all steps pooled) epsilon = 0 is the most "
-                  "probable angle" +
+  claim.finding = "Threshold for \"far more\": P(epsilon = 0) at least " +
+                  format_fixed(kFarMore, 0) +
+                  " times the next most probable angle's, in every group (reproduced) or in "
+                  "most (partly). P(0) is that far ahead in " +
+                  out_of(evidence.far_more, evidence.groups) + " and the most probable angle in " +
+                  out_of(evidence.mode_zero, evidence.groups) +
+                  " experiment x AI x method groups (all steps pooled)" +
                   (!evidence.median_ratio ? std::string(".")
                                           : "; P(0) over the next most probable angle: median " +
                                                 fixed(*evidence.median_ratio, 1) + ", lowest " +
@@ -461,10 +472,23 @@ Claim claim_likelihood_underflow(const ResultSet& results) {
         code_span(evidence.compared_method) + ": " + difference_text(evidence.held_out, 3) + ".";
   }
   claim.verdict = evidence.verdict;
+  if (evidence.verdict == Verdict::kReproduced) {
+    claim.qualifier = "for the product of probabilities; " +
+                      std::string(evidence.fails ? "most fits fail" : "not a limit of the method");
+  }
+  std::string product;
+  if (evidence.underflow_steps) {
+    product =
+        "At the fits' median NLL per step the naive product of the per-step "
+        "probabilities falls below the smallest double (e^-744.4) after " +
+        std::to_string(*evidence.underflow_steps) + " steps; the longest fitted run has " +
+        std::to_string(evidence.longest_steps) + ". ";
+  }
   claim.finding =
-      "Threshold: reproduced when at most half of the pooled fits (`mle`, primary controller) "
-      "have a finite negative log-likelihood. " +
-      out_of(evidence.finite, evidence.fits) + " fits have a finite NLL and estimates, " +
+      "Threshold: reproduced when that product underflows within a fitted run; whether the "
+      "method fails is judged apart, by the share of pooled fits (`mle`, primary controller) "
+      "with a finite negative log-likelihood (a failure: at most half). " +
+      product + out_of(evidence.finite, evidence.fits) + " fits have a finite NLL and estimates, " +
       out_of(evidence.converged, evidence.fits) + " end with an NLopt success status" +
       (!evidence.median_sigma_error ? std::string(".")
                                     : "; median |sigma - true sigma| " +

@@ -85,7 +85,7 @@ TEST(ClaimAi2Hardest, LowestInEveryGroupAndMostlyNegativeIsReproduced) {
   EXPECT_FALSE(judge_ai2_hardest(results).comparable);
 }
 
-TEST(ClaimEpsilonZero, MostGroupsWithTheModeAtZeroIsPartly) {
+TEST(ClaimEpsilonZero, TheModeAtZeroIsNotFarMoreWithoutTwiceTheRunnerUp) {
   ResultSet results;
   ExperimentResults experiment;
   experiment.ais = {1};
@@ -108,7 +108,9 @@ TEST(ClaimEpsilonZero, MostGroupsWithTheModeAtZeroIsPartly) {
   const EpsilonZeroEvidence evidence = judge_epsilon_zero(results);
   EXPECT_EQ(evidence.groups, 3);
   EXPECT_EQ(evidence.mode_zero, 2);
-  EXPECT_EQ(evidence.verdict, Verdict::kPartly);
+  // Only the first group's P(0) is at least twice the runner-up's: 1 of 3 is not most.
+  EXPECT_EQ(evidence.far_more, 1);
+  EXPECT_EQ(evidence.verdict, Verdict::kNotReproduced);
   // P(0) over the runner-up: 3, 1.25 and 0.25.
   ASSERT_TRUE(evidence.median_ratio && evidence.lowest_ratio);
   EXPECT_DOUBLE_EQ(*evidence.median_ratio, 1.25);
@@ -144,7 +146,7 @@ TEST(ClaimPrimaryShare, TypicalSharesWithoutAi3WidestArePartly) {
   EXPECT_EQ(evidence.verdict, Verdict::kPartly);
 }
 
-TEST(ClaimLikelihoodUnderflow, FiniteConvergedFitsDoNotReproduceTheFailure) {
+TEST(ClaimLikelihoodUnderflow, TheProductUnderflowsOnlyWithinALongEnoughRun) {
   ResultSet results;
   ExperimentResults experiment;
   for (const double sigma : {0.1, 0.4, 0.2}) {
@@ -154,7 +156,8 @@ TEST(ClaimLikelihoodUnderflow, FiniteConvergedFitsDoNotReproduceTheFailure) {
     fit.sigma = sigma;
     fit.true_sigma = 0.2;
     fit.alpha = 0.5;
-    fit.nll = 100.0;
+    fit.n_steps = 2000;
+    fit.nll = 100.0;  // 0.05 nats a step: the product underflows after 14888 steps
     fit.status = "SUCCESS";
     experiment.estimates.push_back(fit);
   }
@@ -165,8 +168,19 @@ TEST(ClaimLikelihoodUnderflow, FiniteConvergedFitsDoNotReproduceTheFailure) {
   EXPECT_EQ(evidence.converged, 3);
   ASSERT_TRUE(evidence.median_sigma_error);
   EXPECT_NEAR(*evidence.median_sigma_error, 0.1, 1e-15);
+  ASSERT_TRUE(evidence.underflow_steps);
+  EXPECT_EQ(*evidence.underflow_steps, 14888);
+  EXPECT_EQ(evidence.longest_steps, 2000);
+  EXPECT_FALSE(evidence.fails);
   EXPECT_EQ(evidence.verdict, Verdict::kNotReproduced);
-  // Two of three fits without a finite NLL: the study's failure.
+  // One nat a step: the product underflows after 745 of the 2000 steps.
+  for (EstimateRecord& fit : results.experiments[0].estimates) fit.nll = 2000.0;
+  evidence = judge_likelihood_underflow(results);
+  ASSERT_TRUE(evidence.underflow_steps);
+  EXPECT_EQ(*evidence.underflow_steps, 745);
+  EXPECT_FALSE(evidence.fails);
+  EXPECT_EQ(evidence.verdict, Verdict::kReproduced);
+  // Two of three fits without a finite NLL: the method fails as well.
   results.experiments[0].estimates[0].nll = std::nullopt;
   results.experiments[0].estimates[1].nll = std::numeric_limits<double>::infinity();
   evidence = judge_likelihood_underflow(results);

@@ -154,10 +154,16 @@ KernelProfile::KernelProfile(const Eigen::VectorXd& offset_log_weights) {
     log_probability_[static_cast<std::size_t>(offset)] =
         offset_log_weights(offset) - log_normaliser;
   }
-  for (int d = 0; d < 2 * kHeadingCount; ++d) {
-    const int offset = circular_offset(d, 0);
-    circular_[static_cast<std::size_t>(d)] = weight[static_cast<std::size_t>(offset)] / sum;
+  // Offsets 0..180 then back down to 1 round the circle, the whole repeated once.
+  const double inverse = 1.0 / sum;
+  for (int d = 0; d <= kMaxHeadingOffset; ++d) {
+    circular_[static_cast<std::size_t>(d)] = weight[static_cast<std::size_t>(d)] * inverse;
   }
+  for (int d = kMaxHeadingOffset + 1; d < kHeadingCount; ++d) {
+    circular_[static_cast<std::size_t>(d)] = circular_[static_cast<std::size_t>(kHeadingCount - d)];
+  }
+  std::copy(circular_.begin(), circular_.begin() + kHeadingCount,
+            circular_.begin() + kHeadingCount);
 }
 
 KernelProfile KernelProfile::of(const Kernel& kernel, double scale) {
@@ -182,10 +188,12 @@ void KernelMixtureForecaster::forecast(const Eigen::VectorXd& log_probability,
   std::array<double, kHeadingCount> by_heading{};
   std::array<int, kHeadingCount> distinct{};
   int distinct_count = 0;
+  weights_.resize(headings.size());
+  for (std::size_t i = 0; i < headings.size(); ++i) weights_[i] = clamped_exp(log_probability_[i]);
   for (std::size_t i = 0; i < headings.size(); ++i) {
     const auto k = static_cast<std::size_t>(headings[i] - 1);
     if (by_heading[k] == 0.0) distinct[static_cast<std::size_t>(distinct_count++)] = headings[i];
-    by_heading[k] += clamped_exp(log_probability_[i]);
+    by_heading[k] += weights_[i];
   }
   std::sort(distinct.begin(), distinct.begin() + distinct_count);  // a fixed order of the sums
   std::array<double, kHeadingCount> masses{};

@@ -80,7 +80,11 @@ struct KernelComparison {
 };
 
 struct ExponentialBestEvidence {
-  std::vector<KernelComparison> schemes;  ///< empty: not assessable
+  /// Every scheme's comparison; the verdict rests on the study's scheme (`grid`) alone, the
+  /// others (windowed) are an extension. Empty: not assessable.
+  std::vector<KernelComparison> schemes;
+  bool study_scheme_won = false;   ///< `grid`: both intervals above 0
+  bool study_scheme_lost = false;  ///< `grid`: either interval below 0
   int won = 0;   ///< schemes where both the R-squared and the log score intervals lie above 0
   int lost = 0;  ///< schemes where either lies below 0
   std::vector<std::string> tied;  ///< the other schemes
@@ -196,8 +200,11 @@ struct EpsilonZeroEvidence {
   int mode_zero = 0;  ///< groups whose most probable angle is 0
   /// P(0) over the next most probable angle: median and lowest over the groups.
   std::optional<double> median_ratio, lowest_ratio;
+  int far_more = 0;  ///< groups whose P(0) is at least kFarMore times the next angle's
   Verdict verdict = Verdict::kNotAssessable;
 };
+/// "Far more" for claim 7: P(epsilon = 0) at least twice the next most probable angle's.
+inline constexpr double kFarMore = 2.0;
 EpsilonZeroEvidence judge_epsilon_zero(const ResultSet& results);
 
 // ---- Claim 8: the Gaussian kernel puts more probability on large epsilon (section 3.2) -------
@@ -230,6 +237,10 @@ struct LikelihoodUnderflowEvidence {
   std::string compared_method;
   std::optional<PairedDifference> held_out;
   bool fails = false;  ///< at most half of the fits finite: the study's failure
+  /// Steps after which the naive product of the per-step probabilities underflows a double
+  /// (below 4.9e-324, e^-744.4): 744.4 over the median NLL per step of the fits.
+  std::optional<int> underflow_steps;
+  int longest_steps = 0;  ///< the most steps of a fit with a finite NLL
   Verdict verdict = Verdict::kNotAssessable;
 };
 LikelihoodUnderflowEvidence judge_likelihood_underflow(const ResultSet& results);

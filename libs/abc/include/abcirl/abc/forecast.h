@@ -143,6 +143,7 @@ class KernelMixtureForecaster : public ForecastTail {
 
  private:
   std::vector<double> log_probability_;
+  std::vector<double> weights_;  ///< exp of log_probability_ (scratch)
   std::vector<int> headings_;
   const KernelProfile* profile_ = nullptr;
 };
