@@ -44,11 +44,15 @@ template <typename KeyOf>
 auto r2_by_key(const std::vector<const ExperimentResults*>& experiments, int ai,
                const std::vector<std::string>& methods, const std::string& subset, KeyOf key_of) {
   using Key = decltype(key_of(*experiments.front(), std::pair<int, long long>{}, methods.front()));
+  // Runs that repeat another experiment's trajectory count once (docs/model.md 5).
+  const auto repeated = repeated_runs(experiments);
   std::map<Key, double> values;
-  for (const ExperimentResults* experiment : experiments) {
+  for (std::size_t k = 0; k < experiments.size(); ++k) {
     for (const std::string& method : methods) {
-      for (const auto& [run, value] : metric_by_run(*experiment, ai, method, subset, Metric::kR2)) {
-        values[key_of(*experiment, run, method)] = value;
+      for (const auto& [run, value] :
+           metric_by_run(*experiments[k], ai, method, subset, Metric::kR2)) {
+        if (repeated.count({k, run.first, run.second})) continue;
+        values[key_of(*experiments[k], run, method)] = value;
       }
     }
   }
@@ -65,6 +69,9 @@ std::optional<double> true_alpha_of(const ResultSet& results, int ai) {
 }
 
 bool is_alpha_one(double alpha) { return std::abs(alpha - 1.0) <= kClaimTie; }
+
+// The obstacle set of a run key (experiment or AI, set, method): the bootstrap's cluster.
+constexpr auto set_of_key = [](const auto& key) -> long long { return std::get<1>(key); };
 
 }  // namespace
 
@@ -123,7 +130,7 @@ Ai2HardestEvidence judge_ai2_hardest(const ResultSet& results) {
   int below_every = 0;
   for (const int ai : results.ais) {
     if (ai == kTarget) continue;
-    const auto difference = paired_by_key(target_keyed, keyed(ai));
+    const auto difference = paired_by_key(target_keyed, keyed(ai), set_of_key);
     if (!difference) continue;
     if (difference->high < 0.0) ++below_every;
     evidence.versus.emplace_back(ai, *difference);
@@ -175,6 +182,10 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
     } else {
       evidence.tied.push_back(scheme_of(exponential));
     }
+    if (scheme_of(exponential) == "grid") {
+      evidence.study_scheme_won = r2_better && score_better;
+      evidence.study_scheme_lost = worse;
+    }
     evidence.schemes.push_back(std::move(scheme));
   }
   // The study's example: AI 1's secondary controller in the alpha = 1 experiment, mostly
@@ -197,15 +208,19 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
         2 * evidence.example_exponential_positive > evidence.example_exponential_runs;
     break;
   }
-  Verdict verdict = verdict_all_or_some(evidence.won, static_cast<int>(pairs.size()));
-  if (evidence.example_checked && !evidence.example_reproduced && verdict == Verdict::kReproduced) {
-    verdict = Verdict::kPartly;
+  // The verdict rests on the study's own scheme (grid) and its example; the windowed scheme,
+  // which the study never ran, is reported beside it as an extension.
+  const bool has_grid = std::any_of(
+      pairs.begin(), pairs.end(), [](const auto& pair) { return scheme_of(pair.first) == "grid"; });
+  if (!has_grid) {
+    evidence.verdict = Verdict::kNotAssessable;
+    return evidence;
   }
-  if (evidence.example_checked && evidence.example_reproduced &&
-      verdict == Verdict::kNotReproduced) {
-    verdict = Verdict::kPartly;
-  }
-  evidence.verdict = verdict;
+  // Without the example the scheme's comparison alone decides.
+  evidence.verdict =
+      evidence.example_checked
+          ? verdict_of_two(evidence.study_scheme_won, evidence.example_reproduced)
+          : (evidence.study_scheme_won ? Verdict::kReproduced : Verdict::kNotReproduced);
   return evidence;
 }
 
@@ -220,7 +235,6 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
   if (targets.empty()) return evidence;
   evidence.methods = study_methods(results);
   const std::vector<std::string>& methods = evidence.methods;
-  int mostly = 0;
   int every_ai_above = 0;
   for (const ExperimentResults* experiment : targets) {
     HalfVarianceExperiment target;
@@ -234,10 +248,18 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
           r2_over_methods(*experiment, ai, methods, "primary", "map");
       map_values.insert(map_values.end(), map_part.begin(), map_part.end());
       if (!ai_values.empty() && median(ai_values) <= 0.5) {
-        // The bootstrap interval of the median: that of the paired difference to 0.5, shifted.
-        const std::vector<double> half(ai_values.size(), 0.5);
-        const PairedDifference interval = paired_median_difference(ai_values, half);
-        target.weak.push_back({ai, median(ai_values), interval.low + 0.5, interval.high + 0.5});
+        // The bootstrap interval of the median: that of the paired difference to 0.5, shifted,
+        // resampling obstacle sets.
+        const auto keyed = r2_by_key(
+            {experiment}, ai, methods, "primary",
+            [](const ExperimentResults&, const std::pair<int, long long>& run,
+               const std::string& method) { return std::tuple(run.first, run.second, method); });
+        auto half = keyed;
+        for (auto& [key, value] : half) value = 0.5;
+        const std::optional<PairedDifference> interval = paired_by_key(keyed, half, set_of_key);
+        if (interval) {
+          target.weak.push_back({ai, median(ai_values), interval->low + 0.5, interval->high + 0.5});
+        }
         if (std::find(evidence.weak_ais.begin(), evidence.weak_ais.end(), ai) ==
             evidence.weak_ais.end()) {
           evidence.weak_ais.push_back(ai);
@@ -249,7 +271,6 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
     target.runs = static_cast<int>(values.size());
     target.map_above = count_above(map_values, 0.5);
     target.map_runs = static_cast<int>(map_values.size());
-    if (target.runs > 0 && 2 * target.above > target.runs) ++mostly;
     if (target.runs > 0 && target.weak.empty()) ++every_ai_above;
     evidence.targets.push_back(std::move(target));
   }
@@ -263,11 +284,10 @@ HalfVarianceEvidence judge_half_variance(const ResultSet& results) {
     evidence.others.push_back(std::move(other));
   }
   // Threshold for "consistently": every AI's median R-squared above 0.5 in every target
-  // experiment (reproduced); most runs above 0.5 but some AI's median at or below it (partly).
+  // experiment; no fallback to a share of runs.
   const int target_count = static_cast<int>(targets.size());
-  evidence.verdict = every_ai_above == target_count ? Verdict::kReproduced
-                     : mostly > 0                   ? Verdict::kPartly
-                                                    : Verdict::kNotReproduced;
+  evidence.verdict =
+      every_ai_above == target_count ? Verdict::kReproduced : Verdict::kNotReproduced;
   return evidence;
 }
 
@@ -324,7 +344,7 @@ AvoidanceSecondaryEvidence judge_avoidance_secondary(const ResultSet& results) {
         [](const ExperimentResults&, const std::pair<int, long long>& run,
            const std::string& method) { return std::tuple(run.first, run.second, method); });
   };
-  evidence.paired = paired_by_key(keyed(evidence.alpha_one), keyed(evidence.others));
+  evidence.paired = paired_by_key(keyed(evidence.alpha_one), keyed(evidence.others), set_of_key);
   const int compared = static_cast<int>(evidence.medians.size());
   const bool lowest =
       evidence.paired ? evidence.paired->high < 0.0 : compared > 0 && 2 * evidence.lower > compared;

@@ -291,6 +291,7 @@ AnalysisOptions analysis_options_of(const BatchSpec& spec, const RunTask& task,
   if (task.first_of_group) options.snapshot_steps = spec.snapshot_steps;
   options.keep_steps = false;
   options.step_sink = &step_files;
+  options.evaluation = spec.evaluation;
   if (task.truth) {
     options.true_primary = task.truth->primary;
     options.true_secondary = task.truth->secondary;
@@ -361,6 +362,7 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
+    timings.push_back({spec.methods[m].label(), "forecast", cost.forecast_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle) mle = pooled_mle_rows(analysed, schemes, spec.evaluation, timings);

@@ -66,6 +66,12 @@ void StepSimulator::evaluate(const Trajectory& trajectory, int index,
 
 std::vector<int> StepSimulator::simulate(const Transition& step, const Points& obstacles,
                                          std::span<const FieldParameters> particles) const {
+  return simulate(step.position, step.goal, obstacles, particles);
+}
+
+std::vector<int> StepSimulator::simulate(const Vec2& position, const Vec2& goal,
+                                         const Points& obstacles,
+                                         std::span<const FieldParameters> particles) const {
   // Particles in order of sigma, so that equal sigmas share a field column (found in
   // O(n log n), not by a linear search per particle), evaluated at most kSigmaChunk sigmas at
   // a time so that the 360 x sigmas field matrix stays small whatever the population. A
@@ -92,7 +98,7 @@ std::vector<int> StepSimulator::simulate(const Transition& step, const Points& o
       column[end - begin] = static_cast<int>(sigmas.size()) - 1;
     }
     const BoundaryFieldEvaluator evaluator(std::move(sigmas), evaluator_.mode());
-    evaluator.evaluate(step.position, obstacles, step.goal, fields);
+    evaluator.evaluate(position, obstacles, goal, fields);
     for (std::size_t k = begin; k < end; ++k) {
       headings[order[k]] = rl_heading(fields.repulsive.col(column[k - begin]), fields.attractive,
                                       particles[order[k]].alpha);

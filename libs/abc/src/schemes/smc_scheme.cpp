@@ -52,6 +52,11 @@ void SmcAbcScheme::begin_run(const RunContext& context) {
     points_[i] = lattice_->point(thetas_[i].sigma, level_);
   log_likelihood_ = Eigen::VectorXd::Zero(n);
   log_weights_ = Eigen::VectorXd::Constant(n, -std::log(static_cast<double>(n)));
+  // The first step's forecast: the whole prior population, equally weighted.
+  shown_ = thetas_;
+  shown_log_probability_ = log_weights_;
+  forecasts_.reset(shown_.size());
+  forecasts_.record(shown_log_probability_, 0.0);
 }
 
 void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
@@ -72,10 +77,16 @@ void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) 
     resample_move(steps_seen_);
   }
   draw_shown(t);
+  forecasts_.reset(shown_.size());
+  forecasts_.record(shown_log_probability_, kernel_->step_scale(evidence.distances));
   posterior.particles = &shown_;
   posterior.on_support = false;
   posterior.log_probability = shown_log_probability_;
   posterior.headings = shown_headings_;
+}
+
+void SmcAbcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+  forecasts_.forecast(*kernel_, evidence.simulate(shown_), out);
 }
 
 void SmcAbcScheme::refine(int steps) {

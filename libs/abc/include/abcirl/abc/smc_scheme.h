@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include <abcirl/abc/forecast.h>
 #include <abcirl/abc/kernel.h>
 #include <abcirl/abc/lattice_likelihood.h>
 #include <abcirl/abc/particles.h>
@@ -57,6 +58,17 @@ inline constexpr int kMaxSmcParticles = 20000;
 /// one-step-ahead predictor is out of sample. After the last step the population, with its
 /// importance weights, is the run posterior (run_posterior()).
 ///
+/// Its forecast of step t (docs/model.md 5) is the shown particles through the kernel read as a
+/// distribution over the boundary states (a Gaussian kernel at the spread of the grid cells'
+/// distances of step t - 1; flat at the first step). Like the per-step posteriors it is not
+/// out of sample: the population has seen the whole run.
+///
+/// Its forecast of step t (docs/model.md 5) is the shown particles after step t - 1 (before the
+/// first step, the whole prior population, equally weighted) through the kernel read as a
+/// distribution over the boundary states, at the kernel's scale on step t - 1 (a Gaussian
+/// kernel is flat at the first step). The population has then seen only the steps before t, so
+/// the forecast is out of sample.
+///
 /// Single-threaded and seeded: the same run gives the same bytes whatever else runs in
 /// parallel. The interrupt flag is polled at every step and inside field evaluation.
 class SmcAbcScheme : public Scheme {
@@ -66,6 +78,7 @@ class SmcAbcScheme : public Scheme {
   /// one, the prior is not a GridPrior (whose hull is then used).
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
+  void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
   /// resample-move events, final ESS, mean acceptance rate, field columns and lattice points.
   std::vector<std::pair<std::string, std::string>> run_facts() const override;
   /// The population after the steps seen so far, with its importance weights.
@@ -104,7 +117,8 @@ class SmcAbcScheme : public Scheme {
   int resamplings_ = 0;
   long long proposals_ = 0;
   long long accepted_ = 0;
-  long long screened_ = 0;  ///< proposals that passed the delayed-acceptance screen
+  long long screened_ = 0;         ///< proposals that passed the delayed-acceptance screen
+  KernelForecastState forecasts_;  ///< the shown particles after the last step, for forecast()
 };
 
 }  // namespace abcirl
