@@ -76,15 +76,19 @@ std::string calibration_tables(const std::vector<CalibrationRecord>& records) {
       const CalibrationSummary s = summarize_calibration(group.rows.at(method));
       if (method == group.methods.front()) rms_distance = s.rms_grid_distance;
       grid_distance = s.median_grid_distance;
-      // Runs whose sigma is not identified (the likelihood's flat profiles) have no sigma.
-      if (s.sigma_estimates < s.runs) {
+      // Runs whose sigma is not identified (the likelihood's flat profiles) have no sigma;
+      // `apf-exact` has no estimate where its consistent set is empty, which coverage_text()
+      // counts, so it is not listed with the pooled fits' flags.
+      const bool exact = method == "apf-exact";
+      if (s.sigma_estimates < s.runs && !exact) {
         unidentified += (unidentified.empty() ? "" : ", ") + code_span(method) + ": " +
                         std::to_string(s.runs - s.sigma_estimates) + " of " +
                         std::to_string(s.runs);
       }
       const std::string runs =
           std::to_string(s.runs) + (s.sigma_estimates < s.runs
-                                        ? " (" + std::to_string(s.sigma_estimates) + " with sigma)"
+                                        ? " (" + std::to_string(s.sigma_estimates) +
+                                              (exact ? " with a set)" : " with sigma)")
                                         : "");
       table.add_row({code_span(method), runs, format_fixed_or_na(s.bias_sigma, 3),
                      format_fixed_or_na(s.bias_alpha, 3), format_fixed_or_na(s.rmse_sigma, 3),

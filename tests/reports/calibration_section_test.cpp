@@ -13,6 +13,7 @@ namespace abcirl::report {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::string header() {
   std::ostringstream text;
@@ -79,6 +80,24 @@ TEST(CalibrationSection, SummarisesCoverageBiasAndRanksPerDemonstrator) {
   ASSERT_TRUE(curves.has_value());
   EXPECT_EQ(curves->name, "fig13-calibration-coverage");
   EXPECT_EQ(curves->data.size(), 2u);  // the band and one method
+}
+
+// An `apf-exact` run whose consistent set is empty has no estimate: its row counts the runs
+// with a set, and the note on the pooled fits' unidentified sigmas leaves it out.
+TEST(CalibrationSection, CountsApfExactRunsWithASetApartFromUnidentifiedSigmas) {
+  testing::TemporaryFolder folder;
+  const ResultSet results = calibration_results(folder.path());
+  const std::string na13 = ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a";
+  std::string table = read_file(folder.path() / "cal" / "calibration.csv");
+  table += "cal,apf-1,1,apf-exact,exact-apf,0.5,0.5,0.05,0.5,0.5,1,1,0.5,0.5,n/a,n/a,n/a,0.3," +
+           na13 + ",n/a,n/a,n/a,n/a,n/a,\n";
+  table += "cal,apf-2,1,apf-exact,exact-apf,0.5,0.5,0.05,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a," +
+           na13 + ",n/a,n/a,n/a,n/a,n/a,empty consistent set\n";
+  write_file_atomically(folder.path() / "cal" / "calibration.csv", table);
+  const std::string text = calibration_section(results, {});
+  EXPECT_THAT(text, HasSubstr("| `apf-exact` | 2 (1 with a set) |"));
+  EXPECT_THAT(text, Not(HasSubstr("with sigma")));
+  EXPECT_THAT(text, HasSubstr("its set is empty at that resolution on 1/2 runs"));
 }
 
 TEST(CalibrationSection, NothingWithoutCalibrationOrSensitivityFolders) {
