@@ -230,7 +230,7 @@ struct RunTables {
   const RunTask& task;
   RunSummary summary;
   const std::vector<MethodResults>& results;
-  const std::vector<BaselineScores>& baselines;
+  const std::vector<ForecastScores>& baselines;
   const std::vector<EstimateRow>& mle;
   const std::vector<TimingRow>& timings;
   const std::vector<CalibrationRow>& calibration;

@@ -110,7 +110,7 @@ std::string demonstrator_comparison(const std::vector<CalibrationRecord>& record
       alpha_cells.push_back(format_fixed_or_na(s.rmse_alpha, 3));
       sigma_rmse.push_back(s.rmse_sigma);
     }
-    std::vector<std::string> cells = {code_span(short_label(method))};
+    std::vector<std::string> cells = {code_span(short_method_label(method))};
     cells.insert(cells.end(), sigma_cells.begin(), sigma_cells.end());
     cells.insert(cells.end(), alpha_cells.begin(), alpha_cells.end());
     table.add_row(cells);
@@ -477,7 +477,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   std::vector<std::string> keys;
   for (const std::string& method : methods) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
-                   gnuplot_quote(method_alias(short_label(method))));
+                   gnuplot_quote(method_alias(short_method_label(method))));
   }
   keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";

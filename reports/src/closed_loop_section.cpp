@@ -11,6 +11,9 @@
 namespace abcirl::report {
 namespace {
 
+// The truth's rows of held_out_closed_loop.csv: the RL controller at the true parameters.
+constexpr const char* kTruthModel = "true-theta";
+
 using namespace section_helpers;
 using namespace figure_layout;
 
@@ -68,7 +71,7 @@ std::string finding(const ClosedLoopSummary& summary) {
   const ClosedLoopRow* truth = nullptr;
   for (const ClosedLoopRow& row : summary.models) {
     if (!row.distance_500) continue;
-    if (row.method == kTruthBaseline) {
+    if (row.method == kTruthModel) {
       if (row.policy == "rl") truth = &row;
       continue;
     }
@@ -143,7 +146,7 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
       const std::string key = join(cells, "|") + "|" + row.policy;
       const auto same = std::find_if(merged.begin(), merged.end(),
                                      [&](const Merged& m) { return m.cells == key; });
-      if (same != merged.end() && row.method != kTruthBaseline) {
+      if (same != merged.end() && row.method != kTruthModel) {
         same->names.push_back(model_name(row));
       } else {
         merged.push_back({key, {model_name(row)}, &row});
@@ -204,7 +207,7 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
   // The series drawn: the observed path, the truth's and the MLE's RL paths, the MLE's LMDP
   // path (first seed) and the study's method; the others are in the table.
   const std::vector<PathSeries> series = {{"demonstrator", "observed"},
-                                          {kTruthBaseline, "rl"},
+                                          {kTruthModel, "rl"},
                                           {"grid/exponential:gamma=10", "rl"},
                                           {"mle", "rl"},
                                           {"mle", "lmdp"}};

@@ -7,6 +7,7 @@
 #include "support/test_support.h"
 #include <abcirl/abc/kernels.h>
 #include <abcirl/controllers/apf_controller.h>
+#include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/evaluation/held_out.h>
 #include <abcirl/evaluation/run_analysis.h>
@@ -156,7 +157,9 @@ TEST(HeldOut, TheKernelTemperatureMovesTheHeldOutScore) {
   testing::TemporaryFolder root;
   write_run_folder(root.path(), 1, methods);
   write_run_folder(root.path(), 2, methods);
-  write_held_out_table(root.path(), {"ai1-set01", "ai1-set02"}, FieldEvaluation::kFast);
+  std::ostringstream held_out;
+  write_held_out_table(held_out, root.path(), {"ai1-set01", "ai1-set02"}, FieldEvaluation::kFast);
+  write_file_atomically(root.path() / "held_out.csv", held_out.str());
   const CsvTable table = CsvTable::read(root.path() / "held_out.csv");
   std::map<std::string, double> log_score;
   std::map<std::string, std::string> identical, sigma;

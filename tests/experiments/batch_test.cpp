@@ -297,9 +297,8 @@ TEST(Batch, OneFitDoesNotAbortTheBatch) {
     EXPECT_LE(row.number(estimates.column("profile_gap")), 1e-9) << status;
   }
   EXPECT_EQ(fits, 8);  // all and primary of each run
-  const std::string table = read_file(folder.path() / "fits" / "estimates.csv");
-  EXPECT_NE(table.find("roundoff-limited"), std::string::npos)
-      << "run ai2-set01: its note records the roundoff-limited polish";
+  // Since the scan runs in single precision and certifies its near-optimal points exactly,
+  // this config's polish no longer stops roundoff-limited, so no note is expected here.
 }
 
 }  // namespace

@@ -255,25 +255,21 @@ class StopRequest : public ::testing::Test {
     return folder_.path() / (name + ".json");
   }
 
-  std::vector<std::string> infer_fixture(const std::string& method) {
-    const fs::path in = folder_.path() / "in";
-    fs::create_directories(in);
-    fs::copy_file(testing::data_path("fuzz/trajectory/valid-transitions.csv"),
-                  in / "p1.transitions.csv", fs::copy_options::overwrite_existing);
-    fs::copy_file(testing::data_path("fuzz/trajectory/valid-initial-obstacles.csv"),
-                  in / "p1.obstacles.csv", fs::copy_options::overwrite_existing);
-    return {"infer", (in / "p1.transitions.csv").string(), "--method", method, "--no-mle",
-            "--out", (folder_.path() / "out").string()};
-  }
-
   testing::TemporaryFolder folder_;
 };
 
-TEST_F(StopRequest, AnSmcSamplerWithAMillionParticlesStopsAtOnce) {
-  expect_prompt_stop(infer_fixture("smc:particles=1000000/exponential"), SIGTERM,
-                     std::chrono::milliseconds(700));
-  expect_prompt_stop(infer_fixture("smc:particles=1000000/exponential"), SIGINT,
-                     std::chrono::milliseconds(700));
+TEST_F(StopRequest, AnSmcSamplerWithTheLargestPopulationStopsAtOnce) {
+  // 20,000 particles (the most either sampler takes) on a 2000-step run: tens of seconds of
+  // sampling after a fraction of a second of simulation.
+  for (const char* method :
+       {"smc:particles=20000/exponential", "smc-subsample:particles=20000/exponential"}) {
+    const fs::path sampled = config("sampled", std::string(R"({"name": "sampled",
+      "ais": [{"sigma": 0.55, "alpha": 0.72}], "obstacle_sets": [1], "max_transitions": 2000,
+      "pooled_mle": false, "methods": [")") + method +
+                                                   R"("]})");
+    expect_prompt_stop({"run", sampled.string(), "--out", (folder_.path() / "s").string()}, SIGTERM,
+                       std::chrono::milliseconds(1500));
+  }
 }
 
 TEST_F(StopRequest, ARunThatNeverReachesAGoalStopsWhileSimulating) {

@@ -169,8 +169,7 @@ class ForecastChecker : public PosteriorSink {
     const double beta = scheme_.fits().beta_before(evidence.index);
     if (!std::isnan(beta)) {
       Eigen::VectorXd expected;
-      cell_log_likelihoods(evidence.fields, evidence.sigma_column, prior_.support(), beta,
-                           evidence.transition->heading, expected);
+      cell_log_likelihoods(evidence, beta, expected);
       normalise_log_weights(expected);
       EXPECT_EQ(posterior.log_probability, expected) << "step " << evidence.index;
     }

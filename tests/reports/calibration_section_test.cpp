@@ -94,10 +94,13 @@ TEST(CalibrationSection, CountsApfExactRunsWithASetApartFromUnidentifiedSigmas) 
   const std::string na13 = ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a";
   std::string table = read_file(folder.path() / "cal" / "calibration.csv");
   table += "cal,apf-1,1,apf-exact,exact-apf,0.5,0.5,0.05,0.5,0.5,1,1,0.5,0.5,n/a,n/a,n/a,0.3," +
-           na13 + ",n/a,n/a,n/a,n/a,n/a,\n";
+           na13 + ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,\n";
   table += "cal,apf-2,1,apf-exact,exact-apf,0.5,0.5,0.05,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a," +
-           na13 + ",n/a,n/a,n/a,n/a,n/a,empty consistent set\n";
+           na13 + ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,empty consistent set\n";
   write_file_atomically(folder.path() / "cal" / "calibration.csv", table);
+  write_file_atomically(
+      folder.path() / "cal" / "experiment.json",
+      R"({"kind": "calibration", "files": {"calibration.csv": ")" + fingerprint(table) + R"("}})");
   const std::string text = calibration_section(results, {});
   EXPECT_THAT(text, HasSubstr("| `apf-exact` | 2 (1 with a set) |"));
   EXPECT_THAT(text, Not(HasSubstr("with sigma")));

@@ -229,7 +229,8 @@ TEST_F(ReportEndToEnd, EveryFigureParsesCoversItsDataAndGivesEachSeriesItsOwnCol
         "fig15-run-length"}) {
     EXPECT_TRUE(names.count(expected)) << expected;
   }
-  const GnuplotRenderer renderer("gnuplot");
+  const testing::TemporaryFolder work;
+  const GnuplotRenderer renderer("gnuplot", work.path());
   for (const Figure& figure : figures) {
     SCOPED_TRACE(figure.name);
     EXPECT_EQ(figure_checks::xml_problem(renderer.render(figure)), "");

@@ -194,16 +194,9 @@ void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posteri
     throw NumericalError("likelihood scheme: no finite beta for step " +
                          std::to_string(evidence.index));
   }
-  if (mixture_.holds(evidence.index, beta)) {
-    // The forecast of this step holds the cells' policies at this beta already.
-    posterior.log_probability.resize(static_cast<Eigen::Index>(support_->size()));
-    for (std::size_t i = 0; i < support_->size(); ++i) {
-      posterior.log_probability(static_cast<Eigen::Index>(i)) =
-          mixture_.log_policy(i, evidence.transition->heading);
-    }
-  } else {
-    cell_log_likelihoods(evidence, beta, posterior.log_probability);
-  }
+  // From the evidence's per-cell values, as the pooled fit's NLL forms them (the forecast's
+  // policies come from the fields and may differ from these in the last bits).
+  cell_log_likelihoods(evidence, beta, posterior.log_probability);
   normalise_log_weights(posterior.log_probability);  // uniform prior: posterior = likelihood
   last_log_probability_ = posterior.log_probability;
 }

@@ -381,7 +381,9 @@ void read_trajectory_checksums(InputReader& reader, ExperimentResults& experimen
     const fs::path sidecar =
         experiment.folder / "runs" / run_folder_name(run.ai, run.set) / "run.json";
     if (!fs::exists(sidecar)) continue;
-    const Json json = Json::parse(reader.text(sidecar), nullptr, false);
+    // The run sidecar is verified with its run folder (verify_run_folders).
+    const Json json = Json::parse(reader.text(sidecar, /*fingerprinted=*/false, /*verified=*/false),
+                                  nullptr, false);
     if (json.is_object() && json.contains("files") && json.at("files").is_object() &&
         json.at("files").contains("trajectory.transitions.csv") &&
         json.at("files").at("trajectory.transitions.csv").is_string()) {

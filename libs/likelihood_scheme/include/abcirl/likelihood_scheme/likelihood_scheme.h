@@ -40,8 +40,7 @@ namespace abcirl {
 /// most probable one, and states below 2^-60 of a policy's largest, are left out of the linear
 /// mixture (together under 2^-55 of the mass); a heading whose forecast probability is below
 /// 2^-20 takes its log from the exact sum over every cell in log space, so the log score is
-/// exact in the tails too. The per-cell normalisers computed for the forecast serve the step's
-/// posterior as well.
+/// exact in the tails too.
 inline constexpr int kMaxBankedSteps = 4000;
 
 class LikelihoodScheme : public Scheme {
@@ -73,7 +72,6 @@ class LikelihoodScheme : public Scheme {
     void reset(int index, double beta, const BoundaryFields& fields,
                const std::vector<int>& sigma_column, const std::vector<FieldParameters>& support,
                const Eigen::VectorXd& log_probability);
-    bool holds(int index, double beta) const { return index_ == index && beta_ == beta; }
     /// log pi_i(b_h | x) of cell i.
     double log_policy(std::size_t cell, int heading) const;
     /// Adds p_i pi_i to `masses` and records cell i's normaliser.
