@@ -334,7 +334,6 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
       "hold the per-AI rows behind REPORT.md's sections 2-5.\n\n";
   std::string text = title_block();
   text += summary_section(results, claims);
-  text += header_section(results);
   text += claims_section(claims);
   text += comparison_section(results);
   text += ground_truth_section(results, figures);
@@ -350,6 +349,8 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += closed_loop_section(results, figures);
   text += identifiability_section(results, figures);
   text += run_length_section(results, figures);
+  text += limitations_section();
+  text += header_section(results);  // provenance last
   appendix += configurations_appendix(results);
   return {text, appendix};
 }

@@ -57,18 +57,19 @@ std::string scores_line(const std::vector<const ExperimentResults*>& experiments
       losing_to(experiments, methods, kUniformBaseline, log_metric);
   const std::vector<std::string> below_pp =
       losing_to(experiments, methods, kPriorPredictiveBaseline, log_metric);
-  line += ". On the log score " + (below_u.empty() ? std::string("no method") : join(below_u)) +
-          " loses to `U` and " + (below_pp.empty() ? std::string("no method") : join(below_pp)) +
-          " to `PP`";
+  const auto named = [](const std::vector<std::string>& list) {
+    return list.empty() ? std::string("none") : join(list);
+  };
+  line += ". Methods whose log score is below `U`'s: " + named(below_u) +
+          "; below `PP`'s: " + named(below_pp);
   const std::vector<std::string> below_crps =
       losing_to(experiments, methods, kUniformBaseline, crps_metric);
-  line += "; on the CRPS " + (below_crps.empty() ? std::string("no method") : join(below_crps)) +
-          " loses to `U`";
+  line += "; whose CRPS is worse than `U`'s: " + named(below_crps);
   const std::vector<std::string> below_oracle =
       losing_to(experiments, methods, kOracleBaseline, log_metric);
   if (!below_oracle.empty()) {
-    line += "; " + std::to_string(below_oracle.size()) + " of " + std::to_string(methods.size()) +
-            " score below `OR`";
+    line += "; whose log score is below `OR`'s: " + std::to_string(below_oracle.size()) + " of " +
+            std::to_string(methods.size());
   }
   return line + ".";
 }

@@ -17,6 +17,9 @@ namespace abcirl::report {
 std::string title_block();
 /// Provenance: how to regenerate, fingerprints, the experiments, how to read the tables.
 std::string header_section(const ResultSet& results);
+/// The limitations of the design (simulated data, one model family, the given takeover rule,
+/// few independent units, short calibration runs, the grid prior).
+std::string limitations_section();
 /// The configurations of every experiment and bandwidth study, for the appendix.
 std::string configurations_appendix(const ResultSet& results);
 /// The one source fingerprint of the tables' sidecars, or "mixed".
