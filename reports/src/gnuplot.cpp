@@ -161,7 +161,7 @@ struct NamedColor {
 
 // Okabe-Ito (2008) first, then Tol's muted scheme (2021): both readable with the common colour
 // vision deficiencies. The study's three grid kernels get the three most distinct hues.
-constexpr std::array<NamedColor, 17> kNamedColors = {{
+constexpr std::array<NamedColor, 21> kNamedColors = {{
     {"grid/exponential:gamma=10", "#0072B2"},
     {"grid/gaussian", "#E69F00"},
     {"grid/gaussian-variance", "#009E73"},
@@ -179,6 +179,10 @@ constexpr std::array<NamedColor, 17> kNamedColors = {{
     {"demonstrator", "#000000"},
     {"true-theta", "#555555"},
     {"uniform-prior", "#AAAAAA"},
+    {"uniform-heading", "#BBBBBB"},
+    {"prior-predictive", "#DDAA33"},
+    {"oracle-plug-in", "#BB5566"},
+    {"true-controller", "#004488"},
 }};
 
 constexpr std::array<const char*, 4> kSpareColors = {"#661100", "#6699CC", "#AA7744", "#117777"};

@@ -336,6 +336,7 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += summary_section(results, claims);
   text += claims_section(claims);
   text += comparison_section(results);
+  text += figure_block(figures, "fig17-pit");
   text += ground_truth_section(results, figures);
   text += r2_section(results, figures, appendix);
   text += share_section(results, figures, appendix);

@@ -53,5 +53,7 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
 /// Fig. 10: out-of-sample log score against kernel bandwidth, one panel per experiment;
 /// std::nullopt without a bandwidth study in the results (bandwidth.cpp).
 std::optional<Figure> bandwidth_figure(const ResultSet& results);
+/// Fig. 17: the PIT histograms of the forecasts along each run, per experiment (pit_figure.cpp).
+std::optional<Figure> pit_figure(const ResultSet& results);
 
 }  // namespace abcirl::report
