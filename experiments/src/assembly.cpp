@@ -137,7 +137,7 @@ std::map<std::string, std::string> fitted_files(const fs::path& out, const Json&
   std::map<std::string, std::string> files;
   const FieldEvaluation mode = mode_of(first_run);
   std::ostringstream held_out;
-  write_held_out_table(held_out, out, runs, mode);
+  write_held_out_table(held_out, out, runs, mode, threads);
   files[std::string(kHeldOutTable) + ".csv"] = held_out.str();
   if (const std::optional<int> seeds = held_out_closed_loop_seeds(first_run)) {
     const ClosedLoopTables tables =

@@ -7,4 +7,4 @@ abcirl_add_library(evaluation
   SOURCES src/baselines.cpp src/calibration.cpp src/held_out.cpp src/held_out_splits.cpp src/metrics.cpp
           src/oracle_plug_in.cpp src/run_analysis.cpp src/scores.cpp src/tables.cpp
   PUBLIC abcirl::abc abcirl::likelihood abcirl::results
-  PRIVATE abcirl::numerics)
+  PRIVATE abcirl::numerics Threads::Threads)

@@ -1,8 +1,13 @@
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <sstream>
+#include <thread>
 
 #include <abcirl/abc/kernel.h>
 #include <abcirl/abc/scheme.h>
@@ -398,11 +403,9 @@ std::optional<FieldParameters> truth_of(const CsvTable& table, const CsvRow& row
   return FieldParameters{*sigma, *alpha};
 }
 
-}  // namespace
-
-void write_held_out_table(std::ostream& out, const fs::path& results,
-                          const std::vector<std::string>& runs, FieldEvaluation mode) {
-  const fs::path run_root = results / "runs";
+// The runs of each AI with a stored trajectory, in the order the AIs first appear.
+std::vector<std::vector<RunInfo>> runs_by_ai(const fs::path& run_root,
+                                             const std::vector<std::string>& runs) {
   std::vector<std::string> ais;
   std::map<std::string, std::vector<RunInfo>> by_ai;
   for (const std::string& id : runs) {
@@ -419,22 +422,70 @@ void write_held_out_table(std::ostream& out, const fs::path& results,
     if (!by_ai.count(info.ai)) ais.push_back(info.ai);
     by_ai[info.ai].push_back(info);
   }
-  out << "experiment,ai,set,method,identical_methods,subset,n_steps,train_sets,sigma,"
-         "alpha,temperature_name,temperature,"
-      << forecast_score_header() << ",note\n";
-  for (const std::string& ai : ais) {
-    const std::vector<RunInfo>& group = by_ai.at(ai);
+  std::vector<std::vector<RunInfo>> groups;
+  for (const std::string& ai : ais) groups.push_back(by_ai.at(ai));
+  return groups;
+}
+
+}  // namespace
+
+void write_held_out_table(std::ostream& out, const fs::path& results,
+                          const std::vector<std::string>& runs, FieldEvaluation mode, int threads) {
+  const fs::path run_root = results / "runs";
+  // Each AI's fits on its training runs, then every test run scored on its own, in parallel:
+  // the fits are read only, and the rows are written in run order whatever the threads.
+  struct Split {
+    std::vector<Fit> fits;
+    std::string train_sets;
+  };
+  struct Test {
+    std::size_t split;  ///< index into splits
+    RunInfo run;
+    std::string rows;
+  };
+  std::vector<Split> splits;
+  std::vector<Test> tests;
+  for (const std::vector<RunInfo>& group : runs_by_ai(run_root, runs)) {
     if (group.size() < 2) continue;
     const std::size_t train = group.size() / 2;
     const std::vector<RunInfo> training(group.begin(), group.begin() + static_cast<long>(train));
-    const std::vector<Fit> fits = fit_on(run_root, training);
     std::vector<std::string> sets;
     for (const RunInfo& run : training) sets.push_back(run.set);
+    splits.push_back({fit_on(run_root, training), join(sets, ";")});
     for (std::size_t k = train; k < group.size(); ++k) {
-      throw_if_interrupted();  // a test run's every step is simulated
-      score_test_run(out, run_root / group[k].id, group[k], fits, join(sets, ";"), mode);
+      tests.push_back({splits.size() - 1, group[k], ""});
     }
   }
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < tests.size(); k = next++) {
+      try {
+        throw_if_interrupted();  // a test run's every step is simulated
+        std::ostringstream rows;
+        const Split& split = splits[tests[k].split];
+        score_test_run(rows, run_root / tests[k].run.id, tests[k].run, split.fits, split.train_sets,
+                       mode);
+        tests[k].rows = rows.str();
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = tests.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < std::min<int>(threads, static_cast<int>(tests.size())); ++k) {
+    pool.emplace_back(worker);
+  }
+  worker();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+  out << "experiment,ai,set,method,identical_methods,subset,n_steps,train_sets,sigma,"
+         "alpha,temperature_name,temperature,"
+      << forecast_score_header() << ",note\n";
+  for (const Test& test : tests) out << test.rows;
 }
 
 }  // namespace abcirl
