@@ -28,6 +28,17 @@ EstimateRow row_of(const PooledFit& fit, Subset subset) {
   row.robust_se_sigma = measured(fit.robust_se_sigma, se_why);
   row.robust_se_alpha = measured(fit.robust_se_alpha, se_why);
   row.robust_se_log_beta = measured(fit.robust_se_log_beta, se_why);
+  row.hac_se_sigma = measured(fit.hac_se_sigma, se_why);
+  row.hac_se_alpha = measured(fit.hac_se_alpha, se_why);
+  row.hac_se_log_beta = measured(fit.hac_se_log_beta, se_why);
+  row.hac_bandwidth =
+      measured(std::isfinite(fit.hac_se_sigma) ? fit.hac_bandwidth : std::nan(""), se_why);
+  row.bootstrap_se_sigma = measured(fit.bootstrap_se_sigma, se_why);
+  row.bootstrap_se_alpha = measured(fit.bootstrap_se_alpha, se_why);
+  row.bootstrap_se_log_beta = measured(fit.bootstrap_se_log_beta, se_why);
+  const std::string interval_why = fit.n_steps == 0 ? why : "no profile interval (a grid fit)";
+  row.profile_lower_sigma = measured(fit.profile_lower_sigma, interval_why);
+  row.profile_upper_sigma = measured(fit.profile_upper_sigma, interval_why);
   const double variance = fit.covariance(0, 0) * fit.covariance(1, 1);
   row.corr_sigma_alpha =
       measured(variance > 0.0 ? fit.covariance(0, 1) / std::sqrt(variance) : std::nan(""), se_why);

@@ -65,6 +65,8 @@ std::optional<std::string> replace_problem(const fs::path& out, const PreviousRe
   if (previous.legacy.count(name) && fs::is_regular_file(fs::symlink_status(path))) {
     return std::nullopt;
   }
+  // COSTS.md is abcirl-report's by name where its manifest exists (manifest_of leaves it out).
+  if (name == kCostsFile && (previous.record || !previous.legacy.empty())) return std::nullopt;
   if (!previous.record) {
     return path.string() + ": exists and abcirl-report did not write it (it is not in " +
            (out / kManifestFile).string() + ", which is missing)";
@@ -79,7 +81,11 @@ std::optional<std::string> replace_problem(const fs::path& out, const PreviousRe
 OwnershipRecord manifest_of(const std::vector<std::pair<std::string, std::string>>& files) {
   OwnershipRecord record(
       "files abcirl-report wrote here, with their checksums; it replaces or removes only these");
-  for (const auto& [name, content] : files) record.add(name, content);
+  // Wall-clock costs differ between regenerations: the manifest, committed with the report,
+  // must be the same bytes for the same tables, so it leaves COSTS.md out.
+  for (const auto& [name, content] : files) {
+    if (name != kCostsFile) record.add(name, content);
+  }
   return record;
 }
 

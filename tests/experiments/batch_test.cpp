@@ -295,6 +295,13 @@ TEST(Batch, OneFitDoesNotAbortTheBatch) {
     }
     // The optimum beats every scanned sigma, whichever basin won and however it stopped.
     EXPECT_LE(row.number(estimates.column("profile_gap")), 1e-9) << status;
+    // The 95% profile interval, where the fit has one, holds the optimum.
+    if (row.text(estimates.column("profile_lower_sigma")) != "n/a") {
+      EXPECT_LE(row.number(estimates.column("profile_lower_sigma")),
+                row.number(estimates.column("sigma")));
+      EXPECT_GE(row.number(estimates.column("profile_upper_sigma")),
+                row.number(estimates.column("sigma")));
+    }
   }
   EXPECT_EQ(fits, 8);  // all and primary of each run
   // Since the scan runs in single precision and certifies its near-optimal points exactly,

@@ -105,6 +105,9 @@ void write_entropy_table(std::ostream& out, const RunLabel& label,
   });
 }
 
+// The HAC, bootstrap and profile-interval cells of a row that has none.
+constexpr const char* kNoIntervals = "n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a";
+
 void write_estimates_table(std::ostream& out, const RunLabel& label,
                            const std::optional<RunTruth>& truth,
                            const std::vector<MethodResults>& methods,
@@ -112,6 +115,8 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
   if (header) {
     out << "experiment,ai,set,method,subset,n_steps,true_sigma,true_alpha,sigma,alpha,beta,"
            "se_sigma,se_alpha,se_log_beta,robust_se_sigma,robust_se_alpha,robust_se_log_beta,"
+           "hac_se_sigma,hac_se_alpha,hac_se_log_beta,hac_bandwidth,bootstrap_se_sigma,"
+           "bootstrap_se_alpha,bootstrap_se_log_beta,profile_lower_sigma,profile_upper_sigma,"
            "corr_sigma_alpha,nll,profile_gap,sigma_identified,status,evaluations,note\n";
   }
   const auto truth_cells = [&](Subset subset) -> std::string {
@@ -135,11 +140,11 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
           << metrics.n_steps << ',' << truth_cells(subset) << ',';
       if (metrics.pooled) {
         out << format_double(metrics.pooled->theta.sigma) << ','
-            << format_double(metrics.pooled->theta.alpha)
-            << ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,pooled-grid-cell,0,\n";
+            << format_double(metrics.pooled->theta.alpha) << ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,"
+            << kNoIntervals << ",n/a,n/a,n/a,n/a,pooled-grid-cell,0,\n";
       } else {
-        out << "n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,none,0,"
-               "particles are not on a fixed support\n";
+        out << "n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a," << kNoIntervals
+            << ",n/a,n/a,n/a,n/a,none,0,particles are not on a fixed support\n";
       }
     }
   }
@@ -149,9 +154,13 @@ void write_estimates_table(std::ostream& out, const RunLabel& label,
         << cell(row.beta) << ',' << cell(row.se_sigma) << ',' << cell(row.se_alpha) << ','
         << cell(row.se_log_beta) << ',' << cell(row.robust_se_sigma) << ','
         << cell(row.robust_se_alpha) << ',' << cell(row.robust_se_log_beta) << ','
-        << cell(row.corr_sigma_alpha) << ',' << cell(row.nll) << ',' << cell(row.profile_gap) << ','
-        << row.sigma_identified << ',' << note_cell(row.status) << ',' << row.evaluations << ','
-        << note_cell(row.note) << '\n';
+        << cell(row.hac_se_sigma) << ',' << cell(row.hac_se_alpha) << ','
+        << cell(row.hac_se_log_beta) << ',' << cell(row.hac_bandwidth) << ','
+        << cell(row.bootstrap_se_sigma) << ',' << cell(row.bootstrap_se_alpha) << ','
+        << cell(row.bootstrap_se_log_beta) << ',' << cell(row.profile_lower_sigma) << ','
+        << cell(row.profile_upper_sigma) << ',' << cell(row.corr_sigma_alpha) << ','
+        << cell(row.nll) << ',' << cell(row.profile_gap) << ',' << row.sigma_identified << ','
+        << note_cell(row.status) << ',' << row.evaluations << ',' << note_cell(row.note) << '\n';
   }
 }
 

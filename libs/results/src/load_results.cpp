@@ -453,7 +453,15 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
                     se_log_beta = column("se_log_beta"),
                     robust_se_sigma = column("robust_se_sigma"),
                     robust_se_alpha = column("robust_se_alpha"),
-                    robust_se_log_beta = column("robust_se_log_beta"), nll = column("nll"),
+                    robust_se_log_beta = column("robust_se_log_beta"),
+                    hac_se_sigma = column("hac_se_sigma"), hac_se_alpha = column("hac_se_alpha"),
+                    hac_se_log_beta = column("hac_se_log_beta"),
+                    hac_bandwidth = column("hac_bandwidth"),
+                    bootstrap_se_sigma = column("bootstrap_se_sigma"),
+                    bootstrap_se_alpha = column("bootstrap_se_alpha"),
+                    bootstrap_se_log_beta = column("bootstrap_se_log_beta"),
+                    profile_lower_sigma = column("profile_lower_sigma"),
+                    profile_upper_sigma = column("profile_upper_sigma"), nll = column("nll"),
                     corr = column("corr_sigma_alpha"), profile_gap = column("profile_gap"),
                     sigma_identified = column("sigma_identified"), status = column("status"),
                     evaluations = column("evaluations");
@@ -469,6 +477,15 @@ void read_estimates(const CsvTable& table, ExperimentResults& experiment) {
     record.robust_se_sigma = optional_number(row, robust_se_sigma);
     record.robust_se_alpha = optional_number(row, robust_se_alpha);
     record.robust_se_log_beta = optional_number(row, robust_se_log_beta);
+    record.hac_se_sigma = optional_number(row, hac_se_sigma);
+    record.hac_se_alpha = optional_number(row, hac_se_alpha);
+    record.hac_se_log_beta = optional_number(row, hac_se_log_beta);
+    record.hac_bandwidth = optional_number(row, hac_bandwidth);
+    record.bootstrap_se_sigma = optional_number(row, bootstrap_se_sigma);
+    record.bootstrap_se_alpha = optional_number(row, bootstrap_se_alpha);
+    record.bootstrap_se_log_beta = optional_number(row, bootstrap_se_log_beta);
+    record.profile_lower_sigma = optional_number(row, profile_lower_sigma);
+    record.profile_upper_sigma = optional_number(row, profile_upper_sigma);
     record.corr_sigma_alpha = optional_number(row, corr);
     record.nll = optional_number(row, nll);
     record.profile_gap = optional_number(row, profile_gap);

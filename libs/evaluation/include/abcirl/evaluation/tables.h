@@ -32,6 +32,17 @@ struct EstimateRow {
   Measured sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
   /// Robust (sandwich) standard errors, beside the observed-information ones above.
   Measured robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  /// Dependence-robust standard errors (HAC, Newey-West at hac_bandwidth steps; moving-block
+  /// bootstrap) and the 95% profile-likelihood interval of sigma (docs/model.md 6).
+  Measured hac_se_sigma = Measured::missing("no long-run covariance");
+  Measured hac_se_alpha = Measured::missing("no long-run covariance");
+  Measured hac_se_log_beta = Measured::missing("no long-run covariance");
+  Measured hac_bandwidth = Measured::missing("no long-run covariance");
+  Measured bootstrap_se_sigma = Measured::missing("no block bootstrap");
+  Measured bootstrap_se_alpha = Measured::missing("no block bootstrap");
+  Measured bootstrap_se_log_beta = Measured::missing("no block bootstrap");
+  Measured profile_lower_sigma = Measured::missing("no profile interval");
+  Measured profile_upper_sigma = Measured::missing("no profile interval");
   /// Correlation of sigma and alpha from the observed information (the Wald posterior's).
   Measured corr_sigma_alpha = Measured::missing("no observed information");
   Measured nll;

@@ -65,6 +65,9 @@ struct EstimateRecord : MethodRow {
   std::optional<double> true_sigma, true_alpha;
   std::optional<double> sigma, alpha, beta, se_sigma, se_alpha, se_log_beta;
   std::optional<double> robust_se_sigma, robust_se_alpha, robust_se_log_beta;
+  std::optional<double> hac_se_sigma, hac_se_alpha, hac_se_log_beta, hac_bandwidth;
+  std::optional<double> bootstrap_se_sigma, bootstrap_se_alpha, bootstrap_se_log_beta;
+  std::optional<double> profile_lower_sigma, profile_upper_sigma;
   std::optional<double> corr_sigma_alpha;  ///< of the observed information (the `mle` fit)
   std::optional<double> nll, profile_gap;
   bool sigma_identified = true;  ///< false where the table says "no"
