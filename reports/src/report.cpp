@@ -93,7 +93,7 @@ std::string off_grid_text(const ResultSet& results) {
          ") lie: " + join(outside) + "; no grid cell can match them exactly.";
 }
 
-std::string recovery_section(const ResultSet& results) {
+std::string recovery_section(const ResultSet& results, std::string& appendix) {
   std::string text = "## 6. Parameter recovery\n\n";
   const GridValues cells = grid_values(results);
   const std::vector<double>& grid_sigmas = cells.sigmas;
@@ -110,28 +110,39 @@ std::string recovery_section(const ResultSet& results) {
       off_grid_text(results) + "\n\n";
   // Compact comparison first: every method, pooled over AIs.
   text +=
-      "**Summary** (primary controller, pooled over AIs): median absolute errors and runs "
-      "within 0.1 of the truth in both parameters.\n\n";
+      "**Summary** (the primary controller's steps, or every step for an estimate of the whole "
+      "run, pooled over AIs): median absolute errors and runs within 0.1 of the truth in both "
+      "parameters.\n\n";
   MarkdownTable summary({{"experiment"},
                          {"method"},
+                         {"steps"},
                          {"runs", Align::kRight},
                          {"abs error sigma", Align::kRight},
                          {"abs error alpha", Align::kRight},
                          {"within 0.1", Align::kRight}});
   for (const ExperimentResults& experiment : results.experiments) {
     for (const std::string& method : methods) {
-      const EstimateErrors errors =
-          estimate_errors(estimate_rows(experiment, 0, method, "primary"));
+      // A sampler's run posterior has one estimate over every step, none of the primary's.
+      EstimateErrors errors = estimate_errors(estimate_rows(experiment, 0, method, "primary"));
+      const bool all_steps = errors.sigma_error.empty();
+      if (all_steps) errors = estimate_errors(estimate_rows(experiment, 0, method, "all"));
       if (errors.sigma_error.empty()) continue;
       summary.add_row(
-          {experiment.name, method, std::to_string(errors.sigma_error.size()),
-           summary_cell(errors.sigma_error, 3), summary_cell(errors.alpha_error, 3),
+          {experiment.name, method, all_steps ? "all" : "primary",
+           std::to_string(errors.sigma_error.size()), summary_cell(errors.sigma_error, 3),
+           summary_cell(errors.alpha_error, 3),
            format_ratio(errors.within_cell, static_cast<int>(errors.sigma_error.size()))});
     }
   }
   text += summary.render() + "\n";
+  text +=
+      "Per AI and controller, the pooled fits' inverse temperatures, and how often their "
+      "standard errors cover the truth: APPENDIX.md, \"Parameter recovery per AI\".\n\n";
+  appendix +=
+      "## Parameter recovery per AI (REPORT.md section 6)\n\nThe rows behind REPORT.md's "
+      "recovery summary, per AI and controller.\n\n";
   for (const ExperimentResults& experiment : results.experiments) {
-    text += "### " + experiment_title(experiment) + "\n\n";
+    appendix += "### " + experiment_title(experiment) + "\n\n";
     MarkdownTable table({{"AI"},
                          {"method"},
                          {"controller"},
@@ -233,16 +244,16 @@ std::string recovery_section(const ResultSet& results) {
           add_coverage("sigma", sigmas, rows.front()->true_sigma, grid_sigmas);
           add_coverage("alpha", alphas, rows.front()->true_alpha, grid_alphas);
         });
-    text += table.render() + "\n";
+    appendix += table.render() + "\n";
     if (!mle.empty()) {
-      text +=
+      appendix +=
           "Pooled maximum-likelihood fits: inverse temperature beta with its two standard "
           "errors on log beta (observed information; robust, sandwich), the negative "
           "log-likelihood, the largest profile gap over the runs (the fit's NLL minus the "
           "best value of its full-data scan over sigma: at most 0 when no scanned sigma beats "
           "the optimum), NLL evaluations and NLopt status with any parameter at a limit.\n\n" +
           mle.render() + "\n";
-      text +=
+      appendix +=
           "Uncertainty of the pooled fits against the spread of their estimates across the "
           "obstacle sets: the median standard error each run claims, observed-information and "
           "robust (sandwich), beside the standard deviation of the estimates across sets, and "
@@ -331,7 +342,7 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   std::string appendix =
       "# Appendix to [REPORT.md](REPORT.md): per-AI tables and configurations\n\n"
       "Generated with REPORT.md by `abcirl-report` from the same tables; the sections below "
-      "hold the per-AI rows behind REPORT.md's sections 2-5.\n\n";
+      "hold the per-AI rows behind REPORT.md's sections 2-6.\n\n";
   std::string text = title_block();
   text += summary_section(results, claims);
   text += claims_section(claims);
@@ -342,7 +353,7 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
   text += share_section(results, figures, appendix);
   text += epsilon_section(results, figures, appendix);
   text += entropy_section(results, figures, appendix);
-  text += recovery_section(results);
+  text += recovery_section(results, appendix);
   text += cost_section(results);
   text += calibration_section(results, figures);
   text += bandwidth_section(results, figures);

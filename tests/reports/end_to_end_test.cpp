@@ -363,7 +363,7 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
   for (const std::string heading : {"Claims", "1. ", "2. ", "3. ", "4. ", "5. ", "6. ", "7. "}) {
     EXPECT_FALSE(section_starting(sections, heading).empty()) << "section " << heading;
   }
-  // The per-AI tables of sections 2-5 are in the appendix; section 6 stays in the report.
+  // The per-AI tables of sections 2-6 are in the appendix.
   const std::string appendix = read_file(out() / "APPENDIX.md");
   const auto appendix_sections = sections_of(appendix);
   EXPECT_EQ(report.find("## Summary"), report.find("## ")) << "the report leads with its findings";
@@ -376,9 +376,14 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
                   std::string::npos)
             << "appendix section " << heading << " has no row for " << method;
       }
-      EXPECT_NE(section_starting(sections, "6. ").find("| AI 1 | " + method + " |"),
+      // Section 6 summarises every method over AIs; its per-AI rows are in the appendix.
+      EXPECT_NE(section_starting(sections, "6. ").find("| " + experiment + " | " + method + " |"),
                 std::string::npos)
-          << "section 6 has no row for " << method;
+          << "section 6 has no summary row for " << method;
+      EXPECT_NE(section_starting(appendix_sections, "Parameter recovery per AI")
+                    .find("| AI 1 | " + method + " |"),
+                std::string::npos)
+          << "the appendix has no recovery row for " << method;
       // Every method is scored out of sample, under its alias.
       EXPECT_NE(
           section_starting(sections, "Out-of-sample").find("| `" + method_alias(method) + "` |"),
@@ -386,7 +391,8 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
           << "no out-of-sample row for " << method;
     }
     if (has_mle_rows(experiment)) {
-      EXPECT_NE(section_starting(sections, "6. ").find("| AI 1 | mle | primary |"),
+      EXPECT_NE(section_starting(appendix_sections, "Parameter recovery per AI")
+                    .find("| AI 1 | mle | primary |"),
                 std::string::npos);
     }
   }
