@@ -14,7 +14,7 @@ fuzzers=(trajectory_reader:trajectory config_reader:config path_name:path_name r
 
 bash scripts/setup.sh
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DABCIRL_BUILD_FUZZERS=ON -DABCIRL_BUILD_TESTS=OFF \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DABCIRL_BUILD_FUZZERS=ON -DABCIRL_BUILD_TESTS=OFF \
   "$@" >/dev/null
 targets=()
 for entry in "${fuzzers[@]}"; do targets+=("fuzz_${entry%%:*}"); done

@@ -9,16 +9,17 @@
 # x 360 headings x 120 obstacles per step), and unoptimised (Debug) code under ASan runs it
 # several times slower than -O1 does; -O1 is also what ASan recommends for accurate reports.
 # Dropping NDEBUG keeps assert() and Eigen's index checks on, which a sanitizer build is for.
+# -g1 (line tables only) is all a sanitizer report needs for file and line, and compiles about
+# a quarter faster than -g.
 #
 # -Wno-error=maybe-uninitialized: GCC's documentation warns that sanitizers raise false
 # positives of -Wmaybe-uninitialized and advises against -Werror with them; GCC 12 reports some
 # inside libstdc++ (std::regex) and Eigen's AVX-512 code under ASan. They stay warnings here;
 # the Release build keeps them errors.
 #
-# Every test runs: the suite takes about 3 to 5 minutes under ASan on 2 cores, and the slowest
-# test (Schemes.FastAndReferenceEvaluationsAgreeOverAWholeRun, about 2 minutes) exercises the
-# vectorised field evaluation, where ASan is most useful. SANITIZE_EXCLUDE (a ctest -E regex)
-# skips tests when needed; they still run in the Release suite (scripts/test.sh).
+# SANITIZE_EXCLUDE (a ctest -E regex) skips tests; they still run in the Release suite
+# (scripts/test.sh). .ci/run uses it for tests that repeat a path already run here many times
+# over (statistical coverage loops, end-to-end variants of one report run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${SANITIZE_BUILD_DIR:-build-sanitize}"
@@ -26,7 +27,7 @@ exclude=()
 [ -z "${SANITIZE_EXCLUDE:-}" ] || exclude=(-E "$SANITIZE_EXCLUDE")
 bash scripts/setup.sh
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS="-Wno-error=maybe-uninitialized" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_CXX_FLAGS="-Wno-error=maybe-uninitialized" \
   -DABCIRL_SANITIZE=ON -DABCIRL_BUILD_TESTS=ON \
   "$@" >/dev/null
 

@@ -20,7 +20,7 @@ endif()
 set(ABCIRL_FUZZ_SANITIZERS address,undefined)
 target_compile_options(abcirl_options INTERFACE
   -fsanitize=fuzzer-no-link,${ABCIRL_FUZZ_SANITIZERS} -fno-sanitize-recover=all
-  -fno-omit-frame-pointer -g -Wno-pass-failed)
+  -fno-omit-frame-pointer -g1 -Wno-pass-failed)
 target_link_options(abcirl_options INTERFACE -fsanitize=${ABCIRL_FUZZ_SANITIZERS})
 
 # abcirl_add_fuzzer(<name> SOURCE <file> LIBS ...): one libFuzzer executable.
