@@ -1,17 +1,13 @@
 #include "closed_loop_table.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <map>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
-#include <abcirl/core/interrupt.h>
+#include <abcirl/core/parallel.h>
 #include <abcirl/evaluation/held_out.h>
 #include <abcirl/world/trajectory_io.h>
 
@@ -304,28 +300,9 @@ ClosedLoopTables held_out_closed_loop_tables(const fs::path& out,
   for (const HeldOutSplit& split : splits) {
     for (const HeldOutRun& run : split.test) tests.push_back({&split, run, "", std::nullopt, {}});
   }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto worker = [&] {
-    for (std::size_t k = next++; k < tests.size(); k = next++) {
-      try {
-        throw_if_interrupted();
-        compute_test_run(run_root, tests[k], switching, seeds, mode);
-      } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = tests.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < std::min<int>(threads, static_cast<int>(tests.size())); ++k) {
-    pool.emplace_back(worker);
-  }
-  worker();
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  for_each_in_parallel(tests.size(), threads, [&](std::size_t k) {
+    compute_test_run(run_root, tests[k], switching, seeds, mode);
+  });
 
   std::ostringstream table;
   table << closed_loop_header();

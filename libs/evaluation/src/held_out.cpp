@@ -1,13 +1,9 @@
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include <abcirl/abc/kernel.h>
 #include <abcirl/abc/scheme.h>
@@ -15,7 +11,7 @@
 #include <abcirl/controllers/rl_controller.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
-#include <abcirl/core/interrupt.h>
+#include <abcirl/core/parallel.h>
 #include <abcirl/evaluation/held_out.h>
 #include <abcirl/evaluation/scores.h>
 #include <abcirl/evaluation/tables.h>
@@ -456,32 +452,14 @@ void write_held_out_table(std::ostream& out, const fs::path& results,
       tests.push_back({splits.size() - 1, group[k], ""});
     }
   }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto worker = [&] {
-    for (std::size_t k = next++; k < tests.size(); k = next++) {
-      try {
-        throw_if_interrupted();  // a test run's every step is simulated
-        std::ostringstream rows;
-        const Split& split = splits[tests[k].split];
-        score_test_run(rows, run_root / tests[k].run.id, tests[k].run, split.fits, split.train_sets,
-                       mode);
-        tests[k].rows = rows.str();
-      } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = tests.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < std::min<int>(threads, static_cast<int>(tests.size())); ++k) {
-    pool.emplace_back(worker);
-  }
-  worker();
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  // A test run's every step is simulated.
+  for_each_in_parallel(tests.size(), threads, [&](std::size_t k) {
+    std::ostringstream rows;
+    const Split& split = splits[tests[k].split];
+    score_test_run(rows, run_root / tests[k].run.id, tests[k].run, split.fits, split.train_sets,
+                   mode);
+    tests[k].rows = rows.str();
+  });
   out << "experiment,ai,set,method,identical_methods,subset,n_steps,train_sets,sigma,"
          "alpha,temperature_name,temperature,"
       << forecast_score_header() << ",note\n";
