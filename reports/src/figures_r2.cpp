@@ -48,6 +48,132 @@ YRange r2_range(const std::vector<double>& values, bool positive_only) {
   return {low - pad, std::min(high + pad, 1.0 + pad)};
 }
 
+// What one panel of Figs. 3-4 draws: an experiment's runs on one controller's steps.
+struct R2Panel {
+  const ResultSet& results;
+  const ExperimentResults& experiment;
+  const std::vector<std::string>& methods;
+  const std::string& subset;
+  const std::string& predictor;
+  bool positive_only = false;
+};
+
+std::vector<double> r2_panel_values(const R2Panel& panel) {
+  std::vector<double> values;
+  for (const std::string& method : panel.methods) {
+    for (const int ai : panel.results.ais) {
+      const auto part = r2_values(panel.experiment, ai, method, panel.subset, panel.predictor);
+      values.insert(values.end(), part.begin(), part.end());
+    }
+  }
+  return values;
+}
+
+// The plot clauses of one panel: each method's runs (spread across its slot of the AI's group),
+// runs below the floor as open triangles at the floor, and black median bars; `clipped` counts
+// the runs drawn at the floor.
+std::vector<std::string> r2_panel_plots(const R2Panel& panel, const YRange& range, Figure& figure,
+                                        int& file_index, int& clipped) {
+  const std::vector<std::string>& methods = panel.methods;
+  const int ai_count = static_cast<int>(panel.results.ais.size());
+  const double slot = 0.8 / static_cast<double>(std::max<std::size_t>(methods.size(), 1));
+  const double floor = panel.positive_only ? -1e300 : std::max(range.low, kR2Floor);
+  std::vector<std::string> plots;
+  std::string medians;
+  std::string clipped_medians;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    std::string data;
+    std::string below;
+    for (int k = 0; k < ai_count; ++k) {
+      const std::vector<double> values = r2_values(panel.experiment, panel.results.ais[k],
+                                                   methods[m], panel.subset, panel.predictor);
+      const double centre = (k + 1) - 0.4 + (static_cast<double>(m) + 0.5) * slot;
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const double spread =
+            values.size() > 1
+                ? static_cast<double>(i) / static_cast<double>(values.size() - 1) - 0.5
+                : 0.0;
+        const std::string x = num(centre + 0.6 * slot * spread);
+        if (panel.positive_only && values[i] < 0.0) continue;  // off the chart by design
+        if (values[i] < floor) {
+          below += x + " " + num(floor) + "\n";
+          ++clipped;
+        } else {
+          data += x + " " + num(values[i]) + "\n";
+        }
+      }
+      if (!values.empty() && !(panel.positive_only && median(values) < 0.0)) {
+        const double middle = median(values);
+        medians += num(centre - 0.45 * slot) + " " + num(std::max(middle, floor)) + " " +
+                   num(0.9 * slot) + " 0\n";
+        // A median below the floor is marked there with its value (neighbouring methods'
+        // labels at two heights, so that they do not overlap).
+        if (middle < floor) {
+          const double lift = (m % 2 == 0 ? 0.07 : 0.15) * (range.high - range.low);
+          clipped_medians += num(centre) + " " + num(floor) + " " + num(floor + lift) + " \"" +
+                             format_fixed(middle, 1) + "\"\n";
+        }
+      }
+    }
+    const std::string& colour = methods[m];
+    if (!data.empty()) {
+      plots.push_back(add_data_file(figure, figure.name, file_index, data) + " using 1:2 notitle " +
+                      style_of(SeriesStyle::kPoints, colour));
+    }
+    if (!below.empty()) {
+      plots.push_back(add_data_file(figure, figure.name, file_index, below) +
+                      " using 1:2 notitle with points pt 10 ps 0.8 lc rgb " +
+                      gnuplot_quote(method_color(colour)));
+    }
+  }
+  plots.push_back(add_data_file(figure, figure.name, file_index, medians) +
+                  " using 1:2:3:4 with vectors nohead lw 1.5 lc rgb 'black' notitle");
+  if (!clipped_medians.empty()) {
+    const std::string file = add_data_file(figure, figure.name, file_index, clipped_medians);
+    plots.push_back(file + " using 1:2 with points pt 11 ps 1.2 lc rgb 'black' notitle");
+    plots.push_back(file + " using 1:3:4 with labels font ',8' tc rgb 'black' notitle");
+  }
+  return plots;
+}
+
+// The axes of one panel: its title, the AI groups on x and the R-squared label on the left.
+std::string r2_panel_axes(const R2Panel& panel, bool single, int c) {
+  std::string script =
+      "set title " +
+      gnuplot_quote(panel.experiment.name + ", " + panel.subset + " controller" +
+                    (single ? " (no secondary controller in this experiment)" : "")) +
+      " offset 0,-0.4\n";
+  const std::vector<int>& ais = panel.results.ais;
+  std::string xtics = "set xtics (";
+  for (std::size_t k = 0; k < ais.size(); ++k) {
+    xtics +=
+        std::string(k ? ", " : "") + gnuplot_quote(ai_label(ais[k])) + " " + std::to_string(k + 1);
+  }
+  script += xtics + ") scale 0\n";
+  script += "set xrange [0.5:" + num(static_cast<double>(ais.size()) + 0.5) + "]\n";
+  if (c == 0) script += "set ylabel 'R-squared'\n";
+  return script;
+}
+
+std::string r2_caption(const std::string& predictor, bool positive_only, int clipped) {
+  return std::string(positive_only
+                         ? "Fig. 4. As Fig. 3, drawn on [0, 1] only (the study's Fig. 4)"
+                         : "Fig. " +
+                               std::string(predictor == kMainPredictor ? "3" : "3 (variant)") +
+                               ". R-squared") +
+         (positive_only ? "" : " of the " + predictor + " predictor on step vectors (r2.csv)") +
+         ": one point per run, grouped by AI and coloured by method, black bars at the medians "
+         "(a median below the panel's floor is a black triangle at the floor labelled with its "
+         "value); rows are experiments (one y range per row), columns the controller whose "
+         "steps are scored (one panel for an experiment without a secondary); dashed lines at 0 "
+         "and 0.5." +
+         (positive_only ? std::string(" Runs below 0 are off the chart.")
+          : clipped > 0
+              ? " " + std::to_string(clipped) + " values below " + format_fixed(kR2Floor, 0) +
+                    " are drawn at the bottom of their panel as open triangles."
+              : std::string());
+}
+
 }  // namespace
 
 Figure r2_figure(const ResultSet& results, const std::string& predictor, bool positive_only,
@@ -63,8 +189,6 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
   canvas.height = canvas.top + canvas.bottom + rows * 200 + (rows - 1) * canvas.vertical_gap;
   const PanelGrid grid = canvas.grid(rows, 2);
   std::string script = header(name, canvas);
-  const int ai_count = static_cast<int>(results.ais.size());
-  const double slot = 0.8 / static_cast<double>(std::max<std::size_t>(methods.size(), 1));
   int file_index = 0;
   int clipped = 0;
   for (int r = 0; r < rows; ++r) {
@@ -72,16 +196,14 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
     // One y range for the row, so that its two controllers compare at a glance.
     std::vector<double> row_values;
     for (const std::string& subset : subsets) {
-      for (const std::string& method : methods) {
-        for (const int ai : results.ais) {
-          const auto part = r2_values(experiment, ai, method, subset, predictor);
-          row_values.insert(row_values.end(), part.begin(), part.end());
-        }
-      }
+      const std::vector<double> part =
+          r2_panel_values({results, experiment, methods, subset, predictor, positive_only});
+      row_values.insert(row_values.end(), part.begin(), part.end());
     }
     // An experiment without a secondary controller has one panel across the row.
     const bool single = !experiment.has_secondary();
     for (int c = 0; c < (single ? 1 : 2); ++c) {
+      const R2Panel panel{results, experiment, methods, subsets[c], predictor, positive_only};
       script += kPanelReset;
       if (r == 0 && c == 0) {
         script += figure_title(std::string(positive_only ? "Fig. 4" : "Fig. 3") + "  R-squared (" +
@@ -90,89 +212,14 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
       }
       Box box = grid.panel(r, c);
       if (single) box.right = grid.panel(r, 1).right;
-      script += place_panel(box);
-      script += "set title " +
-                gnuplot_quote(experiment.name + ", " + subsets[c] + " controller" +
-                              (single ? " (no secondary controller in this experiment)" : "")) +
-                " offset 0,-0.4\n";
-      std::string xtics = "set xtics (";
-      for (int k = 0; k < ai_count; ++k) {
-        xtics += std::string(k ? ", " : "") + gnuplot_quote(ai_label(results.ais[k])) + " " +
-                 std::to_string(k + 1);
-      }
-      script += xtics + ") scale 0\n";
-      script += "set xrange [0.5:" + num(ai_count + 0.5) + "]\n";
-      if (c == 0) script += "set ylabel 'R-squared'\n";
-      std::vector<double> panel_values;
-      for (const std::string& method : methods) {
-        for (const int ai : results.ais) {
-          const auto part = r2_values(experiment, ai, method, subsets[c], predictor);
-          panel_values.insert(panel_values.end(), part.begin(), part.end());
-        }
-      }
-      if (panel_values.empty()) {
+      script += place_panel(box) + r2_panel_axes(panel, single, c);
+      if (r2_panel_values(panel).empty()) {
         script += empty_panel("no steps by this controller", "set yrange [0:1]\n");
         continue;
       }
       const YRange range = r2_range(row_values, positive_only);
-      const double floor = positive_only ? -1e300 : std::max(range.low, kR2Floor);
       script += range.command() + range.references();
-      std::vector<std::string> plots;
-      std::string medians;
-      std::string clipped_medians;
-      for (std::size_t m = 0; m < methods.size(); ++m) {
-        std::string data;
-        std::string below;
-        for (int k = 0; k < ai_count; ++k) {
-          const std::vector<double> values =
-              r2_values(experiment, results.ais[k], methods[m], subsets[c], predictor);
-          const double centre = (k + 1) - 0.4 + (static_cast<double>(m) + 0.5) * slot;
-          for (std::size_t i = 0; i < values.size(); ++i) {
-            const double spread =
-                values.size() > 1
-                    ? static_cast<double>(i) / static_cast<double>(values.size() - 1) - 0.5
-                    : 0.0;
-            const std::string x = num(centre + 0.6 * slot * spread);
-            if (positive_only && values[i] < 0.0) continue;  // off the chart by design
-            if (values[i] < floor) {
-              below += x + " " + num(floor) + "\n";
-              ++clipped;
-            } else {
-              data += x + " " + num(values[i]) + "\n";
-            }
-          }
-          if (!values.empty() && !(positive_only && median(values) < 0.0)) {
-            const double middle = median(values);
-            medians += num(centre - 0.45 * slot) + " " + num(std::max(middle, floor)) + " " +
-                       num(0.9 * slot) + " 0\n";
-            // A median below the floor is marked there with its value (neighbouring methods'
-            // labels at two heights, so that they do not overlap).
-            if (middle < floor) {
-              const double lift = (m % 2 == 0 ? 0.07 : 0.15) * (range.high - range.low);
-              clipped_medians += num(centre) + " " + num(floor) + " " + num(floor + lift) + " \"" +
-                                 format_fixed(middle, 1) + "\"\n";
-            }
-          }
-        }
-        const std::string& colour = methods[m];
-        if (!data.empty()) {
-          plots.push_back(add_data_file(figure, name, file_index, data) + " using 1:2 notitle " +
-                          style_of(SeriesStyle::kPoints, colour));
-        }
-        if (!below.empty()) {
-          plots.push_back(add_data_file(figure, name, file_index, below) +
-                          " using 1:2 notitle with points pt 10 ps 0.8 lc rgb " +
-                          gnuplot_quote(method_color(colour)));
-        }
-      }
-      plots.push_back(add_data_file(figure, name, file_index, medians) +
-                      " using 1:2:3:4 with vectors nohead lw 1.5 lc rgb 'black' notitle");
-      if (!clipped_medians.empty()) {
-        const std::string file = add_data_file(figure, name, file_index, clipped_medians);
-        plots.push_back(file + " using 1:2 with points pt 11 ps 1.2 lc rgb 'black' notitle");
-        plots.push_back(file + " using 1:3:4 with labels font ',8' tc rgb 'black' notitle");
-      }
-      script += "plot " + join(plots) + "\n";
+      script += "plot " + join(r2_panel_plots(panel, range, figure, file_index, clipped)) + "\n";
     }
   }
   script += legend(methods, results.methods, SeriesStyle::kPoints, canvas,
@@ -181,22 +228,7 @@ Figure r2_figure(const ResultSet& results, const std::string& predictor, bool po
   figure.script = script;
   figure.title =
       std::string(positive_only ? "Fig. 4" : "Fig. 3") + ": R-squared (" + predictor + ") per run";
-  figure.caption =
-      std::string(positive_only
-                      ? "Fig. 4. As Fig. 3, drawn on [0, 1] only (the study's Fig. 4)"
-                      : "Fig. " + std::string(predictor == kMainPredictor ? "3" : "3 (variant)") +
-                            ". R-squared") +
-      (positive_only ? "" : " of the " + predictor + " predictor on step vectors (r2.csv)") +
-      ": one point per run, grouped by AI and coloured by method, black bars at the medians "
-      "(a median below the panel's floor is a black triangle at the floor labelled with its "
-      "value); rows are experiments (one y range per row), columns the controller whose steps "
-      "are scored (one panel for an experiment without a secondary); dashed lines at 0 "
-      "and 0.5." +
-      (positive_only ? std::string(" Runs below 0 are off the chart.")
-       : clipped > 0
-           ? " " + std::to_string(clipped) + " values below " + format_fixed(kR2Floor, 0) +
-                 " are drawn at the bottom of their panel as open triangles."
-           : std::string());
+  figure.caption = r2_caption(predictor, positive_only, clipped);
   return figure;
 }
 
