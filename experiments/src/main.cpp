@@ -81,40 +81,75 @@ void print_report(const std::string& what, const BatchReport& report,
   std::cerr << (report.assembled ? "; tables in " : "; run folders in ") << out.string() << '\n';
 }
 
-int run_main(int argc, char** argv) {
-  CLI::App app{"abcirl: ABC and likelihood inverse reinforcement learning of collision avoidance"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version",
-                       std::string(version()) + " (" + std::string(build_configuration()) + ")");
-
-  CommonFlags run_flags;
+// `abcirl run`: experiment configs to simulate and infer on.
+struct RunCommand {
+  CLI::App* app = nullptr;
+  CommonFlags flags;
   std::vector<std::string> configs;
-  std::string run_out = "results";
-  CLI::App* run = app.add_subcommand("run", "Simulate an experiment and run every method on it");
-  run->add_option("configs", configs, "Experiment config files (experiments/configs/*.json)")
+  std::string out = "results";
+};
+
+void add_run_command(CLI::App& app, RunCommand& command) {
+  command.app = app.add_subcommand("run", "Simulate an experiment and run every method on it");
+  command.app
+      ->add_option("configs", command.configs,
+                   "Experiment config files (experiments/configs/*.json)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--out,-o", run_out, "Results root; each experiment goes to <out>/<name>/")
+  command.app
+      ->add_option("--out,-o", command.out, "Results root; each experiment goes to <out>/<name>/")
       ->check(kNotEmpty)
       ->capture_default_str();
-  add_common_flags(*run, run_flags, "first");
+  add_common_flags(*command.app, command.flags, "first");
+}
 
-  CommonFlags infer_flags;
+void execute_run(const RunCommand& command) {
+  const ExecutionOptions execution = execution_of(command.flags);
+  const OutputRequest output = output_of(command.flags);
+  // Every config is validated before anything runs, so a bad one writes nothing.
+  std::vector<ExperimentConfig> parsed;
+  for (const std::string& path : command.configs) parsed.push_back(read_experiment_config(path));
+  // Two configs of one name would write one folder, the second replacing the first.
+  for (std::size_t k = 1; k < parsed.size(); ++k) {
+    for (std::size_t j = 0; j < k; ++j) {
+      if (parsed[j].name == parsed[k].name) {
+        throw InputError(command.configs[k] + ": 'name' = \"" + parsed[k].name + "\", as in " +
+                         command.configs[j] +
+                         ": expected each config of one run to have its own "
+                         "name (it names the results folder)");
+      }
+    }
+  }
+  for (const ExperimentConfig& config : parsed) {
+    const BatchReport report = run_experiment(config, command.out, output, execution);
+    print_report(config.name, report, std::filesystem::path(command.out) / config.name);
+  }
+}
+
+// `abcirl infer`: a user's recorded trajectories.
+struct InferCommand {
+  CLI::App* app = nullptr;
+  CommonFlags flags;
   std::vector<std::string> transitions;
   std::string obstacles;
-  std::string infer_out;
+  std::string out;
   InferRequest request;
   bool no_mle = false;
   bool no_closed_loop = false;
   std::string evaluation = "fast";
+};
+
+void add_infer_command(CLI::App& app, InferCommand& command) {
   CLI::App* infer = app.add_subcommand(
       "infer", "Run methods on recorded trajectories (docs/formats.md, Trajectories)");
-  infer->add_option("transitions", transitions, "<name>.transitions.csv files")
+  command.app = infer;
+  InferRequest& request = command.request;
+  infer->add_option("transitions", command.transitions, "<name>.transitions.csv files")
       ->required()
       ->check(CLI::ExistingFile);
-  infer->add_option("--obstacles", obstacles,
+  infer->add_option("--obstacles", command.obstacles,
                     "Obstacles file (default: <name>.obstacles.csv beside each input)");
-  infer->add_option("--out,-o", infer_out, "Results folder")->required()->check(kNotEmpty);
+  infer->add_option("--out,-o", command.out, "Results folder")->required()->check(kNotEmpty);
   infer->add_option("--method,-m", request.methods,
                     "Method, e.g. grid/exponential:gamma=10 (repeatable; default: all)");
   infer->add_option("--name", request.name, "Value of the experiment column")
@@ -125,19 +160,19 @@ int run_main(int argc, char** argv) {
           },
           "NAME"))
       ->capture_default_str();
-  infer->add_flag("--no-mle", no_mle, "Skip the pooled likelihood MLE");
+  infer->add_flag("--no-mle", command.no_mle, "Skip the pooled likelihood MLE");
   infer
       ->add_option("--closed-loop-seeds", request.closed_loop_seeds,
                    "Seeds of each LMDP policy in the closed-loop check (closed_loop.csv; 0: the "
                    "RL controllers only)")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
-  infer->add_flag("--no-closed-loop", no_closed_loop,
+  infer->add_flag("--no-closed-loop", command.no_closed_loop,
                   "Skip the closed-loop check (fitted controllers run forward, closed_loop.csv)");
   infer->add_flag("--inferred-controllers", request.inferred_controllers,
                   "Per-controller tables on the labels the switching fit infers "
                   "(docs/switching.md)");
-  infer->add_option("--field-evaluation", evaluation, "fast or reference")
+  infer->add_option("--field-evaluation", command.evaluation, "fast or reference")
       ->check(CLI::IsMember({"fast", "reference"}))
       ->capture_default_str();
   infer
@@ -145,77 +180,94 @@ int run_main(int argc, char** argv) {
                    "Refuse an initial-state obstacles file whose obstacles x steps exceed this")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  add_common_flags(*infer, infer_flags, "all");
+  add_common_flags(*infer, command.flags, "all");
+}
 
+void execute_infer(const InferCommand& command) {
+  if (!command.obstacles.empty() && command.transitions.size() != 1) {
+    throw UsageError("--obstacles = '" + command.obstacles +
+                     "': only with a single transitions file");
+  }
+  std::vector<TrajectoryFiles> inputs;
+  for (const std::string& path : command.transitions) {
+    inputs.push_back({path, command.obstacles.empty() ? obstacles_beside(path)
+                                                      : std::filesystem::path(command.obstacles)});
+  }
+  InferRequest request = command.request;
+  request.pooled_mle = !command.no_mle;
+  request.closed_loop = !command.no_closed_loop;
+  request.evaluation = parse_field_evaluation(command.evaluation);
+  const BatchReport report = infer_trajectories(
+      inputs, request, command.out, output_of(command.flags), execution_of(command.flags));
+  print_report("infer", report, command.out);
+}
+
+// `abcirl merge`: shard results folders into one.
+struct MergeCommand {
+  CLI::App* app = nullptr;
   std::vector<std::string> sources;
-  std::string merge_out;
-  bool merge_replace = false;
-  CLI::App* merge = app.add_subcommand("merge", "Combine shard results into one results folder");
-  merge->add_option("sources", sources, "Results folders of the shards")->required();
-  merge->add_option("--out,-o", merge_out, "Merged results folder")->required()->check(kNotEmpty);
-  merge->add_flag("--replace", merge_replace,
-                  "Write into a results folder that holds another batch's results, replacing "
-                  "them once the merged ones are complete");
+  std::string out;
+  bool replace = false;
+};
 
+void add_merge_command(CLI::App& app, MergeCommand& command) {
+  command.app = app.add_subcommand("merge", "Combine shard results into one results folder");
+  command.app->add_option("sources", command.sources, "Results folders of the shards")->required();
+  command.app->add_option("--out,-o", command.out, "Merged results folder")
+      ->required()
+      ->check(kNotEmpty);
+  command.app->add_flag("--replace", command.replace,
+                        "Write into a results folder that holds another batch's results, "
+                        "replacing them once the merged ones are complete");
+}
+
+void execute_merge(const MergeCommand& command) {
+  std::vector<std::filesystem::path> paths(command.sources.begin(), command.sources.end());
+  print_warnings(merge_results(paths, command.out, command.replace));
+  std::cerr << "merged " << command.sources.size() << " folders into " << command.out << '\n';
+}
+
+// `abcirl methods`: what the registries hold.
+void print_methods() {
+  std::cout << "schemes:\n";
+  for (const std::string& name : SchemeRegistry::instance().names()) {
+    std::cout << "  " << name << "  " << SchemeRegistry::instance().summary(name) << '\n';
+  }
+  std::cout << "kernels:\n";
+  for (const std::string& name : KernelRegistry::instance().names()) {
+    std::cout << "  " << name << "  " << KernelRegistry::instance().summary(name) << '\n';
+  }
+  std::cout << "default methods:\n";
+  for (const std::string& method : SchemeRegistry::instance().default_methods()) {
+    std::cout << "  " << method << '\n';
+  }
+}
+
+int run_main(int argc, char** argv) {
+  CLI::App app{"abcirl: ABC and likelihood inverse reinforcement learning of collision avoidance"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version",
+                       std::string(version()) + " (" + std::string(build_configuration()) + ")");
+  RunCommand run;
+  add_run_command(app, run);
+  InferCommand infer;
+  add_infer_command(app, infer);
+  MergeCommand merge;
+  add_merge_command(app, merge);
   CLI::App* methods = app.add_subcommand("methods", "List the registered schemes and kernels");
 
   if (const std::optional<int> code = parse_command_line(app, argc, argv)) return *code;
 
   install_interrupt_handlers();
   register_all_methods();
-  if (*run) {
-    const ExecutionOptions execution = execution_of(run_flags);
-    const OutputRequest output = output_of(run_flags);
-    // Every config is validated before anything runs, so a bad one writes nothing.
-    std::vector<ExperimentConfig> parsed;
-    for (const std::string& path : configs) parsed.push_back(read_experiment_config(path));
-    // Two configs of one name would write one folder, the second replacing the first.
-    for (std::size_t k = 1; k < parsed.size(); ++k) {
-      for (std::size_t j = 0; j < k; ++j) {
-        if (parsed[j].name == parsed[k].name) {
-          throw InputError(configs[k] + ": 'name' = \"" + parsed[k].name + "\", as in " +
-                           configs[j] +
-                           ": expected each config of one run to have its own "
-                           "name (it names the results folder)");
-        }
-      }
-    }
-    for (const ExperimentConfig& config : parsed) {
-      const BatchReport report = run_experiment(config, run_out, output, execution);
-      print_report(config.name, report, std::filesystem::path(run_out) / config.name);
-    }
-  } else if (*infer) {
-    if (!obstacles.empty() && transitions.size() != 1) {
-      throw UsageError("--obstacles = '" + obstacles + "': only with a single transitions file");
-    }
-    std::vector<TrajectoryFiles> inputs;
-    for (const std::string& path : transitions) {
-      inputs.push_back(
-          {path, obstacles.empty() ? obstacles_beside(path) : std::filesystem::path(obstacles)});
-    }
-    request.pooled_mle = !no_mle;
-    request.closed_loop = !no_closed_loop;
-    request.evaluation = parse_field_evaluation(evaluation);
-    const BatchReport report = infer_trajectories(
-        inputs, request, infer_out, output_of(infer_flags), execution_of(infer_flags));
-    print_report("infer", report, infer_out);
-  } else if (*merge) {
-    std::vector<std::filesystem::path> paths(sources.begin(), sources.end());
-    print_warnings(merge_results(paths, merge_out, merge_replace));
-    std::cerr << "merged " << sources.size() << " folders into " << merge_out << '\n';
+  if (*run.app) {
+    execute_run(run);
+  } else if (*infer.app) {
+    execute_infer(infer);
+  } else if (*merge.app) {
+    execute_merge(merge);
   } else if (*methods) {
-    std::cout << "schemes:\n";
-    for (const std::string& name : SchemeRegistry::instance().names()) {
-      std::cout << "  " << name << "  " << SchemeRegistry::instance().summary(name) << '\n';
-    }
-    std::cout << "kernels:\n";
-    for (const std::string& name : KernelRegistry::instance().names()) {
-      std::cout << "  " << name << "  " << KernelRegistry::instance().summary(name) << '\n';
-    }
-    std::cout << "default methods:\n";
-    for (const std::string& method : SchemeRegistry::instance().default_methods()) {
-      std::cout << "  " << method << '\n';
-    }
+    print_methods();
   }
   return static_cast<int>(ExitCode::kSuccess);
 }
