@@ -283,6 +283,49 @@ TiedEvaluation evaluate_tied(const WeightedLmdpSteps& first, const Eigen::Vector
   return result;
 }
 
+// The directions in z the Newton step may move along (the columns of the result; none when
+// every coordinate is held): a controller's z_c unless it sits at alpha = 0 (z_c = 0) or
+// alpha = 1 (z_c = beta) with the gradient pushing further out; beta unless at a bound likewise.
+// A controller held at alpha = 1 moves with beta (z_c = z_3): its column joins beta's.
+Eigen::MatrixXd free_directions(const TiedPoint& point, const TiedEvaluation& current,
+                                double beta_min, double beta_max) {
+  Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();
+  int free_count = 0;
+  Eigen::Vector3d beta_direction(0.0, 0.0, 1.0);
+  for (int c = 0; c < 2; ++c) {
+    const double z = point.z(c);
+    const double beta = point.z(2);
+    const bool at_zero = z <= 0.0 && current.gradient(c) > 0.0;
+    const bool at_one = z >= beta && current.gradient(c) < 0.0;
+    if (at_one) beta_direction(c) = 1.0;
+    if (!at_zero && !at_one) {
+      basis.col(free_count) = Eigen::Vector3d::Unit(c);
+      ++free_count;
+    }
+  }
+  const double beta_slope = current.gradient.dot(beta_direction);
+  const bool beta_fixed =
+      (point.z(2) <= beta_min && beta_slope > 0.0) || (point.z(2) >= beta_max && beta_slope < 0.0);
+  if (!beta_fixed) {
+    basis.col(free_count) = beta_direction;
+    ++free_count;
+  }
+  return basis.leftCols(free_count);
+}
+
+// The Newton direction within the free directions `b` (a scaled gradient step when the reduced
+// Hessian gives no descent).
+Eigen::Vector3d newton_direction(const Eigen::MatrixXd& b, const TiedEvaluation& current) {
+  const Eigen::VectorXd g = b.transpose() * current.gradient;
+  Eigen::MatrixXd h = b.transpose() * current.hessian * b;
+  h.diagonal().array() += 1e-12 * (h.trace() + 1e-300);
+  Eigen::VectorXd reduced = -h.ldlt().solve(g);
+  if (!reduced.allFinite() || reduced.dot(g) >= 0.0) {
+    reduced = -g.cwiseQuotient(h.diagonal().cwiseMax(1e-300));
+  }
+  return b * reduced;
+}
+
 }  // namespace
 
 std::pair<WeightedLmdpFit, WeightedLmdpFit> fit_tied_lmdp(
@@ -300,48 +343,18 @@ std::pair<WeightedLmdpFit, WeightedLmdpFit> fit_tied_lmdp(
   int evaluations = 1;
   bool converged = false;
   for (; iterations < max_iterations; ++iterations) {
-    // Free coordinates: a controller's z_c unless it sits at alpha = 0 (z_c = 0) or alpha = 1
-    // (z_c = beta) with the gradient pushing further out; beta unless at a bound likewise.
-    // A controller held at alpha = 1 moves with beta (z_c = z_3): its column joins beta's.
-    Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();  // columns: directions in z
-    int free_count = 0;
-    Eigen::Vector3d beta_direction(0.0, 0.0, 1.0);
-    for (int c = 0; c < 2; ++c) {
-      const double z = point.z(c);
-      const double beta = point.z(2);
-      const bool at_zero = z <= 0.0 && current.gradient(c) > 0.0;
-      const bool at_one = z >= beta && current.gradient(c) < 0.0;
-      if (at_one) beta_direction(c) = 1.0;
-      if (!at_zero && !at_one) {
-        basis.col(free_count) = Eigen::Vector3d::Unit(c);
-        ++free_count;
-      }
-    }
-    const double beta_slope = current.gradient.dot(beta_direction);
-    const bool beta_fixed = (point.z(2) <= beta_min && beta_slope > 0.0) ||
-                            (point.z(2) >= beta_max && beta_slope < 0.0);
-    if (!beta_fixed) {
-      basis.col(free_count) = beta_direction;
-      ++free_count;
-    }
-    if (free_count == 0) {
+    const Eigen::MatrixXd b = free_directions(point, current, beta_min, beta_max);
+    if (b.cols() == 0) {
       converged = true;
       break;
     }
-    const Eigen::MatrixXd b = basis.leftCols(free_count);
-    const Eigen::VectorXd g = b.transpose() * current.gradient;
-    Eigen::MatrixXd h = b.transpose() * current.hessian * b;
-    h.diagonal().array() += 1e-12 * (h.trace() + 1e-300);
-    Eigen::VectorXd reduced = -h.ldlt().solve(g);
-    if (!reduced.allFinite() || reduced.dot(g) >= 0.0) {
-      reduced = -g.cwiseQuotient(h.diagonal().cwiseMax(1e-300));
-    }
-    const Eigen::Vector3d direction = b * reduced;
+    const Eigen::Vector3d direction = newton_direction(b, current);
     const double decrement = -direction.dot(current.gradient);
     if (!(decrement > tolerance)) {
       converged = true;
       break;
     }
+    // Backtracking on the projected path, with Armijo's sufficient decrease.
     double step = 1.0;
     bool accepted = false;
     for (int halving = 0; halving < 50; ++halving, step *= 0.5) {
