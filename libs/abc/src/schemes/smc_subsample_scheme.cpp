@@ -112,6 +112,15 @@ void SubsampledSmcScheme::begin_run(const RunContext& context) {
     prior = &*hull;
   }
 
+  choose_data_steps(context);
+  temper(*prior);
+  pick_shown();
+  forecasts_.reset(shown_.size());
+  forecasts_.record(shown_log_probability_, 0.0);
+  headings_step_ = -1;
+}
+
+void SubsampledSmcScheme::choose_data_steps(const RunContext& context) {
   const int n_steps = context.trajectory.size();
   const int d = std::min(options_.data_steps, n_steps);
   data_scale_ = d == 0 ? 1.0 : static_cast<double>(n_steps) / d;
@@ -134,9 +143,11 @@ void SubsampledSmcScheme::begin_run(const RunContext& context) {
     }
     reference_distances_.push_back(std::move(reference));
   }
+}
 
+void SubsampledSmcScheme::temper(const Prior& prior) {
   const int n = options_.particles;
-  std::vector<FieldParameters> thetas = prior->sample(static_cast<std::size_t>(n), generator_);
+  std::vector<FieldParameters> thetas = prior.sample(static_cast<std::size_t>(n), generator_);
   Eigen::VectorXd log_likelihood = log_likelihoods(thetas);
   Eigen::VectorXd log_weights = Eigen::VectorXd::Constant(n, -std::log(static_cast<double>(n)));
   const double target = options_.ess_fraction * n;
@@ -168,22 +179,24 @@ void SubsampledSmcScheme::begin_run(const RunContext& context) {
     }
     thetas = std::move(resampled);
     log_likelihood = std::move(resampled_log_likelihood);
-    move(thetas, log_likelihood, lambda, *prior);
+    move(thetas, log_likelihood, lambda, prior);
   }
   population_.particles = thetas;
   population_.log_weights = log_weights;
   population_.effective_sample_size = effective_sample_size(log_weights);
+}
 
+void SubsampledSmcScheme::pick_shown() {
   // The per-step output: `shown` systematic draws, equal particles merged.
   const std::vector<int> picks =
-      systematic_resample(log_weights.array().exp(), options_.shown, generator_);
+      systematic_resample(population_.log_weights.array().exp(), options_.shown, generator_);
   shown_.clear();
   std::vector<int> counts;
   for (std::size_t k = 0; k < picks.size(); ++k) {
     if (k > 0 && picks[k] == picks[k - 1]) {
       ++counts.back();
     } else {
-      shown_.push_back(thetas[static_cast<std::size_t>(picks[k])]);
+      shown_.push_back(population_.particles[static_cast<std::size_t>(picks[k])]);
       counts.push_back(1);
     }
   }
@@ -192,9 +205,6 @@ void SubsampledSmcScheme::begin_run(const RunContext& context) {
     shown_log_probability_(static_cast<Eigen::Index>(k)) =
         std::log(static_cast<double>(counts[k]) / options_.shown);
   }
-  forecasts_.reset(shown_.size());
-  forecasts_.record(shown_log_probability_, 0.0);
-  headings_step_ = -1;
 }
 
 void SubsampledSmcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {

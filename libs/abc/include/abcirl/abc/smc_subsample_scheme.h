@@ -93,6 +93,12 @@ class SubsampledSmcScheme : public Scheme {
   Eigen::VectorXd log_likelihoods(const std::vector<FieldParameters>& thetas);
   void move(std::vector<FieldParameters>& thetas, Eigen::VectorXd& log_likelihood, double lambda,
             const Prior& prior);
+  /// The D data steps and the grid cells' distances at each (data_steps_, reference_distances_).
+  void choose_data_steps(const RunContext& context);
+  /// Tempers N draws of `prior` from the prior to the subsampled posterior (population_).
+  void temper(const Prior& prior);
+  /// `shown` systematic draws of the population, equal particles merged (shown_).
+  void pick_shown();
 
   std::unique_ptr<Kernel> kernel_;
   SubsampledSmcOptions options_;
