@@ -3,13 +3,16 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include <abcirl/abc/inference.h>
 #include <abcirl/controllers/rl_controller.h>
 
 // What the particle schemes' tests share: runs of the RL controller, a sink that counts, a fit
-// through run_inference and the moments of a run posterior.
+// through run_inference, the moments of a run posterior and the seed check.
 namespace abcirl::testing {
 
 /// Data from the RL controller itself, the simulator of ABC: the model is right.
@@ -70,6 +73,28 @@ inline Moments moments(const RunPosterior& posterior) {
   m.sd.sigma = std::sqrt(m.sd.sigma);
   m.sd.alpha = std::sqrt(m.sd.alpha);
   return m;
+}
+
+/// The seed contract of a particle scheme: `label` fitted alone and twice at once in two threads
+/// gives the same particles and weights to the last bit, and `reseeded` (another seed) differs.
+inline void expect_same_bytes_per_seed(const Trajectory& run, const std::string& label,
+                                       const std::string& reseeded) {
+  const RunPosterior alone = fit(run, label);
+  RunPosterior first;
+  RunPosterior second;
+  std::thread a([&] { first = fit(run, label); });
+  std::thread b([&] { second = fit(run, label); });
+  a.join();
+  b.join();
+  for (const RunPosterior* other : {&first, &second}) {
+    ASSERT_EQ(other->particles.size(), alone.particles.size());
+    for (std::size_t i = 0; i < alone.particles.size(); ++i) {
+      EXPECT_EQ(other->particles[i].sigma, alone.particles[i].sigma);
+      EXPECT_EQ(other->particles[i].alpha, alone.particles[i].alpha);
+    }
+    EXPECT_EQ(other->log_weights, alone.log_weights);
+  }
+  EXPECT_NE(fit(run, reseeded).particles.front().sigma, alone.particles.front().sigma);
 }
 
 }  // namespace abcirl::testing

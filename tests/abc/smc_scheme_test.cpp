@@ -14,6 +14,7 @@
 namespace abcirl {
 namespace {
 
+using testing::expect_same_bytes_per_seed;
 using testing::fit;
 using testing::moments;
 using testing::Moments;
@@ -118,25 +119,8 @@ TEST(SmcScheme, EachStepsOutputSeesOnlyTheStepsUpToIt) {
 }
 
 TEST(SmcScheme, SameSeedSameBytesWhateverRunsBesideItAndAnotherSeedDiffers) {
-  const Trajectory run = rl_run({0.55, 0.72}, 200, 3);
-  const std::string label = "smc:particles=60/exponential";
-  const RunPosterior alone = fit(run, label);
-  RunPosterior first;
-  RunPosterior second;
-  std::thread a([&] { first = fit(run, label); });
-  std::thread b([&] { second = fit(run, label); });
-  a.join();
-  b.join();
-  for (const RunPosterior* other : {&first, &second}) {
-    ASSERT_EQ(other->particles.size(), alone.particles.size());
-    for (std::size_t i = 0; i < alone.particles.size(); ++i) {
-      EXPECT_EQ(other->particles[i].sigma, alone.particles[i].sigma);
-      EXPECT_EQ(other->particles[i].alpha, alone.particles[i].alpha);
-    }
-    EXPECT_EQ(other->log_weights, alone.log_weights);
-  }
-  const RunPosterior reseeded = fit(run, "smc:particles=60:seed=2/exponential");
-  EXPECT_NE(reseeded.particles.front().sigma, alone.particles.front().sigma);
+  expect_same_bytes_per_seed(rl_run({0.55, 0.72}, 200, 3), "smc:particles=60/exponential",
+                             "smc:particles=60:seed=2/exponential");
 }
 
 TEST(SmcScheme, ALargePopulationStopsWithinASecondOfAnInterrupt) {
