@@ -10,7 +10,6 @@
 
 #include <abcirl/analysis/pooled_distributions.h>
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
 #include <abcirl/numerics/statistics.h>
 #include <abcirl/report/figure_layout.h>

@@ -9,7 +9,6 @@
 #include <set>
 
 #include <abcirl/analysis/result_groups.h>
-#include <abcirl/controllers/fields.h>
 #include <abcirl/core/format.h>
 #include <abcirl/numerics/statistics.h>
 #include <abcirl/report/figure_layout.h>
