@@ -3,18 +3,16 @@
 #include <limits>
 
 #include <abcirl/analysis/recovery.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Median by linear interpolation between the middle order statistics; NaN when empty.
-double median_of(std::vector<double> values) {
-  if (values.empty()) return kNaN;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+// The median, NaN when empty.
+double median_of(const std::vector<double>& values) {
+  return values.empty() ? kNaN : median(values);
 }
 
 }  // namespace

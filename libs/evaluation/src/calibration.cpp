@@ -9,6 +9,7 @@
 #include <abcirl/core/format.h>
 #include <abcirl/evaluation/calibration.h>
 #include <abcirl/numerics/log_sum_exp.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 namespace {
@@ -480,13 +481,6 @@ Proportion wilson_interval(int count, int total) {
 
 namespace {
 
-std::optional<double> median_of(std::vector<double> values) {
-  if (values.empty()) return std::nullopt;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 double chi_square(const std::array<int, kRankBins>& counts) {
   int total = 0;
   for (const int c : counts) total += c;
@@ -612,7 +606,7 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   summary.bias_alpha = mean(summary.bias_alpha, summary.alpha_estimates);
   summary.rmse_sigma = std::sqrt(mean(summary.rmse_sigma, summary.sigma_estimates));
   summary.rmse_alpha = std::sqrt(mean(summary.rmse_alpha, summary.alpha_estimates));
-  summary.median_grid_distance = *median_of(distances);
+  summary.median_grid_distance = *median_or_none(distances);
   summary.rms_grid_distance = std::sqrt(squared_distance / summary.runs);
   std::vector<double> levels;
   for (const CalibrationRow& row : rows) {
@@ -623,9 +617,9 @@ CalibrationSummary summarize_calibration(const std::vector<CalibrationRow>& rows
   summary.coverage90 = wilson_interval(covered90, total90);
   summary.chi_square_sigma = chi_square(summary.ranks_sigma);
   summary.chi_square_alpha = chi_square(summary.ranks_alpha);
-  summary.median_w1_sigma = median_of(w1_sigma);
-  summary.median_w1_alpha = median_of(w1_alpha);
-  summary.median_kl = median_of(kl);
+  summary.median_w1_sigma = median_or_none(w1_sigma);
+  summary.median_w1_alpha = median_or_none(w1_alpha);
+  summary.median_kl = median_or_none(kl);
   return summary;
 }
 
@@ -662,7 +656,7 @@ LaplaceCheckSummary summarize_laplace_checks(const std::vector<CalibrationRow>& 
   }
   summary.runs = static_cast<int>(tv.size());
   if (!tv.empty()) {
-    summary.median_tv = *median_of(tv);
+    summary.median_tv = *median_or_none(tv);
     summary.max_tv = *std::max_element(tv.begin(), tv.end());
   }
   return summary;

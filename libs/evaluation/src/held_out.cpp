@@ -116,10 +116,6 @@ void read_training(const fs::path& folder, TrainingTable& values,
   }
 }
 
-std::optional<double> median_of(const std::vector<double>& values) {
-  return median_or_none(values);
-}
-
 // The fit of one (method, subset) on the training runs, or a note why there is none.
 Fit make_fit(const std::string& method, Subset subset, const TrainingValues& v) {
   Fit fit;
@@ -130,7 +126,7 @@ Fit make_fit(const std::string& method, Subset subset, const TrainingValues& v) 
     fit.kind = Forecast::kCopied;
     return fit;
   }
-  fit.temperature = median_of(v.temperature);
+  fit.temperature = median_or_none(v.temperature);
   fit.temperature_name = v.temperature_name;
   if (method == "oracle-plug-in" || method == "true-controller") {
     fit.kind = method == "oracle-plug-in" ? Forecast::kPolicy : Forecast::kApf;
@@ -143,7 +139,7 @@ Fit make_fit(const std::string& method, Subset subset, const TrainingValues& v) 
   if (method == "mle") {
     fit.kind = Forecast::kPolicy;
     fit.temperature_name = "beta";
-    fit.temperature = median_of(v.beta);
+    fit.temperature = median_or_none(v.beta);
   } else if (scheme == "likelihood") {
     fit.kind = Forecast::kPolicy;
   } else if (scheme == "fitted-exponential") {

@@ -6,6 +6,7 @@
 #include <abcirl/evaluation/oracle_plug_in.h>
 #include <abcirl/evaluation/run_analysis.h>
 #include <abcirl/numerics/log_sum_exp.h>
+#include <abcirl/numerics/statistics.h>
 
 namespace abcirl {
 namespace {
@@ -26,12 +27,6 @@ int predicted_heading(const StepRecord& step, Predictor predictor) {
 
 // Headings are 1..360 (0: none), which a 16-bit integer holds.
 std::int16_t compact_heading(int heading) { return static_cast<std::int16_t>(heading); }
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 }  // namespace
 

@@ -18,7 +18,15 @@ double quantile(std::span<const double> values, double p) {
   return sorted[below] + fraction * (sorted[above] - sorted[below]);
 }
 
-double median(std::span<const double> values) { return quantile(values, 0.5); }
+// The middle order statistic, or the mean of the two middle ones: written out rather than as
+// quantile(0.5), whose interpolation a + 0.5 (b - a) can differ from (a + b) / 2 in the last bit.
+double median(std::span<const double> values) {
+  if (values.empty()) throw std::invalid_argument("median of an empty sample");
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  return n % 2 == 1 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+}
 
 std::optional<double> median_or_none(std::span<const double> values) {
   if (values.empty()) return std::nullopt;

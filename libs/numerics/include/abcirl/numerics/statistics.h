@@ -23,7 +23,8 @@ struct Summary {
 /// outside [0, 1].
 double quantile(std::span<const double> values, double p);
 
-/// quantile(values, 0.5); the mean of the two middle values for an even count.
+/// The middle value, or the mean of the two middle values for an even count (quantile(values,
+/// 0.5) up to the last bit). Throws std::invalid_argument for an empty sample.
 double median(std::span<const double> values);
 
 /// median(values), or std::nullopt for an empty sample.
