@@ -26,9 +26,9 @@ std::string configurations_appendix(const ResultSet& results);
 std::string source_fingerprint_of(const ResultSet& results);
 /// Every claim with the study's words, this run's finding and the verdict (report_claims.cpp).
 std::string claims_section(const std::vector<Claim>& claims);
-/// Section 1 (section_ground_truth.cpp).
+/// Section 1 (ground_truth_section.cpp).
 std::string ground_truth_section(const ResultSet& results, const std::vector<Figure>& figures);
-/// Sections 2-5 (section_r2.cpp, section_epsilon.cpp, section_entropy.cpp): the text and
+/// Sections 2-5 (r2_section.cpp, epsilon_section.cpp, entropy_section.cpp): the text and
 /// figures go to the report, the per-AI tables to `appendix`.
 std::string r2_section(const ResultSet& results, const std::vector<Figure>& figures,
                        std::string& appendix);
