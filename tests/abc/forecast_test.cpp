@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/abc/exponential.h>
 #include <abcirl/abc/forecast.h>
 #include <abcirl/abc/forecast_scores.h>
 #include <abcirl/abc/inference.h>

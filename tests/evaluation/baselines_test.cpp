@@ -6,6 +6,7 @@
 
 #include "likelihood/lmdp_samples.h"
 #include "support/test_support.h"
+#include <abcirl/abc/exponential.h>
 #include <abcirl/abc/forecast_scores.h>
 #include <abcirl/abc/inference.h>
 #include <abcirl/evaluation/baselines.h>

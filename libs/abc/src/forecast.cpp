@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include <abcirl/abc/exponential.h>
 #include <abcirl/abc/forecast.h>
 #include <abcirl/numerics/fast_exp.h>
 
@@ -70,16 +71,6 @@ const Eigen::VectorXd& boundary_offset_distances() {
     return d;
   }();
   return distances;
-}
-
-double log_exponential_normaliser(double gamma) {
-  // The offsets 1..179 occur twice around the circle, 0 and 180 once; the term of offset 0 is
-  // 1, so the sum is at least 1 and nothing underflows.
-  const Eigen::VectorXd& d = boundary_offset_distances();
-  double sum = 1.0 + std::exp(-gamma * d(kMaxHeadingOffset));
-  for (int offset = 1; offset < kMaxHeadingOffset; ++offset)
-    sum += 2.0 * std::exp(-gamma * d(offset));
-  return std::log(sum);
 }
 
 HeadingForecast::HeadingForecast() { set_uniform(); }
@@ -173,7 +164,9 @@ KernelProfile KernelProfile::of(const Kernel& kernel, double scale) {
 }
 
 KernelProfile KernelProfile::exponential(double gamma) {
-  return KernelProfile(Eigen::VectorXd(-gamma * boundary_offset_distances()));
+  Eigen::VectorXd log_weights;
+  exponential_log_weights(gamma, boundary_offset_distances(), log_weights);
+  return KernelProfile(log_weights);
 }
 
 void KernelMixtureForecaster::forecast(const Eigen::VectorXd& log_probability,

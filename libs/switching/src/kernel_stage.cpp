@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include <abcirl/abc/forecast.h>
+#include <abcirl/abc/exponential.h>
 #include <abcirl/world/geometry.h>
 
 namespace abcirl::switching_detail {
@@ -14,7 +14,7 @@ namespace abcirl::switching_detail {
 // The exponential kernel as an emission: p(b_h | theta) = exp(-gamma d_h) / Z(gamma), d_h the
 // distance between the boundary state of the observed heading and that of the RL heading of
 // theta; Z(gamma) is the same for every cell and step (log_exponential_normaliser,
-// abc/forecast.h).
+// abc/exponential.h).
 
 KernelStage::KernelStage(const SwitchingEvidence& evidence, const SwitchingFitOptions& options)
     : distances_(evidence.distances()), options_(options) {
@@ -56,7 +56,8 @@ void KernelStage::cell_values(const Eigen::VectorXd& weights, Eigen::VectorXd& v
   for (Eigen::Index i = 0; i < sums.size(); ++i) {
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t g = 0; g < log_normaliser_.size(); ++g) {
-      const double v = -options_.kernel_gammas[g] * sums(i) - total * log_normaliser_[g];
+      const double v =
+          exponential_log_likelihood(options_.kernel_gammas[g], sums(i), total, log_normaliser_[g]);
       if (v > best) {
         best = v;
         gamma[static_cast<std::size_t>(i)] = static_cast<int>(g);
@@ -93,8 +94,10 @@ std::pair<KernelChoice, KernelChoice> KernelStage::pair(const Eigen::VectorXd& s
   // value(c, i, g) = -gamma_g S_c(i) - N_c log Z(gamma_g).
   const auto value = [&](int c, Eigen::Index i, std::size_t g) {
     const double gamma = options_.kernel_gammas[g];
-    return c == 0 ? -gamma * sums_primary(i) - total_primary * log_normaliser_[g]
-                  : -gamma * sums_secondary(i) - total_secondary * log_normaliser_[g];
+    return c == 0 ? exponential_log_likelihood(gamma, sums_primary(i), total_primary,
+                                               log_normaliser_[g])
+                  : exponential_log_likelihood(gamma, sums_secondary(i), total_secondary,
+                                               log_normaliser_[g]);
   };
   const double none = -std::numeric_limits<double>::infinity();
   double best = none;
@@ -155,7 +158,8 @@ std::pair<KernelChoice, KernelChoice> KernelStage::separated_pair(
       value(i) = -std::numeric_limits<double>::infinity();
       for (std::size_t h = 0; h < gammas; ++h) {
         if (options_.tie_temperature && h != g) continue;
-        const double v = -options_.kernel_gammas[h] * sums[c](i) - totals[c] * log_normaliser_[h];
+        const double v = exponential_log_likelihood(options_.kernel_gammas[h], sums[c](i),
+                                                    totals[c], log_normaliser_[h]);
         if (v > value(i)) {
           value(i) = v;
           gamma[static_cast<std::size_t>(i)] = static_cast<int>(h);
@@ -186,7 +190,11 @@ std::pair<KernelChoice, KernelChoice> KernelStage::separated_pair(
 
 void KernelStage::emissions(const KernelChoice& choice, Eigen::Ref<Eigen::VectorXd> out) const {
   const auto g = static_cast<std::size_t>(choice.gamma);
-  out = -options_.kernel_gammas[g] * distances_.col(choice.cell).array() - log_normaliser_[g];
+  const double gamma = options_.kernel_gammas[g];
+  const auto distances = distances_.col(choice.cell);
+  for (Eigen::Index t = 0; t < distances.size(); ++t) {
+    out(t) = exponential_log_likelihood(gamma, distances(t), 1.0, log_normaliser_[g]);
+  }
 }
 
 double KernelStage::gamma(const KernelChoice& choice) const {

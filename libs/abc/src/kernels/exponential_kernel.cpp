@@ -1,9 +1,10 @@
+#include <abcirl/abc/exponential.h>
 #include <abcirl/abc/kernels.h>
 
 namespace abcirl {
 
 void ExponentialKernel::log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const {
-  out = -gamma_ * distances;
+  exponential_log_weights(gamma_, distances, out);
 }
 
 }  // namespace abcirl

@@ -3,6 +3,7 @@
 
 #include <boost/math/tools/minima.hpp>
 
+#include <abcirl/abc/exponential.h>
 #include <abcirl/abc/fitted_exponential_scheme.h>
 #include <abcirl/abc/forecast.h>
 #include <abcirl/abc/kernel.h>
@@ -21,7 +22,8 @@ double FittedExponentialScheme::fit_gamma(double mean_distance) {
   if (!(mean_distance > 0.0)) return kGammaMax;
   const auto negative_log_likelihood = [&](double log_gamma) {
     const double gamma = std::exp(log_gamma);
-    return gamma * mean_distance + log_exponential_normaliser(gamma);
+    return -exponential_log_likelihood(gamma, mean_distance, 1.0,
+                                       log_exponential_normaliser(gamma));
   };
   // Concave in gamma, so one minimum; searched in log gamma, to 40 bits.
   const auto [log_gamma, value] = boost::math::tools::brent_find_minima(
@@ -64,7 +66,8 @@ void FittedExponentialScheme::step(const StepEvidence& evidence, StepPosterior& 
   posterior.particles = support_;
   posterior.on_support = true;
   posterior.headings = evidence.headings;
-  posterior.log_probability = -gamma_ * evidence.distances;  // gamma 0: the uniform prior
+  // gamma 0: the uniform prior.
+  exponential_log_weights(gamma_, evidence.distances, posterior.log_probability);
   normalise_log_weights(posterior.log_probability);
   last_log_probability_ = posterior.log_probability;
   distance_sums_ += evidence.distances;

@@ -46,11 +46,6 @@ double boundary_offset_distance(int offset);
 /// boundary_offset_distance() of the offsets 0..180, in order.
 const Eigen::VectorXd& boundary_offset_distances();
 
-/// log Z(gamma) = log sum_h exp(-gamma |b_h - b_h*|) over the 360 boundary states around any
-/// one of them (docs/model.md 4): the normaliser of the exponential kernel read as a
-/// distribution over the next position; the same for every cell and step. gamma >= 0.
-double log_exponential_normaliser(double gamma);
-
 /// Exact logs of a forecast's small probabilities, for forecasts held in linear form whose
 /// smallest masses lose relative precision: log of the unnormalised mass at `heading`.
 class ForecastTail {
