@@ -10,6 +10,7 @@
 
 #include "benchmark_support.h"
 #include <abcirl/abc/inference.h>
+#include <abcirl/abc/kernel.h>
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/abc/simulator.h>
@@ -121,23 +122,26 @@ void smc_run(benchmark::State& state) {
   const Trajectory run = first_steps(static_cast<std::size_t>(state.range(0)));
   const GridPrior prior = GridPrior::study_grid();
   register_builtin_methods();
-  const std::string label = state.range(1) > 0
-                                ? "smc:particles=" + std::to_string(state.range(1)) + "/exponential"
-                                : "smc/exponential";
+  // Built as the registry builds "smc[:particles=N]/exponential", held as the concrete type
+  // for its counters.
+  SmcOptions options;
+  if (state.range(1) > 0) options.particles = static_cast<int>(state.range(1));
   double scheme_seconds = 0.0;
   double resamplings = 0.0;
   double columns = 0.0;
   double pieces = 0.0;
   for (auto _ : state) {
+    auto owned = std::make_unique<SmcAbcScheme>(
+        KernelRegistry::instance().create("exponential", "bench"), options);
+    const SmcAbcScheme& smc = *owned;
     std::vector<std::unique_ptr<Scheme>> schemes;
-    schemes.push_back(SchemeRegistry::instance().create(label, "bench"));
+    schemes.push_back(std::move(owned));
     DiscardingSink sink;
     const InferenceCost cost = run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
     scheme_seconds += cost.scheme_seconds.front();
-    const auto* smc = dynamic_cast<const SmcAbcScheme*>(schemes.front().get());
-    resamplings += smc->resamplings();
-    columns += static_cast<double>(smc->field_columns());
-    pieces += static_cast<double>(smc->lattice_pieces());
+    resamplings += smc.resamplings();
+    columns += static_cast<double>(smc.field_columns());
+    pieces += static_cast<double>(smc.lattice_pieces());
   }
   using benchmark::Counter;
   state.counters["steps"] = static_cast<double>(run.size());
@@ -160,20 +164,20 @@ void smc_subsample_run(benchmark::State& state) {
   const Trajectory run = first_steps(static_cast<std::size_t>(state.range(0)));
   const GridPrior prior = GridPrior::study_grid();
   register_builtin_methods();
-  const std::string label =
-      state.range(1) > 0
-          ? "smc-subsample:particles=" + std::to_string(state.range(1)) + "/exponential"
-          : "smc-subsample/exponential";
+  SubsampledSmcOptions options;
+  if (state.range(1) > 0) options.particles = static_cast<int>(state.range(1));
   double scheme_seconds = 0.0;
   double simulations = 0.0;
   for (auto _ : state) {
+    auto owned = std::make_unique<SubsampledSmcScheme>(
+        KernelRegistry::instance().create("exponential", "bench"), options);
+    const SubsampledSmcScheme& smc = *owned;
     std::vector<std::unique_ptr<Scheme>> schemes;
-    schemes.push_back(SchemeRegistry::instance().create(label, "bench"));
+    schemes.push_back(std::move(owned));
     DiscardingSink sink;
     const InferenceCost cost = run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
     scheme_seconds += cost.scheme_seconds.front();
-    simulations += static_cast<double>(
-        dynamic_cast<const SubsampledSmcScheme*>(schemes.front().get())->simulations());
+    simulations += static_cast<double>(smc.simulations());
   }
   using benchmark::Counter;
   state.counters["steps"] = static_cast<double>(run.size());

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <iterator>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -26,20 +27,96 @@ class TriangularKernel : public Kernel {
   double width_;
 };
 
-TEST(Registry, ARegisteredKernelBecomesAMethodOfEveryKernelScheme) {
-  register_builtin_methods();
+// Restores the process-wide registries when a test that registers a kernel ends, so the
+// kernel does not leak into the tests that run after it in the same process.
+class RegistryRestorer {
+ public:
+  RegistryRestorer() {
+    register_builtin_methods();
+    kernels_ = KernelRegistry::instance();
+    schemes_ = SchemeRegistry::instance();
+  }
+  ~RegistryRestorer() {
+    KernelRegistry::instance() = kernels_;
+    SchemeRegistry::instance() = schemes_;
+  }
+  RegistryRestorer(const RegistryRestorer&) = delete;
+  RegistryRestorer& operator=(const RegistryRestorer&) = delete;
+
+ private:
+  KernelRegistry kernels_;
+  SchemeRegistry schemes_;
+};
+
+void add_triangular_kernel() {
   KernelRegistry::instance().add("test-triangular", "a test kernel", [](const Spec& spec) {
     return std::make_unique<TriangularKernel>(spec.number("width", 0.5, 0.0, 10.0, true));
   });
-  const std::vector<std::string> methods = SchemeRegistry::instance().default_methods();
-  // Default methods carry canonical labels: every parameter, defaults included.
-  EXPECT_NE(std::find(methods.begin(), methods.end(), "grid/test-triangular:width=0.5"),
-            methods.end());
-  EXPECT_NE(std::find(methods.begin(), methods.end(), "windowed:w=5/test-triangular:width=0.5"),
-            methods.end());
+}
+
+// docs/extending.md: a new kernel joins the default method list once, as the study's scheme
+// with it, under a label that names it; nothing else in the list changes.
+TEST(Registry, ARegisteredKernelJoinsTheDefaultListOnceUnderItsName) {
+  const RegistryRestorer restorer;
+  const std::vector<std::string> before = SchemeRegistry::instance().default_methods();
+  add_triangular_kernel();
+  const std::vector<std::string> after = SchemeRegistry::instance().default_methods();
+  std::vector<std::string> sorted_after = after, sorted_before = before;
+  std::sort(sorted_after.begin(), sorted_after.end());
+  std::sort(sorted_before.begin(), sorted_before.end());
+  std::vector<std::string> added;
+  std::set_difference(sorted_after.begin(), sorted_after.end(), sorted_before.begin(),
+                      sorted_before.end(), std::back_inserter(added));
+  EXPECT_EQ(added, std::vector<std::string>{"grid/test-triangular:width=0.5"});
+  EXPECT_EQ(after.size(), before.size() + 1);
+  // The methods already listed keep their order.
+  std::vector<std::string> kept;
+  for (const std::string& method : after) {
+    if (method != added.front()) kept.push_back(method);
+  }
+  EXPECT_EQ(kept, before);
   EXPECT_EQ(SchemeRegistry::instance().parse("grid/test-triangular:width=2", "test").label(),
             "grid/test-triangular:width=2");
   EXPECT_NE(SchemeRegistry::instance().create("grid/test-triangular:width=2", "test"), nullptr);
+  // Every kernel-using scheme accepts it when a label names it.
+  EXPECT_EQ(SchemeRegistry::instance().parse("windowed:w=3/test-triangular", "test").label(),
+            "windowed:w=3/test-triangular:width=0.5");
+}
+
+TEST(Registry, ATestKernelLeavesTheRegistryAsItFoundIt) {
+  register_builtin_methods();
+  const std::vector<std::string> before = SchemeRegistry::instance().default_methods();
+  {
+    const RegistryRestorer restorer;
+    add_triangular_kernel();
+  }
+  EXPECT_EQ(SchemeRegistry::instance().default_methods(), before);
+  EXPECT_THROW((void)KernelRegistry::instance().parse("test-triangular", "test"), InputError);
+}
+
+// The typed description of a method: each parameter with its value and its default.
+TEST(Registry, AParsedMethodCarriesItsParametersWithTheirDefaults) {
+  register_builtin_methods();
+  const MethodSpec method =
+      SchemeRegistry::instance().parse("windowed:w=3/gaussian:bandwidth=2", "test");
+  EXPECT_EQ(method.scheme().name(), "windowed");
+  const std::vector<SpecParameter> scheme = method.scheme().parameters();
+  ASSERT_EQ(scheme.size(), 1u);
+  EXPECT_EQ(scheme[0].key, "w");
+  EXPECT_EQ(scheme[0].value, "3");
+  EXPECT_EQ(scheme[0].default_value, "5");
+  ASSERT_NE(method.kernel_spec(), nullptr);
+  EXPECT_EQ(method.kernel_spec()->name(), "gaussian");
+  const std::vector<SpecParameter> kernel = method.kernel_spec()->parameters();
+  ASSERT_EQ(kernel.size(), 1u);
+  EXPECT_EQ(kernel[0].key, "bandwidth");
+  EXPECT_EQ(kernel[0].value, "2");
+  EXPECT_EQ(kernel[0].default_value, "1");
+  // A parameter left out of the label (the bandwidth at its default) is still described.
+  const MethodSpec plain = SchemeRegistry::instance().parse("grid/gaussian", "test");
+  ASSERT_EQ(plain.kernel_spec()->parameters().size(), 1u);
+  EXPECT_EQ(plain.kernel_spec()->parameters()[0].value, "1");
+  EXPECT_EQ(SchemeRegistry::instance().parse("fitted-exponential", "test").kernel_spec(), nullptr);
 }
 
 TEST(Registry, CanonicalLabelsFillInDefaults) {

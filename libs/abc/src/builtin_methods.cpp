@@ -46,12 +46,15 @@ void register_builtin_methods() {
                   return std::make_unique<GridAbcScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()));
                 });
+    // A variant of the study's scheme: the default list pairs it with the study's kernels only,
+    // so a newly registered kernel joins that list once, as "grid/<kernel>" (docs/extending.md).
     schemes.add("windowed", "grid ABC over the last w steps; w = 1 is 'grid'", "windowed:w=5", true,
                 [](const Spec& spec, const std::string& kernel) {
                   const int window = spec.integer("w", 5, 1, 100000);
                   return std::make_unique<WindowedAbcScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()), window);
-                });
+                },
+                {"exponential", "gaussian", "gaussian-variance"});
     schemes.add("fitted-exponential",
                 "grid ABC, exponential kernel with gamma fitted by maximum likelihood on the "
                 "steps before each checkpoint (first, first*growth, ...)",
@@ -74,27 +77,26 @@ void register_builtin_methods() {
           return std::make_unique<SmcAbcScheme>(
               KernelRegistry::instance().create(kernel, spec.what()), options);
         },
-        "exponential");
+        {"exponential"});
     // The earlier sampler on D evenly spaced steps scaled by T / D: a different posterior from
     // the whole run's, kept under a label that says so and out of the default list.
-    schemes.add(
-        "smc-subsample",
-        "ABC-SMC over continuous (sigma, alpha) on D evenly spaced steps scaled by T / D "
-        "(not the whole run's posterior)",
-        "", true,
-        [](const Spec& spec, const std::string& kernel) {
-          SubsampledSmcOptions options;
-          options.particles =
-              spec.integer("particles", options.particles, 2, kMaxSubsampledSmcParticles);
-          options.data_steps = spec.integer("steps", options.data_steps, 1, 1000000);
-          options.moves = spec.integer("moves", options.moves, 0, 1000);
-          options.shown = spec.integer("shown", options.shown, 1, 100000);
-          options.ess_fraction = spec.number("ess", options.ess_fraction, 0.0, 0.99, true);
-          options.seed = static_cast<std::uint64_t>(spec.integer("seed", 1, 0, 2147483647));
-          return std::make_unique<SubsampledSmcScheme>(
-              KernelRegistry::instance().create(kernel, spec.what()), options);
-        },
-        "exponential");
+    schemes.add("smc-subsample",
+                "ABC-SMC over continuous (sigma, alpha) on D evenly spaced steps scaled by T / D "
+                "(not the whole run's posterior)",
+                "", true,
+                [](const Spec& spec, const std::string& kernel) {
+                  SubsampledSmcOptions options;
+                  options.particles =
+                      spec.integer("particles", options.particles, 2, kMaxSubsampledSmcParticles);
+                  options.data_steps = spec.integer("steps", options.data_steps, 1, 1000000);
+                  options.moves = spec.integer("moves", options.moves, 0, 1000);
+                  options.shown = spec.integer("shown", options.shown, 1, 100000);
+                  options.ess_fraction = spec.number("ess", options.ess_fraction, 0.0, 0.99, true);
+                  options.seed = static_cast<std::uint64_t>(spec.integer("seed", 1, 0, 2147483647));
+                  return std::make_unique<SubsampledSmcScheme>(
+                      KernelRegistry::instance().create(kernel, spec.what()), options);
+                },
+                {"exponential"});
   });
 }
 

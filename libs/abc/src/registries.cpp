@@ -100,9 +100,10 @@ SchemeRegistry& SchemeRegistry::instance() {
 
 void SchemeRegistry::add(const std::string& name, const std::string& summary,
                          const std::string& default_spec, bool uses_kernel, SchemeFactory factory,
-                         const std::string& default_kernel) {
-  Registry<Entries>::add(entries_, "scheme", name,
-                         {summary, default_spec, uses_kernel, std::move(factory), default_kernel});
+                         std::vector<std::string> default_kernels) {
+  Registry<Entries>::add(
+      entries_, "scheme", name,
+      {summary, default_spec, uses_kernel, std::move(factory), std::move(default_kernels)});
 }
 
 bool SchemeRegistry::contains(const std::string& name) const {
@@ -123,13 +124,16 @@ MethodSpec SchemeRegistry::parse(const std::string& method, const std::string& w
     throw InputError(describe_bad_value(what, "method", "'" + method + "'",
                                         "'" + spec.name() + "' without a kernel"));
   }
-  const std::string kernel =
-      entry.uses_kernel ? KernelRegistry::instance().parse(kernel_text, what).canonical() : "";
-  (void)entry.factory(spec, kernel);  // reads, so checks, every scheme parameter
+  std::optional<Spec> kernel;
+  if (entry.uses_kernel) kernel = KernelRegistry::instance().parse(kernel_text, what);
+  (void)entry.factory(spec, kernel ? kernel->canonical() : "");  // reads, so checks, every value
   spec.finish();
   std::string label = spec.canonical();
-  if (!kernel.empty()) label += "/" + kernel;
-  return MethodSpec(std::move(spec), kernel, std::move(label));
+  if (kernel) {
+    label += '/';  // not "/" + ...: GCC 12 -Wrestrict false positive
+    label += kernel->canonical();
+  }
+  return MethodSpec(std::move(spec), std::move(kernel), std::move(label));
 }
 
 std::unique_ptr<Scheme> SchemeRegistry::create(const MethodSpec& method) const {
@@ -150,12 +154,9 @@ std::vector<std::string> SchemeRegistry::default_methods() const {
       methods.push_back(parse(entry.default_spec, "default methods").label());
       continue;
     }
-    if (!entry.default_kernel.empty()) {
-      methods.push_back(
-          parse(entry.default_spec + "/" + entry.default_kernel, "default methods").label());
-      continue;
-    }
-    for (const std::string& kernel : KernelRegistry::instance().names()) {
+    const std::vector<std::string> kernels =
+        entry.default_kernels.empty() ? KernelRegistry::instance().names() : entry.default_kernels;
+    for (const std::string& kernel : kernels) {
       methods.push_back(parse(entry.default_spec + "/" + kernel, "default methods").label());
     }
   }

@@ -77,13 +77,17 @@ double Spec::number(const std::string& key, double fallback, double low, double 
                                             " and <= " + format_double(high)));
   }
   used_[key] = format_double(value);
+  read_[key] = {key, format_double(value), format_double(fallback)};
   return value;
 }
 
 double Spec::optional_number(const std::string& key, double fallback, double low, double high,
                              bool open_low) const {
   known_.insert(key);
-  if (!parameters_.count(key)) return fallback;
+  if (!parameters_.count(key)) {
+    read_[key] = {key, format_double(fallback), format_double(fallback)};
+    return fallback;
+  }
   const double value = number(key, fallback, low, high, open_low);
   // The default given explicitly is the same method, so it gets the same label:
   // "gaussian:bandwidth=1" is "gaussian" (a method listed twice is refused by label).
@@ -100,6 +104,7 @@ int Spec::integer(const std::string& key, int fallback, int low, int high) const
                            "an integer in " + std::to_string(low) + ".." + std::to_string(high)));
   }
   used_[key] = std::to_string(value);
+  read_[key] = {key, std::to_string(value), std::to_string(fallback)};
   return value;
 }
 
@@ -115,6 +120,12 @@ void Spec::finish() const {
           known.empty() ? "no parameters for '" + name_ + "'" : "one of: " + known));
     }
   }
+}
+
+std::vector<SpecParameter> Spec::parameters() const {
+  std::vector<SpecParameter> parameters;
+  for (const auto& [key, parameter] : read_) parameters.push_back(parameter);
+  return parameters;
 }
 
 std::string Spec::canonical() const {

@@ -81,11 +81,15 @@ using SchemeFactory =
     std::function<std::unique_ptr<Scheme>(const Spec& scheme, const std::string& kernel)>;
 
 /// A method label parsed and validated once (SchemeRegistry::parse): the scheme's spec, the
-/// kernel's canonical text, and the canonical label derived from both, the one name of the
-/// method in every table. Schemes are built from it, once per run, without parsing text again.
+/// kernel's spec, and the canonical label derived from both, the one name of the method in
+/// every table. Schemes are built from it, once per run, without parsing text again; the
+/// specs' parameters() are the method's typed description (scheme, kernel, each parameter with
+/// its value and default), which the results' sidecars carry (docs/formats.md).
 class MethodSpec {
  public:
   const Spec& scheme() const { return scheme_; }
+  /// The kernel's spec, as KernelRegistry::parse returned it; nullptr for a scheme without one.
+  const Spec* kernel_spec() const { return kernel_spec_ ? &*kernel_spec_ : nullptr; }
   /// The kernel's canonical text, e.g. "exponential:gamma=10"; empty for a scheme without one.
   const std::string& kernel() const { return kernel_; }
   /// "scheme[:k=v...][/kernel[:k=v...]]" with every parameter, defaults included, in key order:
@@ -94,9 +98,13 @@ class MethodSpec {
 
  private:
   friend class SchemeRegistry;
-  MethodSpec(Spec scheme, std::string kernel, std::string label)
-      : scheme_(std::move(scheme)), kernel_(std::move(kernel)), label_(std::move(label)) {}
+  MethodSpec(Spec scheme, std::optional<Spec> kernel_spec, std::string label)
+      : scheme_(std::move(scheme)),
+        kernel_spec_(std::move(kernel_spec)),
+        kernel_(kernel_spec_ ? kernel_spec_->canonical() : std::string()),
+        label_(std::move(label)) {}
   Spec scheme_;
+  std::optional<Spec> kernel_spec_;
   std::string kernel_;
   std::string label_;
 };
@@ -114,10 +122,12 @@ class SchemeRegistry {
 
   /// `default_spec` is the spec used in the default method list (e.g. "windowed:w=5"); an empty
   /// one keeps the scheme out of that list (it runs only when a label names it).
-  /// `default_kernel`, for a kernel-using scheme: the one kernel the default list pairs it with
-  /// (for a costly scheme); empty pairs it with every registered kernel.
+  /// `default_kernels`, for a kernel-using scheme: the kernels the default list pairs it with,
+  /// in order (a costly scheme takes one, a variant of the study's scheme the study's three);
+  /// empty pairs it with every registered kernel, so a newly registered kernel joins the
+  /// default list once per such scheme (the built-ins register one: "grid").
   void add(const std::string& name, const std::string& summary, const std::string& default_spec,
-           bool uses_kernel, SchemeFactory factory, const std::string& default_kernel = "");
+           bool uses_kernel, SchemeFactory factory, std::vector<std::string> default_kernels = {});
   /// Parses and validates a method label (building the scheme once, so every parameter is
   /// checked); `what` names its source for messages. InputError for an unknown scheme or
   /// kernel, a missing or unexpected kernel, a bad or unknown parameter.
@@ -127,7 +137,8 @@ class SchemeRegistry {
   /// parse() then create(), for callers that hold a label only (tests, benchmarks).
   std::unique_ptr<Scheme> create(const std::string& method, const std::string& what) const;
   /// The canonical labels of every registered scheme with its default spec, each kernel-using
-  /// one once per registered kernel: the methods a config without "methods" runs.
+  /// one with its default kernels (every registered kernel when it names none): the methods
+  /// `abcirl infer` without --method, and a config without "methods", run.
   std::vector<std::string> default_methods() const;
   std::vector<std::string> names() const;
   const std::string& summary(const std::string& name) const;
@@ -139,7 +150,7 @@ class SchemeRegistry {
     std::string default_spec;
     bool uses_kernel;
     SchemeFactory factory;
-    std::string default_kernel;
+    std::vector<std::string> default_kernels;
   };
   using Entries = std::vector<std::pair<std::string, Entry>>;
   Entries entries_;  // registration order

@@ -4,8 +4,17 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace abcirl {
+
+/// One parameter of a spec as a factory read it: its value and its default, both as canonical
+/// text (format_double, or the integer's digits).
+struct SpecParameter {
+  std::string key;
+  std::string value;
+  std::string default_value;
+};
 
 /// A parsed method specification "name:key=value:key=value" (for example
 /// "exponential:gamma=10" or "windowed:w=5"). Factories read their parameters through it, and
@@ -40,6 +49,9 @@ class Spec {
   /// "exponential" and "exponential:gamma=10" label the same method identically. Complete
   /// once a factory has read every parameter (KernelRegistry::parse, SchemeRegistry::parse).
   std::string canonical() const;
+  /// Every parameter a factory read, in key order, with its value and its default (those left
+  /// out of canonical() included): the typed form of the spec, for the results' sidecars.
+  std::vector<SpecParameter> parameters() const;
 
  private:
   std::string what_;
@@ -47,7 +59,8 @@ class Spec {
   std::string name_;
   std::map<std::string, std::string> parameters_;
   mutable std::map<std::string, std::string> used_;
-  mutable std::set<std::string> known_;  ///< asked for by optional_number
+  mutable std::set<std::string> known_;                ///< asked for by optional_number
+  mutable std::map<std::string, SpecParameter> read_;  ///< every parameter read, by key
 };
 
 }  // namespace abcirl
