@@ -212,13 +212,7 @@ std::vector<CalibrationRow> calibration_rows(
     rows.push_back(row);
   }
 
-  const RunFits* fits = nullptr;
-  for (const auto& scheme : schemes) {
-    if (const auto* likelihood = dynamic_cast<const LikelihoodScheme*>(scheme.get())) {
-      fits = &likelihood->fits();
-    }
-  }
-  add_wald_rows(mle, fits, fine, theta, against, rows);
+  add_wald_rows(mle, likelihood_run_fits(schemes), fine, theta, against, rows);
 
   if (exact) {
     const bool itself = against == &*exact;

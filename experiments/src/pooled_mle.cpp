@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include <abcirl/experiments/pooled_mle.h>
+#include <abcirl/likelihood/pooled_mle.h>
 #include <abcirl/likelihood/run_fits.h>
 #include <abcirl/likelihood_scheme/likelihood_scheme.h>
 
@@ -56,17 +57,17 @@ EstimateRow row_of(const PooledFit& fit, Subset subset) {
 
 std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
                                          const std::vector<std::unique_ptr<Scheme>>& schemes,
+                                         const std::vector<double>& grid_sigmas,
                                          FieldEvaluation evaluation,
                                          std::vector<TimingRow>& timings) {
-  const LikelihoodScheme* likelihood = nullptr;
-  for (const auto& scheme : schemes) {
-    if (const auto* found = dynamic_cast<const LikelihoodScheme*>(scheme.get())) likelihood = found;
-  }
+  const RunFits* shared = likelihood_run_fits(schemes);
   RunFits computed;
-  if (!likelihood) {
+  if (!shared) {
     // No per-step likelihood scheme ran, so nobody fitted the run yet; no prefixes needed.
     RunFitOptions options;
     options.likelihood.field_evaluation = evaluation;
+    options.likelihood.profile_sigmas = profile_sigmas_of_grid(grid_sigmas);
+    options.likelihood.grid_fit_sigmas = grid_fit_sigmas_of_grid(grid_sigmas);
     options.first_checkpoint = 0;
     const auto start = std::chrono::steady_clock::now();
     computed = fit_run(trajectory, options);
@@ -77,7 +78,7 @@ std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
                            computed.secondary.nll_evaluations});
   }
   // Fitted once per subset: by the scheme (timed with it) when it ran, else just above.
-  const RunFits& fits = likelihood ? likelihood->fits() : computed;
+  const RunFits& fits = shared ? *shared : computed;
   std::vector<EstimateRow> rows;
   for (const auto& [fit, subset] :
        {std::pair{&fits.all, Subset::kAll}, std::pair{&fits.primary, Subset::kPrimary},

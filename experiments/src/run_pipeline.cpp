@@ -365,7 +365,8 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
     timings.push_back({spec.methods[m].label(), "forecast", cost.forecast_seconds[m], 0});
   }
   std::vector<EstimateRow> mle;
-  if (spec.pooled_mle) mle = pooled_mle_rows(analysed, schemes, spec.evaluation, timings);
+  if (spec.pooled_mle)
+    mle = pooled_mle_rows(analysed, schemes, spec.grid_sigmas, spec.evaluation, timings);
   const std::vector<std::string> warnings = failed_fit_warnings(task, mle);
   CalibrationOptions calibration_options;
   calibration_options.reference = spec.reference_posterior;

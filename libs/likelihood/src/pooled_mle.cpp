@@ -735,9 +735,17 @@ PooledFit failed_fit(const std::string& reason) {
 
 }  // namespace
 
-std::vector<double> default_profile_sigmas() {
-  std::vector<double> sigmas = study_grid_sigmas();
-  sigmas.push_back(kDefaultSigmaMax);
+std::vector<double> default_profile_sigmas() { return profile_sigmas_of_grid(study_grid_sigmas()); }
+
+std::vector<double> grid_fit_sigmas_of_grid(std::vector<double> grid_sigmas) {
+  std::sort(grid_sigmas.begin(), grid_sigmas.end());
+  grid_sigmas.erase(std::unique(grid_sigmas.begin(), grid_sigmas.end()), grid_sigmas.end());
+  return grid_sigmas;
+}
+
+std::vector<double> profile_sigmas_of_grid(std::vector<double> grid_sigmas) {
+  std::vector<double> sigmas = grid_fit_sigmas_of_grid(std::move(grid_sigmas));
+  if (sigmas.empty() || sigmas.back() < kDefaultSigmaMax) sigmas.push_back(kDefaultSigmaMax);
   return sigmas;
 }
 

@@ -99,6 +99,25 @@ LikelihoodScheme::LikelihoodScheme(RunFitOptions options) : options_(std::move(o
   options_.likelihood.validate();
 }
 
+namespace {
+
+// The fits' profile and grid-fit sigmas follow the run's prior (docs/model.md 6): those of its
+// grid, rather than the study grid's, when the options hold the defaults (options a caller set
+// are kept). For the study's grid they are the defaults.
+void follow_prior(const std::vector<FieldParameters>& support, LikelihoodOptions& options) {
+  const LikelihoodOptions defaults;
+  if (options.profile_sigmas != defaults.profile_sigmas ||
+      options.grid_fit_sigmas != defaults.grid_fit_sigmas) {
+    return;
+  }
+  std::vector<double> sigmas;
+  for (const FieldParameters& cell : support) sigmas.push_back(cell.sigma);
+  options.profile_sigmas = profile_sigmas_of_grid(sigmas);
+  options.grid_fit_sigmas = grid_fit_sigmas_of_grid(std::move(sigmas));
+}
+
+}  // namespace
+
 void LikelihoodScheme::begin_run(const RunContext& context) {
   support_ = &context.simulator.support();
   if (support_->empty()) {
@@ -111,6 +130,7 @@ void LikelihoodScheme::begin_run(const RunContext& context) {
   trajectory_ = &context.trajectory;
   run_options_ = options_;
   run_options_.likelihood.field_evaluation = context.simulator.mode();
+  follow_prior(*support_, run_options_.likelihood);
   bank_.reset();
   bank_columns_.clear();
   const int steps = context.trajectory.size();
@@ -225,6 +245,16 @@ std::vector<std::pair<std::string, std::string>> LikelihoodScheme::run_facts() c
                        format_or_na(fits_.checkpoint_betas[k]));
   }
   return facts;
+}
+
+const RunFits* likelihood_run_fits(const std::vector<std::unique_ptr<Scheme>>& schemes) {
+  const RunFits* fits = nullptr;
+  for (const auto& scheme : schemes) {
+    if (const auto* likelihood = dynamic_cast<const LikelihoodScheme*>(scheme.get())) {
+      fits = &likelihood->fits();
+    }
+  }
+  return fits;
 }
 
 void register_likelihood_methods() {

@@ -11,6 +11,7 @@
 #include <abcirl/abc/prior.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/fields.h>
+#include <abcirl/controllers/study_grid.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/switching/switching_fit.h>
 #include <abcirl/world/simulation.h>
@@ -39,8 +40,8 @@ struct SwitchingConfig {
 /// Truths drawn from a continuous uniform prior instead of a list of AIs (key "theta_sample"):
 /// `count` draws of (sigma, alpha), each on obstacle set obstacle_sets[k mod n].
 struct ThetaSample {
-  double sigma_low = 0.05;
-  double sigma_high = 1.4;
+  double sigma_low = kStudySigmaLow;  ///< the study grid's box (study_grid.h)
+  double sigma_high = kStudySigmaHigh;
   double alpha_low = 0.0;
   double alpha_high = 1.0;
   int count = 100;

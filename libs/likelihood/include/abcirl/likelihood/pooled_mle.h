@@ -15,14 +15,23 @@ namespace abcirl {
 
 class FieldBank;
 
-/// The default search interval of sigma (docs/model.md 6).
-inline constexpr double kDefaultSigmaMin = 0.05;
-inline constexpr double kDefaultSigmaMax = 1.5;
+/// The default search interval of sigma (docs/model.md 6; the values: study_grid.h).
+inline constexpr double kDefaultSigmaMin = kStudySigmaLow;
+inline constexpr double kDefaultSigmaMax = kSigmaSearchHigh;
 
 /// The profile sigmas of docs/model.md 6's defaults: the study grid's 14 sigmas 0.05..1.35
 /// (study_grid_sigmas(), docs/model.md 4) and the upper search bound 1.5 (0.05 is also the
 /// lower bound).
 std::vector<double> default_profile_sigmas();
+
+/// The profile sigmas that follow a prior whose grid has `grid_sigmas` (docs/model.md 6): its
+/// distinct sigmas in ascending order, then the upper search bound kDefaultSigmaMax when it is
+/// above them. For the study's grid: default_profile_sigmas().
+std::vector<double> profile_sigmas_of_grid(std::vector<double> grid_sigmas);
+
+/// The distinct sigmas of `grid_sigmas` in ascending order: the grid fit's sigmas
+/// (LikelihoodOptions::grid_fit_sigmas) for a prior with that grid.
+std::vector<double> grid_fit_sigmas_of_grid(std::vector<double> grid_sigmas);
 
 /// How fit_pooled_mle() searches (docs/model.md 6). Every field is a documented default.
 struct LikelihoodOptions {

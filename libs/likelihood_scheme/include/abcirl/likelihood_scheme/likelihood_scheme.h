@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -107,6 +108,12 @@ class LikelihoodScheme : public Scheme {
 /// fields when it kept no values. `log_likelihood` is resized.
 void cell_log_likelihoods(const StepEvidence& evidence, double beta,
                           Eigen::VectorXd& log_likelihood);
+
+/// The fits of the run that the "likelihood" scheme among `schemes` made (after its end_run),
+/// or nullptr when none of them is that scheme: the pooled MLE and the calibration's Wald rows
+/// reuse them instead of fitting the run again. Callers hold schemes through the Scheme
+/// interface only; this library alone knows the concrete type.
+const RunFits* likelihood_run_fits(const std::vector<std::unique_ptr<Scheme>>& schemes);
 
 /// Registers the "likelihood" scheme with SchemeRegistry (after the built-in methods of
 /// register_builtin_methods(), which it calls first, so the default method list keeps its
