@@ -121,20 +121,10 @@ std::vector<RunTask> experiment_tasks(const ExperimentConfig& config) {
 BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem::path& out,
                            const OutputRequest& output, const ExecutionOptions& execution) {
   BatchSpec spec;
-  // The report's study sections read folders of kind "experiment" only, whose rows are the
-  // study's AIs on its grid; a theta sample or another grid or demonstrator is a kind of its
-  // own, which the report's calibration section reads (docs/formats.md).
-  const GridPrior study = GridPrior::study_grid();
-  const bool study_grid =
-      config.grid_sigmas == study.sigmas() && config.grid_alphas == study.alphas();
-  // A stochastic takeover rule (Experiment 4) is a kind of its own, which the report's
-  // switching section reads.
-  const bool stochastic_takeover =
-      config.secondary && config.secondary->switching.rule == TakeoverRule::kHazard;
-  spec.kind = config.theta_sample ? "calibration"
-              : config.is_study_layout() && study_grid
-                  ? (stochastic_takeover ? "switching" : "experiment")
-                  : "sensitivity";
+  // The config says its kind (docs/formats.md): the report's study sections read folders of
+  // kind "experiment" only, its switching section those of kind "switching", its calibration
+  // section those of kinds "calibration" and "sensitivity".
+  spec.kind = config.kind;
   spec.name = config.name;
   spec.config_json = config.canonical_json();
   spec.methods = config.methods;

@@ -320,6 +320,35 @@ void check_run_memory(const ExperimentConfig& config, const std::string& source)
           "allowed"));
 }
 
+// Key "kind": one of the results' kinds, and one that fits the config, so that the report reads
+// the results in the sections meant for them (docs/formats.md). Read after the truths, the
+// demonstrators and the secondary.
+void read_kind(ObjectReader& top, ExperimentConfig& config) {
+  const Json* value = top.find("kind");
+  if (value) config.kind = top.string(*value, "kind");
+  const std::string& kind = config.kind;
+  if (kind != "experiment" && kind != "switching" && kind != "sensitivity" &&
+      kind != "calibration") {
+    top.fail("kind", *value,
+             "one of \"experiment\", \"switching\", \"sensitivity\", \"calibration\"");
+  }
+  const auto refuse = [&](const std::string& expected) {
+    top.fail("kind", value ? *value : Json(kind), expected);
+  };
+  if (config.theta_sample && kind != "calibration") {
+    refuse("\"calibration\" for a config with a theta_sample");
+  }
+  if (kind == "calibration" && !config.theta_sample) refuse("a theta_sample for \"calibration\"");
+  const bool hazard = config.secondary && config.secondary->switching.rule == TakeoverRule::kHazard;
+  if (kind == "switching" && !hazard)
+    refuse("a secondary with \"rule\": \"hazard\" for \"switching\"");
+  if (kind == "experiment" && hazard)
+    refuse("\"switching\" for a secondary with \"rule\": \"hazard\"");
+  if ((kind == "experiment" || kind == "switching") && !config.is_study_layout()) {
+    refuse("\"sensitivity\" for runs other than the study's (ais, the APF demonstrator alone)");
+  }
+}
+
 // The keys of the behaviour studies: prefix_of, closed_loop, identifiability, and the
 // demonstrators' counts checked against the truths.
 void read_behaviour_keys(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
@@ -524,6 +553,7 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     if (config.sweep_of.empty()) top.fail("sweep_of", *value, "an experiment name");
   }
   read_behaviour_keys(top, source, config);
+  read_kind(top, config);
   top.finish();
   check_run_memory(config, source);
   return config;
@@ -539,6 +569,8 @@ std::string ExperimentConfig::canonical_json() const {
   Json json;
   json["name"] = name;
   json["description"] = description;
+  // Written when it is not the default, so that the study's configs read back the same.
+  if (kind != "experiment") json["kind"] = kind;
   // Truths come from either "ais" or "theta_sample"; only the one in use is written, so the
   // canonical text reads back as the same config.
   if (!theta_sample) {

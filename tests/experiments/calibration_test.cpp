@@ -17,6 +17,7 @@ using ::testing::HasSubstr;
 
 const char* const kSample = R"({
   "name": "cal",
+  "kind": "calibration",
   "theta_sample": {"prior": {"sigma": [0.3, 1.2], "alpha": [0.2, 0.9]}, "count": 4, "seed": 5},
   "demonstrators": [{"kind": "apf"}, {"kind": "lmdp", "beta": 800, "seed": 2}],
   "obstacle_sets": [1, 2],

@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 ExperimentConfig rl_config() {
   return parse_experiment_config(R"({
     "name": "loop",
+    "kind": "sensitivity",
     "ais": [{"sigma": 0.55, "alpha": 0.72}],
     "demonstrators": [{"kind": "rl"}],
     "obstacle_sets": [1, 2, 3, 4],

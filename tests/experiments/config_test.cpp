@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/core/atomic_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/experiments/config.h>
 
@@ -29,6 +30,41 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
   const std::string message =
       testing::input_error_of([&] { parse_experiment_config(text, "cfg.json"); });
   for (const std::string& part : parts) EXPECT_THAT(message, HasSubstr(part));
+}
+
+// A config says its kind; the kind is read, never guessed from the grid, and one that does not
+// fit the config is refused with the key and value.
+TEST(Config, KindIsReadAndChecked) {
+  EXPECT_EQ(parse_experiment_config(kValid, "cfg.json").kind, "experiment");
+  const ExperimentConfig other = parse_experiment_config(
+      with(R"("name": "small",)", R"("name": "small", "kind": "sensitivity",)"), "cfg.json");
+  EXPECT_EQ(other.kind, "sensitivity");
+  EXPECT_THAT(other.canonical_json(), HasSubstr(R"("kind": "sensitivity")"));
+  EXPECT_EQ(parse_experiment_config(other.canonical_json(), "x").kind, "sensitivity");
+  expect_error(with(R"("name": "small",)", R"("name": "small", "kind": "study",)"),
+               {"cfg.json", "'kind' = \"study\"", "\"sensitivity\""});
+  expect_error(with(R"("name": "small",)", R"("name": "small", "kind": "calibration",)"),
+               {"'kind' = \"calibration\"", "theta_sample"});
+  expect_error(with(R"("name": "small",)", R"("name": "small", "kind": "switching",)"),
+               {"'kind' = \"switching\"", "hazard"});
+}
+
+// Every config of the repository names its kind and pins its methods, so that a newly
+// registered method changes no config's results until a config names it (docs/extending.md).
+TEST(Config, EveryShippedConfigNamesItsKindAndPinsItsMethods) {
+  const std::filesystem::path folder =
+      std::filesystem::path(ABCIRL_SOURCE_DIR) / "experiments" / "configs";
+  int configs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(entry.path().string());
+    const std::string text = read_file(entry.path());
+    EXPECT_THAT(text, HasSubstr(R"("kind": )"));
+    EXPECT_THAT(text, HasSubstr(R"("methods": )"));
+    (void)read_experiment_config(entry.path());
+    ++configs;
+  }
+  EXPECT_GT(configs, 3);
 }
 
 TEST(Config, TheStudysConfigsParse) {
@@ -65,7 +101,8 @@ TEST(Config, HazardRuleAndSwitchingModels) {
       with(R"("secondary": {"alpha": 1.0})",
            R"("secondary": {"alpha": 0.9, "rule": "hazard", "trigger_distance": 0.8,
                "hazard": 0.5, "dwell": [6, 25], "seed": 3},
-               "switching": {"models": ["fixed", "negative-binomial"], "ablations": true})"),
+               "switching": {"models": ["fixed", "negative-binomial"], "ablations": true},
+               "kind": "switching")"),
       "cfg.json");
   const SwitchingOptions& rule = config.secondary->switching;
   EXPECT_EQ(rule.rule, TakeoverRule::kHazard);

@@ -59,6 +59,7 @@ constexpr const char* kPrefix = R"({
 // Truths from a prior, three demonstrators (the calibration section and Fig. 12).
 constexpr const char* kCalibration = R"({
   "name": "e2e-calibration",
+  "kind": "calibration",
   "description": "end-to-end test: calibration",
   "theta_sample": { "prior": { "sigma": [0.3, 1.2], "alpha": [0.2, 0.9] }, "count": 4, "seed": 3 },
   "demonstrators": [ { "kind": "apf" }, { "kind": "lmdp", "beta": 800 }, { "kind": "rl", "count": 2 } ],

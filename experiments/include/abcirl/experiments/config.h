@@ -66,6 +66,10 @@ struct Demonstrator {
 struct ExperimentConfig {
   std::string name;
   std::string description;
+  /// Key "kind", the results' kind (docs/formats.md): "experiment" (the default: the study's
+  /// runs, read by the report's study sections), "switching" (a stochastic takeover rule),
+  /// "sensitivity" (another grid or demonstrator) or "calibration" (a theta sample).
+  std::string kind = "experiment";
   std::vector<FieldParameters> ais;         ///< ground-truth primary controllers, AI 1..n
   std::optional<ThetaSample> theta_sample;  ///< instead of `ais`: truths drawn from a prior
   std::vector<Demonstrator> demonstrators{Demonstrator{}};  ///< each runs every truth
