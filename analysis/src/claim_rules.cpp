@@ -1,16 +1,22 @@
 // What the claims share: the verdict rules, the study's methods and the kernel pairs.
 #include <abcirl/analysis/claims.h>
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
 
 namespace abcirl {
 namespace {
 
-bool is_exponential(const std::string& method) {
-  return kernel_of(method).rfind("exponential", 0) == 0;
+// The study's kernels and scheme by their registered names, read from the methods' typed
+// descriptions (never from the label text): a kernel named "exponential-x" is not the study's.
+bool is_exponential(const MethodDescription* method) {
+  return method && method->kernel == "exponential";
 }
 
-bool is_literal_gaussian(const std::string& method) { return kernel_of(method) == "gaussian"; }
+// The Gaussian kernel as the study defines it (report eq. 5): every parameter at its default.
+bool is_literal_gaussian(const MethodDescription* method) {
+  return method && method->kernel == "gaussian" && method->kernel_at_defaults();
+}
+
+bool on_study_scheme(const MethodDescription* method) { return method && method->scheme == "grid"; }
 
 }  // namespace
 
@@ -36,7 +42,9 @@ std::vector<std::string> study_methods(const ResultSet& results) {
   std::vector<std::string> methods;
   const std::vector<std::string> all = posterior_methods(results);
   for (const std::string& method : all) {
-    if (scheme_of(method) == "grid" && (is_exponential(method) || is_literal_gaussian(method))) {
+    const MethodDescription* description = results.describe(method);
+    if (on_study_scheme(description) &&
+        (is_exponential(description) || is_literal_gaussian(description))) {
       methods.push_back(method);
     }
   }
@@ -47,9 +55,11 @@ std::vector<std::pair<std::string, std::string>> kernel_pairs(const ResultSet& r
   std::vector<std::pair<std::string, std::string>> pairs;
   const std::vector<std::string> methods = posterior_methods(results);
   for (const std::string& exponential : methods) {
-    if (!is_exponential(exponential)) continue;
+    const MethodDescription* first = results.describe(exponential);
+    if (!is_exponential(first)) continue;
     for (const std::string& gaussian : methods) {
-      if (is_literal_gaussian(gaussian) && scheme_of(gaussian) == scheme_of(exponential)) {
+      const MethodDescription* second = results.describe(gaussian);
+      if (is_literal_gaussian(second) && second->same_scheme(*first)) {
         pairs.emplace_back(exponential, gaussian);
       }
     }

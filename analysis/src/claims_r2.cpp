@@ -7,7 +7,6 @@
 
 #include <abcirl/analysis/claims.h>
 #include <abcirl/analysis/method_comparison.h>
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/numerics/statistics.h>
 
@@ -165,7 +164,9 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
   // error); "tied" when it contains 0.
   const std::vector<const ExperimentResults*> experiments = experiment_list(results);
   for (const auto& [exponential, gaussian] : pairs) {
-    KernelComparison scheme{exponential, gaussian, std::nullopt, std::nullopt, std::nullopt};
+    const MethodDescription& description = *results.describe(exponential);  // kernel_pairs
+    KernelComparison scheme{exponential,  gaussian,     description.scheme_label,
+                            std::nullopt, std::nullopt, std::nullopt};
     scheme.r2 = compare_methods(experiments, 0, exponential, gaussian, "primary", Metric::kR2);
     scheme.log_score =
         compare_methods(experiments, 0, exponential, gaussian, "all", Metric::kLogScore);
@@ -180,9 +181,9 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
     } else if (worse) {
       ++evidence.lost;
     } else {
-      evidence.tied.push_back(scheme_of(exponential));
+      evidence.tied.push_back(description.scheme_label);
     }
-    if (scheme_of(exponential) == "grid") {
+    if (description.scheme == "grid") {
       evidence.study_scheme_won = r2_better && score_better;
       evidence.study_scheme_lost = worse;
     }
@@ -210,8 +211,9 @@ ExponentialBestEvidence judge_exponential_best(const ResultSet& results) {
   }
   // The verdict rests on the study's own scheme (grid) and its example; the windowed scheme,
   // which the study never ran, is reported beside it as an extension.
-  const bool has_grid = std::any_of(
-      pairs.begin(), pairs.end(), [](const auto& pair) { return scheme_of(pair.first) == "grid"; });
+  const bool has_grid = std::any_of(pairs.begin(), pairs.end(), [&](const auto& pair) {
+    return results.describe(pair.first)->scheme == "grid";
+  });
   if (!has_grid) {
     evidence.verdict = Verdict::kNotAssessable;
     return evidence;

@@ -69,8 +69,8 @@ GridSensitivity compare_grids(const ExperimentResults& study, const std::vector<
   // AI 2's alpha lies beyond the study's grid, whose end caps the estimate (docs/model.md 4).
   std::vector<double> study_alpha, fine_alpha;
   for (const EstimateRecord& row : study.estimates) {
-    if (row.ai == 2 && row.subset == "all" && row.alpha && row.method.rfind("grid/", 0) == 0 &&
-        contains(result.sets, row.set)) {
+    if (row.ai == 2 && row.subset == "all" && row.alpha && study.describe(row.method) &&
+        study.describe(row.method)->scheme == "grid" && contains(result.sets, row.set)) {
       study_alpha.push_back(*row.alpha);
     }
   }

@@ -75,6 +75,7 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
   sidecar["experiment"] = first_run.at("experiment");
   sidecar["config"] = first_run.at("config");
   sidecar["methods"] = first_run.at("methods");
+  sidecar["method_descriptions"] = first_run.at("method_descriptions");
   sidecar["output"] = first_run.at("output");
   sidecar["version"] = first_run.at("version");
   sidecar["source_fingerprint"] = first_run.at("source_fingerprint");
@@ -245,7 +246,9 @@ struct SourceRuns {
 void add_source_run(const fs::path& folder, SourceRuns& sources) {
   try {
     const Json run = Json::parse(read_file(folder / kRunSidecar));
-    for (const char* key : {"config", "methods", "output", "seed"}) (void)run.at(key);
+    for (const char* key : {"config", "methods", "method_descriptions", "output", "seed"}) {
+      (void)run.at(key);
+    }
     for (const char* key : {"kind", "experiment", "version", "source_fingerprint", "build",
                             "batch_fingerprint", "run"}) {
       (void)run.at(key).get<std::string>();  // a type_error when not a string

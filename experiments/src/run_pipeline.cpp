@@ -22,6 +22,7 @@
 #include <abcirl/evaluation/run_analysis.h>
 #include <abcirl/experiments/attribution.h>
 #include <abcirl/experiments/calibration_rows.h>
+#include <abcirl/experiments/methods.h>
 #include <abcirl/experiments/pooled_mle.h>
 #include <abcirl/world/trajectory_io.h>
 
@@ -198,6 +199,8 @@ void write_run_sidecar(const fs::path& folder, const BatchSpec& spec, const RunT
   sidecar["seed"] = task.seed ? Json(*task.seed) : Json(nullptr);
   sidecar["steps"] = steps;
   sidecar["methods"] = method_labels(spec.methods);
+  sidecar["method_descriptions"] =
+      Json::parse(method_descriptions_json(describe_methods(spec.methods, spec.pooled_mle)));
   sidecar["config"] = Json::parse(spec.config_json);
   sidecar["output"] = {{"per_step", to_string(spec.per_step)}, {"posteriors", spec.posteriors}};
   sidecar["version"] = std::string(version());

@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/report/calibration_curves.h>
 #include <abcirl/report/markdown.h>
 
@@ -103,8 +102,10 @@ std::vector<CalibrationGroup> calibration_groups(const std::vector<CalibrationRe
 std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
 
 std::string short_method_label(const std::string& method) {
-  if (method.rfind("smc:", 0) == 0) return "smc/" + kernel_of(method);
-  if (method.rfind("smc-subsample:", 0) == 0) return "smc-subsample/" + kernel_of(method);
+  // Display only: a sampler's label without its parameters (calibration.csv carries labels).
+  const std::string kernel = method.substr(method.find('/') + 1);
+  if (method.rfind("smc:", 0) == 0) return "smc/" + kernel;
+  if (method.rfind("smc-subsample:", 0) == 0) return "smc-subsample/" + kernel;
   return method;
 }
 

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/analysis/grid_sensitivity.h>
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>

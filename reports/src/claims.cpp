@@ -3,7 +3,6 @@
 #include <optional>
 
 #include <abcirl/analysis/claims.h>
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/claims.h>
@@ -123,10 +122,10 @@ Claim claim_exponential_best(const ResultSet& results) {
   }
   std::vector<std::string> parts;
   for (const KernelComparison& scheme : evidence.schemes) {
-    parts.push_back("scheme " + code_span(scheme_of(scheme.exponential)) + ", " +
-                    code_span(scheme.exponential) + " minus " + code_span(scheme.gaussian) + ": " +
-                    code_span(kMainPredictor) + " R-squared (primary) " +
-                    difference_text(scheme.r2, 3) + "; out-of-sample log score (all steps) " +
+    parts.push_back("scheme " + code_span(scheme.scheme) + ", " + code_span(scheme.exponential) +
+                    " minus " + code_span(scheme.gaussian) + ": " + code_span(kMainPredictor) +
+                    " R-squared (primary) " + difference_text(scheme.r2, 3) +
+                    "; out-of-sample log score (all steps) " +
                     difference_text(scheme.log_score, 4) + "; held-out log score " +
                     difference_text(scheme.held_out_log_score, 4));
   }

@@ -1,10 +1,22 @@
 #include <abcirl/analysis/method_comparison.h>
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
 
 namespace abcirl::report {
+
+namespace {
+
+// The scheme and kernel parts of a method label, for the short aliases of wide tables only
+// (analysis reads the methods' typed descriptions, never their labels).
+std::string kernel_part(const std::string& method) {
+  const std::size_t slash = method.find('/');
+  return slash == std::string::npos ? std::string() : method.substr(slash + 1);
+}
+
+std::string scheme_part(const std::string& method) { return method.substr(0, method.find('/')); }
+
+}  // namespace
 
 std::string format_difference(const PairedDifference& difference, int decimals) {
   const auto signed_text = [&](double value) {
@@ -24,7 +36,7 @@ std::string method_alias(const std::string& method) {
   if (method == "mle") return "MLE";
   if (method == "likelihood") return "LIK";
   if (method.rfind("fitted-exponential", 0) == 0) return "FE";
-  std::string scheme = scheme_of(method);
+  std::string scheme = scheme_part(method);
   std::string alias;
   if (scheme == "grid") {
     alias = "G";
@@ -34,7 +46,7 @@ std::string method_alias(const std::string& method) {
   } else {
     return method;
   }
-  std::string kernel = kernel_of(method);
+  std::string kernel = kernel_part(method);
   if (kernel.empty()) return alias;
   std::string parameter;
   const std::size_t colon = kernel.find(':');

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "method_fixtures.h"
 #include <abcirl/analysis/claims.h>
 
 namespace abcirl {
@@ -32,19 +33,33 @@ R2Record r2_row(int ai, long long set, const std::string& method, double r2) {
 
 TEST(ClaimMethods, StudyMethodsAreTheGridWithItsTwoKernelsAndPairsShareAScheme) {
   ResultSet results;
-  results.methods = {
-      "grid/exponential:gamma=10",         "grid/gaussian-variance", "likelihood",
-      "windowed:w=5/exponential:gamma=10", "grid/gaussian",          "windowed:w=5/gaussian"};
+  results.method_descriptions = {
+      testing::grid_exponential(),          testing::gaussian_method("gaussian-variance"),
+      testing::bare_method("likelihood"),   testing::windowed_exponential(),
+      testing::gaussian_method("gaussian"), testing::gaussian_method("gaussian", 1.0, 5),
+      testing::grid_exponential(20.0),      testing::gaussian_method("gaussian", 2.0)};
+  // A kernel whose name starts with the study's is not the study's kernel.
+  MethodDescription lookalike = testing::grid_exponential();
+  lookalike.kernel = "exponential-x";
+  lookalike.label = "grid/exponential-x:gamma=10";
+  results.method_descriptions.push_back(lookalike);
+  for (const MethodDescription& method : results.method_descriptions) {
+    results.methods.push_back(method.label);
+  }
   ExperimentResults experiment;
   for (const std::string& method : results.methods)
     experiment.r2.push_back(r2_row(1, 1, method, 0));
   results.experiments = {experiment};
+  // Every gamma is the exponential kernel; only the Gaussian at its default bandwidth is the
+  // study's Gaussian.
   EXPECT_EQ(study_methods(results),
-            (std::vector<std::string>{"grid/exponential:gamma=10", "grid/gaussian"}));
+            (std::vector<std::string>{"grid/exponential:gamma=10", "grid/gaussian",
+                                      "grid/exponential:gamma=20"}));
   using Pair = std::pair<std::string, std::string>;
   EXPECT_EQ(kernel_pairs(results),
             (std::vector<Pair>{{"grid/exponential:gamma=10", "grid/gaussian"},
-                               {"windowed:w=5/exponential:gamma=10", "windowed:w=5/gaussian"}}));
+                               {"windowed:w=5/exponential:gamma=10", "windowed:w=5/gaussian"},
+                               {"grid/exponential:gamma=20", "grid/gaussian"}}));
   // Without the study's kernels every posterior method stands in.
   ResultSet other;
   other.methods = {"likelihood"};

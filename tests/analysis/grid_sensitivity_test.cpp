@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "method_fixtures.h"
 #include <abcirl/analysis/grid_sensitivity.h>
 #include <abcirl/analysis/result_groups.h>
 
@@ -34,6 +35,10 @@ TEST(GridSensitivity, ComparesTheGridsOnTheFineGridsSetsOnly) {
   study.r2 = {r2_row(1, 1, 0.5), r2_row(2, 1, 0.1), r2_row(2, 9, -5.0)};
   study.estimates = {alpha_row(1, "grid/e", 0.95), alpha_row(9, "grid/e", 0.5),
                      alpha_row(1, "likelihood", 0.7)};
+  // The grid scheme is read from the methods' descriptions.
+  MethodDescription grid = testing::bare_method("grid");
+  grid.label = "grid/e";
+  study.method_descriptions = {grid, testing::bare_method("likelihood")};
   const GridSensitivity grids =
       compare_grids(study, {r2_row(1, 1, 0.3), r2_row(2, 1, 0.4)}, {alpha_row(1, "grid/e", 0.97)});
   EXPECT_EQ(grids.subset, "primary");

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <abcirl/analysis/method_labels.h>
 #include <abcirl/analysis/result_groups.h>
 
 namespace abcirl {
@@ -17,15 +16,6 @@ R2Record r2_row(int ai, long long set, const std::string& method, const std::str
   row.predictor = predictor;
   row.r2 = r2;
   return row;
-}
-
-TEST(MethodLabels, SplitIntoSchemeAndKernel) {
-  EXPECT_EQ(scheme_of("grid/exponential:gamma=10"), "grid");
-  EXPECT_EQ(kernel_of("grid/exponential:gamma=10"), "exponential:gamma=10");
-  EXPECT_EQ(scheme_of("windowed:w=5/gaussian"), "windowed:w=5");
-  EXPECT_EQ(kernel_of("windowed:w=5/gaussian"), "gaussian");
-  EXPECT_EQ(scheme_of("likelihood"), "likelihood");
-  EXPECT_EQ(kernel_of("likelihood"), "");
 }
 
 TEST(ResultGroups, PosteriorMethodsFollowTheSetOrderAndLeaveOutEstimateOnlyMethods) {

@@ -260,6 +260,11 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
       list->push_back(item.get<std::string>());
     }
   }
+  // Absent from results written before sidecars described their methods.
+  if (sidecar.contains("method_descriptions")) {
+    experiment.method_descriptions =
+        read_method_descriptions(sidecar["method_descriptions"].dump(), path.string());
+  }
   return sidecar.value("kind", std::string());
 }
 
@@ -779,6 +784,9 @@ void read_experiment_folder(InputReader& reader, const fs::path& folder, ResultS
     }
   }
   collect_methods(experiment);
+  for (const MethodDescription& method : experiment.method_descriptions) {
+    if (!results.describe(method.label)) results.method_descriptions.push_back(method);
+  }
   if (!experiment.sweep_of.empty()) {
     results.sweeps.push_back(std::move(experiment));
     return;

@@ -13,10 +13,11 @@ namespace abcirl {
 // The kernel-bandwidth study (configs sweep1-3.json): which kernel family and relative width
 // each method of a sweep has.
 
-/// The bandwidth of a kernel relative to the study's (exponential: 10 / gamma; the Gaussian
-/// kernels: the multiple c) and its family ("exponential", "gaussian", "gaussian-variance");
+/// The bandwidth of a method's kernel relative to the kernel at its defaults, the study's
+/// (exponential: default gamma / gamma; the Gaussian kernels: the multiple c), and its family
+/// ("exponential", "gaussian", "gaussian-variance"), from the method's typed description;
 /// std::nullopt for other methods.
-std::optional<std::pair<std::string, double>> relative_bandwidth(const std::string& method);
+std::optional<std::pair<std::string, double>> relative_bandwidth(const MethodDescription& method);
 
 /// The grid-scheme methods of a sweep with a relative bandwidth, by family, each family's
 /// (bandwidth, method) pairs in increasing bandwidth.

@@ -74,6 +74,7 @@ Ai2HardestEvidence judge_ai2_hardest(const ResultSet& results);
 /// Exponential minus literal Gaussian within one scheme, runs paired by experiment, AI and set.
 struct KernelComparison {
   std::string exponential, gaussian;
+  std::string scheme;  ///< the scheme both run, as its canonical text ("windowed:w=5")
   std::optional<PairedDifference> r2;                  ///< predictive-mode, primary steps
   std::optional<PairedDifference> log_score;           ///< out of sample, all steps
   std::optional<PairedDifference> held_out_log_score;  ///< all steps

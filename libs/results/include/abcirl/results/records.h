@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <abcirl/results/method_description.h>
 #include <abcirl/world/trajectory.h>
 
 namespace abcirl {
@@ -210,6 +211,9 @@ struct ExperimentResults {
   std::string prefix_of;
   std::vector<std::string> sidecar_runs;     ///< the run folders experiment.json lists
   std::vector<std::string> sidecar_methods;  ///< the methods experiment.json lists
+  /// The typed description of each method experiment.json describes (its methods and `mle`
+  /// when the pooled fit ran); empty for results written before sidecars carried them.
+  std::vector<MethodDescription> method_descriptions;
 
   std::vector<std::string> methods;  ///< in order of first appearance in the tables
   std::vector<int> ais;              ///< in order of first appearance in runs.csv
@@ -230,6 +234,11 @@ struct ExperimentResults {
   std::optional<SnapshotRun> snapshot_run;  ///< only for the first experiment with snapshots
 
   bool has_secondary() const { return secondary_alpha.has_value(); }
+  /// The description of the method labelled `method`; nullptr for a baseline or an
+  /// undescribed method.
+  const MethodDescription* describe(const std::string& method) const {
+    return find_method(method_descriptions, method);
+  }
 };
 
 /// Everything the report reads.
@@ -240,7 +249,9 @@ struct ResultSet {
   std::vector<ExperimentResults> sweeps;
   /// Experiments cut at a shorter N (configs with `prefix_of`), shown only in their section.
   std::vector<ExperimentResults> prefixes;
-  std::vector<std::string> methods;          ///< union, in order of first appearance
+  std::vector<std::string> methods;  ///< union, in order of first appearance
+  /// The union of the experiments', sweeps' and prefixes' method descriptions, by label.
+  std::vector<MethodDescription> method_descriptions;
   std::vector<int> ais;                      ///< union, in order of first appearance
   std::vector<std::string> ignored_folders;  ///< results folders of another kind (infer)
   /// fingerprint() of every file read except timings.csv (paths relative to `root`, then the
@@ -249,6 +260,10 @@ struct ResultSet {
   /// What the reader noticed but did not refuse (a table abcirl wrote without rows, such as
   /// held_out.csv of AIs with one run each), for the report to print.
   std::vector<std::string> warnings;
+
+  const MethodDescription* describe(const std::string& method) const {
+    return find_method(method_descriptions, method);
+  }
 };
 
 }  // namespace abcirl
