@@ -58,6 +58,49 @@ RecoverySummary summarize_recovery(std::span<const PooledEstimate> estimates, do
   return summary;
 }
 
+Coverage interval_coverage(std::span<const PooledEstimate> estimates,
+                           std::span<const double> targets, IntervalKind kind, double z) {
+  Coverage coverage;
+  for (std::size_t k = 0; k < estimates.size() && k < targets.size(); ++k) {
+    const PooledEstimate& e = estimates[k];
+    const double target = targets[k];
+    if (!e.identified || !std::isfinite(e.value) || !std::isfinite(target)) continue;
+    double lower = kNaN;
+    double upper = kNaN;
+    if (kind == IntervalKind::kProfile) {
+      lower = e.profile_lower;
+      upper = e.profile_upper;
+    } else {
+      const double se = kind == IntervalKind::kObservedInformation ? e.se
+                        : kind == IntervalKind::kSandwich          ? e.robust_se
+                        : kind == IntervalKind::kHac               ? e.hac_se
+                                                                   : e.bootstrap_se;
+      if (std::isfinite(se) && se > 0.0) {
+        lower = e.value - z * se;
+        upper = e.value + z * se;
+      }
+    }
+    if (!std::isfinite(lower) || !std::isfinite(upper)) continue;
+    ++coverage.intervals;
+    coverage.covered += lower <= target && target <= upper ? 1 : 0;
+  }
+  return coverage;
+}
+
+std::vector<double> leave_one_out_pseudo_true(std::span<const PooledEstimate> estimates) {
+  std::vector<double> targets;
+  for (std::size_t k = 0; k < estimates.size(); ++k) {
+    std::vector<double> others;
+    for (std::size_t j = 0; j < estimates.size(); ++j) {
+      if (j != k && estimates[j].identified && std::isfinite(estimates[j].value)) {
+        others.push_back(estimates[j].value);
+      }
+    }
+    targets.push_back(median_of(std::move(others)));
+  }
+  return targets;
+}
+
 double distance_to_grid(double value, std::span<const double> grid) {
   double best = kNaN;
   for (const double point : grid) {
