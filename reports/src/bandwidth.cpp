@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <utility>
 
 #include <abcirl/analysis/bandwidth_sweep.h>
 #include <abcirl/analysis/method_comparison.h>
@@ -13,9 +15,11 @@
 #include <abcirl/report/gnuplot.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
+#include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
 
 namespace abcirl::report {
+using section_helpers::to_appendix;
 namespace {
 
 const std::vector<std::string> kFamilies = {"exponential", "gaussian", "gaussian-variance"};
@@ -140,7 +144,48 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
   return figure;
 }
 
-std::string bandwidth_section(const ResultSet& results, const std::vector<Figure>& figures) {
+namespace {
+
+// The method of `sweep` with the highest median of `metric` over its runs, with that median.
+std::optional<std::pair<std::string, double>> best_of(const ExperimentResults& sweep,
+                                                      Metric metric) {
+  const std::vector<const ExperimentResults*> one = {&sweep};
+  std::optional<std::pair<std::string, double>> best;
+  for (const auto& [family, list] : sweep_methods(sweep)) {
+    for (const auto& [bandwidth, method] : list) {
+      const std::vector<double> values = metric_values(one, 0, method, "all", metric);
+      if (values.empty()) continue;
+      const double m = median(values);
+      if (!best || m > best->second) best = std::make_pair(method, m);
+    }
+  }
+  return best;
+}
+
+// Two sentences: the best kernel and width per experiment along each run and held out.
+std::string bandwidth_finding(const ResultSet& results) {
+  std::string text;
+  for (const auto& [metric, words] :
+       {std::pair{Metric::kLogScore, "Along each run the highest median log score is "},
+        std::pair{Metric::kHeldOutLogScore, "Held out it is "}}) {
+    std::vector<std::string> parts;
+    for (const ExperimentResults& sweep : results.sweeps) {
+      if (const auto best = best_of(sweep, metric)) {
+        parts.push_back(code_span(best->first) + "'s in " +
+                        (sweep.sweep_of.empty() ? sweep.name : sweep.sweep_of) + " (" +
+                        format_fixed(best->second, 3) + ")");
+      }
+    }
+    if (!parts.empty()) text += words + join(parts, "; ") + ". ";
+  }
+  if (!text.empty()) text.back() = '\n';
+  return text.empty() ? text : text + "\n";
+}
+
+}  // namespace
+
+std::string bandwidth_section(const ResultSet& results, const std::vector<Figure>& figures,
+                              std::string& appendix) {
   std::string text = "## 9. Kernel bandwidth\n\n";
   if (results.sweeps.empty()) {
     return text + "No bandwidth study (configs with `sweep_of`) is in these results.\n\n";
@@ -157,6 +202,13 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
       "the out-of-sample section; `vs U` is the median paired difference of the log score to the "
       "uniform "
       "prior with its bootstrap 95% interval.\n\n";
+  if (const Figure* figure = find_figure(figures, "fig10-bandwidth")) {
+    text = "## 9. Kernel bandwidth\n\n![" + figure->title + "](figures/" + figure->name +
+           ".svg)\n\n*" + figure->caption + "*\n\n" + bandwidth_finding(results) +
+           text.substr(std::string("## 9. Kernel bandwidth\n\n").size());
+  }
+  std::string tables;
+  std::vector<std::string> legend;
   for (const ExperimentResults& sweep : results.sweeps) {
     const std::vector<const ExperimentResults*> one = {&sweep};
     MarkdownTable table({{"kernel"},
@@ -183,13 +235,17 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
                  summarize(metric_values(one, 0, method, "all", Metric::kHeldOutLogScore)), 3)});
       }
     }
-    text += "### " + (sweep.sweep_of.empty() ? sweep.name : sweep.sweep_of) + " (" + sweep.name +
-            ", " + std::to_string(sweep.runs.size()) + " runs)\n\n" + table.render() + "\n";
+    tables += "### " + (sweep.sweep_of.empty() ? sweep.name : sweep.sweep_of) + " (" + sweep.name +
+              ", " + std::to_string(sweep.runs.size()) + " runs)\n\n" + table.render() + "\n";
+    for (const auto& [family, list] : sweep_methods(sweep)) {
+      for (const auto& entry : list) legend.push_back(entry.second);
+    }
   }
-  if (const Figure* figure = find_figure(figures, "fig10-bandwidth")) {
-    text += "![" + figure->title + "](figures/" + figure->name + ".svg)\n\n*" + figure->caption +
-            "*\n\n";
-  }
+  std::sort(legend.begin(), legend.end());
+  legend.erase(std::unique(legend.begin(), legend.end()), legend.end());
+  text += to_appendix(appendix, "Kernel bandwidth per experiment",
+                      "Aliases: " + method_legend(legend) + ".\n\n" + tables,
+                      "The scores of every kernel and width per experiment");
   return text;
 }
 

@@ -21,6 +21,7 @@
 #include <abcirl/report/figures.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
+#include <abcirl/report/section_helpers.h>
 #include <abcirl/results/verified_files.h>
 
 namespace abcirl::report {
@@ -29,27 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kRankFigure = "fig12-calibration-ranks";
-
-// Result folders under `root` whose sidecar has kind `kind`, in natural order.
-std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& kind) {
-  std::vector<fs::path> folders;
-  if (!fs::is_directory(root)) return folders;
-  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
-    const fs::path sidecar = entry.path() / "experiment.json";
-    if (!entry.is_directory() || !fs::exists(sidecar)) continue;
-    try {
-      if (nlohmann::json::parse(read_file(sidecar)).at("kind") == kind) {
-        folders.push_back(entry.path());
-      }
-    } catch (const nlohmann::json::exception&) {
-      continue;  // not ours to judge: load_results() reports damaged sidecars
-    }
-  }
-  std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {
-    return natural_less(a.filename().string(), b.filename().string());
-  });
-  return folders;
-}
 
 std::string coverage_cell(const Proportion& p) {
   if (p.total == 0) return "n/a";
@@ -88,6 +68,8 @@ std::string demonstrator_comparison(const std::vector<CalibrationRecord>& record
   }
   MarkdownTable table(columns);
   std::string finding;
+  // Methods with identical cells share a row.
+  std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> merged;
   for (const std::string& method : groups.front().methods) {
     std::vector<std::string> sigma_cells, alpha_cells;
     std::vector<double> sigma_rmse;
@@ -110,10 +92,16 @@ std::string demonstrator_comparison(const std::vector<CalibrationRecord>& record
       alpha_cells.push_back(format_fixed_or_na(s.rmse_alpha, 3));
       sigma_rmse.push_back(s.rmse_sigma);
     }
-    std::vector<std::string> cells = {code_span(short_method_label(method))};
-    cells.insert(cells.end(), sigma_cells.begin(), sigma_cells.end());
+    std::vector<std::string> cells = sigma_cells;
     cells.insert(cells.end(), alpha_cells.begin(), alpha_cells.end());
-    table.add_row(cells);
+    const auto same = std::find_if(merged.begin(), merged.end(),
+                                   [&](const auto& row) { return row.second == cells; });
+    const std::string name = code_span(method_alias(short_method_label(method)));
+    if (same != merged.end()) {
+      same->first.push_back(name);
+    } else {
+      merged.push_back({{name}, cells});
+    }
     const bool apf_and_rl =
         groups.front().demonstrator == "apf" && groups.back().demonstrator == "rl";
     if ((method == groups.front().methods.front() || method == "mle") && apf_and_rl &&
@@ -126,6 +114,11 @@ std::string demonstrator_comparison(const std::vector<CalibrationRecord>& record
                  format_percent(std::max(0.0, 1.0 - sigma_rmse.back() / sigma_rmse.front()), 0) +
                  " of its APF error is the APF being another controller";
     }
+  }
+  for (const auto& [names, cells] : merged) {
+    std::vector<std::string> row = {join(names)};
+    row.insert(row.end(), cells.begin(), cells.end());
+    table.add_row(row);
   }
   if (!finding.empty()) {
     finding += "; the rest is inference error (the grid, the kernel, the data).";
@@ -194,7 +187,7 @@ std::string calibration_tables(const std::vector<CalibrationRecord>& records) {
             format_fixed(grid_distance, 3) + ", root mean square " + format_fixed(rms_distance, 3) +
             ", the least joint RMSE a cell estimate could reach.\n\n";
   }
-  return text + demonstrator_comparison(records);
+  return text;
 }
 
 // The rows of a per-method table of a fine-grid folder: the run, method and subset columns,
@@ -277,7 +270,28 @@ std::string sensitivity_tables(const ResultSet& results, const fs::path& folder)
 
 }  // namespace
 
-std::string calibration_section(const ResultSet& results, const std::vector<Figure>& figures) {
+std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& kind) {
+  std::vector<fs::path> folders;
+  if (!fs::is_directory(root)) return folders;
+  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+    const fs::path sidecar = entry.path() / "experiment.json";
+    if (!entry.is_directory() || !fs::exists(sidecar)) continue;
+    try {
+      if (nlohmann::json::parse(read_file(sidecar)).at("kind") == kind) {
+        folders.push_back(entry.path());
+      }
+    } catch (const nlohmann::json::exception&) {
+      continue;  // not ours to judge: load_results() reports damaged sidecars
+    }
+  }
+  std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {
+    return natural_less(a.filename().string(), b.filename().string());
+  });
+  return folders;
+}
+
+std::string calibration_section(const ResultSet& results, const std::vector<Figure>& figures,
+                                std::string& appendix) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   const std::vector<fs::path> sensitivity = folders_of_kind(results.root, "sensitivity");
   if (calibration.empty() && sensitivity.empty()) return "";
@@ -311,8 +325,14 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
     for (const fs::path& folder : calibration) {
       const std::vector<CalibrationRecord> records =
           read_calibration_table(read_verified_table(folder / "calibration.csv"));
-      text += "### " + code_span(folder.filename().string()) + "\n\n" +
-              calibration_opening(records) + calibration_tables(records) + coverage_text(records);
+      const std::string name = code_span(folder.filename().string());
+      text += "### " + name + "\n\n" + calibration_opening(records) +
+              demonstrator_comparison(records) +
+              section_helpers::to_appendix(
+                  appendix, "Calibration per demonstrator: " + folder.filename().string(),
+                  calibration_tables(records) + coverage_text(records),
+                  "Bias, RMSE, coverage at 50% and 90% and at every level, rank statistics and "
+                  "distances per demonstrator and method");
       if (const Figure* curves = find_figure(figures, kCoverageFigure);
           curves && folder == calibration.front()) {
         text += "![" + curves->title + "](figures/" + curves->name + ".svg)\n\n*" +
@@ -332,7 +352,11 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
         "beyond the last one) against the study's grid, on the same runs: how much of claims "
         "1 (AI 2 hardest) and 5 (the alpha = 1 secondary hardest) comes from where the grid "
         "ends.\n\n";
-    for (const fs::path& folder : sensitivity) text += sensitivity_tables(results, folder);
+    std::string tables;
+    for (const fs::path& folder : sensitivity) tables += sensitivity_tables(results, folder);
+    text += section_helpers::to_appendix(appendix, "Grid sensitivity per experiment", tables,
+                                         "Median R-squared per method and AI on both grids, and "
+                                         "AI 2's pooled alpha");
   }
   return text;
 }

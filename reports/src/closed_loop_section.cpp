@@ -94,8 +94,10 @@ std::string finding(const ClosedLoopSummary& summary) {
 
 }  // namespace
 
-std::string closed_loop_section(const ResultSet& results, const std::vector<Figure>& figures) {
+std::string closed_loop_section(const ResultSet& results, const std::vector<Figure>& figures,
+                                std::string& appendix) {
   std::string text;
+  std::string tables;
   for (const ExperimentResults& experiment : results.experiments) {
     if (experiment.closed_loop.empty()) continue;
     const ClosedLoopSummary summary = summarize_closed_loop(experiment.closed_loop);
@@ -159,8 +161,10 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
                      interval(row.collisions, 1, true), interval(row.distance_100, 2, false),
                      interval(row.distance_500, 2, false)});
     }
-    text += "### " + experiment_title(experiment) + "\n\n" + table.render() + "\n";
+    tables += "### " + experiment_title(experiment) + "\n\n" + table.render() + "\n";
   }
+  text += to_appendix(appendix, "Closed loop per experiment", tables,
+                      "Every model's goals, first goal, collisions and distance per experiment");
   return text;
 }
 

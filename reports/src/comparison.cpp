@@ -10,9 +10,11 @@
 #include <abcirl/numerics/statistics.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
+#include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
 
 namespace abcirl::report {
+using section_helpers::to_appendix;
 
 namespace {
 
@@ -49,7 +51,7 @@ std::string identical_note(const ExperimentResults& experiment, const std::strin
 
 }  // namespace
 
-std::string comparison_section(const ResultSet& results) {
+std::string comparison_section(const ResultSet& results, std::string& appendix) {
   std::string text = "## Out-of-sample comparison of the methods\n\n";
   const std::vector<std::string> study = study_methods(results);
   const std::string reference = study.empty() ? std::string() : study.front();
@@ -89,6 +91,7 @@ std::string comparison_section(const ResultSet& results) {
             "0 is a difference.\n\n";
   }
   std::vector<std::string> legend;
+  std::string tables;
   for (const ExperimentResults& experiment : results.experiments) {
     const std::vector<const ExperimentResults*> one = {&experiment};
     for (const std::string& subset : controller_subsets(experiment)) {
@@ -144,11 +147,15 @@ std::string comparison_section(const ResultSet& results) {
                        format_summary(summarize(held), 3) + identical_note(experiment, method),
                        format_summary(summarize(values(Metric::kHeldOutCrps)), 2)});
       }
-      text += "### " + experiment_title(experiment) + ", " + subset + " controller\n\n" +
-              table.render() + "\n";
+      tables += "### " + experiment_title(experiment) + ", " + subset + " controller\n\n" +
+                table.render() + "\n";
     }
   }
-  text += "Aliases: " + method_legend(legend) + ".\n\n";
+  if (tables.empty()) return text;
+  text += to_appendix(appendix, "Out-of-sample comparison per experiment and controller",
+                      "Aliases: " + method_legend(legend) + ".\n\n" + tables,
+                      "Every method per experiment and controller, with its temperature, spread, "
+                      "mode error and paired difference to the study's method");
   return text;
 }
 

@@ -28,6 +28,8 @@ std::string method_alias(const std::string& method) {
   std::string alias;
   if (scheme == "grid") {
     alias = "G";
+  } else if (scheme.rfind("smc", 0) == 0) {
+    alias = "SMC";
   } else if (scheme.rfind("windowed:w=", 0) == 0) {
     alias = scheme.substr(11);
     alias.insert(alias.begin(), 'W');  // not "W" + ...: GCC 12 -Wrestrict false positive

@@ -99,7 +99,8 @@ std::string run_length_finding(const std::vector<RunLengthCurve>& curves,
 
 }  // namespace
 
-std::string run_length_section(const ResultSet& results, const std::vector<Figure>& figures) {
+std::string run_length_section(const ResultSet& results, const std::vector<Figure>& figures,
+                               std::string& appendix) {
   const RunLengthData data = data_of(results);
   if (!data.full || data.inputs.size() < 2) return "";
   const std::vector<RunLengthCurve> curves = run_length_curves(data.inputs);
@@ -141,7 +142,8 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
                      format_fixed_or_na(p.held_out_log_score, 3)});
     }
   }
-  text += table.render() + "\n";
+  text += to_appendix(appendix, "Sensitivity to the run length per method", table.render() + "\n",
+                      "Error, slope, interval widths and scores per method and N");
   return text;
 }
 

@@ -61,9 +61,8 @@ std::string entropy_section(const ResultSet& results, const std::vector<Figure>&
                                         format_percent(share_of_steps_below(rows, 4.0), 1)});
                        });
       });
-  text += figure_block(figures, "fig08-entropy-histograms");
-  text += figure_block(figures, "fig09-entropy-series");
-  return text;
+  return led_by(text, figure_block(figures, "fig08-entropy-histograms") +
+                          figure_block(figures, "fig09-entropy-series"));
 }
 
 }  // namespace abcirl::report

@@ -60,9 +60,8 @@ std::string epsilon_section(const ResultSet& results, const std::vector<Figure>&
                                         summary_cell(mean_eps, 1), summary_cell(p90, 4)});
                        });
       });
-  text += figure_block(figures, "fig06-epsilon-log");
-  text += figure_block(figures, "fig07-epsilon-first-bins");
-  return text;
+  return led_by(text, figure_block(figures, "fig06-epsilon-log") +
+                          figure_block(figures, "fig07-epsilon-first-bins"));
 }
 
 }  // namespace abcirl::report

@@ -64,9 +64,8 @@ std::string ground_truth_section(const ResultSet& results, const std::vector<Fig
     }
   }
   text += table.render() + "\n";
-  text += figure_block(figures, "fig01-fields");
-  text += figure_block(figures, "fig02-posteriors");
-  return text;
+  return led_by(text,
+                figure_block(figures, "fig01-fields") + figure_block(figures, "fig02-posteriors"));
 }
 
 }  // namespace abcirl::report

@@ -92,16 +92,12 @@ std::string r2_section(const ResultSet& results, const std::vector<Figure>& figu
                        });
       });
   // The absolute-position variant, compactly: it says almost nothing.
-  text +=
-      "**R-squared on absolute positions** (column `r2_positions`, the study's variant as "
-      "printed; near 1 for any predictor that stays within a step of the truth, so it does "
-      "not separate methods; docs/model.md 5), pooled over AIs and methods, primary "
-      "controller:\n\n";
   MarkdownTable positions({{"experiment"},
                            {"predictor"},
                            {"runs", Align::kRight},
                            {"r2_positions", Align::kRight},
                            {"lowest", Align::kRight}});
+  std::vector<double> every_position;
   for (const ExperimentResults& experiment : results.experiments) {
     for (const std::string& predictor : predictors) {
       std::vector<double> values;
@@ -110,17 +106,29 @@ std::string r2_section(const ResultSet& results, const std::vector<Figure>& figu
         values.insert(values.end(), part.begin(), part.end());
       }
       if (values.empty()) continue;
+      every_position.insert(every_position.end(), values.begin(), values.end());
       positions.add_row({experiment.name, predictor, std::to_string(values.size()),
                          summary_cell(values, 5),
                          format_fixed(*std::min_element(values.begin(), values.end()), 5)});
     }
   }
-  text += positions.render() + "\n";
+  if (!every_position.empty()) {
+    text +=
+        "**R-squared on absolute positions** (column `r2_positions`, the study's variant as "
+        "printed; docs/model.md 5) is near 1 for any predictor that stays within a step of "
+        "the truth, so it does not separate methods: over " +
+        std::to_string(every_position.size()) +
+        " runs x methods x predictors (primary controller) its lowest value is " +
+        format_fixed(*std::min_element(every_position.begin(), every_position.end()), 5) + ".\n\n";
+    text += to_appendix(appendix, "R-squared on absolute positions", positions.render() + "\n",
+                        "Per experiment and predictor");
+  }
+  std::string lead;
   for (const std::string name :
        {"fig03-r2", "fig04-r2-positive", "fig03-r2-map", "fig03-r2-one-step-ahead"}) {
-    text += figure_block(figures, name);
+    lead += figure_block(figures, name);
   }
-  return text;
+  return led_by(text, lead);
 }
 
 // ---- 3. R-squared against primary share --------------------------------------------------------
@@ -157,8 +165,7 @@ std::string share_section(const ResultSet& results, const std::vector<Figure>& f
           }
         }
       });
-  text += figure_block(figures, "fig05-r2-vs-primary-share");
-  return text;
+  return led_by(text, figure_block(figures, "fig05-r2-vs-primary-share"));
 }
 
 }  // namespace abcirl::report

@@ -10,6 +10,7 @@
 #include <abcirl/numerics/statistics.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
+#include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
 
 namespace abcirl::report {
@@ -188,58 +189,95 @@ std::string deviations(const ResultSet& results) {
   return text + "\n";
 }
 
-// One row per method: out-of-sample and held-out scores over all steps, and the paired
-// difference to the uniform prior.
-std::string at_a_glance(const ResultSet& results) {
-  std::string text =
-      "**The methods at a glance** (all steps; median [Q1, Q3] over runs; `vs U` is the median "
-      "paired difference of the log score to the uniform heading distribution with its "
-      "cluster-bootstrap 95% interval; higher log scores and lower CRPS are better; the "
-      "forecasts section defines the scores):\n\n";
-  std::vector<std::string> legend_methods;
+// The methods and baselines of `experiment` in the order of the tables: the posterior methods,
+// then those scored held out only and the baselines.
+std::vector<std::string> glance_methods(const ExperimentResults& experiment) {
+  std::vector<std::string> methods = posterior_methods(experiment);
+  for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
+    if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
+      methods.push_back(method);
+    }
+  }
+  return methods;
+}
+
+// The aliases of every method and baseline the report's tables name, defined before any table.
+std::string legend_of(const ResultSet& results) {
+  std::vector<std::string> methods;
   for (const ExperimentResults& experiment : results.experiments) {
-    const std::vector<const ExperimentResults*> one = {&experiment};
-    std::vector<std::string> methods = posterior_methods(experiment);
-    for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
+    for (const std::string& method : glance_methods(experiment)) {
       if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
         methods.push_back(method);
       }
     }
-    MarkdownTable table({{"method"},
-                         {"log score", Align::kRight},
-                         {"vs U", Align::kRight},
-                         {"CRPS", Align::kRight},
-                         {"held-out log score", Align::kRight},
-                         {"held-out CRPS", Align::kRight}});
-    for (const std::string& method : methods) {
-      if (std::find(legend_methods.begin(), legend_methods.end(), method) == legend_methods.end()) {
-        legend_methods.push_back(method);
-      }
-      const auto cell = [&](Metric metric, int decimals) {
-        return format_summary(summarize(metric_values(one, 0, method, "all", metric)), decimals);
-      };
-      std::string versus = "n/a";
-      if (method != kUniformBaseline) {
-        if (const auto d =
-                compare_methods(one, 0, method, kUniformBaseline, "all", Metric::kLogScore)) {
-          versus = format_difference(*d, 4);
-        }
-      }
-      table.add_row({code_span(method_alias(method)), cell(Metric::kLogScore, 3), versus,
-                     cell(Metric::kCrps, 2), cell(Metric::kHeldOutLogScore, 3),
-                     cell(Metric::kHeldOutCrps, 2)});
-    }
-    text += std::string("*") + experiment_title(experiment) + "*\n\n";
-    text += table.render() + "\n";
   }
-  text += "Aliases: " + method_legend(legend_methods) + ".\n\n";
+  if (methods.empty()) return "";
+  return "**Aliases** (every table names methods by them): " + method_legend(methods) + ".\n\n";
+}
+
+// One row per method: out-of-sample and held-out scores over all steps of `experiments`, and
+// the paired difference to the uniform prior (runs paired by experiment, AI and set).
+std::string glance_table(const std::vector<const ExperimentResults*>& experiments,
+                         const std::vector<std::string>& methods) {
+  MarkdownTable table({{"method"},
+                       {"log score", Align::kRight},
+                       {"vs U", Align::kRight},
+                       {"CRPS", Align::kRight},
+                       {"held-out log score", Align::kRight},
+                       {"held-out CRPS", Align::kRight}});
+  for (const std::string& method : methods) {
+    const auto cell = [&](Metric metric, int decimals) {
+      return format_summary(summarize(metric_values(experiments, 0, method, "all", metric)),
+                            decimals);
+    };
+    std::string versus = "n/a";
+    if (method != kUniformBaseline) {
+      if (const auto d =
+              compare_methods(experiments, 0, method, kUniformBaseline, "all", Metric::kLogScore)) {
+        versus = format_difference(*d, 4);
+      }
+    }
+    table.add_row({code_span(method_alias(method)), cell(Metric::kLogScore, 3), versus,
+                   cell(Metric::kCrps, 2), cell(Metric::kHeldOutLogScore, 3),
+                   cell(Metric::kHeldOutCrps, 2)});
+  }
+  return table.render();
+}
+
+// The methods compared over every experiment in the report, per experiment in the appendix.
+std::string at_a_glance(const ResultSet& results, std::string& appendix) {
+  std::string text =
+      "**The methods at a glance** (all steps of every experiment; median [Q1, Q3] over runs; "
+      "`vs U` is the median paired difference of the log score to the uniform heading "
+      "distribution with its cluster-bootstrap 95% interval; higher log scores and lower CRPS "
+      "are better; the forecasts section defines the scores):\n\n";
+  std::vector<const ExperimentResults*> all;
+  std::vector<std::string> methods;
+  std::string per_experiment;
+  for (const ExperimentResults& experiment : results.experiments) {
+    all.push_back(&experiment);
+    const std::vector<std::string> own = glance_methods(experiment);
+    for (const std::string& method : own) {
+      if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
+        methods.push_back(method);
+      }
+    }
+    per_experiment +=
+        "### " + experiment_title(experiment) + "\n\n" + glance_table({&experiment}, own) + "\n";
+  }
+  if (all.empty()) return "";
+  text += glance_table(all, methods) + "\n";
+  text += section_helpers::to_appendix(appendix, "The methods at a glance, per experiment",
+                                       per_experiment, "The same table per experiment");
   return text;
 }
 
 }  // namespace
 
-std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims) {
+std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims,
+                            std::string& appendix) {
   std::string text = "## Summary\n\n";
+  text += legend_of(results);
   text += summary_bullets(results, claims);
   MarkdownTable table({{"#", Align::kRight}, {"claim of the study"}, {"verdict"}});
   for (std::size_t k = 0; k < claims.size(); ++k) {
@@ -249,8 +287,10 @@ std::string summary_section(const ResultSet& results, const std::vector<Claim>& 
   }
   text += table.render() + "\n";
   text += deviations(results);
-  text += at_a_glance(results);
+  text += at_a_glance(results, appendix);
   return text;
 }
+
+std::string alias_legend(const ResultSet& results) { return legend_of(results); }
 
 }  // namespace abcirl::report

@@ -16,6 +16,7 @@
 #include <abcirl/report/figures.h>
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
+#include <abcirl/report/section_helpers.h>
 #include <abcirl/report/switching_section.h>
 #include <abcirl/results/naming.h>
 #include <abcirl/results/verified_files.h>
@@ -493,7 +494,8 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
   return figure;
 }
 
-std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures) {
+std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures,
+                              std::string& appendix) {
   std::map<std::string, std::vector<AttributionRow>> tables;
   std::string model;
   for (const ExperimentResults& experiment : results.experiments) {
@@ -504,6 +506,10 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
   }
   if (tables.empty()) return "";
   std::string text = "## 10. Who is in control: switches inferred without labels\n\n";
+  if (const Figure* figure = find_figure(figures, kFigureName)) {
+    text += "![" + figure->title + "](" + std::string(kFiguresFolder) + "/" + figure->name +
+            ".svg)\n\n*" + figure->caption + "*\n\n";
+  }
   text +=
       "Every run is refitted as two controllers taking turns, without the recorded `controller` "
       "labels (docs/switching.md; model `" +
@@ -563,13 +569,11 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
     }
   }
   text += table.render() + "\n";
-  text += inferred_labels_table(results);
-  text += rule_study(results.root);
-  const Figure* figure = find_figure(figures, kFigureName);
-  if (figure != nullptr) {
-    text += "![" + figure->title + "](" + std::string(kFiguresFolder) + "/" + figure->name +
-            ".svg)\n\n*" + figure->caption + "*\n\n";
-  }
+  text += section_helpers::to_appendix(
+      appendix, "Who is in control: per controller, and a takeover rule unlike the study's",
+      inferred_labels_table(results) + rule_study(results.root),
+      "Per-controller results on the recorded and the inferred labels, and the switching fit on "
+      "a stochastic takeover rule (its rule study and learned rules)");
   return text;
 }
 

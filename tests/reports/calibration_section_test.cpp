@@ -57,8 +57,15 @@ ResultSet calibration_results(const std::filesystem::path& root) {
 TEST(CalibrationSection, SummarisesCoverageBiasAndRanksPerDemonstrator) {
   testing::TemporaryFolder folder;
   const ResultSet results = calibration_results(folder.path());
-  const std::string text = calibration_section(results, {});
-  EXPECT_THAT(text, HasSubstr("## 8. Calibration and off-grid truths"));
+  std::string appendix;
+  const std::string report = calibration_section(results, {}, appendix);
+  EXPECT_THAT(report, HasSubstr("## 8. Calibration and off-grid truths"));
+  // The report keeps the opening and links the per-demonstrator tables, which the appendix
+  // holds under the heading the link names.
+  EXPECT_THAT(report, HasSubstr("(APPENDIX.md#calibration-per-demonstrator-cal)"));
+  EXPECT_THAT(appendix, HasSubstr("## Calibration per demonstrator: cal\n"));
+  EXPECT_THAT(report, Not(HasSubstr("#### Coverage at every level")));
+  const std::string& text = appendix;
   EXPECT_THAT(text, HasSubstr("#### APF controller"));
   // bias sigma 0.100, RMSE 0.100, bias alpha 0; coverage 3 of 4 and 4 of 4.
   EXPECT_THAT(text,
@@ -72,8 +79,8 @@ TEST(CalibrationSection, SummarisesCoverageBiasAndRanksPerDemonstrator) {
   EXPECT_FALSE(figure->data.empty());
   // The opening reads the coverage curve: truth levels 0.1, 0.2, 0.3, 0.6 cover 0% at 5% and
   // 100% from 65% up, inside the Wilson intervals of 4 runs at every level.
-  EXPECT_THAT(text, HasSubstr("Calibrated (the nominal level inside the Wilson 95% interval"));
-  EXPECT_THAT(text, HasSubstr("under the apf demonstrator `grid/exponential:gamma=10`"));
+  EXPECT_THAT(report, HasSubstr("Calibrated (the nominal level inside the Wilson 95% interval"));
+  EXPECT_THAT(report, HasSubstr("under the apf demonstrator `grid/exponential:gamma=10`"));
   EXPECT_THAT(text, HasSubstr("#### Coverage at every level: APF controller"));
   // A set of level l covers the truths whose level is below l.
   EXPECT_THAT(text,
@@ -101,7 +108,8 @@ TEST(CalibrationSection, CountsApfExactRunsWithASetApartFromUnidentifiedSigmas) 
   write_file_atomically(
       folder.path() / "cal" / "experiment.json",
       R"({"kind": "calibration", "files": {"calibration.csv": ")" + fingerprint(table) + R"("}})");
-  const std::string text = calibration_section(results, {});
+  std::string appendix;
+  const std::string text = calibration_section(results, {}, appendix) + appendix;
   EXPECT_THAT(text, HasSubstr("| `apf-exact` | 2 (1 with a set) |"));
   EXPECT_THAT(text, Not(HasSubstr("with sigma")));
   EXPECT_THAT(text, HasSubstr("its set is empty at that resolution on 1/2 runs"));
@@ -111,7 +119,9 @@ TEST(CalibrationSection, NothingWithoutCalibrationOrSensitivityFolders) {
   testing::TemporaryFolder folder;
   ResultSet results;
   results.root = folder.path();
-  EXPECT_EQ(calibration_section(results, {}), "");
+  std::string appendix;
+  EXPECT_EQ(calibration_section(results, {}, appendix), "");
+  EXPECT_EQ(appendix, "");
   EXPECT_FALSE(calibration_figure(results).has_value());
 }
 

@@ -18,6 +18,7 @@
 #include "figure_checks.h"
 #include "support/child_process.h"
 #include "support/test_support.h"
+#include <abcirl/analysis/method_comparison.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/core/ownership.h>
@@ -25,7 +26,9 @@
 #include <abcirl/report/figures.h>
 #include <abcirl/report/gnuplot.h>
 #include <abcirl/report/labels.h>
+#include <abcirl/report/markdown.h>
 #include <abcirl/report/report.h>
+#include <abcirl/report/section_helpers.h>
 #include <abcirl/report/switching_section.h>
 #include <abcirl/results/load_results.h>
 
@@ -358,7 +361,7 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
     }
     EXPECT_EQ(pipes(line), header_pipes) << line;
   }
-  EXPECT_GE(tables, 15);
+  EXPECT_GE(tables, 8);
   const auto sections = sections_of(report);
   for (const std::string heading : {"Claims", "1. ", "2. ", "3. ", "4. ", "5. ", "6. ", "7. "}) {
     EXPECT_FALSE(section_starting(sections, heading).empty()) << "section " << heading;
@@ -368,7 +371,7 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
   const auto appendix_sections = sections_of(appendix);
   EXPECT_EQ(report.find("## Summary"), report.find("## ")) << "the report leads with its findings";
   for (const std::string experiment : {"e2e-primary", "e2e-secondary"}) {
-    EXPECT_NE(report.find("### " + experiment), std::string::npos);
+    EXPECT_NE(appendix.find("### " + experiment), std::string::npos);
     for (const std::string& method : sidecar_methods(experiment)) {
       for (const std::string heading :
            {"R-squared per AI", "R-squared against", "Posterior predictive", "Posterior entropy"}) {
@@ -376,23 +379,25 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
                   std::string::npos)
             << "appendix section " << heading << " has no row for " << method;
       }
-      // Section 6 summarises every method over AIs; its per-AI rows are in the appendix.
-      EXPECT_NE(section_starting(sections, "6. ").find("| " + experiment + " | " + method + " |"),
-                std::string::npos)
+      // Section 6 summarises every method over AIs, methods with identical cells in one row;
+      // its per-AI rows are in the appendix.
+      const std::string alias = code_span(method_alias(method));
+      const std::regex summary_row("\\| " + experiment + " \\| [^|]*" + alias + "[,| ]");
+      EXPECT_TRUE(std::regex_search(section_starting(sections, "6. "), summary_row))
           << "section 6 has no summary row for " << method;
       EXPECT_NE(section_starting(appendix_sections, "Parameter recovery per AI")
-                    .find("| AI 1 | " + method + " |"),
+                    .find("| AI 1 | " + alias + " |"),
                 std::string::npos)
           << "the appendix has no recovery row for " << method;
-      // Every method is scored out of sample, under its alias.
-      EXPECT_NE(
-          section_starting(sections, "Out-of-sample").find("| `" + method_alias(method) + "` |"),
-          std::string::npos)
+      // Every method is scored out of sample, under its alias, per experiment in the appendix.
+      EXPECT_NE(section_starting(appendix_sections, "Out-of-sample comparison per experiment")
+                    .find("| " + alias + " |"),
+                std::string::npos)
           << "no out-of-sample row for " << method;
     }
     if (has_mle_rows(experiment)) {
       EXPECT_NE(section_starting(appendix_sections, "Parameter recovery per AI")
-                    .find("| AI 1 | mle | primary |"),
+                    .find("| AI 1 | `MLE` | primary |"),
                 std::string::npos);
     }
   }
@@ -406,6 +411,92 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
   EXPECT_EQ(claims, 9);
 }
 
+// REPORT.md is a report a reader can take in: under 400 lines, its aliases defined before any
+// table names them, and every link into APPENDIX.md lands on one of the appendix's headings.
+TEST_F(ReportEndToEnd, ReportIsShortDefinesItsAliasesFirstAndLinksTheAppendix) {
+  const std::string report = read_file(out() / "REPORT.md");
+  const std::string appendix = read_file(out() / "APPENDIX.md");
+  EXPECT_LT(lines_of(report).size(), 400u);
+  std::set<std::string> aliases;
+  for (const std::string experiment : {"e2e-primary", "e2e-secondary", "e2e-sweep"}) {
+    for (const std::string& method : sidecar_methods(experiment)) {
+      if (method_alias(method) != method) aliases.insert(method_alias(method));
+    }
+  }
+  for (const char* baseline :
+       {kUniformBaseline, kPriorPredictiveBaseline, kOracleBaseline, kTrueControllerBaseline}) {
+    aliases.insert(method_alias(baseline));
+  }
+  aliases.insert("MLE");
+  const std::regex span("`([^`]+)`");
+  for (const auto& [name, text] : {std::pair{"REPORT.md", &report}, {"APPENDIX.md", &appendix}}) {
+    std::size_t position = 0;
+    int checked = 0;
+    for (const std::string& line : lines_of(*text)) {
+      if (line.rfind("|", 0) == 0) {
+        for (auto it = std::sregex_iterator(line.begin(), line.end(), span);
+             it != std::sregex_iterator(); ++it) {
+          const std::string alias = (*it)[1];
+          if (!aliases.count(alias)) continue;
+          ++checked;
+          const std::size_t defined = text->find("`" + alias + "` = ");
+          EXPECT_LT(defined, position) << name << ": `" << alias << "` is used before it is "
+                                       << "defined: " << line;
+        }
+      }
+      position += line.size() + 1;
+    }
+    EXPECT_GT(checked, 10) << name;
+  }
+  std::set<std::string> anchors;
+  for (const std::string& line : lines_of(appendix)) {
+    if (line.rfind("## ", 0) == 0) anchors.insert(section_helpers::heading_anchor(line.substr(3)));
+  }
+  const std::regex link(R"(\]\(APPENDIX\.md#([^)]+)\))");
+  int links = 0;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), link);
+       it != std::sregex_iterator(); ++it) {
+    ++links;
+    EXPECT_TRUE(anchors.count((*it)[1])) << "no appendix heading for #" << (*it)[1];
+  }
+  EXPECT_GE(links, 10);
+}
+
+// Section 6 shows the coverage of every interval kind of the pooled fit against the truth and
+// the pseudo-true value, per experiment; no standard error is printed as 0.000.
+TEST_F(ReportEndToEnd, RecoveryShowsCoveragePerIntervalKindAgainstBothTargets) {
+  const std::string report = read_file(out() / "REPORT.md");
+  const std::string recovery = section_starting(sections_of(report), "6. ");
+  for (const std::string column : {"| e2e-primary truth |", "| e2e-primary pseudo-true |"}) {
+    EXPECT_NE(recovery.find(column), std::string::npos) << column;
+  }
+  for (const std::string kind :
+       {"| observed information |", "| independence sandwich |", "| Newey-West HAC |",
+        "| moving-block bootstrap |", "| profile likelihood |"}) {
+    EXPECT_NE(recovery.find("| sigma " + kind), std::string::npos) << kind;
+  }
+  EXPECT_NE(recovery.find("| LMDP calibration truth |"), std::string::npos);
+  const std::string appendix = read_file(out() / "APPENDIX.md");
+  const std::string per_ai = section_starting(sections_of(appendix), "Parameter recovery per AI");
+  const std::size_t coverage = per_ai.find("### Coverage of the pooled fits' intervals per AI");
+  ASSERT_NE(coverage, std::string::npos);
+  // The standard-error columns (8-11: observed information, sandwich, HAC, bootstrap) carry
+  // three significant figures.
+  int rows = 0;
+  for (const std::string& line : lines_of(per_ai.substr(coverage))) {
+    if (line.rfind("| AI ", 0) != 0) continue;
+    ++rows;
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
+    ASSERT_GT(cells.size(), 11u) << line;
+    for (std::size_t k = 8; k <= 11; ++k) {
+      EXPECT_EQ(cells[k].find("0.000"), std::string::npos) << line;
+    }
+  }
+  EXPECT_GT(rows, 0);
+}
+
 // The bandwidth study appears only in its own section, with a row per kernel width and its
 // figure; the study's sections do not list it as an experiment.
 TEST_F(ReportEndToEnd, BandwidthStudyHasItsOwnSectionOnly) {
@@ -413,9 +504,14 @@ TEST_F(ReportEndToEnd, BandwidthStudyHasItsOwnSectionOnly) {
   const auto sections = sections_of(report);
   const std::string bandwidth = section_starting(sections, "9. Kernel bandwidth");
   ASSERT_FALSE(bandwidth.empty());
-  EXPECT_NE(bandwidth.find("### e2e-primary (e2e-sweep, 2 runs)"), std::string::npos);
+  // The section is led by its figure; its tables are in the appendix.
+  EXPECT_EQ(bandwidth.find("![Fig. 10"), 1u);
+  EXPECT_NE(bandwidth.find("Along each run the highest median log score is"), std::string::npos);
+  const std::string tables = section_starting(sections_of(read_file(out() / "APPENDIX.md")),
+                                              "Kernel bandwidth per experiment");
+  EXPECT_NE(tables.find("### e2e-primary (e2e-sweep, 2 runs)"), std::string::npos);
   for (const std::string alias : {"G-E3", "G-E10", "G-G", "G-Gx2", "G-GV", "G-GVx0.5"}) {
-    EXPECT_NE(bandwidth.find("| `" + alias + "` |"), std::string::npos) << alias;
+    EXPECT_NE(tables.find("| `" + alias + "` |"), std::string::npos) << alias;
   }
   EXPECT_NE(bandwidth.find("figures/fig10-bandwidth.svg"), std::string::npos);
   EXPECT_TRUE(fs::exists(out() / "figures" / "fig10-bandwidth.svg"));

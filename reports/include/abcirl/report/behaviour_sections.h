@@ -19,7 +19,8 @@ inline constexpr const char* kRunLengthFigure = "fig15-run-length";
 
 /// Fitted controllers run forward on held-out obstacle sets (held_out_closed_loop.csv); empty
 /// without such a table.
-std::string closed_loop_section(const ResultSet& results, const std::vector<Figure>& figures);
+std::string closed_loop_section(const ResultSet& results, const std::vector<Figure>& figures,
+                                std::string& appendix);
 /// The paths of the typical and the worst test run (closed_loop_paths.csv).
 std::optional<Figure> closed_loop_figure(const ResultSet& results);
 
@@ -28,7 +29,8 @@ std::string identifiability_section(const ResultSet& results, const std::vector<
 std::optional<Figure> identifiability_figure(const ResultSet& results);
 
 /// Sensitivity to the run length N (configs with prefix_of against their experiment).
-std::string run_length_section(const ResultSet& results, const std::vector<Figure>& figures);
+std::string run_length_section(const ResultSet& results, const std::vector<Figure>& figures,
+                               std::string& appendix);
 std::optional<Figure> run_length_figure(const ResultSet& results);
 
 }  // namespace abcirl::report

@@ -14,7 +14,8 @@ namespace abcirl::report {
 std::string format_difference(const PairedDifference& difference, int decimals);
 
 /// A short alias of a method label for wide tables ("G-E10" for grid/exponential:gamma=10,
-/// "W5-GV" for windowed:w=5/gaussian-variance, "LIK", "FE" for fitted-exponential, "MLE", "U",
+/// "W5-GV" for windowed:w=5/gaussian-variance, "SMC-E10" for an smc scheme with that kernel,
+/// "LIK", "FE" for fitted-exponential, "MLE", "U",
 /// "T"); method_legend() lists them.
 std::string method_alias(const std::string& method);
 

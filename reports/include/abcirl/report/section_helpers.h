@@ -53,6 +53,39 @@ inline std::string figure_block(const std::vector<Figure>& figures, const std::s
 
 inline std::string ai_text(int ai) { return "AI " + std::to_string(ai); }
 
+// The anchor GitHub gives a heading: lower case, spaces to '-', every character other than a
+// letter, a digit, '-' or '_' dropped.
+inline std::string heading_anchor(const std::string& heading) {
+  std::string anchor;
+  for (const char c : heading) {
+    if (c >= 'A' && c <= 'Z') {
+      anchor += static_cast<char>(c - 'A' + 'a');
+    } else if ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_') {
+      anchor += c;
+    } else if (c == ' ') {
+      anchor += '-';
+    }
+  }
+  return anchor;
+}
+
+// `section` with `lead` (its figures) moved up to just below its "## " heading: every topic
+// section of REPORT.md is led by its figure.
+inline std::string led_by(const std::string& section, const std::string& lead) {
+  const std::size_t end = section.find("\n\n");
+  if (end == std::string::npos || lead.empty()) return section + lead;
+  return section.substr(0, end + 2) + lead + section.substr(end + 2);
+}
+
+// REPORT.md keeps a section's figure and findings; its long tables go to APPENDIX.md under
+// "## heading". Returns the line that links REPORT.md to them ("" when `body` is empty).
+inline std::string to_appendix(std::string& appendix, const std::string& heading,
+                               const std::string& body, const std::string& what) {
+  if (body.empty()) return "";
+  appendix += "## " + heading + "\n\n" + body;
+  return what + ": [APPENDIX.md](APPENDIX.md#" + heading_anchor(heading) + ").\n\n";
+}
+
 // Sections 2-5 give each experiment its own table under its title; `fill(experiment, table)`
 // adds the rows.
 template <typename Fill>

@@ -25,7 +25,7 @@ std::string configurations_appendix(const ResultSet& results);
 /// The one source fingerprint of the tables' sidecars, or "mixed".
 std::string source_fingerprint_of(const ResultSet& results);
 /// Every claim with the study's words, this run's finding and the verdict (report_claims.cpp).
-std::string claims_section(const std::vector<Claim>& claims);
+std::string claims_section(const std::vector<Claim>& claims, std::string& appendix);
 /// Section 1 (section_ground_truth.cpp).
 std::string ground_truth_section(const ResultSet& results, const std::vector<Figure>& figures);
 /// Sections 2-5 (section_r2.cpp, section_epsilon.cpp, section_entropy.cpp): the text and
@@ -39,16 +39,28 @@ std::string epsilon_section(const ResultSet& results, const std::vector<Figure>&
 std::string entropy_section(const ResultSet& results, const std::vector<Figure>& figures,
                             std::string& appendix);
 
+/// Section 6, parameter recovery: the summary, the coverage of the pooled fits' intervals
+/// against the truth and the pseudo-true value; the per-AI tables go to `appendix`
+/// (recovery_section.cpp).
+std::string recovery_section(const ResultSet& results, std::string& appendix);
+
+/// "**Aliases** (...): `G-E10` = `grid/exponential:gamma=10`, ...": every method and baseline
+/// the tables of REPORT.md and APPENDIX.md name by an alias, defined before the first table.
+std::string alias_legend(const ResultSet& results);
+
 /// The first page: a short summary of the findings, the claims table with verdicts, the
 /// deviations from the study, and the methods compared at a glance on the out-of-sample
 /// scores (summary.cpp).
-std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims);
+std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims,
+                            std::string& appendix);
 
-/// Out-of-sample scores per experiment with paired differences (comparison.cpp).
-std::string comparison_section(const ResultSet& results);
+/// Out-of-sample scores: the definitions in the report, the tables per experiment with paired
+/// differences in `appendix` (comparison.cpp).
+std::string comparison_section(const ResultSet& results, std::string& appendix);
 
 /// The kernel-bandwidth study: score against bandwidth per experiment (bandwidth.cpp).
-std::string bandwidth_section(const ResultSet& results, const std::vector<Figure>& figures);
+std::string bandwidth_section(const ResultSet& results, const std::vector<Figure>& figures,
+                              std::string& appendix);
 
 /// Fig. 10: out-of-sample log score against kernel bandwidth, one panel per experiment;
 /// std::nullopt without a bandwidth study in the results (bandwidth.cpp).

@@ -25,6 +25,7 @@ std::optional<Figure> switching_figure(const ResultSet& results);
 /// and hazard; then Fig. 10. Empty when no experiment folder has
 /// attribution.csv. Throws InputError for a malformed table. The tables are read here, so they are
 /// not part of ResultSet::input_fingerprint.
-std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures);
+std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures,
+                              std::string& appendix);
 
 }  // namespace abcirl::report
