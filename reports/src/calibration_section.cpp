@@ -40,11 +40,9 @@ std::string coverage_cell(const Proportion& p) {
 // "apf-17" -> 17.
 int draw_of(const std::string& ai) { return std::stoi(ai.substr(ai.find('-') + 1)); }
 
-// Recovery on the truths that every demonstrator ran, side by side: what changes when the data
-// come from the model itself (rl) rather than from the APF controller.
-std::string demonstrator_comparison(const std::vector<CalibrationRecord>& records) {
-  const std::vector<CalibrationGroup> groups = calibration_groups(records);
-  if (groups.size() < 2) return "";
+// The draws of the truth sample that every demonstrator of `groups` ran.
+std::set<int> common_draws(const std::vector<CalibrationRecord>& records,
+                           const std::vector<CalibrationGroup>& groups) {
   std::vector<std::set<int>> draws(groups.size());
   for (const CalibrationRecord& record : records) {
     const std::string who = demonstrator_of(record.ai);
@@ -59,6 +57,15 @@ std::string demonstrator_comparison(const std::vector<CalibrationRecord>& record
                           std::inserter(both, both.begin()));
     common = both;
   }
+  return common;
+}
+
+// Recovery on the truths that every demonstrator ran, side by side: what changes when the data
+// come from the model itself (rl) rather than from the APF controller.
+std::string demonstrator_comparison(const std::vector<CalibrationRecord>& records) {
+  const std::vector<CalibrationGroup> groups = calibration_groups(records);
+  if (groups.size() < 2) return "";
+  const std::set<int> common = common_draws(records, groups);
   std::vector<MarkdownTable::Column> columns = {{"method"}};
   for (const char* parameter : {"sigma", "alpha"}) {
     for (const CalibrationGroup& group : groups) {
