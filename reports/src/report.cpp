@@ -68,6 +68,38 @@ void for_each_cost_group(const ResultSet& results, Visit visit) {
   }
 }
 
+// Two sentences from the counts: the shared evidence per run in each experiment, and the
+// largest median count of any other phase.
+std::string cost_finding(const ResultSet& results) {
+  std::vector<std::string> evidence;
+  std::optional<std::pair<std::string, double>> other;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const auto& key : cost_keys(experiment)) {
+      std::vector<double> counts;
+      for (const TimingRecord* row : timing_rows(experiment, 0, key)) {
+        counts.push_back(static_cast<double>(row->evaluations));
+      }
+      if (counts.empty() || median(counts) <= 0.0) continue;
+      const double m = median(counts);
+      if (key.second == "evidence") {
+        evidence.push_back(format_significant(m, 3) + " in " + experiment.name);
+      } else if (!other || m > other->second) {
+        other = std::make_pair(key.second + " (" + experiment.name + ")", m);
+      }
+    }
+  }
+  if (evidence.empty()) return "";
+  std::string text =
+      "The shared field evaluation costs a median number of Gaussian terms per "
+      "run of " +
+      join(evidence, ", ") + ".";
+  if (other) {
+    text += " No other phase counts more than a median of " + format_significant(other->second, 3) +
+            " evaluations per run (" + other->first + ").";
+  }
+  return text + "\n\n";
+}
+
 std::string cost_section(const ResultSet& results, std::string& appendix) {
   std::string text = "## 7. Cost\n\n";
   text +=
@@ -106,7 +138,7 @@ std::string cost_section(const ResultSet& results, std::string& appendix) {
     add(table, experiment.name, ai_text(ai), key, rows);
   });
   if (pooled.empty()) return text + "No phase recorded any evaluations.\n\n";
-  text += pooled.render() + "\n";
+  text += cost_finding(results) + pooled.render() + "\n";
   text += to_appendix(appendix, "Cost per AI", table.render() + "\n", "The same counts per AI");
   return text;
 }

@@ -21,6 +21,39 @@ using namespace section_helpers;
 
 // ---- 5. Entropy ------------------------------------------------------------------------------
 
+namespace {
+
+// Two sentences from the table's own numbers: the methods with the lowest and the highest
+// median of the runs' mean entropy (every experiment, the primary controller), and the median
+// share of steps within 0.01 bit of the maximum.
+std::string entropy_finding(const ResultSet& results) {
+  std::optional<std::pair<std::string, double>> low, high;
+  std::vector<double> near;
+  for (const std::string& method : results.methods) {
+    std::vector<double> means;
+    for (const ExperimentResults& experiment : results.experiments) {
+      for (const EntropyRecord* row : entropy_rows(experiment, 0, method, "primary")) {
+        means.push_back(row->mean);
+        near.push_back(row->near_max_share);
+      }
+    }
+    if (means.empty()) continue;
+    const double m = median(means);
+    if (!low || m < low->second) low = std::make_pair(method, m);
+    if (!high || m > high->second) high = std::make_pair(method, m);
+  }
+  if (!low) return "";
+  return "Over every experiment's primary controller the lowest median of the runs' mean "
+         "entropy is " +
+         code_span(method_alias(low->first)) + "'s, " + format_fixed(low->second, 3) +
+         " bits, and the highest " + code_span(method_alias(high->first)) + "'s, " +
+         format_fixed(high->second, 3) + " bits, of a maximum 7.129. The median run has " +
+         format_percent(median(near), 1) +
+         " of its steps within 0.01 bit of the maximum, a posterior still nearly uniform.\n\n";
+}
+
+}  // namespace
+
 std::string entropy_section(const ResultSet& results, const std::vector<Figure>& figures,
                             std::string& appendix) {
   std::string text = "## 5. Posterior entropy\n\n";
@@ -39,6 +72,7 @@ std::string entropy_section(const ResultSet& results, const std::vector<Figure>&
                                        {"near maximum", Align::kRight},
                                        {"below 4 bits", Align::kRight}};
   text += "Per-AI tables: [APPENDIX.md](APPENDIX.md#posterior-entropy-per-ai).\n\n";
+  const std::string finding = entropy_finding(results);
   appendix +=
       "## Posterior entropy, per AI\n\n" +
       text.substr(text.find("\n\n") + 2, text.rfind("Per-AI tables") - text.find("\n\n") - 2);
@@ -62,7 +96,7 @@ std::string entropy_section(const ResultSet& results, const std::vector<Figure>&
                        });
       });
   return led_by(text, figure_block(figures, "fig08-entropy-histograms") +
-                          figure_block(figures, "fig09-entropy-series"));
+                          figure_block(figures, "fig09-entropy-series") + finding);
 }
 
 }  // namespace abcirl::report
