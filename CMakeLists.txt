@@ -26,6 +26,9 @@ find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+# The compressed per-step tables (docs/formats.md): Debian's libzstd-dev, found by pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # Layering (CONTRIBUTING.md; checked by scripts/check-layering.sh): core -> world ->
 # controllers -> {abc, likelihood}, numerics beside core (used from controllers up);

@@ -1,8 +1,9 @@
 # abcirl::core: errors, number formatting, CSV reading, atomic file output, folder locks,
-# ownership records, path names, temporary folders, version.
+# compressed files (zstd), ownership records, path names, temporary folders, version.
 abcirl_add_library(core
-  SOURCES src/atomic_file.cpp src/csv.cpp src/error.cpp src/folder_lock.cpp src/format.cpp
+  SOURCES src/atomic_file.cpp src/compressed_file.cpp src/csv.cpp src/error.cpp src/folder_lock.cpp src/format.cpp
           src/hash.cpp src/interrupt.cpp src/ownership.cpp src/path_name.cpp
           src/temporary_folder.cpp
-          ${ABCIRL_VERSION_SOURCE})
+          ${ABCIRL_VERSION_SOURCE}
+  PRIVATE PkgConfig::ZSTD)
 add_dependencies(abcirl_core abcirl_source_fingerprint)

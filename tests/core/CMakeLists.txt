@@ -1,6 +1,8 @@
-# abcirl::core: atomic output, CSV reading, number formatting, version and build configuration.
+# abcirl::core: atomic output, compressed files, CSV reading, number formatting, version and
+# build configuration.
 abcirl_add_test(core_tests
-  SOURCES atomic_file_test.cpp csv_test.cpp format_test.cpp ownership_test.cpp path_name_test.cpp
+  SOURCES atomic_file_test.cpp compressed_file_test.cpp csv_test.cpp format_test.cpp
+          ownership_test.cpp path_name_test.cpp
           version_test.cpp
   LIBS abcirl::core)
 

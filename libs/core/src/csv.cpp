@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 
@@ -74,7 +75,9 @@ long long CsvRow::integer(std::size_t column) const {
 }
 
 CsvTable CsvTable::read(const std::filesystem::path& path) {
-  return parse(read_file(path), path.string());
+  // The plain file or its compressed form, whichever is stored (docs/formats.md).
+  const std::filesystem::path stored = stored_file(path);
+  return parse(read_text(stored), stored.string());
 }
 
 CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
