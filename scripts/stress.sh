@@ -56,8 +56,10 @@ tiny=$(config tiny 60 "")
 run "$abcirl" run "$tiny" --out "$work/own" -q
 [ "$code" -eq 0 ] || fail "a clean run exited $code: $(cat "$work/last.log")"
 mkdir -p "$work/in"
-cp "$work/own/tiny/runs/ai1-set01/trajectory.transitions.csv" "$work/in/p1.transitions.csv"
-cp "$work/own/tiny/runs/ai1-set01/trajectory.obstacles.csv" "$work/in/p1.obstacles.csv"
+# The run's trajectory as it is stored (compressed): infer reads p1.transitions.csv.zst when given
+# p1.transitions.csv.
+cp "$work/own/tiny/runs/ai1-set01/trajectory.transitions.csv.zst" "$work/in/p1.transitions.csv.zst"
+cp "$work/own/tiny/runs/ai1-set01/trajectory.obstacles.csv.zst" "$work/in/p1.obstacles.csv.zst"
 for case in experiment-json held-out; do
   folder="$work/user-$case"
   mkdir -p "$folder"
@@ -192,7 +194,7 @@ for trial in 1 2; do
   check_report "$out" "a rerun stopped by SIGINT"
 done
 # A full disk while the tables are assembled, after every run folder was replaced: short runs
-# whose largest file is the experiment-level epsilon.csv, and a file-size limit below it.
+# whose largest file is an experiment-level table, and a file-size limit below it.
 small=$(config small 120 "")
 run "$abcirl" run "$small" --out "$work/full" -q
 [ "$code" -eq 0 ] || fail "a clean run of short runs exited $code"

@@ -10,6 +10,7 @@
 #include "folder_ownership.h"
 #include "run_store.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/core/hash.h>
@@ -44,8 +45,9 @@ std::map<std::string, std::string> assembled_tables(const fs::path& out,
     std::string header;
     std::string text;
     for (const std::string& id : runs) {
-      const fs::path table = out / "runs" / id / (name + ".csv");
-      const std::string run_text = read_file(table);
+      // The table stored plain or compressed (older runs, and other writers, store it plain).
+      const fs::path table = stored_file(out / "runs" / id / (name + ".csv"));
+      const std::string run_text = read_text(table);
       const std::size_t end = run_text.find('\n');
       // Verified runs cannot fail this; it keeps an emptied table from silently dropping a run.
       if (end == std::string::npos || (!header.empty() && run_text.compare(0, end + 1, header))) {
@@ -60,7 +62,8 @@ std::map<std::string, std::string> assembled_tables(const fs::path& out,
       }
       text.append(run_text, end + 1);
     }
-    tables[name + ".csv"] = text;
+    // Stored as the run folders store it: compressed for the large tables.
+    tables[table_file_name(name)] = stored_bytes(table_file_name(name), text);
   }
   return tables;
 }
@@ -206,6 +209,15 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
   }
   record.write(out / kResultsRecord);
   for (AtomicFile* file : all) file->commit();
+  // A table that older versions stored plain and this one stores compressed: its plain copy,
+  // when abcirl wrote it, is stale.
+  for (const std::string& table : batch_tables()) {
+    const fs::path plain = out / (table + ".csv");
+    if (table_file_name(table) != plain.filename() && fs::is_regular_file(plain) &&
+        record.owns(plain.filename().string(), read_file(plain))) {
+      fs::remove(plain);
+    }
+  }
   record_of(files).write(out / kResultsRecord);
 }
 

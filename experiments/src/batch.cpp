@@ -58,6 +58,11 @@ const std::vector<std::string>& batch_tables() {
   return tables;
 }
 
+std::string table_file_name(const std::string& table) {
+  const bool compressed = table == "epsilon" || table == "snapshots" || table == "switching";
+  return table + (compressed ? ".csv.zst" : ".csv");
+}
+
 Shard parse_shard(std::string_view text) {
   const std::size_t slash = text.find('/');
   Shard shard;

@@ -10,6 +10,7 @@
 #include <abcirl/controllers/rl_controller.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/path_name.h>
@@ -227,7 +228,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
     task.id = stem;
     task.label = {request.name, "n/a", stem};
     task.input_fingerprint =
-        fingerprint(read_file(files.transitions) + "\n" + read_file(files.obstacles));
+        fingerprint(read_text(files.transitions) + "\n" + read_text(files.obstacles));
     task.produce = [trajectory] { return *trajectory; };
     inputs_json.push_back({{"name", stem}, {"fingerprint", task.input_fingerprint}});
     tasks.push_back(std::move(task));

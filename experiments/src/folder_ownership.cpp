@@ -8,6 +8,7 @@
 #include "closed_loop_table.h"
 #include "run_store.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/evaluation/held_out.h>
@@ -20,7 +21,11 @@ using Json = nlohmann::json;
 
 std::vector<std::string> top_level_files() {
   std::vector<std::string> files;
-  for (const std::string& table : batch_tables()) files.push_back(table + ".csv");
+  for (const std::string& table : batch_tables()) {
+    files.push_back(table_file_name(table));
+    // The plain name older versions stored a compressed table under.
+    if (table_file_name(table) != table + ".csv") files.push_back(table + ".csv");
+  }
   files.push_back(std::string(kHeldOutTable) + ".csv");
   files.push_back(std::string(kHeldOutClosedLoopTable) + ".csv");
   files.push_back(std::string(kClosedLoopPathsTable) + ".csv");
@@ -83,14 +88,23 @@ std::string describe(const FolderOwner& owner) {
 // True for a relative path that abcirl writes in a run folder (docs/formats.md).
 bool is_run_file_name(const std::string& relative) {
   static const std::set<std::string> names = [] {
-    std::set<std::string> all = {kRunSidecar, "switching.csv", "trajectory.transitions.csv",
-                                 "trajectory.obstacles.csv"};
-    for (const std::string& table : batch_tables()) all.insert(table + ".csv");
+    std::set<std::string> all = {kRunSidecar};
+    // Each under its plain name too: older versions stored every table plain.
+    for (const std::string name :
+         {"switching.csv", "trajectory.transitions.csv", "trajectory.obstacles.csv"}) {
+      all.insert(name);
+      all.insert(name + std::string(kCompressedSuffix));
+    }
+    for (const std::string& table : batch_tables()) {
+      all.insert(table + ".csv");
+      all.insert(table_file_name(table));
+    }
     return all;
   }();
   if (names.count(relative)) return true;
   for (const std::string folder : {"steps/", "posteriors/"}) {
-    if (relative.rfind(folder, 0) == 0 && relative.ends_with(".csv") &&
+    if (relative.rfind(folder, 0) == 0 &&
+        (relative.ends_with(".csv") || relative.ends_with(".csv.zst")) &&
         relative.find('/', folder.size()) == std::string::npos) {
       return true;
     }

@@ -10,6 +10,7 @@
 #include <abcirl/abc/kernel.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/core/command_line.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/interrupt.h>
 #include <abcirl/core/path_name.h>
@@ -26,6 +27,16 @@ const CLI::Validator kNotEmpty(
       return path.empty() ? std::string("an empty path: expected a folder") : std::string();
     },
     "PATH");
+
+// A trajectory file that exists, plain or as its compressed form beside it (docs/formats.md,
+// "Compressed tables").
+const CLI::Validator kExistingTable(
+    [](const std::string& path) {
+      return std::filesystem::is_regular_file(abcirl::stored_file(path))
+                 ? std::string()
+                 : "File does not exist: " + path;
+    },
+    "FILE");
 
 struct CommonFlags {
   int threads = 1;
@@ -109,9 +120,11 @@ int run_main(int argc, char** argv) {
   std::string evaluation = "fast";
   CLI::App* infer = app.add_subcommand(
       "infer", "Run methods on recorded trajectories (docs/formats.md, Trajectories)");
-  infer->add_option("transitions", transitions, "<name>.transitions.csv files")
+  infer
+      ->add_option("transitions", transitions,
+                   "<name>.transitions.csv files (plain, or stored as .csv.zst)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(kExistingTable);
   infer->add_option("--obstacles", obstacles,
                     "Obstacles file (default: <name>.obstacles.csv beside each input)");
   infer->add_option("--out,-o", infer_out, "Results folder")->required()->check(kNotEmpty);

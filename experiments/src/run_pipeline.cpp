@@ -16,6 +16,7 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/version.h>
@@ -124,9 +125,9 @@ BehaviourTables behaviour_tables(const BatchSpec& spec, const RunTask& task,
   return tables;
 }
 
-// Streams a run's per-step tables (steps/<method>.csv, posteriors/<method>.csv) into its
-// staging folder as the steps are computed, so that the run keeps none of their rows in
-// memory (docs/performance.md, "Memory").
+// Streams a run's per-step tables (steps/<method>.csv.zst, posteriors/<method>.csv.zst) into its
+// staging folder as the steps are computed, zstd-compressed through buffers of a fixed size, so
+// that the run keeps none of their rows in memory (docs/performance.md, "Memory").
 class StepFiles : public StepSink {
  public:
   StepFiles(const fs::path& folder, const std::vector<MethodSpec>& methods, bool steps,
@@ -134,9 +135,9 @@ class StepFiles : public StepSink {
     for (const MethodSpec& method : methods) {
       const std::string slug = method_slug(method.label());
       Files files;
-      if (steps) files.steps = open(folder / "steps" / (slug + ".csv"));
-      if (posteriors) files.posteriors = open(folder / "posteriors" / (slug + ".csv"));
-      if (files.steps) write_steps_header(files.steps->stream);
+      if (steps) files.steps = open(folder / "steps" / (slug + ".csv.zst"));
+      if (posteriors) files.posteriors = open(folder / "posteriors" / (slug + ".csv.zst"));
+      if (files.steps) write_steps_header(files.steps->text);
       files_.push_back(std::move(files));
     }
   }
@@ -144,10 +145,10 @@ class StepFiles : public StepSink {
   void step(std::size_t method, const StepRecord& record,
             const Eigen::VectorXd& probability) override {
     Files& files = files_.at(method);
-    if (files.steps) write_step_row(files.steps->stream, record);
+    if (files.steps) write_step_row(files.steps->text, record);
     if (files.posteriors) {
-      if (record.t == 0) write_posteriors_header(files.posteriors->stream, probability.size());
-      write_posterior_row(files.posteriors->stream, record.t, probability);
+      if (record.t == 0) write_posteriors_header(files.posteriors->text, probability.size());
+      write_posterior_row(files.posteriors->text, record.t, probability);
     }
   }
 
@@ -156,6 +157,7 @@ class StepFiles : public StepSink {
     for (Files& files : files_) {
       for (File* file : {files.steps.get(), files.posteriors.get()}) {
         if (file == nullptr) continue;
+        file->text.finish();
         file->stream.flush();
         if (!file->stream) throw_file_error("cannot write", file->path.string());
         file->stream.close();
@@ -167,6 +169,7 @@ class StepFiles : public StepSink {
   struct File {
     fs::path path;
     std::ofstream stream;
+    ZstdOutputStream text{stream};  ///< compresses into `stream`
   };
   struct Files {
     std::unique_ptr<File> steps;
@@ -247,7 +250,8 @@ void write_run_tables(const fs::path& folder, const RunTables& run) {
   const auto table = [&](const std::string& name, const auto& write) {
     std::ostringstream text;
     write(text);
-    write_text(folder / (name + ".csv"), text.str());
+    const fs::path path = folder / table_file_name(name);
+    write_text(path, stored_bytes(path, text.str()));
   };
   table("runs", [&](std::ostream& out) {
     write_runs_table(out, label, run.task.truth, run.summary, true);
@@ -396,10 +400,11 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
                calibration, trajectory, attribution_rows, attribution, prior, behaviour});
   if (task.seed) {
     // A simulated run stores its trajectory with the initial obstacle state (docs/model.md 1).
-    write_trajectory(trajectory,
-                     {folder / "trajectory.transitions.csv", folder / "trajectory.obstacles.csv"},
-                     "abcirl trajectory of run " + task.id + " (" + spec.name + ")\nversion " +
-                         std::string(version()));
+    write_trajectory(
+        trajectory,
+        {folder / "trajectory.transitions.csv.zst", folder / "trajectory.obstacles.csv.zst"},
+        "abcirl trajectory of run " + task.id + " (" + spec.name + ")\nversion " +
+            std::string(version()));
   }
   write_run_sidecar(folder, spec, task, batch, batch_runs, trajectory.size());  // last
   staging.commit();

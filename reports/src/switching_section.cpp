@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
@@ -166,13 +167,15 @@ std::string inferred_labels_table(const ResultSet& results) {
       const fs::path run =
           experiment.folder / "runs" / run_folder_name(ai, experiment.seeds.front());
       const fs::path steps_path = run / "steps" / (method_slug(method) + ".csv");
-      if (!fs::exists(steps_path) || !fs::exists(run / "switching.csv")) continue;
+      if (!fs::exists(stored_file(steps_path)) || !fs::exists(stored_file(run / "switching.csv"))) {
+        continue;
+      }
       const CsvTable steps = read_verified_table(steps_path);
       const CsvTable switching = read_verified_table(run / "switching.csv");
       if (steps.rows().size() != switching.rows().size()) {
-        throw InputError(steps_path.string() + ": " + std::to_string(steps.rows().size()) +
-                         " steps: expected " + std::to_string(switching.rows().size()) +
-                         " as in switching.csv");
+        throw InputError(stored_file(steps_path).string() + ": " +
+                         std::to_string(steps.rows().size()) + " steps: expected " +
+                         std::to_string(switching.rows().size()) + " as in switching.csv");
       }
       std::vector<bool> recorded, inferred;
       for (const CsvRow& row : switching.rows()) {
@@ -377,14 +380,16 @@ struct SwitchingExample {
 bool example_data(const SwitchingExample& example, Figure& figure, int panel, double& extent) {
   const fs::path run =
       example.experiment->folder / "runs" / run_folder_name(example.ai, example.set);
-  if (!fs::exists(run / "switching.csv") || !fs::exists(run / "trajectory.transitions.csv")) {
+  if (!fs::exists(stored_file(run / "switching.csv")) ||
+      !fs::exists(stored_file(run / "trajectory.transitions.csv"))) {
     return false;
   }
   const CsvTable steps = read_verified_table(run / "switching.csv");
   const CsvTable transitions = read_verified_table(run / "trajectory.transitions.csv");
   if (steps.rows().size() != transitions.rows().size()) {
-    throw InputError((run / "switching.csv").string() + ": " + std::to_string(steps.rows().size()) +
-                     " steps: expected " + std::to_string(transitions.rows().size()) +
+    throw InputError(stored_file(run / "switching.csv").string() + ": " +
+                     std::to_string(steps.rows().size()) + " steps: expected " +
+                     std::to_string(transitions.rows().size()) +
                      ", one per row of trajectory.transitions.csv");
   }
   const std::size_t x = transitions.column("x"), y = transitions.column("y");

@@ -5,6 +5,7 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/experiments/commands.h>
@@ -47,7 +48,7 @@ TEST(Batch, OutputIsByteIdenticalForOneAndTwoThreads) {
   run_experiment(config, folder.path() / "two", {}, two);
   expect_same_files(folder.path() / "one" / "small", folder.path() / "two" / "small");
   for (const std::string& table : batch_tables()) {
-    EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / (table + ".csv"))) << table;
+    EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / table_file_name(table))) << table;
   }
   EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / "experiment.json"));
   EXPECT_TRUE(fs::exists(folder.path() / "one/small/runs/ai1-set01/steps"));
@@ -94,7 +95,7 @@ TEST(Batch, ARerunWithAnotherConfigKeepsTheOldTablesUntilTheNewAreComplete) {
   ASSERT_TRUE(fs::exists(out / "experiment.json"));
   std::map<std::string, std::string> old_tables;
   for (const std::string& table : batch_tables()) {
-    old_tables[table] = read_file(out / (table + ".csv"));
+    old_tables[table] = read_file(out / table_file_name(table));
   }
   const std::string old_sidecar = read_file(out / "experiment.json");
   ExperimentConfig changed = small_config();
@@ -105,7 +106,7 @@ TEST(Batch, ARerunWithAnotherConfigKeepsTheOldTablesUntilTheNewAreComplete) {
   EXPECT_EQ(report.computed, 2);
   EXPECT_EQ(read_file(out / "experiment.json"), old_sidecar);
   for (const std::string& table : batch_tables()) {
-    EXPECT_EQ(read_file(out / (table + ".csv")), old_tables.at(table)) << table;
+    EXPECT_EQ(read_file(out / table_file_name(table)), old_tables.at(table)) << table;
   }
   // The whole rerun replaces them; the same configuration again keeps its tables.
   run_experiment(changed, folder.path(), {}, {});
@@ -228,7 +229,7 @@ TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
   // The transitions without their last column (controller).
   std::string unlabelled;
   {
-    const std::string text = read_file(run / "trajectory.transitions.csv");
+    const std::string text = read_text(run / "trajectory.transitions.csv");
     std::size_t begin = 0;
     while (begin < text.size()) {
       const std::size_t end = text.find('\n', begin);
@@ -238,7 +239,8 @@ TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
     }
   }
   write_file_atomically(folder.path() / "human.transitions.csv", unlabelled);
-  fs::copy_file(run / "trajectory.obstacles.csv", folder.path() / "human.obstacles.csv");
+  write_file_atomically(folder.path() / "human.obstacles.csv",
+                        read_text(run / "trajectory.obstacles.csv"));
   InferRequest request;
   request.methods = method_labels(config.methods);
   request.pooled_mle = false;

@@ -8,6 +8,7 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/experiments/batch.h>
 
@@ -86,10 +87,11 @@ TEST_F(Cli, AGoodRunSucceedsAndInferRejectsABadTrajectoryWritingNothing) {
       run_command("run " + write_config(kConfig).string() + " -q --out " + out().string());
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   const fs::path run = out() / "tiny/runs/ai1-set01";
-  std::string transitions = read_file(run / "trajectory.transitions.csv");
+  std::string transitions = read_text(run / "trajectory.transitions.csv");
   transitions.replace(transitions.find(",primary\n"), 9, ",pilot\n");
   write_file_atomically(folder_.path() / "bad.transitions.csv", transitions);
-  fs::copy_file(run / "trajectory.obstacles.csv", folder_.path() / "bad.obstacles.csv");
+  write_file_atomically(folder_.path() / "bad.obstacles.csv",
+                        read_text(run / "trajectory.obstacles.csv"));
   const CommandResult bad =
       run_command("infer " + (folder_.path() / "bad.transitions.csv").string() + " --out " +
                   (folder_.path() / "inferred").string());

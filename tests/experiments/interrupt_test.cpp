@@ -133,14 +133,14 @@ class Interrupt : public ::testing::Test {
       const fs::path run = entry.path();
       ASSERT_TRUE(fs::exists(run / "run.json")) << run;
       for (const std::string& table : batch_tables()) {
-        EXPECT_NO_THROW(CsvTable::read(run / (table + ".csv"))) << run << " " << table;
+        EXPECT_NO_THROW(CsvTable::read(run / table_file_name(table))) << run << " " << table;
       }
       EXPECT_TRUE(same_results(run, clean_results() / "runs" / run.filename())) << run;
     }
     // The experiment-level tables are written only once every run is done: absent here, and
     // never half-written.
     for (const std::string& table : batch_tables()) {
-      EXPECT_FALSE(fs::exists(results / (table + ".csv"))) << table;
+      EXPECT_FALSE(fs::exists(results / table_file_name(table))) << table;
     }
     EXPECT_FALSE(fs::exists(results / "experiment.json"));
 

@@ -32,7 +32,7 @@ ExperimentConfig tiny_config(const std::string& name = "tiny") {
 std::map<std::string, std::string> top_files(const fs::path& out) {
   std::map<std::string, std::string> files;
   for (const std::string& table : batch_tables()) {
-    files[table] = read_file(out / (table + ".csv"));
+    files[table] = read_file(out / table_file_name(table));
   }
   files["experiment.json"] = read_file(out / "experiment.json");
   return files;
@@ -221,7 +221,7 @@ TEST(Safety, ReuseVerifiesEveryFileAndRecomputesADamagedRun) {
   const fs::path truncated = out / "runs" / "ai1-set02" / "r2.csv";
   const std::string text = read_file(truncated);
   write_file_atomically(truncated, text.substr(0, text.size() - 20));
-  write_file_atomically(out / "runs" / "ai1-set01" / "epsilon.csv", "");
+  write_file_atomically(out / "runs" / "ai1-set01" / "epsilon.csv.zst", "");
   const BatchReport report = run_experiment(tiny_config(), folder.path(), {}, {});
   EXPECT_EQ(report.computed, 2);
   EXPECT_EQ(report.reused, 0);

@@ -19,6 +19,7 @@
 #include "support/child_process.h"
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/core/ownership.h>
 #include <abcirl/core/version.h>
@@ -719,7 +720,9 @@ TEST_F(ReportEndToEnd, PartialOrInconsistentTablesAreRefusedNamingTheFile) {
   };
   const auto edit = [](const std::string& file, const std::function<std::string(std::string)>& f) {
     return [file, f](const fs::path& copy) {
-      write_file_atomically(copy / file, f(read_file(copy / file)));
+      // The plain or the compressed table, whichever is stored.
+      const fs::path stored = stored_file(copy / file);
+      write_file_atomically(stored, stored_bytes(stored, f(read_text(stored))));
     };
   };
   CommandResult result = report_on_edited_copy(
@@ -727,7 +730,7 @@ TEST_F(ReportEndToEnd, PartialOrInconsistentTablesAreRefusedNamingTheFile) {
         return lines_without(text, "e2e-primary,2,");
       }));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("epsilon.csv: no row of run ai2-set01"), std::string::npos)
+  EXPECT_NE(result.output.find("epsilon.csv.zst: no row of run ai2-set01"), std::string::npos)
       << result.output;
   EXPECT_EQ(result.output.find("gnuplot"), std::string::npos) << result.output;
 

@@ -13,6 +13,7 @@
 #include <abcirl/abc/scheme.h>
 #include <abcirl/controllers/apf_controller.h>
 #include <abcirl/controllers/rl_controller.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/format.h>
 #include <abcirl/core/interrupt.h>
@@ -418,7 +419,8 @@ std::vector<std::vector<RunInfo>> runs_by_ai(const fs::path& run_root,
                  row.text(table.column("set")),
                  truth_of(table, row, "alpha"),
                  truth_of(table, row, "secondary_alpha")};
-    if (info.ai == "n/a" || !fs::exists(run_root / id / "trajectory.transitions.csv")) continue;
+    if (info.ai == "n/a" || !fs::exists(stored_file(run_root / id / "trajectory.transitions.csv")))
+      continue;
     if (!by_ai.count(info.ai)) ais.push_back(info.ai);
     by_ai[info.ai].push_back(info);
   }

@@ -1,6 +1,7 @@
 #include <map>
 #include <optional>
 
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/evaluation/held_out.h>
 #include <abcirl/numerics/statistics.h>
@@ -82,7 +83,8 @@ std::vector<HeldOutSplit> held_out_splits(const fs::path& out,
     const CsvRow& row = table.rows().front();
     RunInfo info{id, row.text(table.column("experiment")), row.text(table.column("ai")),
                  row.text(table.column("set"))};
-    if (info.ai == "n/a" || !fs::exists(run_root / id / "trajectory.transitions.csv")) continue;
+    if (info.ai == "n/a" || !fs::exists(stored_file(run_root / id / "trajectory.transitions.csv")))
+      continue;
     if (!by_ai.count(info.ai)) ais.push_back(info.ai);
     by_ai[info.ai].push_back(info);
   }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
@@ -37,20 +38,23 @@ class InputReader {
   // sidecars record (verify_checksum()) when verify_pending() is called: after the rows have been
   // checked, so that a malformed row is named by its line, and a table that is well formed but
   // not the batch's (cut at a line boundary, edited, another batch's) by its checksum.
+  // A table is read from the file stored for it, plain or compressed (stored_file()); its
+  // checksum and the fingerprint are of the stored bytes.
   std::string text(const fs::path& path, bool fingerprinted = true, bool verified = true) {
-    std::string content = read_file(path);
-    if (verified) pending_.emplace_back(path, abcirl::fingerprint(content));
+    const fs::path stored = stored_file(path);
+    std::string content = read_file(stored);
+    if (verified) pending_.emplace_back(stored, abcirl::fingerprint(content));
     if (fingerprinted) {
-      fingerprint_.add(fs::relative(path, root_).generic_string());
+      fingerprint_.add(fs::relative(stored, root_).generic_string());
       fingerprint_.add(std::string_view("\0", 1));
       fingerprint_.add(content);
       fingerprint_.add(std::string_view("\0", 1));
     }
-    return content;
+    return is_compressed(stored) ? decompress(content, stored.string()) : content;
   }
 
   CsvTable table(const fs::path& path, bool fingerprinted = true) {
-    return CsvTable::parse(text(path, fingerprinted), path.string());
+    return CsvTable::parse(text(path, fingerprinted), stored_file(path).string());
   }
 
   std::string fingerprint() const { return fingerprint_.hex(); }
@@ -281,19 +285,20 @@ void check_rows_against_sidecar(const ExperimentResults& experiment) {
     for (const auto& record : records) {
       const std::string run = run_folder_name(record.ai, record.set);
       if (!runs.count(run)) {
-        throw InputError((folder / table).string() + ": a row of run " + run +
+        throw InputError(stored_file(folder / table).string() + ": a row of run " + run +
                          ": expected only the runs of experiment.json" + listed);
       }
       if constexpr (requires { record.method; }) {
         if (record.method != "n/a" && !methods.count(record.method)) {
-          throw InputError((folder / table).string() + ": a row of method " + record.method +
-                           ": expected only the methods of experiment.json" + listed);
+          throw InputError(stored_file(folder / table).string() + ": a row of method " +
+                           record.method + ": expected only the methods of experiment.json" +
+                           listed);
         }
       }
       const std::string key = key_of(record);
       if (!key.empty() && !seen.insert(run + " " + key).second) {
-        throw InputError((folder / table).string() + ": the row of run " + run + ", " + key +
-                         " appears twice: expected each once" + listed);
+        throw InputError(stored_file(folder / table).string() + ": the row of run " + run + ", " +
+                         key + " appears twice: expected each once" + listed);
       }
     }
   };
@@ -320,7 +325,7 @@ void check_rows_against_sidecar(const ExperimentResults& experiment) {
                                      std::pair{"entropy.csv", experiment.entropy.empty()},
                                      std::pair{"estimates.csv", experiment.estimates.empty()}}) {
     if (empty) {
-      throw InputError((folder / table).string() +
+      throw InputError(stored_file(folder / table).string() +
                        ": no rows (a header only): expected rows for its runs and methods" +
                        listed);
     }
@@ -341,8 +346,8 @@ void check_every_run_has_rows(const ExperimentResults& experiment) {
       for (const std::string& method : experiment.sidecar_methods) {
         const std::string id = run_folder_name(run.ai, run.set);
         if (!found.count(id + " " + method)) {
-          throw InputError((experiment.folder / table).string() + ": no row of run " + id +
-                           ", method " + method +
+          throw InputError(stored_file(experiment.folder / table).string() + ": no row of run " +
+                           id + ", method " + method +
                            ", subset all: expected one for every run and method of "
                            "experiment.json (a table cut short or edited)");
         }
@@ -384,11 +389,13 @@ void read_trajectory_checksums(InputReader& reader, ExperimentResults& experimen
     // The run sidecar is verified with its run folder (verify_run_folders).
     const Json json = Json::parse(reader.text(sidecar, /*fingerprinted=*/false, /*verified=*/false),
                                   nullptr, false);
-    if (json.is_object() && json.contains("files") && json.at("files").is_object() &&
-        json.at("files").contains("trajectory.transitions.csv") &&
-        json.at("files").at("trajectory.transitions.csv").is_string()) {
-      run.trajectory_checksum =
-          json.at("files").at("trajectory.transitions.csv").get<std::string>();
+    if (!json.is_object() || !json.contains("files") || !json.at("files").is_object()) continue;
+    // Stored compressed or, by older versions, plain (docs/formats.md).
+    for (const char* name : {"trajectory.transitions.csv.zst", "trajectory.transitions.csv"}) {
+      if (json.at("files").contains(name) && json.at("files").at(name).is_string()) {
+        run.trajectory_checksum = json.at("files").at(name).get<std::string>();
+        break;
+      }
     }
   }
 }
@@ -773,7 +780,7 @@ void read_experiment_folder(InputReader& reader, const fs::path& folder, ResultS
        {std::pair{"held_out.csv", experiment.held_out.empty() && held_out_expected},
         std::pair{"snapshots.csv", experiment.snapshots.empty() && snapshots_expected}}) {
     if (empty) {
-      results.warnings.push_back((folder / table).string() +
+      results.warnings.push_back(stored_file(folder / table).string() +
                                  ": no rows: the report's parts that read it are n/a for " +
                                  experiment.name);
     }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
 #include <abcirl/core/path_name.h>
@@ -115,13 +116,15 @@ void verify_checksum(const fs::path& file, const std::string& checksum) {
 }
 
 std::string read_verified(const fs::path& file) {
-  std::string text = read_file(file);
-  verify_checksum(file, fingerprint(text));
-  return text;
+  // The checksums are of the stored bytes: of the compressed form of a compressed table.
+  const fs::path stored = stored_file(file);
+  std::string bytes = read_file(stored);
+  verify_checksum(stored, fingerprint(bytes));
+  return is_compressed(stored) ? decompress(bytes, stored.string()) : bytes;
 }
 
 CsvTable read_verified_table(const fs::path& file) {
-  return CsvTable::parse(read_verified(file), file.string());
+  return CsvTable::parse(read_verified(file), stored_file(file).string());
 }
 
 void verify_run_folders(const fs::path& folder) {

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/format.h>
@@ -114,18 +115,39 @@ void write_obstacles_per_step(std::ostream& out, const Trajectory& trajectory) {
   }
 }
 
+namespace {
+
+// Writes `write`'s text into `file`, zstd-compressed when the file's name ends in ".zst"
+// (docs/formats.md, "Compressed tables").
+template <typename Write>
+void write_text_of(AtomicFile& file, const Write& write) {
+  if (!is_compressed(file.path())) {
+    write(file.stream());
+    return;
+  }
+  ZstdOutputStream out(file.stream());
+  write(out);
+  out.finish();
+}
+
+}  // namespace
+
 void write_trajectory(const Trajectory& trajectory, const TrajectoryFiles& files,
                       const std::string& comment) {
   AtomicFile transitions(files.transitions);
-  write_comment(transitions.stream(), comment);
-  write_transitions(transitions.stream(), trajectory);
+  write_text_of(transitions, [&](std::ostream& out) {
+    write_comment(out, comment);
+    write_transitions(out, trajectory);
+  });
   AtomicFile obstacles(files.obstacles);
-  write_comment(obstacles.stream(), comment);
-  if (trajectory.initial_obstacles) {
-    write_initial_obstacles(obstacles.stream(), *trajectory.initial_obstacles);
-  } else {
-    write_obstacles_per_step(obstacles.stream(), trajectory);
-  }
+  write_text_of(obstacles, [&](std::ostream& out) {
+    write_comment(out, comment);
+    if (trajectory.initial_obstacles) {
+      write_initial_obstacles(out, *trajectory.initial_obstacles);
+    } else {
+      write_obstacles_per_step(out, trajectory);
+    }
+  });
   obstacles.commit();
   transitions.commit();
 }

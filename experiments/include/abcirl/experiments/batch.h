@@ -122,4 +122,9 @@ std::vector<std::string> merge_results(const std::vector<std::filesystem::path>&
 /// Names of the tables assembled at the top of a results folder.
 const std::vector<std::string>& batch_tables();
 
+/// The file name `table` is stored under, in a run folder and at the top of a results folder:
+/// "<table>.csv", or "<table>.csv.zst" (zstd-compressed) for the large per-bin and per-step
+/// tables epsilon, snapshots and switching (docs/formats.md, "Compressed tables").
+std::string table_file_name(const std::string& table);
+
 }  // namespace abcirl
