@@ -44,9 +44,10 @@ class CsvRow {
 /// Fields are split on ',' (no quoting: abcirl's numeric tables never need it).
 class CsvTable {
  public:
-  /// Reads `path`; throws InputError for a missing or unreadable file, an empty file, a row
-  /// whose field count differs from the header's (this is how a truncated file shows), or a
-  /// blank line between rows.
+  /// Reads `path`, or its compressed form `path`.zst when only that exists (compressed_file.h:
+  /// stored_file(), read_text()); throws InputError for a missing or unreadable file, corrupt
+  /// compressed data, an empty file, a row whose field count differs from the header's (this is
+  /// how a truncated file shows), or a blank line between rows.
   static CsvTable read(const std::filesystem::path& path);
   /// Parses `text` as if read from a file named `source_name`.
   static CsvTable parse(std::string_view text, std::string source_name);

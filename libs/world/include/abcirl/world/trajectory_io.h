@@ -41,7 +41,9 @@ void write_transitions(std::ostream& out, const Trajectory& trajectory);
 void write_initial_obstacles(std::ostream& out, const ObstacleSet& obstacles);
 void write_obstacles_per_step(std::ostream& out, const Trajectory& trajectory);
 
-/// Writes both files atomically; obstacles as the initial state when the trajectory has one.
+/// Writes both files atomically, each zstd-compressed when its name ends in ".zst"
+/// (docs/formats.md, "Compressed tables"); obstacles as the initial state when the trajectory
+/// has one.
 /// `comment` (may be empty) goes, line by line behind '#', at the top of both files.
 void write_trajectory(const Trajectory& trajectory, const TrajectoryFiles& files,
                       const std::string& comment);
