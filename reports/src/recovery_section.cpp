@@ -18,7 +18,7 @@
 #include <abcirl/report/markdown.h>
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/sections.h>
-#include <abcirl/results/verified_files.h>
+#include <abcirl/results/demonstrator_estimates.h>
 
 namespace abcirl::report {
 namespace fs = std::filesystem;
@@ -195,42 +195,12 @@ std::vector<double> truths_of(const std::vector<const EstimateRecord*>& rows, bo
   return truths;
 }
 
-// The pooled MLE rows of the LMDP demonstrator's calibration runs (estimates.csv of a
-// calibration folder, whose `ai` names the demonstrator and the draw, e.g. "lmdp-3").
+// The pooled MLE rows of the LMDP demonstrator's calibration runs.
 std::vector<EstimateRecord> lmdp_calibration_fits(const ResultSet& results) {
   std::vector<EstimateRecord> fits;
   for (const fs::path& folder : folders_of_kind(results.root, "calibration")) {
-    const fs::path path = folder / "estimates.csv";
-    if (!fs::exists(path)) continue;
-    const CsvTable table = read_verified_table(path);
-    const auto number = [&](const CsvRow& row, const char* column) -> std::optional<double> {
-      const std::size_t c = table.column(column);
-      if (row.text(c) == "n/a") return std::nullopt;
-      return row.number(c);
-    };
-    for (const CsvRow& row : table.rows()) {
-      if (row.text(table.column("method")) != "mle" || row.text(table.column("subset")) != "all" ||
-          row.text(table.column("ai")).rfind("lmdp-", 0) != 0) {
-        continue;
-      }
-      EstimateRecord r;
-      r.true_sigma = number(row, "true_sigma");
-      r.true_alpha = number(row, "true_alpha");
-      r.sigma = number(row, "sigma");
-      r.alpha = number(row, "alpha");
-      r.se_sigma = number(row, "se_sigma");
-      r.se_alpha = number(row, "se_alpha");
-      r.robust_se_sigma = number(row, "robust_se_sigma");
-      r.robust_se_alpha = number(row, "robust_se_alpha");
-      r.hac_se_sigma = number(row, "hac_se_sigma");
-      r.hac_se_alpha = number(row, "hac_se_alpha");
-      r.bootstrap_se_sigma = number(row, "bootstrap_se_sigma");
-      r.bootstrap_se_alpha = number(row, "bootstrap_se_alpha");
-      r.profile_lower_sigma = number(row, "profile_lower_sigma");
-      r.profile_upper_sigma = number(row, "profile_upper_sigma");
-      r.sigma_identified = row.text(table.column("sigma_identified")) != "no";
-      fits.push_back(r);
-    }
+    const std::vector<EstimateRecord> part = demonstrator_mle_fits(folder, "lmdp");
+    fits.insert(fits.end(), part.begin(), part.end());
   }
   return fits;
 }
