@@ -169,7 +169,8 @@ void check_heading(int heading, int step) {
 
 }  // namespace
 
-FieldBank::FieldBank(std::vector<double> sigmas) : sigmas_(std::move(sigmas)) {
+FieldBank::FieldBank(std::vector<double> sigmas, int capacity) : sigmas_(std::move(sigmas)) {
+  if (capacity < 0) throw std::invalid_argument("FieldBank: capacity must be >= 0");
   for (std::size_t s = 0; s < sigmas_.size(); ++s) {
     if (!(sigmas_[s] > 0.0) || !std::isfinite(sigmas_[s])) {
       throw std::invalid_argument("FieldBank: sigmas must be positive and finite");
@@ -180,6 +181,9 @@ FieldBank::FieldBank(std::vector<double> sigmas) : sigmas_(std::move(sigmas)) {
     }
   }
   repulsive_.resize(sigmas_.size());
+  const std::size_t values = static_cast<std::size_t>(capacity) * kHeadingCount;
+  attractive_.reserve(values);
+  for (std::vector<float>& column : repulsive_) column.reserve(values);
 }
 
 int FieldBank::sigma_index(double sigma) const {

@@ -131,7 +131,7 @@ void LikelihoodScheme::begin_run(const RunContext& context) {
         in(likelihood.profile_sigmas, cell.sigma) || in(likelihood.grid_fit_sigmas, cell.sigma);
     if (scanned && !in(sigmas, cell.sigma)) sigmas.push_back(cell.sigma);
   }
-  bank_.emplace(std::move(sigmas));
+  bank_.emplace(std::move(sigmas), steps);
 }
 
 void LikelihoodScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {

@@ -20,8 +20,11 @@ namespace abcirl {
 /// sigmas it evaluates).
 class FieldBank {
  public:
-  /// `sigmas` positive, finite and distinct (std::invalid_argument otherwise).
-  explicit FieldBank(std::vector<double> sigmas);
+  /// `sigmas` positive, finite and distinct (std::invalid_argument otherwise). Storage for
+  /// `capacity` steps (>= 0) is reserved at once: a bank grown step by step would move its
+  /// 1.4 KB a step and sigma again at every doubling and touch fresh pages each time (for a
+  /// 2000-step run at 14 sigmas, about 43 MB), a quarter of the scheme's time.
+  explicit FieldBank(std::vector<double> sigmas, int capacity = 0);
 
   const std::vector<double>& sigmas() const { return sigmas_; }
   /// Index of `sigma` in sigmas() (exact match), or -1.
