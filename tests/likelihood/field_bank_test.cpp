@@ -1,9 +1,12 @@
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "lmdp_samples.h"
+#include <abcirl/likelihood/large_page_allocator.h>
 #include <abcirl/likelihood/scan_data.h>
 
 namespace abcirl {
@@ -35,6 +38,22 @@ TEST(FieldBank, ReservedStorageHoldsTheSameOffsetsAsAGrownBank) {
 
 TEST(FieldBank, RejectsANegativeCapacity) {
   EXPECT_THROW(FieldBank({0.55}, -1), std::invalid_argument);
+}
+
+// A block of a few huge pages is aligned to one and holds what is written to it; a small block
+// comes from operator new.
+TEST(LargePageAllocator, AlignsLargeBlocksAndKeepsTheirContents) {
+  using Allocator = LargePageAllocator<float>;
+  std::vector<float, Allocator> large(3 * Allocator::kLargePage / sizeof(float) + 5);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % Allocator::kLargePage, 0u);
+  for (std::size_t k = 0; k < large.size(); ++k) large[k] = static_cast<float>(k % 1000);
+  double sum = 0.0;
+  for (const float value : large) sum += value;
+  const auto n = static_cast<double>(large.size());
+  EXPECT_NEAR(sum, 499.5 * n, 1000.0 * 1000.0);
+  EXPECT_EQ(large.back(), static_cast<float>((large.size() - 1) % 1000));
+  std::vector<float, Allocator> small(100, 2.0f);
+  EXPECT_EQ(small[99], 2.0f);
 }
 
 }  // namespace

@@ -183,7 +183,7 @@ FieldBank::FieldBank(std::vector<double> sigmas, int capacity) : sigmas_(std::mo
   repulsive_.resize(sigmas_.size());
   const std::size_t values = static_cast<std::size_t>(capacity) * kHeadingCount;
   attractive_.reserve(values);
-  for (std::vector<float>& column : repulsive_) column.reserve(values);
+  for (Offsets& column : repulsive_) column.reserve(values);
 }
 
 int FieldBank::sigma_index(double sigma) const {

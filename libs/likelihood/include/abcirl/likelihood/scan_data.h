@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <abcirl/controllers/boundary_fields.h>
+#include <abcirl/likelihood/large_page_allocator.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/world/trajectory.h>
 
@@ -23,7 +24,8 @@ class FieldBank {
   /// `sigmas` positive, finite and distinct (std::invalid_argument otherwise). Storage for
   /// `capacity` steps (>= 0) is reserved at once: a bank grown step by step would move its
   /// 1.4 KB a step and sigma again at every doubling and touch fresh pages each time (for a
-  /// 2000-step run at 14 sigmas, about 43 MB), a quarter of the scheme's time.
+  /// 2000-step run at 14 sigmas, about 43 MB), a quarter of the scheme's time. The storage is
+  /// in huge pages where the kernel offers them (LargePageAllocator).
   explicit FieldBank(std::vector<double> sigmas, int capacity = 0);
 
   const std::vector<double>& sigmas() const { return sigmas_; }
@@ -53,8 +55,9 @@ class FieldBank {
  private:
   std::vector<double> sigmas_;
   int steps_ = 0;
-  std::vector<std::vector<float>> repulsive_;  ///< per sigma: 360 floats a step
-  std::vector<float> attractive_;              ///< 360 floats a step
+  using Offsets = std::vector<float, LargePageAllocator<float>>;
+  std::vector<Offsets> repulsive_;  ///< per sigma: 360 floats a step
+  Offsets attractive_;              ///< 360 floats a step
 };
 
 /// The profile scan's data set: a set of steps of one trajectory with their offsets at one sigma
