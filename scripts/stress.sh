@@ -194,12 +194,14 @@ for trial in 1 2; do
   check_report "$out" "a rerun stopped by SIGINT"
 done
 # A full disk while the tables are assembled, after every run folder was replaced: short runs
-# whose largest file is an experiment-level table, and a file-size limit below it.
+# whose largest file is an experiment-level table, and a file-size limit below it (8 KiB: the
+# run folders' largest file, a compressed steps table, is about 4.3 kB; the experiment's
+# scores.csv about 12.7 kB).
 small=$(config small 120 "")
 run "$abcirl" run "$small" --out "$work/full" -q
 [ "$code" -eq 0 ] || fail "a clean run of short runs exited $code"
 code=0
-bash -c "ulimit -S -f 20; trap '' XFSZ; exec '$abcirl' run '$(config small 120 ', "snapshot_steps": [5]')' --out '$work/full' -q" \
+bash -c "ulimit -S -f 8; trap '' XFSZ; exec '$abcirl' run '$(config small 120 ', "snapshot_steps": [5]')' --out '$work/full' -q" \
   >"$work/full.log" 2>&1 || code=$?
 [ "$code" -eq 2 ] || fail "a rerun on a full disk exited $code: $(cat "$work/full.log")"
 grep -q "File too large" "$work/full.log" || fail "a rerun on a full disk: $(cat "$work/full.log")"
