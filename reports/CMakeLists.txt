@@ -4,7 +4,7 @@
 add_library(abcirl_report_lib
   src/bandwidth.cpp src/calibration_curves.cpp src/calibration_section.cpp src/claims.cpp src/comparison.cpp
   src/figures.cpp src/figures_entropy.cpp src/figures_epsilon.cpp src/figures_model.cpp
-  src/figures_r2.cpp src/gnuplot.cpp src/labels.cpp src/limitations_section.cpp src/markdown.cpp src/pit_figure.cpp src/recovery_section.cpp src/report.cpp src/report_claims.cpp
+  src/figures_r2.cpp src/gnuplot.cpp src/headline_figure.cpp src/labels.cpp src/limitations_section.cpp src/markdown.cpp src/pit_figure.cpp src/recovery_section.cpp src/report.cpp src/report_claims.cpp
   src/report_files.cpp src/report_header.cpp src/entropy_section.cpp src/epsilon_section.cpp
   src/ground_truth_section.cpp src/r2_section.cpp src/summary.cpp
   src/switching_section.cpp src/closed_loop_section.cpp src/identifiability_section.cpp

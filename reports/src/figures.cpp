@@ -39,6 +39,7 @@ std::vector<Figure> build_figures(const ResultSet& results) {
   }
   if (std::optional<Figure> figure = bandwidth_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = pit_figure(results)) figures.push_back(*figure);
+  if (std::optional<Figure> figure = headline_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = closed_loop_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = identifiability_figure(results)) figures.push_back(*figure);
   if (std::optional<Figure> figure = run_length_figure(results)) figures.push_back(*figure);

@@ -76,11 +76,12 @@ std::optional<Figure> pit_figure(const ResultSet& results) {
   canvas.height = 520;
   canvas.bottom = 150;
   const PanelGrid grid = canvas.grid(1, static_cast<int>(panels.size()));
-  std::string script = header(figure.name, canvas) + figure_title(figure.title);
+  std::string script = header(figure.name, canvas);
   const double y_top = 1.05 * top;
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const auto& [experiment, series] = panels[p];
-    script += std::string(p == 0 ? "" : "unset label 900\n") + kPanelReset +
+    // kPanelReset clears every label: the figure's title is set after it, in the first panel.
+    script += kPanelReset + std::string(p == 0 ? figure_title(figure.title) : "") +
               place_panel(grid.panel(0, static_cast<int>(p)));
     script += "set title " + gnuplot_quote(experiment_title(*experiment)) + "\n";
     script += "set xrange [0:1]\nset yrange [0:" + num(y_top) + "]\nset xlabel 'PIT'\n";

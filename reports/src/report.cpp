@@ -154,7 +154,7 @@ std::pair<std::string, std::string> render_report_and_appendix(const ResultSet& 
       "hold the tables behind REPORT.md's sections, each linked from its section there.\n\n" +
       alias_legend(results);
   std::string text = title_block();
-  text += summary_section(results, claims, appendix);
+  text += summary_section(results, claims, figures, appendix);
   text += claims_section(claims, appendix);
   text += comparison_section(results, appendix);
   text += figure_block(figures, "fig17-pit");

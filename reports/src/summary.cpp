@@ -275,10 +275,11 @@ std::string at_a_glance(const ResultSet& results, std::string& appendix) {
 }  // namespace
 
 std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims,
-                            std::string& appendix) {
+                            const std::vector<Figure>& figures, std::string& appendix) {
   std::string text = "## Summary\n\n";
   text += legend_of(results);
   text += summary_bullets(results, claims);
+  text += section_helpers::figure_block(figures, "fig00-summary");
   MarkdownTable table({{"#", Align::kRight}, {"claim of the study"}, {"verdict"}});
   for (std::size_t k = 0; k < claims.size(); ++k) {
     table.add_row({std::to_string(k + 1), claims[k].title,

@@ -228,9 +228,9 @@ TEST_F(ReportEndToEnd, EveryFigureParsesCoversItsDataAndGivesEachSeriesItsOwnCol
   std::set<std::string> names;
   for (const Figure& figure : figures) names.insert(figure.name);
   for (const char* expected :
-       {"fig02-posteriors", "fig03-r2", "fig05-r2-vs-primary-share", "fig06-epsilon-log",
-        "fig08-entropy-histograms", "fig09-entropy-series", "fig10-bandwidth", "fig11-switching",
-        "fig12-calibration-ranks", "fig13-closed-loop", "fig14-identifiability",
+       {"fig00-summary", "fig02-posteriors", "fig03-r2", "fig05-r2-vs-primary-share",
+        "fig06-epsilon-log", "fig08-entropy-histograms", "fig09-entropy-series", "fig10-bandwidth",
+        "fig11-switching", "fig12-calibration-ranks", "fig13-closed-loop", "fig14-identifiability",
         "fig15-run-length"}) {
     EXPECT_TRUE(names.count(expected)) << expected;
   }
@@ -419,6 +419,13 @@ TEST_F(ReportEndToEnd, ReportIsShortDefinesItsAliasesFirstAndLinksTheAppendix) {
   const std::string report = read_file(out() / "REPORT.md");
   const std::string appendix = read_file(out() / "APPENDIX.md");
   EXPECT_LT(lines_of(report).size(), 400u);
+  // The report opens with its summary, and the summary with its figure, before the claims.
+  const std::size_t summary = report.find("## Summary");
+  const std::size_t figure = report.find("](figures/fig00-summary.svg)");
+  EXPECT_NE(summary, std::string::npos);
+  EXPECT_EQ(report.find("\n## "), summary - 1);  // the first section
+  EXPECT_GT(figure, summary);
+  EXPECT_LT(figure, report.find("## Claims of the study"));
   std::set<std::string> aliases;
   for (const std::string experiment : {"e2e-primary", "e2e-secondary", "e2e-sweep"}) {
     for (const std::string& method : sidecar_methods(experiment)) {

@@ -48,11 +48,11 @@ std::string recovery_section(const ResultSet& results, std::string& appendix);
 /// the tables of REPORT.md and APPENDIX.md name by an alias, defined before the first table.
 std::string alias_legend(const ResultSet& results);
 
-/// The first page: a short summary of the findings, the claims table with verdicts, the
-/// deviations from the study, and the methods compared at a glance on the out-of-sample
-/// scores (summary.cpp).
+/// The first page: a short summary of the findings and its figure, the claims table with
+/// verdicts, the deviations from the study, and the methods compared at a glance on the
+/// out-of-sample scores (summary.cpp).
 std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims,
-                            std::string& appendix);
+                            const std::vector<Figure>& figures, std::string& appendix);
 
 /// Out-of-sample scores: the definitions in the report, the tables per experiment with paired
 /// differences in `appendix` (comparison.cpp).
@@ -65,6 +65,9 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
 /// Fig. 10: out-of-sample log score against kernel bandwidth, one panel per experiment;
 /// std::nullopt without a bandwidth study in the results (bandwidth.cpp).
 std::optional<Figure> bandwidth_figure(const ResultSet& results);
+/// The summary's figure: each method's log-score gain over the uniform heading distribution,
+/// along each run and held out, with cluster-bootstrap intervals (headline_figure.cpp).
+std::optional<Figure> headline_figure(const ResultSet& results);
 /// Fig. 17: the PIT histograms of the forecasts along each run, per experiment (pit_figure.cpp).
 std::optional<Figure> pit_figure(const ResultSet& results);
 
