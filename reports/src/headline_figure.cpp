@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <abcirl/analysis/method_comparison.h>
-#include <abcirl/analysis/result_groups.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/labels.h>
 #include <abcirl/report/markdown.h>
@@ -17,24 +16,6 @@ namespace abcirl::report {
 namespace {
 
 using namespace figure_layout;
-
-// The methods and baselines of the summary's table, in its order, less the reference itself.
-std::vector<std::string> headline_methods(const ResultSet& results) {
-  std::vector<std::string> methods;
-  for (const ExperimentResults& experiment : results.experiments) {
-    std::vector<std::string> own = posterior_methods(experiment);
-    for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
-      own.push_back(method);
-    }
-    for (const std::string& method : own) {
-      if (method != kUniformBaseline &&
-          std::find(methods.begin(), methods.end(), method) == methods.end()) {
-        methods.push_back(method);
-      }
-    }
-  }
-  return methods;
-}
 
 // gnuplot's "lc rgb variable" takes the colour as the integer 0xRRGGBB.
 std::string colour_number(const std::string& hex) {
@@ -48,7 +29,9 @@ std::string colour_number(const std::string& hex) {
 std::optional<Figure> headline_figure(const ResultSet& results) {
   std::vector<const ExperimentResults*> all;
   for (const ExperimentResults& experiment : results.experiments) all.push_back(&experiment);
-  const std::vector<std::string> methods = headline_methods(results);
+  // The summary table's methods and baselines, less the reference itself.
+  std::vector<std::string> methods = glance_methods(results);
+  std::erase(methods, std::string(kUniformBaseline));
   // Row k from the top: the method's paired difference (median and 95% cluster-bootstrap
   // interval) along each run just above the row's line, held out just below.
   std::string sequential, held_out;

@@ -191,7 +191,7 @@ std::string deviations(const ResultSet& results) {
 
 // The methods and baselines of `experiment` in the order of the tables: the posterior methods,
 // then those scored held out only and the baselines.
-std::vector<std::string> glance_methods(const ExperimentResults& experiment) {
+std::vector<std::string> glance_methods_of(const ExperimentResults& experiment) {
   std::vector<std::string> methods = posterior_methods(experiment);
   for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
     if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
@@ -203,14 +203,7 @@ std::vector<std::string> glance_methods(const ExperimentResults& experiment) {
 
 // The aliases of every method and baseline the report's tables name, defined before any table.
 std::string legend_of(const ResultSet& results) {
-  std::vector<std::string> methods;
-  for (const ExperimentResults& experiment : results.experiments) {
-    for (const std::string& method : glance_methods(experiment)) {
-      if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
-        methods.push_back(method);
-      }
-    }
-  }
+  const std::vector<std::string> methods = glance_methods(results);
   if (methods.empty()) return "";
   return "**Aliases** (every table names methods by them): " + method_legend(methods) + ".\n\n";
 }
@@ -256,7 +249,7 @@ std::string at_a_glance(const ResultSet& results, std::string& appendix) {
   std::string per_experiment;
   for (const ExperimentResults& experiment : results.experiments) {
     all.push_back(&experiment);
-    const std::vector<std::string> own = glance_methods(experiment);
+    const std::vector<std::string> own = glance_methods_of(experiment);
     for (const std::string& method : own) {
       if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
         methods.push_back(method);
@@ -273,6 +266,18 @@ std::string at_a_glance(const ResultSet& results, std::string& appendix) {
 }
 
 }  // namespace
+
+std::vector<std::string> glance_methods(const ResultSet& results) {
+  std::vector<std::string> methods;
+  for (const ExperimentResults& experiment : results.experiments) {
+    for (const std::string& method : glance_methods_of(experiment)) {
+      if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
+        methods.push_back(method);
+      }
+    }
+  }
+  return methods;
+}
 
 std::string summary_section(const ResultSet& results, const std::vector<Claim>& claims,
                             const std::vector<Figure>& figures, std::string& appendix) {

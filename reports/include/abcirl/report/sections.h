@@ -48,6 +48,10 @@ std::string recovery_section(const ResultSet& results, std::string& appendix);
 /// the tables of REPORT.md and APPENDIX.md name by an alias, defined before the first table.
 std::string alias_legend(const ResultSet& results);
 
+/// The methods and baselines of the summary's table, in its order: each experiment's
+/// posterior methods, then those scored held out only and the baselines (summary.cpp).
+std::vector<std::string> glance_methods(const ResultSet& results);
+
 /// The first page: a short summary of the findings and its figure, the claims table with
 /// verdicts, the deviations from the study, and the methods compared at a glance on the
 /// out-of-sample scores (summary.cpp).
