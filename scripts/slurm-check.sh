@@ -2,7 +2,7 @@
 # Runs docs/slurm/abcirl-array.sbatch under a real Slurm: brings up a one-node cluster on this
 # machine (munged, slurmctld and slurmd on localhost, no cgroups), submits one small
 # experiment as a job array of shards with the dependent merge job exactly as docs/scale-out.md
-# says, waits (bounded), compares the merged result byte for byte (timings.csv apart: wall-clock
+# says, waits (bounded), compares the merged result byte for byte (timings.csv.zst apart: wall-clock
 # times) with an unsharded run, checks the two failure paths the docs describe (no logs/; one
 # task rerun alone), and shuts the cluster down.
 #
@@ -165,9 +165,9 @@ for job in "$array" "$merge"; do
 done
 echo "slurm-check: array and merge jobs COMPLETED in $((SECONDS - started)) s"
 
-# The same experiment in one unsharded process; every file but timings.csv must be identical.
+# The same experiment in one unsharded process; every file but timings.csv.zst must be identical.
 "$abcirl" run small.json --out unsharded --threads "$cpus" --quiet
-if ! diff -r --exclude=timings.csv unsharded/slurm-check results/slurm-check; then
+if ! diff -r --exclude='timings.csv*' unsharded/slurm-check results/slurm-check; then
   echo "slurm-check: the merged result differs from the unsharded run" >&2
   exit 1
 fi
@@ -193,6 +193,6 @@ for run in 0 1 2 3; do [ $((run % shards)) -eq 1 ] && mine=$((mine + 1)); done
 expected="1 runs computed, $((mine - 1)) reused, $((4 - mine)) left to other shards"
 grep -q "$expected" logs/abcirl-"$rerun"_2.out ||
   { echo "slurm-check: the rerun task did not report '$expected'" >&2; exit 1; }
-diff -r --exclude=timings.csv results/slurm-check results/slurm-check-again ||
+diff -r --exclude='timings.csv*' results/slurm-check results/slurm-check-again ||
   { echo "slurm-check: the merge after the rerun differs" >&2; exit 1; }
 echo "slurm-check: task 2 rerun alone computed its missing run only; merged again, same result"

@@ -109,8 +109,8 @@ echo "stress: ownership checked ($((SECONDS - start)) s)"
 long=$(config stress 1500 "")
 run "$abcirl" run "$long" --out "$work/clean" -q
 [ "$code" -eq 0 ] || fail "the clean run exited $code"
-compare_clean() {  # folder: the same bytes as the clean run, timings.csv apart
-  diff -r -x timings.csv "$1/stress" "$work/clean/stress" >/dev/null ||
+compare_clean() {  # folder: the same bytes as the clean run, timings.csv.zst apart
+  diff -r -x 'timings.csv*' "$1/stress" "$work/clean/stress" >/dev/null ||
     fail "$2: the completed results differ from a clean run's"
 }
 signals=(INT TERM KILL INT TERM INT)
@@ -194,19 +194,27 @@ for trial in 1 2; do
   check_report "$out" "a rerun stopped by SIGINT"
 done
 # A full disk while the tables are assembled, after every run folder was replaced: short runs
-# whose largest file is an experiment-level table, and a file-size limit below it (8 KiB: the
-# run folders' largest file, a compressed steps table, is about 4.3 kB; the experiment's
-# scores.csv about 12.7 kB).
-small=$(config small 120 "")
-run "$abcirl" run "$small" --out "$work/full" -q
+# whose largest file is the experiment's sidecar, and a file-size limit below it (4 KiB: each run
+# folder's largest file, its obstacles, is about 2.7 kB; experiment.json of 48 runs about 5.4 kB).
+wide() {  # extra keys
+  local sets
+  sets=$(seq -s ', ' 1 24)
+  cat >"$work/wide.json" <<EOF
+{"name": "wide", "ais": [{"sigma": 0.55, "alpha": 0.72}, {"sigma": 0.62, "alpha": 0.98}],
+ "obstacle_sets": [$sets], "max_transitions": 30, "pooled_mle": false,
+ "methods": ["grid/exponential"]$1}
+EOF
+  echo "$work/wide.json"
+}
+run "$abcirl" run "$(wide "")" --out "$work/full" -q --per-step none
 [ "$code" -eq 0 ] || fail "a clean run of short runs exited $code"
 code=0
-bash -c "ulimit -S -f 8; trap '' XFSZ; exec '$abcirl' run '$(config small 120 ', "snapshot_steps": [5]')' --out '$work/full' -q" \
+bash -c "ulimit -S -f 4; trap '' XFSZ; exec '$abcirl' run '$(wide ', "snapshot_steps": [5]')' --out '$work/full' -q --per-step none" \
   >"$work/full.log" 2>&1 || code=$?
 [ "$code" -eq 2 ] || fail "a rerun on a full disk exited $code: $(cat "$work/full.log")"
 grep -q "File too large" "$work/full.log" || fail "a rerun on a full disk: $(cat "$work/full.log")"
-one_batch "$work/full/small" && fail "the full disk struck before any run folder was replaced"
-check_report "$work/full" "a rerun on a full disk" small
+one_batch "$work/full/wide" && fail "the full disk struck before any run folder was replaced"
+check_report "$work/full" "a rerun on a full disk" wide
 [ -z "$(partials "$work/full")" ] || fail "a rerun on a full disk left $(partials "$work/full")"
 echo "stress: mixing checked, $mixed folders of two batches refused ($((SECONDS - start)) s)"
 

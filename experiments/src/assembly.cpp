@@ -36,38 +36,6 @@ std::optional<int> held_out_closed_loop_seeds(const Json& first_run) {
   return config.at("closed_loop").at("seeds").get<int>();
 }
 
-// The experiment-level tables of `runs`, by file name: each run's table under the first run's
-// header.
-std::map<std::string, std::string> assembled_tables(const fs::path& out,
-                                                    const std::vector<std::string>& runs) {
-  std::map<std::string, std::string> tables;
-  for (const std::string& name : batch_tables()) {
-    std::string header;
-    std::string text;
-    for (const std::string& id : runs) {
-      // The table stored plain or compressed (older runs, and other writers, store it plain).
-      const fs::path table = stored_file(out / "runs" / id / (name + ".csv"));
-      const std::string run_text = read_text(table);
-      const std::size_t end = run_text.find('\n');
-      // Verified runs cannot fail this; it keeps an emptied table from silently dropping a run.
-      if (end == std::string::npos || (!header.empty() && run_text.compare(0, end + 1, header))) {
-        throw InputError(table.string() + ": " +
-                         (end == std::string::npos ? std::string("no header line")
-                                                   : "header differs from the first run's") +
-                         ": expected the table abcirl writes; rerun to recompute this run");
-      }
-      if (header.empty()) {
-        header = run_text.substr(0, end + 1);
-        text = header;
-      }
-      text.append(run_text, end + 1);
-    }
-    // Stored as the run folders store it: compressed for the large tables.
-    tables[table_file_name(name)] = stored_bytes(table_file_name(name), text);
-  }
-  return tables;
-}
-
 // The batch sidecar's text for `runs`. Every value is fixed by the runs' sidecars, which hold no
 // wall-clock time, so it is the same bytes whatever the thread count.
 std::string batch_sidecar(const fs::path& out, const Json& first_run,
@@ -93,8 +61,10 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
     run_sidecars[id] = fingerprint(text);
   }
   sidecar["seeds"] = seeds;
-  Json table_names = batch_tables();
-  table_names.push_back(kHeldOutTable);
+  // The tables of every run folder, which no experiment-level table repeats, and the tables
+  // fitted on some runs and scored on others, which only the experiment level has.
+  sidecar["run_tables"] = batch_tables();
+  Json table_names = Json::array({kHeldOutTable});
   if (held_out_closed_loop_seeds(first_run)) {
     table_names.push_back(kHeldOutClosedLoopTable);
     table_names.push_back(kClosedLoopPathsTable);
@@ -104,7 +74,7 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
   // a copy cut short, an edit, another batch's).
   Json checksums = Json::object();
   for (const auto& [name, text] : tables) {
-    if (name != kWallClockTable) checksums[name] = fingerprint(text);
+    if (!is_wall_clock_table(name)) checksums[name] = fingerprint(text);
   }
   sidecar["files"] = checksums;
   sidecar["run_sidecars"] = run_sidecars;
@@ -126,10 +96,10 @@ FieldEvaluation mode_of(const Json& first_run) {
 // The names of the files fitted on some runs and scored on the others: held_out.csv and, when
 // the config asks for the closed-loop check, its two tables.
 std::vector<std::string> fitted_file_names(const Json& first_run) {
-  std::vector<std::string> names = {std::string(kHeldOutTable) + ".csv"};
+  std::vector<std::string> names = {table_file_name(kHeldOutTable)};
   if (held_out_closed_loop_seeds(first_run)) {
-    names.push_back(std::string(kHeldOutClosedLoopTable) + ".csv");
-    names.push_back(std::string(kClosedLoopPathsTable) + ".csv");
+    names.push_back(table_file_name(kHeldOutClosedLoopTable));
+    names.push_back(table_file_name(kClosedLoopPathsTable));
   }
   return names;
 }
@@ -140,25 +110,28 @@ std::map<std::string, std::string> fitted_files(const fs::path& out, const Json&
                                                 const std::vector<std::string>& runs, int threads) {
   std::map<std::string, std::string> files;
   const FieldEvaluation mode = mode_of(first_run);
+  const auto store = [&files](const std::string& table, const std::string& text) {
+    files[table_file_name(table)] = stored_bytes(table_file_name(table), text);
+  };
   std::ostringstream held_out;
   write_held_out_table(held_out, out, runs, mode, threads);
-  files[std::string(kHeldOutTable) + ".csv"] = held_out.str();
+  store(kHeldOutTable, held_out.str());
   if (const std::optional<int> seeds = held_out_closed_loop_seeds(first_run)) {
     const ClosedLoopTables tables =
         held_out_closed_loop_tables(out, runs, first_run.at("config"), *seeds, mode, threads);
-    files[std::string(kHeldOutClosedLoopTable) + ".csv"] = tables.checks;
-    files[std::string(kClosedLoopPathsTable) + ".csv"] = tables.paths;
+    store(kHeldOutClosedLoopTable, tables.checks);
+    store(kClosedLoopPathsTable, tables.paths);
   }
   return files;
 }
 
-// Every top-level file of `runs` by name: the concatenated tables, the fitted files (`fitted`)
-// and the sidecar, whose checksums cover the others.
+// Every top-level file of `runs` by name: the fitted files (`fitted`) and the sidecar, whose
+// checksums cover them. The run folders' tables stay there: the experiment level repeats none
+// (docs/formats.md, "Results folders").
 std::map<std::string, std::string> assembled_files(
     const fs::path& out, const Json& first_run, const std::vector<std::string>& runs,
     const std::map<std::string, std::string>& fitted) {
-  std::map<std::string, std::string> files = assembled_tables(out, runs);
-  files.insert(fitted.begin(), fitted.end());
+  std::map<std::string, std::string> files = fitted;
   const std::string sidecar = batch_sidecar(out, first_run, runs, files);
   files[kBatchSidecar] = sidecar;
   return files;
@@ -172,7 +145,7 @@ OwnershipRecord record_of(const std::map<std::string, std::string>& files) {
   // Wall-clock times differ between reruns: the record, which must be the same bytes whatever
   // the thread count, leaves them out (timings.csv is abcirl's by name where a record exists).
   for (const auto& [name, text] : files) {
-    if (name != kWallClockTable) record.add(name, text);
+    if (!is_wall_clock_table(name)) record.add(name, text);
   }
   return record;
 }
@@ -210,13 +183,14 @@ void assemble(const fs::path& out, const Json& first_run, const std::vector<std:
   }
   record.write(out / kResultsRecord);
   for (AtomicFile* file : all) file->commit();
-  // A table that older versions stored plain and this one stores compressed: its plain copy,
-  // when abcirl wrote it, is stale.
-  for (const std::string& table : batch_tables()) {
-    const fs::path plain = out / (table + ".csv");
-    if (table_file_name(table) != plain.filename() && fs::is_regular_file(plain) &&
-        record.owns(plain.filename().string(), read_file(plain))) {
-      fs::remove(plain);
+  // What older versions wrote at the top level and this one does not (the run folders' tables
+  // repeated, a table stored plain that is now compressed): stale, removed when abcirl wrote it.
+  for (const std::string& name : top_level_files()) {
+    const fs::path stale = out / name;
+    // An old timings.csv has no checksum: it is abcirl's by name in a folder with a record.
+    if (!files.count(name) && fs::is_regular_file(stale) &&
+        (is_wall_clock_table(name) || record.owns(name, read_file(stale)))) {
+      fs::remove(stale);
     }
   }
   record_of(files).write(out / kResultsRecord);

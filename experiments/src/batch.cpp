@@ -58,10 +58,7 @@ const std::vector<std::string>& batch_tables() {
   return tables;
 }
 
-std::string table_file_name(const std::string& table) {
-  const bool compressed = table == "epsilon" || table == "snapshots" || table == "switching";
-  return table + (compressed ? ".csv.zst" : ".csv");
-}
+std::string table_file_name(const std::string& table) { return table + ".csv.zst"; }
 
 Shard parse_shard(std::string_view text) {
   const std::size_t slash = text.find('/');

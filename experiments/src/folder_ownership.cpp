@@ -21,14 +21,15 @@ using Json = nlohmann::json;
 
 std::vector<std::string> top_level_files() {
   std::vector<std::string> files;
+  // Older versions repeated the run folders' tables at the top level, plain or compressed.
   for (const std::string& table : batch_tables()) {
-    files.push_back(table_file_name(table));
-    // The plain name older versions stored a compressed table under.
-    if (table_file_name(table) != table + ".csv") files.push_back(table + ".csv");
+    files.push_back(table + ".csv");
+    files.push_back(table + ".csv" + std::string(kCompressedSuffix));
   }
-  files.push_back(std::string(kHeldOutTable) + ".csv");
-  files.push_back(std::string(kHeldOutClosedLoopTable) + ".csv");
-  files.push_back(std::string(kClosedLoopPathsTable) + ".csv");
+  for (const std::string table : {kHeldOutTable, kHeldOutClosedLoopTable, kClosedLoopPathsTable}) {
+    files.push_back(table_file_name(table));
+    files.push_back(table + ".csv");  // stored plain by older versions
+  }
   files.push_back(kBatchSidecar);
   return files;
 }
@@ -154,7 +155,7 @@ void check_folder_owner(const fs::path& out, const FolderOwner& owner, bool repl
   }
   for (const std::string& name : top_level_files()) {
     // timings.csv (wall-clock, no checksum) is abcirl's by name in a folder with a record.
-    if (name == kWallClockTable && record) continue;
+    if (is_wall_clock_table(name) && record) continue;
     if (const std::optional<std::string> problem =
             foreign_file_problem(out, record ? &*record : nullptr, name)) {
       // --replace replaces another batch of abcirl's, never someone's file.
@@ -184,7 +185,7 @@ std::optional<std::string> run_folder_foreign_problem(const fs::path& folder) {
     if (fs::is_directory(entry.symlink_status())) continue;
     const std::string relative = fs::relative(entry.path(), folder).generic_string();
     const bool known = is_run_file_name(relative) && fs::is_regular_file(entry.symlink_status());
-    const bool recorded = !listed || relative == kRunSidecar || relative == kWallClockTable ||
+    const bool recorded = !listed || relative == kRunSidecar || is_wall_clock_table(relative) ||
                           (listed->is_object() && listed->contains(relative));
     if (!known || !recorded) {
       return entry.path().string() +

@@ -17,6 +17,7 @@
 #include <abcirl/core/version.h>
 #include <abcirl/experiments/commands.h>
 #include <abcirl/experiments/methods.h>
+#include <abcirl/results/experiment_table.h>
 
 namespace abcirl {
 namespace {
@@ -240,6 +241,41 @@ void execute_merge(const MergeCommand& command) {
   std::cerr << "merged " << command.sources.size() << " folders into " << command.out << '\n';
 }
 
+// A table or run name: a plain name (core/path_name.h), never a path out of the folder.
+const CLI::Validator kPlainName(
+    [](const std::string& name) { return path_name_problem(name).value_or(std::string()); },
+    "NAME");
+
+// `abcirl table`: one table of a results folder as CSV on standard output, for other tools.
+struct TableCommand {
+  CLI::App* app = nullptr;
+  std::string folder;
+  std::string table;
+  std::optional<std::string> run;
+};
+
+void add_table_command(CLI::App& app, TableCommand& command) {
+  command.app = app.add_subcommand(
+      "table", "Print one table of an experiment's results as CSV (docs/formats.md)");
+  command.app->add_option("folder", command.folder, "An experiment's results folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  command.app->add_option("table", command.table, "The table's name: r2, scores, held_out, ...")
+      ->required()
+      ->check(kPlainName);
+  command.app
+      ->add_option("--run", command.run,
+                   "Only this run folder's table (e.g. ai1-set01); default: every run's")
+      ->check(kPlainName);
+}
+
+void execute_table(const TableCommand& command) {
+  // Read whole before anything is printed: a table that fails verification prints nothing.
+  const std::string text = experiment_table_text(command.folder, command.table, command.run);
+  std::cout << text << std::flush;
+  if (!std::cout) throw UsageError("standard output: cannot write the table");
+}
+
 // `abcirl methods`: what the registries hold.
 void print_methods() {
   std::cout << "schemes:\n";
@@ -267,6 +303,8 @@ int run_main(int argc, char** argv) {
   add_infer_command(app, infer);
   MergeCommand merge;
   add_merge_command(app, merge);
+  TableCommand table;
+  add_table_command(app, table);
   CLI::App* methods = app.add_subcommand("methods", "List the registered schemes and kernels");
 
   if (const std::optional<int> code = parse_command_line(app, argc, argv)) return *code;
@@ -279,6 +317,8 @@ int run_main(int argc, char** argv) {
     execute_infer(infer);
   } else if (*merge.app) {
     execute_merge(merge);
+  } else if (*table.app) {
+    execute_table(table);
   } else if (*methods) {
     print_methods();
   }

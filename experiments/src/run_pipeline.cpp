@@ -190,6 +190,17 @@ class StepFiles : public StepSink {
   std::vector<Files> files_;
 };
 
+// run.json's text: one key a line, each value compact. Programs read it whole, people key by key
+// (`jq . run.json` indents it); indented, the run sidecars took an eighth of the study's results
+// (docs/formats.md, "Results of an experiment").
+std::string one_key_a_line(const Json& sidecar) {
+  std::string text = "{";
+  for (const auto& [key, value] : sidecar.items()) {
+    text += (text.size() > 1 ? ",\n  " : "\n  ") + Json(key).dump() + ": " + value.dump();
+  }
+  return text + "\n}\n";
+}
+
 // The run's sidecar, written last into `folder`: it marks the run complete and records the
 // checksum of every file (docs/formats.md, run.json).
 void write_run_sidecar(const fs::path& folder, const BatchSpec& spec, const RunTask& task,
@@ -214,8 +225,8 @@ void write_run_sidecar(const fs::path& folder, const BatchSpec& spec, const RunT
   sidecar["batch_runs"] = batch_runs;
   // What reuse and merge verify before they trust this run (a truncated or emptied table).
   sidecar["files"] = folder_checksums(folder);
-  sidecar["timing_rows"] = table_rows(read_file(folder / kWallClockTable));
-  write_text(folder / kRunSidecar, sidecar.dump(2) + "\n");
+  sidecar["timing_rows"] = table_rows(read_text(folder / kWallClockTable));
+  write_text(folder / kRunSidecar, one_key_a_line(sidecar));
 }
 
 // "run <id>: ..." for each pooled fit that failed and is written n/a.
@@ -307,16 +318,18 @@ AnalysisOptions analysis_options_of(const BatchSpec& spec, const RunTask& task,
 }
 
 // The run's attribution.csv rows: the switching fit's candidate rules and, when the config asks
-// for them, the ablations (timed in `timings`).
-std::vector<AttributionEntry> attribution_rows_of(const BatchSpec& spec,
-                                                  const SwitchingAnalysis& switching,
-                                                  const SwitchingResult& attribution,
-                                                  std::vector<TimingRow>& timings) {
-  std::vector<AttributionEntry> rows = attribution_entries(attribution, switching.options());
+// for them, the ablations (timed in `timings`). The ablations' rows point into their fits, which
+// the returned value holds: they live until the tables are written.
+Ablations attribution_rows_of(const BatchSpec& spec, const SwitchingAnalysis& switching,
+                              const SwitchingResult& attribution, std::vector<TimingRow>& timings) {
+  Ablations rows;
+  rows.entries = attribution_entries(attribution, switching.options());
   if (spec.switching.ablations) {
     const auto start = std::chrono::steady_clock::now();
-    const Ablations ablations = ablation_entries(switching, attribution);
-    rows.insert(rows.end(), ablations.entries.begin(), ablations.entries.end());
+    Ablations ablations = ablation_entries(switching, attribution);
+    // Moving the vector keeps its elements where they are, so the entries stay valid.
+    rows.fits = std::move(ablations.fits);
+    rows.entries.insert(rows.entries.end(), ablations.entries.begin(), ablations.entries.end());
     timings.push_back({"switching", "switching-ablations", seconds_since(start), 0});
   }
   return rows;
@@ -395,13 +408,12 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
     }
   }
   timings.push_back({"switching", "switching", switching.seconds(), attribution.lmdp_evaluations});
-  const std::vector<AttributionEntry> attribution_rows =
-      attribution_rows_of(spec, switching, attribution, timings);
+  const Ablations attribution_rows = attribution_rows_of(spec, switching, attribution, timings);
   const BehaviourTables behaviour = behaviour_tables(spec, task, analysed, results, mle, timings);
 
   write_run_tables(
       folder, {task, summarize(analysed, spec.world), results, analysis.baselines(), mle, timings,
-               calibration, trajectory, attribution_rows, attribution, prior, behaviour});
+               calibration, trajectory, attribution_rows.entries, attribution, prior, behaviour});
   if (task.seed) {
     // A simulated run stores its trajectory with the initial obstacle state (docs/model.md 1).
     write_trajectory(

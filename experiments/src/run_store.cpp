@@ -10,6 +10,7 @@
 
 #include "folder_ownership.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/core/hash.h>
@@ -70,7 +71,7 @@ std::map<std::string, std::string> folder_checksums(const fs::path& folder) {
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(folder)) {
     if (!entry.is_regular_file()) continue;
     const std::string relative = fs::relative(entry.path(), folder).generic_string();
-    if (relative == kRunSidecar || relative == kWallClockTable) continue;
+    if (relative == kRunSidecar || is_wall_clock_table(relative)) continue;
     checksums[relative] = fingerprint(read_file(entry.path()));
   }
   return checksums;
@@ -108,9 +109,9 @@ std::optional<std::string> run_folder_problem(const fs::path& run_folder) {
     }
   }
   // Wall-clock times differ between reruns, so run.json records the row count, not a checksum.
-  const fs::path timings = run_folder / kWallClockTable;
+  const fs::path timings = stored_file(run_folder / "timings.csv");
   try {
-    const std::string text = read_file(timings);
+    const std::string text = read_text(timings);
     if (CsvTable::parse(text, timings.string()).rows().size() != timing_rows || text.empty() ||
         text.back() != '\n') {
       return timings.string() + ": not the " + std::to_string(timing_rows) +

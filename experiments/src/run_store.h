@@ -21,7 +21,12 @@ inline constexpr const char* kRunSidecar = "run.json";
 inline constexpr const char* kBatchSidecar = "experiment.json";
 /// The one table of wall-clock times, which differs between reruns: checksums leave it out
 /// (run.json records its row count instead), so that sidecars are the same bytes every time.
-inline constexpr const char* kWallClockTable = "timings.csv";
+/// Stored compressed, as every table is (docs/formats.md).
+inline constexpr const char* kWallClockTable = "timings.csv.zst";
+/// True for the wall-clock table's name, compressed or, as older versions stored it, plain.
+inline bool is_wall_clock_table(std::string_view name) {
+  return name == kWallClockTable || name == "timings.csv";
+}
 
 std::string_view to_string(PerStepOutput output);
 

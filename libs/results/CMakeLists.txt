@@ -4,6 +4,6 @@
 # folders and per-method files, the loader of a whole results folder, and the reading of its
 # files verified against the checksums its sidecars record.
 abcirl_add_library(results
-  SOURCES src/demonstrator_estimates.cpp src/load_results.cpp src/method_description.cpp src/naming.cpp src/verified_files.cpp
+  SOURCES src/demonstrator_estimates.cpp src/experiment_table.cpp src/load_results.cpp src/method_description.cpp src/naming.cpp src/verified_files.cpp
   PUBLIC abcirl::world
   PRIVATE nlohmann_json::nlohmann_json)

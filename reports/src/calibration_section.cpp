@@ -215,8 +215,8 @@ std::vector<Record> read_method_rows(const CsvTable& table, ReadRest read_rest) 
   return rows;
 }
 
-std::vector<R2Record> read_r2_rows(const fs::path& path) {
-  const CsvTable table = read_verified_table(path);
+std::vector<R2Record> read_r2_rows(const fs::path& folder) {
+  const CsvTable table = read_run_tables(folder, "r2.csv");
   const std::size_t predictor = table.column("predictor"), r2 = table.column("r2");
   return read_method_rows<R2Record>(table, [&](const CsvRow& row, R2Record& record) {
     record.predictor = row.text(predictor);
@@ -225,8 +225,8 @@ std::vector<R2Record> read_r2_rows(const fs::path& path) {
 }
 
 // What the grid comparison reads of an estimates.csv: the alpha estimates.
-std::vector<EstimateRecord> read_estimate_rows(const fs::path& path) {
-  const CsvTable table = read_verified_table(path);
+std::vector<EstimateRecord> read_estimate_rows(const fs::path& folder) {
+  const CsvTable table = read_run_tables(folder, "estimates.csv");
   const std::size_t alpha = table.column("alpha");
   return read_method_rows<EstimateRecord>(table, [&](const CsvRow& row, EstimateRecord& record) {
     if (row.text(alpha) != "n/a") record.alpha = row.number(alpha);
@@ -241,8 +241,8 @@ std::string sensitivity_tables(const ResultSet& results, const fs::path& folder)
   const auto study = std::find_if(results.experiments.begin(), results.experiments.end(),
                                   [&](const ExperimentResults& e) { return e.name == study_name; });
   if (study == results.experiments.end()) return "";
-  const GridSensitivity grids = compare_grids(*study, read_r2_rows(folder / "r2.csv"),
-                                              read_estimate_rows(folder / "estimates.csv"));
+  const GridSensitivity grids =
+      compare_grids(*study, read_r2_rows(folder), read_estimate_rows(folder));
   MarkdownTable table(
       {{"method"}, {"AI"}, {"study grid", Align::kRight}, {"fine grid", Align::kRight}});
   for (const GridSensitivity::Medians& row : grids.medians) {
@@ -330,7 +330,7 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
         "the APF runs where its set is not empty and from `reference` elsewhere.\n\n";
     for (const fs::path& folder : calibration) {
       const std::vector<CalibrationRecord> records =
-          read_calibration_table(read_verified_table(folder / "calibration.csv"));
+          read_calibration_table(read_run_tables(folder, "calibration.csv"));
       const std::string name = code_span(folder.filename().string());
       text += "### " + name + "\n\n" + calibration_opening(records) +
               demonstrator_comparison(records) +
@@ -371,7 +371,7 @@ std::optional<Figure> calibration_coverage_figure(const ResultSet& results) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   if (calibration.empty()) return std::nullopt;
   return coverage_figure(
-      read_calibration_table(read_verified_table(calibration.front() / "calibration.csv")));
+      read_calibration_table(read_run_tables(calibration.front(), "calibration.csv")));
 }
 
 namespace {
@@ -435,7 +435,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   if (calibration.empty()) return std::nullopt;
   const std::vector<CalibrationGroup> groups = calibration_groups(
-      read_calibration_table(read_verified_table(calibration.front() / "calibration.csv")));
+      read_calibration_table(read_run_tables(calibration.front(), "calibration.csv")));
   if (groups.empty()) return std::nullopt;
   Figure figure;
   figure.name = kRankFigure;

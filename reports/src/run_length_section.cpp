@@ -7,6 +7,7 @@
 #include <abcirl/report/behaviour_sections.h>
 #include <abcirl/report/figure_layout.h>
 #include <abcirl/report/section_helpers.h>
+#include <abcirl/results/verified_files.h>
 
 namespace abcirl::report {
 namespace {
@@ -30,9 +31,9 @@ RunLengthData data_of(const ResultSet& results) {
   if (!data.full) return data;
   const auto input = [](const ExperimentResults& experiment) {
     RunLengthInput in{experiment.max_transitions, &experiment, {}};
-    if (std::filesystem::exists(experiment.folder / "calibration.csv")) {
+    if (stores_run_tables(experiment.folder, "calibration.csv")) {
       for (const CalibrationRecord& record :
-           read_calibration_table(experiment.folder / "calibration.csv")) {
+           read_calibration_table(read_run_tables(experiment.folder, "calibration.csv"))) {
         const auto value = [](const Measured& width) {
           return width.exists() ? std::optional<double>(width.value) : std::nullopt;
         };

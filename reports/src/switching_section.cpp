@@ -48,11 +48,11 @@ double number_or_missing(const CsvRow& row, std::size_t column) {
   return row.text(column) == "n/a" ? kMissing : row.number(column);
 }
 
-std::vector<AttributionRow> read_attribution(const fs::path& path) {
-  const CsvTable table = read_verified_table(path);
+std::vector<AttributionRow> read_attribution(const fs::path& folder) {
+  const CsvTable table = read_run_tables(folder, "attribution.csv");
   // abcirl writes a row for every run: a header alone is a table cut short or emptied.
   if (table.rows().empty()) {
-    throw InputError(path.string() + ": no rows (a header only): expected one for every run");
+    throw InputError(table.source() + ": no rows (a header only): expected one for every run");
   }
   std::vector<AttributionRow> rows;
   const auto column = [&](const char* name) { return table.column(name); };
@@ -209,7 +209,7 @@ std::vector<fs::path> rule_study_folders(const fs::path& root) {
   for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
     const fs::path sidecar = entry.path() / "experiment.json";
     if (!entry.is_directory() || !fs::exists(sidecar) ||
-        !fs::exists(entry.path() / "attribution.csv")) {
+        !stores_run_tables(entry.path(), "attribution.csv")) {
       continue;
     }
     try {
@@ -228,7 +228,7 @@ std::vector<fs::path> rule_study_folders(const fs::path& root) {
 // and the baselines): the median [quartiles] of each score over the runs, and how often BIC
 // chose each candidate.
 std::string rule_study_table(const fs::path& folder) {
-  const CsvTable table = read_verified_table(folder / "attribution.csv");
+  const CsvTable table = read_run_tables(folder, "attribution.csv");
   const auto column = [&](const char* name) { return table.column(name); };
   struct Group {
     std::string experiment, role, model;
@@ -285,7 +285,7 @@ std::string rule_study_table(const fs::path& folder) {
 
 // The learned rules as fitted (the candidate rows): median dwell summary and hazard.
 std::string learned_rule_table(const fs::path& folder) {
-  const CsvTable table = read_verified_table(folder / "attribution.csv");
+  const CsvTable table = read_run_tables(folder, "attribution.csv");
   const auto column = [&](const char* name) { return table.column(name); };
   std::map<std::pair<int, std::string>, std::vector<const CsvRow*>> rules;
   for (const CsvRow& row : table.rows()) {
@@ -423,9 +423,10 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
   // AUROC): the typical one is the median, the hardest the lowest.
   std::vector<SwitchingExample> examples;
   for (const ExperimentResults& experiment : results.experiments) {
-    const fs::path path = experiment.folder / "attribution.csv";
-    if (!experiment.has_secondary() || !fs::exists(path)) continue;
-    for (const AttributionRow& row : read_attribution(path)) {
+    if (!experiment.has_secondary() || !stores_run_tables(experiment.folder, "attribution.csv")) {
+      continue;
+    }
+    for (const AttributionRow& row : read_attribution(experiment.folder)) {
       if (!(row.true_share > 0.0) || !std::isfinite(row.f1)) continue;
       examples.push_back(
           {&experiment, row.ai, row.set, row.f1, std::isfinite(row.auroc) ? row.auroc : 0.0});
@@ -504,9 +505,8 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
   std::map<std::string, std::vector<AttributionRow>> tables;
   std::string model;
   for (const ExperimentResults& experiment : results.experiments) {
-    const fs::path path = experiment.folder / "attribution.csv";
-    if (!fs::exists(path)) continue;
-    tables[experiment.name] = read_attribution(path);
+    if (!stores_run_tables(experiment.folder, "attribution.csv")) continue;
+    tables[experiment.name] = read_attribution(experiment.folder);
     if (!tables[experiment.name].empty()) model = tables[experiment.name].front().model;
   }
   if (tables.empty()) return "";

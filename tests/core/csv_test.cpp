@@ -38,6 +38,32 @@ TEST(CsvTable, ABadNumberNamesFileLineColumnNameAndText) {
   EXPECT_EQ(table.rows()[0].integer(2), 3);
 }
 
+TEST(CsvTable, AConcatenationKeepsEachRowsFileAndLine) {
+  std::vector<CsvTable> parts;
+  parts.push_back(CsvTable::parse("x,y\n1,2\n", "runs/a/t.csv"));
+  parts.push_back(CsvTable::parse("# c\nx,y\n3,4\n5,six\n", "runs/b/t.csv"));
+  const CsvTable table = CsvTable::concatenate(std::move(parts), "runs/*/t.csv");
+  EXPECT_EQ(table.source(), "runs/*/t.csv");
+  EXPECT_THAT(table.header(), ::testing::ElementsAre("x", "y"));
+  ASSERT_EQ(table.rows().size(), 3u);
+  EXPECT_EQ(table.rows()[1].text(0), "3");
+  EXPECT_EQ(table.rows()[2].line(), 4u);
+  EXPECT_THAT(input_error_of([&] { table.rows()[2].number(1); }), HasSubstr("runs/b/t.csv:4:2"));
+  EXPECT_EQ(table.rows()[0].where(1), "runs/a/t.csv:2:2");
+  EXPECT_THAT(input_error_of([&] { table.column("z"); }), HasSubstr("runs/*/t.csv"));
+}
+
+TEST(CsvTable, AConcatenationRefusesAPartWithAnotherHeader) {
+  std::vector<CsvTable> parts;
+  parts.push_back(CsvTable::parse("x,y\n1,2\n", "runs/a/t.csv"));
+  parts.push_back(CsvTable::parse("x,z\n3,4\n", "runs/b/t.csv"));
+  EXPECT_THAT(input_error_of([&] { CsvTable::concatenate(std::move(parts), "t.csv"); }),
+              HasSubstr("runs/b/t.csv:1: header differs from runs/a/t.csv's"));
+  const CsvTable empty = CsvTable::concatenate({}, "t.csv");
+  EXPECT_TRUE(empty.header().empty());
+  EXPECT_TRUE(empty.rows().empty());
+}
+
 TEST(CsvTable, NumbersMustBeFiniteDecimalText) {
   const CsvTable table =
       CsvTable::parse("v\ninf\nnan\n-infinity\n1e400\n0x10\n 1\n1 \n--1\n", "data.csv");

@@ -9,6 +9,8 @@
 #include <abcirl/core/csv.h>
 #include <abcirl/core/error.h>
 #include <abcirl/experiments/commands.h>
+#include <abcirl/results/experiment_table.h>
+#include <abcirl/results/verified_files.h>
 
 namespace abcirl {
 namespace {
@@ -28,8 +30,8 @@ ExperimentConfig small_config() {
 }
 
 void expect_same_files(const fs::path& a, const fs::path& b) {
-  const auto left = testing::files_under(a, "timings.csv");
-  const auto right = testing::files_under(b, "timings.csv");
+  const auto left = testing::files_under(a, "timings.csv.zst");
+  const auto right = testing::files_under(b, "timings.csv.zst");
   ASSERT_FALSE(left.empty());
   ASSERT_EQ(left.size(), right.size());
   for (const auto& [path, text] : left) {
@@ -47,9 +49,14 @@ TEST(Batch, OutputIsByteIdenticalForOneAndTwoThreads) {
   run_experiment(config, folder.path() / "one", {}, one);
   run_experiment(config, folder.path() / "two", {}, two);
   expect_same_files(folder.path() / "one" / "small", folder.path() / "two" / "small");
+  // Each table once: in every run folder, never repeated at the experiment level.
   for (const std::string& table : batch_tables()) {
-    EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / table_file_name(table))) << table;
+    EXPECT_TRUE(fs::exists(folder.path() / "one/small/runs/ai1-set01" / table_file_name(table)))
+        << table;
+    EXPECT_FALSE(fs::exists(folder.path() / "one" / "small" / table_file_name(table))) << table;
+    EXPECT_FALSE(fs::exists(folder.path() / "one" / "small" / (table + ".csv"))) << table;
   }
+  EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / "held_out.csv.zst"));
   EXPECT_TRUE(fs::exists(folder.path() / "one" / "small" / "experiment.json"));
   EXPECT_TRUE(fs::exists(folder.path() / "one/small/runs/ai1-set01/steps"));
   EXPECT_FALSE(fs::exists(folder.path() / "one/small/runs/ai1-set02/steps"));  // set 1 only
@@ -77,26 +84,24 @@ TEST(Batch, ARerunReusesFinishedRunsAndChangesNothing) {
   testing::TemporaryFolder folder;
   const ExperimentConfig config = small_config();
   run_experiment(config, folder.path(), {}, {});
-  const auto before = testing::files_under(folder.path(), "timings.csv");
+  const auto before = testing::files_under(folder.path(), "timings.csv.zst");
   fs::remove_all(folder.path() / "small" / "runs" / "ai2-set01");  // as if never finished
   const BatchReport report = run_experiment(config, folder.path(), {}, {});
   EXPECT_EQ(report.reused, 3);
   EXPECT_EQ(report.computed, 1);
-  EXPECT_EQ(testing::files_under(folder.path(), "timings.csv"), before);
+  EXPECT_EQ(testing::files_under(folder.path(), "timings.csv.zst"), before);
 }
 
-// A rerun with another configuration keeps the old experiment-level tables and sidecar until
-// the new ones are complete: a rerun that stops early (here: a shard, which never assembles; an
-// interrupt or a full disk would do the same) leaves the previous results whole.
-TEST(Batch, ARerunWithAnotherConfigKeepsTheOldTablesUntilTheNewAreComplete) {
+// A rerun with another configuration keeps the old sidecar and experiment-level tables until the
+// new ones are complete: a rerun that stops early (here: a shard, which never assembles; an
+// interrupt or a full disk would do the same) leaves a folder that readers refuse, naming the
+// replaced run, rather than one that mixes two batches.
+TEST(Batch, ARerunWithAnotherConfigKeepsTheOldSidecarUntilTheNewRunsAreComplete) {
   testing::TemporaryFolder folder;
   run_experiment(small_config(), folder.path(), {}, {});
   const fs::path out = folder.path() / "small";
   ASSERT_TRUE(fs::exists(out / "experiment.json"));
-  std::map<std::string, std::string> old_tables;
-  for (const std::string& table : batch_tables()) {
-    old_tables[table] = read_file(out / table_file_name(table));
-  }
+  const std::string old_held_out = read_file(out / "held_out.csv.zst");
   const std::string old_sidecar = read_file(out / "experiment.json");
   ExperimentConfig changed = small_config();
   changed.world.max_transitions = 100;
@@ -105,15 +110,49 @@ TEST(Batch, ARerunWithAnotherConfigKeepsTheOldTablesUntilTheNewAreComplete) {
   const BatchReport report = run_experiment(changed, folder.path(), {}, first_half);
   EXPECT_EQ(report.computed, 2);
   EXPECT_EQ(read_file(out / "experiment.json"), old_sidecar);
-  for (const std::string& table : batch_tables()) {
-    EXPECT_EQ(read_file(out / table_file_name(table)), old_tables.at(table)) << table;
-  }
-  // The whole rerun replaces them; the same configuration again keeps its tables.
+  EXPECT_EQ(read_file(out / "held_out.csv.zst"), old_held_out);
+  const std::string refused = testing::input_error_of([&] { read_run_tables(out, "r2.csv"); });
+  EXPECT_NE(refused.find("runs/ai1-set01/run.json: checksum"), std::string::npos) << refused;
+  // The whole rerun completes the folder; the same configuration again keeps its tables.
   run_experiment(changed, folder.path(), {}, {});
   EXPECT_NE(read_file(out / "experiment.json"), old_sidecar);
-  const auto before = testing::files_under(out, "timings.csv");
+  EXPECT_NO_THROW(read_run_tables(out, "r2.csv"));
+  const auto before = testing::files_under(out, "timings.csv.zst");
   run_experiment(changed, folder.path(), {}, first_half);
-  EXPECT_EQ(testing::files_under(out, "timings.csv"), before);
+  EXPECT_EQ(testing::files_under(out, "timings.csv.zst"), before);
+}
+
+// The ablations' rows of attribution.csv describe their own fits, which must outlive the rows
+// until the table is written: the fixed rule's dwell summary is its 10 steps, on every run and
+// whatever the thread count.
+TEST(Batch, AblationRowsDescribeTheirOwnFits) {
+  testing::TemporaryFolder folder;
+  const ExperimentConfig config = parse_experiment_config(R"({
+    "name": "ablations", "ais": [{"sigma": 0.55, "alpha": 0.72}], "obstacle_sets": [1, 2],
+    "max_transitions": 300, "pooled_mle": false, "methods": ["grid/exponential"],
+    "secondary": {"alpha": 1.0, "trigger_distance": 1.0, "engaged_steps": 10},
+    "switching": {"models": ["fixed"], "ablations": true}})",
+                                                          "ablations.json");
+  ExecutionOptions two;
+  two.threads = 2;
+  run_experiment(config, folder.path() / "one", {}, {});
+  run_experiment(config, folder.path() / "two", {}, two);
+  const fs::path out = folder.path() / "one" / "ablations";
+  EXPECT_EQ(experiment_table_text(out, "attribution"),
+            experiment_table_text(folder.path() / "two" / "ablations", "attribution"));
+  const CsvTable table = read_run_tables(out, "attribution.csv");
+  int fixed_ablations = 0;
+  for (const CsvRow& row : table.rows()) {
+    if (row.text(table.column("role")) != "ablation" || row.text(table.column("rule")) != "fixed") {
+      continue;
+    }
+    ++fixed_ablations;
+    for (const char* column : {"dwell_mean", "dwell_q10", "dwell_q90"}) {
+      EXPECT_EQ(row.number(table.column(column)), 10.0) << column << " " << row.where(0);
+    }
+    EXPECT_EQ(row.number(table.column("dwell_sd")), 0.0) << row.where(0);
+  }
+  EXPECT_EQ(fixed_ablations, 2 * 3);  // trigger 0.8, 1.2 and off, on each of the two runs
 }
 
 TEST(Batch, MergeRefusesMissingRuns) {
@@ -122,7 +161,8 @@ TEST(Batch, MergeRefusesMissingRuns) {
   options.shard = {1, 2};
   run_experiment(small_config(), folder.path(), {}, options);
   EXPECT_THROW(merge_results({folder.path() / "small"}, folder.path() / "merged"), InputError);
-  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "r2.csv"));
+  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "held_out.csv.zst"));
+  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "experiment.json"));
 }
 
 TEST(Batch, ShardFlagsAreValidated) {
@@ -248,7 +288,7 @@ TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
   infer_trajectories(
       {{folder.path() / "human.transitions.csv", folder.path() / "human.obstacles.csv"}}, request,
       folder.path() / "infer", {PerStepOutput::kAll, false}, {});
-  const std::string attribution = read_file(folder.path() / "infer/attribution.csv");
+  const std::string attribution = experiment_table_text(folder.path() / "infer", "attribution");
   EXPECT_NE(attribution.find("no recorded labels"), std::string::npos) << attribution;
   const CsvTable labelled = CsvTable::read(run / "switching.csv");
   const CsvTable inferred = CsvTable::read(folder.path() / "infer/runs/human/switching.csv");
@@ -260,7 +300,7 @@ TEST(Batch, InferWithoutLabelsUsesTheSwitchingFit) {
     EXPECT_EQ(inferred.rows()[k].text(3), labelled.rows()[k].text(3)) << "step " << k;
     inferred_primary += inferred.rows()[k].text(3) == "primary" ? 1 : 0;
   }
-  const CsvTable r2 = CsvTable::read(folder.path() / "infer/r2.csv");
+  const CsvTable r2 = read_run_tables(folder.path() / "infer", "r2.csv");
   bool found = false;
   for (const CsvRow& row : r2.rows()) {
     if (row.text(r2.column("subset")) != "primary") continue;
@@ -284,7 +324,7 @@ TEST(Batch, OneFitDoesNotAbortTheBatch) {
                                                           "fits.json");
   const BatchReport report = run_experiment(config, folder.path(), {}, {});
   EXPECT_EQ(report.computed, 4);
-  const CsvTable estimates = CsvTable::read(folder.path() / "fits" / "estimates.csv");
+  const CsvTable estimates = read_run_tables(folder.path() / "fits", "estimates.csv");
   int fits = 0;
   for (const CsvRow& row : estimates.rows()) {
     if (row.text(estimates.column("method")) != "mle") continue;

@@ -8,6 +8,8 @@
 #include <abcirl/core/error.h>
 #include <abcirl/evaluation/calibration.h>
 #include <abcirl/experiments/commands.h>
+#include <abcirl/results/experiment_table.h>
+#include <abcirl/results/verified_files.h>
 
 namespace abcirl {
 namespace {
@@ -109,12 +111,14 @@ TEST(Calibration, ARunWritesEveryMethodsCalibrationAndTheSameBytesOnTwoThreads) 
   two.threads = 2;
   run_experiment(config, folder.path() / "one", {}, one);
   run_experiment(config, folder.path() / "two", {}, two);
-  const fs::path table = folder.path() / "one" / "cal" / "calibration.csv";
-  EXPECT_EQ(read_file(table), read_file(folder.path() / "two" / "cal" / "calibration.csv"));
-  EXPECT_EQ(read_file(folder.path() / "one" / "cal" / "estimates.csv"),
-            read_file(folder.path() / "two" / "cal" / "estimates.csv"));
+  const fs::path first = folder.path() / "one" / "cal";
+  const fs::path second = folder.path() / "two" / "cal";
+  for (const char* table : {"calibration", "estimates"}) {
+    EXPECT_EQ(experiment_table_text(first, table), experiment_table_text(second, table)) << table;
+  }
   EXPECT_TRUE(fs::exists(folder.path() / "one/cal/runs/lmdp-draw004-set02/run.json"));
-  const std::vector<CalibrationRecord> records = read_calibration_table(table);
+  const std::vector<CalibrationRecord> records =
+      read_calibration_table(read_run_tables(first, "calibration.csv"));
   // 8 runs x (grid, smc, likelihood, mle, mle-robust, reference), and apf-exact on the 4 APF
   // runs.
   ASSERT_EQ(records.size(), 52u);

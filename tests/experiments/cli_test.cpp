@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sys/wait.h>
@@ -179,6 +180,49 @@ TEST_F(Cli, ASecondProcessOnABusyResultsFolderExitsWithTwo) {
   EXPECT_TRUE(fs::is_empty(out() / "tiny"));
 }
 
+// `abcirl table` prints an experiment's table over its run folders, each verified, as plain CSV:
+// one header, then every run's rows in run order; nothing when a part fails verification.
+TEST_F(Cli, TablePrintsTheRunFoldersTableOnceVerified) {
+  std::string config = kConfig;
+  config.replace(config.find("[1]"), 3, "[1, 2]");
+  ASSERT_EQ(
+      run_command("run " + write_config(config).string() + " -q --out " + out().string()).exit_code,
+      0);
+  const fs::path tiny = out() / "tiny";
+  const std::string first = read_text(tiny / "runs" / "ai1-set01" / "r2.csv.zst");
+  const std::string second = read_text(tiny / "runs" / "ai1-set02" / "r2.csv.zst");
+  const std::string header = first.substr(0, first.find('\n') + 1);
+  ASSERT_EQ(second.substr(0, header.size()), header);
+  const fs::path printed = folder_.path() / "printed.csv";
+  const auto table = [&](const std::string& arguments) {
+    // Standard output alone, in a file: the table, without the messages.
+    const std::string command = std::string(ABCIRL_EXECUTABLE) + " table " + tiny.string() + " " +
+                                arguments + " >" + printed.string() + " 2>/dev/null";
+    const int status = std::system(command.c_str());
+    return CommandResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(printed)};
+  };
+  CommandResult result = table("r2");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(result.output, first + second.substr(header.size()));
+  result = table("r2 --run ai1-set02");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(result.output, second);
+  EXPECT_EQ(table("held_out").output, read_text(tiny / "held_out.csv.zst"));
+
+  EXPECT_EQ(table("../tiny/r2").exit_code, 2);
+  EXPECT_EQ(table("r2 --run ..").exit_code, 2);
+  result = run_command("table " + tiny.string() + " no_such_table");
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.output, HasSubstr((tiny / "no_such_table.csv").string() + ": not found"));
+  const fs::path edited = tiny / "runs" / "ai1-set02" / "r2.csv.zst";
+  write_text_atomically(edited, second + second.substr(header.size()));
+  result = table("r2");
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_EQ(result.output, "");
+  EXPECT_THAT(run_command("table " + tiny.string() + " r2").output,
+              HasSubstr(edited.string() + ": checksum"));
+}
+
 // A rerun with other output options on a full disk (a 1 KiB file-size limit stands in for
 // it) fails with exit 2 and leaves the previous tables and sidecar exactly as they were.
 TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
@@ -188,8 +232,9 @@ TEST_F(Cli, AFailedRerunLeavesThePreviousTablesAsTheyWere) {
   for (const auto& entry : fs::directory_iterator(out() / "tiny")) {
     if (entry.is_regular_file()) before[entry.path().filename()] = read_file(entry.path());
   }
-  // and held_out.csv, experiment.json and the record of what abcirl wrote
-  ASSERT_EQ(before.size(), batch_tables().size() + 3);
+  // held_out.csv.zst, experiment.json and the record of what abcirl wrote: the run folders'
+  // tables are not repeated here
+  ASSERT_EQ(before.size(), 3u);
   const std::string limited = "ulimit -S -f 1; trap '' XFSZ; exec " +
                               std::string(ABCIRL_EXECUTABLE) + " " + run + " --per-step all";
   const std::string command = "bash -c \"" + limited + "\" 2>&1";

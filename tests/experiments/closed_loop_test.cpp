@@ -6,8 +6,10 @@
 
 #include "support/test_support.h"
 #include <abcirl/core/atomic_file.h>
+#include <abcirl/core/compressed_file.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/experiments/commands.h>
+#include <abcirl/results/verified_files.h>
 
 namespace abcirl {
 namespace {
@@ -54,7 +56,7 @@ testing::TemporaryFolder* ClosedLoopCheck::folder_ = nullptr;
 TEST_F(ClosedLoopCheck, TheTruthRetracesTheRlDemonstratorsPathOnEveryTestRun) {
   const fs::path root = path() / "one" / "loop";
   for (const char* table : {"held_out_closed_loop.csv", "closed_loop_paths.csv"}) {
-    EXPECT_EQ(read_file(root / table), read_file(path() / "two" / "loop" / table)) << table;
+    EXPECT_EQ(read_text(root / table), read_text(path() / "two" / "loop" / table)) << table;
   }
   const CsvTable table = CsvTable::read(root / "held_out_closed_loop.csv");
   const auto text = [&](const CsvRow& row, const char* column) {
@@ -100,7 +102,7 @@ TEST_F(ClosedLoopCheck, TheTruthRetracesTheRlDemonstratorsPathOnEveryTestRun) {
 // method; the other runs get none.
 TEST_F(ClosedLoopCheck, IdentifiabilityTablesCoverTheGridOfTheFirstRunOnly) {
   const fs::path root = path() / "one" / "loop";
-  const CsvTable profile = CsvTable::read(root / "profile.csv");
+  const CsvTable profile = read_run_tables(root, "profile.csv");
   ASSERT_EQ(profile.rows().size(), 140u);
   double lowest = INFINITY;
   double best_sigma = 0.0, best_alpha = 0.0;
@@ -116,7 +118,7 @@ TEST_F(ClosedLoopCheck, IdentifiabilityTablesCoverTheGridOfTheFirstRunOnly) {
   // Noise-free RL data: the lowest cell is one of those next to the truth (0.55, 0.72).
   EXPECT_LE(std::abs(best_sigma - 0.55), 0.1 + 1e-9);
   EXPECT_LE(std::abs(best_alpha - 0.72), 0.1 + 1e-9);
-  const CsvTable posteriors = CsvTable::read(root / "run_posteriors.csv");
+  const CsvTable posteriors = read_run_tables(root, "run_posteriors.csv");
   ASSERT_EQ(posteriors.rows().size(), 140u);
   double total = 0.0;
   for (const CsvRow& row : posteriors.rows()) {
@@ -135,7 +137,7 @@ TEST_F(ClosedLoopCheck, InferChecksEveryMethodsOwnEstimateUnlessToldNotTo) {
   request.methods = {"grid/exponential"};
   request.closed_loop_seeds = 2;
   infer_trajectories({files}, request, folder.path() / "infer", {}, {});
-  const CsvTable table = CsvTable::read(folder.path() / "infer" / "closed_loop.csv");
+  const CsvTable table = read_run_tables(folder.path() / "infer", "closed_loop.csv");
   std::set<std::string> rows;
   for (const CsvRow& row : table.rows()) {
     const std::string method = row.text(table.column("method"));
@@ -150,7 +152,7 @@ TEST_F(ClosedLoopCheck, InferChecksEveryMethodsOwnEstimateUnlessToldNotTo) {
                                    "mle/rl/1", "mle/lmdp/2"}));
   request.closed_loop = false;
   infer_trajectories({files}, request, folder.path() / "quiet", {}, {});
-  EXPECT_TRUE(CsvTable::read(folder.path() / "quiet" / "closed_loop.csv").rows().empty());
+  EXPECT_TRUE(read_run_tables(folder.path() / "quiet", "closed_loop.csv").rows().empty());
 }
 
 }  // namespace

@@ -77,8 +77,8 @@ std::vector<std::string> partial_files_under(const fs::path& root) {
 
 // Exactly equal file sets and bytes; names the first differences.
 ::testing::AssertionResult same_results(const fs::path& actual, const fs::path& expected) {
-  const auto left = testing::files_under(actual, "timings.csv");
-  const auto right = testing::files_under(expected, "timings.csv");
+  const auto left = testing::files_under(actual, "timings.csv.zst");
+  const auto right = testing::files_under(expected, "timings.csv.zst");
   if (right.empty()) return ::testing::AssertionFailure() << expected << " holds no results";
   for (const auto& [path, text] : right) {
     if (!left.count(path)) return ::testing::AssertionFailure() << path << " missing";

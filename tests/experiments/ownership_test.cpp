@@ -97,18 +97,19 @@ TEST(Ownership, ATableEditedSinceAbcirlWroteItIsNotOverwritten) {
   testing::TemporaryFolder folder;
   run_experiment(tiny_config(), folder.path(), {}, {});
   const fs::path out = folder.path() / "tiny";
-  write_file_atomically(out / "r2.csv", read_file(out / "r2.csv") + "my note\n");
-  const std::string edited = read_file(out / "r2.csv");
+  write_file_atomically(out / "held_out.csv.zst",
+                        read_file(out / "held_out.csv.zst") + "my note\n");
+  const std::string edited = read_file(out / "held_out.csv.zst");
   EXPECT_THAT(usage_error_of([&] {
                 run_experiment(tiny_config(R"(, "snapshot_steps": [3])"), folder.path(), {}, {});
               }),
-              HasSubstr((out / "r2.csv").string() + ": changed since abcirl wrote it"));
-  EXPECT_EQ(read_file(out / "r2.csv"), edited);
+              HasSubstr((out / "held_out.csv.zst").string() + ": changed since abcirl wrote it"));
+  EXPECT_EQ(read_file(out / "held_out.csv.zst"), edited);
   // --replace replaces another batch of abcirl's, never someone's file.
   EXPECT_THROW(
       run_experiment(tiny_config(R"(, "snapshot_steps": [3])"), folder.path(), {}, replacing()),
       UsageError);
-  EXPECT_EQ(read_file(out / "r2.csv"), edited);
+  EXPECT_EQ(read_file(out / "held_out.csv.zst"), edited);
 }
 
 // Item: a user's runs/<run>/NOTES.txt was deleted when the run was recomputed.
@@ -150,8 +151,8 @@ TEST(Ownership, AnEditedRecordIsRefusedNamingIt) {
   run_experiment(tiny_config(), folder.path(), {}, {});
   const fs::path record = folder.path() / "tiny" / ".abcirl-owned";
   const std::string text = read_file(record);
-  EXPECT_NE(text.find(" r2.csv\n"), std::string::npos) << text;
-  write_file_atomically(record, testing::replace_first(text, " r2.csv\n", " notes.md\n"));
+  EXPECT_NE(text.find(" held_out.csv.zst\n"), std::string::npos) << text;
+  write_file_atomically(record, testing::replace_first(text, " held_out.csv.zst\n", " notes.md\n"));
   EXPECT_THAT(testing::input_error_of([&] {
                 run_experiment(tiny_config(R"(, "snapshot_steps": [3])"), folder.path(), {}, {});
               }),
@@ -164,16 +165,18 @@ TEST(Ownership, TheRecordVouchesForOldAndNewTablesWhileTheyAreReplaced) {
   testing::TemporaryFolder folder;
   run_experiment(tiny_config(), folder.path(), {}, {});
   const fs::path out = folder.path() / "tiny";
-  const std::string old_r2 = read_file(out / "r2.csv");
+  const std::string old_table = read_file(out / "held_out.csv.zst");
   std::optional<OwnershipRecord> record = OwnershipRecord::read(out / ".abcirl-owned");
   ASSERT_TRUE(record.has_value());
-  EXPECT_TRUE(record->owns("r2.csv", old_r2));
-  EXPECT_FALSE(record->owns("r2.csv", old_r2 + "x"));
-  record->add("r2.csv", old_r2 + "x");  // as if a new r2.csv had been renamed into place
+  EXPECT_TRUE(record->owns("held_out.csv.zst", old_table));
+  EXPECT_FALSE(record->owns("held_out.csv.zst", old_table + "x"));
+  record->add("held_out.csv.zst",
+              old_table + "x");  // as if a new table had been renamed into place
   record->write(out / ".abcirl-owned");
-  write_file_atomically(out / "r2.csv", old_r2 + "x");
+  write_file_atomically(out / "held_out.csv.zst", old_table + "x");
   EXPECT_NO_THROW(run_experiment(tiny_config(R"(, "snapshot_steps": [3])"), folder.path(), {}, {}));
-  EXPECT_EQ(read_file(out / "r2.csv"), old_r2);  // snapshot steps change no R-squared
+  EXPECT_EQ(read_file(out / "held_out.csv.zst"),
+            old_table);  // snapshot steps change no held-out score
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <abcirl/core/error.h>
 #include <abcirl/core/folder_lock.h>
 #include <abcirl/experiments/commands.h>
+#include <abcirl/results/experiment_table.h>
+#include <abcirl/results/verified_files.h>
 #include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
@@ -28,13 +30,12 @@ ExperimentConfig tiny_config(const std::string& name = "tiny") {
                                  name + ".json");
 }
 
-// The experiment-level tables and sidecar of `out`.
+// The experiment-level table and sidecar of `out`.
 std::map<std::string, std::string> top_files(const fs::path& out) {
   std::map<std::string, std::string> files;
-  for (const std::string& table : batch_tables()) {
-    files[table] = read_file(out / table_file_name(table));
+  for (const char* name : {"held_out.csv.zst", "experiment.json"}) {
+    files[name] = read_file(out / name);
   }
-  files["experiment.json"] = read_file(out / "experiment.json");
   return files;
 }
 
@@ -124,7 +125,8 @@ TEST(Safety, TablesThatAbcirlDidNotWriteAreNotOverwritten) {
 }
 
 // Item: a rerun with other output options deleted the old tables and sidecar before the new
-// run was complete. They now stay until the new ones replace them.
+// run was complete. The sidecar and experiment-level tables now stay until the new ones replace
+// them; each run folder is replaced once its new run is in place.
 TEST(Safety, OldTablesStayUntilTheNewOnesAreComplete) {
   testing::TemporaryFolder folder;
   run_experiment(tiny_config(), folder.path(), {PerStepOutput::kNone, false}, {});
@@ -135,7 +137,10 @@ TEST(Safety, OldTablesStayUntilTheNewOnesAreComplete) {
   const BatchReport report =
       run_experiment(tiny_config(), folder.path(), {PerStepOutput::kAll, false}, first_half);
   EXPECT_EQ(report.computed, 1);
-  EXPECT_EQ(top_files(out), before);  // the old, complete results
+  EXPECT_EQ(top_files(out), before);  // the old sidecar and held-out table
+  // and a folder that readers refuse, naming the replaced run, rather than mix two batches
+  EXPECT_THAT(input_error_of([&] { read_run_tables(out, "r2.csv"); }),
+              HasSubstr("ai1-set01/run.json: checksum"));
   run_experiment(tiny_config(), folder.path(), {PerStepOutput::kAll, false}, {});
   EXPECT_NE(top_files(out).at("experiment.json"), before.at("experiment.json"));
   EXPECT_THAT(top_files(out).at("experiment.json"), HasSubstr("\"per_step\": \"all\""));
@@ -217,8 +222,8 @@ TEST(Safety, ReuseVerifiesEveryFileAndRecomputesADamagedRun) {
   testing::TemporaryFolder folder;
   run_experiment(tiny_config(), folder.path(), {}, {});
   const fs::path out = folder.path() / "tiny";
-  const std::string r2 = read_file(out / "r2.csv");
-  const fs::path truncated = out / "runs" / "ai1-set02" / "r2.csv";
+  const std::string r2 = experiment_table_text(out, "r2");
+  const fs::path truncated = out / "runs" / "ai1-set02" / "r2.csv.zst";
   const std::string text = read_file(truncated);
   write_file_atomically(truncated, text.substr(0, text.size() - 20));
   write_file_atomically(out / "runs" / "ai1-set01" / "epsilon.csv.zst", "");
@@ -226,13 +231,13 @@ TEST(Safety, ReuseVerifiesEveryFileAndRecomputesADamagedRun) {
   EXPECT_EQ(report.computed, 2);
   EXPECT_EQ(report.reused, 0);
   EXPECT_EQ(read_file(truncated), text);
-  EXPECT_EQ(read_file(out / "r2.csv"), r2);
+  EXPECT_EQ(experiment_table_text(out, "r2"), r2);
 
   // merge refuses a damaged run, naming the file.
   write_file_atomically(truncated, text.substr(0, text.size() - 20));
   EXPECT_THAT(input_error_of([&] { merge_results({out}, folder.path() / "merged"); }),
               HasSubstr(truncated.string() + ": checksum"));
-  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "r2.csv"));
+  EXPECT_FALSE(fs::exists(folder.path() / "merged" / "experiment.json"));
 }
 
 // Item: two processes on one results folder: the second failed renaming into place, or both.
@@ -271,11 +276,11 @@ TEST(Safety, ARerunOfACompleteResultWritesNothing) {
     return info.st_ino;
   };
   const auto before = inode(sidecar);
-  const auto table = inode(folder.path() / "tiny" / "r2.csv");
+  const auto table = inode(folder.path() / "tiny" / "held_out.csv.zst");
   const BatchReport report = run_experiment(tiny_config(), folder.path(), {}, {});
   EXPECT_EQ(report.reused, 2);
   EXPECT_EQ(inode(sidecar), before);  // not replaced by a rename
-  EXPECT_EQ(inode(folder.path() / "tiny" / "r2.csv"), table);
+  EXPECT_EQ(inode(folder.path() / "tiny" / "held_out.csv.zst"), table);
 }
 
 // Item: messages that named the wrong problem or none, and values accepted silently.

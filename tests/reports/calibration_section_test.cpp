@@ -27,6 +27,21 @@ std::string header() {
   return text.str();
 }
 
+// A calibration folder at root/cal holding `table` in one run folder. The report reads it only
+// with the checksum its run.json records, and that run.json only with the checksum
+// experiment.json records.
+void write_calibration_folder(const std::filesystem::path& root, const std::string& table) {
+  const std::filesystem::path run = root / "cal" / "runs" / "apf-draw001-set01";
+  write_file_atomically(run / "calibration.csv", table);
+  const std::string run_sidecar = R"({"run": "apf-draw001-set01", "files": {"calibration.csv": ")" +
+                                  fingerprint(table) + R"("}})";
+  write_file_atomically(run / "run.json", run_sidecar);
+  write_file_atomically(root / "cal" / "experiment.json",
+                        R"({"kind": "calibration", "runs": ["apf-draw001-set01"], )"
+                        R"("run_sidecars": {"apf-draw001-set01": ")" +
+                            fingerprint(run_sidecar) + R"("}})");
+}
+
 // A calibration folder with four APF runs of one method: estimates 0.1 above the truth in
 // sigma, the 50% set covering three of them, the 90% set all four; tempered levels that grow
 // with the temperature (index 10 is temperature 1).
@@ -44,11 +59,7 @@ ResultSet calibration_results(const std::filesystem::path& root) {
     rows << ",n/a,n/a,n/a,n/a,n/a,0.2,0.1,not checked\n";
   }
   table += rows.str();
-  write_file_atomically(root / "cal" / "calibration.csv", table);
-  // The report reads a table only with the checksum its sidecar records.
-  write_file_atomically(
-      root / "cal" / "experiment.json",
-      R"({"kind": "calibration", "files": {"calibration.csv": ")" + fingerprint(table) + R"("}})");
+  write_calibration_folder(root, table);
   ResultSet results;
   results.root = root;
   return results;
@@ -99,15 +110,13 @@ TEST(CalibrationSection, CountsApfExactRunsWithASetApartFromUnidentifiedSigmas) 
   testing::TemporaryFolder folder;
   const ResultSet results = calibration_results(folder.path());
   const std::string na13 = ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a";
-  std::string table = read_file(folder.path() / "cal" / "calibration.csv");
+  std::string table =
+      read_file(folder.path() / "cal" / "runs" / "apf-draw001-set01" / "calibration.csv");
   table += "cal,apf-1,1,apf-exact,exact-apf,0.5,0.5,0.05,0.5,0.5,1,1,0.5,0.5,n/a,n/a,n/a,0.3," +
            na13 + ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,\n";
   table += "cal,apf-2,1,apf-exact,exact-apf,0.5,0.5,0.05,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a," +
            na13 + ",n/a,n/a,n/a,n/a,n/a,n/a,n/a,empty consistent set\n";
-  write_file_atomically(folder.path() / "cal" / "calibration.csv", table);
-  write_file_atomically(
-      folder.path() / "cal" / "experiment.json",
-      R"({"kind": "calibration", "files": {"calibration.csv": ")" + fingerprint(table) + R"("}})");
+  write_calibration_folder(folder.path(), table);
   std::string appendix;
   const std::string text = calibration_section(results, {}, appendix) + appendix;
   EXPECT_THAT(text, HasSubstr("| `apf-exact` | 2 (1 with a set) |"));

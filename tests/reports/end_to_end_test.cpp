@@ -31,6 +31,7 @@
 #include <abcirl/report/report.h>
 #include <abcirl/report/section_helpers.h>
 #include <abcirl/report/switching_section.h>
+#include <abcirl/results/experiment_table.h>
 #include <abcirl/results/load_results.h>
 
 namespace abcirl::report {
@@ -203,7 +204,8 @@ class ReportEndToEnd : public ::testing::Test {
   }
 
   static bool has_mle_rows(const std::string& experiment) {
-    return read_file(results() / experiment / "estimates.csv").find(",mle,") != std::string::npos;
+    return experiment_table_text(results() / experiment, "estimates").find(",mle,") !=
+           std::string::npos;
   }
 
   static abcirl::testing::TemporaryFolder* folder_;
@@ -558,38 +560,40 @@ TEST_F(ReportEndToEnd, BrokenTableNamesTheFileAndKeepsThePreviousReport) {
   fs::copy(out() / "REPORT.md", kept / "REPORT.md");
   const std::string before = read_file(kept / "REPORT.md");
 
-  // A truncated row: drop the last field of line 3.
-  const fs::path table = broken / "e2e-secondary" / "r2.csv";
-  std::vector<std::string> lines = lines_of(read_file(table));
+  // A truncated row: drop the last field of line 3 of a run's table.
+  const fs::path table = broken / "e2e-secondary" / "runs" / "ai1-set02" / "r2.csv.zst";
+  std::vector<std::string> lines = lines_of(read_text(table));
   ASSERT_GT(lines.size(), 3u);
   lines[2] = lines[2].substr(0, lines[2].rfind(','));
   std::string text;
   for (const std::string& line : lines) text += line + "\n";
-  write_file_atomically(table, text);
+  write_text_atomically(table, text);
   CommandResult result = run_command(report_command(broken, kept), scratch("broken.log"));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("r2.csv:3"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("ai1-set02/r2.csv.zst:3"), std::string::npos) << result.output;
   EXPECT_EQ(read_file(kept / "REPORT.md"), before);
 
   // A bad number.
-  lines = lines_of(read_file(broken / "e2e-primary" / "runs.csv"));
+  const fs::path runs = broken / "e2e-primary" / "runs" / "ai2-set01" / "runs.csv.zst";
+  lines = lines_of(read_text(runs));
   ASSERT_GT(lines.size(), 1u);
   lines[1] = std::regex_replace(lines[1], std::regex(",[^,]*$"), ",0.9x");
   text.clear();
   for (const std::string& line : lines) text += line + "\n";
-  write_file_atomically(broken / "e2e-primary" / "runs.csv", text);
+  write_text_atomically(runs, text);
   result = run_command(report_command(broken, kept), scratch("number.log"));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("runs.csv:2"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("ai2-set01/runs.csv.zst:2"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("primary_share"), std::string::npos) << result.output;
 
   // A missing table (runs.csv repaired first).
-  fs::copy_file(results() / "e2e-primary" / "runs.csv", broken / "e2e-primary" / "runs.csv",
+  fs::copy_file(results() / "e2e-primary" / "runs" / "ai2-set01" / "runs.csv.zst", runs,
                 fs::copy_options::overwrite_existing);
-  fs::remove(broken / "e2e-primary" / "entropy.csv");
+  const fs::path entropy = broken / "e2e-primary" / "runs" / "ai1-set01" / "entropy.csv.zst";
+  fs::remove(entropy);
   result = run_command(report_command(broken, kept), scratch("missing-table.log"));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("entropy.csv"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("ai1-set01/entropy.csv"), std::string::npos) << result.output;
   EXPECT_EQ(read_file(kept / "REPORT.md"), before);
   EXPECT_FALSE(fs::exists(kept / "figures"));
 }
@@ -733,26 +737,36 @@ TEST_F(ReportEndToEnd, RowsMustAgreeWithTheSidecarAndTablesMustHaveRows) {
   const fs::path copy = scratch("disagreeing");
   fs::copy(results(), copy, fs::copy_options::recursive);
   fs::remove_all(copy / "report");
-  const fs::path table = copy / "e2e-primary" / "r2.csv";
-  const std::string original = read_file(table);
+  // Rows are checked before checksums, so that a malformed row is named by its run's file.
+  const fs::path run = copy / "e2e-primary" / "runs" / "ai1-set01";
+  const fs::path table = run / "r2.csv.zst";
+  const std::string original = read_text(table);
   const std::vector<std::string> lines = lines_of(original);
-  write_file_atomically(table, original + lines[1] + "\n");
+  write_text_atomically(table, original + lines[1] + "\n");
   CommandResult result = run_command(report_command(copy, scratch("d1")), scratch("d1.log"));
   EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find(table.string() + ": the row of run ai1-set01"), std::string::npos)
+      << result.output;
   EXPECT_NE(result.output.find("appears twice"), std::string::npos) << result.output;
 
-  write_file_atomically(table, lines[0] + "\n");
+  // Every run's table a header only.
+  for (const auto& entry : fs::directory_iterator(copy / "e2e-primary" / "runs")) {
+    write_text_atomically(entry.path() / "r2.csv.zst", lines[0] + "\n");
+  }
   result = run_command(report_command(copy, scratch("d2")), scratch("d2.log"));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find(table.string() + ": no rows"), std::string::npos) << result.output;
+  EXPECT_NE(
+      result.output.find((copy / "e2e-primary" / "runs" / "*" / "r2.csv").string() + ": no rows"),
+      std::string::npos)
+      << result.output;
 
-  write_file_atomically(table, original);
-  const fs::path runs = copy / "e2e-primary" / "runs.csv";
-  const std::vector<std::string> run_lines = lines_of(read_file(runs));
-  write_file_atomically(runs, run_lines[0] + "\n" + run_lines[1] + "\n");
+  fs::remove_all(copy / "e2e-primary");
+  fs::copy(results() / "e2e-primary", copy / "e2e-primary", fs::copy_options::recursive);
+  const fs::path runs = run / "runs.csv.zst";
+  write_text_atomically(runs, lines_of(read_text(runs))[0] + "\n");
   result = run_command(report_command(copy, scratch("d3")), scratch("d3.log"));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("1 rows: expected one per run"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("3 rows: expected one per run"), std::string::npos) << result.output;
 }
 
 // A copy of the results with `edit` applied to one file, then the report on it: its exit code
@@ -830,17 +844,18 @@ TEST_F(ReportEndToEnd, PartialOrInconsistentTablesAreRefusedNamingTheFile) {
     };
   };
   CommandResult result = report_on_edited_copy(
-      results(), work, "epsilon", edit("e2e-primary/epsilon.csv", [&](const std::string& text) {
-        return lines_without(text, "e2e-primary,2,");
-      }));
+      results(), work, "epsilon",
+      edit("e2e-primary/runs/ai2-set01/epsilon.csv",
+           [&](const std::string& text) { return lines_without(text, "e2e-primary,2,"); }));
   EXPECT_EQ(result.status, 3) << result.output;
   EXPECT_NE(result.output.find("epsilon.csv.zst: no row of run ai2-set01"), std::string::npos)
       << result.output;
   EXPECT_EQ(result.output.find("gnuplot"), std::string::npos) << result.output;
 
   for (const std::string table :
-       {"scores.csv", "held_out.csv", "snapshots.csv", "attribution.csv"}) {
-    result = report_on_edited_copy(results(), work, "header-" + table,
+       {"runs/ai1-set01/scores.csv", "held_out.csv", "runs/ai1-set01/snapshots.csv",
+        "runs/ai1-set01/attribution.csv"}) {
+    result = report_on_edited_copy(results(), work, "header-" + table.substr(table.rfind('/') + 1),
                                    edit("e2e-primary/" + table, [](const std::string& text) {
                                      return text.substr(0, text.find('\n') + 1);
                                    }));
@@ -849,7 +864,7 @@ TEST_F(ReportEndToEnd, PartialOrInconsistentTablesAreRefusedNamingTheFile) {
   }
 
   result = report_on_edited_copy(results(), work, "huge-r2",
-                                 edit("e2e-primary/r2.csv", [](std::string text) {
+                                 edit("e2e-primary/runs/ai1-set01/r2.csv", [](std::string text) {
                                    const std::size_t row = text.find('\n') + 1;
                                    const std::size_t end = text.find('\n', row);
                                    std::string line = text.substr(row, end - row);
@@ -864,19 +879,23 @@ TEST_F(ReportEndToEnd, PartialOrInconsistentTablesAreRefusedNamingTheFile) {
             std::string::npos)
       << result.output;
 
-  result = report_on_edited_copy(results(), work, "cut-r2",
-                                 edit("e2e-primary/r2.csv", [](const std::string& text) {
-                                   return text.substr(0, text.rfind('\n', text.size() - 2) + 1);
-                                 }));
+  result =
+      report_on_edited_copy(results(), work, "cut-r2",
+                            edit("e2e-primary/runs/ai1-set01/r2.csv", [](const std::string& text) {
+                              return text.substr(0, text.rfind('\n', text.size() - 2) + 1);
+                            }));
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("e2e-primary/r2.csv: checksum"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("e2e-primary/runs/ai1-set01/r2.csv.zst: checksum"),
+            std::string::npos)
+      << result.output;
 
   result = report_on_edited_copy(results(), work, "fifo", [](const fs::path& copy) {
-    fs::remove(copy / "e2e-primary" / "r2.csv");
-    ASSERT_EQ(::mkfifo((copy / "e2e-primary" / "r2.csv").c_str(), 0600), 0);
+    const fs::path table = copy / "e2e-primary" / "runs" / "ai1-set01" / "r2.csv.zst";
+    fs::remove(table);
+    ASSERT_EQ(::mkfifo(table.c_str(), 0600), 0);
   });
   EXPECT_EQ(result.status, 3) << result.output;
-  EXPECT_NE(result.output.find("r2.csv: a FIFO"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("r2.csv.zst: a FIFO"), std::string::npos) << result.output;
 }
 
 // An environment variable set while the object lives (the children inherit it).

@@ -40,7 +40,7 @@ std::string input_error_of(const Action& action) {
 std::string replace_first(std::string text, const std::string& from, const std::string& to);
 
 /// Every regular file under `root` by relative path, with its bytes; files named `skipped`
-/// (e.g. the wall-clock "timings.csv") left out.
+/// (e.g. the wall-clock "timings.csv.zst") left out.
 std::map<std::string, std::string> files_under(const std::filesystem::path& root,
                                                const std::string& skipped = "");
 

@@ -150,6 +150,34 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
   return table;
 }
 
+CsvTable CsvTable::concatenate(std::vector<CsvTable> parts, std::string source_name) {
+  CsvTable table;
+  table.source_ = std::make_shared<const std::string>(std::move(source_name));
+  table.header_ =
+      parts.empty() ? std::make_shared<const std::vector<std::string>>() : parts.front().header_;
+  std::size_t rows = 0;
+  for (const CsvTable& part : parts) {
+    if (*part.header_ != *table.header_) {
+      throw InputError(*part.source_ + ":" + std::to_string(part.comments_.size() + 1) +
+                       ": header differs from " + *parts.front().source_ +
+                       "'s: expected one table in every run folder");
+    }
+    rows += part.rows_.size();
+  }
+  table.rows_.reserve(rows);
+  for (CsvTable& part : parts) {
+    table.rows_.insert(table.rows_.end(), std::make_move_iterator(part.rows_.begin()),
+                       std::make_move_iterator(part.rows_.end()));
+    table.part_sources_.push_back(std::move(part.source_));
+    table.part_headers_.push_back(std::move(part.header_));
+    table.part_sources_.insert(table.part_sources_.end(), part.part_sources_.begin(),
+                               part.part_sources_.end());
+    table.part_headers_.insert(table.part_headers_.end(), part.part_headers_.begin(),
+                               part.part_headers_.end());
+  }
+  return table;
+}
+
 std::size_t CsvTable::column(std::string_view name) const {
   for (std::size_t i = 0; i < header_->size(); ++i) {
     if ((*header_)[i] == name) return i;

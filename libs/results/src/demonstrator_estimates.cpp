@@ -7,9 +7,8 @@ namespace abcirl {
 std::vector<EstimateRecord> demonstrator_mle_fits(const std::filesystem::path& folder,
                                                   std::string_view demonstrator) {
   std::vector<EstimateRecord> fits;
-  const std::filesystem::path path = folder / "estimates.csv";
-  if (!std::filesystem::exists(path)) return fits;
-  const CsvTable table = read_verified_table(path);
+  if (!stores_run_tables(folder, "estimates.csv")) return fits;
+  const CsvTable table = read_run_tables(folder, "estimates.csv");
   const auto number = [&](const CsvRow& row, const char* column) -> std::optional<double> {
     const std::size_t c = table.column(column);
     if (row.text(c) == "n/a") return std::nullopt;

@@ -57,6 +57,17 @@ class InputReader {
     return CsvTable::parse(text(path, fingerprinted), stored_file(path).string());
   }
 
+  // The experiment's table `name`, stored in each of its run folders `runs` (no table is stored
+  // twice: docs/formats.md, "Results folders"), each part read as table() reads a file.
+  CsvTable run_tables(const fs::path& folder, const std::vector<std::string>& runs,
+                      const std::string& name, bool fingerprinted = true) {
+    std::vector<CsvTable> parts;
+    for (const std::string& run : runs) {
+      parts.push_back(table(folder / "runs" / run / name, fingerprinted));
+    }
+    return CsvTable::concatenate(std::move(parts), (folder / "runs" / "*" / name).string());
+  }
+
   std::string fingerprint() const { return fingerprint_.hex(); }
 
   void verify_pending() {
@@ -272,6 +283,15 @@ std::string read_sidecar(InputReader& reader, ExperimentResults& experiment) {
   return sidecar.value("kind", std::string());
 }
 
+// How messages name an experiment's table (in every run folder) and one run's part of it.
+std::string run_tables_name(const fs::path& folder, const std::string& table) {
+  return (folder / "runs" / "*" / table).string();
+}
+std::string run_table_name(const fs::path& folder, const std::string& run,
+                           const std::string& table) {
+  return stored_file(folder / "runs" / run / table).string();
+}
+
 // The tables must hold what experiment.json says: one runs.csv row per listed run, rows of
 // listed runs and methods only (and `mle`, the pooled fit, and `switching`, the timing rows of
 // the switching fit), and no row twice, which would count twice in every summary.
@@ -290,19 +310,19 @@ void check_rows_against_sidecar(const ExperimentResults& experiment) {
     for (const auto& record : records) {
       const std::string run = run_folder_name(record.ai, record.set);
       if (!runs.count(run)) {
-        throw InputError(stored_file(folder / table).string() + ": a row of run " + run +
+        throw InputError(run_tables_name(folder, table) + ": a row of run " + run +
                          ": expected only the runs of experiment.json" + listed);
       }
       if constexpr (requires { record.method; }) {
         if (record.method != "n/a" && !methods.count(record.method)) {
-          throw InputError(stored_file(folder / table).string() + ": a row of method " +
+          throw InputError(run_table_name(folder, run, table) + ": a row of method " +
                            record.method + ": expected only the methods of experiment.json" +
                            listed);
         }
       }
       const std::string key = key_of(record);
       if (!key.empty() && !seen.insert(run + " " + key).second) {
-        throw InputError(stored_file(folder / table).string() + ": the row of run " + run + ", " +
+        throw InputError(run_table_name(folder, run, table) + ": the row of run " + run + ", " +
                          key + " appears twice: expected each once" + listed);
       }
     }
@@ -320,7 +340,7 @@ void check_rows_against_sidecar(const ExperimentResults& experiment) {
   check("snapshots.csv", experiment.snapshots, [](const SnapshotRecord&) { return std::string(); });
   check("timings.csv", experiment.timings, [](const TimingRecord&) { return std::string(); });
   if (experiment.runs.size() != runs.size()) {
-    throw InputError((folder / "runs.csv").string() + ": " +
+    throw InputError(run_tables_name(folder, "runs.csv") + ": " +
                      std::to_string(experiment.runs.size()) + " rows: expected one per run" +
                      listed);
   }
@@ -330,7 +350,7 @@ void check_rows_against_sidecar(const ExperimentResults& experiment) {
                                      std::pair{"entropy.csv", experiment.entropy.empty()},
                                      std::pair{"estimates.csv", experiment.estimates.empty()}}) {
     if (empty) {
-      throw InputError(stored_file(folder / table).string() +
+      throw InputError(run_tables_name(folder, table) +
                        ": no rows (a header only): expected rows for its runs and methods" +
                        listed);
     }
@@ -351,8 +371,8 @@ void check_every_run_has_rows(const ExperimentResults& experiment) {
       for (const std::string& method : experiment.sidecar_methods) {
         const std::string id = run_folder_name(run.ai, run.set);
         if (!found.count(id + " " + method)) {
-          throw InputError(stored_file(experiment.folder / table).string() + ": no row of run " +
-                           id + ", method " + method +
+          throw InputError(run_table_name(experiment.folder, id, table) + ": no row of run " + id +
+                           ", method " + method +
                            ", subset all: expected one for every run and method of "
                            "experiment.json (a table cut short or edited)");
         }
@@ -751,24 +771,25 @@ void read_experiment_folder(InputReader& reader, const fs::path& folder, ResultS
     results.ignored_folders.push_back(folder.filename().string() + " (kind '" + kind + "')");
     return;
   }
-  read_runs(reader.table(folder / "runs.csv"), experiment);
+  const std::vector<std::string>& runs = experiment.sidecar_runs;
+  read_runs(reader.run_tables(folder, runs, "runs.csv"), experiment);
   read_trajectory_checksums(reader, experiment);
-  read_r2(reader.table(folder / "r2.csv"), experiment);
-  read_epsilon(reader.table(folder / "epsilon.csv"), experiment);
-  read_entropy(reader.table(folder / "entropy.csv"), experiment);
-  read_estimates(reader.table(folder / "estimates.csv"), experiment);
-  read_scores(reader.table(folder / "scores.csv"), experiment);
+  read_r2(reader.run_tables(folder, runs, "r2.csv"), experiment);
+  read_epsilon(reader.run_tables(folder, runs, "epsilon.csv"), experiment);
+  read_entropy(reader.run_tables(folder, runs, "entropy.csv"), experiment);
+  read_estimates(reader.run_tables(folder, runs, "estimates.csv"), experiment);
+  read_scores(reader.run_tables(folder, runs, "scores.csv"), experiment);
   read_held_out(reader.table(folder / "held_out.csv"), experiment);
-  read_snapshots(reader.table(folder / "snapshots.csv"), experiment);
-  read_timings(reader.table(folder / "timings.csv", /*fingerprinted=*/false), experiment);
+  read_snapshots(reader.run_tables(folder, runs, "snapshots.csv"), experiment);
+  read_timings(reader.run_tables(folder, runs, "timings.csv", /*fingerprinted=*/false), experiment);
   // Tables that older results and other layouts do not have.
-  if (fs::exists(folder / "held_out_closed_loop.csv")) {
+  if (fs::exists(stored_file(folder / "held_out_closed_loop.csv"))) {
     read_closed_loop(reader.table(folder / "held_out_closed_loop.csv"), experiment);
     read_paths(reader.table(folder / "closed_loop_paths.csv"), experiment);
   }
-  if (fs::exists(folder / "profile.csv")) {
-    read_profiles(reader.table(folder / "profile.csv"), experiment);
-    read_run_posteriors(reader.table(folder / "run_posteriors.csv"), experiment);
+  if (!runs.empty() && fs::exists(stored_file(folder / "runs" / runs.front() / "profile.csv"))) {
+    read_profiles(reader.run_tables(folder, runs, "profile.csv"), experiment);
+    read_run_posteriors(reader.run_tables(folder, runs, "run_posteriors.csv"), experiment);
   }
   check_rows_against_sidecar(experiment);
   check_every_run_has_rows(experiment);
@@ -782,11 +803,12 @@ void read_experiment_folder(InputReader& reader, const fs::path& folder, ResultS
   const bool snapshots_expected =
       experiment.config_json.find("\"snapshot_steps\": []") == std::string::npos;
   for (const auto& [table, empty] :
-       {std::pair{"held_out.csv", experiment.held_out.empty() && held_out_expected},
-        std::pair{"snapshots.csv", experiment.snapshots.empty() && snapshots_expected}}) {
+       {std::pair{stored_file(folder / "held_out.csv").string(),
+                  experiment.held_out.empty() && held_out_expected},
+        std::pair{run_tables_name(folder, "snapshots.csv"),
+                  experiment.snapshots.empty() && snapshots_expected}}) {
     if (empty) {
-      results.warnings.push_back(stored_file(folder / table).string() +
-                                 ": no rows: the report's parts that read it are n/a for " +
+      results.warnings.push_back(table + ": no rows: the report's parts that read it are n/a for " +
                                  experiment.name);
     }
   }

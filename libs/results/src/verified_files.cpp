@@ -18,7 +18,10 @@ namespace {
 
 constexpr const char* kBatchSidecar = "experiment.json";
 constexpr const char* kRunSidecar = "run.json";
-constexpr const char* kWallClockTable = "timings.csv";
+// The wall-clock table, stored compressed or, by older versions, plain.
+bool is_wall_clock_table(const std::string& name) {
+  return name == "timings.csv" || name == "timings.csv.zst";
+}
 constexpr const char* kRerun =
     ": expected the bytes abcirl wrote for this batch (a copy cut short, an edit, or a rerun "
     "that did not finish): rerun `abcirl run` (or `abcirl merge`) to complete the folder";
@@ -101,7 +104,7 @@ void verify_checksum(const fs::path& file, const std::string& checksum) {
   const fs::path batch_path = place.folder / kBatchSidecar;
   const Json batch = parsed_sidecar(batch_path, read_file(batch_path));
   if (place.run.empty()) {
-    if (place.relative != kWallClockTable) {
+    if (!is_wall_clock_table(place.relative)) {
       require_checksum(file, checksum,
                        recorded_checksum(batch, batch_path, "files", place.relative), batch_path);
     }
@@ -109,7 +112,7 @@ void verify_checksum(const fs::path& file, const std::string& checksum) {
   }
   const fs::path run_path = place.folder / "runs" / place.run / kRunSidecar;
   const Json run = parsed_sidecar(run_path, verified_run_sidecar(place.folder, batch, place.run));
-  if (place.relative != kWallClockTable) {
+  if (!is_wall_clock_table(place.relative)) {
     require_checksum(file, checksum, recorded_checksum(run, run_path, "files", place.relative),
                      run_path);
   }
@@ -127,12 +130,13 @@ CsvTable read_verified_table(const fs::path& file) {
   return CsvTable::parse(read_verified(file), stored_file(file).string());
 }
 
-void verify_run_folders(const fs::path& folder) {
+std::vector<std::string> listed_runs(const fs::path& folder) {
   const fs::path batch_path = folder / kBatchSidecar;
   const Json batch = parsed_sidecar(batch_path, read_file(batch_path));
   if (!batch.is_object() || !batch.contains("runs") || !batch["runs"].is_array()) {
     throw InputError(batch_path.string() + ": no list of runs: expected the sidecar abcirl writes");
   }
+  std::vector<std::string> runs;
   for (const Json& run : batch["runs"]) {
     if (!run.is_string()) {
       throw InputError(batch_path.string() + ": 'runs' holds " + run.dump() +
@@ -142,7 +146,24 @@ void verify_run_folders(const fs::path& folder) {
       throw InputError(batch_path.string() + ": run '" + run.get<std::string>() + "': " + *problem);
     }
     verified_run_sidecar(folder, batch, run.get<std::string>());
+    runs.push_back(run.get<std::string>());
   }
+  return runs;
+}
+
+void verify_run_folders(const fs::path& folder) { listed_runs(folder); }
+
+CsvTable read_run_tables(const fs::path& folder, const std::string& name) {
+  std::vector<CsvTable> parts;
+  for (const std::string& run : listed_runs(folder)) {
+    parts.push_back(read_verified_table(folder / "runs" / run / name));
+  }
+  return CsvTable::concatenate(std::move(parts), (folder / "runs" / "*" / name).string());
+}
+
+bool stores_run_tables(const fs::path& folder, const std::string& name) {
+  const std::vector<std::string> runs = listed_runs(folder);
+  return !runs.empty() && fs::exists(stored_file(folder / "runs" / runs.front() / name));
 }
 
 }  // namespace abcirl

@@ -119,12 +119,12 @@ BatchReport execute_batch(const BatchSpec& spec, const std::vector<RunTask>& tas
 std::vector<std::string> merge_results(const std::vector<std::filesystem::path>& sources,
                                        const std::filesystem::path& out, bool replace = false);
 
-/// Names of the tables assembled at the top of a results folder.
+/// Names of the tables every run folder holds. The top of a results folder repeats none of them
+/// (readers concatenate the run folders': results/verified_files.h read_run_tables()).
 const std::vector<std::string>& batch_tables();
 
 /// The file name `table` is stored under, in a run folder and at the top of a results folder:
-/// "<table>.csv", or "<table>.csv.zst" (zstd-compressed) for the large per-bin and per-step
-/// tables epsilon, snapshots and switching (docs/formats.md, "Compressed tables").
+/// "<table>.csv.zst", zstd-compressed (docs/formats.md, "Compressed tables").
 std::string table_file_name(const std::string& table);
 
 }  // namespace abcirl

@@ -51,6 +51,11 @@ class CsvTable {
   static CsvTable read(const std::filesystem::path& path);
   /// Parses `text` as if read from a file named `source_name`.
   static CsvTable parse(std::string_view text, std::string source_name);
+  /// The rows of `parts`, in order, as one table named `source_name` (a results folder's
+  /// table over its run folders: docs/formats.md, "Results folders"). Each row still names the
+  /// file and line it came from. Throws InputError naming the first part whose header differs
+  /// from the first part's. With no parts: no header and no rows.
+  static CsvTable concatenate(std::vector<CsvTable> parts, std::string source_name);
 
   const std::string& source() const { return *source_; }
   const std::vector<std::string>& header() const { return *header_; }
@@ -67,6 +72,9 @@ class CsvTable {
   std::shared_ptr<const std::vector<std::string>> header_;
   std::vector<std::string> comments_;
   std::vector<CsvRow> rows_;
+  // The files and headers of a concatenation's parts, which its rows point to.
+  std::vector<std::shared_ptr<const std::string>> part_sources_;
+  std::vector<std::shared_ptr<const std::vector<std::string>>> part_headers_;
 };
 
 }  // namespace abcirl

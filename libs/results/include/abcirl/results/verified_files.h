@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <abcirl/core/csv.h>
 
@@ -30,5 +31,19 @@ CsvTable read_verified_table(const std::filesystem::path& file);
 /// run.json is not the one the tables were assembled from (a rerun replaced it, or it is
 /// missing): the folder mixes two batches.
 void verify_run_folders(const std::filesystem::path& folder);
+
+/// The run folders that `folder`'s experiment.json lists, in run order, once verified as
+/// verify_run_folders() does.
+std::vector<std::string> listed_runs(const std::filesystem::path& folder);
+
+/// The experiment's table `name` (for example "r2.csv"): the table of that name in each run
+/// folder that `folder`'s experiment.json lists, in run order, each verified
+/// (read_verified_table()), as one table named <folder>/runs/*/<name> whose rows name their own
+/// files (docs/formats.md, "Results folders": no table is stored twice).
+CsvTable read_run_tables(const std::filesystem::path& folder, const std::string& name);
+
+/// True when the run folders that `folder`'s experiment.json lists store a table `name` (the
+/// first run folder holds it, plain or compressed): tables that some kinds of experiment write.
+bool stores_run_tables(const std::filesystem::path& folder, const std::string& name);
 
 }  // namespace abcirl
