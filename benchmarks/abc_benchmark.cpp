@@ -131,9 +131,9 @@ void smc_run(benchmark::State& state) {
   double columns = 0.0;
   double pieces = 0.0;
   for (auto _ : state) {
-    auto owned = std::make_unique<SmcAbcScheme>(
+    auto owned = std::make_unique<SmcScheme>(
         KernelRegistry::instance().create("exponential", "bench"), options);
-    const SmcAbcScheme& smc = *owned;
+    const SmcScheme& smc = *owned;
     std::vector<std::unique_ptr<Scheme>> schemes;
     schemes.push_back(std::move(owned));
     DiscardingSink sink;
@@ -164,14 +164,14 @@ void smc_subsample_run(benchmark::State& state) {
   const Trajectory run = first_steps(static_cast<std::size_t>(state.range(0)));
   const GridPrior prior = GridPrior::study_grid();
   register_builtin_methods();
-  SubsampledSmcOptions options;
+  SmcSubsampleOptions options;
   if (state.range(1) > 0) options.particles = static_cast<int>(state.range(1));
   double scheme_seconds = 0.0;
   double simulations = 0.0;
   for (auto _ : state) {
-    auto owned = std::make_unique<SubsampledSmcScheme>(
+    auto owned = std::make_unique<SmcSubsampleScheme>(
         KernelRegistry::instance().create("exponential", "bench"), options);
-    const SubsampledSmcScheme& smc = *owned;
+    const SmcSubsampleScheme& smc = *owned;
     std::vector<std::unique_ptr<Scheme>> schemes;
     schemes.push_back(std::move(owned));
     DiscardingSink sink;

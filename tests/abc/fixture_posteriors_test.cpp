@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
-#include <abcirl/abc/grid_schemes.h>
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/abc/inference.h>
-#include <abcirl/abc/kernels.h>
+#include <abcirl/abc/scheme.h>
 #include <abcirl/core/csv.h>
 #include <abcirl/numerics/log_sum_exp.h>
 

@@ -5,11 +5,11 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/abc/exponential.h>
 #include <abcirl/abc/forecast.h>
 #include <abcirl/abc/forecast_scores.h>
 #include <abcirl/abc/inference.h>
-#include <abcirl/abc/kernels.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/random.h>
 

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/abc/heading_envelope.h>
-#include <abcirl/abc/kernels.h>
 #include <abcirl/abc/lattice_likelihood.h>
 #include <abcirl/abc/simulator.h>
 #include <abcirl/controllers/apf_controller.h>

@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/abc/fitted_exponential_scheme.h>
-#include <abcirl/abc/grid_schemes.h>
+#include <abcirl/abc/grid_scheme.h>
 #include <abcirl/abc/inference.h>
-#include <abcirl/abc/kernels.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
@@ -247,7 +247,7 @@ TEST(Inference, WhatASchemeReturnsIsCheckedWithANamedError) {
        {FaultyScheme::Mode::kSetsNothing, FaultyScheme::Mode::kSetsOnlyProbabilities,
         FaultyScheme::Mode::kUnnormalised}) {
     std::vector<std::unique_ptr<Scheme>> schemes;
-    schemes.push_back(std::make_unique<GridAbcScheme>(std::make_unique<ExponentialKernel>(10.0)));
+    schemes.push_back(std::make_unique<GridScheme>(std::make_unique<ExponentialKernel>(10.0)));
     schemes.push_back(std::make_unique<FaultyScheme>(mode, prior.support()));
     Recorder recorder;
     try {

@@ -15,7 +15,7 @@ using testing::Moments;
 using testing::NullSink;
 using testing::rl_run;
 
-TEST(SubsampledSmcScheme, LabelNamesEveryParameterAndTheSchemeIsNotInTheDefaultList) {
+TEST(SmcSubsampleScheme, LabelNamesEveryParameterAndTheSchemeIsNotInTheDefaultList) {
   register_builtin_methods();
   EXPECT_EQ(SchemeRegistry::instance().parse("smc-subsample/exponential", "test").label(),
             "smc-subsample:ess=0.5:moves=2:particles=160:seed=1:shown=8:steps=48/"
@@ -25,7 +25,7 @@ TEST(SubsampledSmcScheme, LabelNamesEveryParameterAndTheSchemeIsNotInTheDefaultL
   }
 }
 
-TEST(SubsampledSmcScheme, RecoversAnOffGridThetaFromRlDataWithinItsPosteriorSpread) {
+TEST(SmcSubsampleScheme, RecoversAnOffGridThetaFromRlDataWithinItsPosteriorSpread) {
   // Off the grid in both coordinates (the nearest cell is (0.85, 0.65)), on two obstacle sets.
   const FieldParameters truth{0.83, 0.62};
   for (const std::uint64_t set : {1u, 4u}) {
@@ -47,7 +47,7 @@ TEST(SubsampledSmcScheme, RecoversAnOffGridThetaFromRlDataWithinItsPosteriorSpre
   }
 }
 
-TEST(SubsampledSmcScheme, PerStepOutputIsNormalisedAndOffTheSupport) {
+TEST(SmcSubsampleScheme, PerStepOutputIsNormalisedAndOffTheSupport) {
   NullSink sink;
   fit(rl_run({0.55, 0.72}, 120, 2), "smc-subsample:particles=50:steps=10:shown=5/gaussian", &sink);
   EXPECT_EQ(sink.steps, 120);
@@ -55,7 +55,7 @@ TEST(SubsampledSmcScheme, PerStepOutputIsNormalisedAndOffTheSupport) {
   EXPECT_FALSE(sink.on_support);
 }
 
-TEST(SubsampledSmcScheme, SameSeedSameBytesWhateverRunsBesideItAndAnotherSeedDiffers) {
+TEST(SmcSubsampleScheme, SameSeedSameBytesWhateverRunsBesideItAndAnotherSeedDiffers) {
   expect_same_bytes_per_seed(rl_run({0.55, 0.72}, 200, 3),
                              "smc-subsample:particles=60:steps=16/exponential",
                              "smc-subsample:particles=60:seed=2:steps=16/exponential");

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "support/test_support.h"
-#include <abcirl/abc/kernels.h>
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/controllers/apf_controller.h>
 #include <abcirl/core/atomic_file.h>
 #include <abcirl/core/csv.h>

@@ -1,12 +1,13 @@
 #include <limits>
 #include <mutex>
 
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/abc/fitted_exponential_scheme.h>
-#include <abcirl/abc/grid_schemes.h>
-#include <abcirl/abc/kernels.h>
+#include <abcirl/abc/grid_scheme.h>
 #include <abcirl/abc/scheme.h>
 #include <abcirl/abc/smc_scheme.h>
 #include <abcirl/abc/smc_subsample_scheme.h>
+#include <abcirl/abc/windowed_scheme.h>
 
 namespace abcirl {
 
@@ -43,7 +44,7 @@ void register_builtin_methods() {
     SchemeRegistry& schemes = SchemeRegistry::instance();
     schemes.add("grid", "the study's per-step grid ABC (docs/model.md 4)", "grid", true,
                 [](const Spec& spec, const std::string& kernel) {
-                  return std::make_unique<GridAbcScheme>(
+                  return std::make_unique<GridScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()));
                 });
     // A variant of the study's scheme: the default list pairs it with the study's kernels only,
@@ -51,7 +52,7 @@ void register_builtin_methods() {
     schemes.add("windowed", "grid ABC over the last w steps; w = 1 is 'grid'", "windowed:w=5", true,
                 [](const Spec& spec, const std::string& kernel) {
                   const int window = spec.integer("w", 5, 1, 100000);
-                  return std::make_unique<WindowedAbcScheme>(
+                  return std::make_unique<WindowedScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()), window);
                 },
                 {"exponential", "gaussian", "gaussian-variance"});
@@ -74,8 +75,8 @@ void register_builtin_methods() {
           options.shown = spec.integer("shown", options.shown, 1, 100000);
           options.ess_fraction = spec.number("ess", options.ess_fraction, 0.0, 0.99, true);
           options.seed = static_cast<std::uint64_t>(spec.integer("seed", 1, 0, 2147483647));
-          return std::make_unique<SmcAbcScheme>(
-              KernelRegistry::instance().create(kernel, spec.what()), options);
+          return std::make_unique<SmcScheme>(KernelRegistry::instance().create(kernel, spec.what()),
+                                             options);
         },
         {"exponential"});
     // The earlier sampler on D evenly spaced steps scaled by T / D: a different posterior from
@@ -85,15 +86,15 @@ void register_builtin_methods() {
                 "(not the whole run's posterior)",
                 "", true,
                 [](const Spec& spec, const std::string& kernel) {
-                  SubsampledSmcOptions options;
+                  SmcSubsampleOptions options;
                   options.particles =
-                      spec.integer("particles", options.particles, 2, kMaxSubsampledSmcParticles);
+                      spec.integer("particles", options.particles, 2, kMaxSmcSubsampleParticles);
                   options.data_steps = spec.integer("steps", options.data_steps, 1, 1000000);
                   options.moves = spec.integer("moves", options.moves, 0, 1000);
                   options.shown = spec.integer("shown", options.shown, 1, 100000);
                   options.ess_fraction = spec.number("ess", options.ess_fraction, 0.0, 0.99, true);
                   options.seed = static_cast<std::uint64_t>(spec.integer("seed", 1, 0, 2147483647));
-                  return std::make_unique<SubsampledSmcScheme>(
+                  return std::make_unique<SmcSubsampleScheme>(
                       KernelRegistry::instance().create(kernel, spec.what()), options);
                 },
                 {"exponential"});

@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kNormalisationCheckInterval = 64;  // steps between two normalisation checks
 
-// The scheme's class, e.g. "abcirl::GridAbcScheme": a scheme has no label of its own
+// The scheme's class, e.g. "abcirl::GridScheme": a scheme has no label of its own
 // (MethodSpec), and a contract fault is the class's bug.
 std::string scheme_name(const Scheme& scheme) {
   const char* mangled = typeid(scheme).name();

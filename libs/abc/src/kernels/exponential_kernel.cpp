@@ -1,5 +1,5 @@
+#include <abcirl/abc/builtin_kernels.h>
 #include <abcirl/abc/exponential.h>
-#include <abcirl/abc/kernels.h>
 
 namespace abcirl {
 

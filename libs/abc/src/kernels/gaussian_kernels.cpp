@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include <abcirl/abc/kernels.h>
+#include <abcirl/abc/builtin_kernels.h>
 
 namespace abcirl {
 double population_standard_deviation(const Eigen::VectorXd& values) {

@@ -1,19 +1,19 @@
 #include <stdexcept>
 
-#include <abcirl/abc/grid_schemes.h>
+#include <abcirl/abc/grid_scheme.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 
-GridAbcScheme::GridAbcScheme(std::unique_ptr<Kernel> kernel) : kernel_(std::move(kernel)) {}
+GridScheme::GridScheme(std::unique_ptr<Kernel> kernel) : kernel_(std::move(kernel)) {}
 
-void GridAbcScheme::begin_run(const RunContext& context) {
+void GridScheme::begin_run(const RunContext& context) {
   support_ = &context.prior.support();
   if (support_->empty()) throw std::invalid_argument("grid ABC needs a discrete prior");
   forecasts_.reset(support_->size());
 }
 
-void GridAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
+void GridScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
   posterior.particles = support_;
   posterior.on_support = true;
   const double scale = kernel_->step_scale(evidence.distances);
@@ -23,7 +23,7 @@ void GridAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior)
   forecasts_.record(posterior.log_probability, scale);
 }
 
-void GridAbcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+void GridScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
   forecasts_.forecast(*kernel_, *evidence.headings, out);
 }
 

@@ -19,7 +19,7 @@ constexpr std::size_t kPollInterval = 64;
 
 }  // namespace
 
-SmcAbcScheme::SmcAbcScheme(std::unique_ptr<Kernel> kernel, SmcOptions options)
+SmcScheme::SmcScheme(std::unique_ptr<Kernel> kernel, SmcOptions options)
     : kernel_(std::move(kernel)), options_(options) {
   if (options_.particles < 2 || options_.particles > kMaxSmcParticles || options_.moves < 0 ||
       options_.shown < 1 || !(options_.ess_fraction > 0.0 && options_.ess_fraction < 1.0) ||
@@ -28,7 +28,7 @@ SmcAbcScheme::SmcAbcScheme(std::unique_ptr<Kernel> kernel, SmcOptions options)
   }
 }
 
-void SmcAbcScheme::begin_run(const RunContext& context) {
+void SmcScheme::begin_run(const RunContext& context) {
   generator_.seed(options_.seed);
   resamplings_ = 0;
   proposals_ = accepted_ = screened_ = 0;
@@ -59,7 +59,7 @@ void SmcAbcScheme::begin_run(const RunContext& context) {
   forecasts_.record(shown_log_probability_, 0.0);
 }
 
-void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
+void SmcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
   throw_if_interrupted();
   const int t = evidence.index;
   assert(t == steps_seen_);
@@ -85,11 +85,11 @@ void SmcAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) 
   posterior.headings = shown_headings_;
 }
 
-void SmcAbcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+void SmcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
   forecasts_.forecast(*kernel_, evidence.simulate(shown_), out);
 }
 
-void SmcAbcScheme::refine(int steps) {
+void SmcScheme::refine(int steps) {
   double mean = 0.0;
   double square = 0.0;
   for (std::size_t i = 0; i < thetas_.size(); ++i) {
@@ -116,7 +116,7 @@ void SmcAbcScheme::refine(int steps) {
   normalise_log_weights(log_weights_);
 }
 
-void SmcAbcScheme::resample_move(int steps) {
+void SmcScheme::resample_move(int steps) {
   ++resamplings_;
   const int n = options_.particles;
   const std::vector<int> offspring = systematic_resample(log_weights_.array().exp(), n, generator_);
@@ -138,7 +138,7 @@ void SmcAbcScheme::resample_move(int steps) {
   move(steps);
 }
 
-void SmcAbcScheme::move(int steps) {
+void SmcScheme::move(int steps) {
   const UniformPrior& prior = *box_;
   std::vector<FieldParameters> proposals;
   std::vector<int> proposal_points;
@@ -200,7 +200,7 @@ void SmcAbcScheme::move(int steps) {
   }
 }
 
-void SmcAbcScheme::draw_shown(int step) {
+void SmcScheme::draw_shown(int step) {
   const std::vector<int> picks =
       systematic_resample(log_weights_.array().exp(), options_.shown, generator_);
   shown_.clear();
@@ -223,11 +223,11 @@ void SmcAbcScheme::draw_shown(int step) {
   }
 }
 
-std::optional<RunPosterior> SmcAbcScheme::run_posterior() const {
+std::optional<RunPosterior> SmcScheme::run_posterior() const {
   return RunPosterior{thetas_, log_weights_, effective_sample_size(log_weights_)};
 }
 
-std::vector<std::pair<std::string, std::string>> SmcAbcScheme::run_facts() const {
+std::vector<std::pair<std::string, std::string>> SmcScheme::run_facts() const {
   long long points = 0;
   if (lattice_) {
     for (int p = 0; p < lattice_->points(); ++p) points += lattice_->steps_at(p) > 0 ? 1 : 0;

@@ -28,8 +28,7 @@ double ess_of_increment(const Eigen::VectorXd& log_likelihood, double increment)
 
 }  // namespace
 
-SubsampledSmcScheme::SubsampledSmcScheme(std::unique_ptr<Kernel> kernel,
-                                         SubsampledSmcOptions options)
+SmcSubsampleScheme::SmcSubsampleScheme(std::unique_ptr<Kernel> kernel, SmcSubsampleOptions options)
     : kernel_(std::move(kernel)), options_(options) {
   if (options_.particles < 2 || options_.data_steps < 1 || options_.moves < 0 ||
       options_.shown < 1 || !(options_.ess_fraction > 0.0 && options_.ess_fraction < 1.0)) {
@@ -37,7 +36,7 @@ SubsampledSmcScheme::SubsampledSmcScheme(std::unique_ptr<Kernel> kernel,
   }
 }
 
-Eigen::VectorXd SubsampledSmcScheme::log_likelihoods(const std::vector<FieldParameters>& thetas) {
+Eigen::VectorXd SmcSubsampleScheme::log_likelihoods(const std::vector<FieldParameters>& thetas) {
   Eigen::VectorXd total = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(thetas.size()));
   Eigen::VectorXd distances;
   Eigen::VectorXd log_weights;
@@ -62,8 +61,8 @@ Eigen::VectorXd SubsampledSmcScheme::log_likelihoods(const std::vector<FieldPara
   return total;
 }
 
-void SubsampledSmcScheme::move(std::vector<FieldParameters>& thetas,
-                               Eigen::VectorXd& log_likelihood, double lambda, const Prior& prior) {
+void SmcSubsampleScheme::move(std::vector<FieldParameters>& thetas, Eigen::VectorXd& log_likelihood,
+                              double lambda, const Prior& prior) {
   for (int sweep = 0; sweep < options_.moves; ++sweep) {
     const Eigen::Matrix2d factor = random_walk_factor(thetas);
 
@@ -96,7 +95,7 @@ void SubsampledSmcScheme::move(std::vector<FieldParameters>& thetas,
   }
 }
 
-void SubsampledSmcScheme::begin_run(const RunContext& context) {
+void SmcSubsampleScheme::begin_run(const RunContext& context) {
   generator_.seed(options_.seed);
   trajectory_ = &context.trajectory;
   simulator_ = &context.simulator;
@@ -120,7 +119,7 @@ void SubsampledSmcScheme::begin_run(const RunContext& context) {
   headings_step_ = -1;
 }
 
-void SubsampledSmcScheme::choose_data_steps(const RunContext& context) {
+void SmcSubsampleScheme::choose_data_steps(const RunContext& context) {
   const int n_steps = context.trajectory.size();
   const int d = std::min(options_.data_steps, n_steps);
   data_scale_ = d == 0 ? 1.0 : static_cast<double>(n_steps) / d;
@@ -145,7 +144,7 @@ void SubsampledSmcScheme::choose_data_steps(const RunContext& context) {
   }
 }
 
-void SubsampledSmcScheme::temper(const Prior& prior) {
+void SmcSubsampleScheme::temper(const Prior& prior) {
   const int n = options_.particles;
   std::vector<FieldParameters> thetas = prior.sample(static_cast<std::size_t>(n), generator_);
   Eigen::VectorXd log_likelihood = log_likelihoods(thetas);
@@ -154,7 +153,7 @@ void SubsampledSmcScheme::temper(const Prior& prior) {
   double lambda = 0.0;
   while (lambda < 1.0) {
     double next = 1.0;
-    if (stages_ + 1 < kMaxSubsampledSmcStages &&
+    if (stages_ + 1 < kMaxSmcSubsampleStages &&
         ess_of_increment(log_likelihood, 1.0 - lambda) < target) {
       double low = 0.0;  // increments of the exponent, the ESS falls as they grow
       double high = 1.0 - lambda;
@@ -186,7 +185,7 @@ void SubsampledSmcScheme::temper(const Prior& prior) {
   population_.effective_sample_size = effective_sample_size(log_weights);
 }
 
-void SubsampledSmcScheme::pick_shown() {
+void SmcSubsampleScheme::pick_shown() {
   // The per-step output: `shown` systematic draws, equal particles merged.
   const std::vector<int> picks =
       systematic_resample(population_.log_weights.array().exp(), options_.shown, generator_);
@@ -207,7 +206,7 @@ void SubsampledSmcScheme::pick_shown() {
   }
 }
 
-void SubsampledSmcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
+void SmcSubsampleScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
   posterior.particles = &shown_;
   posterior.on_support = false;
   posterior.log_probability = shown_log_probability_;
@@ -217,13 +216,13 @@ void SubsampledSmcScheme::step(const StepEvidence& evidence, StepPosterior& post
   forecasts_.record(shown_log_probability_, kernel_->step_scale(evidence.distances));
 }
 
-void SubsampledSmcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+void SmcSubsampleScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
   shown_headings_ = evidence.simulate(shown_);
   headings_step_ = evidence.index;
   forecasts_.forecast(*kernel_, shown_headings_, out);
 }
 
-std::vector<std::pair<std::string, std::string>> SubsampledSmcScheme::run_facts() const {
+std::vector<std::pair<std::string, std::string>> SmcSubsampleScheme::run_facts() const {
   return {{"smc_stages", std::to_string(stages_)},
           {"smc_ess", format_double(population_.effective_sample_size)},
           {"smc_acceptance", format_double(acceptance_rate())},

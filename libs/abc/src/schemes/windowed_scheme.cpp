@@ -1,16 +1,16 @@
 #include <stdexcept>
 
-#include <abcirl/abc/grid_schemes.h>
+#include <abcirl/abc/windowed_scheme.h>
 #include <abcirl/numerics/log_sum_exp.h>
 
 namespace abcirl {
 
-WindowedAbcScheme::WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window)
+WindowedScheme::WindowedScheme(std::unique_ptr<Kernel> kernel, int window)
     : kernel_(std::move(kernel)), window_(window) {
   if (window_ < 1) throw std::invalid_argument("windowed ABC: window must be >= 1");
 }
 
-void WindowedAbcScheme::begin_run(const RunContext& context) {
+void WindowedScheme::begin_run(const RunContext& context) {
   support_ = &context.prior.support();
   if (support_->empty()) throw std::invalid_argument("windowed ABC needs a discrete prior");
   recent_.clear();
@@ -18,7 +18,7 @@ void WindowedAbcScheme::begin_run(const RunContext& context) {
   forecasts_.reset(support_->size());
 }
 
-void WindowedAbcScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
+void WindowedScheme::step(const StepEvidence& evidence, StepPosterior& posterior) {
   Eigen::VectorXd log_weights;
   const double scale = kernel_->step_scale(evidence.distances);
   kernel_->log_weights_at_scale(evidence.distances, scale, log_weights);
@@ -43,7 +43,7 @@ void WindowedAbcScheme::step(const StepEvidence& evidence, StepPosterior& poster
   forecasts_.record(posterior.log_probability, scale);
 }
 
-void WindowedAbcScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
+void WindowedScheme::forecast(const ForecastEvidence& evidence, HeadingForecast& out) const {
   forecasts_.forecast(*kernel_, *evidence.headings, out);
 }
 

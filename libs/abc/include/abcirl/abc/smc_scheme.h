@@ -15,7 +15,7 @@
 
 namespace abcirl {
 
-/// Settings of SmcAbcScheme; each is a key of the method label ("smc:particles=400:...").
+/// Settings of SmcScheme; each is a key of the method label ("smc:particles=400:...").
 struct SmcOptions {
   int particles = 400;        ///< N, the population size
   double spacing = 1.0;       ///< sigma lattice spacing at most this multiple of the population's
@@ -71,9 +71,9 @@ inline constexpr int kMaxSmcParticles = 20000;
 ///
 /// Single-threaded and seeded: the same run gives the same bytes whatever else runs in
 /// parallel. The interrupt flag is polled at every step and inside field evaluation.
-class SmcAbcScheme : public Scheme {
+class SmcScheme : public Scheme {
  public:
-  SmcAbcScheme(std::unique_ptr<Kernel> kernel, SmcOptions options);
+  SmcScheme(std::unique_ptr<Kernel> kernel, SmcOptions options);
   /// Throws std::invalid_argument when the continuous prior is not a UniformPrior, or, without
   /// one, the prior is not a GridPrior (whose hull is then used).
   void begin_run(const RunContext& context) override;

@@ -13,9 +13,9 @@
 
 namespace abcirl {
 
-/// Settings of SubsampledSmcScheme; each is a key of the method label
+/// Settings of SmcSubsampleScheme; each is a key of the method label
 /// ("smc-subsample:particles=128:...").
-struct SubsampledSmcOptions {
+struct SmcSubsampleOptions {
   int particles = 160;        ///< N, the population size
   int data_steps = 48;        ///< D, steps of the run used as data, evenly spaced
   double ess_fraction = 0.5;  ///< each tempering stage lowers the ESS to this share of N
@@ -26,11 +26,11 @@ struct SubsampledSmcOptions {
 
 /// Tempering stages at most; the last one jumps to lambda = 1 whatever its ESS (its
 /// effective sample size is then reported as it is).
-inline constexpr int kMaxSubsampledSmcStages = 60;
+inline constexpr int kMaxSmcSubsampleStages = 60;
 
 /// Largest population the "smc-subsample" label accepts: it simulates N x D x (1 + stages x
 /// moves) particles, so 20,000 particles take tens of seconds (docs/performance.md).
-inline constexpr int kMaxSubsampledSmcParticles = 20000;
+inline constexpr int kMaxSmcSubsampleParticles = 20000;
 
 /// ABC by sequential Monte Carlo over continuous theta = (sigma, alpha) on a subsample of the
 /// run (label "smc-subsample"; the default "smc" uses every step, smc_scheme.h): a tempered SMC
@@ -71,9 +71,9 @@ inline constexpr int kMaxSubsampledSmcParticles = 20000;
 ///
 /// Single-threaded and seeded: the same run gives the same bytes whatever else runs in
 /// parallel. Polls the interrupt flag at every data step of every population evaluation.
-class SubsampledSmcScheme : public Scheme {
+class SmcSubsampleScheme : public Scheme {
  public:
-  SubsampledSmcScheme(std::unique_ptr<Kernel> kernel, SubsampledSmcOptions options);
+  SmcSubsampleScheme(std::unique_ptr<Kernel> kernel, SmcSubsampleOptions options);
   /// Throws std::invalid_argument when neither a continuous prior nor a grid prior is given.
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
@@ -101,7 +101,7 @@ class SubsampledSmcScheme : public Scheme {
   void pick_shown();
 
   std::unique_ptr<Kernel> kernel_;
-  SubsampledSmcOptions options_;
+  SmcSubsampleOptions options_;
   std::mt19937_64 generator_;
   const Trajectory* trajectory_ = nullptr;
   const StepSimulator* simulator_ = nullptr;

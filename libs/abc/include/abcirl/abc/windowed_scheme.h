@@ -8,28 +8,13 @@
 
 namespace abcirl {
 
-/// The study's method (report section 2.3; docs/model.md 4): at each step, the kernel weight of
-/// every support cell's distance, normalised. Uses no information from other steps.
-class GridAbcScheme : public Scheme {
- public:
-  explicit GridAbcScheme(std::unique_ptr<Kernel> kernel);
-  void begin_run(const RunContext& context) override;
-  void step(const StepEvidence& evidence, StepPosterior& posterior) override;
-  void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
-
- private:
-  std::unique_ptr<Kernel> kernel_;
-  const std::vector<FieldParameters>* support_ = nullptr;
-  KernelForecastState forecasts_;
-};
-
 /// Windowed grid ABC: the posterior at step t combines the kernel log weights of steps
 /// t - W + 1 .. t (fewer at the start), treating them as independent evidence about one fixed
-/// theta. W = 1 is GridAbcScheme exactly. A remedy the report's conclusion asks for ("no
+/// theta. W = 1 is GridScheme exactly. A remedy the report's conclusion asks for ("no
 /// information between time steps is used") that still follows a controller switch within W.
-class WindowedAbcScheme : public Scheme {
+class WindowedScheme : public Scheme {
  public:
-  WindowedAbcScheme(std::unique_ptr<Kernel> kernel, int window);
+  WindowedScheme(std::unique_ptr<Kernel> kernel, int window);
   void begin_run(const RunContext& context) override;
   void step(const StepEvidence& evidence, StepPosterior& posterior) override;
   void forecast(const ForecastEvidence& evidence, HeadingForecast& out) const override;
