@@ -378,22 +378,20 @@ void read_behaviour_keys(ObjectReader& top, const std::string& source, Experimen
   }
 }
 
-}  // namespace
-
-ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
-  register_all_methods();
+// The config's JSON, refused when too large, too deep, not JSON or with a key twice in one
+// object; errors name the line and column where nlohmann gives an offset.
+Json parse_config_json(const std::string& text, const std::string& source) {
   if (text.size() > kMaxConfigBytes) {
     throw InputError(source + ": " + std::to_string(text.size()) + " bytes: expected at most " +
                      std::to_string(kMaxConfigBytes) + " bytes (a config)");
   }
-  Json root;
   // The keys seen so far in each object being parsed, innermost last: JSON allows a key twice
   // and nlohmann keeps the last, which would silently drop the first value.
   std::vector<std::set<std::string>> keys;
   try {
     // A config is three levels deep. Refusing deep nesting bounds the recursion of dump(), which
     // error messages use to show a bad value: a 300000-deep array overflowed the stack.
-    root = Json::parse(text, [&source, &keys](int depth, Json::parse_event_t event, Json& parsed) {
+    return Json::parse(text, [&source, &keys](int depth, Json::parse_event_t event, Json& parsed) {
       if (depth > kMaxNesting) {
         throw InputError(source + ": invalid JSON: nested deeper than " +
                          std::to_string(kMaxNesting) + " levels: expected a config (3 levels)");
@@ -419,8 +417,10 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     // parse_error; it is bad input all the same (found by fuzzing).
     throw InputError(source + ": invalid JSON: " + error.what());
   }
-  ExperimentConfig config;
-  ObjectReader top(root, "", source);
+}
+
+// Keys "name" and "description".
+void read_identity(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
   config.name = top.string(top.require("name"), "name");
   require_path_name(config.name, source, "name");  // it names the results folder
   if (const Json* value = top.find("description")) {
@@ -431,7 +431,10 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
           "at most " + std::to_string(kMaxDescriptionBytes) + " bytes"));
     }
   }
+}
 
+// The truths (key "ais", or "theta_sample" drawn from a prior) and key "demonstrators".
+void read_truths(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
   const Json* ais_value = top.find("ais");
   const Json* sample_value = top.find("theta_sample");
   if (!ais_value && !sample_value) {
@@ -459,6 +462,11 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
           read_demonstrator(list[k], "demonstrators[" + std::to_string(k) + "]", source));
     }
   }
+}
+
+// Key "grid", the support the grid methods infer on (the study's grid without it), and key
+// "reference_posterior".
+void read_grid(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
   const GridPrior study = GridPrior::study_grid();
   config.grid_sigmas = study.sigmas();
   config.grid_alphas = study.alphas();
@@ -477,6 +485,10 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     if (!value->is_boolean()) top.fail("reference_posterior", *value, "true or false");
     config.reference_posterior = value->get<bool>();
   }
+}
+
+// Keys "obstacle_sets" (distinct seeds), "max_transitions" and "obstacle_count".
+void read_world(ObjectReader& top, ExperimentConfig& config) {
   const Json& sets = top.array(top.require("obstacle_sets"), "obstacle_sets", false);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const std::string key = "obstacle_sets[" + std::to_string(k) + "]";
@@ -498,6 +510,10 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     config.world.obstacles.count = static_cast<int>(
         top.integer(*value, "obstacle_count", 1, 100000, "an integer in [1, 100000]"));
   }
+}
+
+// Keys "secondary" (only beside APF demonstrators) and "switching".
+void read_takeover(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
   if (const Json* value = top.find("secondary"); value && !value->is_null()) {
     config.secondary = read_secondary(*value, source);
     for (std::size_t k = 0; k < config.demonstrators.size(); ++k) {
@@ -508,6 +524,11 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     }
   }
   if (const Json* value = top.find("switching")) config.switching = read_switching(*value, source);
+}
+
+// Key "methods" (the default method list without it), each label parsed once by the registry;
+// two labels of one method are refused.
+void read_methods(ObjectReader& top, const std::string& source, ExperimentConfig& config) {
   std::vector<std::string> methods;
   if (const Json* value = top.find("methods")) {
     const Json& list = top.array(*value, "methods", false);
@@ -528,6 +549,11 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
                  ", as methods[" + std::to_string(twice->first) + "] (" + methods[twice->first] +
                  ")");
   }
+}
+
+// What the runs record and how: keys "pooled_mle", "field_evaluation", "snapshot_steps" and
+// "sweep_of".
+void read_run_options(ObjectReader& top, ExperimentConfig& config) {
   if (const Json* value = top.find("pooled_mle")) {
     if (!value->is_boolean()) top.fail("pooled_mle", *value, "true or false");
     config.pooled_mle = value->get<bool>();
@@ -552,6 +578,25 @@ ExperimentConfig parse_experiment_config(const std::string& text, const std::str
     config.sweep_of = top.string(*value, "sweep_of");
     if (config.sweep_of.empty()) top.fail("sweep_of", *value, "an experiment name");
   }
+}
+
+}  // namespace
+
+// The readers run in this order because later keys are checked against earlier ones (the
+// demonstrators against the secondary, the snapshot steps against max_transitions, the kind
+// against everything), and the first error found is the one reported.
+ExperimentConfig parse_experiment_config(const std::string& text, const std::string& source) {
+  register_all_methods();
+  const Json root = parse_config_json(text, source);
+  ExperimentConfig config;
+  ObjectReader top(root, "", source);
+  read_identity(top, source, config);
+  read_truths(top, source, config);
+  read_grid(top, source, config);
+  read_world(top, config);
+  read_takeover(top, source, config);
+  read_methods(top, source, config);
+  read_run_options(top, config);
   read_behaviour_keys(top, source, config);
   read_kind(top, config);
   top.finish();

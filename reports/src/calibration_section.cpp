@@ -429,6 +429,72 @@ EcdfCurves ecdf_curves(const std::vector<CalibrationGroup>& groups) {
   return ecdf;
 }
 
+// Every method of the groups, in order of first appearance.
+std::vector<std::string> calibration_methods(const std::vector<CalibrationGroup>& groups) {
+  std::vector<std::string> methods;
+  for (const CalibrationGroup& group : groups) {
+    for (const std::string& method : group.methods) {
+      if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
+        methods.push_back(method);
+      }
+    }
+  }
+  return methods;
+}
+
+// One panel of Fig. 12: row r (a demonstrator), column c (0 sigma, 1 alpha), the 95% band of
+// `runs` uniform ranks behind one line per method; the lines' data go to `figure`.
+void add_ecdf_panel(const CalibrationGroup& group, int r, int c, bool bottom, const Box& box,
+                    double extent, int runs,
+                    const std::vector<std::pair<std::string, std::vector<double>>>& curves,
+                    Figure& figure) {
+  // The band within which a uniform sample's ECDF stays with 95% probability (the
+  // Kolmogorov-Smirnov bound 1.358 / sqrt(n)).
+  const double band = 1.358 / std::sqrt(std::max(runs, 1));
+  figure.script += "unset object\n" + place_panel(box);
+  figure.script += "set object 1 rect from graph 0, first " + num(-band) + " to graph 1, first " +
+                   num(band) + " fc rgb '#dddddd' fs solid 1.0 noborder behind\n";
+  figure.script +=
+      "set title " +
+      gnuplot_quote(group.demonstrator + " demonstrator: rank of " + (c == 0 ? "sigma" : "alpha")) +
+      " offset 0,-0.4\nset xrange [0:1]\nset yrange [" + num(-extent) + ":" + num(extent) + "]\n" +
+      (bottom ? "set xlabel 'u (posterior CDF at the truth)'\n" : "unset xlabel\n") +
+      (c == 0 ? "set ylabel 'ECDF(u) - u'\n" : "unset ylabel\n") + "unset key\n";
+  std::vector<std::string> plots;
+  for (const auto& [method, difference] : curves) {
+    std::string data;
+    for (int k = 0; k <= kEcdfPoints; ++k) {
+      data += format_fixed(static_cast<double>(k) / kEcdfPoints, 2) + " " +
+              num(difference[static_cast<std::size_t>(k)]) + "\n";
+    }
+    const std::string file = "ecdf-" + std::to_string(r) + "-" + std::to_string(c) + "-" +
+                             std::to_string(plots.size()) + ".dat";
+    figure.data.push_back({file, data});
+    plots.push_back(gnuplot_quote(file) + " using 1:2 with lines lw 1.4 lc rgb " +
+                    gnuplot_quote(method_color(method)));
+  }
+  plots.push_back("0 with lines dt 2 lc rgb '#555555'");
+  figure.script += "plot " + join(plots, ", ") + "\n";
+}
+
+// The legend of Fig. 12 inside the canvas, below the panels (screen height `legend_top`).
+std::string calibration_legend(const std::vector<std::string>& methods, double legend_top) {
+  std::string script =
+      "unset object\nunset title\nunset xlabel\nunset ylabel\nunset border\n"
+      "unset tics\n";
+  script += place_panel(Box{0.02, 0.98, 0.0, legend_top});
+  script +=
+      "set xrange [0:1]\nset yrange [0:1]\nset key center center horizontal "
+      "maxcols 4 samplen 2.5 width 2\n";
+  std::vector<std::string> keys;
+  for (const std::string& method : methods) {
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
+                   gnuplot_quote(method_alias(short_method_label(method))));
+  }
+  keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
+  return script + "plot " + join(keys, ", ") + "\nunset multiplot\n";
+}
+
 }  // namespace
 
 std::optional<Figure> calibration_figure(const ResultSet& results) {
@@ -440,14 +506,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   Figure figure;
   figure.name = kRankFigure;
   figure.title = "Fig. 12: calibration of the ranks (ECDF difference) per demonstrator";
-  std::vector<std::string> methods;
-  for (const CalibrationGroup& group : groups) {
-    for (const std::string& method : group.methods) {
-      if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
-        methods.push_back(method);
-      }
-    }
-  }
+  const std::vector<std::string> methods = calibration_methods(groups);
   const int rows = static_cast<int>(groups.size());
   const int legend_rows = (static_cast<int>(methods.size()) + 4) / 4;
   const int height = 60 + 220 * rows + 60 * (rows - 1) + 60 + 22 * legend_rows;
@@ -457,60 +516,15 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
   const PanelGrid grid(rows, 2, Box{0.08, 0.98, legend_top + 50.0 / height, 1.0 - 50.0 / height},
                        0.07, 60.0 / height);
   const EcdfCurves ecdf = ecdf_curves(groups);
-  const auto& curves = ecdf.curves;
-  const std::vector<int>& runs_of = ecdf.runs;
   const double extent = 1.08 * ecdf.extent;
   for (int r = 0; r < rows; ++r) {
-    const CalibrationGroup& group = groups[static_cast<std::size_t>(r)];
-    // The band within which a uniform sample's ECDF stays with 95% probability (the
-    // Kolmogorov-Smirnov bound 1.358 / sqrt(n)).
-    const double band = 1.358 / std::sqrt(std::max(runs_of[static_cast<std::size_t>(r)], 1));
+    const auto row = static_cast<std::size_t>(r);
     for (int c = 0; c < 2; ++c) {
-      figure.script += "unset object\n" + place_panel(grid.panel(r, c));
-      figure.script += "set object 1 rect from graph 0, first " + num(-band) +
-                       " to graph 1, first " + num(band) +
-                       " fc rgb '#dddddd' fs solid 1.0 noborder behind\n";
-      figure.script +=
-          "set title " +
-          gnuplot_quote(group.demonstrator + " demonstrator: rank of " +
-                        (c == 0 ? "sigma" : "alpha")) +
-          " offset 0,-0.4\nset xrange [0:1]\nset yrange [" + num(-extent) + ":" + num(extent) +
-          "]\n" +
-          (r == rows - 1 ? "set xlabel 'u (posterior CDF at the truth)'\n" : "unset xlabel\n") +
-          (c == 0 ? "set ylabel 'ECDF(u) - u'\n" : "unset ylabel\n") + "unset key\n";
-      std::vector<std::string> plots;
-      for (const auto& [method, difference] :
-           curves[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]) {
-        std::string data;
-        for (int k = 0; k <= kEcdfPoints; ++k) {
-          data += format_fixed(static_cast<double>(k) / kEcdfPoints, 2) + " " +
-                  num(difference[static_cast<std::size_t>(k)]) + "\n";
-        }
-        const std::string file = "ecdf-" + std::to_string(r) + "-" + std::to_string(c) + "-" +
-                                 std::to_string(plots.size()) + ".dat";
-        figure.data.push_back({file, data});
-        plots.push_back(gnuplot_quote(file) + " using 1:2 with lines lw 1.4 lc rgb " +
-                        gnuplot_quote(method_color(method)));
-      }
-      plots.push_back("0 with lines dt 2 lc rgb '#555555'");
-      figure.script += "plot " + join(plots, ", ") + "\n";
+      add_ecdf_panel(groups[row], r, c, r == rows - 1, grid.panel(r, c), extent, ecdf.runs[row],
+                     ecdf.curves[row][static_cast<std::size_t>(c)], figure);
     }
   }
-  // The legend inside the canvas, below the panels.
-  figure.script +=
-      "unset object\nunset title\nunset xlabel\nunset ylabel\nunset border\n"
-      "unset tics\n";
-  figure.script += place_panel(Box{0.02, 0.98, 0.0, legend_top});
-  figure.script +=
-      "set xrange [0:1]\nset yrange [0:1]\nset key center center horizontal "
-      "maxcols 4 samplen 2.5 width 2\n";
-  std::vector<std::string> keys;
-  for (const std::string& method : methods) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
-                   gnuplot_quote(method_alias(short_method_label(method))));
-  }
-  keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
-  figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
+  figure.script += calibration_legend(methods, legend_top);
   figure.caption =
       "Fig. 12. Calibration of the run-level posteriors: for each demonstrator (rows, named in "
       "the panel titles as in the tables above) and "

@@ -203,6 +203,38 @@ std::vector<std::string> path_plots(const ExperimentResults& experiment,
   return plots;
 }
 
+// A series' name in the legend.
+std::string path_label(const PathSeries& s) {
+  if (s.first == "demonstrator") return std::string("demonstrator (observed)");
+  return method_alias(s.first) + (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
+}
+
+// The AI and obstacle set of the held-out run chosen as `selection` ("typical" or "worst");
+// 0 and 0 when none is.
+std::pair<int, long long> selected_run(const ExperimentResults& experiment,
+                                       const std::string& selection) {
+  for (const PathRecord& point : experiment.closed_loop_paths) {
+    if (point.selection == selection) return {point.ai, point.set};
+  }
+  return {0, 0};
+}
+
+// The legend inside the canvas, below the panels.
+std::string closed_loop_legend(const std::vector<PathSeries>& series) {
+  std::vector<std::string> keys;
+  for (const auto& s : series) {
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(path_color(s)) + " title " +
+                   gnuplot_quote(path_label(s)));
+  }
+  keys.push_back("NaN with points pt 6 ps 2 lc rgb '#777777' title 'goals'");
+  std::string script = kPanelReset;
+  script += place_panel({0.02, 0.98, 0.01, 0.09});
+  script +=
+      "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n"
+      "set key at screen 0.5, screen 0.05 center center horizontal maxcols 3 samplen 2.5\n";
+  return script + "plot " + join(keys) + "\nunset multiplot\n";
+}
+
 }  // namespace
 
 std::optional<Figure> closed_loop_figure(const ResultSet& results) {
@@ -215,11 +247,6 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
                                           {"grid/exponential:gamma=10", "rl"},
                                           {"mle", "rl"},
                                           {"mle", "lmdp"}};
-  const auto label_of = [](const PathSeries& s) {
-    if (s.first == "demonstrator") return std::string("demonstrator (observed)");
-    return method_alias(s.first) +
-           (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
-  };
   Canvas canvas;
   canvas.width = 1100;
   canvas.height = 640;
@@ -239,15 +266,7 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
   const std::string range = "[" + num(-std::ceil(extent)) + ":" + num(std::ceil(extent)) + "]";
   for (int c = 0; c < 2; ++c) {
     const std::string selection = c == 0 ? "typical" : "worst";
-    int ai = 0;
-    long long set = 0;
-    for (const PathRecord& point : experiment->closed_loop_paths) {
-      if (point.selection == selection) {
-        ai = point.ai;
-        set = point.set;
-        break;
-      }
-    }
+    const auto [ai, set] = selected_run(*experiment, selection);
     script += kPanelReset;
     if (c == 0) script += figure_title(figure.title.substr(figure.title.find(':') + 2));
     script += place_panel(grid.panel(0, c));
@@ -261,19 +280,7 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
                 std::to_string(set);
     script += "plot " + join(path_plots(*experiment, selection, series, figure, file_index)) + "\n";
   }
-  // The legend inside the canvas, below the panels.
-  std::vector<std::string> keys;
-  for (const auto& s : series) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(path_color(s)) + " title " +
-                   gnuplot_quote(label_of(s)));
-  }
-  keys.push_back("NaN with points pt 6 ps 2 lc rgb '#777777' title 'goals'");
-  script += kPanelReset;
-  script += place_panel({0.02, 0.98, 0.01, 0.09});
-  script +=
-      "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n"
-      "set key at screen 0.5, screen 0.05 center center horizontal maxcols 3 samplen 2.5\n";
-  script += "plot " + join(keys) + "\nunset multiplot\n";
+  script += closed_loop_legend(series);
   figure.script = script;
   figure.caption =
       "Fig. 13. " + experiment->name +

@@ -49,13 +49,10 @@ std::string identical_note(const ExperimentResults& experiment, const std::strin
   return origin.empty() ? "" : " (= " + method_alias(origin) + ")";
 }
 
-}  // namespace
-
-std::string comparison_section(const ResultSet& results, std::string& appendix) {
-  std::string text = "## Out-of-sample comparison of the methods\n\n";
-  const std::vector<std::string> study = study_methods(results);
-  const std::string reference = study.empty() ? std::string() : study.front();
-  text +=
+// What the section's tables show: the scores, the temperature, the held-out fit, the baselines
+// and, with a study method, the paired difference to it.
+std::string comparison_intro(const std::string& reference) {
+  std::string text =
       "Every method forecasts the heading of step t as a distribution over the 360 headings "
       "before it sees the step, from its posterior after step t - 1 and its own observation "
       "model (docs/model.md 5, \"Forecasts\"), and is scored on the heading observed, on "
@@ -90,65 +87,85 @@ std::string comparison_section(const ResultSet& results, std::string& appendix) 
             "resamples, fixed seed; docs/model.md 5, \"Intervals\"); an interval that excludes "
             "0 is a difference.\n\n";
   }
+  return text;
+}
+
+// The methods scored in `experiment`, in table order: held-out-only methods (the pooled MLE)
+// go before the baselines.
+std::vector<std::string> compared_methods(const ExperimentResults& experiment) {
+  std::vector<std::string> methods = scored_methods(experiment, Metric::kLogScore);
+  for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
+    if (std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
+    const auto baseline =
+        std::find_if(methods.begin(), methods.end(), [](const auto& m) { return is_baseline(m); });
+    methods.insert(baseline, method);
+  }
+  return methods;
+}
+
+// The median paired log-score difference of `method` to `reference`; "n/a" for the reference
+// itself, without a reference, or without paired runs.
+std::string versus_cell(const std::vector<const ExperimentResults*>& one, const std::string& method,
+                        const std::string& reference, const std::string& subset) {
+  if (reference.empty() || method == reference) return "n/a";
+  const auto d = compare_methods(one, 0, method, reference, subset, Metric::kLogScore);
+  return d ? format_difference(*d, 4) : "n/a";
+}
+
+// One experiment's table for one controller subset; `legend` collects every method shown.
+MarkdownTable comparison_table(const ExperimentResults& experiment, const std::string& subset,
+                               const std::string& reference, std::vector<std::string>& legend) {
+  MarkdownTable table({{"method"},
+                       {"runs", Align::kRight},
+                       {"temperature", Align::kRight},
+                       {"log score", Align::kRight},
+                       {"vs " + method_alias(reference), Align::kRight},
+                       {"CRPS", Align::kRight},
+                       {"spread", Align::kRight},
+                       {"mode error", Align::kRight},
+                       {"held-out temperature", Align::kRight},
+                       {"held-out log score", Align::kRight},
+                       {"held-out CRPS", Align::kRight}});
+  const std::vector<const ExperimentResults*> one = {&experiment};
+  for (const std::string& method : compared_methods(experiment)) {
+    if (std::find(legend.begin(), legend.end(), method) == legend.end()) legend.push_back(method);
+    const auto values = [&](Metric metric) {
+      return metric_values(one, 0, method, subset, metric);
+    };
+    const std::vector<double> scores = values(Metric::kLogScore);
+    const std::vector<double> held = values(Metric::kHeldOutLogScore);
+    if (scores.empty() && held.empty()) continue;
+    std::vector<double> spread;
+    for (const ScoreRecord& row : experiment.scores) {
+      if (row.method == method && row.subset == subset && row.spread) {
+        spread.push_back(*row.spread);
+      }
+    }
+    table.add_row(
+        {code_span(method_alias(method)), std::to_string(std::max(scores.size(), held.size())),
+         temperature_cell(experiment, method, subset, false), format_summary(summarize(scores), 3),
+         versus_cell(one, method, reference, subset),
+         format_summary(summarize(values(Metric::kCrps)), 2), format_summary(summarize(spread), 1),
+         format_summary(summarize(values(Metric::kModeError)), 2),
+         temperature_cell(experiment, method, subset, true),
+         format_summary(summarize(held), 3) + identical_note(experiment, method),
+         format_summary(summarize(values(Metric::kHeldOutCrps)), 2)});
+  }
+  return table;
+}
+
+}  // namespace
+
+std::string comparison_section(const ResultSet& results, std::string& appendix) {
+  const std::vector<std::string> study = study_methods(results);
+  const std::string reference = study.empty() ? std::string() : study.front();
+  std::string text = "## Out-of-sample comparison of the methods\n\n" + comparison_intro(reference);
   std::vector<std::string> legend;
   std::string tables;
   for (const ExperimentResults& experiment : results.experiments) {
-    const std::vector<const ExperimentResults*> one = {&experiment};
     for (const std::string& subset : controller_subsets(experiment)) {
-      MarkdownTable table({{"method"},
-                           {"runs", Align::kRight},
-                           {"temperature", Align::kRight},
-                           {"log score", Align::kRight},
-                           {"vs " + method_alias(reference), Align::kRight},
-                           {"CRPS", Align::kRight},
-                           {"spread", Align::kRight},
-                           {"mode error", Align::kRight},
-                           {"held-out temperature", Align::kRight},
-                           {"held-out log score", Align::kRight},
-                           {"held-out CRPS", Align::kRight}});
-      std::vector<std::string> methods = scored_methods(experiment, Metric::kLogScore);
-      for (const std::string& method : scored_methods(experiment, Metric::kHeldOutLogScore)) {
-        if (std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
-        // Held-out-only methods (the pooled MLE) go before the baselines.
-        const auto baseline = std::find_if(methods.begin(), methods.end(),
-                                           [](const auto& m) { return is_baseline(m); });
-        methods.insert(baseline, method);
-      }
-      for (const std::string& method : methods) {
-        if (std::find(legend.begin(), legend.end(), method) == legend.end())
-          legend.push_back(method);
-        const auto values = [&](Metric metric) {
-          return metric_values(one, 0, method, subset, metric);
-        };
-        const std::vector<double> scores = values(Metric::kLogScore);
-        const std::vector<double> held = values(Metric::kHeldOutLogScore);
-        if (scores.empty() && held.empty()) continue;
-        std::string versus = "n/a";
-        if (!reference.empty() && method != reference) {
-          if (const auto d =
-                  compare_methods(one, 0, method, reference, subset, Metric::kLogScore)) {
-            versus = format_difference(*d, 4);
-          }
-        }
-        std::vector<double> spread;
-        for (const ScoreRecord& row : experiment.scores) {
-          if (row.method == method && row.subset == subset && row.spread) {
-            spread.push_back(*row.spread);
-          }
-        }
-        table.add_row({code_span(method_alias(method)),
-                       std::to_string(std::max(scores.size(), held.size())),
-                       temperature_cell(experiment, method, subset, false),
-                       format_summary(summarize(scores), 3), versus,
-                       format_summary(summarize(values(Metric::kCrps)), 2),
-                       format_summary(summarize(spread), 1),
-                       format_summary(summarize(values(Metric::kModeError)), 2),
-                       temperature_cell(experiment, method, subset, true),
-                       format_summary(summarize(held), 3) + identical_note(experiment, method),
-                       format_summary(summarize(values(Metric::kHeldOutCrps)), 2)});
-      }
       tables += "### " + experiment_title(experiment) + ", " + subset + " controller\n\n" +
-                table.render() + "\n";
+                comparison_table(experiment, subset, reference, legend).render() + "\n";
     }
   }
   if (tables.empty()) return text;

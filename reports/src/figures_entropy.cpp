@@ -82,21 +82,67 @@ Figure entropy_histogram_figure(const ResultSet& results) {
 
 int entropy_series_block(int steps) { return std::max(20, (steps + 99) / 100); }
 
-std::optional<Figure> entropy_series_figure(const ResultSet& results) {
+namespace {
+
+// The number of steps of the longest step series of any experiment; 0 without one.
+int longest_series(const ResultSet& results) {
   int longest = 0;
   for (const ExperimentResults& experiment : results.experiments) {
     for (const StepSeries& series : experiment.step_series) {
       longest = std::max(longest, static_cast<int>(series.steps.size()));
     }
   }
-  if (longest == 0) return std::nullopt;
-  const int block = entropy_series_block(longest);
-  // About four labelled ticks per panel, at a round step.
+  return longest;
+}
+
+// About four labelled ticks over `longest` steps, at a round step.
+int round_tick_step(int longest) {
   int tick_step = 1;
   for (const int step : {1, 2, 5, 10, 20, 50, 100, 200, 250, 500, 1000, 2000, 5000, 10000}) {
     tick_step = step;
     if (longest / step <= 4) break;
   }
+  return tick_step;
+}
+
+// Every step averaged over the same fixed blocks of `block` steps, whoever decided: one
+// resolution for the whole line (the grey bands say who was in control). Lines "t entropy".
+std::string block_means(const std::vector<StepEntropy>& steps, int block) {
+  std::string data;
+  for (std::size_t start = 0; start < steps.size();) {
+    const std::size_t end = std::min(steps.size(), start + static_cast<std::size_t>(block));
+    double sum = 0.0;
+    for (std::size_t k = start; k < end; ++k) sum += steps[k].entropy;
+    const double t = 0.5 * (steps[start].t + steps[end - 1].t);
+    data += num(t) + " " + num(sum / static_cast<double>(end - start)) + "\n";
+    start = end;
+  }
+  return data;
+}
+
+// Grey bands where the secondary controller decides (the same for every method); a comment
+// line when it never does.
+std::string secondary_shading(const std::vector<StepEntropy>& steps) {
+  std::string shading;
+  int object = 100;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (!steps[k].secondary || (k > 0 && steps[k - 1].secondary)) continue;
+    std::size_t end = k;
+    while (end + 1 < steps.size() && steps[end + 1].secondary) ++end;
+    shading += "set object " + std::to_string(object++) + " rect from first " +
+               num(steps[k].t - 0.5) + ", graph 0 to first " + num(steps[end].t + 0.5) +
+               ", graph 1 fc rgb '#cccccc' fs solid 0.7 noborder behind\n";
+  }
+  return shading.empty() ? "# no secondary steps\n" : shading;
+}
+
+}  // namespace
+
+std::optional<Figure> entropy_series_figure(const ResultSet& results) {
+  const int longest = longest_series(results);
+  if (longest == 0) return std::nullopt;
+  const int block = entropy_series_block(longest);
+  const int tick_step = round_tick_step(longest);
   Figure figure;
   figure.name = "fig09-entropy-series";
   figure.title = "Fig. 9: entropy time series of the first run";
@@ -124,33 +170,10 @@ std::optional<Figure> entropy_series_figure(const ResultSet& results) {
               experiment.step_series.begin(), experiment.step_series.end(),
               [&](const StepSeries& s) { return s.ai == results.ais[c] && s.method == method; });
           if (series == experiment.step_series.end() || series->steps.empty()) continue;
-          // Every step is averaged over the same fixed blocks of `block` steps, whoever
-          // decided: one resolution for the whole line (the grey bands say who was in control).
-          std::string data;
-          const std::vector<StepEntropy>& steps = series->steps;
-          for (std::size_t start = 0; start < steps.size();) {
-            const std::size_t end = std::min(steps.size(), start + static_cast<std::size_t>(block));
-            double sum = 0.0;
-            for (std::size_t k = start; k < end; ++k) sum += steps[k].entropy;
-            const double t = 0.5 * (steps[start].t + steps[end - 1].t);
-            data += num(t) + " " + num(sum / static_cast<double>(end - start)) + "\n";
-            start = end;
-          }
-          if (shading.empty()) {
-            // Grey bands where the secondary controller decides (the same for every method).
-            int object = 100;
-            for (std::size_t k = 0; k < steps.size(); ++k) {
-              if (!steps[k].secondary || (k > 0 && steps[k - 1].secondary)) continue;
-              std::size_t end = k;
-              while (end + 1 < steps.size() && steps[end + 1].secondary) ++end;
-              shading += "set object " + std::to_string(object++) + " rect from first " +
-                         num(steps[k].t - 0.5) + ", graph 0 to first " + num(steps[end].t + 0.5) +
-                         ", graph 1 fc rgb '#cccccc' fs solid 0.7 noborder behind\n";
-            }
-            if (shading.empty()) shading = "# no secondary steps\n";
-          }
-          plots.push_back(add_data_file(figure, "series", file_index, data) +
-                          " using 1:2 notitle " + style_of(SeriesStyle::kLines, method));
+          if (shading.empty()) shading = secondary_shading(series->steps);
+          plots.push_back(
+              add_data_file(figure, "series", file_index, block_means(series->steps, block)) +
+              " using 1:2 notitle " + style_of(SeriesStyle::kLines, method));
         }
         facets.plot(plots, shading +
                                "set yrange [0:7.4]\nset xrange [0:" + std::to_string(longest) +

@@ -370,6 +370,67 @@ std::string coverage_section_text(const ResultSet& results, const CoverageTables
          coverage_table(results, tables) + "\n";
 }
 
+// The recovery table's row of one AI, method and controller: its estimates against the truth
+// and the truth's distance to the grid `cells`.
+std::vector<std::string> recovery_row(int ai, const std::string& method, const std::string& subset,
+                                      const std::vector<const EstimateRecord*>& rows,
+                                      const GridValues& cells) {
+  const EstimateErrors errors = estimate_errors(rows);
+  std::string to_grid = "n/a";
+  if (!cells.sigmas.empty() && rows.front()->true_sigma && rows.front()->true_alpha) {
+    to_grid = format_fixed(distance_to_grid(*rows.front()->true_sigma, cells.sigmas), 3) + ", " +
+              format_fixed(distance_to_grid(*rows.front()->true_alpha, cells.alphas), 3);
+  }
+  return {ai_text(ai),
+          code_span(method_alias(method)),
+          subset,
+          std::to_string(rows.size()),
+          truth_text(rows, true),
+          truth_text(rows, false),
+          summary_cell(errors.sigma, 3),
+          summary_cell(errors.alpha, 3),
+          summary_cell(errors.sigma_error, 3),
+          summary_cell(errors.alpha_error, 3),
+          format_ratio(errors.within_cell, static_cast<int>(errors.sigma.size())),
+          to_grid};
+}
+
+// The pooled likelihood fits' row of one AI and controller: beta and its standard errors, the
+// NLL, the largest profile gap, the evaluations and the statuses counted.
+std::vector<std::string> mle_row(int ai, const std::string& subset,
+                                 const std::vector<const EstimateRecord*>& rows) {
+  std::vector<double> beta, se, robust, hac, nll, evaluations;
+  std::optional<double> largest_gap;
+  std::map<std::string, int> statuses;
+  for (const EstimateRecord* row : rows) {
+    if (row->beta) beta.push_back(*row->beta);
+    if (row->se_log_beta) se.push_back(*row->se_log_beta);
+    if (row->robust_se_log_beta) robust.push_back(*row->robust_se_log_beta);
+    if (row->hac_se_log_beta) hac.push_back(*row->hac_se_log_beta);
+    if (row->nll) nll.push_back(*row->nll);
+    if (row->profile_gap) {
+      largest_gap = std::max(largest_gap.value_or(*row->profile_gap), *row->profile_gap);
+    }
+    if (row->evaluations) evaluations.push_back(static_cast<double>(*row->evaluations));
+    ++statuses[row->status.empty() ? "n/a" : row->status];
+  }
+  std::vector<std::string> status_text;
+  for (const auto& [status, count] : statuses) {
+    status_text.push_back(status + " " + std::to_string(count));
+  }
+  return {ai_text(ai),
+          subset,
+          std::to_string(rows.size()),
+          se_cell(beta),
+          se_cell(se),
+          se_cell(robust),
+          se_cell(hac),
+          summary_cell(nll, 1),
+          largest_gap ? format_significant(*largest_gap, 3) : "n/a",
+          summary_cell(evaluations, 0),
+          join(status_text)};
+}
+
 // The appendix's per-AI recovery tables of one experiment, and the coverage rows.
 std::string per_ai_tables(const ExperimentResults& experiment,
                           const std::vector<std::string>& methods, const GridValues& cells,
@@ -397,51 +458,16 @@ std::string per_ai_tables(const ExperimentResults& experiment,
                      {"largest profile gap", Align::kRight},
                      {"evaluations", Align::kRight},
                      {"status"}});
-  for_each_group(
-      experiment, methods, estimate_subsets(experiment),
-      [&](int ai, const std::string& method, const std::string& subset) {
-        const std::vector<const EstimateRecord*> rows =
-            estimate_rows(experiment, ai, method, subset);
-        if (rows.empty()) return;
-        const EstimateErrors errors = estimate_errors(rows);
-        std::string to_grid = "n/a";
-        if (!cells.sigmas.empty() && rows.front()->true_sigma && rows.front()->true_alpha) {
-          to_grid = format_fixed(distance_to_grid(*rows.front()->true_sigma, cells.sigmas), 3) +
-                    ", " +
-                    format_fixed(distance_to_grid(*rows.front()->true_alpha, cells.alphas), 3);
-        }
-        table.add_row({ai_text(ai), code_span(method_alias(method)), subset,
-                       std::to_string(rows.size()), truth_text(rows, true), truth_text(rows, false),
-                       summary_cell(errors.sigma, 3), summary_cell(errors.alpha, 3),
-                       summary_cell(errors.sigma_error, 3), summary_cell(errors.alpha_error, 3),
-                       format_ratio(errors.within_cell, static_cast<int>(errors.sigma.size())),
-                       to_grid});
-        if (method != "mle") return;
-        std::vector<double> beta, se, robust, hac, nll, evaluations;
-        std::optional<double> largest_gap;
-        std::map<std::string, int> statuses;
-        for (const EstimateRecord* row : rows) {
-          if (row->beta) beta.push_back(*row->beta);
-          if (row->se_log_beta) se.push_back(*row->se_log_beta);
-          if (row->robust_se_log_beta) robust.push_back(*row->robust_se_log_beta);
-          if (row->hac_se_log_beta) hac.push_back(*row->hac_se_log_beta);
-          if (row->nll) nll.push_back(*row->nll);
-          if (row->profile_gap) {
-            largest_gap = std::max(largest_gap.value_or(*row->profile_gap), *row->profile_gap);
-          }
-          if (row->evaluations) evaluations.push_back(static_cast<double>(*row->evaluations));
-          ++statuses[row->status.empty() ? "n/a" : row->status];
-        }
-        std::vector<std::string> status_text;
-        for (const auto& [status, count] : statuses) {
-          status_text.push_back(status + " " + std::to_string(count));
-        }
-        mle.add_row({ai_text(ai), subset, std::to_string(rows.size()), se_cell(beta), se_cell(se),
-                     se_cell(robust), se_cell(hac), summary_cell(nll, 1),
-                     largest_gap ? format_significant(*largest_gap, 3) : "n/a",
-                     summary_cell(evaluations, 0), join(status_text)});
-        add_coverage_rows(experiment, ai, subset, rows, coverage);
-      });
+  for_each_group(experiment, methods, estimate_subsets(experiment),
+                 [&](int ai, const std::string& method, const std::string& subset) {
+                   const std::vector<const EstimateRecord*> rows =
+                       estimate_rows(experiment, ai, method, subset);
+                   if (rows.empty()) return;
+                   table.add_row(recovery_row(ai, method, subset, rows, cells));
+                   if (method != "mle") return;
+                   mle.add_row(mle_row(ai, subset, rows));
+                   add_coverage_rows(experiment, ai, subset, rows, coverage);
+                 });
   std::string text = table.render() + "\n";
   if (!mle.empty()) {
     text +=

@@ -165,6 +165,56 @@ std::pair<double, double> positive_range(const std::vector<RunLengthCurve>& curv
   return {low, high};
 }
 
+// Panel c's lines (0: the error, 1: the width of sigma's interval), one per method, and the
+// N^-1/2 reference through the median of the first N's values; their data go to `figure`.
+std::vector<std::string> run_length_plots(const std::vector<RunLengthCurve>& curves, int c,
+                                          int n_low, Figure& figure, int& file_index) {
+  const auto value = [c](const RunLengthPoint& p) -> const std::optional<double>& {
+    return c == 0 ? p.error : p.width_sigma;
+  };
+  std::vector<std::string> plots;
+  for (const RunLengthCurve& curve : curves) {
+    std::string series;
+    for (const RunLengthPoint& p : curve.points) {
+      const std::optional<double>& v = value(p);
+      if (v && *v > 0.0) series += std::to_string(p.n) + " " + num(*v) + "\n";
+    }
+    if (series.empty()) continue;
+    plots.push_back(add_data_file(figure, figure.name, file_index, series) +
+                    " using 1:2 with linespoints lw 1.5 pt 7 ps 0.6 lc rgb " +
+                    gnuplot_quote(method_color(curve.method)) + " notitle");
+  }
+  std::vector<double> first;
+  for (const RunLengthCurve& curve : curves) {
+    const std::optional<double>& v = value(curve.points.front());
+    if (v && *v > 0.0) first.push_back(*v);
+  }
+  if (!first.empty()) {
+    const double anchor = median(first);
+    plots.push_back(num(anchor) + " * (x / " + std::to_string(n_low) +
+                    ") ** -0.5 with lines dt 2 lw 1.5 lc rgb '#777777' notitle");
+  }
+  return plots;
+}
+
+// The legend inside the canvas, below the panels, with the method aliases.
+std::string run_length_legend(const std::vector<RunLengthCurve>& curves, const Canvas& canvas) {
+  std::string script = kPanelReset;
+  const double band = std::max(10.0, canvas.bottom - kAxisBand);
+  script += place_panel({0.0, 1.0, 0.0, band / canvas.height});
+  script += "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n";
+  script += "set key at screen 0.5, screen " + screen(0.5 * band / canvas.height) +
+            " center center horizontal maxcols 5 samplen 2.5 spacing 1.1 width 2\nplot ";
+  std::vector<std::string> keys;
+  for (const RunLengthCurve& curve : curves) {
+    keys.push_back("NaN title " + gnuplot_quote(method_alias(curve.method)) +
+                   " with linespoints lw 1.5 pt 7 lc rgb " +
+                   gnuplot_quote(method_color(curve.method)));
+  }
+  keys.push_back("NaN title 'N^-1/2' with lines dt 2 lw 1.5 lc rgb '#777777'");
+  return script + join(keys) + "\nunset multiplot\n";
+}
+
 }  // namespace
 
 std::optional<Figure> run_length_figure(const ResultSet& results) {
@@ -198,49 +248,9 @@ std::optional<Figure> run_length_figure(const ResultSet& results) {
                                    : "median width of the 90% interval of sigma") +
               " offset 0,-0.4\n";
     if (c == 0) script += "set ylabel 'parameter units'\n";
-    std::vector<std::string> plots;
-    for (const RunLengthCurve& curve : curves) {
-      std::string series;
-      for (const RunLengthPoint& p : curve.points) {
-        const std::optional<double>& v = c == 0 ? p.error : p.width_sigma;
-        if (v && *v > 0.0) series += std::to_string(p.n) + " " + num(*v) + "\n";
-      }
-      if (series.empty()) continue;
-      plots.push_back(add_data_file(figure, figure.name, file_index, series) +
-                      " using 1:2 with linespoints lw 1.5 pt 7 ps 0.6 lc rgb " +
-                      gnuplot_quote(method_color(curve.method)) + " notitle");
-    }
-    // The N^-1/2 reference through the median of the first N's values.
-    std::vector<double> first;
-    for (const RunLengthCurve& curve : curves) {
-      const std::optional<double>& v =
-          c == 0 ? curve.points.front().error : curve.points.front().width_sigma;
-      if (v && *v > 0.0) first.push_back(*v);
-    }
-    if (!first.empty()) {
-      const double anchor = median(first);
-      plots.push_back(num(anchor) + " * (x / " + std::to_string(n_low) +
-                      ") ** -0.5 with lines dt 2 lw 1.5 lc rgb '#777777' notitle");
-    }
-    script += "plot " + join(plots) + "\n";
+    script += "plot " + join(run_length_plots(curves, c, n_low, figure, file_index)) + "\n";
   }
-  std::vector<std::string> methods;
-  for (const RunLengthCurve& curve : curves) methods.push_back(method_alias(curve.method));
-  // Legend inside the canvas with the method aliases.
-  script += kPanelReset;
-  const double band = std::max(10.0, canvas.bottom - kAxisBand);
-  script += place_panel({0.0, 1.0, 0.0, band / canvas.height});
-  script += "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n";
-  script += "set key at screen 0.5, screen " + screen(0.5 * band / canvas.height) +
-            " center center horizontal maxcols 5 samplen 2.5 spacing 1.1 width 2\nplot ";
-  std::vector<std::string> keys;
-  for (const RunLengthCurve& curve : curves) {
-    keys.push_back("NaN title " + gnuplot_quote(method_alias(curve.method)) +
-                   " with linespoints lw 1.5 pt 7 lc rgb " +
-                   gnuplot_quote(method_color(curve.method)));
-  }
-  keys.push_back("NaN title 'N^-1/2' with lines dt 2 lw 1.5 lc rgb '#777777'");
-  script += join(keys) + "\nunset multiplot\n";
+  script += run_length_legend(curves, canvas);
   figure.script = script;
   figure.caption = "Fig. 15. " + data.full->name +
                    " cut at N steps: the median over runs of the pooled estimate's distance "

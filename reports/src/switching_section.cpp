@@ -416,11 +416,9 @@ bool example_data(const SwitchingExample& example, Figure& figure, int panel, do
   return true;
 }
 
-}  // namespace
-
-std::optional<Figure> switching_figure(const ResultSet& results) {
-  // Every run with recorded takeovers, ranked by how well its labels were inferred (F1, then
-  // AUROC): the typical one is the median, the hardest the lowest.
+// Every run with recorded takeovers, ranked by how well its labels were inferred (F1, then
+// AUROC): the typical one is the median, the hardest the lowest.
+std::vector<SwitchingExample> ranked_examples(const ResultSet& results) {
   std::vector<SwitchingExample> examples;
   for (const ExperimentResults& experiment : results.experiments) {
     const fs::path path = experiment.folder / "attribution.csv";
@@ -431,11 +429,38 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
           {&experiment, row.ai, row.set, row.f1, std::isfinite(row.auroc) ? row.auroc : 0.0});
     }
   }
-  if (examples.empty()) return std::nullopt;
   std::stable_sort(examples.begin(), examples.end(),
                    [](const SwitchingExample& a, const SwitchingExample& b) {
                      return a.f1 != b.f1 ? a.f1 < b.f1 : a.auroc < b.auroc;
                    });
+  return examples;
+}
+
+// Panel c of Fig. 11: `which` run's path from its data files, the colour bar beside the last.
+std::string example_panel(const char* which, const SwitchingExample& example, int c,
+                          const Box& box) {
+  std::string script = place_panel(box);
+  script += "set title " +
+            gnuplot_quote(std::string(which) + ": " + example.experiment->name + ", AI " +
+                          std::to_string(example.ai) + ", set " + std::to_string(example.set) +
+                          ", F1 " + format_significant(example.f1, 3)) +
+            "\n" + (c == 0 ? "set ylabel 'y'\nunset colorbox\n" : "unset ylabel\n");
+  if (c == 1) {
+    script +=
+        "set colorbox user origin screen 0.88, screen 0.16 size screen 0.015, screen "
+        "0.74\nset cblabel 'P(secondary)'\n";
+  }
+  const std::string n = std::to_string(c);
+  return script + "plot 'path-" + n +
+         ".dat' using 1:2:3 with lines lc palette lw 1.6 notitle, 'onsets-" + n +
+         ".dat' using 1:2 with points pt 6 ps 1.4 lc rgb 'black' notitle\n";
+}
+
+}  // namespace
+
+std::optional<Figure> switching_figure(const ResultSet& results) {
+  const std::vector<SwitchingExample> examples = ranked_examples(results);
+  if (examples.empty()) return std::nullopt;
   const std::array<std::pair<const char*, SwitchingExample>, 2> shown = {
       std::pair{"typical", examples[examples.size() / 2]}, std::pair{"hardest", examples.front()}};
   Figure figure;
@@ -460,21 +485,7 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
   std::string caption;
   for (int c = 0; c < 2; ++c) {
     const auto& [which, example] = shown[static_cast<std::size_t>(c)];
-    script += place_panel(grid.panel(0, c));
-    script += "set title " +
-              gnuplot_quote(std::string(which) + ": " + example.experiment->name + ", AI " +
-                            std::to_string(example.ai) + ", set " + std::to_string(example.set) +
-                            ", F1 " + format_significant(example.f1, 3)) +
-              "\n" + (c == 0 ? "set ylabel 'y'\nunset colorbox\n" : "unset ylabel\n");
-    if (c == 1) {
-      script +=
-          "set colorbox user origin screen 0.88, screen 0.16 size screen 0.015, screen "
-          "0.74\nset cblabel 'P(secondary)'\n";
-    }
-    const std::string n = std::to_string(c);
-    script += "plot 'path-" + n +
-              ".dat' using 1:2:3 with lines lc palette lw 1.6 notitle, 'onsets-" + n +
-              ".dat' using 1:2 with points pt 6 ps 1.4 lc rgb 'black' notitle\n";
+    script += example_panel(which, example, c, grid.panel(0, c));
     caption += std::string(c ? "; the hardest, " : "the typical run, ") + example.experiment->name +
                ", AI " + std::to_string(example.ai) + ", obstacle set " +
                std::to_string(example.set) + " (F1 " + format_significant(example.f1, 3) + ")";
@@ -499,6 +510,61 @@ std::optional<Figure> switching_figure(const ResultSet& results) {
   return figure;
 }
 
+namespace {
+
+// What the attribution table shows, for the switching fit's `model`.
+std::string attribution_intro(const std::string& model) {
+  return "Every run is refitted as two controllers taking turns, without the recorded "
+         "`controller` labels (docs/switching.md; model `" +
+         model +
+         "`), then scored against them (attribution.csv, docs/formats.md). Cells: median "
+         "[quartiles] over the runs. AUROC and F1 are over the runs with recorded secondary "
+         "steps; naive AUROC scores the single-controller fit's per-step surprise. The "
+         "false-switch rate is the inferred share of steps on runs without a secondary; \"2 "
+         "controllers\" counts the runs where BIC prefers two. Alpha errors are |estimate - "
+         "truth|, the labelled MLE (estimates.csv, `mle`) beside them as the bound; the "
+         "secondary's only on runs that prefer two controllers.\n\n";
+}
+
+// The attribution table's row of one AI of `experiment` from its attribution.csv rows; none
+// when the AI has no rows.
+std::optional<std::vector<std::string>> attribution_row(const ExperimentResults& experiment, int ai,
+                                                        const std::vector<AttributionRow>& table) {
+  std::vector<const AttributionRow*> rows, with_secondary;
+  int invented = 0, two = 0;
+  for (const AttributionRow& row : table) {
+    if (row.ai != ai) continue;
+    rows.push_back(&row);
+    if (row.true_share > 0.0) with_secondary.push_back(&row);
+    if (!(row.true_share > 0.0)) invented += row.inferred_onsets;
+    two += row.controllers == 2 ? 1 : 0;
+  }
+  if (rows.empty()) return std::nullopt;
+  const auto field = [](double AttributionRow::*member) {
+    return [member](const AttributionRow& row) { return row.*member; };
+  };
+  const std::string share = cell_of(column_of(rows, field(&AttributionRow::inferred_share)), 3) +
+                            " (" + cell_of(column_of(rows, field(&AttributionRow::true_share)), 3) +
+                            ")";
+  return std::vector<std::string>{
+      experiment.name,
+      "AI " + std::to_string(ai),
+      std::to_string(with_secondary.size()) + "/" + std::to_string(rows.size()),
+      cell_of(column_of(with_secondary, field(&AttributionRow::auroc)), 3),
+      cell_of(column_of(with_secondary, field(&AttributionRow::naive_auroc)), 3),
+      cell_of(column_of(with_secondary, field(&AttributionRow::f1)), 3),
+      cell_of(column_of(with_secondary, field(&AttributionRow::onset_error)), 2),
+      share,
+      std::to_string(invented),
+      std::to_string(two) + "/" + std::to_string(rows.size()),
+      cell_of(errors(rows, false, false), 3) + " (" + cell_of(errors(rows, false, true), 3) + ")",
+      experiment.has_secondary() ? cell_of(errors(rows, true, false), 3) + " (" +
+                                       cell_of(errors(rows, true, true), 3) + ")"
+                                 : "n/a"};
+}
+
+}  // namespace
+
 std::string switching_section(const ResultSet& results, const std::vector<Figure>& figures,
                               std::string& appendix) {
   std::map<std::string, std::vector<AttributionRow>> tables;
@@ -515,17 +581,7 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
     text += "![" + figure->title + "](" + std::string(kFiguresFolder) + "/" + figure->name +
             ".svg)\n\n*" + figure->caption + "*\n\n";
   }
-  text +=
-      "Every run is refitted as two controllers taking turns, without the recorded `controller` "
-      "labels (docs/switching.md; model `" +
-      model +
-      "`), then scored against them (attribution.csv, docs/formats.md). Cells: median "
-      "[quartiles] over the runs. AUROC and F1 are over the runs with recorded secondary steps; "
-      "naive AUROC scores the single-controller fit's per-step surprise. The false-switch rate "
-      "is the inferred share of steps on runs without a secondary; \"2 controllers\" counts the "
-      "runs where BIC prefers two. Alpha errors are |estimate - truth|, the labelled MLE "
-      "(estimates.csv, `mle`) beside them as the bound; the secondary's only on runs that "
-      "prefer two controllers.\n\n";
+  text += attribution_intro(model);
   MarkdownTable table({{"experiment"},
                        {"AI"},
                        {"runs with secondary", Align::kRight},
@@ -542,35 +598,7 @@ std::string switching_section(const ResultSet& results, const std::vector<Figure
     const auto found = tables.find(experiment.name);
     if (found == tables.end()) continue;
     for (const int ai : experiment.ais) {
-      std::vector<const AttributionRow*> rows, with_secondary;
-      int invented = 0, two = 0;
-      for (const AttributionRow& row : found->second) {
-        if (row.ai != ai) continue;
-        rows.push_back(&row);
-        if (row.true_share > 0.0) with_secondary.push_back(&row);
-        if (!(row.true_share > 0.0)) invented += row.inferred_onsets;
-        two += row.controllers == 2 ? 1 : 0;
-      }
-      if (rows.empty()) continue;
-      const auto field = [](double AttributionRow::*member) {
-        return [member](const AttributionRow& row) { return row.*member; };
-      };
-      const std::string share =
-          cell_of(column_of(rows, field(&AttributionRow::inferred_share)), 3) + " (" +
-          cell_of(column_of(rows, field(&AttributionRow::true_share)), 3) + ")";
-      table.add_row({experiment.name, "AI " + std::to_string(ai),
-                     std::to_string(with_secondary.size()) + "/" + std::to_string(rows.size()),
-                     cell_of(column_of(with_secondary, field(&AttributionRow::auroc)), 3),
-                     cell_of(column_of(with_secondary, field(&AttributionRow::naive_auroc)), 3),
-                     cell_of(column_of(with_secondary, field(&AttributionRow::f1)), 3),
-                     cell_of(column_of(with_secondary, field(&AttributionRow::onset_error)), 2),
-                     share, std::to_string(invented),
-                     std::to_string(two) + "/" + std::to_string(rows.size()),
-                     cell_of(errors(rows, false, false), 3) + " (" +
-                         cell_of(errors(rows, false, true), 3) + ")",
-                     experiment.has_secondary() ? cell_of(errors(rows, true, false), 3) + " (" +
-                                                      cell_of(errors(rows, true, true), 3) + ")"
-                                                : "n/a"});
+      if (auto row = attribution_row(experiment, ai, found->second)) table.add_row(std::move(*row));
     }
   }
   text += table.render() + "\n";

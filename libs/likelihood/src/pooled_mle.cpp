@@ -733,6 +733,101 @@ PooledFit failed_fit(const std::string& reason) {
   return fit;
 }
 
+// The union of the requested steps, ascending: the one data set every fit reads.
+std::vector<int> union_of_steps(const std::vector<FitRequest>& requests) {
+  std::vector<int> union_steps;
+  for (const FitRequest& request : requests) {
+    check_fit_steps(request.steps.size(), "pooled MLE");
+    union_steps.insert(union_steps.end(), request.steps.begin(), request.steps.end());
+  }
+  std::sort(union_steps.begin(), union_steps.end());
+  union_steps.erase(std::unique(union_steps.begin(), union_steps.end()), union_steps.end());
+  return union_steps;
+}
+
+// A search for each non-empty request over its columns of the union (a step requested twice in
+// one set is two columns of the same step), with the set's step count and uniform baseline in
+// `fits`.
+std::vector<std::optional<ProfileSearch>> start_searches(const std::vector<FitRequest>& requests,
+                                                         const std::vector<int>& union_steps,
+                                                         const LikelihoodOptions& options,
+                                                         std::vector<PooledFit>& fits) {
+  std::vector<std::optional<ProfileSearch>> searches(requests.size());
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    const FitRequest& request = requests[r];
+    if (request.steps.empty()) continue;
+    std::vector<int> columns;
+    columns.reserve(request.steps.size());
+    for (const int step : request.steps) {
+      columns.push_back(static_cast<int>(
+          std::lower_bound(union_steps.begin(), union_steps.end(), step) - union_steps.begin()));
+    }
+    searches[r].emplace(std::move(columns), options);
+    fits[r].n_steps = static_cast<int>(request.steps.size());
+    fits[r].uniform_nll =
+        static_cast<double>(request.steps.size()) * std::log(double{kHeadingCount});
+  }
+  return searches;
+}
+
+// Whether set r's profile holds `sigma`: every scan sigma for a refined fit; for a grid fit the
+// scan sigmas among grid_fit_sigmas (all profile sigmas when none of them is scanned).
+class ScannedSigmas {
+ public:
+  ScannedSigmas(const std::vector<FitRequest>& requests, const LikelihoodOptions& options,
+                const std::vector<double>& ascending)
+      : requests_(requests) {
+    const bool grid_overlaps = std::any_of(ascending.begin(), ascending.end(), [&](double sigma) {
+      return contains(options.grid_fit_sigmas, sigma);
+    });
+    grid_ = grid_overlaps ? &options.grid_fit_sigmas : &options.profile_sigmas;
+  }
+
+  bool operator()(std::size_t r, double sigma) const {
+    return requests_[r].refine || contains(*grid_, sigma);
+  }
+
+ private:
+  static bool contains(const std::vector<double>& list, double sigma) {
+    return std::find(list.begin(), list.end(), sigma) != list.end();
+  }
+
+  const std::vector<FitRequest>& requests_;
+  const std::vector<double>* grid_ = nullptr;
+};
+
+// Set r's fit after the shared scan: polished and certified when `refined` (on `data`), then
+// filled in; a numerical failure, in the scan (`failure`) or here, gives a failed fit that keeps
+// the set's counts.
+void complete_fit(ProfileSearch& search, const LikelihoodOptions& options,
+                  const std::vector<double>& ascending, const ScannedSigmas& scanned, std::size_t r,
+                  bool refined, const std::string& failure, std::optional<LikelihoodData>& data,
+                  PooledFit& fit) {
+  try {
+    if (!failure.empty()) throw NumericalError(failure);
+    if (refined) {
+      search.attach(*data);
+      std::vector<std::pair<double, double>> scan;
+      for (const double sigma : ascending) scan.emplace_back(sigma, search.known_value(sigma));
+      refine(search, options, scan, fit);
+      certify(search, options, fit.n_steps);
+    } else {
+      fit.status = "grid";
+      fit.global_status = "skipped";
+    }
+    finish_fit(search, options, ascending, scanned, r, fit);
+  } catch (const NumericalError& error) {
+    const int steps = fit.n_steps;
+    const double uniform = fit.uniform_nll;
+    fit = failed_fit(error.what());
+    fit.n_steps = steps;
+    fit.uniform_nll = uniform;
+    fit.profile_evaluations = search.profile_evaluations();
+    fit.nll_evaluations = search.nll_evaluations();
+    fit.field_terms = search.field_terms();
+  }
+}
+
 }  // namespace
 
 std::vector<double> default_profile_sigmas() { return profile_sigmas_of_grid(study_grid_sigmas()); }
@@ -824,47 +919,15 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
                                        const LikelihoodOptions& options, const FieldBank* bank) {
   options.validate();
   std::vector<PooledFit> fits(requests.size());
-  // One data set over the union of the requested steps; each request is a list of its
-  // columns (a step requested twice in one set is two columns of the same step).
-  std::vector<int> union_steps;
-  for (const FitRequest& request : requests) {
-    check_fit_steps(request.steps.size(), "pooled MLE");
-    union_steps.insert(union_steps.end(), request.steps.begin(), request.steps.end());
-  }
-  std::sort(union_steps.begin(), union_steps.end());
-  union_steps.erase(std::unique(union_steps.begin(), union_steps.end()), union_steps.end());
+  const std::vector<int> union_steps = union_of_steps(requests);
   for (std::size_t r = 0; r < requests.size(); ++r) {
     if (requests[r].steps.empty()) fits[r] = empty_fit();
   }
   if (union_steps.empty()) return fits;
-  std::vector<std::optional<ProfileSearch>> searches(requests.size());
-  for (std::size_t r = 0; r < requests.size(); ++r) {
-    const FitRequest& request = requests[r];
-    if (request.steps.empty()) continue;
-    std::vector<int> columns;
-    columns.reserve(request.steps.size());
-    for (const int step : request.steps) {
-      columns.push_back(static_cast<int>(
-          std::lower_bound(union_steps.begin(), union_steps.end(), step) - union_steps.begin()));
-    }
-    searches[r].emplace(std::move(columns), options);
-    fits[r].n_steps = static_cast<int>(request.steps.size());
-    fits[r].uniform_nll =
-        static_cast<double>(request.steps.size()) * std::log(double{kHeadingCount});
-  }
+  std::vector<std::optional<ProfileSearch>> searches =
+      start_searches(requests, union_steps, options, fits);
   const std::vector<double> ascending = scan_sigmas(options);
-  // A grid fit scans the scan sigmas among grid_fit_sigmas (all profile sigmas when none is).
-  const auto in = [](const std::vector<double>& list, double sigma) {
-    return std::find(list.begin(), list.end(), sigma) != list.end();
-  };
-  const bool grid_overlaps = std::any_of(ascending.begin(), ascending.end(), [&](double sigma) {
-    return in(options.grid_fit_sigmas, sigma);
-  });
-  const std::vector<double>& grid =
-      grid_overlaps ? options.grid_fit_sigmas : options.profile_sigmas;
-  const auto scanned = [&](std::size_t r, double sigma) {
-    return requests[r].refine || in(grid, sigma);
-  };
+  const ScannedSigmas scanned(requests, options, ascending);
   // A set whose fit fails numerically (a weight solve, the polish) gets a failed fit with the
   // reason; the other sets are fitted all the same.
   std::vector<std::string> failures(requests.size());
@@ -881,31 +944,8 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
   }
   for (std::size_t r = 0; r < requests.size(); ++r) {
     if (!searches[r]) continue;
-    ProfileSearch& search = *searches[r];
-    PooledFit& fit = fits[r];
-    try {
-      if (!failures[r].empty()) throw NumericalError(failures[r]);
-      if (requests[r].refine) {
-        search.attach(*data);
-        std::vector<std::pair<double, double>> scan;
-        for (const double sigma : ascending) scan.emplace_back(sigma, search.known_value(sigma));
-        refine(search, options, scan, fit);
-        certify(search, options, fit.n_steps);
-      } else {
-        fit.status = "grid";
-        fit.global_status = "skipped";
-      }
-      finish_fit(search, options, ascending, scanned, r, fit);
-    } catch (const NumericalError& error) {
-      const int steps = fit.n_steps;
-      const double uniform = fit.uniform_nll;
-      fit = failed_fit(error.what());
-      fit.n_steps = steps;
-      fit.uniform_nll = uniform;
-      fit.profile_evaluations = search.profile_evaluations();
-      fit.nll_evaluations = search.nll_evaluations();
-      fit.field_terms = search.field_terms();
-    }
+    complete_fit(*searches[r], options, ascending, scanned, r, requests[r].refine, failures[r],
+                 data, fits[r]);
   }
   // The shared scan's field terms are counted once, with the first set.
   for (std::size_t r = 0; r < requests.size(); ++r) {
