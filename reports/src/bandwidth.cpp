@@ -228,7 +228,7 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
           versus = format_difference(*d, 4);
         }
         table.add_row(
-            {family, format_significant(bandwidth, 3), code_span(method_alias(method)),
+            {family, format_significant(bandwidth, 3), code_span(method_alias(results, method)),
              std::to_string(scores.size()), format_summary(summarize(scores), 3), versus,
              format_summary(summarize(metric_values(one, 0, method, "all", Metric::kCrps)), 2),
              format_summary(
@@ -244,7 +244,7 @@ std::string bandwidth_section(const ResultSet& results, const std::vector<Figure
   std::sort(legend.begin(), legend.end());
   legend.erase(std::unique(legend.begin(), legend.end()), legend.end());
   text += to_appendix(appendix, "Kernel bandwidth per experiment",
-                      "Aliases: " + method_legend(legend) + ".\n\n" + tables,
+                      "Aliases: " + method_legend(results, legend) + ".\n\n" + tables,
                       "The scores of every kernel and width per experiment");
   return text;
 }

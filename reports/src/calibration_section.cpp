@@ -61,7 +61,8 @@ std::set<int> common_draws(const std::vector<CalibrationRecord>& records,
 
 // Recovery on the truths that every demonstrator ran, side by side: what changes when the data
 // come from the model itself (rl) rather than from the APF controller.
-std::string demonstrator_comparison(const std::vector<CalibrationRecord>& records) {
+std::string demonstrator_comparison(const std::vector<MethodDescription>& descriptions,
+                                    const std::vector<CalibrationRecord>& records) {
   const std::vector<CalibrationGroup> groups = calibration_groups(records);
   if (groups.size() < 2) return "";
   const std::set<int> common = common_draws(records, groups);
@@ -102,7 +103,7 @@ std::string demonstrator_comparison(const std::vector<CalibrationRecord>& record
     cells.insert(cells.end(), alpha_cells.begin(), alpha_cells.end());
     const auto same = std::find_if(merged.begin(), merged.end(),
                                    [&](const auto& row) { return row.second == cells; });
-    const std::string name = code_span(method_alias(short_method_label(method)));
+    const std::string name = code_span(method_alias(descriptions, method));
     if (same != merged.end()) {
       same->first.push_back(name);
     } else {
@@ -274,6 +275,16 @@ std::string sensitivity_tables(const ResultSet& results, const fs::path& folder)
          code_span(kMainPredictor) + " R-squared:\n\n" + table.render() + "\n" + summary + "\n\n";
 }
 
+// The typed descriptions of the methods a results folder's experiment.json lists (the
+// calibration folder is not one of the results' experiments); empty for results written before
+// sidecars described their methods.
+std::vector<MethodDescription> folder_methods(const fs::path& folder) {
+  const fs::path sidecar = folder / "experiment.json";
+  const nlohmann::json json = nlohmann::json::parse(read_file(sidecar));
+  if (!json.contains("method_descriptions")) return {};
+  return read_method_descriptions(json["method_descriptions"].dump(), sidecar.string());
+}
+
 }  // namespace
 
 std::vector<fs::path> folders_of_kind(const fs::path& root, const std::string& kind) {
@@ -333,7 +344,7 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
           read_calibration_table(read_verified_table(folder / "calibration.csv"));
       const std::string name = code_span(folder.filename().string());
       text += "### " + name + "\n\n" + calibration_opening(records) +
-              demonstrator_comparison(records) +
+              demonstrator_comparison(folder_methods(folder), records) +
               section_helpers::to_appendix(
                   appendix, "Calibration per demonstrator: " + folder.filename().string(),
                   calibration_tables(records) + coverage_text(records),
@@ -478,7 +489,8 @@ void add_ecdf_panel(const CalibrationGroup& group, int r, int c, bool bottom, co
 }
 
 // The legend of Fig. 12 inside the canvas, below the panels (screen height `legend_top`).
-std::string calibration_legend(const std::vector<std::string>& methods, double legend_top) {
+std::string calibration_legend(const std::vector<MethodDescription>& descriptions,
+                               const std::vector<std::string>& methods, double legend_top) {
   std::string script =
       "unset object\nunset title\nunset xlabel\nunset ylabel\nunset border\n"
       "unset tics\n";
@@ -489,7 +501,7 @@ std::string calibration_legend(const std::vector<std::string>& methods, double l
   std::vector<std::string> keys;
   for (const std::string& method : methods) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
-                   gnuplot_quote(method_alias(short_method_label(method))));
+                   gnuplot_quote(method_alias(descriptions, method)));
   }
   keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
   return script + "plot " + join(keys, ", ") + "\nunset multiplot\n";
@@ -524,7 +536,7 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
                      ecdf.curves[row][static_cast<std::size_t>(c)], figure);
     }
   }
-  figure.script += calibration_legend(methods, legend_top);
+  figure.script += calibration_legend(folder_methods(calibration.front()), methods, legend_top);
   figure.caption =
       "Fig. 12. Calibration of the run-level posteriors: for each demonstrator (rows, named in "
       "the panel titles as in the tables above) and "

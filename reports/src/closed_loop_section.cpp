@@ -26,8 +26,8 @@ std::string interval(const std::optional<ClusterMean>& value, int decimals, bool
   return text(value->mean) + " [" + text(value->low) + ", " + text(value->high) + "]";
 }
 
-std::string model_name(const ClosedLoopRow& row) {
-  return code_span(method_alias(row.method)) + (row.policy == "lmdp" ? " LMDP" : " RL");
+std::string model_name(const ResultSet& results, const ClosedLoopRow& row) {
+  return code_span(method_alias(results, row.method)) + (row.policy == "lmdp" ? " LMDP" : " RL");
 }
 
 const ExperimentResults* first_with_closed_loop(const ResultSet& results) {
@@ -66,7 +66,7 @@ std::string comparison(const ClosedLoopRow& row, const ClosedLoopRow& observed) 
 
 // The finding: the fitted model nearest the observed path over 500 steps against the truth's
 // RL controller, and whether its goals and collisions differ from the demonstrator's.
-std::string finding(const ClosedLoopSummary& summary) {
+std::string finding(const ResultSet& results, const ClosedLoopSummary& summary) {
   const ClosedLoopRow* best = nullptr;
   const ClosedLoopRow* truth = nullptr;
   for (const ClosedLoopRow& row : summary.models) {
@@ -81,7 +81,7 @@ std::string finding(const ClosedLoopSummary& summary) {
   std::string text =
       "Run on its own from the start of a held-out run, the fitted model nearest the "
       "demonstrator's path is " +
-      model_name(*best) + ", " + interval(best->distance_500, 2, false) +
+      model_name(results, *best) + ", " + interval(best->distance_500, 2, false) +
       " units from it on average over the first 500 steps (a step is 0.13)" +
       (truth ? ", against " + interval(truth->distance_500, 2, false) +
                    " for the RL controller at the true parameters"
@@ -103,7 +103,7 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
     const ClosedLoopSummary summary = summarize_closed_loop(experiment.closed_loop);
     if (text.empty()) {
       text = "## 11. Closed loop: does the fitted controller behave like the demonstrator?\n\n" +
-             figure_block(figures, kClosedLoopFigure) + finding(summary) + "\n\n";
+             figure_block(figures, kClosedLoopFigure) + finding(results, summary) + "\n\n";
       text +=
           "Every score elsewhere is one step ahead. Here each method's fit on the first half of "
           "an AI's obstacle sets (the median of its pooled estimates, as in held_out.csv) is run "
@@ -149,9 +149,9 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
       const auto same = std::find_if(merged.begin(), merged.end(),
                                      [&](const Merged& m) { return m.cells == key; });
       if (same != merged.end() && row.method != kTruthModel) {
-        same->names.push_back(model_name(row));
+        same->names.push_back(model_name(results, row));
       } else {
-        merged.push_back({key, {model_name(row)}, &row});
+        merged.push_back({key, {model_name(results, row)}, &row});
       }
     }
     for (const Merged& m : merged) {
@@ -204,9 +204,10 @@ std::vector<std::string> path_plots(const ExperimentResults& experiment,
 }
 
 // A series' name in the legend.
-std::string path_label(const PathSeries& s) {
+std::string path_label(const ResultSet& results, const PathSeries& s) {
   if (s.first == "demonstrator") return std::string("demonstrator (observed)");
-  return method_alias(s.first) + (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
+  return method_alias(results, s.first) +
+         (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
 }
 
 // The AI and obstacle set of the held-out run chosen as `selection` ("typical" or "worst");
@@ -220,11 +221,11 @@ std::pair<int, long long> selected_run(const ExperimentResults& experiment,
 }
 
 // The legend inside the canvas, below the panels.
-std::string closed_loop_legend(const std::vector<PathSeries>& series) {
+std::string closed_loop_legend(const ResultSet& results, const std::vector<PathSeries>& series) {
   std::vector<std::string> keys;
   for (const auto& s : series) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(path_color(s)) + " title " +
-                   gnuplot_quote(path_label(s)));
+                   gnuplot_quote(path_label(results, s)));
   }
   keys.push_back("NaN with points pt 6 ps 2 lc rgb '#777777' title 'goals'");
   std::string script = kPanelReset;
@@ -280,7 +281,7 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
                 std::to_string(set);
     script += "plot " + join(path_plots(*experiment, selection, series, figure, file_index)) + "\n";
   }
-  script += closed_loop_legend(series);
+  script += closed_loop_legend(results, series);
   figure.script = script;
   figure.caption =
       "Fig. 13. " + experiment->name +

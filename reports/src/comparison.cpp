@@ -39,19 +39,20 @@ std::string temperature_cell(const ExperimentResults& experiment, const std::str
 }
 
 // "= alias" when every held-out row of `method` copies another method's forecast.
-std::string identical_note(const ExperimentResults& experiment, const std::string& method) {
+std::string identical_note(const ResultSet& results, const ExperimentResults& experiment,
+                           const std::string& method) {
   std::string origin;
   for (const HeldOutRecord& row : experiment.held_out) {
     if (row.method != method) continue;
     if (row.identical_to.empty()) return "";
     origin = row.identical_to;
   }
-  return origin.empty() ? "" : " (= " + method_alias(origin) + ")";
+  return origin.empty() ? "" : " (= " + method_alias(results, origin) + ")";
 }
 
 // What the section's tables show: the scores, the temperature, the held-out fit, the baselines
 // and, with a study method, the paired difference to it.
-std::string comparison_intro(const std::string& reference) {
+std::string comparison_intro(const ResultSet& results, const std::string& reference) {
   std::string text =
       "Every method forecasts the heading of step t as a distribution over the 360 headings "
       "before it sees the step, from its posterior after step t - 1 and its own observation "
@@ -79,7 +80,7 @@ std::string comparison_intro(const std::string& reference) {
       "exponential noise model fitted on earlier steps, an upper reference (the data are "
       "deterministic given it).\n\n";
   if (!reference.empty()) {
-    text += "`vs " + method_alias(reference) +
+    text += "`vs " + method_alias(results, reference) +
             "`: the median paired difference of the log score (runs paired by AI and obstacle "
             "set) to the study's " +
             code_span(reference) +
@@ -113,13 +114,14 @@ std::string versus_cell(const std::vector<const ExperimentResults*>& one, const 
 }
 
 // One experiment's table for one controller subset; `legend` collects every method shown.
-MarkdownTable comparison_table(const ExperimentResults& experiment, const std::string& subset,
-                               const std::string& reference, std::vector<std::string>& legend) {
+MarkdownTable comparison_table(const ResultSet& results, const ExperimentResults& experiment,
+                               const std::string& subset, const std::string& reference,
+                               std::vector<std::string>& legend) {
   MarkdownTable table({{"method"},
                        {"runs", Align::kRight},
                        {"temperature", Align::kRight},
                        {"log score", Align::kRight},
-                       {"vs " + method_alias(reference), Align::kRight},
+                       {"vs " + method_alias(results, reference), Align::kRight},
                        {"CRPS", Align::kRight},
                        {"spread", Align::kRight},
                        {"mode error", Align::kRight},
@@ -142,13 +144,14 @@ MarkdownTable comparison_table(const ExperimentResults& experiment, const std::s
       }
     }
     table.add_row(
-        {code_span(method_alias(method)), std::to_string(std::max(scores.size(), held.size())),
+        {code_span(method_alias(results, method)),
+         std::to_string(std::max(scores.size(), held.size())),
          temperature_cell(experiment, method, subset, false), format_summary(summarize(scores), 3),
          versus_cell(one, method, reference, subset),
          format_summary(summarize(values(Metric::kCrps)), 2), format_summary(summarize(spread), 1),
          format_summary(summarize(values(Metric::kModeError)), 2),
          temperature_cell(experiment, method, subset, true),
-         format_summary(summarize(held), 3) + identical_note(experiment, method),
+         format_summary(summarize(held), 3) + identical_note(results, experiment, method),
          format_summary(summarize(values(Metric::kHeldOutCrps)), 2)});
   }
   return table;
@@ -159,18 +162,19 @@ MarkdownTable comparison_table(const ExperimentResults& experiment, const std::s
 std::string comparison_section(const ResultSet& results, std::string& appendix) {
   const std::vector<std::string> study = study_methods(results);
   const std::string reference = study.empty() ? std::string() : study.front();
-  std::string text = "## Out-of-sample comparison of the methods\n\n" + comparison_intro(reference);
+  std::string text =
+      "## Out-of-sample comparison of the methods\n\n" + comparison_intro(results, reference);
   std::vector<std::string> legend;
   std::string tables;
   for (const ExperimentResults& experiment : results.experiments) {
     for (const std::string& subset : controller_subsets(experiment)) {
       tables += "### " + experiment_title(experiment) + ", " + subset + " controller\n\n" +
-                comparison_table(experiment, subset, reference, legend).render() + "\n";
+                comparison_table(results, experiment, subset, reference, legend).render() + "\n";
     }
   }
   if (tables.empty()) return text;
   text += to_appendix(appendix, "Out-of-sample comparison per experiment and controller",
-                      "Aliases: " + method_legend(legend) + ".\n\n" + tables,
+                      "Aliases: " + method_legend(results, legend) + ".\n\n" + tables,
                       "Every method per experiment and controller, with its temperature, spread, "
                       "mode error and paired difference to the study's method");
   return text;

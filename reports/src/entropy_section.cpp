@@ -45,8 +45,8 @@ std::string entropy_finding(const ResultSet& results) {
   if (!low) return "";
   return "Over every experiment's primary controller the lowest median of the runs' mean "
          "entropy is " +
-         code_span(method_alias(low->first)) + "'s, " + format_fixed(low->second, 3) +
-         " bits, and the highest " + code_span(method_alias(high->first)) + "'s, " +
+         code_span(method_alias(results, low->first)) + "'s, " + format_fixed(low->second, 3) +
+         " bits, and the highest " + code_span(method_alias(results, high->first)) + "'s, " +
          format_fixed(high->second, 3) + " bits, of a maximum 7.129. The median run has " +
          format_percent(median(near), 1) +
          " of its steps within 0.01 bit of the maximum, a posterior still nearly uniform.\n\n";

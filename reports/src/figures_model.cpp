@@ -211,8 +211,8 @@ std::pair<double, double> true_parameters_at(const PosteriorSelection& selection
 // One heat map of Fig. 2: method r at step c. One colour scale for every panel, logarithmic from
 // kPosteriorFloor to 1: a flat posterior (1/140 per cell) and a peaked one compare on the same
 // colours.
-std::string posterior_panel(const PosteriorSelection& selection, const PanelGrid& heat, int r,
-                            int c, Figure& figure) {
+std::string posterior_panel(const ResultSet& results, const PosteriorSelection& selection,
+                            const PanelGrid& heat, int r, int c, Figure& figure) {
   const ExperimentResults& experiment = *selection.experiment;
   const SnapshotRun& run = *selection.run;
   const int rows = static_cast<int>(selection.methods.size());
@@ -243,7 +243,7 @@ std::string posterior_panel(const PosteriorSelection& selection, const PanelGrid
   if (c != 0) script += "set format y ''\n";
   if (c == 0) {
     script += "set ylabel 'alpha' offset 1.5,0\n";
-    script += "set label 902 " + gnuplot_quote(method_alias(selection.methods[r])) +
+    script += "set label 902 " + gnuplot_quote(method_alias(results, selection.methods[r])) +
               " at screen 0.008, screen " + screen(0.5 * (box.top + box.bottom)) +
               " left font ',9'\n";
   }
@@ -419,7 +419,8 @@ std::optional<Figure> posterior_figure(const ResultSet& results) {
   std::string script = header(figure.name, canvas);
   script += viridis_palette();
   for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < columns; ++c) script += posterior_panel(*selection, heat, r, c, figure);
+    for (int c = 0; c < columns; ++c)
+      script += posterior_panel(results, *selection, heat, r, c, figure);
   }
   // Task space at the same steps, below the heat maps.
   const Trajectory& trajectory = selection->run->trajectory;

@@ -54,8 +54,8 @@ std::optional<Figure> headline_figure(const ResultSet& results) {
       low = std::min(low, d->low);
       high = std::max(high, d->high);
     }
-    ytics +=
-        std::string(ytics.empty() ? "" : ", ") + gnuplot_quote(method_alias(method)) + " " + num(y);
+    ytics += std::string(ytics.empty() ? "" : ", ") + gnuplot_quote(method_alias(results, method)) +
+             " " + num(y);
   }
   if (rows == 0) return std::nullopt;
   Figure figure;

@@ -89,7 +89,7 @@ std::string identifiability_section(const ResultSet& results, const std::vector<
           std::to_string(findings.front().set) + ", " + std::to_string(findings.front().n_steps) +
           " steps) the likelihood's 95% region of (sigma, alpha) is a single grid cell for " +
           std::to_string(single) + " of " + std::to_string(findings.size()) + " AIs, and `" +
-          method_alias(kShownMethod) +
+          method_alias(results, kShownMethod) +
           "`'s run-level posterior puts more than 99% on one cell for " +
           std::to_string(collapsed) + " of " + std::to_string(shown) +
           ". Further out the profile is a ridge: within one nat per step it is longest for " +
@@ -118,7 +118,7 @@ std::string identifiability_section(const ResultSet& results, const std::vector<
   for (const Identifiability& f : findings) {
     std::vector<std::string> shapes;
     for (const PosteriorShape& shape : f.posteriors) {
-      shapes.push_back(code_span(method_alias(shape.method)) + " (" +
+      shapes.push_back(code_span(method_alias(results, shape.method)) + " (" +
                        format_fixed(shape.mode_sigma, 2) + ", " +
                        format_fixed(shape.mode_alpha, 2) + ") " + format_fixed(shape.mode_mass, 3) +
                        " " + correlation(shape.correlation));
@@ -222,9 +222,9 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
       const std::string data = level_data(*experiment, f.ai, c == 0);
       script += "set xrange [0:1.4]\nset yrange [0:1]\n";
       script += "set title " +
-                gnuplot_quote(ai_label(f.ai) +
-                              (c == 0 ? ": profile NLL above its minimum"
-                                      : ": run-level posterior of " + method_alias(kShownMethod))) +
+                gnuplot_quote(ai_label(f.ai) + (c == 0 ? ": profile NLL above its minimum"
+                                                       : ": run-level posterior of " +
+                                                             method_alias(results, kShownMethod))) +
                 " offset 0,-0.4\n";
       if (r == rows - 1) script += "set xlabel 'sigma'\n";
       script += "set ylabel 'alpha'\n";
@@ -255,7 +255,7 @@ std::optional<Figure> identifiability_figure(const ResultSet& results) {
       ", set 1 of each AI (rows): left, the profile negative log-likelihood (beta profiled "
       "out, profile.csv) above its lowest cell, in six filled levels from the 95% region (3.0 "
       "nats) up; right, the run-level posterior of `" +
-      method_alias(kShownMethod) +
+      method_alias(results, kShownMethod) +
       "` (the product of its per-step posteriors, run_posteriors.csv) in six levels of "
       "probability. The orange cross marks the truth; every panel shares the axes and each "
       "column its colour scale.";

@@ -1,3 +1,5 @@
+#include <optional>
+
 #include <abcirl/analysis/method_comparison.h>
 #include <abcirl/core/format.h>
 #include <abcirl/report/labels.h>
@@ -7,14 +9,44 @@ namespace abcirl::report {
 
 namespace {
 
-// The scheme and kernel parts of a method label, for the short aliases of wide tables only
-// (analysis reads the methods' typed descriptions, never their labels).
-std::string kernel_part(const std::string& method) {
-  const std::size_t slash = method.find('/');
-  return slash == std::string::npos ? std::string() : method.substr(slash + 1);
+// An integer parameter as its label writes it (Spec::integer): "5", never "5.0" or "1e+05".
+std::string integer_text(double value) { return std::to_string(static_cast<long long>(value)); }
+
+// The scheme's part of an alias: "G" for grid, "W<w>" for windowed, "SMC" for either sampler;
+// empty for a scheme without a short form.
+std::string scheme_alias(const MethodDescription& method) {
+  if (method.scheme == "grid") return "G";
+  if (method.scheme == "smc" || method.scheme == "smc-subsample") return "SMC";
+  if (method.scheme == "windowed") {
+    const MethodParameter* window = method.scheme_parameter("w");
+    if (!window) return "";
+    std::string alias = integer_text(window->value);
+    alias.insert(alias.begin(), 'W');  // not "W" + ...: GCC 12 -Wrestrict false positive
+    return alias;
+  }
+  return "";
 }
 
-std::string scheme_part(const std::string& method) { return method.substr(0, method.find('/')); }
+// The kernel's part: "-E<gamma>", "-G" or "-GV" with "x<c>" at a bandwidth c other than the
+// kernel's own (docs/model.md 4); nullopt for a kernel without a short form.
+std::optional<std::string> kernel_alias(const MethodDescription& method) {
+  std::string alias = "-";
+  if (method.kernel == "exponential") {
+    const MethodParameter* gamma = method.kernel_parameter("gamma");
+    if (!gamma) return std::nullopt;
+    alias += "E";
+    alias += format_double(gamma->value);
+    return alias;
+  }
+  if (method.kernel != "gaussian" && method.kernel != "gaussian-variance") return std::nullopt;
+  alias += method.kernel == "gaussian" ? "G" : "GV";
+  const MethodParameter* bandwidth = method.kernel_parameter("bandwidth");
+  if (bandwidth && !bandwidth->is_default()) {
+    alias += "x";
+    alias += format_double(bandwidth->value);
+  }
+  return alias;
+}
 
 }  // namespace
 
@@ -28,46 +60,36 @@ std::string format_difference(const PairedDifference& difference, int decimals) 
          signed_text(difference.high) + "]";
 }
 
-std::string method_alias(const std::string& method) {
+std::string method_alias(const MethodDescription& method) {
+  if (method.scheme == "mle") return "MLE";
+  if (method.scheme == "likelihood") return "LIK";
+  if (method.scheme == "fitted-exponential") return "FE";
+  const std::string scheme = scheme_alias(method);
+  if (scheme.empty()) return method.label;
+  if (method.kernel.empty()) return scheme;
+  const std::optional<std::string> kernel = kernel_alias(method);
+  return kernel ? scheme + *kernel : method.label;
+}
+
+std::string method_alias(const std::vector<MethodDescription>& descriptions,
+                         const std::string& method) {
+  // The baselines are fixed forecasts, not configured methods: they have no description.
   if (method == kUniformBaseline) return "U";
   if (method == kPriorPredictiveBaseline) return "PP";
   if (method == kOracleBaseline) return "OR";
   if (method == kTrueControllerBaseline) return "TC";
-  if (method == "mle") return "MLE";
-  if (method == "likelihood") return "LIK";
-  if (method.rfind("fitted-exponential", 0) == 0) return "FE";
-  std::string scheme = scheme_part(method);
-  std::string alias;
-  if (scheme == "grid") {
-    alias = "G";
-  } else if (scheme.rfind("smc", 0) == 0) {
-    alias = "SMC";
-  } else if (scheme.rfind("windowed:w=", 0) == 0) {
-    alias = scheme.substr(11);
-    alias.insert(alias.begin(), 'W');  // not "W" + ...: GCC 12 -Wrestrict false positive
-  } else {
-    return method;
-  }
-  std::string kernel = kernel_part(method);
-  if (kernel.empty()) return alias;
-  std::string parameter;
-  const std::size_t colon = kernel.find(':');
-  if (colon != std::string::npos) {
-    parameter = kernel.substr(kernel.find('=', colon) + 1);
-    kernel = kernel.substr(0, colon);
-  }
-  if (kernel == "exponential") return alias + "-E" + (parameter.empty() ? "10" : parameter);
-  if (kernel == "gaussian") return alias + "-G" + (parameter.empty() ? "" : "x" + parameter);
-  if (kernel == "gaussian-variance") {
-    return alias + "-GV" + (parameter.empty() ? "" : "x" + parameter);
-  }
-  return method;
+  const MethodDescription* description = find_method(descriptions, method);
+  return description ? method_alias(*description) : method;
 }
 
-std::string method_legend(const std::vector<std::string>& methods) {
+std::string method_alias(const ResultSet& results, const std::string& method) {
+  return method_alias(results.method_descriptions, method);
+}
+
+std::string method_legend(const ResultSet& results, const std::vector<std::string>& methods) {
   std::vector<std::string> parts;
   for (const std::string& method : methods) {
-    const std::string alias = method_alias(method);
+    const std::string alias = method_alias(results, method);
     std::string meaning = code_span(method);
     if (method == kUniformBaseline) meaning += " (baseline: 1/360 for every heading)";
     if (method == kPriorPredictiveBaseline) {

@@ -105,7 +105,7 @@ std::optional<Figure> pit_figure(const ResultSet& results) {
   std::vector<std::string> keys;
   for (const std::string& method : methods) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
-                   gnuplot_quote(method_alias(method)));
+                   gnuplot_quote(method_alias(results, method)));
   }
   script += kPanelReset;
   script += place_panel(Box{0.02, 0.98, 0.0, 90.0 / canvas.height});

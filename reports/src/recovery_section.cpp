@@ -128,9 +128,9 @@ std::string summary_table(const ResultSet& results, const std::vector<std::strin
       const auto same = std::find_if(rows.begin(), rows.end(),
                                      [&](const auto& row) { return row.second == cells; });
       if (same != rows.end()) {
-        same->first.push_back(code_span(method_alias(method)));
+        same->first.push_back(code_span(method_alias(results, method)));
       } else {
-        rows.push_back({{code_span(method_alias(method))}, cells});
+        rows.push_back({{code_span(method_alias(results, method))}, cells});
       }
     }
     for (const auto& [names, cells] : rows) {
@@ -372,7 +372,8 @@ std::string coverage_section_text(const ResultSet& results, const CoverageTables
 
 // The recovery table's row of one AI, method and controller: its estimates against the truth
 // and the truth's distance to the grid `cells`.
-std::vector<std::string> recovery_row(int ai, const std::string& method, const std::string& subset,
+std::vector<std::string> recovery_row(const ResultSet& results, int ai, const std::string& method,
+                                      const std::string& subset,
                                       const std::vector<const EstimateRecord*>& rows,
                                       const GridValues& cells) {
   const EstimateErrors errors = estimate_errors(rows);
@@ -382,7 +383,7 @@ std::vector<std::string> recovery_row(int ai, const std::string& method, const s
               format_fixed(distance_to_grid(*rows.front()->true_alpha, cells.alphas), 3);
   }
   return {ai_text(ai),
-          code_span(method_alias(method)),
+          code_span(method_alias(results, method)),
           subset,
           std::to_string(rows.size()),
           truth_text(rows, true),
@@ -432,7 +433,7 @@ std::vector<std::string> mle_row(int ai, const std::string& subset,
 }
 
 // The appendix's per-AI recovery tables of one experiment, and the coverage rows.
-std::string per_ai_tables(const ExperimentResults& experiment,
+std::string per_ai_tables(const ResultSet& results, const ExperimentResults& experiment,
                           const std::vector<std::string>& methods, const GridValues& cells,
                           CoverageTables& coverage) {
   MarkdownTable table({{"AI"},
@@ -463,7 +464,7 @@ std::string per_ai_tables(const ExperimentResults& experiment,
                    const std::vector<const EstimateRecord*> rows =
                        estimate_rows(experiment, ai, method, subset);
                    if (rows.empty()) return;
-                   table.add_row(recovery_row(ai, method, subset, rows, cells));
+                   table.add_row(recovery_row(results, ai, method, subset, rows, cells));
                    if (method != "mle") return;
                    mle.add_row(mle_row(ai, subset, rows));
                    add_coverage_rows(experiment, ai, subset, rows, coverage);
@@ -494,7 +495,7 @@ std::string recovery_section(const ResultSet& results, std::string& appendix) {
       "value, the least error a grid method can reach.\n\n";
   for (const ExperimentResults& experiment : results.experiments) {
     details += "### " + experiment_title(experiment) + "\n\n" +
-               per_ai_tables(experiment, methods, cells, coverage);
+               per_ai_tables(results, experiment, methods, cells, coverage);
   }
   if (!coverage.per_ai.empty()) {
     details +=

@@ -55,7 +55,7 @@ std::string slope_text(const std::optional<double>& slope) {
 
 // The finding: how the MLE's error falls against N^-1/2, which methods keep falling at half
 // that rate and where the others flatten.
-std::string run_length_finding(const std::vector<RunLengthCurve>& curves,
+std::string run_length_finding(const ResultSet& results, const std::vector<RunLengthCurve>& curves,
                                const std::vector<int>& ns, const std::string& name) {
   std::string text;
   // The finding: which methods keep falling at N^-1/2 and where the others flatten.
@@ -64,10 +64,10 @@ std::string run_length_finding(const std::vector<RunLengthCurve>& curves,
   for (const RunLengthCurve& curve : curves) {
     if (curve.method == "mle") mle = &curve;
     if (curve.flattens_from) {
-      flat.push_back(code_span(method_alias(curve.method)) +
+      flat.push_back(code_span(method_alias(results, curve.method)) +
                      " from N = " + std::to_string(*curve.flattens_from));
     } else {
-      falling.push_back(code_span(method_alias(curve.method)));
+      falling.push_back(code_span(method_alias(results, curve.method)));
     }
   }
   text += "Cut to its first N steps, every run of " + name + " gives estimates whose median error ";
@@ -108,7 +108,7 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
   for (const RunLengthPoint& point : curves.front().points) ns.push_back(point.n);
   std::string text =
       "## 13. Sensitivity to the run length N\n\n" + figure_block(figures, kRunLengthFigure);
-  text += run_length_finding(curves, ns, data.full->name);
+  text += run_length_finding(results, curves, ns, data.full->name);
   text += "The runs of " + data.full->name + " cut at N = " + join([&] {
             std::vector<std::string> parts;
             for (const int n : ns) parts.push_back(std::to_string(n));
@@ -134,7 +134,7 @@ std::string run_length_section(const ResultSet& results, const std::vector<Figur
   for (const RunLengthCurve& curve : curves) {
     for (std::size_t k = 0; k < curve.points.size(); ++k) {
       const RunLengthPoint& p = curve.points[k];
-      table.add_row({code_span(method_alias(curve.method)), std::to_string(p.n),
+      table.add_row({code_span(method_alias(results, curve.method)), std::to_string(p.n),
                      std::to_string(p.runs), format_fixed_or_na(p.error, 3),
                      k == 0 ? std::string("") : slope_text(curve.slopes[k - 1]),
                      format_fixed_or_na(p.width_sigma, 3), format_fixed_or_na(p.width_alpha, 3),
@@ -198,7 +198,8 @@ std::vector<std::string> run_length_plots(const std::vector<RunLengthCurve>& cur
 }
 
 // The legend inside the canvas, below the panels, with the method aliases.
-std::string run_length_legend(const std::vector<RunLengthCurve>& curves, const Canvas& canvas) {
+std::string run_length_legend(const ResultSet& results, const std::vector<RunLengthCurve>& curves,
+                              const Canvas& canvas) {
   std::string script = kPanelReset;
   const double band = std::max(10.0, canvas.bottom - kAxisBand);
   script += place_panel({0.0, 1.0, 0.0, band / canvas.height});
@@ -207,7 +208,7 @@ std::string run_length_legend(const std::vector<RunLengthCurve>& curves, const C
             " center center horizontal maxcols 5 samplen 2.5 spacing 1.1 width 2\nplot ";
   std::vector<std::string> keys;
   for (const RunLengthCurve& curve : curves) {
-    keys.push_back("NaN title " + gnuplot_quote(method_alias(curve.method)) +
+    keys.push_back("NaN title " + gnuplot_quote(method_alias(results, curve.method)) +
                    " with linespoints lw 1.5 pt 7 lc rgb " +
                    gnuplot_quote(method_color(curve.method)));
   }
@@ -250,7 +251,7 @@ std::optional<Figure> run_length_figure(const ResultSet& results) {
     if (c == 0) script += "set ylabel 'parameter units'\n";
     script += "plot " + join(run_length_plots(curves, c, n_low, figure, file_index)) + "\n";
   }
-  script += run_length_legend(curves, canvas);
+  script += run_length_legend(results, curves, canvas);
   figure.script = script;
   figure.caption = "Fig. 15. " + data.full->name +
                    " cut at N steps: the median over runs of the pooled estimate's distance "

@@ -28,7 +28,8 @@ std::string gain(const std::vector<const ExperimentResults*>& experiments,
 
 // Methods of `methods` whose paired difference to `reference` on `metric` lies wholly on the
 // worse side of 0.
-std::vector<std::string> losing_to(const std::vector<const ExperimentResults*>& experiments,
+std::vector<std::string> losing_to(const ResultSet& results,
+                                   const std::vector<const ExperimentResults*>& experiments,
                                    const std::vector<std::string>& methods,
                                    const std::string& reference, Metric metric) {
   std::vector<std::string> losers;
@@ -36,17 +37,18 @@ std::vector<std::string> losing_to(const std::vector<const ExperimentResults*>& 
     const auto d = compare_methods(experiments, 0, method, reference, "all", metric);
     if (!d) continue;
     const bool worse = higher_is_better(metric) ? d->high < 0.0 : d->low > 0.0;
-    if (worse) losers.push_back(code_span(method_alias(method)));
+    if (worse) losers.push_back(code_span(method_alias(results, method)));
   }
   return losers;
 }
 
-std::string scores_line(const std::vector<const ExperimentResults*>& experiments,
+std::string scores_line(const ResultSet& results,
+                        const std::vector<const ExperimentResults*>& experiments,
                         const std::vector<std::string>& methods, const std::string& label,
                         Metric log_metric, Metric crps_metric) {
   const std::string best = best_method(experiments, methods, "all", log_metric);
   if (best.empty()) return "";
-  std::string line = label + ", the best log score is " + code_span(method_alias(best)) +
+  std::string line = label + ", the best log score is " + code_span(method_alias(results, best)) +
                      "'s: " + gain(experiments, best, kUniformBaseline, log_metric, 3) +
                      " nats a step above `U` and " +
                      gain(experiments, best, kPriorPredictiveBaseline, log_metric, 3) +
@@ -55,19 +57,19 @@ std::string scores_line(const std::vector<const ExperimentResults*>& experiments
                      gain(experiments, best, kPriorPredictiveBaseline, crps_metric, 2) +
                      " degrees (negative is better)";
   const std::vector<std::string> below_u =
-      losing_to(experiments, methods, kUniformBaseline, log_metric);
+      losing_to(results, experiments, methods, kUniformBaseline, log_metric);
   const std::vector<std::string> below_pp =
-      losing_to(experiments, methods, kPriorPredictiveBaseline, log_metric);
+      losing_to(results, experiments, methods, kPriorPredictiveBaseline, log_metric);
   const auto named = [](const std::vector<std::string>& list) {
     return list.empty() ? std::string("none") : join(list);
   };
   line += ". Methods whose log score is below `U`'s: " + named(below_u) +
           "; below `PP`'s: " + named(below_pp);
   const std::vector<std::string> below_crps =
-      losing_to(experiments, methods, kUniformBaseline, crps_metric);
+      losing_to(results, experiments, methods, kUniformBaseline, crps_metric);
   line += "; whose CRPS is worse than `U`'s: " + named(below_crps);
   const std::vector<std::string> below_oracle =
-      losing_to(experiments, methods, kOracleBaseline, log_metric);
+      losing_to(results, experiments, methods, kOracleBaseline, log_metric);
   if (!below_oracle.empty()) {
     line += "; whose log score is below `OR`'s: " + std::to_string(below_oracle.size()) + " of " +
             std::to_string(methods.size());
@@ -101,14 +103,14 @@ std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& 
       "prior through the study's kernel; `OR` the LMDP policy at the true theta with a fitted "
       "beta, which a fitted theta can beat; `TC` the APF controller that made the data with a "
       "fitted noise model, an upper reference.");
-  bullet(scores_line(experiments, methods, "Forecasting along each run (sequential)",
+  bullet(scores_line(results, experiments, methods, "Forecasting along each run (sequential)",
                      Metric::kLogScore, Metric::kCrps));
   std::vector<std::string> held_methods;
   for (const std::string& method :
        scored_methods(results.experiments.front(), Metric::kHeldOutLogScore)) {
     if (!is_baseline(method)) held_methods.push_back(method);
   }
-  bullet(scores_line(experiments, held_methods,
+  bullet(scores_line(results, experiments, held_methods,
                      "Fitted on the first half of the obstacle sets and forecast on the rest "
                      "(held out)",
                      Metric::kHeldOutLogScore, Metric::kHeldOutCrps));
@@ -119,11 +121,11 @@ std::string summary_bullets(const ResultSet& results, const std::vector<Claim>& 
     const auto d =
         compare_methods(experiments, 0, study[0], study[1], "all", Metric::kHeldOutLogScore);
     if (identical_by_construction(experiments, study[0], study[1])) {
-      bullet("Held out, " + code_span(method_alias(study[0])) + " and " +
-             code_span(method_alias(study[1])) + " forecast identically by construction.");
+      bullet("Held out, " + code_span(method_alias(results, study[0])) + " and " +
+             code_span(method_alias(results, study[1])) + " forecast identically by construction.");
     } else if (d) {
-      bullet("Sharpness: held out, " + code_span(method_alias(study[0])) + " and " +
-             code_span(method_alias(study[1])) +
+      bullet("Sharpness: held out, " + code_span(method_alias(results, study[0])) + " and " +
+             code_span(method_alias(results, study[1])) +
              " differ only in their kernels' temperature (one grid cell), by " +
              format_difference(*d, 3) + " nats a step.");
     }
@@ -205,12 +207,14 @@ std::vector<std::string> glance_methods_of(const ExperimentResults& experiment) 
 std::string legend_of(const ResultSet& results) {
   const std::vector<std::string> methods = glance_methods(results);
   if (methods.empty()) return "";
-  return "**Aliases** (every table names methods by them): " + method_legend(methods) + ".\n\n";
+  return "**Aliases** (every table names methods by them): " + method_legend(results, methods) +
+         ".\n\n";
 }
 
 // One row per method: out-of-sample and held-out scores over all steps of `experiments`, and
 // the paired difference to the uniform prior (runs paired by experiment, AI and set).
-std::string glance_table(const std::vector<const ExperimentResults*>& experiments,
+std::string glance_table(const ResultSet& results,
+                         const std::vector<const ExperimentResults*>& experiments,
                          const std::vector<std::string>& methods) {
   MarkdownTable table({{"method"},
                        {"log score", Align::kRight},
@@ -230,7 +234,7 @@ std::string glance_table(const std::vector<const ExperimentResults*>& experiment
         versus = format_difference(*d, 4);
       }
     }
-    table.add_row({code_span(method_alias(method)), cell(Metric::kLogScore, 3), versus,
+    table.add_row({code_span(method_alias(results, method)), cell(Metric::kLogScore, 3), versus,
                    cell(Metric::kCrps, 2), cell(Metric::kHeldOutLogScore, 3),
                    cell(Metric::kHeldOutCrps, 2)});
   }
@@ -255,11 +259,11 @@ std::string at_a_glance(const ResultSet& results, std::string& appendix) {
         methods.push_back(method);
       }
     }
-    per_experiment +=
-        "### " + experiment_title(experiment) + "\n\n" + glance_table({&experiment}, own) + "\n";
+    per_experiment += "### " + experiment_title(experiment) + "\n\n" +
+                      glance_table(results, {&experiment}, own) + "\n";
   }
   if (all.empty()) return "";
-  text += glance_table(all, methods) + "\n";
+  text += glance_table(results, all, methods) + "\n";
   text += section_helpers::to_appendix(appendix, "The methods at a glance, per experiment",
                                        per_experiment, "The same table per experiment");
   return text;

@@ -349,6 +349,7 @@ TEST_F(ReportEndToEnd, HeaderRecordsFingerprintsAndRegeneration) {
 
 TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
   const std::string report = read_file(out() / "REPORT.md");
+  const ResultSet loaded = load_results(results());
   // Each table's rows have as many cells as its header.
   int header_pipes = -1;
   int tables = 0;
@@ -383,7 +384,7 @@ TEST_F(ReportEndToEnd, EveryTableIsWellFormedAndListsEveryMethod) {
       }
       // Section 6 summarises every method over AIs, methods with identical cells in one row;
       // its per-AI rows are in the appendix.
-      const std::string alias = code_span(method_alias(method));
+      const std::string alias = code_span(method_alias(loaded, method));
       const std::regex summary_row("\\| " + experiment + " \\| [^|]*" + alias + "[,| ]");
       EXPECT_TRUE(std::regex_search(section_starting(sections, "6. "), summary_row))
           << "section 6 has no summary row for " << method;
@@ -426,15 +427,17 @@ TEST_F(ReportEndToEnd, ReportIsShortDefinesItsAliasesFirstAndLinksTheAppendix) {
   EXPECT_EQ(report.find("\n## "), summary - 1);  // the first section
   EXPECT_GT(figure, summary);
   EXPECT_LT(figure, report.find("## Claims of the study"));
+  const ResultSet loaded = load_results(results());
   std::set<std::string> aliases;
   for (const std::string experiment : {"e2e-primary", "e2e-secondary", "e2e-sweep"}) {
     for (const std::string& method : sidecar_methods(experiment)) {
-      if (method_alias(method) != method) aliases.insert(method_alias(method));
+      const std::string alias = method_alias(loaded, method);
+      if (alias != method) aliases.insert(alias);
     }
   }
   for (const char* baseline :
        {kUniformBaseline, kPriorPredictiveBaseline, kOracleBaseline, kTrueControllerBaseline}) {
-    aliases.insert(method_alias(baseline));
+    aliases.insert(method_alias(loaded, baseline));
   }
   aliases.insert("MLE");
   const std::regex span("`([^`]+)`");

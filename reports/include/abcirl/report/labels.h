@@ -13,14 +13,23 @@ namespace abcirl::report {
 /// "+0.012 [-0.003, 0.020]": a median difference with its 95% interval.
 std::string format_difference(const PairedDifference& difference, int decimals);
 
-/// A short alias of a method label for wide tables ("G-E10" for grid/exponential:gamma=10,
-/// "W5-GV" for windowed:w=5/gaussian-variance, "SMC-E10" for an smc scheme with that kernel,
-/// "LIK", "FE" for fitted-exponential, "MLE", "U",
-/// "T"); method_legend() lists them.
-std::string method_alias(const std::string& method);
+/// A short alias of a described method for wide tables, from its scheme, kernel and their
+/// parameter values: "G-E10" (grid, exponential kernel at gamma 10), "W5-GV" (windowed, w = 5,
+/// gaussian-variance), "G-Gx2" (gaussian at bandwidth 2), "SMC-E10" (a sampler with that
+/// kernel), "FE" (fitted-exponential), "LIK", "MLE"; the label itself for a scheme or kernel
+/// without a short form.
+std::string method_alias(const MethodDescription& method);
+
+/// The alias of the method labelled `method`: "U", "PP", "OR" and "TC" for the baselines,
+/// method_alias() of its typed description in `descriptions` otherwise, the label itself when
+/// none describes it.
+std::string method_alias(const std::vector<MethodDescription>& descriptions,
+                         const std::string& method);
+/// The same with the descriptions of every experiment of `results`.
+std::string method_alias(const ResultSet& results, const std::string& method);
 
 /// "`G-E10` = `grid/exponential:gamma=10`, ...": the legend of the aliases of `methods`.
-std::string method_legend(const std::vector<std::string>& methods);
+std::string method_legend(const ResultSet& results, const std::vector<std::string>& methods);
 
 /// Experiment-wide name as the report prints it: the folder's name, plus "(no secondary)" or
 /// "(secondary alpha = a)".
