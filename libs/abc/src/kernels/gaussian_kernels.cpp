@@ -10,39 +10,30 @@ double population_standard_deviation(const Eigen::VectorXd& values) {
   return std::sqrt((values.array() - mean).square().mean());
 }
 
-double GaussianKernel::step_scale(const Eigen::VectorXd& distances) const {
+double StepScaledKernel::step_scale(const Eigen::VectorXd& distances) const {
   return population_standard_deviation(distances);
 }
 
-void GaussianKernel::log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const {
+void StepScaledKernel::log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const {
   log_weights_at_scale(distances, step_scale(distances), out);
 }
 
-void GaussianKernel::log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
-                                          Eigen::VectorXd& out) const {
+void StepScaledKernel::log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
+                                            Eigen::VectorXd& out) const {
   if (scale == 0.0) {  // every cell predicts the same: no information, uniform posterior
     out = Eigen::VectorXd::Zero(distances.size());
     return;
   }
-  out = -distances.array().square() / (bandwidth_ * scale);
+  log_weights_at_width(distances, bandwidth_ * scale, out);
 }
 
-double GaussianVarianceKernel::step_scale(const Eigen::VectorXd& distances) const {
-  return population_standard_deviation(distances);
+void GaussianKernel::log_weights_at_width(const Eigen::VectorXd& distances, double width,
+                                          Eigen::VectorXd& out) const {
+  out = -distances.array().square() / width;
 }
 
-void GaussianVarianceKernel::log_weights(const Eigen::VectorXd& distances,
-                                         Eigen::VectorXd& out) const {
-  log_weights_at_scale(distances, step_scale(distances), out);
-}
-
-void GaussianVarianceKernel::log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
+void GaussianVarianceKernel::log_weights_at_width(const Eigen::VectorXd& distances, double width,
                                                   Eigen::VectorXd& out) const {
-  if (scale == 0.0) {
-    out = Eigen::VectorXd::Zero(distances.size());
-    return;
-  }
-  const double width = bandwidth_ * scale;
   out = -distances.array().square() / (2.0 * width * width);
 }
 

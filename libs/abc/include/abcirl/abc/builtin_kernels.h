@@ -15,44 +15,53 @@ class ExponentialKernel : public Kernel {
   double gamma_;
 };
 
-/// The study's Gaussian kernel read literally (report eq. 5; docs/model.md 4): log w = -d^2 / s
-/// with s the population standard deviation of the step's distances (the report calls sigma^2 "the
-/// standard deviation"). s = 0 gives a uniform posterior. `bandwidth` c > 0 scales the
-/// kernel's width for the bandwidth study: log w = -d^2 / (c s); c = 1 is the study's kernel.
-class GaussianKernel : public Kernel {
+/// A kernel whose width is c s: a bandwidth multiple c > 0 of s, the population standard
+/// deviation of the step's distances (docs/model.md 4). s = 0 gives a uniform posterior (every
+/// weight 0: every cell predicts the same, no information). The Gaussian kernels differ only in
+/// how the width enters the log weight (log_weights_at_width()).
+class StepScaledKernel : public Kernel {
  public:
-  explicit GaussianKernel(double bandwidth = 1.0) : bandwidth_(bandwidth) {}
+  explicit StepScaledKernel(double bandwidth) : bandwidth_(bandwidth) {}
   void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
   /// s, the population standard deviation of the distances.
   double step_scale(const Eigen::VectorXd& distances) const override;
-  /// s = 0: every weight 0 (no information).
   void log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
                             Eigen::VectorXd& out) const override;
   ForecastTemperature temperature(double scale) const override {
     return scale == 0.0 ? ForecastTemperature{} : ForecastTemperature{"s", scale};
   }
+
+ protected:
+  /// log w of `distances` at width c s > 0.
+  virtual void log_weights_at_width(const Eigen::VectorXd& distances, double width,
+                                    Eigen::VectorXd& out) const = 0;
 
  private:
   double bandwidth_;
 };
 
+/// The study's Gaussian kernel read literally (report eq. 5; docs/model.md 4): log w = -d^2 / s
+/// with s the population standard deviation of the step's distances (the report calls sigma^2 "the
+/// standard deviation"). `bandwidth` c > 0 scales the kernel's width for the bandwidth study:
+/// log w = -d^2 / (c s); c = 1 is the study's kernel.
+class GaussianKernel : public StepScaledKernel {
+ public:
+  explicit GaussianKernel(double bandwidth = 1.0) : StepScaledKernel(bandwidth) {}
+
+ protected:
+  void log_weights_at_width(const Eigen::VectorXd& distances, double width,
+                            Eigen::VectorXd& out) const override;
+};
+
 /// The textbook reading, log w = -d^2 / (2 (c s)^2), as an extra kernel (docs/model.md 4); the
 /// bandwidth multiple c > 0 scales the standard deviation (c = 1: the textbook kernel).
-class GaussianVarianceKernel : public Kernel {
+class GaussianVarianceKernel : public StepScaledKernel {
  public:
-  explicit GaussianVarianceKernel(double bandwidth = 1.0) : bandwidth_(bandwidth) {}
-  void log_weights(const Eigen::VectorXd& distances, Eigen::VectorXd& out) const override;
-  /// s, the population standard deviation of the distances.
-  double step_scale(const Eigen::VectorXd& distances) const override;
-  /// s = 0: every weight 0 (no information).
-  void log_weights_at_scale(const Eigen::VectorXd& distances, double scale,
-                            Eigen::VectorXd& out) const override;
-  ForecastTemperature temperature(double scale) const override {
-    return scale == 0.0 ? ForecastTemperature{} : ForecastTemperature{"s", scale};
-  }
+  explicit GaussianVarianceKernel(double bandwidth = 1.0) : StepScaledKernel(bandwidth) {}
 
- private:
-  double bandwidth_;
+ protected:
+  void log_weights_at_width(const Eigen::VectorXd& distances, double width,
+                            Eigen::VectorXd& out) const override;
 };
 
 /// Population standard deviation of `values` (divides by n).
