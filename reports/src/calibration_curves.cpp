@@ -32,7 +32,8 @@ bool is_product(const std::vector<CalibrationRow>& rows) {
   return !rows.empty() && rows.front().posterior == "product";
 }
 
-std::string coverage_table(const CalibrationGroup& group) {
+std::string coverage_table(const std::vector<MethodDescription>& descriptions,
+                           const CalibrationGroup& group) {
   std::vector<MarkdownTable::Column> columns = {{"method"}, {"runs", Align::kRight}};
   for (int k = 0; k < kCoverageLevels; ++k)
     columns.push_back({percent(coverage_level(k)), Align::kRight});
@@ -41,7 +42,7 @@ std::string coverage_table(const CalibrationGroup& group) {
   for (const std::string& method : group.methods) {
     const CalibrationSummary s = summarize_calibration(group.rows.at(method));
     if (s.coverage.front().total == 0) continue;
-    std::vector<std::string> cells = {code_span(short_method_label(method)),
+    std::vector<std::string> cells = {code_span(short_method_label(descriptions, method)),
                                       std::to_string(s.coverage.front().total)};
     for (const Proportion& p : s.coverage) cells.push_back(format_fixed(100.0 * p.share, 0));
     cells.push_back(format_fixed(100.0 * verdict_of(s.coverage).mean_signed_gap, 1));
@@ -101,12 +102,16 @@ std::vector<CalibrationGroup> calibration_groups(const std::vector<CalibrationRe
 // "apf-17" -> "apf".
 std::string demonstrator_of(const std::string& ai) { return ai.substr(0, ai.find('-')); }
 
-std::string short_method_label(const std::string& method) {
-  // Display only: a sampler's label without its parameters (calibration.csv carries labels).
-  const std::string kernel = method.substr(method.find('/') + 1);
-  if (method.rfind("smc:", 0) == 0) return "smc/" + kernel;
-  if (method.rfind("smc-subsample:", 0) == 0) return "smc-subsample/" + kernel;
-  return method;
+std::string short_method_label(const std::vector<MethodDescription>& descriptions,
+                               const std::string& method) {
+  const MethodDescription* described = find_method(descriptions, method);
+  const bool sampler =
+      described && (described->scheme == "smc" || described->scheme == "smc-subsample");
+  if (!sampler || described->kernel.empty()) return method;
+  std::string label = described->scheme;
+  label += "/";
+  label += described->kernel_label;
+  return label;
 }
 
 std::string demonstrator_title(const std::string& who) {
@@ -116,7 +121,8 @@ std::string demonstrator_title(const std::string& who) {
   return who;
 }
 
-std::string calibration_opening(const std::vector<CalibrationRecord>& records) {
+std::string calibration_opening(const std::vector<MethodDescription>& descriptions,
+                                const std::vector<CalibrationRecord>& records) {
   std::string calibrated;
   std::vector<std::string> over, under;
   for (const CalibrationGroup& group : calibration_groups(records)) {
@@ -126,9 +132,9 @@ std::string calibration_opening(const std::vector<CalibrationRecord>& records) {
           verdict_of(summarize_calibration(group.rows.at(method)).coverage);
       if (verdict.runs == 0) continue;
       const std::string name =
-          code_span(short_method_label(method)) + " (" + group.demonstrator + ")";
+          code_span(short_method_label(descriptions, method)) + " (" + group.demonstrator + ")";
       if (verdict.calibrated) {
-        good.push_back(code_span(short_method_label(method)));
+        good.push_back(code_span(short_method_label(descriptions, method)));
       } else {
         (verdict.mean_signed_gap < 0.0 ? over : under).push_back(name);
       }
@@ -148,14 +154,15 @@ std::string calibration_opening(const std::vector<CalibrationRecord>& records) {
          "the APF's consistent set).\n\n";
 }
 
-std::string coverage_text(const std::vector<CalibrationRecord>& records) {
+std::string coverage_text(const std::vector<MethodDescription>& descriptions,
+                          const std::vector<CalibrationRecord>& records) {
   std::string text;
   for (const CalibrationGroup& group : calibration_groups(records)) {
     text += "#### Coverage at every level: " + demonstrator_title(group.demonstrator) +
             "\n\nShare of runs (%) whose truth lies in the method's highest-posterior set of "
             "each level (from calibration.csv's `truth_level`); mean gap is the mean of "
             "coverage minus level, in points (below zero: over-confident).\n\n" +
-            coverage_table(group) + "\n";
+            coverage_table(descriptions, group) + "\n";
     if (group.rows.count("apf-exact")) {
       int empty = 0;
       int missed = 0;  // a set whose bins leave out the truth's
@@ -208,7 +215,8 @@ std::string coverage_text(const std::vector<CalibrationRecord>& records) {
   return text;
 }
 
-std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& records) {
+std::optional<Figure> coverage_figure(const std::vector<MethodDescription>& descriptions,
+                                      const std::vector<CalibrationRecord>& records) {
   const std::vector<CalibrationGroup> groups = calibration_groups(records);
   if (groups.empty()) return std::nullopt;
   Figure figure;
@@ -272,7 +280,8 @@ std::optional<Figure> coverage_figure(const std::vector<CalibrationRecord>& reco
   std::vector<std::string> keys;
   for (std::size_t k = 0; k < methods.size(); ++k) {
     keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(methods[k])) +
-                   dash_of(k) + " title " + gnuplot_quote(short_method_label(methods[k])));
+                   dash_of(k) + " title " +
+                   gnuplot_quote(short_method_label(descriptions, methods[k])));
   }
   figure.script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.caption =

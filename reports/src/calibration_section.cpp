@@ -342,12 +342,13 @@ std::string calibration_section(const ResultSet& results, const std::vector<Figu
     for (const fs::path& folder : calibration) {
       const std::vector<CalibrationRecord> records =
           read_calibration_table(read_verified_table(folder / "calibration.csv"));
+      const std::vector<MethodDescription> descriptions = folder_methods(folder);
       const std::string name = code_span(folder.filename().string());
-      text += "### " + name + "\n\n" + calibration_opening(records) +
-              demonstrator_comparison(folder_methods(folder), records) +
+      text += "### " + name + "\n\n" + calibration_opening(descriptions, records) +
+              demonstrator_comparison(descriptions, records) +
               section_helpers::to_appendix(
                   appendix, "Calibration per demonstrator: " + folder.filename().string(),
-                  calibration_tables(records) + coverage_text(records),
+                  calibration_tables(records) + coverage_text(descriptions, records),
                   "Bias, RMSE, coverage at 50% and 90% and at every level, rank statistics and "
                   "distances per demonstrator and method");
       if (const Figure* curves = find_figure(figures, kCoverageFigure);
@@ -382,6 +383,7 @@ std::optional<Figure> calibration_coverage_figure(const ResultSet& results) {
   const std::vector<fs::path> calibration = folders_of_kind(results.root, "calibration");
   if (calibration.empty()) return std::nullopt;
   return coverage_figure(
+      folder_methods(calibration.front()),
       read_calibration_table(read_verified_table(calibration.front() / "calibration.csv")));
 }
 
