@@ -26,8 +26,8 @@ std::string interval(const std::optional<ClusterMean>& value, int decimals, bool
   return text(value->mean) + " [" + text(value->low) + ", " + text(value->high) + "]";
 }
 
-std::string model_name(const ClosedLoopRow& row) {
-  return code_span(method_alias(row.method)) + (row.policy == "lmdp" ? " LMDP" : " RL");
+std::string model_name(const ResultSet& results, const ClosedLoopRow& row) {
+  return code_span(method_alias(results, row.method)) + (row.policy == "lmdp" ? " LMDP" : " RL");
 }
 
 const ExperimentResults* first_with_closed_loop(const ResultSet& results) {
@@ -66,7 +66,7 @@ std::string comparison(const ClosedLoopRow& row, const ClosedLoopRow& observed) 
 
 // The finding: the fitted model nearest the observed path over 500 steps against the truth's
 // RL controller, and whether its goals and collisions differ from the demonstrator's.
-std::string finding(const ClosedLoopSummary& summary) {
+std::string finding(const ResultSet& results, const ClosedLoopSummary& summary) {
   const ClosedLoopRow* best = nullptr;
   const ClosedLoopRow* truth = nullptr;
   for (const ClosedLoopRow& row : summary.models) {
@@ -81,7 +81,7 @@ std::string finding(const ClosedLoopSummary& summary) {
   std::string text =
       "Run on its own from the start of a held-out run, the fitted model nearest the "
       "demonstrator's path is " +
-      model_name(*best) + ", " + interval(best->distance_500, 2, false) +
+      model_name(results, *best) + ", " + interval(best->distance_500, 2, false) +
       " units from it on average over the first 500 steps (a step is 0.13)" +
       (truth ? ", against " + interval(truth->distance_500, 2, false) +
                    " for the RL controller at the true parameters"
@@ -103,7 +103,7 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
     const ClosedLoopSummary summary = summarize_closed_loop(experiment.closed_loop);
     if (text.empty()) {
       text = "## 11. Closed loop: does the fitted controller behave like the demonstrator?\n\n" +
-             figure_block(figures, kClosedLoopFigure) + finding(summary) + "\n\n";
+             figure_block(figures, kClosedLoopFigure) + finding(results, summary) + "\n\n";
       text +=
           "Every score elsewhere is one step ahead. Here each method's fit on the first half of "
           "an AI's obstacle sets (the median of its pooled estimates, as in held_out.csv) is run "
@@ -149,9 +149,9 @@ std::string closed_loop_section(const ResultSet& results, const std::vector<Figu
       const auto same = std::find_if(merged.begin(), merged.end(),
                                      [&](const Merged& m) { return m.cells == key; });
       if (same != merged.end() && row.method != kTruthModel) {
-        same->names.push_back(model_name(row));
+        same->names.push_back(model_name(results, row));
       } else {
-        merged.push_back({key, {model_name(row)}, &row});
+        merged.push_back({key, {model_name(results, row)}, &row});
       }
     }
     for (const Merged& m : merged) {
@@ -203,6 +203,39 @@ std::vector<std::string> path_plots(const ExperimentResults& experiment,
   return plots;
 }
 
+// A series' name in the legend.
+std::string path_label(const ResultSet& results, const PathSeries& s) {
+  if (s.first == "demonstrator") return std::string("demonstrator (observed)");
+  return method_alias(results, s.first) +
+         (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
+}
+
+// The AI and obstacle set of the held-out run chosen as `selection` ("typical" or "worst");
+// 0 and 0 when none is.
+std::pair<int, long long> selected_run(const ExperimentResults& experiment,
+                                       const std::string& selection) {
+  for (const PathRecord& point : experiment.closed_loop_paths) {
+    if (point.selection == selection) return {point.ai, point.set};
+  }
+  return {0, 0};
+}
+
+// The legend inside the canvas, below the panels.
+std::string closed_loop_legend(const ResultSet& results, const std::vector<PathSeries>& series) {
+  std::vector<std::string> keys;
+  for (const auto& s : series) {
+    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(path_color(s)) + " title " +
+                   gnuplot_quote(path_label(results, s)));
+  }
+  keys.push_back("NaN with points pt 6 ps 2 lc rgb '#777777' title 'goals'");
+  std::string script = kPanelReset;
+  script += place_panel({0.02, 0.98, 0.01, 0.09});
+  script +=
+      "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n"
+      "set key at screen 0.5, screen 0.05 center center horizontal maxcols 3 samplen 2.5\n";
+  return script + "plot " + join(keys) + "\nunset multiplot\n";
+}
+
 }  // namespace
 
 std::optional<Figure> closed_loop_figure(const ResultSet& results) {
@@ -215,11 +248,6 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
                                           {"grid/exponential:gamma=10", "rl"},
                                           {"mle", "rl"},
                                           {"mle", "lmdp"}};
-  const auto label_of = [](const PathSeries& s) {
-    if (s.first == "demonstrator") return std::string("demonstrator (observed)");
-    return method_alias(s.first) +
-           (s.second == "lmdp" ? " LMDP policy (seed 1)" : " RL controller");
-  };
   Canvas canvas;
   canvas.width = 1100;
   canvas.height = 640;
@@ -239,15 +267,7 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
   const std::string range = "[" + num(-std::ceil(extent)) + ":" + num(std::ceil(extent)) + "]";
   for (int c = 0; c < 2; ++c) {
     const std::string selection = c == 0 ? "typical" : "worst";
-    int ai = 0;
-    long long set = 0;
-    for (const PathRecord& point : experiment->closed_loop_paths) {
-      if (point.selection == selection) {
-        ai = point.ai;
-        set = point.set;
-        break;
-      }
-    }
+    const auto [ai, set] = selected_run(*experiment, selection);
     script += kPanelReset;
     if (c == 0) script += figure_title(figure.title.substr(figure.title.find(':') + 2));
     script += place_panel(grid.panel(0, c));
@@ -261,19 +281,7 @@ std::optional<Figure> closed_loop_figure(const ResultSet& results) {
                 std::to_string(set);
     script += "plot " + join(path_plots(*experiment, selection, series, figure, file_index)) + "\n";
   }
-  // The legend inside the canvas, below the panels.
-  std::vector<std::string> keys;
-  for (const auto& s : series) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(path_color(s)) + " title " +
-                   gnuplot_quote(label_of(s)));
-  }
-  keys.push_back("NaN with points pt 6 ps 2 lc rgb '#777777' title 'goals'");
-  script += kPanelReset;
-  script += place_panel({0.02, 0.98, 0.01, 0.09});
-  script +=
-      "unset border\nunset tics\nset xrange [0:1]\nset yrange [0:1]\n"
-      "set key at screen 0.5, screen 0.05 center center horizontal maxcols 3 samplen 2.5\n";
-  script += "plot " + join(keys) + "\nunset multiplot\n";
+  script += closed_loop_legend(results, series);
   figure.script = script;
   figure.caption =
       "Fig. 13. " + experiment->name +
