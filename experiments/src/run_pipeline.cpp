@@ -335,6 +335,47 @@ Ablations attribution_rows_of(const BatchSpec& spec, const SwitchingAnalysis& sw
   return rows;
 }
 
+// The trajectory the methods' tables see, when it is not the recorded one: with inferred
+// controllers, its labels are the switching fit's (one extra evidence pass); attribution.csv
+// scores the recorded ones.
+std::optional<Trajectory> relabelled_if_asked(const BatchSpec& spec, const Trajectory& trajectory,
+                                              const SwitchingFitOptions& options,
+                                              std::vector<TimingRow>& timings) {
+  if (!spec.inferred_controllers) return std::nullopt;
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<Trajectory> relabelled = relabelled_by_switching(
+      trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas), spec.evaluation, options);
+  timings.push_back({"switching", "relabel", seconds_since(start), 0});
+  return relabelled;
+}
+
+// The evidence's and each method's costs of run_inference(), as timings.csv rows.
+void add_inference_timings(const BatchSpec& spec, const InferenceCost& cost,
+                           std::vector<TimingRow>& timings) {
+  timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
+  for (std::size_t m = 0; m < spec.methods.size(); ++m) {
+    timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
+    timings.push_back({spec.methods[m].label(), "forecast", cost.forecast_seconds[m], 0});
+  }
+}
+
+// What calibration.csv compares for this run. The APF demonstrator's data have an exact
+// posterior of their own; the reference's Laplace integral is checked on the first
+// kLaplaceCheckedDraws LMDP draws (docs/formats.md).
+CalibrationOptions calibration_options_of(const BatchSpec& spec, const RunTask& task) {
+  CalibrationOptions options;
+  options.reference = spec.reference_posterior;
+  options.apf_exact = spec.reference_posterior && task.demonstrator == "apf";
+  options.laplace_check = spec.reference_posterior && task.demonstrator == "lmdp" &&
+                          task.draw >= 1 && task.draw <= kLaplaceCheckedDraws;
+  if (task.beta_prior) {
+    options.beta_min = task.beta_prior->first;
+    options.beta_max = task.beta_prior->second;
+  }
+  options.evaluation = spec.evaluation;
+  return options;
+}
+
 }  // namespace
 
 std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
@@ -345,20 +386,13 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   StagingFolder staging(run_folder);
   const fs::path& folder = staging.path();
   std::vector<TimingRow> timings;
-  auto start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   const Trajectory trajectory = task.produce();
   timings.push_back({"n/a", task.seed ? "simulate" : "read", seconds_since(start), 0});
-  // The trajectory the methods' tables see: with inferred controllers, its labels are the
-  // switching fit's (one extra evidence pass); attribution.csv scores the recorded ones.
   SwitchingFitOptions switching_options;
   switching_options.models = spec.switching.models;
-  std::optional<Trajectory> relabelled;
-  if (spec.inferred_controllers) {
-    start = std::chrono::steady_clock::now();
-    relabelled = relabelled_by_switching(trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas),
-                                         spec.evaluation, switching_options);
-    timings.push_back({"switching", "relabel", seconds_since(start), 0});
-  }
+  const std::optional<Trajectory> relabelled =
+      relabelled_if_asked(spec, trajectory, switching_options, timings);
   const Trajectory& analysed = relabelled ? *relabelled : trajectory;
 
   std::vector<std::unique_ptr<Scheme>> schemes;
@@ -379,29 +413,14 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   const SwitchingResult& attribution = switching.finish();
   const std::vector<MethodResults> results = analysis.finish();
   step_files.close();
-  timings.push_back({"n/a", "evidence", cost.evidence_seconds, cost.field_terms});
-  for (std::size_t m = 0; m < schemes.size(); ++m) {
-    timings.push_back({spec.methods[m].label(), "scheme", cost.scheme_seconds[m], 0});
-    timings.push_back({spec.methods[m].label(), "forecast", cost.forecast_seconds[m], 0});
-  }
+  add_inference_timings(spec, cost, timings);
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle)
     mle = pooled_mle_rows(analysed, schemes, spec.grid_sigmas, spec.evaluation, timings);
   const std::vector<std::string> warnings = failed_fit_warnings(task, mle);
-  CalibrationOptions calibration_options;
-  calibration_options.reference = spec.reference_posterior;
-  // The APF demonstrator's data have an exact posterior of their own; the reference's Laplace
-  // integral is checked on the first kLaplaceCheckedDraws LMDP draws (docs/formats.md).
-  calibration_options.apf_exact = spec.reference_posterior && task.demonstrator == "apf";
-  calibration_options.laplace_check = spec.reference_posterior && task.demonstrator == "lmdp" &&
-                                      task.draw >= 1 && task.draw <= kLaplaceCheckedDraws;
-  if (task.beta_prior) {
-    calibration_options.beta_min = task.beta_prior->first;
-    calibration_options.beta_max = task.beta_prior->second;
-  }
-  calibration_options.evaluation = spec.evaluation;
-  const std::vector<CalibrationRow> calibration = calibration_rows(
-      analysed, task.truth, prior, box, results, schemes, mle, calibration_options, timings);
+  const std::vector<CalibrationRow> calibration =
+      calibration_rows(analysed, task.truth, prior, box, results, schemes, mle,
+                       calibration_options_of(spec, task), timings);
   for (std::size_t m = 0; m < schemes.size(); ++m) {
     if (const std::optional<RunPosterior> own = schemes[m]->run_posterior()) {
       mle.push_back(estimate_of(results[m].method, *own, analysed.size()));
