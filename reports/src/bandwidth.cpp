@@ -24,6 +24,11 @@ namespace {
 
 const std::vector<std::string> kFamilies = {"exponential", "gaussian", "gaussian-variance"};
 
+// A kernel family's colour: that of the grid scheme with the kernel at the study's width.
+std::string family_color(const std::string& family) {
+  return method_color("grid/" + family + (family == "exponential" ? ":gamma=10" : ""));
+}
+
 std::string num(double value) {
   return std::isfinite(value) ? format_significant(value, 8) : std::string("NaN");
 }
@@ -58,7 +63,7 @@ std::vector<std::array<std::vector<std::string>, 2>> paired_panels(const ResultS
       figure.data.push_back({file, data});
       plots[exponential ? 0 : 1].push_back(
           "'" + file + "' using 1:2:3:4 with yerrorlines lw 1.5 pt 7 ps 0.6 lc rgb '" +
-          method_color("grid/" + kFamilies[f]) + "' notitle");
+          family_color(kFamilies[f]) + "' notitle");
     }
     panels.push_back(plots);
   }
@@ -128,8 +133,8 @@ std::optional<Figure> bandwidth_figure(const ResultSet& results) {
                                            "gaussian (literal), exp(-d^2 / (c s))",
                                            "gaussian-variance, exp(-d^2 / (2 (c s)^2))"};
   for (std::size_t f = 0; f < kFamilies.size(); ++f) {
-    keys.push_back("NaN with linespoints lw 1.5 pt 7 lc rgb '" +
-                   method_color("grid/" + kFamilies[f]) + "' title " + gnuplot_quote(labels[f]));
+    keys.push_back("NaN with linespoints lw 1.5 pt 7 lc rgb '" + family_color(kFamilies[f]) +
+                   "' title " + gnuplot_quote(labels[f]));
   }
   script += "plot " + join(keys, ", ") + "\nunset multiplot\n";
   figure.script = script;

@@ -268,9 +268,10 @@ std::optional<Figure> coverage_figure(const std::vector<MethodDescription>& desc
       const std::string file =
           "coverage-" + std::to_string(c) + "-" + std::to_string(colour) + ".dat";
       figure.data.push_back({file, data});
-      plots.push_back(gnuplot_quote(file) +
-                      " using 1:2 with linespoints pt 7 ps 0.4 lw 1.5 lc rgb " +
-                      gnuplot_quote(method_color(methods[colour])) + dash_of(colour));
+      plots.push_back(
+          gnuplot_quote(file) + " using 1:2 with linespoints pt 7 ps 0.4 lw 1.5 lc rgb " +
+          gnuplot_quote(method_color(methods[colour], find_method(descriptions, methods[colour]))) +
+          dash_of(colour));
     }
     figure.script += "plot " + join(plots, ", ") + "\n";
   }
@@ -279,7 +280,8 @@ std::optional<Figure> coverage_figure(const std::vector<MethodDescription>& desc
   figure.script += "set xrange [0:1]\nset yrange [0:1]\nset key left top reverse Left\n";
   std::vector<std::string> keys;
   for (std::size_t k = 0; k < methods.size(); ++k) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(methods[k])) +
+    keys.push_back("NaN with lines lw 2 lc rgb " +
+                   gnuplot_quote(method_color(methods[k], find_method(descriptions, methods[k]))) +
                    dash_of(k) + " title " +
                    gnuplot_quote(short_method_label(descriptions, methods[k])));
   }

@@ -457,7 +457,8 @@ std::vector<std::string> calibration_methods(const std::vector<CalibrationGroup>
 
 // One panel of Fig. 12: row r (a demonstrator), column c (0 sigma, 1 alpha), the 95% band of
 // `runs` uniform ranks behind one line per method; the lines' data go to `figure`.
-void add_ecdf_panel(const CalibrationGroup& group, int r, int c, bool bottom, const Box& box,
+void add_ecdf_panel(const std::vector<MethodDescription>& descriptions,
+                    const CalibrationGroup& group, int r, int c, bool bottom, const Box& box,
                     double extent, int runs,
                     const std::vector<std::pair<std::string, std::vector<double>>>& curves,
                     Figure& figure) {
@@ -484,7 +485,7 @@ void add_ecdf_panel(const CalibrationGroup& group, int r, int c, bool bottom, co
                              std::to_string(plots.size()) + ".dat";
     figure.data.push_back({file, data});
     plots.push_back(gnuplot_quote(file) + " using 1:2 with lines lw 1.4 lc rgb " +
-                    gnuplot_quote(method_color(method)));
+                    gnuplot_quote(method_color(method, find_method(descriptions, method))));
   }
   plots.push_back("0 with lines dt 2 lc rgb '#555555'");
   figure.script += "plot " + join(plots, ", ") + "\n";
@@ -502,8 +503,9 @@ std::string calibration_legend(const std::vector<MethodDescription>& description
       "maxcols 4 samplen 2.5 width 2\n";
   std::vector<std::string> keys;
   for (const std::string& method : methods) {
-    keys.push_back("NaN with lines lw 2 lc rgb " + gnuplot_quote(method_color(method)) + " title " +
-                   gnuplot_quote(method_alias(descriptions, method)));
+    keys.push_back("NaN with lines lw 2 lc rgb " +
+                   gnuplot_quote(method_color(method, find_method(descriptions, method))) +
+                   " title " + gnuplot_quote(method_alias(descriptions, method)));
   }
   keys.push_back("NaN with boxes fs solid 1.0 lc rgb '#dddddd' title 'uniform ranks, 95% band'");
   return script + "plot " + join(keys, ", ") + "\nunset multiplot\n";
@@ -531,14 +533,15 @@ std::optional<Figure> calibration_figure(const ResultSet& results) {
                        0.07, 60.0 / height);
   const EcdfCurves ecdf = ecdf_curves(groups);
   const double extent = 1.08 * ecdf.extent;
+  const std::vector<MethodDescription> descriptions = folder_methods(calibration.front());
   for (int r = 0; r < rows; ++r) {
     const auto row = static_cast<std::size_t>(r);
     for (int c = 0; c < 2; ++c) {
-      add_ecdf_panel(groups[row], r, c, r == rows - 1, grid.panel(r, c), extent, ecdf.runs[row],
-                     ecdf.curves[row][static_cast<std::size_t>(c)], figure);
+      add_ecdf_panel(descriptions, groups[row], r, c, r == rows - 1, grid.panel(r, c), extent,
+                     ecdf.runs[row], ecdf.curves[row][static_cast<std::size_t>(c)], figure);
     }
   }
-  figure.script += calibration_legend(folder_methods(calibration.front()), methods, legend_top);
+  figure.script += calibration_legend(descriptions, methods, legend_top);
   figure.caption =
       "Fig. 12. Calibration of the run-level posteriors: for each demonstrator (rows, named in "
       "the panel titles as in the tables above) and "

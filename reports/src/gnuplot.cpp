@@ -187,22 +187,19 @@ constexpr std::array<NamedColor, 21> kNamedColors = {{
 
 constexpr std::array<const char*, 4> kSpareColors = {"#661100", "#6699CC", "#AA7744", "#117777"};
 
-// "grid/exponential:gamma=30" -> "grid/exponential:gamma=10", "smc:...": the family's label.
-std::string family_of(const std::string& method) {
-  if (method.rfind("smc", 0) == 0) return "smc";
-  const std::size_t slash = method.find('/');
-  if (slash == std::string::npos) return method;
-  const std::string scheme = method.substr(0, slash);
-  std::string kernel = method.substr(slash + 1);
-  kernel = kernel.substr(0, kernel.find(':'));
-  if (kernel == "exponential") kernel += ":gamma=10";
-  return scheme + "/" + kernel;
+// The palette's label of a described method's family: "smc" for a sampler, else its scheme with
+// its kernel at the study's width ("grid/exponential:gamma=30" -> "grid/exponential:gamma=10").
+std::string family_of(const MethodDescription& method) {
+  if (method.scheme == "smc" || method.scheme == "smc-subsample") return "smc";
+  if (method.kernel.empty()) return method.scheme_label;
+  return method.scheme_label + "/" + method.kernel +
+         (method.kernel == "exponential" ? ":gamma=10" : "");
 }
 
 }  // namespace
 
-std::string method_color(const std::string& method) {
-  for (const std::string& label : {method, family_of(method)}) {
+std::string method_color(const std::string& method, const MethodDescription* description) {
+  for (const std::string& label : {method, description ? family_of(*description) : method}) {
     for (const NamedColor& named : kNamedColors) {
       if (label == named.method) return named.color;
     }

@@ -288,11 +288,29 @@ TEST(FigurePalette, EveryMethodHasItsOwnColour) {
       "uniform-prior",
       "demonstrator",
       "mle/lmdp"};
+  // A sampler and a bandwidth variant take their family's colour from their typed description.
+  const auto described = [](const std::string& label, const std::string& scheme,
+                            const std::string& kernel_label) {
+    MethodDescription method;
+    method.label = label;
+    method.scheme = scheme;
+    method.scheme_label = label.substr(0, label.find('/'));
+    method.kernel = "exponential";
+    method.kernel_label = kernel_label;
+    return method;
+  };
+  const MethodDescription smc = described(methods[10], "smc", "exponential:gamma=10");
   std::set<std::string> colours;
-  for (const std::string& method : methods) colours.insert(method_color(method));
+  for (const std::string& method : methods) {
+    colours.insert(method_color(method, method == smc.label ? &smc : nullptr));
+  }
   EXPECT_EQ(colours.size(), methods.size());
-  // A bandwidth variant keeps its family's colour.
-  EXPECT_EQ(method_color("grid/exponential:gamma=30"), method_color("grid/exponential:gamma=10"));
+  const MethodDescription variant =
+      described("grid/exponential:gamma=30", "grid", "exponential:gamma=30");
+  EXPECT_EQ(method_color(variant.label, &variant), method_color("grid/exponential:gamma=10"));
+  EXPECT_EQ(method_color(smc.label, &smc), method_color("smc"));
+  // Without a description, a label's text is never read for a family: a spare colour.
+  EXPECT_NE(method_color(variant.label), method_color("grid/exponential:gamma=10"));
 }
 
 TEST_F(ReportEndToEnd, WritesReportCostsAndEveryLinkedFigure) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <abcirl/results/method_description.h>
+
 namespace abcirl::report {
 
 /// A data file a gnuplot script reads, by a name relative to the working folder.
@@ -72,10 +74,12 @@ std::string svg_terminal(int width, int height, int font_size = 11);
 /// (Okabe and Ito's eight, then Paul Tol's muted scheme), one colour for each method the study's
 /// configs and the calibration run, and for the series that are not methods: "demonstrator"
 /// (black), "true-theta", "uniform-prior" (greys), "mle/lmdp" (the LMDP policy at the pooled
-/// MLE). A kernel-bandwidth variant takes its family's colour ("grid/exponential:gamma=30" that
-/// of "grid/exponential:gamma=10"); other labels get the spare colours in a fixed order of their
-/// text, so that two figures always agree.
-std::string method_color(const std::string& method);
+/// MLE). A described method (`description`, its typed description: never its label text) that
+/// has no colour of its own takes its family's: a kernel-bandwidth variant that of its kernel at
+/// the study's width ("grid/exponential:gamma=30" that of "grid/exponential:gamma=10"), a
+/// sampler that of "smc". Other labels get the spare colours in a fixed order of their text, so
+/// that two figures always agree.
+std::string method_color(const std::string& method, const MethodDescription* description = nullptr);
 
 /// Every colour method_color() can return, known labels first (for the tests).
 const std::vector<std::string>& method_palette();
