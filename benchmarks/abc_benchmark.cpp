@@ -52,10 +52,10 @@ constexpr int kStateStride = 97;
 
 /// One ABC step: the shared evidence (fields of the 14 sigmas, RL heading and distance of
 /// the 140 cells; StepSimulator::evaluate) plus the three kernels' posteriors.
-void abc_step(benchmark::State& state, FieldEvaluation mode) {
+void abc_step(benchmark::State& state, FieldEvaluation field_evaluation) {
   const Trajectory& run = benchmarks::simulated_run();
   const GridPrior prior = GridPrior::study_grid();
-  const StepSimulator simulator(prior.support(), mode);
+  const StepSimulator simulator(prior.support(), field_evaluation);
   std::vector<std::unique_ptr<Scheme>> schemes = grid_schemes();
   const RunContext context{run, prior, simulator, nullptr};
   for (auto& scheme : schemes) scheme->begin_run(context);

@@ -17,9 +17,11 @@ constexpr int kStateStride = 97;
 /// One iteration evaluates the fields of one state of the simulated run, striding through
 /// the whole run so the figure is the average over its states. Counters: `terms` is the Gaussian
 /// terms evaluated per step; `per_term` is the time per term.
-void evaluate_fields(benchmark::State& state, FieldEvaluation mode, double cutoff_exponent) {
+void evaluate_fields(benchmark::State& state, FieldEvaluation field_evaluation,
+                     double cutoff_exponent) {
   const Trajectory& run = benchmarks::simulated_run();
-  const BoundaryFieldEvaluator evaluator(GridPrior::study_grid().sigmas(), mode, cutoff_exponent);
+  const BoundaryFieldEvaluator evaluator(GridPrior::study_grid().sigmas(), field_evaluation,
+                                         cutoff_exponent);
   BoundaryFields fields;
   long long terms = 0;
   int index = 0;

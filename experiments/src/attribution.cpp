@@ -58,7 +58,8 @@ SwitchingResult SwitchingAnalysis::refit(const SwitchingFitOptions& options) con
 }
 
 Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior& prior,
-                                   FieldEvaluation evaluation, const SwitchingFitOptions& options) {
+                                   FieldEvaluation field_evaluation,
+                                   const SwitchingFitOptions& options) {
   class NoPosteriors : public PosteriorSink {
    public:
     void consume(std::size_t, const StepEvidence&, const StepPosterior&, int) override {}
@@ -66,7 +67,7 @@ Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior
   SwitchingAnalysis switching(trajectory, prior.support(), options);
   std::vector<std::unique_ptr<Scheme>> no_schemes;
   NoPosteriors sink;
-  run_inference(trajectory, prior, no_schemes, evaluation, sink, nullptr, &switching);
+  run_inference(trajectory, prior, no_schemes, field_evaluation, sink, nullptr, &switching);
   const SwitchingResult& result = switching.finish();
   Trajectory relabelled = trajectory;
   for (std::size_t t = 0; t < relabelled.transitions.size(); ++t) {

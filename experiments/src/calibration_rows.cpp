@@ -35,7 +35,7 @@ GridMass lmdp_reference(const Trajectory& trajectory, const FineGrid& fine,
   auto start = std::chrono::steady_clock::now();
   const std::vector<int> steps = all_steps(trajectory);
   ReferenceOptions reference;
-  reference.field_evaluation = options.evaluation;
+  reference.field_evaluation = options.field_evaluation;
   reference.beta_min = options.beta_min;
   reference.beta_max = options.beta_max;
   const std::vector<double> sigmas = fine.sigma_centres();

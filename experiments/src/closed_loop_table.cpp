@@ -78,14 +78,16 @@ void write_label(std::ostream& out, const RunLabel& label, const std::string& me
 class ClosedLoopCache {
  public:
   ClosedLoopCache(const Trajectory& observed, const WorldOptions& world, int seeds,
-                  FieldEvaluation mode)
-      : observed_(observed), world_(world), seeds_(seeds), mode_(mode) {}
+                  FieldEvaluation field_evaluation)
+      : observed_(observed), world_(world), seeds_(seeds), field_evaluation_(field_evaluation) {}
 
   const ClosedLoopResult& result(const FittedModel& model) {
     const std::string key = model_key(model);
     auto found = results_.find(key);
     if (found == results_.end()) {
-      found = results_.emplace(key, closed_loop(observed_, model, world_, seeds_, 1, mode_)).first;
+      found =
+          results_.emplace(key, closed_loop(observed_, model, world_, seeds_, 1, field_evaluation_))
+              .first;
     }
     return found->second;
   }
@@ -94,7 +96,7 @@ class ClosedLoopCache {
   const Trajectory& observed_;
   const WorldOptions& world_;
   int seeds_;
-  FieldEvaluation mode_;
+  FieldEvaluation field_evaluation_;
   std::map<std::string, ClosedLoopResult> results_;
 };
 
@@ -145,8 +147,8 @@ std::string closed_loop_header() {
 
 void write_closed_loop_rows(std::ostream& out, const RunLabel& label, const Trajectory& trajectory,
                             const std::vector<ClosedLoopModel>& models, const WorldOptions& world,
-                            int seeds, FieldEvaluation mode) {
-  ClosedLoopCache cache(trajectory, world, seeds, mode);
+                            int seeds, FieldEvaluation field_evaluation) {
+  ClosedLoopCache cache(trajectory, world, seeds, field_evaluation);
   write_observed_row(out, label, trajectory, world);
   for (const ClosedLoopModel& model : models) {
     write_model_rows(out, label, model, cache, trajectory.size(), seeds);
@@ -206,7 +208,7 @@ std::vector<ClosedLoopModel> test_models(const HeldOutSplit& split, const Fitted
 }
 
 void compute_test_run(const fs::path& run_root, TestRun& test, const SwitchingOptions& switching,
-                      int seeds, FieldEvaluation mode) {
+                      int seeds, FieldEvaluation field_evaluation) {
   const fs::path folder = run_root / test.run.id;
   const Trajectory trajectory =
       read_trajectory({folder / "trajectory.transitions.csv", folder / "trajectory.obstacles.csv"});
@@ -222,7 +224,7 @@ void compute_test_run(const fs::path& run_root, TestRun& test, const SwitchingOp
   test.models = test_models(*test.split, truth, switching);
   const WorldOptions world;
   const RunLabel label{test.run.experiment, test.run.ai, test.run.set};
-  ClosedLoopCache cache(trajectory, world, seeds, mode);
+  ClosedLoopCache cache(trajectory, world, seeds, field_evaluation);
   std::ostringstream out;
   write_observed_row(out, label, trajectory, world);
   for (const ClosedLoopModel& model : test.models) {
@@ -256,7 +258,7 @@ void write_path(std::ostream& out, const TestRun& test, const std::string& selec
 // The paths of one selected test run: the demonstrator's, each model's RL path and the first
 // seed of each LMDP policy.
 void write_paths(std::ostream& out, const fs::path& run_root, const TestRun& test,
-                 const std::string& selection, int seeds, FieldEvaluation mode) {
+                 const std::string& selection, int seeds, FieldEvaluation field_evaluation) {
   const fs::path folder = run_root / test.run.id;
   const Trajectory observed =
       read_trajectory({folder / "trajectory.transitions.csv", folder / "trajectory.obstacles.csv"});
@@ -268,7 +270,7 @@ void write_paths(std::ostream& out, const fs::path& run_root, const TestRun& tes
     if (has_lmdp(*entry.model) && seeds > 0) variants.push_back(*entry.model);
     for (const FittedModel& model : variants) {
       write_path(out, test, selection, entry.method, model.stochastic() ? "lmdp" : "rl",
-                 run_forward(observed, model, world, 1, mode));
+                 run_forward(observed, model, world, 1, field_evaluation));
     }
   }
 }
@@ -292,7 +294,7 @@ SwitchingOptions switching_of(const Json& config) {
 ClosedLoopTables held_out_closed_loop_tables(const fs::path& out,
                                              const std::vector<std::string>& runs,
                                              const nlohmann::json& config, int seeds,
-                                             FieldEvaluation mode, int threads) {
+                                             FieldEvaluation field_evaluation, int threads) {
   const fs::path run_root = out / "runs";
   const std::vector<HeldOutSplit> splits = held_out_splits(out, runs);
   const SwitchingOptions switching = switching_of(config);
@@ -301,7 +303,7 @@ ClosedLoopTables held_out_closed_loop_tables(const fs::path& out,
     for (const HeldOutRun& run : split.test) tests.push_back({&split, run, "", std::nullopt, {}});
   }
   for_each_in_parallel(tests.size(), threads, [&](std::size_t k) {
-    compute_test_run(run_root, tests[k], switching, seeds, mode);
+    compute_test_run(run_root, tests[k], switching, seeds, field_evaluation);
   });
 
   std::ostringstream table;
@@ -318,8 +320,9 @@ ClosedLoopTables held_out_closed_loop_tables(const fs::path& out,
   std::ostringstream paths;
   paths << "experiment,ai,set,selection,method,policy,t,x,y\n";
   if (!ranked.empty()) {
-    write_paths(paths, run_root, *ranked[(ranked.size() - 1) / 2], "typical", seeds, mode);
-    write_paths(paths, run_root, *ranked.back(), "worst", seeds, mode);
+    write_paths(paths, run_root, *ranked[(ranked.size() - 1) / 2], "typical", seeds,
+                field_evaluation);
+    write_paths(paths, run_root, *ranked.back(), "worst", seeds, field_evaluation);
   }
   return {table.str(), paths.str()};
 }

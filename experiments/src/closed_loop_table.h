@@ -41,7 +41,7 @@ struct ClosedLoopModel {
 /// seeds), after the demonstrator's own row. Rows in the order of `models`.
 void write_closed_loop_rows(std::ostream& out, const RunLabel& label, const Trajectory& trajectory,
                             const std::vector<ClosedLoopModel>& models, const WorldOptions& world,
-                            int seeds, FieldEvaluation mode);
+                            int seeds, FieldEvaluation field_evaluation);
 
 /// The text of the two held-out closed-loop tables.
 struct ClosedLoopTables {
@@ -60,6 +60,6 @@ struct ClosedLoopTables {
 ClosedLoopTables held_out_closed_loop_tables(const std::filesystem::path& out,
                                              const std::vector<std::string>& runs,
                                              const nlohmann::json& config, int seeds,
-                                             FieldEvaluation mode, int threads);
+                                             FieldEvaluation field_evaluation, int threads);
 
 }  // namespace abcirl

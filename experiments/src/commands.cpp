@@ -131,7 +131,7 @@ BatchReport run_experiment(const ExperimentConfig& config, const std::filesystem
   spec.methods = config.methods;
   spec.pooled_mle = config.pooled_mle;
   spec.switching = config.switching;
-  spec.evaluation = parse_field_evaluation(config.field_evaluation);
+  spec.field_evaluation = parse_field_evaluation(config.field_evaluation);
   spec.snapshot_steps = config.snapshot_steps;
   spec.world = config.world;
   spec.grid_sigmas = config.grid_sigmas;
@@ -198,7 +198,7 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
                      requested[twice->first] + "'): expected each method once");
   }
   spec.pooled_mle = request.pooled_mle;
-  spec.evaluation = request.evaluation;
+  spec.field_evaluation = request.field_evaluation;
   spec.per_step = output.per_step;
   spec.posteriors = output.posteriors;
   spec.inferred_controllers = request.inferred_controllers;
@@ -227,7 +227,8 @@ BatchReport infer_trajectories(const std::vector<TrajectoryFiles>& inputs,
   config["name"] = request.name;
   config["methods"] = method_labels(spec.methods);
   config["pooled_mle"] = spec.pooled_mle;
-  config["field_evaluation"] = request.evaluation == FieldEvaluation::kFast ? "fast" : "reference";
+  config["field_evaluation"] =
+      request.field_evaluation == FieldEvaluation::kFast ? "fast" : "reference";
   config["inputs"] = inputs_json;
   config["controllers"] = request.inferred_controllers ? "inferred" : "recorded";
   config["closed_loop"] =

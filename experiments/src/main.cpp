@@ -209,7 +209,7 @@ void execute_infer(const InferCommand& command) {
   InferRequest request = command.request;
   request.pooled_mle = !command.no_mle;
   request.closed_loop = !command.no_closed_loop;
-  request.evaluation = parse_field_evaluation(command.evaluation);
+  request.field_evaluation = parse_field_evaluation(command.evaluation);
   const BatchReport report = infer_trajectories(
       inputs, request, command.out, output_of(command.flags), execution_of(command.flags));
   print_report("infer", report, command.out);

@@ -58,14 +58,14 @@ EstimateRow row_of(const PooledFit& fit, Subset subset) {
 std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
                                          const std::vector<std::unique_ptr<Scheme>>& schemes,
                                          const std::vector<double>& grid_sigmas,
-                                         FieldEvaluation evaluation,
+                                         FieldEvaluation field_evaluation,
                                          std::vector<TimingRow>& timings) {
   const RunFits* shared = likelihood_run_fits(schemes);
   RunFits computed;
   if (!shared) {
     // No per-step likelihood scheme ran, so nobody fitted the run yet; no prefixes needed.
     RunFitOptions options;
-    options.likelihood.field_evaluation = evaluation;
+    options.likelihood.field_evaluation = field_evaluation;
     options.likelihood.profile_sigmas = profile_sigmas_of_grid(grid_sigmas);
     options.likelihood.grid_fit_sigmas = grid_fit_sigmas_of_grid(grid_sigmas);
     options.first_checkpoint = 0;

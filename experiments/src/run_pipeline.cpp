@@ -109,7 +109,7 @@ BehaviourTables behaviour_tables(const BatchSpec& spec, const RunTask& task,
   if (spec.identifiability && task.first_of_group) {
     const auto start = std::chrono::steady_clock::now();
     LikelihoodOptions options;
-    options.field_evaluation = spec.evaluation;
+    options.field_evaluation = spec.field_evaluation;
     // To 0.1 nats: the report's contours start at 3 nats.
     tables.profile = profile_over_grid(analysed, all_steps(analysed), spec.grid_sigmas,
                                        spec.grid_alphas, options, kProfileTolerance);
@@ -119,7 +119,7 @@ BehaviourTables behaviour_tables(const BatchSpec& spec, const RunTask& task,
     const auto start = std::chrono::steady_clock::now();
     std::ostringstream rows;
     write_closed_loop_rows(rows, task.label, analysed, own_models(analysed, results, mle),
-                           spec.world, *spec.closed_loop_seeds, spec.evaluation);
+                           spec.world, *spec.closed_loop_seeds, spec.field_evaluation);
     tables.closed_loop_rows = rows.str();
     timings.push_back({"n/a", "closed-loop", seconds_since(start), 0});
   }
@@ -298,7 +298,7 @@ AnalysisOptions analysis_options_of(const BatchSpec& spec, const RunTask& task,
   if (task.first_of_group) options.snapshot_steps = spec.snapshot_steps;
   options.keep_steps = false;
   options.step_sink = &step_files;
-  options.evaluation = spec.evaluation;
+  options.field_evaluation = spec.field_evaluation;
   if (task.truth) {
     options.true_primary = task.truth->primary;
     options.true_secondary = task.truth->secondary;
@@ -343,7 +343,7 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   if (spec.inferred_controllers) {
     start = std::chrono::steady_clock::now();
     relabelled = relabelled_by_switching(trajectory, GridPrior(spec.grid_sigmas, spec.grid_alphas),
-                                         spec.evaluation, switching_options);
+                                         spec.field_evaluation, switching_options);
     timings.push_back({"switching", "relabel", seconds_since(start), 0});
   }
   const Trajectory& analysed = relabelled ? *relabelled : trajectory;
@@ -362,7 +362,7 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   // Who was in control, inferred without the labels (docs/switching.md).
   SwitchingAnalysis switching(trajectory, prior.support(), switching_options);
   const InferenceCost cost =
-      run_inference(analysed, prior, schemes, spec.evaluation, analysis, &box, &switching);
+      run_inference(analysed, prior, schemes, spec.field_evaluation, analysis, &box, &switching);
   const SwitchingResult& attribution = switching.finish();
   const std::vector<MethodResults> results = analysis.finish();
   step_files.close();
@@ -373,7 +373,7 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   }
   std::vector<EstimateRow> mle;
   if (spec.pooled_mle)
-    mle = pooled_mle_rows(analysed, schemes, spec.grid_sigmas, spec.evaluation, timings);
+    mle = pooled_mle_rows(analysed, schemes, spec.grid_sigmas, spec.field_evaluation, timings);
   const std::vector<std::string> warnings = failed_fit_warnings(task, mle);
   CalibrationOptions calibration_options;
   calibration_options.reference = spec.reference_posterior;
@@ -386,7 +386,7 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
     calibration_options.beta_min = task.beta_prior->first;
     calibration_options.beta_max = task.beta_prior->second;
   }
-  calibration_options.evaluation = spec.evaluation;
+  calibration_options.field_evaluation = spec.field_evaluation;
   const std::vector<CalibrationRow> calibration = calibration_rows(
       analysed, task.truth, prior, box, results, schemes, mle, calibration_options, timings);
   for (std::size_t m = 0; m < schemes.size(); ++m) {

@@ -23,8 +23,9 @@ TEST(FixturePosteriors, AllThreeKernelsReproduceTheFixture) {
   const GaussianVarianceKernel gaussian_variance;
   const std::vector<const Kernel*> kernels = {&exponential, &gaussian, &gaussian_variance};
   const std::vector<std::string> kernel_names = {"exponential", "gaussian", "gaussian-variance"};
-  for (const FieldEvaluation mode : {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
-    const StepSimulator simulator(prior.support(), mode);
+  for (const FieldEvaluation field_evaluation :
+       {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
+    const StepSimulator simulator(prior.support(), field_evaluation);
     for (int t = 184; t <= 188; ++t) {
       StepEvidence evidence;
       simulator.evaluate(trajectory, t - 180, evidence);

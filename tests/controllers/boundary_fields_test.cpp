@@ -65,8 +65,9 @@ TEST(BoundaryFields, FastAgreesWithReferenceAndSkipsMostTerms) {
 TEST(BoundaryFields, RepulsiveOnlyLeavesTheAttractiveFieldAlone) {
   const Points obstacles = generate_obstacle_set(3).positions;
   const Vec2 position(-3.0, 4.0);
-  for (const FieldEvaluation mode : {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
-    const BoundaryFieldEvaluator evaluator({0.35, 1.15}, mode);
+  for (const FieldEvaluation field_evaluation :
+       {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
+    const BoundaryFieldEvaluator evaluator({0.35, 1.15}, field_evaluation);
     BoundaryFields both;
     const long long terms = evaluator.evaluate(position, obstacles, Vec2(20.0, 0.0), both);
     BoundaryFields repulsive_only;
@@ -82,8 +83,9 @@ TEST(BoundaryFields, RlHeadingsReproduceTheAbcFixture) {
   const Trajectory fixture = testing::fixture_trajectory();
   const CsvTable abc =
       CsvTable::read(testing::data_path("fixtures/ai1-exp1-set1-abc-t184-188.csv"));
-  for (const FieldEvaluation mode : {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
-    BoundaryFieldEvaluator evaluator(kGridSigmas, mode);
+  for (const FieldEvaluation field_evaluation :
+       {FieldEvaluation::kFast, FieldEvaluation::kReference}) {
+    BoundaryFieldEvaluator evaluator(kGridSigmas, field_evaluation);
     int last_t = -1;
     BoundaryFields fields;
     for (const CsvRow& row : abc.rows()) {

@@ -93,11 +93,11 @@ void check_forecast(const Scheme& scheme, const HeadingForecast& forecast, int s
 
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
-                            FieldEvaluation evaluation, PosteriorSink& sink,
+                            FieldEvaluation field_evaluation, PosteriorSink& sink,
                             const Prior* continuous_prior, EvidenceObserver* observer) {
   bool cell_values = false;
   for (const auto& scheme : schemes) cell_values |= scheme->uses_cell_values();
-  const StepSimulator simulator(prior.support(), evaluation, cell_values);
+  const StepSimulator simulator(prior.support(), field_evaluation, cell_values);
   InferenceCost cost;
   cost.scheme_seconds.assign(schemes.size(), 0.0);
   cost.forecast_seconds.assign(schemes.size(), 0.0);

@@ -9,10 +9,10 @@
 namespace abcirl {
 
 LatticeLikelihood::LatticeLikelihood(const Trajectory& trajectory, const Kernel& kernel,
-                                     const UniformPrior& box, FieldEvaluation mode)
+                                     const UniformPrior& box, FieldEvaluation field_evaluation)
     : trajectory_(trajectory),
       kernel_(kernel),
-      mode_(mode),
+      field_evaluation_(field_evaluation),
       alpha_low_(box.alpha_low()),
       alpha_high_(box.alpha_high()),
       log_sigma_low_(std::log(box.sigma_low())) {
@@ -101,7 +101,7 @@ void LatticeLikelihood::extend(std::span<const int> points, int steps) {
     weigh_step(t);
     const auto u = static_cast<std::size_t>(t);
     const Transition& transition = trajectory_.transitions[u];
-    const BoundaryFieldEvaluator evaluator(sigmas, mode_);
+    const BoundaryFieldEvaluator evaluator(sigmas, field_evaluation_);
     evaluator.evaluate(transition.position, trajectory_.obstacles[u], transition.goal, fields);
     field_columns_ += static_cast<long long>(lacking.size());
     for (std::size_t c = 0; c < lacking.size(); ++c) {

@@ -27,11 +27,11 @@ double predicted_distance(const Transition& step, int heading) {
   return (step.position + kStepLength * heading_vector(heading) - step.next_position).norm();
 }
 
-StepSimulator::StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode,
-                             bool keep_cell_values)
+StepSimulator::StepSimulator(const std::vector<FieldParameters>& support,
+                             FieldEvaluation field_evaluation, bool keep_cell_values)
     : support_(&support),
       keep_cell_values_(keep_cell_values),
-      evaluator_(distinct_sigmas(support, sigma_column_), mode) {}
+      evaluator_(distinct_sigmas(support, sigma_column_), field_evaluation) {}
 
 void StepSimulator::evaluate(const Trajectory& trajectory, int index,
                              StepEvidence& evidence) const {
@@ -97,7 +97,7 @@ std::vector<int> StepSimulator::simulate(const Vec2& position, const Vec2& goal,
       }
       column[end - begin] = static_cast<int>(sigmas.size()) - 1;
     }
-    const BoundaryFieldEvaluator evaluator(std::move(sigmas), evaluator_.mode());
+    const BoundaryFieldEvaluator evaluator(std::move(sigmas), evaluator_.field_evaluation());
     evaluator.evaluate(position, obstacles, goal, fields);
     for (std::size_t k = begin; k < end; ++k) {
       headings[order[k]] = rl_heading(fields.repulsive.col(column[k - begin]), fields.attractive,

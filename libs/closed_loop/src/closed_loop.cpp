@@ -12,23 +12,25 @@ namespace {
 
 // The controller of one role, deterministic (RL) or the LMDP policy with its own draws.
 std::unique_ptr<Policy> make_policy(const FittedController& controller, std::uint64_t seed,
-                                    ControllerRole role, FieldEvaluation mode) {
-  if (!controller.beta) return std::make_unique<RlController>(controller.theta, mode);
+                                    ControllerRole role, FieldEvaluation field_evaluation) {
+  if (!controller.beta) return std::make_unique<RlController>(controller.theta, field_evaluation);
   // std::seed_seq's mixing is specified by the standard: portable.
   std::seed_seq mix{seed, static_cast<std::uint64_t>(role)};
   std::mt19937_64 generator(mix);
-  return std::make_unique<LmdpPolicy>(controller.theta, *controller.beta, generator(), mode);
+  return std::make_unique<LmdpPolicy>(controller.theta, *controller.beta, generator(),
+                                      field_evaluation);
 }
 
 // The fitted primary and, when fitted, the secondary with the takeover rule of docs/model.md 3
 // (the same rule as SwitchingController, over any two policies).
 class FittedPolicy : public Policy {
  public:
-  FittedPolicy(const FittedModel& model, std::uint64_t seed, FieldEvaluation mode)
-      : primary_(make_policy(model.primary, seed, ControllerRole::kPrimary, mode)),
+  FittedPolicy(const FittedModel& model, std::uint64_t seed, FieldEvaluation field_evaluation)
+      : primary_(make_policy(model.primary, seed, ControllerRole::kPrimary, field_evaluation)),
         switching_(model.switching) {
     if (model.secondary) {
-      secondary_ = make_policy(*model.secondary, seed, ControllerRole::kSecondary, mode);
+      secondary_ =
+          make_policy(*model.secondary, seed, ControllerRole::kSecondary, field_evaluation);
     }
   }
 
@@ -59,9 +61,10 @@ bool FittedModel::stochastic() const {
 }
 
 Trajectory run_forward(const Trajectory& observed, const FittedModel& model,
-                       const WorldOptions& world, std::uint64_t seed, FieldEvaluation mode) {
+                       const WorldOptions& world, std::uint64_t seed,
+                       FieldEvaluation field_evaluation) {
   assert(!world.goals.empty());
-  FittedPolicy policy(model, seed, mode);
+  FittedPolicy policy(model, seed, field_evaluation);
   Trajectory run;
   run.initial_obstacles = observed.initial_obstacles;
   run.transitions.reserve(observed.transitions.size());
@@ -108,14 +111,14 @@ std::optional<double> mean_distance_to_path(const Trajectory& simulated, const T
 
 ClosedLoopResult closed_loop(const Trajectory& observed, const FittedModel& model,
                              const WorldOptions& world, int seeds, std::uint64_t first_seed,
-                             FieldEvaluation mode, Trajectory* first_path) {
+                             FieldEvaluation field_evaluation, Trajectory* first_path) {
   ClosedLoopResult result;
   result.seeds = model.stochastic() ? std::max(seeds, 1) : 1;
   double first_goal_sum = 0.0, short_sum = 0.0, long_sum = 0.0;
   bool short_known = true, long_known = true;
   for (int k = 0; k < result.seeds; ++k) {
-    Trajectory run =
-        run_forward(observed, model, world, first_seed + static_cast<std::uint64_t>(k), mode);
+    Trajectory run = run_forward(observed, model, world, first_seed + static_cast<std::uint64_t>(k),
+                                 field_evaluation);
     const Behaviour behaviour = behaviour_of(run, world);
     result.goals_collected += behaviour.goals_collected;
     result.collisions += behaviour.collisions;

@@ -47,9 +47,12 @@ FieldEvaluation parse_field_evaluation(std::string_view name) {
   throw InputError("field evaluation '" + std::string(name) + "': expected 'fast' or 'reference'");
 }
 
-BoundaryFieldEvaluator::BoundaryFieldEvaluator(std::vector<double> sigmas, FieldEvaluation mode,
+BoundaryFieldEvaluator::BoundaryFieldEvaluator(std::vector<double> sigmas,
+                                               FieldEvaluation field_evaluation,
                                                double cutoff_exponent)
-    : sigmas_(std::move(sigmas)), mode_(mode), cutoff_exponent_(cutoff_exponent) {
+    : sigmas_(std::move(sigmas)),
+      field_evaluation_(field_evaluation),
+      cutoff_exponent_(cutoff_exponent) {
   if (!(cutoff_exponent_ > 0.0)) {
     throw std::invalid_argument("BoundaryFieldEvaluator: cutoff exponent must be positive");
   }
@@ -88,8 +91,9 @@ long long BoundaryFieldEvaluator::evaluate(const Vec2& position, const Points& o
 long long BoundaryFieldEvaluator::evaluate_repulsive(const Vec2& position, const Points& obstacles,
                                                      BoundaryFields& fields) const {
   fields.repulsive.resize(kHeadingCount, static_cast<Eigen::Index>(sigmas_.size()));
-  return mode_ == FieldEvaluation::kFast ? evaluate_fast(position, obstacles, fields)
-                                         : evaluate_reference(position, obstacles, fields);
+  return field_evaluation_ == FieldEvaluation::kFast
+             ? evaluate_fast(position, obstacles, fields)
+             : evaluate_reference(position, obstacles, fields);
 }
 
 long long BoundaryFieldEvaluator::evaluate_reference(const Vec2& position, const Points& obstacles,

@@ -55,8 +55,8 @@ int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
   return first + 1;
 }
 
-RlController::RlController(FieldParameters parameters, FieldEvaluation mode)
-    : parameters_(parameters), evaluator_({parameters.sigma}, mode) {}
+RlController::RlController(FieldParameters parameters, FieldEvaluation field_evaluation)
+    : parameters_(parameters), evaluator_({parameters.sigma}, field_evaluation) {}
 
 Decision RlController::decide(const DecisionContext& context) {
   evaluator_.evaluate(context.position, context.obstacles, context.goal, fields_);

@@ -238,7 +238,8 @@ namespace {
 // The heading forecast of one fit at one test step.
 class HeldOutForecaster {
  public:
-  HeldOutForecaster(const std::vector<Fit>& fits, const RunInfo& run, FieldEvaluation mode)
+  HeldOutForecaster(const std::vector<Fit>& fits, const RunInfo& run,
+                    FieldEvaluation field_evaluation)
       : fits_(fits), run_(run) {
     for (const Fit& fit : fits_) {
       if (!fit.note.empty() || fit.kind == Forecast::kCopied) continue;
@@ -246,7 +247,7 @@ class HeldOutForecaster {
         if (const std::optional<FieldParameters> theta = theta_of(fit, role)) column(theta->sigma);
       }
     }
-    evaluator_ = std::make_unique<BoundaryFieldEvaluator>(sigmas_, mode);
+    evaluator_ = std::make_unique<BoundaryFieldEvaluator>(sigmas_, field_evaluation);
     mixtures_.resize(fits_.size());
     for (std::size_t f = 0; f < fits_.size(); ++f) {
       if (fits_[f].kind == Forecast::kApf && fits_[f].temperature) {
@@ -348,10 +349,10 @@ void copy_baselines(std::ostream& out, const fs::path& folder, const RunInfo& ru
 
 void score_test_run(std::ostream& out, const fs::path& folder, const RunInfo& run,
                     const std::vector<Fit>& fits, const std::string& train_sets,
-                    FieldEvaluation mode) {
+                    FieldEvaluation field_evaluation) {
   const Trajectory trajectory =
       read_trajectory({folder / "trajectory.transitions.csv", folder / "trajectory.obstacles.csv"});
-  HeldOutForecaster forecaster(fits, run, mode);
+  HeldOutForecaster forecaster(fits, run, field_evaluation);
   std::vector<ForecastScorer> scorers;
   for (const Fit& fit : fits) scorers.emplace_back(fit.method);
   HeadingForecast forecast;
@@ -424,7 +425,8 @@ std::vector<std::vector<RunInfo>> runs_by_ai(const fs::path& run_root,
 }  // namespace
 
 void write_held_out_table(std::ostream& out, const fs::path& results,
-                          const std::vector<std::string>& runs, FieldEvaluation mode, int threads) {
+                          const std::vector<std::string>& runs, FieldEvaluation field_evaluation,
+                          int threads) {
   const fs::path run_root = results / "runs";
   // Each AI's fits on its training runs, then every test run scored on its own, in parallel:
   // the fits are read only, and the rows are written in run order whatever the threads.
@@ -455,7 +457,7 @@ void write_held_out_table(std::ostream& out, const fs::path& results,
     std::ostringstream rows;
     const Split& split = splits[tests[k].split];
     score_test_run(rows, run_root / tests[k].run.id, tests[k].run, split.fits, split.train_sets,
-                   mode);
+                   field_evaluation);
     tests[k].rows = rows.str();
   });
   out << "experiment,ai,set,method,identical_methods,subset,n_steps,train_sets,sigma,"

@@ -17,12 +17,13 @@ std::vector<double> sigmas_of(const FieldParameters& primary,
 
 OraclePlugInForecaster::OraclePlugInForecaster(FieldParameters primary,
                                                std::optional<FieldParameters> secondary,
-                                               FieldEvaluation mode, CheckpointSchedule schedule)
+                                               FieldEvaluation field_evaluation,
+                                               CheckpointSchedule schedule)
     : primary_(primary),
       secondary_(secondary),
-      mode_(mode),
+      field_evaluation_(field_evaluation),
       schedule_(schedule),
-      evaluator_(sigmas_of(primary, secondary), mode) {}
+      evaluator_(sigmas_of(primary, secondary), field_evaluation) {}
 
 const FieldParameters& OraclePlugInForecaster::theta_of(ControllerRole role) const {
   return role == ControllerRole::kSecondary && secondary_ ? *secondary_ : primary_;
@@ -41,7 +42,7 @@ void OraclePlugInForecaster::begin_run(const Trajectory& trajectory) {
   if (last == 0) return;
   std::vector<int> steps(static_cast<std::size_t>(last));
   for (int k = 0; k < last; ++k) steps[static_cast<std::size_t>(k)] = k;
-  data_ = std::make_unique<LikelihoodData>(*trajectory_, steps, mode_);
+  data_ = std::make_unique<LikelihoodData>(*trajectory_, steps, field_evaluation_);
   // Each step's fields at the sigma of the controller that made it.
   for (const ControllerRole role : {ControllerRole::kPrimary, ControllerRole::kSecondary}) {
     std::vector<int> columns;

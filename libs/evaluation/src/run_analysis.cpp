@@ -64,7 +64,7 @@ RunAnalysis::RunAnalysis(const Trajectory& trajectory, std::vector<std::string> 
   baselines.push_back(std::make_unique<PriorPredictiveForecaster>());
   if (options_.true_primary) {
     baselines.push_back(std::make_unique<OraclePlugInForecaster>(
-        *options_.true_primary, options_.true_secondary, options_.evaluation));
+        *options_.true_primary, options_.true_secondary, options_.field_evaluation));
     baselines.push_back(std::make_unique<TrueControllerForecaster>(*options_.true_primary,
                                                                    options_.true_secondary));
   }

@@ -307,10 +307,10 @@ double lmdp_log_probability_of_values(const double* __restrict values, double lo
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
-                               FieldEvaluation mode, double cutoff_exponent)
+                               FieldEvaluation field_evaluation, double cutoff_exponent)
     : trajectory_(&trajectory),
       steps_(steps.begin(), steps.end()),
-      mode_(mode),
+      field_evaluation_(field_evaluation),
       cutoff_exponent_(cutoff_exponent),
       sigma_(std::numeric_limits<double>::quiet_NaN()) {
   check_fit_steps(steps_.size(), "likelihood data");
@@ -347,7 +347,7 @@ LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int
 long long LikelihoodData::set_sigma(double sigma) { return set_sigma(sigma, all_columns()); }
 
 long long LikelihoodData::set_sigma(double sigma, std::span<const int> columns) {
-  const BoundaryFieldEvaluator evaluator({sigma}, mode_, cutoff_exponent_);
+  const BoundaryFieldEvaluator evaluator({sigma}, field_evaluation_, cutoff_exponent_);
   BoundaryFields fields;
   long long terms = 0;
   // Allocated once, at the first sigma: a fit evaluates dozens, and reallocating 360 x n

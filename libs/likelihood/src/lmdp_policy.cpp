@@ -8,8 +8,11 @@
 namespace abcirl {
 
 LmdpPolicy::LmdpPolicy(FieldParameters parameters, double beta, std::uint64_t seed,
-                       FieldEvaluation mode)
-    : parameters_(parameters), beta_(beta), generator_(seed), evaluator_({parameters.sigma}, mode) {
+                       FieldEvaluation field_evaluation)
+    : parameters_(parameters),
+      beta_(beta),
+      generator_(seed),
+      evaluator_({parameters.sigma}, field_evaluation) {
   if (!(beta_ > 0.0) || !std::isfinite(beta_)) {
     throw std::invalid_argument("LmdpPolicy: beta must be > 0 and finite");
   }

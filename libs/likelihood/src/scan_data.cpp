@@ -207,14 +207,14 @@ void FieldBank::add(int heading, const BoundaryFields& fields, std::span<const i
   ++steps_;
 }
 
-void FieldBank::add_evaluated(const Trajectory& trajectory, FieldEvaluation mode,
+void FieldBank::add_evaluated(const Trajectory& trajectory, FieldEvaluation field_evaluation,
                               double cutoff_exponent) {
   const auto index = static_cast<std::size_t>(steps_);
   if (steps_ >= trajectory.size() || trajectory.obstacles.size() != trajectory.transitions.size()) {
     throw std::invalid_argument("FieldBank::add_evaluated: no step " + std::to_string(steps_) +
                                 " with obstacles in the trajectory");
   }
-  const BoundaryFieldEvaluator evaluator(sigmas_, mode, cutoff_exponent);
+  const BoundaryFieldEvaluator evaluator(sigmas_, field_evaluation, cutoff_exponent);
   BoundaryFields fields;
   const Transition& step = trajectory.transitions[index];
   evaluator.evaluate(step.position, trajectory.obstacles[index], step.goal, fields);
@@ -224,11 +224,11 @@ void FieldBank::add_evaluated(const Trajectory& trajectory, FieldEvaluation mode
 }
 
 ScanData::ScanData(const Trajectory& trajectory, std::vector<int> steps, const FieldBank* bank,
-                   FieldEvaluation mode, double cutoff_exponent)
+                   FieldEvaluation field_evaluation, double cutoff_exponent)
     : trajectory_(&trajectory),
       steps_(std::move(steps)),
       bank_(bank),
-      mode_(mode),
+      field_evaluation_(field_evaluation),
       cutoff_exponent_(cutoff_exponent),
       sigma_(std::numeric_limits<double>::quiet_NaN()) {
   check_fit_steps(steps_.size(), "likelihood scan");
@@ -283,7 +283,7 @@ long long ScanData::set_sigma(double sigma) {
     for (std::size_t j = 0; j < n; ++j) repulsive_[j] = bank_->repulsive(s, steps_[j]);
     return 0;
   }
-  const BoundaryFieldEvaluator evaluator({sigma}, mode_, cutoff_exponent_);
+  const BoundaryFieldEvaluator evaluator({sigma}, field_evaluation_, cutoff_exponent_);
   BoundaryFields fields;
   long long terms = 0;
   own_repulsive_.resize(n * kHeadingCount);

@@ -129,7 +129,7 @@ void LikelihoodScheme::begin_run(const RunContext& context) {
   mixture_ = PolicyMixture();
   trajectory_ = &context.trajectory;
   run_options_ = options_;
-  run_options_.likelihood.field_evaluation = context.simulator.mode();
+  run_options_.likelihood.field_evaluation = context.simulator.field_evaluation();
   follow_prior(*support_, run_options_.likelihood);
   bank_.reset();
   bank_columns_.clear();

@@ -14,7 +14,7 @@
 namespace abcirl {
 
 WeightedLmdpSteps::WeightedLmdpSteps(const Trajectory& trajectory, double sigma,
-                                     FieldEvaluation mode)
+                                     FieldEvaluation field_evaluation)
     : sigma_(sigma) {
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {
     throw std::invalid_argument("WeightedLmdpSteps: sigma must be positive and finite");
@@ -25,7 +25,7 @@ WeightedLmdpSteps::WeightedLmdpSteps(const Trajectory& trajectory, double sigma,
   const Eigen::Index steps = trajectory.size();
   repulsive_.resize(kHeadingCount, steps);
   attractive_.resize(kHeadingCount, steps);
-  const BoundaryFieldEvaluator evaluator({sigma}, mode);
+  const BoundaryFieldEvaluator evaluator({sigma}, field_evaluation);
   BoundaryFields fields;
   for (Eigen::Index t = 0; t < steps; ++t) {
     const Transition& step = trajectory.transitions[static_cast<std::size_t>(t)];

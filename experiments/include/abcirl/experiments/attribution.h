@@ -39,7 +39,8 @@ class SwitchingAnalysis : public EvidenceObserver {
 /// (an evidence-only inference pass on `prior`'s support with `evaluation`, then the fit with
 /// `options`).
 Trajectory relabelled_by_switching(const Trajectory& trajectory, const GridPrior& prior,
-                                   FieldEvaluation evaluation, const SwitchingFitOptions& options);
+                                   FieldEvaluation field_evaluation,
+                                   const SwitchingFitOptions& options);
 
 /// The model's label in result rows, e.g. "engaged:dwell=10:trigger=1/kernel".
 std::string switching_model_label(const SwitchingFitOptions& options);

@@ -56,7 +56,7 @@ struct BatchSpec {
   std::string config_json;          ///< canonical configuration, recorded in every sidecar
   std::vector<MethodSpec> methods;  ///< parsed once; schemes are built from them per run
   bool pooled_mle = true;
-  FieldEvaluation evaluation = FieldEvaluation::kFast;
+  FieldEvaluation field_evaluation = FieldEvaluation::kFast;
   std::set<int> snapshot_steps;
   WorldOptions world;
   PerStepOutput per_step = PerStepOutput::kFirst;

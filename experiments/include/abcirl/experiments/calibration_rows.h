@@ -30,7 +30,7 @@ struct CalibrationOptions {
   /// The reference's prior of beta, log-uniform (the LMDP demonstrator's when it draws beta).
   double beta_min = 1e-2;
   double beta_max = 1e6;
-  FieldEvaluation evaluation = FieldEvaluation::kFast;
+  FieldEvaluation field_evaluation = FieldEvaluation::kFast;
 };
 
 /// The calibration rows of one single-controller run with a known truth (empty otherwise),

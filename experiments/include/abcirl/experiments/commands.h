@@ -28,7 +28,7 @@ struct InferRequest {
   std::string name = "infer";
   std::vector<std::string> methods;  ///< empty: every registered method
   bool pooled_mle = true;
-  FieldEvaluation evaluation = FieldEvaluation::kFast;
+  FieldEvaluation field_evaluation = FieldEvaluation::kFast;
   TrajectoryChecks checks;  ///< how the input trajectories are validated (--max-track-positions)
   /// Per-controller tables on the switching fit's labels instead of the recorded ones
   /// (--inferred-controllers; docs/switching.md).

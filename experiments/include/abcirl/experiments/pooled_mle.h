@@ -17,7 +17,7 @@ namespace abcirl {
 std::vector<EstimateRow> pooled_mle_rows(const Trajectory& trajectory,
                                          const std::vector<std::unique_ptr<Scheme>>& schemes,
                                          const std::vector<double>& grid_sigmas,
-                                         FieldEvaluation evaluation,
+                                         FieldEvaluation field_evaluation,
                                          std::vector<TimingRow>& timings);
 
 }  // namespace abcirl

@@ -43,7 +43,7 @@ void SmcAbcScheme::begin_run(const RunContext& context) {
     box_.emplace(grid->hull());
   }
   lattice_.reset();
-  lattice_.emplace(context.trajectory, *kernel_, *box_, context.simulator.mode());
+  lattice_.emplace(context.trajectory, *kernel_, *box_, context.simulator.field_evaluation());
   level_ = 0;
   const int n = options_.particles;
   thetas_ = box_->sample(static_cast<std::size_t>(n), generator_);

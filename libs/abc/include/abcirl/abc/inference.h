@@ -78,7 +78,7 @@ void check_forecast(const Scheme& scheme, const HeadingForecast& forecast, int s
 /// given, sees every step's evidence too.
 InferenceCost run_inference(const Trajectory& trajectory, const Prior& prior,
                             std::vector<std::unique_ptr<Scheme>>& schemes,
-                            FieldEvaluation evaluation, PosteriorSink& sink,
+                            FieldEvaluation field_evaluation, PosteriorSink& sink,
                             const Prior* continuous_prior = nullptr,
                             EvidenceObserver* observer = nullptr);
 

@@ -44,7 +44,7 @@ class LatticeLikelihood {
   /// `box` is the prior's box (sigma range of the lattice, alpha range of the pieces). The
   /// trajectory and kernel must outlive this object.
   LatticeLikelihood(const Trajectory& trajectory, const Kernel& kernel, const UniformPrior& box,
-                    FieldEvaluation mode);
+                    FieldEvaluation field_evaluation);
 
   /// The point of level `level` nearest `sigma` in log sigma, clamped into the lattice, as an
   /// index of the finest level.
@@ -101,7 +101,7 @@ class LatticeLikelihood {
 
   const Trajectory& trajectory_;
   const Kernel& kernel_;
-  FieldEvaluation mode_;
+  FieldEvaluation field_evaluation_;
   double alpha_low_;
   double alpha_high_;
   double log_sigma_low_;

@@ -43,7 +43,7 @@ class StepSimulator {
   /// `support` must outlive the simulator (it is the prior's, which posteriors point into).
   /// `keep_cell_values`: fill StepEvidence::cell_values (140 x 360 doubles a step, written
   /// while the RL choices are made).
-  StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation mode,
+  StepSimulator(const std::vector<FieldParameters>& support, FieldEvaluation field_evaluation,
                 bool keep_cell_values = false);
 
   /// Fills `evidence` for step `index` of `trajectory`.
@@ -55,7 +55,7 @@ class StepSimulator {
   std::vector<int> simulate(const Vec2& position, const Vec2& goal, const Points& obstacles,
                             std::span<const FieldParameters> particles) const;
 
-  FieldEvaluation mode() const { return evaluator_.mode(); }
+  FieldEvaluation field_evaluation() const { return evaluator_.field_evaluation(); }
   const std::vector<FieldParameters>& support() const { return *support_; }
 
  private:

@@ -40,7 +40,7 @@ struct FittedModel {
 /// interrupt flag every 256 steps (Interrupted).
 Trajectory run_forward(const Trajectory& observed, const FittedModel& model,
                        const WorldOptions& world, std::uint64_t seed,
-                       FieldEvaluation mode = FieldEvaluation::kFast);
+                       FieldEvaluation field_evaluation = FieldEvaluation::kFast);
 
 /// What a run did (docs/model.md 1 and 5).
 struct Behaviour {
@@ -82,7 +82,7 @@ inline constexpr int kLongWindow = 500;
 /// behaviour averaged over them. `first_path`, when given, receives the run of the first seed.
 ClosedLoopResult closed_loop(const Trajectory& observed, const FittedModel& model,
                              const WorldOptions& world, int seeds, std::uint64_t first_seed,
-                             FieldEvaluation mode = FieldEvaluation::kFast,
+                             FieldEvaluation field_evaluation = FieldEvaluation::kFast,
                              Trajectory* first_path = nullptr);
 
 }  // namespace abcirl

@@ -48,11 +48,11 @@ class BoundaryFieldEvaluator {
   /// otherwise); the list may be empty (then only the attractive field is filled). The cutoff
   /// applies to kFast only; infinity keeps every term.
   explicit BoundaryFieldEvaluator(std::vector<double> sigmas,
-                                  FieldEvaluation mode = FieldEvaluation::kFast,
+                                  FieldEvaluation field_evaluation = FieldEvaluation::kFast,
                                   double cutoff_exponent = kDefaultCutoffExponent);
 
   const std::vector<double>& sigmas() const { return sigmas_; }
-  FieldEvaluation mode() const { return mode_; }
+  FieldEvaluation field_evaluation() const { return field_evaluation_; }
 
   /// Fills `fields` (resized as needed) for robot position `position`, obstacles at decision
   /// time and goal. Returns the number of Gaussian terms evaluated (for cost accounting).
@@ -83,7 +83,7 @@ class BoundaryFieldEvaluator {
                                BoundaryFields& fields) const;
 
   std::vector<double> sigmas_;
-  FieldEvaluation mode_;
+  FieldEvaluation field_evaluation_;
   double cutoff_exponent_;
   std::vector<SigmaTerms> sigma_terms_;  ///< one per sigma, same order
   double largest_reach_squared_ = 0.0;   ///< max of SigmaTerms::reach_squared

@@ -21,7 +21,8 @@ int rl_heading(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
 /// The RL controller as a Policy, so it can also drive the world.
 class RlController : public Policy {
  public:
-  explicit RlController(FieldParameters parameters, FieldEvaluation mode = FieldEvaluation::kFast);
+  explicit RlController(FieldParameters parameters,
+                        FieldEvaluation field_evaluation = FieldEvaluation::kFast);
   Decision decide(const DecisionContext& context) override;
 
  private:

@@ -64,12 +64,12 @@ std::vector<HeldOutSplit> held_out_splits(const std::filesystem::path& out,
 /// `oracle-plug-in` and `true-controller` the truth with the fitted beta or gamma;
 /// `uniform-heading` and `prior-predictive` fit nothing and copy the test run's scores.csv.
 /// Methods whose forecasts are identical by construction get one row, listing the others in
-/// `identical_methods`. `mode` is the field evaluation of the experiment. An AI with fewer than
-/// two runs, or runs without a stored trajectory (no truth: `abcirl infer`), get no rows.
-/// The test runs are scored on `threads` threads; the bytes do not depend on it. Throws
+/// `identical_methods`. `field_evaluation` is the field evaluation of the experiment. An AI with
+/// fewer than two runs, or runs without a stored trajectory (no truth: `abcirl infer`), get no
+/// rows. The test runs are scored on `threads` threads; the bytes do not depend on it. Throws
 /// InputError for a malformed run table, Interrupted on SIGINT or SIGTERM.
 void write_held_out_table(std::ostream& out, const std::filesystem::path& results,
-                          const std::vector<std::string>& runs, FieldEvaluation mode,
+                          const std::vector<std::string>& runs, FieldEvaluation field_evaluation,
                           int threads = 1);
 
 }  // namespace abcirl

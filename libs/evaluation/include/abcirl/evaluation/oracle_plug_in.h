@@ -18,7 +18,7 @@ namespace abcirl {
 class OraclePlugInForecaster : public BaselineForecaster {
  public:
   OraclePlugInForecaster(FieldParameters primary, std::optional<FieldParameters> secondary,
-                         FieldEvaluation mode, CheckpointSchedule schedule = {});
+                         FieldEvaluation field_evaluation, CheckpointSchedule schedule = {});
   std::string name() const override { return "oracle-plug-in"; }
   void begin_run(const Trajectory& trajectory) override;
   void forecast(const ForecastEvidence& evidence, ControllerRole acting,
@@ -32,7 +32,7 @@ class OraclePlugInForecaster : public BaselineForecaster {
 
   FieldParameters primary_;
   std::optional<FieldParameters> secondary_;
-  FieldEvaluation mode_;
+  FieldEvaluation field_evaluation_;
   CheckpointSchedule schedule_;
   const Trajectory* trajectory_ = nullptr;
   std::unique_ptr<LikelihoodData> data_;  ///< the run's steps before its last checkpoint

@@ -108,7 +108,7 @@ struct AnalysisOptions {
   std::optional<FieldParameters> true_primary;
   std::optional<FieldParameters> true_secondary;
   /// How the oracle's fields are evaluated (the experiment's field evaluation).
-  FieldEvaluation evaluation = FieldEvaluation::kFast;
+  FieldEvaluation field_evaluation = FieldEvaluation::kFast;
 };
 
 /// A PosteriorSink that computes the study's metrics (docs/model.md 5) for every method of a run,

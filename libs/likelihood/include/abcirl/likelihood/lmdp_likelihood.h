@@ -106,7 +106,7 @@ class LikelihoodData {
   /// trajectory, a heading outside 1..360, or a trajectory without per-step obstacles. The
   /// attractive offsets are computed here; call set_sigma() before evaluating.
   LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
-                 FieldEvaluation mode = FieldEvaluation::kFast,
+                 FieldEvaluation field_evaluation = FieldEvaluation::kFast,
                  double cutoff_exponent = kDefaultCutoffExponent);
 
   /// Evaluates r_sigma at every boundary state of every step (sigma > 0 and finite, else
@@ -157,7 +157,7 @@ class LikelihoodData {
   const Trajectory* trajectory_;
   std::vector<int> steps_;
   std::vector<int> headings_;
-  FieldEvaluation mode_;
+  FieldEvaluation field_evaluation_;
   double cutoff_exponent_;
   double sigma_;
   Eigen::MatrixXd repulsive_;

@@ -20,7 +20,7 @@ class LmdpPolicy : public Policy {
  public:
   /// `beta` > 0 and finite, else std::invalid_argument. `seed` seeds the policy's generator.
   LmdpPolicy(FieldParameters parameters, double beta, std::uint64_t seed,
-             FieldEvaluation mode = FieldEvaluation::kFast);
+             FieldEvaluation field_evaluation = FieldEvaluation::kFast);
   Decision decide(const DecisionContext& context) override;
 
  private:

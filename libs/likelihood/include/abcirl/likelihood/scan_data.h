@@ -40,7 +40,7 @@ class FieldBank {
   void add(int heading, const BoundaryFields& fields, std::span<const int> columns);
   /// Adds step size() of `trajectory` with fields evaluated here (same bits as add() from the
   /// evidence's evaluator).
-  void add_evaluated(const Trajectory& trajectory, FieldEvaluation mode,
+  void add_evaluated(const Trajectory& trajectory, FieldEvaluation field_evaluation,
                      double cutoff_exponent = kDefaultCutoffExponent);
 
   /// The 360 offsets of step `step` at sigmas()[sigma_index], and its attractive offsets.
@@ -74,7 +74,7 @@ class ScanData {
   /// that holds every one of them (each index < bank->size()), the sigmas of the bank are read
   /// from it; other sigmas, or all of them without a bank, are evaluated by set_sigma.
   ScanData(const Trajectory& trajectory, std::vector<int> steps, const FieldBank* bank,
-           FieldEvaluation mode, double cutoff_exponent = kDefaultCutoffExponent);
+           FieldEvaluation field_evaluation, double cutoff_exponent = kDefaultCutoffExponent);
 
   /// Points the data at `sigma`: the bank's offsets when it holds them, else fields evaluated
   /// for every step. Returns the Gaussian terms evaluated (0 from the bank).
@@ -97,7 +97,7 @@ class ScanData {
   const Trajectory* trajectory_;
   std::vector<int> steps_;
   const FieldBank* bank_;
-  FieldEvaluation mode_;
+  FieldEvaluation field_evaluation_;
   double cutoff_exponent_;
   double sigma_;
   std::vector<float> own_repulsive_;  ///< 360 floats a step, for sigmas outside the bank

@@ -23,7 +23,7 @@ class WeightedLmdpSteps {
  public:
   /// Fields from BoundaryFieldEvaluator at `sigma` (> 0) for every step of `trajectory`.
   WeightedLmdpSteps(const Trajectory& trajectory, double sigma,
-                    FieldEvaluation mode = FieldEvaluation::kFast);
+                    FieldEvaluation field_evaluation = FieldEvaluation::kFast);
 
   double sigma() const { return sigma_; }
   int size() const { return static_cast<int>(repulsive_.cols()); }
