@@ -195,6 +195,44 @@ TEST_F(LmdpLikelihood, PolicyAtBetaOneIsNearlyUniform) {
             << ratios.back() << "\n";
 }
 
+// The policy of a cell's values (the forecast's mixture) and the log probability of a heading
+// (the step's posterior) share one normaliser: lmdp_add_policy_of_values() returns the same bits
+// as lmdp_log_sum_of_values(), its masses are the probabilities of
+// lmdp_log_probability_of_values(), and the probability from the shared normaliser is the same
+// bits as the one formed alone.
+TEST(LmdpPolicyOfValues, ForecastMassesAndLogProbabilitiesShareOneNormaliser) {
+  const Trajectory& run = testing::ai1_run();
+  const BoundaryFieldEvaluator evaluator({0.55});
+  BoundaryFields fields;
+  for (const double beta : {1.0, 300.0, 6760.0}) {
+    for (int k = 0; k < run.size(); k += 97) {
+      const Transition& step = run.transitions[static_cast<std::size_t>(k)];
+      evaluator.evaluate(step.position, run.obstacles[static_cast<std::size_t>(k)], step.goal,
+                         fields);
+      const Eigen::VectorXd values = 0.72 * fields.repulsive.col(0) + 0.28 * fields.attractive;
+      const double lowest = values.minCoeff();
+      std::vector<double> masses(kHeadingCount, 0.0);
+      const double log_sum =
+          lmdp_add_policy_of_values(values.data(), lowest, beta, 0.25, masses.data());
+      EXPECT_EQ(log_sum, lmdp_log_sum_of_values(values.data(), lowest, beta));
+      double total = 0.0;
+      for (int h = 1; h <= kHeadingCount; ++h) {
+        const double alone = lmdp_log_probability_of_values(values.data(), lowest, beta, h);
+        EXPECT_EQ(alone, lmdp_log_probability_of_values(values.data(), lowest, beta, h, log_sum));
+        const double mass = masses[static_cast<std::size_t>(h - 1)];
+        // A state left out of the mixture weighs under 2^-60 of the most probable one.
+        if (mass == 0.0) {
+          EXPECT_LT(alone, -60.0 * std::log(2.0) + 1e-9);
+        } else {
+          EXPECT_NEAR(mass, 0.25 * std::exp(alone), 1e-15);
+        }
+        total += mass;
+      }
+      EXPECT_NEAR(total, 0.25, 1e-15) << "beta " << beta << " step " << k;
+    }
+  }
+}
+
 // A step whose observed boundary state sits on an obstacle: at sigma 0.05 and beta 1e4 its
 // probability is about exp(-8e4), far below 1e-300, and the NLL must still be finite.
 TEST(LmdpLikelihoodStability, FiniteForTinyProbabilitiesAndLargeBeta) {

@@ -54,6 +54,7 @@ ForecastEvidence forecast_evidence(const StepEvidence& evidence) {
   view.fields = &evidence.fields;
   view.sigma_column = &evidence.sigma_column;
   view.headings = &evidence.headings;
+  view.cell_values = &evidence.cell_values;
   view.simulator = evidence.simulator;
   return view;
 }

@@ -281,10 +281,23 @@ void check_fit_steps(std::size_t steps, const char* what) {
   }
 }
 
-double lmdp_log_probability_of_values(const double* __restrict values, double lowest, double beta,
-                                      int heading) {
-  // A state is kept with its block when beta (u - lowest) <= 60 ln 2; the bound needs no
-  // exactness (a state just beyond it weighs 2^-60 of the least one's), so it is one compare.
+namespace {
+
+// The weights exp(-beta (u(b) - lowest)) of one decision's values, in the blocks of 8 states
+// that hold one whose value lies within 60 ln 2 / beta of the least (a state just beyond that
+// weighs 2^-60 of the least one's, so the bound needs no exactness and is one compare): the
+// weights into `weight` and the blocks into `kept` (others untouched), and their sum through
+// 8 lane partials in block order. Every log probability and policy of values is formed from
+// these, so a forecast's mixture and a step's log likelihood share the same normaliser bits.
+struct ValueWeights {
+  alignas(64) std::array<double, kHeadingCount> weight;
+  std::array<int, kBlockCount> kept;
+  int kept_count = 0;
+  double sum = 0.0;
+};
+
+void form_value_weights(const double* __restrict values, double lowest, double beta,
+                        ValueWeights& out) {
   const double reach = lowest + kNegligibleExponent / beta;
   alignas(64) std::array<unsigned char, kHeadingCount> near;
 #pragma omp simd
@@ -292,18 +305,51 @@ double lmdp_log_probability_of_values(const double* __restrict values, double lo
     near[static_cast<std::size_t>(b)] = values[b] <= reach ? 1 : 0;
   }
   alignas(64) std::array<double, kBlockSize> partial{};
+  out.kept_count = 0;
   for (int k = 0; k < kBlockCount; ++k) {
     std::uint64_t word = 0;
     std::memcpy(&word, near.data() + k * kBlockSize, sizeof word);
     if (word == 0) continue;
+    out.kept[static_cast<std::size_t>(out.kept_count++)] = k;
     const double* __restrict block = values + k * kBlockSize;
+    double* __restrict weight = out.weight.data() + k * kBlockSize;
 #pragma omp simd
     for (int lane = 0; lane < kBlockSize; ++lane) {
-      partial[static_cast<std::size_t>(lane)] +=
+      weight[lane] =
           fast_math::fast_exp(std::max(-beta * (block[lane] - lowest), fast_math::kFastExpFloor));
+      partial[static_cast<std::size_t>(lane)] += weight[lane];
     }
   }
-  return -beta * (values[heading - 1] - lowest) - std::log(lane_sum(partial));
+  out.sum = lane_sum(partial);
+}
+
+}  // namespace
+
+double lmdp_log_sum_of_values(const double* values, double lowest, double beta) {
+  ValueWeights weights;
+  form_value_weights(values, lowest, beta, weights);
+  return std::log(weights.sum);
+}
+
+double lmdp_log_probability_of_values(const double* values, double lowest, double beta,
+                                      int heading) {
+  return lmdp_log_probability_of_values(values, lowest, beta, heading,
+                                        lmdp_log_sum_of_values(values, lowest, beta));
+}
+
+double lmdp_add_policy_of_values(const double* values, double lowest, double beta, double scale,
+                                 double* accumulator) {
+  ValueWeights weights;
+  form_value_weights(values, lowest, beta, weights);
+  const double factor = scale / weights.sum;
+  for (int n = 0; n < weights.kept_count; ++n) {
+    const int first = weights.kept[static_cast<std::size_t>(n)] * kBlockSize;
+#pragma omp simd
+    for (int lane = 0; lane < kBlockSize; ++lane) {
+      accumulator[first + lane] += factor * weights.weight[static_cast<std::size_t>(first + lane)];
+    }
+  }
+  return std::log(weights.sum);
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -21,18 +22,22 @@ constexpr double kMixtureExactBelow = 0x1p-20;
 
 }  // namespace
 
-void LikelihoodScheme::PolicyMixture::reset(int index, double beta, const BoundaryFields& fields,
-                                            const std::vector<int>& sigma_column,
+void LikelihoodScheme::PolicyMixture::reset(const ForecastEvidence& evidence, double beta,
                                             const std::vector<FieldParameters>& support,
                                             const Eigen::VectorXd& log_probability) {
-  index_ = index;
+  index_ = evidence.index;
   beta_ = beta;
-  fields_ = &fields;
-  sigma_column_ = &sigma_column;
+  fields_ = evidence.fields;
+  sigma_column_ = evidence.sigma_column;
+  headings_ = evidence.headings;
+  const auto cells = static_cast<Eigen::Index>(support.size());
+  const bool values = evidence.cell_values != nullptr && evidence.cell_values->cols() == cells;
+  cell_values_ = values ? evidence.cell_values : nullptr;
   support_ = &support;
   log_probability_ = log_probability;
   normalisers_.resize(support.size());
   known_.assign(support.size(), 0);
+  log_sums_.assign(values ? support.size() : 0, std::numeric_limits<double>::quiet_NaN());
 }
 
 const LmdpNormaliser& LikelihoodScheme::PolicyMixture::normaliser(std::size_t cell) const {
@@ -45,7 +50,18 @@ const LmdpNormaliser& LikelihoodScheme::PolicyMixture::normaliser(std::size_t ce
   return normalisers_[cell];
 }
 
+double LikelihoodScheme::PolicyMixture::log_sum(std::size_t cell) const {
+  if (std::isnan(log_sums_[cell])) {
+    log_sums_[cell] = lmdp_log_sum_of_values(values(cell), lowest(cell), beta_);
+  }
+  return log_sums_[cell];
+}
+
 double LikelihoodScheme::PolicyMixture::log_policy(std::size_t cell, int heading) const {
+  if (cell_values_) {
+    return lmdp_log_probability_of_values(values(cell), lowest(cell), beta_, heading,
+                                          log_sum(cell));
+  }
   const LmdpNormaliser& n = normaliser(cell);
   const auto b = static_cast<Eigen::Index>(heading - 1);
   const double exponent =
@@ -56,10 +72,19 @@ double LikelihoodScheme::PolicyMixture::log_policy(std::size_t cell, int heading
 
 void LikelihoodScheme::PolicyMixture::add_cell(std::size_t cell, double probability,
                                                std::array<double, kHeadingCount>& masses) {
+  if (cell_values_) {
+    log_sums_[cell] =
+        lmdp_add_policy_of_values(values(cell), lowest(cell), beta_, probability, masses.data());
+    return;
+  }
   normalisers_[cell] =
       lmdp_add_policy(fields_->repulsive.col((*sigma_column_)[cell]), fields_->attractive,
                       lmdp_weights((*support_)[cell].alpha, beta_), probability, masses.data());
   known_[cell] = 1;
+}
+
+const std::vector<double>* LikelihoodScheme::PolicyMixture::log_sums(int index, double beta) const {
+  return cell_values_ && index == index_ && beta == beta_ ? &log_sums_ : nullptr;
 }
 
 double LikelihoodScheme::PolicyMixture::log_mass(int heading) const {
@@ -71,7 +96,7 @@ double LikelihoodScheme::PolicyMixture::log_mass(int heading) const {
 }
 
 void cell_log_likelihoods(const StepEvidence& evidence, double beta,
-                          Eigen::VectorXd& log_likelihood) {
+                          Eigen::VectorXd& log_likelihood, const std::vector<double>* log_sums) {
   const std::vector<FieldParameters>& support = evidence.simulator->support();
   const int heading = evidence.transition->heading;
   const auto cells = static_cast<Eigen::Index>(support.size());
@@ -91,7 +116,10 @@ void cell_log_likelihoods(const StepEvidence& evidence, double beta,
       column = values.data();
     }
     const double lowest = column[evidence.headings[cell] - 1];
-    log_likelihood(i) = lmdp_log_probability_of_values(column, lowest, beta, heading);
+    const double known = kept && log_sums ? (*log_sums)[cell] : std::nan("");
+    log_likelihood(i) = std::isnan(known)
+                            ? lmdp_log_probability_of_values(column, lowest, beta, heading)
+                            : lmdp_log_probability_of_values(column, lowest, beta, heading, known);
   }
 }
 
@@ -164,8 +192,7 @@ void LikelihoodScheme::forecast(const ForecastEvidence& evidence, HeadingForecas
     throw NumericalError("likelihood scheme: no finite beta for step " +
                          std::to_string(evidence.index));
   }
-  mixture_.reset(evidence.index, beta, *evidence.fields, *evidence.sigma_column, *support_,
-                 last_log_probability_);
+  mixture_.reset(evidence, beta, *support_, last_log_probability_);
   std::array<double, kHeadingCount> masses{};
   const double kept = last_log_probability_.maxCoeff() - kNegligibleCell;
   for (std::size_t i = 0; i < support_->size(); ++i) {
@@ -214,9 +241,10 @@ void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posteri
     throw NumericalError("likelihood scheme: no finite beta for step " +
                          std::to_string(evidence.index));
   }
-  // From the evidence's per-cell values, as the pooled fit's NLL forms them (the forecast's
-  // policies come from the fields and may differ from these in the last bits).
-  cell_log_likelihoods(evidence, beta, posterior.log_probability);
+  // From the evidence's per-cell values, with the normalisers the forecast of this step formed
+  // from the same values where it formed them (one pass of exponentials a cell, the same bits).
+  cell_log_likelihoods(evidence, beta, posterior.log_probability,
+                       mixture_.log_sums(evidence.index, beta));
   normalise_log_weights(posterior.log_probability);  // uniform prior: posterior = likelihood
   last_log_probability_ = posterior.log_probability;
 }

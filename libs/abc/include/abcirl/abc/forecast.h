@@ -30,6 +30,9 @@ struct ForecastEvidence {
   const BoundaryFields* fields = nullptr;
   const std::vector<int>* sigma_column = nullptr;  ///< support cell -> column of fields
   const std::vector<int>* headings = nullptr;      ///< support cell -> RL heading h*_{t,i}
+  /// The values the cells' RL choices minimised (StepEvidence::cell_values: 360 x cells, or
+  /// empty when the simulator keeps none); like the headings, known before the observation.
+  const Eigen::MatrixXd* cell_values = nullptr;
   const StepSimulator* simulator = nullptr;
 
   /// RL headings of arbitrary parameters at this step (fields evaluated afresh).

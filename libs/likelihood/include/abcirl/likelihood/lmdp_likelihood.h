@@ -75,6 +75,24 @@ double lmdp_log_probability(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
 double lmdp_log_probability_of_values(const double* values, double lowest, double beta,
                                       int heading);
 
+/// The normaliser of lmdp_log_probability_of_values(): log sum_b exp(-beta (u(b) - lowest)) over
+/// the states it keeps, the same bits as it forms.
+double lmdp_log_sum_of_values(const double* values, double lowest, double beta);
+
+/// lmdp_log_probability_of_values() from its normaliser `log_sum` (lmdp_log_sum_of_values() or
+/// lmdp_add_policy_of_values() of the same values, lowest and beta): the same bits.
+inline double lmdp_log_probability_of_values(const double* values, double lowest, double beta,
+                                             int heading, double log_sum) {
+  return -beta * (values[heading - 1] - lowest) - log_sum;
+}
+
+/// Adds `scale` pi(b_h | x) of the policy of lmdp_log_probability_of_values() to
+/// accumulator[h - 1] over the states it keeps (the others weigh under 2^-60 of the most
+/// probable one) and returns its normaliser (lmdp_log_sum_of_values()): one pass of
+/// exponentials gives a forecast's mixture and the step's log likelihood (docs/model.md 5, 6).
+double lmdp_add_policy_of_values(const double* values, double lowest, double beta, double scale,
+                                 double* accumulator);
+
 /// The NLL of a set of steps at one sigma, with its derivatives in (w_r, w_g).
 struct NllEvaluation {
   double nll = 0.0;

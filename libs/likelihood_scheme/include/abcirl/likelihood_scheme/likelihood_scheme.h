@@ -67,28 +67,42 @@ class LikelihoodScheme : public Scheme {
 
  private:
   /// The cells' policies at one step and beta: their normalisers, computed as they are needed,
-  /// and the exact log mass of the forecast's mixture at one heading (its tail).
+  /// and the exact log mass of the forecast's mixture at one heading (its tail). With the
+  /// evidence's per-cell values (ForecastEvidence::cell_values) each policy is formed from them,
+  /// as the step's log likelihood is (cell_log_likelihoods), so that the step reuses the
+  /// normalisers the forecast formed (log_sums()); without them, from the fields.
   class PolicyMixture : public ForecastTail {
    public:
-    void reset(int index, double beta, const BoundaryFields& fields,
-               const std::vector<int>& sigma_column, const std::vector<FieldParameters>& support,
-               const Eigen::VectorXd& log_probability);
+    void reset(const ForecastEvidence& evidence, double beta,
+               const std::vector<FieldParameters>& support, const Eigen::VectorXd& log_probability);
     /// log pi_i(b_h | x) of cell i.
     double log_policy(std::size_t cell, int heading) const;
     /// Adds p_i pi_i to `masses` and records cell i's normaliser.
     void add_cell(std::size_t cell, double probability, std::array<double, kHeadingCount>& masses);
     double log_mass(int heading) const override;
+    /// The normalisers lmdp_log_sum_of_values() of the cells' values at step `index` and
+    /// `beta`, NaN for a cell not yet formed; nullptr unless the mixture is of that step and
+    /// beta and formed from values.
+    const std::vector<double>* log_sums(int index, double beta) const;
 
    private:
     const LmdpNormaliser& normaliser(std::size_t cell) const;
+    double log_sum(std::size_t cell) const;
+    const double* values(std::size_t cell) const {
+      return cell_values_->col(static_cast<Eigen::Index>(cell)).data();
+    }
+    double lowest(std::size_t cell) const { return values(cell)[(*headings_)[cell] - 1]; }
     int index_ = -1;
     double beta_ = 0.0;
     const BoundaryFields* fields_ = nullptr;
     const std::vector<int>* sigma_column_ = nullptr;
+    const std::vector<int>* headings_ = nullptr;
+    const Eigen::MatrixXd* cell_values_ = nullptr;  ///< null: policies from the fields
     const std::vector<FieldParameters>* support_ = nullptr;
     Eigen::VectorXd log_probability_;  ///< the mixture's weights: the previous posterior
     mutable std::vector<LmdpNormaliser> normalisers_;
     mutable std::vector<char> known_;
+    mutable std::vector<double> log_sums_;  ///< from the values; NaN where not formed
   };
 
   RunFitOptions options_;
@@ -106,8 +120,12 @@ class LikelihoodScheme : public Scheme {
 /// at its observed heading: the unnormalised log posterior of LikelihoodScheme, from the
 /// evidence's per-cell values and RL headings (lmdp_log_probability_of_values), or from its
 /// fields when it kept no values. `log_likelihood` is resized.
+/// `log_sums`, when given, holds each cell's normaliser lmdp_log_sum_of_values() at this step
+/// and beta (NaN where unknown), as the forecast of the step formed them; the result is the
+/// same bits.
 void cell_log_likelihoods(const StepEvidence& evidence, double beta,
-                          Eigen::VectorXd& log_likelihood);
+                          Eigen::VectorXd& log_likelihood,
+                          const std::vector<double>* log_sums = nullptr);
 
 /// The fits of the run that the "likelihood" scheme among `schemes` made (after its end_run),
 /// or nullptr when none of them is that scheme: the pooled MLE and the calibration's Wald rows
