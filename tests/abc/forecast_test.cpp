@@ -78,6 +78,32 @@ TEST(ForecastScores, AngularDistanceAndSignedOffsetGoRoundTheCircle) {
   EXPECT_EQ(signed_offset(100, 281), -179);
 }
 
+// The mode is the most probable heading, the smallest of tied ones: on sharp and flat random
+// forecasts it is what a scan for a strictly larger probability finds, and ties in any lane
+// of the search go to the smallest heading.
+TEST(ForecastScores, ModeIsTheSmallestMostProbableHeading) {
+  std::mt19937_64 generator(7);
+  for (const double sharpness : {0.5, 4.0, 40.0}) {
+    for (int k = 0; k < 50; ++k) {
+      const Distribution q = random_distribution(generator, sharpness);
+      const HeadingForecast forecast = forecast_of(q);
+      std::size_t best = 0;
+      for (std::size_t h = 1; h < q.size(); ++h) {
+        if (forecast.probabilities()[h] > forecast.probabilities()[best]) best = h;
+      }
+      EXPECT_EQ(forecast.mode(), static_cast<int>(best) + 1);
+    }
+  }
+  EXPECT_EQ(HeadingForecast().mode(), 1);  // uniform: every heading ties
+  for (const int first : {2, 9, 17, 359}) {
+    Distribution q{};
+    q.fill(1.0);
+    q[static_cast<std::size_t>(first - 1)] = 3.0;
+    q[359] = 3.0;
+    EXPECT_EQ(forecast_of(q).mode(), first) << "tie of " << first << " and 360";
+  }
+}
+
 TEST(ForecastScores, CircularCrpsEqualsTheQuadraticBruteForce) {
   std::mt19937_64 generator(11);
   for (const double sharpness : {0.5, 1.0, 4.0, 20.0}) {

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -120,10 +121,22 @@ double HeadingForecast::log_probability(int heading) const {
 }
 
 int HeadingForecast::mode() const {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < probability_.size(); ++k) {
-    if (probability_[k] > probability_[best]) best = k;
+  // The largest probability first, in 8 lanes (a maximum is exact in any order, so this
+  // vectorises), then the first heading that attains it: the smallest of tied headings, as a
+  // scan for a strictly larger value finds it. Every score of every forecast asks for the mode.
+  constexpr std::size_t kLanes = 8;
+  static_assert(kHeadingCount % kLanes == 0);
+  std::array<double, kLanes> lane_top{};
+  for (std::size_t first = 0; first < probability_.size(); first += kLanes) {
+    for (std::size_t lane = 0; lane < kLanes; ++lane) {
+      const double q = probability_[first + lane];
+      lane_top[lane] = q > lane_top[lane] ? q : lane_top[lane];
+    }
   }
+  double top = lane_top[0];
+  for (const double candidate : lane_top) top = std::max(top, candidate);
+  std::size_t best = 0;
+  while (probability_[best] != top) ++best;
   return static_cast<int>(best) + 1;
 }
 
