@@ -86,7 +86,7 @@ std::string batch_sidecar(const fs::path& out, const Json& first_run,
 namespace {
 
 // The field evaluation the batch's runs used (their config's "field_evaluation").
-FieldEvaluation mode_of(const Json& first_run) {
+FieldEvaluation field_evaluation_of(const Json& first_run) {
   const Json& config = first_run.at("config");
   return parse_field_evaluation(config.is_object() && config.contains("field_evaluation")
                                     ? config.at("field_evaluation").get<std::string>()
@@ -109,16 +109,16 @@ std::vector<std::string> fitted_file_names(const Json& first_run) {
 std::map<std::string, std::string> fitted_files(const fs::path& out, const Json& first_run,
                                                 const std::vector<std::string>& runs, int threads) {
   std::map<std::string, std::string> files;
-  const FieldEvaluation mode = mode_of(first_run);
+  const FieldEvaluation field_evaluation = field_evaluation_of(first_run);
   const auto store = [&files](const std::string& table, const std::string& text) {
     files[table_file_name(table)] = stored_bytes(table_file_name(table), text);
   };
   std::ostringstream held_out;
-  write_held_out_table(held_out, out, runs, mode, threads);
+  write_held_out_table(held_out, out, runs, field_evaluation, threads);
   store(kHeldOutTable, held_out.str());
   if (const std::optional<int> seeds = held_out_closed_loop_seeds(first_run)) {
-    const ClosedLoopTables tables =
-        held_out_closed_loop_tables(out, runs, first_run.at("config"), *seeds, mode, threads);
+    const ClosedLoopTables tables = held_out_closed_loop_tables(out, runs, first_run.at("config"),
+                                                                *seeds, field_evaluation, threads);
     store(kHeldOutClosedLoopTable, tables.checks);
     store(kClosedLoopPathsTable, tables.paths);
   }
