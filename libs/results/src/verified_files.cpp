@@ -130,9 +130,12 @@ CsvTable read_verified_table(const fs::path& file) {
   return CsvTable::parse(read_verified(file), stored_file(file).string());
 }
 
-std::vector<std::string> listed_runs(const fs::path& folder) {
+namespace {
+
+// The run names `folder`'s experiment.json lists, each a plain name, with the parsed sidecar.
+std::pair<Json, std::vector<std::string>> runs_named_by(const fs::path& folder) {
   const fs::path batch_path = folder / kBatchSidecar;
-  const Json batch = parsed_sidecar(batch_path, read_file(batch_path));
+  Json batch = parsed_sidecar(batch_path, read_file(batch_path));
   if (!batch.is_object() || !batch.contains("runs") || !batch["runs"].is_array()) {
     throw InputError(batch_path.string() + ": no list of runs: expected the sidecar abcirl writes");
   }
@@ -145,9 +148,16 @@ std::vector<std::string> listed_runs(const fs::path& folder) {
     if (const std::optional<std::string> problem = path_name_problem(run.get<std::string>())) {
       throw InputError(batch_path.string() + ": run '" + run.get<std::string>() + "': " + *problem);
     }
-    verified_run_sidecar(folder, batch, run.get<std::string>());
     runs.push_back(run.get<std::string>());
   }
+  return {std::move(batch), std::move(runs)};
+}
+
+}  // namespace
+
+std::vector<std::string> listed_runs(const fs::path& folder) {
+  const auto [batch, runs] = runs_named_by(folder);
+  for (const std::string& run : runs) verified_run_sidecar(folder, batch, run);
   return runs;
 }
 
@@ -162,7 +172,8 @@ CsvTable read_run_tables(const fs::path& folder, const std::string& name) {
 }
 
 bool stores_run_tables(const fs::path& folder, const std::string& name) {
-  const std::vector<std::string> runs = listed_runs(folder);
+  // A probe: the tables' reader verifies the run folders.
+  const std::vector<std::string> runs = runs_named_by(folder).second;
   return !runs.empty() && fs::exists(stored_file(folder / "runs" / runs.front() / name));
 }
 
