@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <random>
 
@@ -12,6 +13,7 @@
 #include <abcirl/abc/inference.h>
 #include <abcirl/controllers/switching_controller.h>
 #include <abcirl/core/random.h>
+#include <abcirl/numerics/isa_dispatch.h>
 
 namespace abcirl {
 namespace {
@@ -359,6 +361,33 @@ TEST(Forecasts, TheFirstForecastIsThePriorPredictive) {
                               q, 1e-15, 1e-12))
         << h;
   }
+}
+
+// The kernel methods' mixture gives the same bits in its AVX-512 variant (isa_dispatch.h).
+TEST(KernelMixtureForecaster, AvxVariantIsTheSameBits) {
+  if (!avx512_variants_available()) GTEST_SKIP() << "no AVX-512 variant on this CPU or build";
+  std::mt19937_64 generator(16);
+  const int particles = 140;
+  Eigen::VectorXd log_probability(particles);
+  std::vector<int> headings(particles);
+  for (int i = 0; i < particles; ++i) {
+    log_probability(i) = -40.0 * portable_uniform(generator);
+    headings[static_cast<std::size_t>(i)] =
+        1 + static_cast<int>(360.0 * portable_uniform(generator));
+  }
+  const GaussianVarianceKernel kernel;
+  const KernelProfile profile = KernelProfile::of(kernel, 0.05);
+  KernelMixtureForecaster forecaster;
+  HeadingForecast wide;
+  HeadingForecast baseline;
+  use_baseline_variants(false);
+  forecaster.forecast(log_probability, headings, profile, wide);
+  use_baseline_variants(true);
+  forecaster.forecast(log_probability, headings, profile, baseline);
+  use_baseline_variants(false);
+  EXPECT_EQ(std::memcmp(wide.probabilities().data(), baseline.probabilities().data(),
+                        sizeof(double) * kHeadingCount),
+            0);
 }
 
 }  // namespace

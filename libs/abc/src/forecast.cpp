@@ -8,6 +8,7 @@
 #include <abcirl/abc/exponential.h>
 #include <abcirl/abc/forecast.h>
 #include <abcirl/numerics/fast_exp.h>
+#include <abcirl/numerics/isa_dispatch.h>
 
 namespace abcirl {
 namespace {
@@ -26,13 +27,44 @@ inline double clamped_exp(double x) {
   return fast_math::fast_exp(std::max(x, fast_math::kFastExpFloor));
 }
 
+// std::exp(x), taking 0 without the call for x below -746, where std::exp returns exactly 0
+// (the smallest subnormal is exp(-744.4)): the same bits, without libm's slow underflow path,
+// which forecasts with hundreds of negligible headings would take at every step.
+inline double exp_or_zero(double x) { return x < -746.0 ? 0.0 : std::exp(x); }
+
 double log_sum_of_exps(std::span<const double> values) {
   double top = kMinusInfinity;
   for (const double v : values) top = std::max(top, v);
   if (top == kMinusInfinity) return top;
   double sum = 0.0;
-  for (const double v : values) sum += std::exp(v - top);
+  for (const double v : values) sum += exp_or_zero(v - top);
   return top + std::log(sum);
+}
+
+// masses[a] += mass_n * profile(a - centre_n) over the distinct headings, in their order: the
+// kernel methods' mixture, in the build's instruction set and in AVX-512 where the CPU runs it
+// (the same bits, isa_dispatch.h).
+ABCIRL_KERNEL_BODY void spread_masses_body(const int* distinct, int distinct_count,
+                                           const double* by_heading, const double* circular,
+                                           double* masses) {
+  for (int n = 0; n < distinct_count; ++n) {
+    const int centre = distinct[n] - 1;
+    const double mass = by_heading[centre];
+    // circular[a - centre + 360] is the profile at offset (a - centre) mod 360.
+    const double* shifted = circular + (kHeadingCount - centre);
+    for (int a = 0; a < kHeadingCount; ++a) masses[a] += mass * shifted[a];
+  }
+}
+
+void spread_masses_baseline(const int* distinct, int distinct_count, const double* by_heading,
+                            const double* circular, double* masses) {
+  spread_masses_body(distinct, distinct_count, by_heading, circular, masses);
+}
+
+ABCIRL_TARGET_AVX512 void spread_masses_avx512(const int* distinct, int distinct_count,
+                                               const double* by_heading, const double* circular,
+                                               double* masses) {
+  spread_masses_body(distinct, distinct_count, by_heading, circular, masses);
 }
 
 int circular_offset(int a, int b) {
@@ -90,7 +122,7 @@ void HeadingForecast::set_log_masses(const std::array<double, kHeadingCount>& lo
   assert(std::isfinite(log_total));
   for (std::size_t k = 0; k < log_masses.size(); ++k) {
     log_probability_[k] = log_masses[k] - log_total;
-    probability_[k] = std::exp(log_probability_[k]);
+    probability_[k] = exp_or_zero(log_probability_[k]);
   }
   has_logs_ = true;
   tail_ = nullptr;
@@ -205,13 +237,12 @@ void KernelMixtureForecaster::forecast(const Eigen::VectorXd& log_probability,
   std::sort(distinct.begin(), distinct.begin() + distinct_count);  // a fixed order of the sums
   std::array<double, kHeadingCount> masses{};
   const std::array<double, 2 * kHeadingCount>& circular = profile.circular();
-  for (int n = 0; n < distinct_count; ++n) {
-    const int centre = distinct[static_cast<std::size_t>(n)] - 1;
-    const double mass = by_heading[static_cast<std::size_t>(centre)];
-    // circular[a - centre + 360] is the profile at offset (a - centre) mod 360.
-    const double* shifted = circular.data() + (kHeadingCount - centre);
-    for (int a = 0; a < kHeadingCount; ++a)
-      masses[static_cast<std::size_t>(a)] += mass * shifted[a];
+  if (cpu_runs_avx512_variant()) {
+    spread_masses_avx512(distinct.data(), distinct_count, by_heading.data(), circular.data(),
+                         masses.data());
+  } else {
+    spread_masses_baseline(distinct.data(), distinct_count, by_heading.data(), circular.data(),
+                           masses.data());
   }
   out.set_masses(masses, this, kKernelMixtureExactBelow);
 }

@@ -15,6 +15,7 @@
 #include <abcirl/core/interrupt.h>
 #include <abcirl/likelihood/lmdp_likelihood.h>
 #include <abcirl/numerics/fast_exp.h>
+#include <abcirl/numerics/isa_dispatch.h>
 #include <abcirl/numerics/lane_sum.h>
 
 namespace abcirl {
@@ -52,8 +53,9 @@ struct StepExponents {
 
 // `find_top_state`: also find StepExponents::top_state (only the moments need it).
 template <bool find_top_state = false>
-inline void form_exponents(const double* __restrict repulsive, const double* __restrict attractive,
-                           const LmdpWeights& weights, StepExponents& exponents) {
+ABCIRL_KERNEL_BODY void form_exponents(const double* __restrict repulsive,
+                                       const double* __restrict attractive,
+                                       const LmdpWeights& weights, StepExponents& exponents) {
   const double w_r = weights(0);
   const double w_g = weights(1);
   double* __restrict value = exponents.value.data();
@@ -112,7 +114,7 @@ inline void form_exponents(const double* __restrict repulsive, const double* __r
 
 // exp(value[b] - top) for one lane, exponents at or below top - 708 clamped there (their
 // weight 3e-308 cannot move a sum that is at least 1).
-inline double shifted_exp(double value, double top) {
+ABCIRL_KERNEL_BODY double shifted_exp(double value, double top) {
   return fast_math::fast_exp(std::max(value - top, fast_math::kFastExpFloor));
 }
 
@@ -163,9 +165,10 @@ double step_nll(const double* repulsive, const double* attractive, const LmdpWei
 // c*)(c - c*)'] - m m' with m = E[c - c*]. Centred at the mode, the moments stay precise when
 // the policy is concentrated away from the observed state (m is then small against the
 // spread it is subtracted from), where moments about the observed state would cancel.
-void accumulate_step(const double* __restrict repulsive, const double* __restrict attractive,
-                     const LmdpWeights& weights, NllEvaluation& result, double& step_nll_out,
-                     Eigen::Vector2d& step_gradient_out) {
+ABCIRL_KERNEL_BODY void accumulate_step(const double* __restrict repulsive,
+                                        const double* __restrict attractive,
+                                        const LmdpWeights& weights, NllEvaluation& result,
+                                        double& step_nll_out, Eigen::Vector2d& step_gradient_out) {
   StepExponents exponents;
   form_exponents</*find_top_state=*/true>(repulsive, attractive, weights, exponents);
   const double top = exponents.top;
@@ -210,6 +213,34 @@ void accumulate_step(const double* __restrict repulsive, const double* __restric
   result.hessian(0, 0) += lane_sum(rr) / total - shift_repulsive * shift_repulsive;
   result.hessian(0, 1) += lane_sum(rg) / total - shift_repulsive * shift_attractive;
   result.hessian(1, 1) += lane_sum(gg) / total - shift_attractive * shift_attractive;
+}
+
+// LikelihoodData::evaluate's loop over the columns (offsets 360 doubles a column), in the
+// build's instruction set and in AVX-512 where the CPU runs it: the same bits
+// (isa_dispatch.h), the double kernels' lanes 8 wide instead of 4.
+ABCIRL_KERNEL_BODY void evaluate_columns_body(const double* repulsive, const double* attractive,
+                                              std::span<const int> columns,
+                                              const LmdpWeights& weights, NllEvaluation& result) {
+  double step_value = 0.0;
+  Eigen::Vector2d step_gradient;
+  for (const int j : columns) {
+    const auto offset = static_cast<std::ptrdiff_t>(j) * kHeadingCount;
+    accumulate_step(repulsive + offset, attractive + offset, weights, result, step_value,
+                    step_gradient);
+  }
+}
+
+void evaluate_columns_baseline(const double* repulsive, const double* attractive,
+                               std::span<const int> columns, const LmdpWeights& weights,
+                               NllEvaluation& result) {
+  evaluate_columns_body(repulsive, attractive, columns, weights, result);
+}
+
+ABCIRL_TARGET_AVX512 void evaluate_columns_avx512(const double* repulsive, const double* attractive,
+                                                  std::span<const int> columns,
+                                                  const LmdpWeights& weights,
+                                                  NllEvaluation& result) {
+  evaluate_columns_body(repulsive, attractive, columns, weights, result);
 }
 
 void check_fields(const Eigen::Ref<const Eigen::VectorXd>& repulsive,
@@ -296,8 +327,8 @@ struct ValueWeights {
   double sum = 0.0;
 };
 
-void form_value_weights(const double* __restrict values, double lowest, double beta,
-                        ValueWeights& out) {
+ABCIRL_KERNEL_BODY void form_value_weights(const double* __restrict values, double lowest,
+                                           double beta, ValueWeights& out) {
   const double reach = lowest + kNegligibleExponent / beta;
   alignas(64) std::array<unsigned char, kHeadingCount> near;
 #pragma omp simd
@@ -323,22 +354,18 @@ void form_value_weights(const double* __restrict values, double lowest, double b
   out.sum = lane_sum(partial);
 }
 
-}  // namespace
-
-double lmdp_log_sum_of_values(const double* values, double lowest, double beta) {
+// The policies of values, in the build's instruction set and in AVX-512 where the CPU runs
+// it: the same bits (isa_dispatch.h). The forecast and the per-step posterior of the
+// likelihood scheme call them for every cell at every step.
+ABCIRL_KERNEL_BODY double log_sum_of_values_body(const double* values, double lowest, double beta) {
   ValueWeights weights;
   form_value_weights(values, lowest, beta, weights);
   return std::log(weights.sum);
 }
 
-double lmdp_log_probability_of_values(const double* values, double lowest, double beta,
-                                      int heading) {
-  return lmdp_log_probability_of_values(values, lowest, beta, heading,
-                                        lmdp_log_sum_of_values(values, lowest, beta));
-}
-
-double lmdp_add_policy_of_values(const double* values, double lowest, double beta, double scale,
-                                 double* accumulator) {
+ABCIRL_KERNEL_BODY double add_policy_of_values_body(const double* values, double lowest,
+                                                    double beta, double scale,
+                                                    double* accumulator) {
   ValueWeights weights;
   form_value_weights(values, lowest, beta, weights);
   const double factor = scale / weights.sum;
@@ -350,6 +377,46 @@ double lmdp_add_policy_of_values(const double* values, double lowest, double bet
     }
   }
   return std::log(weights.sum);
+}
+
+double log_sum_of_values_baseline(const double* values, double lowest, double beta) {
+  return log_sum_of_values_body(values, lowest, beta);
+}
+
+ABCIRL_TARGET_AVX512 double log_sum_of_values_avx512(const double* values, double lowest,
+                                                     double beta) {
+  return log_sum_of_values_body(values, lowest, beta);
+}
+
+double add_policy_of_values_baseline(const double* values, double lowest, double beta, double scale,
+                                     double* accumulator) {
+  return add_policy_of_values_body(values, lowest, beta, scale, accumulator);
+}
+
+ABCIRL_TARGET_AVX512 double add_policy_of_values_avx512(const double* values, double lowest,
+                                                        double beta, double scale,
+                                                        double* accumulator) {
+  return add_policy_of_values_body(values, lowest, beta, scale, accumulator);
+}
+
+}  // namespace
+
+double lmdp_log_sum_of_values(const double* values, double lowest, double beta) {
+  return cpu_runs_avx512_variant() ? log_sum_of_values_avx512(values, lowest, beta)
+                                   : log_sum_of_values_baseline(values, lowest, beta);
+}
+
+double lmdp_log_probability_of_values(const double* values, double lowest, double beta,
+                                      int heading) {
+  return lmdp_log_probability_of_values(values, lowest, beta, heading,
+                                        lmdp_log_sum_of_values(values, lowest, beta));
+}
+
+double lmdp_add_policy_of_values(const double* values, double lowest, double beta, double scale,
+                                 double* accumulator) {
+  return cpu_runs_avx512_variant()
+             ? add_policy_of_values_avx512(values, lowest, beta, scale, accumulator)
+             : add_policy_of_values_baseline(values, lowest, beta, scale, accumulator);
 }
 
 LikelihoodData::LikelihoodData(const Trajectory& trajectory, std::span<const int> steps,
@@ -435,11 +502,10 @@ NllEvaluation LikelihoodData::evaluate(const LmdpWeights& weights,
                                        std::span<const int> columns) const {
   if (std::isnan(sigma_)) throw std::logic_error("LikelihoodData::evaluate before set_sigma");
   NllEvaluation result;
-  double step_value = 0.0;
-  Eigen::Vector2d step_gradient;
-  for (const int j : columns) {
-    accumulate_step(repulsive_.col(j).data(), attractive_.col(j).data(), weights, result,
-                    step_value, step_gradient);
+  if (cpu_runs_avx512_variant()) {
+    evaluate_columns_avx512(repulsive_.data(), attractive_.data(), columns, weights, result);
+  } else {
+    evaluate_columns_baseline(repulsive_.data(), attractive_.data(), columns, weights, result);
   }
   result.hessian(1, 0) = result.hessian(0, 1);
   return result;

@@ -12,6 +12,7 @@
 #include <abcirl/core/error.h>
 #include <abcirl/likelihood/scan_data.h>
 #include <abcirl/numerics/fast_exp.h>
+#include <abcirl/numerics/isa_dispatch.h>
 
 namespace abcirl {
 namespace {
@@ -34,8 +35,9 @@ struct StepExponents {
 };
 
 template <bool find_top_state>
-inline void form_exponents(const float* __restrict repulsive, const float* __restrict attractive,
-                           float w_r, float w_g, StepExponents& exponents) {
+ABCIRL_KERNEL_BODY void form_exponents(const float* __restrict repulsive,
+                                       const float* __restrict attractive, float w_r, float w_g,
+                                       StepExponents& exponents) {
   float* __restrict value = exponents.value.data();
   alignas(64) std::array<float, kBlockSize> lane_top;
   lane_top.fill(-std::numeric_limits<float>::infinity());
@@ -81,12 +83,12 @@ inline void form_exponents(const float* __restrict repulsive, const float* __res
   }
 }
 
-inline float shifted_exp(float value, float top) {
+ABCIRL_KERNEL_BODY float shifted_exp(float value, float top) {
   return fast_math::fast_expf(std::max(value - top, fast_math::kFastExpfFloor));
 }
 
 // The 8 lane partials of one step, added in lane order in double.
-inline double lane_total(const std::array<float, kBlockSize>& partial) {
+ABCIRL_KERNEL_BODY double lane_total(const std::array<float, kBlockSize>& partial) {
   double total = 0.0;
   for (const float value : partial) total += static_cast<double>(value);
   return total;
@@ -110,8 +112,9 @@ double step_nll(const float* repulsive, const float* attractive, float w_r, floa
 
 // One step's NLL, gradient and Hessian (upper triangle) added to `result`, the moments about
 // the policy's mode as in lmdp_likelihood.cpp.
-void accumulate_step(const float* __restrict repulsive, const float* __restrict attractive,
-                     float w_r, float w_g, NllEvaluation& result) {
+ABCIRL_KERNEL_BODY void accumulate_step(const float* __restrict repulsive,
+                                        const float* __restrict attractive, float w_r, float w_g,
+                                        NllEvaluation& result) {
   StepExponents exponents;
   form_exponents<true>(repulsive, attractive, w_r, w_g, exponents);
   const float top = exponents.top;
@@ -152,6 +155,31 @@ void accumulate_step(const float* __restrict repulsive, const float* __restrict 
   result.hessian(0, 0) += lane_total(rr) / total - shift_repulsive * shift_repulsive;
   result.hessian(0, 1) += lane_total(rg) / total - shift_repulsive * shift_attractive;
   result.hessian(1, 1) += lane_total(gg) / total - shift_attractive * shift_attractive;
+}
+
+// ScanData::evaluate's loop over the columns, in the build's instruction set and in AVX-512
+// where the CPU runs it: the same bits (isa_dispatch.h).
+ABCIRL_KERNEL_BODY void evaluate_columns_body(const float* const* repulsive,
+                                              const float* const* attractive,
+                                              std::span<const int> columns, float w_r, float w_g,
+                                              NllEvaluation& result) {
+  for (const int j : columns) {
+    const auto k = static_cast<std::size_t>(j);
+    accumulate_step(repulsive[k], attractive[k], w_r, w_g, result);
+  }
+}
+
+void evaluate_columns_baseline(const float* const* repulsive, const float* const* attractive,
+                               std::span<const int> columns, float w_r, float w_g,
+                               NllEvaluation& result) {
+  evaluate_columns_body(repulsive, attractive, columns, w_r, w_g, result);
+}
+
+ABCIRL_TARGET_AVX512 void evaluate_columns_avx512(const float* const* repulsive,
+                                                  const float* const* attractive,
+                                                  std::span<const int> columns, float w_r,
+                                                  float w_g, NllEvaluation& result) {
+  evaluate_columns_body(repulsive, attractive, columns, w_r, w_g, result);
 }
 
 // offsets[h] = float(column[h] - column[heading - 1]): the offsets of LikelihoodData, rounded.
@@ -315,9 +343,10 @@ NllEvaluation ScanData::evaluate(const LmdpWeights& weights, std::span<const int
   const auto w_r = static_cast<float>(weights(0));
   const auto w_g = static_cast<float>(weights(1));
   NllEvaluation result;
-  for (const int j : columns) {
-    const auto k = static_cast<std::size_t>(j);
-    accumulate_step(repulsive_[k], attractive_[k], w_r, w_g, result);
+  if (cpu_runs_avx512_variant()) {
+    evaluate_columns_avx512(repulsive_.data(), attractive_.data(), columns, w_r, w_g, result);
+  } else {
+    evaluate_columns_baseline(repulsive_.data(), attractive_.data(), columns, w_r, w_g, result);
   }
   result.hessian(1, 0) = result.hessian(0, 1);
   return result;

@@ -30,6 +30,42 @@ FieldEvaluation parse_field_evaluation(std::string_view name);  // "fast" | "ref
 /// that include the goal distance, at double precision (docs/model.md 3).
 inline constexpr double kDefaultCutoffExponent = 41.58883083359672;  // 60 ln 2
 
+/// What the fast path needs of one sigma, computed once in BoundaryFieldEvaluator's constructor.
+struct FieldKernelSigma {
+  double reach_squared;   ///< keep an obstacle whose nearest boundary state is within this
+                          ///< squared distance: 2 sigma^2 cutoff_exponent
+  double exponent_scale;  ///< -log2(e) / (2 sigma^2): the term is 2^(scale d^2)
+  /// True when every kept term's exponent stays above fast_exp2's domain floor (2^-1020), so
+  /// the branch-free vectorised exp applies; false only for sigmas far below the study's (or a
+  /// huge cutoff), which then take std::exp2.
+  bool fast_exp_domain;
+};
+
+/// One decision's input to the fast path's kernel: the robot's position, the 360 boundary
+/// states (x and y apart), the obstacles (2 x obstacle_count, column-major) and the sigmas.
+struct FieldKernelInput {
+  double position_x;
+  double position_y;
+  const double* boundary_x;
+  const double* boundary_y;
+  const double* obstacles;
+  long obstacle_count;
+  const FieldKernelSigma* sigmas;
+  std::size_t sigma_count;
+  double largest_reach_squared;  ///< max of the sigmas' reach_squared
+};
+
+/// Adds r_sigma's unnormalised Gaussian terms 2^(scale d^2) of every obstacle within a sigma's
+/// reach to `repulsive` (360 x sigma_count doubles, column-major, zeroed by the caller), in
+/// obstacle order; returns the terms added. add_kept_terms() runs the AVX-512 variant where
+/// the build has one and the CPU runs it (isa_dispatch.h), else the baseline; both give the
+/// same bits (tests/controllers/boundary_fields_test.cpp).
+long long add_kept_terms(const FieldKernelInput& input, double* repulsive);
+long long add_kept_terms_baseline(const FieldKernelInput& input, double* repulsive);
+/// The AVX-512 variant (the baseline in a build without one): call it only where
+/// cpu_runs_avx512_variant() says the CPU runs it.
+long long add_kept_terms_avx512(const FieldKernelInput& input, double* repulsive);
+
 /// Evaluates r_sigma at all 360 boundary states for a fixed list of sigmas at once: the hot
 /// path of ABC (every cell of the grid shares its sigma's column across alphas) and of the
 /// likelihood baseline. Thread-safe: evaluate() is const and keeps no state (its scratch lives
@@ -65,18 +101,6 @@ class BoundaryFieldEvaluator {
                                BoundaryFields& fields) const;
 
  private:
-  /// What kFast needs of one sigma, computed once in the constructor.
-  struct SigmaTerms {
-    double reach_squared;       ///< keep an obstacle whose nearest boundary state is within
-                                ///< this squared distance: 2 sigma^2 cutoff_exponent
-    double exponent_scale;      ///< -log2(e) / (2 sigma^2): the term is 2^(scale d^2)
-    double inverse_normaliser;  ///< 1 / sqrt(2 pi sigma^2)
-    /// True when every kept term's exponent stays above fast_exp2's domain floor (2^-1020),
-    /// so the branch-free vectorised exp applies; false only for sigmas far below the study's
-    /// (or a huge cutoff), which then take std::exp2.
-    bool fast_exp_domain;
-  };
-
   long long evaluate_fast(const Vec2& position, const Points& obstacles,
                           BoundaryFields& fields) const;
   long long evaluate_reference(const Vec2& position, const Points& obstacles,
@@ -85,8 +109,9 @@ class BoundaryFieldEvaluator {
   std::vector<double> sigmas_;
   FieldEvaluation field_evaluation_;
   double cutoff_exponent_;
-  std::vector<SigmaTerms> sigma_terms_;  ///< one per sigma, same order
-  double largest_reach_squared_ = 0.0;   ///< max of SigmaTerms::reach_squared
+  std::vector<FieldKernelSigma> kernel_sigmas_;  ///< one per sigma, same order
+  std::vector<double> inverse_normalisers_;      ///< 1 / sqrt(2 pi sigma^2), one per sigma
+  double largest_reach_squared_ = 0.0;           ///< max of FieldKernelSigma::reach_squared
 };
 
 /// The 360 x 2 matrix of unit vectors u(h), row h - 1.
