@@ -331,6 +331,23 @@ std::array<Coverage, kKinds.size()> lmdp_coverage(const std::vector<EstimateReco
   return lmdp;
 }
 
+// What the LMDP calibration column leaves out: a fit whose optimum lies on a bound has no
+// standard errors (docs/model.md 6), and a run whose sigma is not identified is no recovery
+// result (interval_coverage), so a row's n can be below the number of runs.
+std::string lmdp_left_out_text(const std::vector<EstimateRecord>& fits) {
+  int no_wald = 0;
+  int not_identified = 0;
+  for (const EstimateRecord& fit : fits) {
+    no_wald += fit.se_alpha ? 0 : 1;
+    not_identified += fit.sigma_identified ? 0 : 1;
+  }
+  return " Of its " + std::to_string(fits.size()) + " runs, " + std::to_string(no_wald) +
+         " have no Wald interval (the optimum on a bound of sigma, alpha or beta: no standard "
+         "errors) and are left out of the Wald rows, and " +
+         std::to_string(not_identified) +
+         " have sigma not identified and are left out of sigma's rows.";
+}
+
 // The coverage table with its definitions and a finding computed from its counts.
 std::string coverage_section_text(const ResultSet& results, const CoverageTables& tables) {
   std::array<Coverage, kKinds.size()> truth{}, target{};
@@ -366,7 +383,8 @@ std::string coverage_section_text(const ResultSet& results, const CoverageTables
          "of the *other* obstacle sets of its AI, experiment and controller (leave one set out, "
          "so the target is not fitted on the run it judges), not a pooled refit over those "
          "sets. The LMDP calibration column counts the calibration runs demonstrated by the "
-         "LMDP policy (`MLE`, all steps), each against its own drawn truth.\n\n" +
+         "LMDP policy (`MLE`, all steps), each against its own drawn truth." +
+         (fits.empty() ? std::string() : lmdp_left_out_text(fits)) + "\n\n" +
          coverage_table(results, tables) + "\n";
 }
 

@@ -508,6 +508,8 @@ TEST_F(ReportEndToEnd, RecoveryShowsCoveragePerIntervalKindAgainstBothTargets) {
     EXPECT_NE(recovery.find("| sigma " + kind), std::string::npos) << kind;
   }
   EXPECT_NE(recovery.find("| LMDP calibration truth |"), std::string::npos);
+  // The LMDP column says how many runs its rows leave out (no Wald interval on a bound).
+  EXPECT_NE(recovery.find(" have no Wald interval (the optimum on a bound"), std::string::npos);
   const std::string appendix = read_file(out() / "APPENDIX.md");
   const std::string per_ai = section_starting(sections_of(appendix), "Parameter recovery per AI");
   const std::size_t coverage = per_ai.find("### Coverage of the pooled fits' intervals per AI");
