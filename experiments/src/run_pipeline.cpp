@@ -25,6 +25,7 @@
 #include <abcirl/experiments/calibration_rows.h>
 #include <abcirl/experiments/methods.h>
 #include <abcirl/experiments/pooled_mle.h>
+#include <abcirl/likelihood_scheme/likelihood_scheme.h>
 #include <abcirl/world/trajectory_io.h>
 
 namespace abcirl {
@@ -399,6 +400,7 @@ std::vector<std::string> compute_run(const BatchSpec& spec, const RunTask& task,
   for (const MethodSpec& method : spec.methods) {
     schemes.push_back(SchemeRegistry::instance().create(method));
   }
+  if (!spec.pooled_mle) skip_likelihood_subset_fits(schemes);  // no estimates would use them
   const bool per_step = spec.per_step == PerStepOutput::kAll ||
                         (spec.per_step == PerStepOutput::kFirst && task.first_of_group);
   StepFiles step_files(folder, spec.methods, per_step, spec.posteriors);

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>
@@ -124,6 +125,85 @@ TEST(LikelihoodScheme, PosteriorIsTheNormalisedPolicyAtALookAheadFreeBeta) {
   EXPECT_EQ(std::stod(facts[2].second), fits.all.beta);
   EXPECT_EQ(facts[4].second, fits.all.status);
   EXPECT_EQ(facts[5].first, "beta_before_step_50");
+}
+
+// Keeps every posterior and forecast of each scheme.
+class RecordingSink : public PosteriorSink {
+ public:
+  void consume(std::size_t scheme, const StepEvidence&, const StepPosterior& posterior,
+               int) override {
+    posteriors[scheme].push_back(posterior.log_probability);
+  }
+  void consume_forecast(std::size_t scheme, const ForecastEvidence&,
+                        const HeadingForecast& forecast) override {
+    forecasts[scheme].push_back(forecast.probabilities());
+  }
+  std::map<std::size_t, std::vector<Eigen::VectorXd>> posteriors;
+  std::map<std::size_t, std::vector<std::array<double, kHeadingCount>>> forecasts;
+};
+
+// Without the subset fits the per-step posteriors and forecasts are the same bits (they use
+// the prefix fits only), and the subsets' fits say they were not made.
+TEST(LikelihoodScheme, SkippedSubsetFitsChangeNoPosteriorOrForecast) {
+  const Trajectory part = first_steps(250);
+  const GridPrior prior = GridPrior::study_grid();
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  schemes.push_back(std::make_unique<LikelihoodScheme>());
+  schemes.push_back(std::make_unique<LikelihoodScheme>());
+  std::vector<std::unique_ptr<Scheme>> skipped_only;
+  skipped_only.push_back(std::make_unique<LikelihoodScheme>());
+  skip_likelihood_subset_fits(skipped_only);
+  static_cast<LikelihoodScheme*>(schemes[1].get())->set_fit_subsets(false);
+  RecordingSink sink;
+  run_inference(part, prior, schemes, FieldEvaluation::kFast, sink);
+  ASSERT_EQ(sink.posteriors[0].size(), static_cast<std::size_t>(part.size()));
+  EXPECT_EQ(sink.posteriors[0], sink.posteriors[1]);
+  ASSERT_EQ(sink.forecasts[0].size(), static_cast<std::size_t>(part.size()));
+  EXPECT_EQ(sink.forecasts[0], sink.forecasts[1]);
+  const RunFits& fitted = static_cast<const LikelihoodScheme*>(schemes[0].get())->fits();
+  const RunFits& skipped = static_cast<const LikelihoodScheme*>(schemes[1].get())->fits();
+  EXPECT_EQ(fitted.all.status.substr(0, 4), "XTOL");
+  EXPECT_EQ(skipped.checkpoint_betas, fitted.checkpoint_betas);
+  for (const PooledFit* fit : {&skipped.all, &skipped.primary, &skipped.secondary}) {
+    EXPECT_EQ(fit->status, "not-fitted");
+    EXPECT_TRUE(std::isnan(fit->sigma) && std::isnan(fit->alpha) && std::isnan(fit->beta));
+  }
+  const auto facts = schemes[1]->run_facts();
+  EXPECT_EQ(facts[0].second, "n/a");
+  EXPECT_EQ(facts[4].second, "not-fitted");
+  // The helper reaches the scheme through the Scheme interface.
+  RecordingSink other;
+  run_inference(part, prior, skipped_only, FieldEvaluation::kFast, other);
+  EXPECT_EQ(static_cast<const LikelihoodScheme*>(skipped_only[0].get())->fits().all.status,
+            "not-fitted");
+  EXPECT_EQ(other.posteriors[0], sink.posteriors[0]);
+}
+
+// A run longer than the bank holds is fitted in begin_run; without the subset fits only its
+// prefixes are, each as fit_run() fits it.
+TEST(LikelihoodScheme, SkippedSubsetFitsOfALongRunFitOnlyThePrefixes) {
+  Trajectory run = first_steps(250);
+  // Repeat the decisions until the run is longer than the bank (each keeps its own obstacles).
+  const Trajectory part = run;
+  while (run.size() <= kMaxBankedSteps) {
+    run.transitions.insert(run.transitions.end(), part.transitions.begin(), part.transitions.end());
+    run.obstacles.insert(run.obstacles.end(), part.obstacles.begin(), part.obstacles.end());
+  }
+  const GridPrior prior = GridPrior::study_grid();
+  std::vector<std::unique_ptr<Scheme>> schemes;
+  schemes.push_back(std::make_unique<LikelihoodScheme>());
+  skip_likelihood_subset_fits(schemes);
+  RecordingSink sink;
+  run_inference(run, prior, schemes, FieldEvaluation::kFast, sink);
+  const RunFits& fits = static_cast<const LikelihoodScheme*>(schemes[0].get())->fits();
+  EXPECT_EQ(fits.all.status, "not-fitted");
+  ASSERT_EQ(fits.checkpoints, run_checkpoints(run.size(), RunFitOptions{}));
+  ASSERT_EQ(fits.checkpoint_betas.size(), fits.checkpoints.size());
+  for (std::size_t k = 0; k < fits.checkpoints.size(); ++k) {
+    std::vector<int> prefix(static_cast<std::size_t>(fits.checkpoints[k]));
+    for (std::size_t j = 0; j < prefix.size(); ++j) prefix[j] = static_cast<int>(j);
+    EXPECT_EQ(fits.checkpoint_betas[k], fit_pooled_mles(run, {{prefix, false}}).front().beta);
+  }
 }
 
 // No look-ahead: changing the headings from step 100 on changes nothing the posterior uses

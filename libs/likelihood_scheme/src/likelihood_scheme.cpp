@@ -163,7 +163,17 @@ void LikelihoodScheme::begin_run(const RunContext& context) {
   bank_columns_.clear();
   const int steps = context.trajectory.size();
   if (steps == 0 || steps > kMaxBankedSteps) {
-    fits_ = fit_run(context.trajectory, run_options_);
+    if (fit_subsets_) {
+      fits_ = fit_run(context.trajectory, run_options_);
+      return;
+    }
+    // Only the prefixes, each as fit_run() fits it (the same bits).
+    fits_ = RunFits{};
+    fits_.checkpoints = run_checkpoints(steps, run_options_);
+    for (const int checkpoint : fits_.checkpoints) {
+      fits_.checkpoint_betas.push_back(
+          checkpoint_beta(context.trajectory, checkpoint, run_options_, nullptr));
+    }
     return;
   }
   fits_ = RunFits{};
@@ -249,14 +259,31 @@ void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posteri
   last_log_probability_ = posterior.log_probability;
 }
 
+namespace {
+
+// A subset's fit that was not asked for: every value n/a.
+PooledFit not_fitted() {
+  PooledFit fit;
+  fit.sigma = fit.alpha = fit.beta = fit.nll = std::numeric_limits<double>::quiet_NaN();
+  fit.status = "not-fitted";
+  fit.global_status = "not-fitted";
+  fit.note = "subset fits not requested";
+  return fit;
+}
+
+}  // namespace
+
 void LikelihoodScheme::end_run() {
-  if (!bank_) return;
-  if (bank_->size() != trajectory_->size()) {
+  if (bank_ && bank_->size() != trajectory_->size()) {
     throw std::logic_error("likelihood scheme: the run ended after " +
                            std::to_string(bank_->size()) + " of its " +
                            std::to_string(trajectory_->size()) + " steps");
   }
-  fit_subsets(*trajectory_, run_options_, &*bank_, fits_);
+  if (!fit_subsets_) {
+    fits_.all = fits_.primary = fits_.secondary = not_fitted();
+  } else if (bank_) {
+    fit_subsets(*trajectory_, run_options_, &*bank_, fits_);
+  }
   bank_.reset();
 }
 
@@ -283,6 +310,14 @@ const RunFits* likelihood_run_fits(const std::vector<std::unique_ptr<Scheme>>& s
     }
   }
   return fits;
+}
+
+void skip_likelihood_subset_fits(std::vector<std::unique_ptr<Scheme>>& schemes) {
+  for (const auto& scheme : schemes) {
+    if (auto* likelihood = dynamic_cast<LikelihoodScheme*>(scheme.get())) {
+      likelihood->set_fit_subsets(false);
+    }
+  }
 }
 
 void register_likelihood_methods() {

@@ -59,7 +59,7 @@ struct FieldKernelInput {
 /// reach to `repulsive` (360 x sigma_count doubles, column-major, zeroed by the caller), in
 /// obstacle order; returns the terms added. add_kept_terms() runs the AVX-512 variant where
 /// the build has one and the CPU runs it (isa_dispatch.h), else the baseline; both give the
-/// same bits (tests/controllers/boundary_fields_test.cpp).
+/// same bits (tests/likelihood/isa_variants_test.cpp).
 long long add_kept_terms(const FieldKernelInput& input, double* repulsive);
 long long add_kept_terms_baseline(const FieldKernelInput& input, double* repulsive);
 /// The AVX-512 variant (the baseline in a build without one): call it only where

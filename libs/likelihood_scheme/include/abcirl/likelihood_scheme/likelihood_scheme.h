@@ -65,6 +65,13 @@ class LikelihoodScheme : public Scheme {
   /// The fits of the current run (after end_run), so callers need not refit.
   const RunFits& fits() const { return fits_; }
 
+  /// Whether end_run fits the subsets (all steps, each controller's; true by default). Without
+  /// them the per-step posterior and forecasts are the same bits (they use the prefix fits
+  /// only), and fits().all, .primary and .secondary are n/a with status "not-fitted": for a
+  /// caller that wants no pooled estimates, the subsets' certified fits cost most of the
+  /// scheme's work (docs/performance.md).
+  void set_fit_subsets(bool fit) { fit_subsets_ = fit; }
+
  private:
   /// The cells' policies at one step and beta: their normalisers, computed as they are needed,
   /// and the exact log mass of the forecast's mixture at one heading (its tail). With the
@@ -107,6 +114,7 @@ class LikelihoodScheme : public Scheme {
 
   RunFitOptions options_;
   RunFitOptions run_options_;  ///< options_ with the run's field evaluation
+  bool fit_subsets_ = true;
   RunFits fits_;
   const std::vector<FieldParameters>* support_ = nullptr;
   const Trajectory* trajectory_ = nullptr;
@@ -132,6 +140,10 @@ void cell_log_likelihoods(const StepEvidence& evidence, double beta,
 /// reuse them instead of fitting the run again. Callers hold schemes through the Scheme
 /// interface only; this library alone knows the concrete type.
 const RunFits* likelihood_run_fits(const std::vector<std::unique_ptr<Scheme>>& schemes);
+
+/// set_fit_subsets(false) on every "likelihood" scheme among `schemes`: for a run that reports
+/// no pooled estimates (a config's `pooled_mle` false, `abcirl infer --no-mle`).
+void skip_likelihood_subset_fits(std::vector<std::unique_ptr<Scheme>>& schemes);
 
 /// Registers the "likelihood" scheme with SchemeRegistry (after the built-in methods of
 /// register_builtin_methods(), which it calls first, so the default method list keeps its
