@@ -1,7 +1,10 @@
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -225,19 +228,27 @@ TEST(KernelProfiles, ExponentialNormaliserMatchesTheSumOverBoundaryStates) {
   }
 }
 
+// `count` particles with log weights uniform in [-40, 0] (unnormalised) and headings
+// first + floor(span u), drawn in turn from std::mt19937_64(seed).
+std::pair<Eigen::VectorXd, std::vector<int>> random_particles(std::uint64_t seed, int count,
+                                                              int first, double span) {
+  std::mt19937_64 generator(seed);
+  Eigen::VectorXd log_probability(count);
+  std::vector<int> headings(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    log_probability(i) = -40.0 * portable_uniform(generator);
+    headings[static_cast<std::size_t>(i)] =
+        first + static_cast<int>(span * portable_uniform(generator));
+  }
+  return {log_probability, headings};
+}
+
 // The forecast of a posterior through a kernel, against the sum over particles and headings
 // done directly in log space; a Gaussian kernel at a tiny scale puts most headings far below
 // the smallest double, where the forecast still gives exact logs.
 TEST(KernelMixtures, ForecastEqualsTheDirectMixtureIncludingFarTails) {
-  std::mt19937_64 generator(15);
   const int particles = 140;
-  Eigen::VectorXd log_probability(particles);
-  std::vector<int> headings(particles);
-  for (int i = 0; i < particles; ++i) {
-    log_probability(i) = -40.0 * portable_uniform(generator);
-    headings[static_cast<std::size_t>(i)] =
-        100 + static_cast<int>(30.0 * portable_uniform(generator));
-  }
+  auto [log_probability, headings] = random_particles(15, particles, 100, 30.0);
   log_probability.array() -= std::log(log_probability.array().exp().sum());
   const GaussianVarianceKernel kernel;
   for (const double scale : {0.05, 0.001}) {
@@ -366,15 +377,7 @@ TEST(Forecasts, TheFirstForecastIsThePriorPredictive) {
 // The kernel methods' mixture gives the same bits in its AVX-512 variant (isa_dispatch.h).
 TEST(KernelMixtureForecaster, AvxVariantIsTheSameBits) {
   if (!avx512_variants_available()) GTEST_SKIP() << "no AVX-512 variant on this CPU or build";
-  std::mt19937_64 generator(16);
-  const int particles = 140;
-  Eigen::VectorXd log_probability(particles);
-  std::vector<int> headings(particles);
-  for (int i = 0; i < particles; ++i) {
-    log_probability(i) = -40.0 * portable_uniform(generator);
-    headings[static_cast<std::size_t>(i)] =
-        1 + static_cast<int>(360.0 * portable_uniform(generator));
-  }
+  const auto [log_probability, headings] = random_particles(16, 140, 1, 360.0);
   const GaussianVarianceKernel kernel;
   const KernelProfile profile = KernelProfile::of(kernel, 0.05);
   KernelMixtureForecaster forecaster;

@@ -167,6 +167,7 @@ TEST(LikelihoodScheme, SkippedSubsetFitsChangeNoPosteriorOrForecast) {
   for (const PooledFit* fit : {&skipped.all, &skipped.primary, &skipped.secondary}) {
     EXPECT_EQ(fit->status, "not-fitted");
     EXPECT_TRUE(std::isnan(fit->sigma) && std::isnan(fit->alpha) && std::isnan(fit->beta));
+    EXPECT_TRUE(std::isnan(fit->se_sigma) && std::isnan(fit->robust_se_alpha));
   }
   const auto facts = schemes[1]->run_facts();
   EXPECT_EQ(facts[0].second, "n/a");

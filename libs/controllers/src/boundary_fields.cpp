@@ -17,6 +17,20 @@ namespace {
 
 using HeadingArray = std::array<double, kHeadingCount>;
 
+/// One decision's input to the fast path's kernel: the robot's position, the 360 boundary
+/// states (x and y apart), the obstacles (2 x obstacle_count, column-major) and the sigmas.
+struct FieldKernelInput {
+  double position_x;
+  double position_y;
+  const double* boundary_x;
+  const double* boundary_y;
+  const double* obstacles;
+  long obstacle_count;
+  const FieldKernelSigma* sigmas;
+  std::size_t sigma_count;
+  double largest_reach_squared;  ///< max of the sigmas' reach_squared
+};
+
 /// column[h] += 2^(scale * squared_distance[h]) for the 360 headings: the inner loop of the
 /// fast path, one vectorised exp per term. Needs every argument in fast_exp2's domain.
 ABCIRL_KERNEL_BODY void add_gaussian_terms(const double* __restrict squared_distance, double scale,
@@ -69,8 +83,6 @@ ABCIRL_KERNEL_BODY long long add_kept_terms_body(const FieldKernelInput& in, dou
   return terms;
 }
 
-}  // namespace
-
 long long add_kept_terms_baseline(const FieldKernelInput& in, double* repulsive) {
   return add_kept_terms_body(in, repulsive);
 }
@@ -80,10 +92,14 @@ ABCIRL_TARGET_AVX512 long long add_kept_terms_avx512(const FieldKernelInput& in,
   return add_kept_terms_body(in, repulsive);
 }
 
+// The AVX-512 variant where the build has one and the CPU runs it, else the baseline; both give
+// the same bits (isa_dispatch.h; tests/likelihood/isa_variants_test.cpp).
 long long add_kept_terms(const FieldKernelInput& in, double* repulsive) {
   return cpu_runs_avx512_variant() ? add_kept_terms_avx512(in, repulsive)
                                    : add_kept_terms_baseline(in, repulsive);
 }
+
+}  // namespace
 
 const Eigen::Matrix<double, Eigen::Dynamic, 2>& heading_matrix() {
   static const Eigen::Matrix<double, Eigen::Dynamic, 2> matrix = [] {

@@ -430,15 +430,7 @@ void standard_errors(ProfileSearch& search, const LikelihoodOptions& options, Po
 }
 
 PooledFit empty_fit() {
-  PooledFit fit;
-  fit.sigma = fit.alpha = fit.beta = fit.nll = kNaN;
-  set_no_standard_errors("no steps", fit);
-  fit.profile_gap = kNaN;
-  fit.sigma_identified = false;
-  fit.status = "no-steps";
-  fit.global_status = "no-steps";
-  fit.note = "no steps in the subset: nothing to fit";
-  return fit;
+  return unfitted_fit("no-steps", "no steps", "no steps in the subset: nothing to fit");
 }
 
 // Names the parameters at a limit in `fit.status` and `fit.note`, and flags sigma as not
@@ -829,6 +821,19 @@ void complete_fit(ProfileSearch& search, const LikelihoodOptions& options,
 }
 
 }  // namespace
+
+PooledFit unfitted_fit(const std::string& status, const std::string& se_reason,
+                       const std::string& note) {
+  PooledFit fit;
+  fit.sigma = fit.alpha = fit.beta = fit.nll = kNaN;
+  set_no_standard_errors(se_reason, fit);
+  fit.profile_gap = kNaN;
+  fit.sigma_identified = false;
+  fit.status = status;
+  fit.global_status = status;
+  fit.note = note;
+  return fit;
+}
 
 std::vector<double> default_profile_sigmas() { return profile_sigmas_of_grid(study_grid_sigmas()); }
 

@@ -259,20 +259,6 @@ void LikelihoodScheme::step(const StepEvidence& evidence, StepPosterior& posteri
   last_log_probability_ = posterior.log_probability;
 }
 
-namespace {
-
-// A subset's fit that was not asked for: every value n/a.
-PooledFit not_fitted() {
-  PooledFit fit;
-  fit.sigma = fit.alpha = fit.beta = fit.nll = std::numeric_limits<double>::quiet_NaN();
-  fit.status = "not-fitted";
-  fit.global_status = "not-fitted";
-  fit.note = "subset fits not requested";
-  return fit;
-}
-
-}  // namespace
-
 void LikelihoodScheme::end_run() {
   if (bank_ && bank_->size() != trajectory_->size()) {
     throw std::logic_error("likelihood scheme: the run ended after " +
@@ -280,7 +266,8 @@ void LikelihoodScheme::end_run() {
                            std::to_string(trajectory_->size()) + " steps");
   }
   if (!fit_subsets_) {
-    fits_.all = fits_.primary = fits_.secondary = not_fitted();
+    fits_.all = fits_.primary = fits_.secondary =
+        unfitted_fit("not-fitted", "not fitted", "subset fits not requested");
   } else if (bank_) {
     fit_subsets(*trajectory_, run_options_, &*bank_, fits_);
   }

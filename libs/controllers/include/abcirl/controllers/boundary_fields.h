@@ -41,31 +41,6 @@ struct FieldKernelSigma {
   bool fast_exp_domain;
 };
 
-/// One decision's input to the fast path's kernel: the robot's position, the 360 boundary
-/// states (x and y apart), the obstacles (2 x obstacle_count, column-major) and the sigmas.
-struct FieldKernelInput {
-  double position_x;
-  double position_y;
-  const double* boundary_x;
-  const double* boundary_y;
-  const double* obstacles;
-  long obstacle_count;
-  const FieldKernelSigma* sigmas;
-  std::size_t sigma_count;
-  double largest_reach_squared;  ///< max of the sigmas' reach_squared
-};
-
-/// Adds r_sigma's unnormalised Gaussian terms 2^(scale d^2) of every obstacle within a sigma's
-/// reach to `repulsive` (360 x sigma_count doubles, column-major, zeroed by the caller), in
-/// obstacle order; returns the terms added. add_kept_terms() runs the AVX-512 variant where
-/// the build has one and the CPU runs it (isa_dispatch.h), else the baseline; both give the
-/// same bits (tests/likelihood/isa_variants_test.cpp).
-long long add_kept_terms(const FieldKernelInput& input, double* repulsive);
-long long add_kept_terms_baseline(const FieldKernelInput& input, double* repulsive);
-/// The AVX-512 variant (the baseline in a build without one): call it only where
-/// cpu_runs_avx512_variant() says the CPU runs it.
-long long add_kept_terms_avx512(const FieldKernelInput& input, double* repulsive);
-
 /// Evaluates r_sigma at all 360 boundary states for a fixed list of sigmas at once: the hot
 /// path of ABC (every cell of the grid shares its sigma's column across alphas) and of the
 /// likelihood baseline. Thread-safe: evaluate() is const and keeps no state (its scratch lives

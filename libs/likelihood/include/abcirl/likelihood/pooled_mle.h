@@ -239,6 +239,13 @@ std::vector<PooledFit> fit_pooled_mles(const Trajectory& trajectory,
                                        const LikelihoodOptions& options = {},
                                        const FieldBank* bank = nullptr);
 
+/// A fit that was not made: every estimate, standard error and covariance NaN (se_note "standard
+/// errors n/a: " + `se_reason`), no profile gap, sigma not identified, `status` as its status
+/// and global status, and `note`. Used for an empty subset ("no-steps") and for subsets whose
+/// fit nobody asked for.
+PooledFit unfitted_fit(const std::string& status, const std::string& se_reason,
+                       const std::string& note);
+
 /// The sigmas of the global scan, ascending: options.profile_sigmas with both search bounds, and
 /// the extra sigmas of LikelihoodOptions::max_scan_ratio.
 std::vector<double> scan_sigmas(const LikelihoodOptions& options);
